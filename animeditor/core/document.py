@@ -1,0 +1,284 @@
+"""The Document: the one mutable root of the animation model.
+
+It holds scene objects, curves (scalar F-curves), rotation tracks (quaternion keys), assets, the
+frame rate, the frame range and the current time, and announces every change with past-tense
+signals. Widgets never assign into it: edits are *patches*, mappings from ``(collection, id)`` to
+the new value (``None`` removes the item), applied with :meth:`Document.apply_patch`, which returns
+the inverse patch, so an undo command is just ``(patch, inverse)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from psygnal import Signal
+
+from animeditor.core.curve import Curve
+from animeditor.core.scene_object import SceneObject
+from animeditor.core.target import parse_target
+
+COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets")
+SETTINGS: tuple[str, ...] = ("fps", "frame_start", "frame_end", "preview_range")
+
+
+@dataclass(frozen=True, slots=True)
+class Asset:
+    """An external file the project uses, by path relative to the project file (``kind``: mesh | image)."""
+
+    kind: str
+    path: str
+    settings: Mapping[str, Any] | None = None
+
+
+PatchKey = tuple[str, str]
+Patch = dict[PatchKey, Any]
+
+
+class Document:
+    """Scene objects, curves, rotation tracks, assets, fps, frame range and current time."""
+
+    objects_changed = Signal()             # any object added, removed or changed
+    object_changed = Signal(str)           # object id
+    curves_changed = Signal()              # a curve added or removed (the set of curves changed)
+    curve_changed = Signal(str)            # curve id: its keys or settings changed
+    rotation_track_changed = Signal(str)   # rotation track id
+    assets_changed = Signal()
+    settings_changed = Signal()            # fps / frame range / preview range
+    time_changed = Signal(float)           # seconds
+    changed = Signal()                     # after any undoable change (for the dirty flag)
+
+    def __init__(self, *, fps: float = 24.0, frame_start: int = 0, frame_end: int = 96) -> None:
+        self.fps = float(fps)
+        self.frame_start = int(frame_start)
+        self.frame_end = int(frame_end)
+        self.preview_range: tuple[int, int] | None = None
+        self.time_s = frame_start / self.fps
+        self.objects: dict[str, SceneObject] = {}
+        self.curves: dict[str, Curve] = {}
+        self.rotation_tracks: dict[str, Any] = {}
+        self.assets: dict[str, Asset] = {}
+        self.view: dict[str, Any] = {}
+        self.path: Path | None = None   # where the project was loaded from / saved to
+        self._revision = 0              # bumped by every undoable change; caches key on it
+
+    # ------------------------------------------------------------------ reading
+    @property
+    def revision(self) -> int:
+        """A number that changes whenever objects, curves, tracks, assets or settings change."""
+        return self._revision
+
+    @property
+    def frame(self) -> float:
+        """The current time in frames (``time_s * fps``)."""
+        return self.time_s * self.fps
+
+    def time_range_s(self) -> tuple[float, float]:
+        """The frame range in seconds."""
+        return (self.frame_start / self.fps, self.frame_end / self.fps)
+
+    def curves_of(self, object_id: str) -> dict[str, Curve]:
+        """The curves whose target is a property of ``object_id``, by curve id."""
+        prefix = object_id + "/"
+        return {cid: c for cid, c in self.curves.items() if c.target.startswith(prefix)}
+
+    def curve_for(self, target: str) -> tuple[str, Curve] | None:
+        """(id, curve) of the curve driving ``target``, or None."""
+        for cid, c in self.curves.items():
+            if c.target == target:
+                return cid, c
+        return None
+
+    def tracks_of(self, object_id: str) -> dict[str, Any]:
+        """The rotation tracks of ``object_id``, by track id."""
+        prefix = object_id + "/"
+        return {tid: t for tid, t in self.rotation_tracks.items() if t.target.startswith(prefix)}
+
+    def new_id(self, collection: str, stem: str) -> str:
+        """An id not used in ``collection``: ``stem``, else ``stem.001``, ``stem.002``, ..."""
+        taken = getattr(self, collection)
+        if stem not in taken:
+            return stem
+        i = 1
+        while f"{stem}.{i:03d}" in taken:
+            i += 1
+        return f"{stem}.{i:03d}"
+
+    def resolve_asset(self, asset_id: str) -> Path:
+        """Absolute path of an asset (relative paths are relative to the project file's folder)."""
+        asset = self.assets[asset_id]
+        p = Path(asset.path)
+        if not p.is_absolute() and self.path is not None:
+            p = self.path.parent / p
+        return p
+
+    # ------------------------------------------------------------------ changing
+    def set_time(self, time_s: float) -> None:
+        """Move the playhead (not an undoable change)."""
+        time_s = float(time_s)
+        if time_s != self.time_s:
+            self.time_s = time_s
+            self.time_changed.emit(time_s)
+
+    def set_frame(self, frame: float) -> None:
+        """Move the playhead to a frame."""
+        self.set_time(frame / self.fps)
+
+    def apply_patch(self, patch: Mapping[PatchKey, Any]) -> Patch:
+        """Install new values: ``{("curves", id): Curve | None, ("settings", "fps"): 30.0, ...}``.
+
+        Validates the whole patch before changing anything, then applies it, emits the signals
+        once per changed item, and returns the inverse patch (applying it restores the document).
+        """
+        inverse: Patch = {}
+        for (collection, key), value in patch.items():
+            if collection == "settings":
+                if key not in SETTINGS:
+                    raise KeyError(f"unknown document setting {key!r}; expected one of {', '.join(SETTINGS)}")
+                _check_setting(key, value)
+                inverse[(collection, key)] = getattr(self, key)
+            elif collection in COLLECTIONS:
+                inverse[(collection, key)] = getattr(self, collection).get(key)
+            else:
+                raise KeyError(f"unknown document collection {collection!r}; expected settings or "
+                               f"one of {', '.join(COLLECTIONS)}")
+        if not patch:
+            return inverse
+        emit: list[tuple[Signal, tuple]] = []
+        for (collection, key), value in patch.items():
+            if collection == "settings":
+                setattr(self, key, float(value) if key == "fps" else
+                        (None if value is None else tuple(value)) if key == "preview_range" else int(value))
+                emit.append((self.settings_changed, ()))
+                continue
+            store: dict = getattr(self, collection)
+            existed = key in store
+            if value is None:
+                store.pop(key, None)
+            else:
+                store[key] = value
+            if collection == "objects":
+                emit += [(self.object_changed, (key,)), (self.objects_changed, ())]
+            elif collection == "curves":
+                emit.append((self.curve_changed, (key,)))
+                if existed != (value is not None):
+                    emit.append((self.curves_changed, ()))
+            elif collection == "rotation_tracks":
+                emit.append((self.rotation_track_changed, (key,)))
+            else:
+                emit.append((self.assets_changed, ()))
+        self._revision += 1
+        seen = set()
+        for signal, args in emit:
+            token = (id(signal), args)
+            if token not in seen:
+                seen.add(token)
+                signal.emit(*args)
+        self.changed.emit()
+        return inverse
+
+    # convenience single-item edits (each one patch)
+    def set_object(self, object_id: str, obj: SceneObject | None) -> Patch:
+        return self.apply_patch({("objects", object_id): obj})
+
+    def set_curve(self, curve_id: str, curve: Curve | None) -> Patch:
+        return self.apply_patch({("curves", curve_id): curve})
+
+    def set_rotation_track(self, track_id: str, track: Any | None) -> Patch:
+        return self.apply_patch({("rotation_tracks", track_id): track})
+
+    def set_asset(self, asset_id: str, asset: Asset | None) -> Patch:
+        return self.apply_patch({("assets", asset_id): asset})
+
+    def clear(self) -> None:
+        """Empty the document (used when loading into an existing one)."""
+        patch: Patch = {}
+        for collection in COLLECTIONS:
+            for key in getattr(self, collection):
+                patch[(collection, key)] = None
+        if patch:
+            self.apply_patch(patch)
+
+    # ------------------------------------------------------------------ checks
+    def problems(self) -> list[tuple[str, str, str]]:
+        """Referential problems as ``(json_path, expected, found)``: targets naming missing objects,
+        properties or components; missing parents; parent cycles; two curves on one target."""
+        out = []
+        seen_targets: dict[str, str] = {}
+        for cid, curve in self.curves.items():
+            out.extend((f"curves.{cid}.target",) + p for p in _target_problems(self, curve.target))
+            if curve.target in seen_targets:
+                out.append((f"curves.{cid}.target", "one curve per target",
+                            f"{curve.target!r}, also driven by curve {seen_targets[curve.target]!r}"))
+            seen_targets[curve.target] = cid
+        for tid, track in self.rotation_tracks.items():
+            out.extend((f"rotation_tracks.{tid}.target",) + p for p in _target_problems(self, track.target))
+        for oid, obj in self.objects.items():
+            if obj.parent is not None and obj.parent not in self.objects:
+                out.append((f"objects.{oid}.parent", "the id of an object", f"{obj.parent!r} (no such object)"))
+        out.extend(_parent_cycles(self.objects))
+        return out
+
+
+def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:
+    try:
+        t = parse_target(path)
+    except ValueError as exc:
+        return [("a target path 'object/property[component]'", f"{path!r} ({exc})")]
+    obj = doc.objects.get(t.object_id)
+    if obj is None:
+        return [("the id of an object", f"{t.object_id!r} (no such object)")]
+    if t.property not in obj.animatable():
+        return [(f"one of the properties {', '.join(obj.animatable())}", f"{t.property!r}")]
+    try:
+        obj.component_index(t.property, t.component)
+    except ValueError as exc:
+        return [("an existing component", str(exc))]
+    return []
+
+
+def _parent_cycles(objects: Mapping[str, SceneObject]) -> list[tuple[str, str, str]]:
+    out = []
+    for oid in objects:
+        seen = {oid}
+        p = objects[oid].parent
+        while p is not None and p in objects:
+            if p in seen:
+                out.append((f"objects.{oid}.parent", "a parent chain without cycles", f"a cycle through {p!r}"))
+                break
+            seen.add(p)
+            p = objects[p].parent
+    return out
+
+
+def _check_setting(key: str, value: Any) -> None:
+    if key == "fps" and not (isinstance(value, (int, float)) and 0 < float(value) <= 1000):
+        raise ValueError(f"fps must be a number in (0, 1000]; got {value!r}")
+    if key in ("frame_start", "frame_end") and not isinstance(value, int):
+        raise ValueError(f"{key} must be an integer frame; got {value!r}")
+    if key == "preview_range" and value is not None and len(tuple(value)) != 2:
+        raise ValueError(f"preview_range must be None or (start, end) frames; got {value!r}")
+
+
+def objects_in_parent_order(objects: Mapping[str, SceneObject]) -> list[str]:
+    """Object ids ordered so that every parent comes before its children (cycles broken arbitrarily)."""
+    order: list[str] = []
+    state: dict[str, int] = {}
+
+    def visit(oid: str) -> None:
+        if state.get(oid) is not None:
+            return
+        state[oid] = 1
+        parent = objects[oid].parent
+        if parent is not None and parent in objects and state.get(parent) is None:
+            visit(parent)
+        state[oid] = 2
+        order.append(oid)
+
+    for oid in objects:
+        visit(oid)
+    return order
+
+
+__all__ = ["Asset", "Document", "Patch", "objects_in_parent_order", "replace"]

@@ -1,0 +1,13 @@
+"""Suite-wide settings: headless GL through EGL, Qt on Xvfb (pytest-xvfb), deterministic hypothesis."""
+
+import os
+
+# Before anything imports OpenGL or Qt: PyOpenGL through EGL works both headless (surfaceless EGL) and
+# inside Qt's xcb QOpenGLWidget; Qt's offscreen platform cannot create GL contexts, so GUI tests use xcb.
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
+
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+settings.register_profile("ci", deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

@@ -1,0 +1,67 @@
+"""Undo commands: every document change is a QUndoCommand holding (patch, inverse patch).
+
+A command is built from the *after* values (computed by the pure functions of ``core.edits``); the
+*before* values are read from the document when the command is created, so redo installs after and
+undo installs before, exactly. Commands with the same ``merge_id`` pushed in a row (a slider drag,
+typing in a spin box) merge into one undo step.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+from animeditor.core.document import Document, Patch
+
+
+class PatchCommand(QUndoCommand):
+    """Install ``patch`` on redo, the values it replaced on undo."""
+
+    def __init__(self, document: Document, patch: Mapping[tuple[str, str], Any], text: str,
+                 merge_id: int = -1) -> None:
+        super().__init__(text)
+        self.document = document
+        self.after: Patch = dict(patch)
+        self.before: Patch = {k: _current(document, k) for k in self.after}
+        self._merge_id = merge_id
+
+    def redo(self) -> None:
+        self.document.apply_patch(self.after)
+
+    def undo(self) -> None:
+        self.document.apply_patch(self.before)
+
+    def id(self) -> int:  # noqa: A003 - Qt override
+        return self._merge_id
+
+    def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt override
+        if not isinstance(other, PatchCommand) or other.id() != self.id() or self.id() == -1:
+            return False
+        if set(other.after) != set(self.after):
+            return False
+        self.after = dict(other.after)
+        return True
+
+
+def _current(document: Document, key: tuple[str, str]) -> Any:
+    collection, name = key
+    if collection == "settings":
+        return getattr(document, name)
+    return getattr(document, collection).get(name)
+
+
+def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, str], Any], text: str,
+               merge_id: int = -1) -> None:
+    """Push one undoable change (nothing is pushed for an empty patch or one that changes nothing)."""
+    if not patch:
+        return
+    command = PatchCommand(document, patch, text, merge_id)
+    if all(command.before.get(k) is v for k, v in command.after.items()):
+        return
+    stack.push(command)
+
+
+# merge ids for continuous edits (one undo step per gesture or per field)
+MERGE_SLIDER = 1001
+MERGE_SPINBOX = 1002

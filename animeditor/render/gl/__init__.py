@@ -1,0 +1,15 @@
+"""OpenGL drawing of RenderFrames: the only package that imports OpenGL.
+
+``Renderer`` (``render.gl.renderer``) draws into whatever GL 3.3 core context is current — a Qt
+``QOpenGLWidget`` or the headless EGL context of ``render.gl.context``.
+
+PyOpenGL picks its platform (GLX, EGL, ...) once, when ``OpenGL`` is first imported, from
+``PYOPENGL_PLATFORM``. We default it to EGL here, before any submodule imports OpenGL, because the
+headless context (CLI renders, exports, tests) only works with EGL, while GL calls made inside a Qt
+xcb/GLX ``QOpenGLWidget`` work with either platform: libglvnd dispatches them to whatever context is
+current. ``setdefault`` leaves a user's explicit choice alone.
+"""
+
+import os
+
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")

@@ -212,8 +212,18 @@ class Document:
                 out.append((f"curves.{cid}.target", "one curve per target",
                             f"{curve.target!r}, also driven by curve {seen_targets[curve.target]!r}"))
             seen_targets[curve.target] = cid
+        seen_tracks: dict[str, str] = {}
         for tid, track in self.rotation_tracks.items():
-            out.extend((f"rotation_tracks.{tid}.target",) + p for p in _target_problems(self, track.target))
+            t = parse_target(track.target)
+            where = f"rotation_tracks.{tid}.target"
+            if t.object_id not in self.objects:
+                out.append((where, "the id of an object", f"{t.object_id!r} (no such object)"))
+            if t.property != "rotation_quaternion" or t.component is not None:
+                out.append((where, "'<object>/rotation_quaternion'", repr(track.target)))
+            if track.target in seen_tracks:
+                out.append((where, "one rotation track per object",
+                            f"{track.target!r}, also driven by track {seen_tracks[track.target]!r}"))
+            seen_tracks[track.target] = tid
         for oid, obj in self.objects.items():
             if obj.parent is not None and obj.parent not in self.objects:
                 out.append((f"objects.{oid}.parent", "the id of an object", f"{obj.parent!r} (no such object)"))

@@ -269,3 +269,10 @@ def make_primitive(name: str, **params: float) -> Mesh:
             f"got ({', '.join(params)})"
         ) from None
     return factory(**params)
+
+
+def primitive_parameters(name: str) -> tuple[str, ...]:
+    """The keyword parameters primitive ``name`` takes (ValueError for an unknown primitive)."""
+    if name not in PRIMITIVES:
+        raise ValueError(f"unknown primitive {name!r}; expected one of {', '.join(PRIMITIVES)}")
+    return tuple(inspect.signature(PRIMITIVES[name]).parameters)

@@ -13,7 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-ROTATION_INTERPOLATIONS: tuple[str, ...] = ("constant", "slerp", "nlerp", "squad")
+from animeditor.core.quaternion_keys import QUAT_INTERPOLATIONS as ROTATION_INTERPOLATIONS
+from animeditor.core.quaternion_keys import sample_quaternion_keys
+
 ROTATION_INTERP_CODE = {name: i for i, name in enumerate(ROTATION_INTERPOLATIONS)}
 
 
@@ -87,8 +89,6 @@ class RotationTrack:
 
     def sample(self, times_s) -> np.ndarray:
         """Orientation at ``times_s`` ((m,) seconds). Returns (m, 4) unit quaternions (w, x, y, z)."""
-        from animeditor.core.rotation_interpolation import sample_quaternion_keys
-
         t = np.asarray(times_s, dtype=np.float64).reshape(-1)
         if len(self) == 0:
             out = np.zeros((t.shape[0], 4))

@@ -28,6 +28,7 @@ from animeditor.io.project_migrations import FORMAT, FORMAT_VERSION, migrate
 _KEY_FIELDS = frozenset(("id", "t", "value", "interp", "easing", "handle_left", "handle_right",
                          "handle_left_type", "handle_right_type", "back", "amplitude", "period"))
 _NUMBER_TYPES = frozenset((int, float))
+MAX_MAGNITUDE = 1e12  # the schema's bound on numbers of keys (resources/schema: $defs/number)
 
 
 def _reject_constant(name: str) -> float:
@@ -91,7 +92,8 @@ def _key_columns(keys: list) -> dict | None:
         period_s=np.array(per, dtype=np.float64),
     )
     for name in ("times", "values", "handle_left", "handle_right", "back", "amplitude", "period_s"):
-        if not np.all(np.isfinite(cols[name])):
+        column = cols[name]
+        if column.size and not (np.abs(column).max() <= MAX_MAGNITUDE):  # False for NaN too
             return None
     return cols
 
@@ -179,20 +181,27 @@ class _Loader:
         return doc
 
     def _check_object_data(self, doc: Document, oid: str, o: dict) -> None:
-        mesh = o.get("data", {}).get("mesh")
+        mesh = o.get("data", {}).get("mesh")  # its shape was checked by the schema
         if mesh is None:
             return
         path = f"objects.{oid}.data.mesh"
-        if not isinstance(mesh, dict) or ("asset" in mesh) == ("primitive" in mesh):
-            self.problems.append(Problem(path, '{"primitive": name, ...} or {"asset": asset id}', describe(mesh)))
-        elif "asset" in mesh and mesh["asset"] not in doc.assets:
-            self.problems.append(Problem(f"{path}.asset", "the id of an asset", f"{mesh['asset']!r} (no such asset)"))
-        elif "primitive" in mesh:
-            from animeditor.core.primitives import PRIMITIVES
+        if "asset" in mesh:
+            if mesh["asset"] not in doc.assets:
+                self.problems.append(Problem(f"{path}.asset", "the id of an asset", f"{mesh['asset']!r} (no such asset)"))
+            return
+        from animeditor.core.primitives import make_primitive, primitive_parameters
 
-            if mesh["primitive"] not in PRIMITIVES:
-                self.problems.append(Problem(f"{path}.primitive", "one of " + ", ".join(PRIMITIVES),
-                                             describe(mesh["primitive"])))
+        params = {k: v for k, v in mesh.items() if k != "primitive"}
+        allowed = primitive_parameters(mesh["primitive"])
+        unknown = [name for name in params if name not in allowed]
+        for name in unknown:
+            self.problems.append(Problem(f"{path}.{name}", f"a parameter of {mesh['primitive']!r} "
+                                         f"({', '.join(allowed) or 'none'})", repr(name)))
+        if not unknown:
+            try:  # cheap: primitives are small; this catches values out of range (segments=1, size=-2)
+                make_primitive(mesh["primitive"], **params)
+            except (ValueError, TypeError) as exc:
+                self.problems.append(Problem(path, "valid primitive parameters", str(exc)))
 
     def _build_curve(self, cid: str, c: dict) -> Curve | None:
         path = f"curves.{cid}"

@@ -1,0 +1,97 @@
+"""Build ``examples/showcase.animproj``: the project a newcomer opens first.
+
+Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds its part here:
+- ``ball``: a keyed path (location X linear across the stage) with a Bezier-eased bounce on Y
+  (auto-clamped handles: it peaks exactly at the keyed height and never overshoots), cycling;
+- ``spinner``: a cube spinning about Y by Euler curves (0 → 360°, linear, cycle extrapolation);
+- ``wobbler``: a cube whose tilt uses easing interpolations (back, elastic, bounce);
+- ``plane``: an airplane whose rotation is a quaternion track (slerp, shortest arc);
+- ``ground``: a plane to stand on.
+Copy this script to make your own projects: it uses only the public model API.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from animeditor.core.curve import Curve, Key
+from animeditor.core.document import Document
+from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.scene_object import SceneObject
+from animeditor.io.project_save import save_project
+
+FPS = 24.0
+
+
+def _keys(target: str, points, interp: str = "bezier", handle: str = "auto_clamped", **curve_settings) -> Curve:
+    """A curve through ``points`` = [(frame, value), ...]."""
+    keys = [Key(id=f"k{i}", time_s=frame / FPS, value=value, interp=interp,
+                handle_left_type=handle, handle_right_type=handle) for i, (frame, value) in enumerate(points)]
+    return Curve.from_keys(target, keys, **curve_settings)
+
+
+def build_showcase() -> Document:
+    doc = Document(fps=FPS, frame_start=0, frame_end=96)
+    doc.apply_patch({
+        ("objects", "ground"): SceneObject("Ground", kind="mesh", properties={"scale": (8.0, 1.0, 4.0),
+                                           "color": (0.35, 0.38, 0.42, 1.0)},
+                                           data={"mesh": {"primitive": "plane", "size": 1.0}}),
+        ("objects", "ball"): SceneObject("Ball", kind="mesh", properties={"location": (-3.0, 0.5, 0.0),
+                                         "scale": (0.5, 0.5, 0.5), "color": (0.9, 0.35, 0.2, 1.0)},
+                                         data={"mesh": {"primitive": "uv_sphere", "radius": 1.0}}),
+        ("objects", "spinner"): SceneObject("Spinner", kind="mesh", properties={"location": (0.0, 0.6, -2.0),
+                                            "scale": (0.6, 0.6, 0.6), "color": (0.25, 0.6, 0.9, 1.0)},
+                                            data={"mesh": {"primitive": "cube", "size": 1.0}}),
+        ("objects", "wobbler"): SceneObject("Wobbler", kind="mesh", properties={"location": (2.5, 0.6, -2.0),
+                                            "scale": (0.5, 0.5, 0.5), "color": (0.5, 0.85, 0.4, 1.0)},
+                                            data={"mesh": {"primitive": "cube", "size": 1.0}}),
+        ("objects", "plane"): SceneObject("Airplane", kind="mesh", rotation_mode="quaternion",
+                                          properties={"location": (0.0, 2.5, 1.5), "color": (0.85, 0.85, 0.9, 1.0)},
+                                          data={"mesh": {"primitive": "airplane", "span": 1.6}}),
+    })
+    # The ball: a linear path across the stage (x = x0 + (t - t0)/(t1 - t0) * (x1 - x0)) ...
+    curves = {
+        "ball_x": _keys("ball/location[0]", [(0, -3.0), (96, 3.0)], interp="linear",
+                        extrapolation_before="constant", extrapolation_after="constant"),
+        # ... and a bounce: floor contacts as vector keys (sharp), apexes auto-clamped (flat, no overshoot).
+        "ball_y": Curve.from_keys("ball/location[1]", [
+            Key("floor0", 0 / FPS, 0.5, handle_left_type="vector", handle_right_type="vector"),
+            Key("apex", 12 / FPS, 2.5),
+            Key("floor1", 24 / FPS, 0.5, handle_left_type="vector", handle_right_type="vector"),
+        ], extrapolation_before="cycle", extrapolation_after="cycle"),
+        "spin_y": _keys("spinner/rotation_euler[1]", [(0, 0.0), (48, 2 * math.pi)], interp="linear",
+                        extrapolation_before="cycle_offset", extrapolation_after="cycle_offset"),
+        "wobble_z": Curve.from_keys("wobbler/rotation_euler[2]", [
+            Key("rest", 0 / FPS, 0.0, interp="back", easing="ease_out"),
+            Key("tilt", 24 / FPS, math.radians(30), interp="elastic", easing="ease_out",
+                period_s=6.0 / FPS),
+            Key("back", 60 / FPS, 0.0, interp="bounce", easing="ease_out"),
+            Key("end", 96 / FPS, 0.0),
+        ]),
+    }
+    doc.apply_patch({("curves", cid): c for cid, c in curves.items()})
+    # The airplane: orientation keys interpolated on the sphere of rotations (slerp, shortest arc).
+    half = math.sqrt(0.5)
+    track = RotationTrack.from_keys("plane/rotation_quaternion", [
+        ("level", 0 / FPS, (1.0, 0.0, 0.0, 0.0), "slerp"),
+        ("bank", 24 / FPS, (half, 0.0, 0.0, half), "slerp"),            # 90° roll about Z
+        ("turn", 48 / FPS, (0.5, 0.5, 0.5, 0.5), "slerp"),              # 120° about (1,1,1)
+        ("pitch", 72 / FPS, (half, half, 0.0, 0.0), "slerp"),           # 90° pitch about X
+        ("home", 96 / FPS, (1.0, 0.0, 0.0, 0.0), "slerp"),
+    ])
+    doc.apply_patch({("rotation_tracks", "plane_rot"): track})
+    doc.view = {"camera": {"target": [0.0, 1.0, 0.0], "distance": 11.0, "yaw_deg": 30.0, "pitch_deg": 20.0}}
+    return doc
+
+
+def main(argv: list[str]) -> int:
+    out = Path(argv[0]) if argv else Path(__file__).resolve().parent / "showcase.animproj"
+    save_project(build_showcase(), out)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -174,7 +174,14 @@ class Mesh:
 
 
 def _frozen_copy(array: np.ndarray) -> np.ndarray:
-    # Always copy: the caller may keep (and later mutate) the array it passed in.
+    """Returns a read-only C-contiguous array nobody else can write to.
+
+    A read-only array that owns its memory (as this function's results do) is reused as is, so
+    meshes derived from one another share unchanged arrays and GPU caches see them as unchanged.
+    Anything else is copied: the caller may keep, and later mutate, the array it passed in.
+    """
+    if not array.flags.writeable and array.base is None and array.flags.c_contiguous:
+        return array
     out = np.array(array, order="C", copy=True)
     out.flags.writeable = False
     return out

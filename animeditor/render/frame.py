@@ -22,14 +22,19 @@ DEFAULT_BACKGROUND = (0.16, 0.16, 0.17, 1.0)
 
 
 def _frozen(name: str, value: object, dtype: type, width: int | None = None, shape: tuple | None = None) -> np.ndarray:
-    array = np.array(value, dtype=dtype)
+    """A read-only copy of ``value``; an array that is already read-only and owns its memory is reused,
+    so draws built from the same arrays keep their identity (the GPU side's "unchanged" test)."""
+    reusable = (isinstance(value, np.ndarray) and value.dtype == dtype and not value.flags.writeable
+                and value.base is None and value.flags.c_contiguous)
+    array = value if reusable else np.array(value, dtype=dtype)
     if shape is not None and array.shape != shape:
         raise ValueError(f"{name} must have shape {shape}; got {array.shape}")
     if width is not None and (array.ndim != 2 or array.shape[1] != width):
         raise ValueError(f"{name} must have shape (n, {width}); got {array.shape}")
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} contains NaN or infinite values")
-    array.flags.writeable = False
+    if array.flags.writeable:
+        array.flags.writeable = False
     return array
 
 

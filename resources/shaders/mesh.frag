@@ -13,12 +13,13 @@ uniform bool u_ortho;      // orthographic views look along -Z everywhere
 
 out vec4 frag_color;
 
-// View-space light directions (toward the light): key from the upper right in front, fill from the left.
-const vec3 KEY_DIR = normalize(vec3(0.5, 0.875, 0.542));
+// View-space light directions (toward the light): key from the upper right, slightly in front so a
+// surface facing the camera shows about its base colour; fill from the left.
+const vec3 KEY_DIR = normalize(vec3(0.35, 0.6, 0.72));
 const vec3 FILL_DIR = normalize(vec3(-1.5, 0.3, 1.0));
-const float AMBIENT = 0.22;
-const float KEY = 0.70;
-const float FILL = 0.28;
+const float AMBIENT = 0.25;
+const float KEY = 0.75;
+const float FILL = 0.30;
 const float SPECULAR = 0.25;
 const float SHININESS = 32.0;
 const vec3 SELECTION = vec3(1.0, 0.55, 0.10);

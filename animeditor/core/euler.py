@@ -21,6 +21,9 @@ _TAIT_BRYAN = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
 _PROPER = ("xyx", "xzx", "yxy", "yzy", "zxz", "zyz")
 EULER_ORDERS: tuple[str, ...] = tuple(s.upper() for s in _TAIT_BRYAN + _PROPER) + _TAIT_BRYAN + _PROPER
 
+# Rows per block in quat_from_euler: small enough for the temporaries to stay in cache.
+_BLOCK = 16384
+
 # scipy's tolerance (radians) on the middle angle's distance from its singular value.
 DEFAULT_LOCK_TOL_RAD = 1e-7
 
@@ -69,30 +72,56 @@ def quat_from_euler(angles, order: str) -> np.ndarray:
 
     The product of three axis quaternions e_n(θ) = (cos θ/2, sin θ/2 ê_n): intrinsic "ABC" is
     e_A(a) e_B(b) e_C(c), extrinsic "abc" is e_c(c) e_b(b) e_a(a). It is written out in closed form
-    so that each of the 16 products is a single vectorised multiply.
+    (16 multiplies) and evaluated on blocks of rows in a transposed layout, so every ufunc runs over
+    contiguous, cache-resident rows.
     """
     spec = parse_euler_order(order)
     a = _as_angles(angles)
-    half = a * 0.5
-    cos, sin = np.cos(half), np.sin(half)
-    # Left-to-right factors of the product: (axis, cos, sin).
-    seq = [0, 1, 2] if spec.intrinsic else [2, 1, 0]
-    (i, c1, s1), (j, c2, s2), (m, c3, s3) = [(spec.axes[n], cos[..., n], sin[..., n]) for n in seq]
+    flat = a.reshape(-1, 3)
+    n_rows = flat.shape[0]
+    out = np.empty((n_rows, 4))
+    # Left-to-right factors of the product, as angle columns, and their axes.
+    cols = (0, 1, 2) if spec.intrinsic else (2, 1, 0)
+    i, j, m = (spec.axes[c] for c in cols)
     k = 3 - i - j
-    # First product e_i e_j = (c1c2, s1c2 ê_i + c1s2 ê_j + ε_ijk s1s2 ê_k).
-    first = {0: c1 * c2, 1 + i: s1 * c2, 1 + j: c1 * s2, 1 + k: _levi_civita(i, j, k) * (s1 * s2)}
-    # Then (w, v) e_m(γ) = (w c3 − v_m s3, c3 v + s3 w ê_m + s3 v × ê_m), (v × ê_m)_n = ε_nlm v_l.
-    out = np.empty(a.shape[:-1] + (4,))
-    np.multiply(first[0], c3, out=out[..., 0])
-    out[..., 0] -= first[1 + m] * s3
-    for n in range(3):
-        np.multiply(first[1 + n], c3, out=out[..., 1 + n])
-        if n == m:
-            out[..., 1 + n] += first[0] * s3
-        else:
-            l = 3 - n - m
-            out[..., 1 + n] += (_levi_civita(n, l, m) * s3) * first[1 + l]
-    return out
+    eps_ijk = _levi_civita(i, j, k)
+    block = min(_BLOCK, max(n_rows, 1))
+    half = np.empty((3, block))
+    cos = np.empty((3, block))
+    sin = np.empty((3, block))
+    first = np.empty((4, block))
+    result = np.empty((4, block))
+    tmp = np.empty(block)
+    for start in range(0, n_rows, _BLOCK):
+        stop = min(start + _BLOCK, n_rows)
+        b = stop - start
+        h, c, s, f, r, x = half[:, :b], cos[:, :b], sin[:, :b], first[:, :b], result[:, :b], tmp[:b]
+        np.multiply(flat[start:stop, cols].T, 0.5, out=h)
+        np.cos(h, out=c)
+        np.sin(h, out=s)
+        c1, c2, c3 = c
+        s1, s2, s3 = s
+        # First product e_i e_j = (c1c2, s1c2 ê_i + c1s2 ê_j + ε_ijk s1s2 ê_k).
+        np.multiply(c1, c2, out=f[0])
+        np.multiply(s1, c2, out=f[1 + i])
+        np.multiply(c1, s2, out=f[1 + j])
+        np.multiply(s1, s2, out=f[1 + k])
+        f[1 + k] *= eps_ijk
+        # Then (w, v) e_m(γ) = (w c3 − v_m s3, c3 v + s3 w ê_m + s3 v × ê_m), (v × ê_m)_n = ε_nlm v_l.
+        np.multiply(f[0], c3, out=r[0])
+        np.multiply(f[1 + m], s3, out=x)
+        r[0] -= x
+        for n in range(3):
+            np.multiply(f[1 + n], c3, out=r[1 + n])
+            if n == m:
+                np.multiply(f[0], s3, out=x)
+            else:
+                l = 3 - n - m
+                np.multiply(f[1 + l], s3, out=x)
+                x *= _levi_civita(n, l, m)
+            r[1 + n] += x
+        out[start:stop] = r.T
+    return out.reshape(a.shape[:-1] + (4,))
 
 
 def matrix_from_euler(angles, order: str) -> np.ndarray:

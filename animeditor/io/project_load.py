@@ -98,6 +98,27 @@ def _key_columns(keys: list) -> dict | None:
     return cols
 
 
+def _raw_reference_problems(raw: dict) -> list[Problem]:
+    """Targets naming missing objects, found on the raw JSON: reported with the schema's problems
+    (when the schema already failed, the document is never built, but ``check`` lists everything)."""
+    objects = raw.get("objects")
+    if not isinstance(objects, dict):
+        return []
+    out = []
+    for collection in ("curves", "rotation_tracks"):
+        items = raw.get(collection)
+        if not isinstance(items, dict):
+            continue
+        for cid, c in items.items():
+            target = c.get("target") if isinstance(c, dict) else None
+            if isinstance(target, str) and "/" in target:
+                object_id = target.split("/", 1)[0]
+                if object_id not in objects:
+                    out.append(Problem(f"{collection}.{cid}.target", "the id of an object",
+                                       f"{object_id!r} (no such object)"))
+    return out
+
+
 class _Loader:
     def __init__(self, base_dir: Path | None) -> None:
         self.base_dir = base_dir
@@ -118,6 +139,7 @@ class _Loader:
         validator = Validator(project_schema(), array_hooks={"#/$defs/key": self._keys_hook})
         self.problems += validator.validate(raw)
         if self.problems:
+            self.problems += _raw_reference_problems(raw)
             raise ProjectError(self.problems)
         doc = self._build(raw)
         if self.problems:

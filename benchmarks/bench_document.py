@@ -1,0 +1,115 @@
+"""Foundation benchmarks: one document frame with 1,000 curves, and loading a big project.
+
+    python benchmarks/bench_document.py
+
+Each figure is a ratio to a baseline measured in the same run:
+- evaluate one frame of a document with 1,000 curves (10 keys each, bezier/linear/constant mix, on
+  ~111 objects) / a Python loop of ``numpy.interp`` over the same 1,000 curves — target ≤ 0.2;
+- project load of 100 curves × 10,000 keys / ``json.load`` of the same file — target ≤ 3.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from animeditor.core.curve import Curve
+from animeditor.core.document import Document
+from animeditor.core.packed_curves import packed_curves_for
+from animeditor.core.scene_object import SceneObject
+from animeditor.io.project_load import load_project
+from animeditor.io.project_save import save_project
+
+
+def best_of(fn, repeat: int = 7, number: int = 1) -> float:
+    """Best wall time of ``number`` calls, over ``repeat`` runs, in seconds per call."""
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        best = min(best, (time.perf_counter() - start) / number)
+    return best
+
+
+def _document(n_curves: int, n_keys: int, rng: np.random.Generator) -> Document:
+    doc = Document(fps=24, frame_start=0, frame_end=240)
+    props = [("location", i) for i in range(3)] + [("rotation_euler", i) for i in range(3)] + \
+            [("scale", i) for i in range(3)]
+    n_objects = -(-n_curves // len(props))
+    patch = {("objects", f"o{j}"): SceneObject(f"O{j}") for j in range(n_objects)}
+    for c in range(n_curves):
+        obj, (prop, i) = f"o{c // len(props)}", props[c % len(props)]
+        times = np.sort(rng.uniform(0, 10, n_keys))
+        times += np.arange(n_keys) * 1e-6
+        interp = rng.choice([0, 1, 2], n_keys).astype(np.int8)
+        patch[("curves", f"c{c}")] = Curve.from_arrays(f"{obj}/{prop}[{i}]", key_ids=[f"k{k}" for k in range(n_keys)],
+                                                       times=times, values=rng.normal(size=n_keys), interp=interp)
+    doc.apply_patch(patch)
+    return doc
+
+
+def bench_frame(rng) -> dict:
+    doc = _document(1000, 10, rng)
+    curves = list(doc.curves.values())
+    arrays = [(c.times, c.values) for c in curves]
+    packed = packed_curves_for(doc)
+    t = 4.321
+
+    def ours():
+        packed.sample_at(t)
+
+    def baseline():
+        for times, values in arrays:
+            np.interp(t, times, values)
+
+    ours_s = best_of(ours, number=50)
+    base_s = best_of(baseline, number=20)
+    # correctness alongside: the packed values equal each curve's own sampling
+    expect = np.array([c.sample(np.array([t]))[0] for c in curves])
+    assert np.allclose(packed.sample_at(t), expect, rtol=0, atol=1e-12)
+    return {"name": "document frame, 1,000 curves / loop of numpy.interp", "ours_ms": ours_s * 1e3,
+            "base_ms": base_s * 1e3, "ratio": ours_s / base_s, "target": 0.2}
+
+
+def bench_load(rng) -> dict:
+    doc = _document(100, 10_000, rng)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "big.animproj"
+        save_project(doc, path)
+
+        def ours():
+            load_project(path)
+
+        def baseline():
+            with open(path, "rb") as f:
+                json.load(f)
+
+        ours_s = best_of(ours, repeat=3)
+        base_s = best_of(baseline, repeat=3)
+        size_mb = path.stat().st_size / 1e6
+    return {"name": f"project load 100 curves x 10,000 keys ({size_mb:.0f} MB) / json.load", "ours_ms": ours_s * 1e3,
+            "base_ms": base_s * 1e3, "ratio": ours_s / base_s, "target": 3.0}
+
+
+def report(rows: list[dict]) -> None:
+    for r in rows:
+        verdict = "ok" if r["ratio"] <= r["target"] else "MISSED"
+        print(f"{r['name']:<64} {r['ours_ms']:10.3f} ms  vs {r['base_ms']:10.3f} ms  "
+              f"ratio {r['ratio']:6.3f}  (target ≤ {r['target']})  {verdict}")
+
+
+def main() -> int:
+    rng = np.random.default_rng(7)
+    rows = [bench_frame(rng), bench_load(rng)]
+    report(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

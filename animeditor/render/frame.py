@@ -31,7 +31,7 @@ def _frozen(name: str, value: object, dtype: type, width: int | None = None, sha
         raise ValueError(f"{name} must have shape {shape}; got {array.shape}")
     if width is not None and (array.ndim != 2 or array.shape[1] != width):
         raise ValueError(f"{name} must have shape (n, {width}); got {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ValueError(f"{name} contains NaN or infinite values")
     if array.flags.writeable:
         array.flags.writeable = False
@@ -129,6 +129,7 @@ class RenderFrame:
     """One viewport image: camera, meshes, overlay lines and points, background, grid and axes.
 
     The grid (``grid_size`` wide, lines every ``grid_step``) lies in the XZ plane through the origin.
+    ``problems``: messages about what could not be drawn as asked (a missing mesh file), for the UI.
     """
 
     camera: Camera
@@ -141,8 +142,10 @@ class RenderFrame:
     grid_size: float = 20.0
     grid_step: float = 1.0
     axes_length: float = 1.5
+    problems: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "problems", tuple(self.problems))
         for name, kind in (("meshes", MeshDraw), ("lines", LineDraw), ("points", PointDraw)):
             items = tuple(getattr(self, name))
             for item in items:
@@ -153,10 +156,14 @@ class RenderFrame:
 
 
 def _rgba(name: str, value: object) -> tuple[float, float, float, float]:
-    array = np.asarray(value, dtype=np.float64)
-    if array.shape != (4,) or not np.all((array >= 0) & (array <= 1)):
+    # Plain Python: this runs for every mesh of every frame, where numpy's per-call overhead shows.
+    try:
+        rgba = tuple(float(c) for c in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        rgba = ()
+    if len(rgba) != 4 or not all(0.0 <= c <= 1.0 for c in rgba):   # NaN fails the comparison too
         raise ValueError(f"{name} must be 4 numbers in [0, 1] (RGBA); got {value!r}")
-    return tuple(float(c) for c in array)  # type: ignore[return-value]
+    return rgba  # type: ignore[return-value]
 
 
 def grid_lines(size: float = 20.0, step: float = 1.0, major_every: int = 10) -> LineDraw:

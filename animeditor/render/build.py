@@ -1,0 +1,195 @@
+"""build_frame: a Document at a time, seen by a camera, as a RenderFrame (pure numpy, no GL).
+
+Meshes are cached so consecutive frames hand the renderer the *same* Mesh objects (and so the GPU
+uploads nothing): primitives by their parameters, mesh files by resolved path + modification time
++ size, so a frame never reads a file unless it changed on disk. Motion paths are cached on the
+document's revision: they take one evaluation per frame of the range, far too slow to redo per paint.
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections import OrderedDict
+from collections.abc import Collection, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from animeditor.core.document import Document
+from animeditor.core.evaluate import Pose, evaluate
+from animeditor.core.mesh import Mesh
+from animeditor.core.primitives import make_primitive
+from animeditor.io.meshes import AssetError, load_mesh
+from animeditor.render.camera import Camera
+from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
+
+# A mesh whose file is missing or broken is drawn as this, so the object stays visible and pickable.
+PLACEHOLDER_COLOR = (1.0, 0.0, 1.0, 1.0)
+EMPTY_COLOR = (0.75, 0.75, 0.75, 1.0)
+PATH_COLOR = (0.55, 0.75, 1.0, 1.0)
+SELECTED_COLOR = (1.0, 0.6, 0.15, 1.0)
+MOTION_PATH_COLOR = (0.95, 0.85, 0.35, 1.0)
+MOTION_KEY_COLOR = (1.0, 1.0, 1.0, 1.0)
+EMPTY_SIZE = 0.5
+PATH_SAMPLES_PER_SEGMENT = 24
+
+_PRIMITIVE_CACHE: OrderedDict[tuple, Mesh] = OrderedDict()
+_FILE_CACHE: OrderedDict[tuple, Mesh] = OrderedDict()
+# Per document (weakly, so a closed document's paths go with it), then by revision and range.
+_MOTION_CACHE: weakref.WeakKeyDictionary[Document, OrderedDict] = weakref.WeakKeyDictionary()
+_CACHE_LIMIT = 64
+
+
+def _remember(cache: OrderedDict, key: tuple, value: Any) -> Any:
+    cache[key] = value
+    cache.move_to_end(key)
+    while len(cache) > _CACHE_LIMIT:
+        cache.popitem(last=False)
+    return value
+
+
+def primitive_mesh(spec: Mapping[str, Any]) -> Mesh:
+    """The Mesh of a ``{"primitive": name, **params}`` reference, built once per distinct spec."""
+    name = spec["primitive"]
+    params = {k: v for k, v in spec.items() if k != "primitive"}
+    key = (name, tuple(sorted(params.items())))
+    mesh = _PRIMITIVE_CACHE.get(key)
+    if mesh is None:
+        mesh = _remember(_PRIMITIVE_CACHE, key, make_primitive(name, **params))
+    return mesh
+
+
+def file_mesh(path: Path) -> Mesh:
+    """The Mesh in ``path``, loaded again only when the file's mtime or size changed (AssetError if unusable)."""
+    path = Path(path).resolve()
+    try:
+        stat = path.stat()
+    except OSError:
+        raise AssetError(f"mesh file {str(path)!r} does not exist") from None
+    key = (str(path), stat.st_mtime_ns, stat.st_size)
+    mesh = _FILE_CACHE.get(key)
+    if mesh is None:
+        mesh = _remember(_FILE_CACHE, key, load_mesh(path))
+    return mesh
+
+
+def object_mesh(document: Document, object_id: str) -> Mesh | None:
+    """The mesh a ``"mesh"`` object draws (None when it names none); raises AssetError/ValueError if unusable."""
+    ref = document.objects[object_id].data.get("mesh")
+    if ref is None:
+        return None
+    if "primitive" in ref:
+        return primitive_mesh(ref)
+    asset_id = ref.get("asset")
+    if asset_id not in document.assets:
+        raise AssetError(f"object {object_id!r} uses mesh asset {asset_id!r}, which the project does not have")
+    return file_mesh(document.resolve_asset(asset_id))
+
+
+def _transform(points: np.ndarray, world: np.ndarray) -> np.ndarray:
+    return points @ world[:3, :3].T + world[:3, 3]
+
+
+def _empty_lines(world: np.ndarray, color: tuple) -> LineDraw:
+    # Blender's "plain axes" empty: three crossing segments through the origin.
+    local = np.array([[-1, 0, 0], [1, 0, 0], [0, -1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1]], float) * EMPTY_SIZE
+    return LineDraw(_transform(local, world), np.tile(color, (6, 1)), "lines", 1.5)
+
+
+def _path_lines(document: Document, object_id: str, world: np.ndarray, color: tuple) -> LineDraw | None:
+    from animeditor.core.spline_path import path_from_object
+
+    path = path_from_object(document.objects[object_id])
+    if path.segment_count == 0:
+        return None
+    u = np.linspace(0.0, 1.0, path.segment_count * PATH_SAMPLES_PER_SEGMENT + 1)
+    points = _transform(np.asarray(path.point(u), dtype=np.float64).reshape(-1, 3), world)
+    return LineDraw(points, np.tile(color, (len(points), 1)), "line_strip", 1.5)
+
+
+def _motion_path_draws(document: Document, object_id: str) -> tuple[LineDraw, PointDraw, PointDraw]:
+    from animeditor.core.motion_path import motion_path, motion_path_draw_data
+
+    cache = _MOTION_CACHE.setdefault(document, OrderedDict())
+    key = (document.revision, object_id, document.frame_start, document.frame_end, document.fps)
+    cached = cache.get(key)
+    if cached is not None:
+        return cached
+    mp = motion_path(document, object_id, document.frame_start, document.frame_end)
+    data = motion_path_draw_data(mp, MOTION_PATH_COLOR, 3.0, key_color=MOTION_KEY_COLOR, key_size=7.0)
+    draws = (LineDraw(data.line_positions, data.line_colors, "line_strip", 1.5),
+             PointDraw(data.tick_positions, data.tick_colors, data.tick_size_px),
+             PointDraw(data.key_positions, data.key_colors, data.key_size_px, on_top=True))
+    return _remember(cache, key, draws)
+
+
+def build_frame(
+    document: Document,
+    time_s: float,
+    camera: Camera,
+    *,
+    selection: Collection[str] = (),
+    show_grid: bool = True,
+    show_axes: bool = True,
+    motion_paths: Iterable[str] = (),
+    pose: Pose | None = None,
+) -> RenderFrame:
+    """What the viewport shows of ``document`` at ``time_s``.
+
+    - ``"mesh"`` objects draw their mesh (``data["mesh"]``: a primitive spec or a mesh asset) at their
+      evaluated world matrix in their evaluated ``color``; a mesh that cannot be loaded is drawn as a
+      magenta unlit cube and its error is listed in ``RenderFrame.problems``;
+    - ``"empty"`` objects draw small axes, ``"path"`` objects their spline, in world space;
+    - objects in ``selection`` are highlighted; invisible objects are skipped;
+    - ``motion_paths``: ids of objects whose trajectory over the document's frame range is drawn
+      (a line, a dot per frame and a larger dot per key).
+
+    ``pose``: a ``evaluate(document, time_s)`` result the caller already has, to avoid evaluating twice.
+    """
+    if pose is None:
+        pose = evaluate(document, time_s)
+    selected = set(selection)
+    meshes: list[MeshDraw] = []
+    lines: list[LineDraw] = []
+    points: list[PointDraw] = []
+    problems: list[str] = []
+    for object_id, obj in document.objects.items():
+        object_pose = pose.objects.get(object_id)
+        if not obj.visible or object_pose is None:
+            continue
+        world = object_pose.world_matrix
+        is_selected = object_id in selected
+        if obj.kind == "mesh":
+            color = object_pose.values.get("color")
+            # Curves may overshoot [0, 1] (Bezier, back/elastic easing); the GPU colour may not.
+            rgba = (0.8, 0.8, 0.8, 1.0) if color is None else tuple(min(max(c, 0.0), 1.0) for c in color.tolist())
+            try:
+                mesh = object_mesh(document, object_id)
+            except (AssetError, ValueError) as error:
+                problems.append(f"object {object_id!r}: {error}")
+                meshes.append(MeshDraw(object_id, primitive_mesh({"primitive": "cube"}), world, PLACEHOLDER_COLOR,
+                                       lit=False, selected=is_selected))
+                continue
+            if mesh is not None:
+                meshes.append(MeshDraw(object_id, mesh, world, rgba, selected=is_selected))
+        elif obj.kind == "empty":
+            lines.append(_empty_lines(world, SELECTED_COLOR if is_selected else EMPTY_COLOR))
+        elif obj.kind == "path":
+            try:
+                line = _path_lines(document, object_id, world, SELECTED_COLOR if is_selected else PATH_COLOR)
+            except ValueError as error:
+                problems.append(f"object {object_id!r}: {error}")
+                continue
+            if line is not None:
+                lines.append(line)
+    for object_id in motion_paths:
+        if object_id in document.objects:
+            line, ticks, keys = _motion_path_draws(document, object_id)
+            lines.append(line)
+            points += [ticks, keys]
+    return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points),
+                       show_grid=show_grid, show_axes=show_axes, problems=tuple(problems))
+
+
+__all__ = ["build_frame", "file_mesh", "object_mesh", "primitive_mesh"]

@@ -14,7 +14,9 @@ from typing import Mapping
 
 import numpy as np
 
+from animeditor.core import follow_path as _follow_path  # noqa: F401  (registers path_progress and its pose modifier)
 from animeditor.core.document import Document, objects_in_parent_order
+from animeditor.core.scene_object import SceneObject
 from animeditor.core.target import parse_target
 
 
@@ -69,12 +71,26 @@ def _channel_values(document: Document, time_s: float) -> dict[str, float]:
     return dict(zip(packed.targets, values.tolist()))
 
 
-def evaluate(document: Document, time_s: float) -> Pose:
-    """The document's state at ``time_s`` seconds."""
+def local_transform(obj: SceneObject, values: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """An object's local rotation (4,) (w, x, y, z) and local matrix (4, 4) from its evaluated values.
+
+    The rotation is ``rotation_quaternion`` (normalised) in quaternion mode, else ``rotation_euler``
+    in the object's rotation mode.
+    """
     from animeditor.core.euler import quat_from_euler
     from animeditor.core.quaternion import normalize
     from animeditor.core.rotation_matrix import compose_trs
 
+    if obj.rotation_mode == "quaternion":
+        q = normalize(values["rotation_quaternion"])
+    else:
+        q = quat_from_euler(values["rotation_euler"], obj.rotation_mode)
+    q = np.asarray(q, dtype=np.float64)
+    return q, compose_trs(values["location"], q, values["scale"])
+
+
+def evaluate(document: Document, time_s: float) -> Pose:
+    """The document's state at ``time_s`` seconds."""
     channels = _channel_values(document, time_s)
     values: dict[str, dict[str, np.ndarray]] = {
         oid: {p: np.array(obj.value(p), dtype=np.float64) for p in obj.animatable()}
@@ -86,9 +102,12 @@ def evaluate(document: Document, time_s: float) -> Pose:
         if obj is None or t.property not in values[t.object_id]:
             continue  # a dangling target is reported by Document.problems(), never fatal here
         values[t.object_id][t.property][obj.component_index(t.property, t.component)] = value
-    tracks = {}
+    # Rotation tracks are written into the values before the modifiers run, so a modifier sees
+    # (and may replace) the orientation they give.
     for track in document.rotation_tracks.values():
-        tracks[track.target] = track.sample(np.array([time_s]))[0]
+        t = parse_target(track.target)
+        if t.object_id in values and t.property == "rotation_quaternion" and t.component is None:
+            values[t.object_id]["rotation_quaternion"][:] = track.sample(np.array([time_s]))[0]
 
     from animeditor.core.pose_modifiers import apply_pose_modifiers
 
@@ -98,14 +117,8 @@ def evaluate(document: Document, time_s: float) -> Pose:
     for oid in objects_in_parent_order(document.objects):
         obj = document.objects[oid]
         v = values[oid]
-        if obj.rotation_mode == "quaternion":
-            q = tracks.get(f"{oid}/rotation_quaternion")
-            q = normalize(v["rotation_quaternion"] if q is None else q)
-        else:
-            q = quat_from_euler(v["rotation_euler"], obj.rotation_mode)
-        q = np.asarray(q, dtype=np.float64)
+        q, local = local_transform(obj, v)
         v["rotation_quaternion"] = q
-        local = compose_trs(v["location"], q, v["scale"])
         parent = objects.get(obj.parent) if obj.parent else None
         world = local if parent is None else parent.world_matrix @ local
         for a in v.values():

@@ -1,4 +1,8 @@
-"""GL fixtures: one headless EGL context for the session, a fresh Renderer per test."""
+"""GL fixtures: one headless EGL context for the session, a fresh Renderer per test.
+
+Each test makes the context current and releases it afterwards: Qt tests in the same process
+(QOpenGLWidget on xcb/GLX) cannot make their context current while an EGL one is (libglvnd).
+"""
 
 import pytest
 
@@ -15,6 +19,7 @@ def gl_context():
         context.open()
     except GLUnavailableError as error:
         pytest.skip(f"no headless OpenGL 3.3 context: {error}")
+    context.done_current()
     yield context
     context.close()
 
@@ -31,3 +36,4 @@ def renderer(gl_context):
     yield renderer
     gl_context.make_current()
     renderer.release()
+    gl_context.done_current()

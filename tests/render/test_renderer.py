@@ -249,6 +249,7 @@ def test_meshes_unused_for_a_while_are_evicted(renderer, gl_context, monkeypatch
 def test_draw_needs_initialize_and_a_real_viewport(gl_context):
     from animeditor.render.gl.renderer import Renderer
 
+    gl_context.make_current()
     with pytest.raises(RuntimeError, match="before initialize"):
         Renderer().draw(RenderFrame(CAMERA), 10, 10)
     renderer = Renderer()
@@ -258,3 +259,4 @@ def test_draw_needs_initialize_and_a_real_viewport(gl_context):
             renderer.draw(RenderFrame(CAMERA), 0, 10)
     finally:
         renderer.release()
+        gl_context.done_current()

@@ -11,6 +11,10 @@ import ctypes
 
 import numpy as np
 from OpenGL import GL
+# The raw entry point: PyOpenGL's wrapper of glVertexAttribPointer records the pointer per context,
+# and finding "the current context" through the platform it was built for (EGL) fails inside Qt's
+# GLX QOpenGLWidget context. Our pointers are buffer offsets, so there is nothing to keep alive.
+from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
 from animeditor.core.mesh import Mesh
 
@@ -61,7 +65,7 @@ class _Slot:
 
 def _attribute(location: int, components: int) -> None:
     GL.glEnableVertexAttribArray(location)
-    GL.glVertexAttribPointer(location, components, GL.GL_FLOAT, GL.GL_FALSE, 0, ctypes.c_void_p(0))
+    _raw_vertex_attrib_pointer(location, components, GL.GL_FLOAT, GL.GL_FALSE, 0, ctypes.c_void_p(0))
 
 
 class MeshBuffers:

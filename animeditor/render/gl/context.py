@@ -13,7 +13,10 @@ choice wins):
   context to that display server; surfaceless needs none. If the default display still fails, we ask
   for the surfaceless platform explicitly through ``EGL_MESA_platform_surfaceless``.
 
-The context is current on the thread that opened it; use it from that thread only.
+The context is current on the thread that opened it; use it from that thread only. libglvnd lets
+only one window-system API (GLX or EGL) have a current context per thread: before Qt paints a
+``QOpenGLWidget`` (GLX under xcb), release this context with ``done_current()`` (``close()`` does
+too); ``make_current()`` in turn releases a GLX context left current by Qt.
 """
 
 from __future__ import annotations
@@ -56,13 +59,13 @@ def _get_display() -> object:
     global _display
     if _display is not None:
         return _display
-    if EGL is None:
-        raise GLUnavailableError(f"PyOpenGL's EGL bindings could not be imported: {_IMPORT_ERROR}")
     if os.environ.get("PYOPENGL_PLATFORM") != "egl":
         raise GLUnavailableError(
-            f"headless GL needs PYOPENGL_PLATFORM=egl before OpenGL is imported; "
+            f"headless GL needs PYOPENGL_PLATFORM=egl before OpenGL is first imported; "
             f"got {os.environ.get('PYOPENGL_PLATFORM')!r}"
         )
+    if EGL is None:
+        raise GLUnavailableError(f"PyOpenGL's EGL bindings could not be imported: {_IMPORT_ERROR}")
     failures = []
     try:
         display = EGL.eglGetDisplay(EGL.EGL_DEFAULT_DISPLAY)
@@ -100,6 +103,27 @@ def _choose_config(display: object) -> object:
         if ok and count.value > 0:
             return config
     raise GLUnavailableError("EGL offers no config with desktop OpenGL (EGL_OPENGL_BIT)")
+
+
+def _release_current_glx_context() -> bool:
+    """Release a GLX context current on this thread (Qt's, under xcb); True if there was one.
+
+    Through ctypes rather than PyOpenGL, whose GLX module is not loaded on the EGL platform.
+    """
+    for name in ("libGLX.so.0", "libGL.so.1"):
+        try:
+            glx = ctypes.CDLL(name)
+            break
+        except OSError:
+            continue
+    else:
+        return False
+    glx.glXGetCurrentContext.restype = ctypes.c_void_p
+    if not glx.glXGetCurrentContext():
+        return False
+    glx.glXGetCurrentDisplay.restype = ctypes.c_void_p
+    glx.glXMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_void_p]
+    return bool(glx.glXMakeCurrent(glx.glXGetCurrentDisplay(), 0, None))
 
 
 class HeadlessContext:
@@ -153,23 +177,38 @@ class HeadlessContext:
             raise GLUnavailableError(f"eglCreateContext(OpenGL 3.3 core) failed: {error}") from None
         if not context:
             raise GLUnavailableError("eglCreateContext(OpenGL 3.3 core) returned no context")
-        try:
-            current = EGL.eglMakeCurrent(display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, context)
-        except Exception as error:
-            current, reason = False, str(error)
-        else:
-            reason = "EGL_KHR_surfaceless_context missing?"
-        if not current:
-            EGL.eglDestroyContext(display, context)
-            raise GLUnavailableError(f"eglMakeCurrent without a surface failed ({reason})")
         self._display, self._context = display, context
+        try:
+            self.make_current()
+        except GLUnavailableError:
+            EGL.eglDestroyContext(display, context)
+            self._display = self._context = None
+            raise
         self._build_framebuffers()
 
+    def _egl_make_current(self) -> bool:
+        try:
+            return bool(EGL.eglMakeCurrent(self._display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, self._context))
+        except Exception:  # PyOpenGL raises EGLError (EGL_BAD_ACCESS when another API's context is current)
+            return False
+
     def make_current(self) -> None:
-        """Make this context current again (after another context, e.g. Qt's, was used on this thread)."""
+        """Make this context current on this thread, first releasing a GLX context (Qt's) if one is."""
         if not self.is_open:
             raise RuntimeError("HeadlessContext is closed; call open() first")
-        EGL.eglMakeCurrent(self._display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, self._context)
+        if self._egl_make_current():
+            return
+        if _release_current_glx_context() and self._egl_make_current():
+            return
+        raise GLUnavailableError(
+            "cannot make the headless EGL context current without a surface: another OpenGL context is "
+            "current on this thread (call its doneCurrent() first), or EGL_KHR_surfaceless_context is missing"
+        )
+
+    def done_current(self) -> None:
+        """Release this context from the thread, so another API's context (Qt's GLX) can become current."""
+        if self.is_open:
+            EGL.eglMakeCurrent(self._display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
 
     def _build_framebuffers(self) -> None:
         max_samples = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))

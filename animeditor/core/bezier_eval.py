@@ -8,10 +8,10 @@ at most the segment's duration, so the Bernstein coefficients of x' satisfy b1 >
 Two vectorised solvers give s:
 
 * :func:`solve_s`, a bracketed Newton iteration with a bisection safeguard, for any samples;
-* :class:`BezierTable`, for many samples: per segment, nodes uniform in s with exact x(s) and
-  ds/dx = 1/x'(s); a cubic Hermite interpolant of s(x) per node interval, refined per segment until
-  its error is below 1e-11 in s. ``np.interp`` on the node times then finds the interval and the
-  local coordinate in one pass, and evaluation is two Horner schemes. Segments where x'(s) nearly
+* :class:`BezierTable`, for many samples: a quintic Hermite table of y(x) built from exact node
+  values and derivatives, checked to be as accurate as y(s) with s good to 1e-10. ``np.interp``
+  on the node times finds the interval and the local coordinate in one pass, and evaluation is one
+  Horner scheme (the cost of evaluating a piecewise polynomial). Segments where x'(s) nearly
   vanishes (handles of zero time length, or both handles clipped) keep :func:`solve_s`.
 """
 
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 _FLT_EPSILON = 1.1920928955078125e-07
-_S_TOL = 1e-11  # wanted accuracy in s (the requirement is 1e-9)
+_S_TOL = 1e-10  # wanted accuracy in s (the requirement is 1e-9)
 
 
 def segment_polynomials(times, values, hl, hr, seg=None) -> tuple[np.ndarray, np.ndarray]:
@@ -99,108 +99,141 @@ def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
     return s
 
 
-class BezierTable:
-    """Piecewise cubic-Hermite inverse s(x) of a curve's corrected Bezier segments (see module doc)."""
+class TableTooLarge(Exception):
+    """A :class:`BezierTable` would need more nodes than allowed."""
 
-    def __init__(self, times, values, cx, cy, first_nodes: int = 16, max_nodes: int = 1024):
+
+class BezierTable:
+    """Piecewise quintic-Hermite table of a curve's corrected Bezier segments as functions of time.
+
+    Per segment, nodes uniform in s carry exact x(s), y(s) and the first two derivatives of y with
+    respect to x (chain rule through x(s)); each node interval holds the quintic Hermite polynomial
+    of y in the interval's local coordinate u. A segment gets as many nodes as its error check asks
+    for: at test points, the table must agree with y(s) to 1e-10 times the segment's largest |dy/ds|,
+    i.e. better than the value an error of 1e-10 in s could make. Segments where x' nearly vanishes
+    are marked hard and evaluated through :func:`solve_s` instead.
+    """
+
+    def __init__(self, times, values, cx, cy, first_nodes: int = 8, max_nodes: int = 512,
+                 node_budget: int | None = None):
+        """Build the table; raises :class:`TableTooLarge` if it would need more than
+        ``node_budget`` nodes (the caller then solves per sample instead)."""
         nseg = cx.shape[1]
-        length = times[1:] - times[:-1]
         k = np.full(nseg, first_nodes, dtype=np.intp)
-        hard = np.zeros(nseg, dtype=bool)
+        nodes = self._build(times, cx, cy, k)
+        # The Hermite error falls like k^-6: size every segment from the first estimate, then
+        # double where the check still fails.
+        hard = nodes["degenerate"]
+        want = first_nodes * (np.maximum(nodes["err"], 1e-300) ** (1.0 / 6.0)) * 1.25
+        k = np.where(hard, 1, np.clip(np.ceil(want), 2, max_nodes)).astype(np.intp)
+        if node_budget is not None and int(k.sum()) > node_budget:
+            raise TableTooLarge(f"a Bezier table for {nseg} segments needs {int(k.sum())} nodes; "
+                                f"budget {node_budget}")
         while True:
-            nodes = self._build(times, cx, k, length)
-            err, degenerate = nodes.pop("err"), nodes.pop("degenerate")
-            hard |= degenerate
-            bad = (err > _S_TOL) & ~hard
-            grow = bad & (k < max_nodes)
-            hard |= bad & ~grow
-            if not grow.any():
+            nodes = self._build(times, cx, cy, k)
+            hard |= nodes["degenerate"]
+            bad = (nodes["err"] > 1.0) & ~hard
+            hard |= bad & (k >= max_nodes)
+            bad &= ~hard
+            if not bad.any():
                 break
-            # Hermite error falls like k^-4: jump straight to the size the estimate asks for.
-            factor = np.ceil(np.log2(np.maximum((err[grow] / _S_TOL) ** 0.25, 2.0)))
-            k[grow] = np.minimum(k[grow] << factor.astype(np.intp), max_nodes)
+            k[bad] = np.minimum(2 * k[bad], max_nodes)
         seg = nodes["seg"]
         n_int = seg.shape[0]
         self.x = np.append(nodes["x"], times[-1])  # node times, (N,)
         self.index = np.arange(n_int + 1, dtype=np.float64)
-        q = np.zeros((4, n_int + 1))
+        q = np.zeros((6, n_int + 1))
         q[:, :n_int] = nodes["q"]
-        p = np.zeros((4, n_int + 1))
-        p[:, :n_int] = cy[:, seg]
-        p[0, n_int] = values[-1]  # past the last key: constant, like Blender's constant extrapolation
+        q[0, n_int] = values[-1]  # past the last key: constant, like Blender's constant extrapolation
         self.q = q
-        self.p = p
         self.seg = np.append(seg, nseg - 1)
         self.hard = np.append(hard[seg], False)
         self.any_hard = bool(self.hard.any())
-        self.cx = cx
+        self.cx, self.cy = cx, cy
 
     @staticmethod
-    def _build(times, cx, k, length) -> dict:
+    def _build(times, cx, cy, k) -> dict:
+        """Nodes for ``k`` intervals per segment; 'err' is the checked error over its tolerance."""
         nseg = k.shape[0]
-        start = np.concatenate([[0], np.cumsum(k)[:-1]])
-        seg = np.repeat(np.arange(nseg), k)
-        kk = k[seg]
-        local = np.arange(seg.shape[0]) - start[seg]
-        s_a = local / kk
-        s_b = (local + 1) / kk
-        c = cx[:, seg]
-        x_a = horner(c, s_a)
-        x_a[local == 0] = times[:-1][seg[local == 0]]  # exact key times at segment starts
-        x_b = np.append(x_a[1:], times[-1])
-        deriv = np.array([c[1], 2.0 * c[2], 3.0 * c[3]])
-        d_a = (deriv[2] * s_a + deriv[1]) * s_a + deriv[0]
-        d_b = (deriv[2] * s_b + deriv[1]) * s_b + deriv[0]
-        h = x_b - x_a
-        # x' tiny against the segment's mean slope (1 in these units after dividing by length):
-        # s(x) is not smooth there, so leave those segments to the iterative solver.
-        rel = np.minimum(d_a, d_b) / length[seg]
-        degenerate_node = ~(rel > 1e-3) | ~(h > 0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            m_a = np.where(degenerate_node, 0.0, h / d_a)
-            m_b = np.where(degenerate_node, 0.0, h / d_b)
-        ds = s_b - s_a
-        q = np.array([s_a, m_a, 3.0 * ds - 2.0 * m_a - m_b, -2.0 * ds + m_a + m_b])
-        q[:, degenerate_node] = np.array([s_a, ds, 0.0 * ds, 0.0 * ds])[:, degenerate_node]
-        err = np.zeros(seg.shape[0])
-        for w in (0.25, 0.5, 0.75):
-            s_w = s_a + w * ds
-            with np.errstate(divide="ignore", invalid="ignore"):
-                u = (horner(c, s_w) - x_a) / h
-            err = np.maximum(err, np.abs(horner(q, np.nan_to_num(u)) - s_w))
-        seg_err = np.zeros(nseg)
-        np.maximum.at(seg_err, seg, np.where(degenerate_node, 0.0, err))
-        degenerate = np.zeros(nseg, dtype=bool)
-        degenerate[seg[degenerate_node]] = True
-        return dict(x=x_a, seg=seg, q=q, err=seg_err, degenerate=degenerate)
+        # k + 1 points per segment (s = 0, 1/k, ..., 1). Every point but the last starts an interval
+        # to the next point; those starting at a segment's end point are computed and dropped.
+        first_point = np.concatenate([[0], np.cumsum(k + 1)[:-1]])
+        pseg = np.repeat(np.arange(nseg), k + 1)
+        plocal = np.arange(pseg.shape[0]) - first_point[pseg]
+        pk = k[pseg]
+        ps = plocal / pk
+        c, cc = cx[:, pseg], cy[:, pseg]
+        px = horner(c, ps)
+        px[first_point] = times[:-1]  # exact key times at segment ends
+        px[first_point + k] = times[1:]
+        pdx, pddx = _d1(c, ps), _d2(c, ps)
+        py, pdy, pddy = horner(cc, ps), _d1(cc, ps), _d2(cc, ps)
+        keep = (plocal < pk)[:-1]
+        h = px[1:] - px[:-1]
+        # x' tiny against the segment's mean slope: y(x) is not smooth there.
+        length = (times[1:] - times[:-1])[pseg[:-1]]
+        degenerate_node = ~(np.minimum(pdx[:-1], pdx[1:]) > 1e-3 * length) | ~(h > 0)
+        degenerate_node &= keep
+        hh = np.where(keep & ~degenerate_node, h, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            # dY/du and d2Y/du2 with u = (x - x_a) / h, from y(s) and x(s).
+            m = pdy / pdx
+            kk = (pddy * pdx - pdy * pddx) / pdx ** 3
+        m_a, m_b = hh * m[:-1], hh * m[1:]
+        k_a, k_b = hh * hh * kk[:-1], hh * hh * kk[1:]
+        y_a = py[:-1]
+        dy = py[1:] - y_a
+        q = np.array([y_a, m_a, 0.5 * k_a,
+                      10.0 * dy - 6.0 * m_a - 4.0 * m_b - 0.5 * (3.0 * k_a - k_b),
+                      -15.0 * dy + 8.0 * m_a + 7.0 * m_b + 0.5 * (3.0 * k_a - 2.0 * k_b),
+                      6.0 * dy - 3.0 * m_a - 3.0 * m_b - 0.5 * (k_a - k_b)])
+        bad_q = degenerate_node | ~keep
+        q[:, bad_q] = 0.0
+        err = np.zeros(h.shape[0])
+        ca, cca = c[:, :-1], cc[:, :-1]
+        for w in (0.25, 0.5):
+            s_w = ps[:-1] + w / pk[:-1]
+            u = (horner(ca, s_w) - px[:-1]) / hh
+            err = np.maximum(err, np.abs(_horner6(q, u) - horner(cca, s_w)))
+        err[bad_q] = 0.0
+        # Tolerance: what an error of _S_TOL in s can do to y, floored at float64 resolution.
+        slope = np.maximum.reduceat(np.abs(pdy), first_point)
+        size = np.maximum.reduceat(np.abs(py), first_point)
+        tol = np.maximum(_S_TOL * slope, 1e-15 * size) + 1e-300
+        err = np.append(err, 0.0)
+        seg_err = np.maximum.reduceat(err, first_point)
+        degenerate = np.logical_or.reduceat(np.append(degenerate_node, False), first_point)
+        return dict(x=px[:-1][keep], seg=pseg[:-1][keep], q=q[:, keep], err=seg_err / tol, degenerate=degenerate)
 
     def evaluate(self, t: np.ndarray) -> np.ndarray:
         """Curve values at (m,) times, constant outside the key range. Returns (m,) float64."""
         fi = np.interp(t, self.x, self.index)
         j = fi.astype(np.intp)
         u = np.subtract(fi, j, out=fi)
-        q, p = self.q, self.p
+        q = self.q
         buf = np.empty_like(u)
-        s = np.take(q[3], j, mode="clip")
-        s *= u
-        s += np.take(q[2], j, out=buf, mode="clip")
-        s *= u
-        s += np.take(q[1], j, out=buf, mode="clip")
-        s *= u
-        s += np.take(q[0], j, out=buf, mode="clip")
+        y = np.take(q[5], j, mode="clip")
+        for row in (4, 3, 2, 1, 0):
+            y *= u
+            y += np.take(q[row], j, out=buf, mode="clip")
         if self.any_hard:
             sel = np.flatnonzero(np.take(self.hard, j, mode="clip"))
             if sel.size:
                 seg = np.take(self.seg, j[sel], mode="clip")
-                s[sel] = solve_s(self.cx[:, seg], t[sel])
-        y = np.take(p[3], j, mode="clip")
-        y *= s
-        y += np.take(p[2], j, out=buf, mode="clip")
-        y *= s
-        y += np.take(p[1], j, out=buf, mode="clip")
-        y *= s
-        y += np.take(p[0], j, out=buf, mode="clip")
+                y[sel] = horner(self.cy[:, seg], solve_s(self.cx[:, seg], t[sel]))
         return y
 
 
-__all__ = ["BezierTable", "horner", "segment_polynomials", "solve_s"]
+def _d1(c, s):
+    return (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]
+
+
+def _d2(c, s):
+    return 6.0 * c[3] * s + 2.0 * c[2]
+
+
+def _horner6(q, u):
+    return ((((q[5] * u + q[4]) * u + q[3]) * u + q[2]) * u + q[1]) * u + q[0]
+
+
+__all__ = ["BezierTable", "TableTooLarge", "horner", "segment_polynomials", "solve_s"]

@@ -17,15 +17,22 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from animeditor.core import vocabulary as V
-from animeditor.core.bezier_eval import BezierTable, horner, segment_polynomials, solve_s
+from animeditor.core.bezier_eval import BezierTable, TableTooLarge, horner, segment_polynomials, solve_s
 from animeditor.core.easing import ease
 
 if TYPE_CHECKING:
     from animeditor.core.curve import Curve
 
 _CYCLE_MODES = ("cycle", "cycle_offset", "ping_pong")
-# Below this many samples per segment, building the Hermite table costs more than it saves.
+# Below this many samples per segment, building a Bezier table costs more than it saves; and a
+# table is never allowed more nodes than a quarter of the samples it is built for.
 _TABLE_SAMPLES_PER_SEGMENT = 64
+_TABLE_NODES_PER_SAMPLE = 0.25
+# Tables of the last few all-Bezier curves sampled densely (curves are immutable values, and the
+# same curve is typically sampled again: playback, redraw). Entries hold the curve itself, so an
+# id is never reused while its entry lives.
+_TABLES: dict[int, tuple[object, BezierTable]] = {}
+_TABLES_KEPT = 4
 
 
 def sample_curve(curve: "Curve", t: np.ndarray) -> np.ndarray:
@@ -93,9 +100,8 @@ def _evaluate_keys(curve: "Curve", tau: np.ndarray) -> np.ndarray:
     kinds = curve.interp[:-1]
     if (kinds == V.LINEAR).all():
         out = np.interp(tau, times, values)
-    elif (kinds == V.BEZIER).all() and tau.shape[0] >= _TABLE_SAMPLES_PER_SEGMENT * kinds.shape[0]:
-        cx, cy = segment_polynomials(times, values, curve.handle_left, curve.handle_right)
-        out = BezierTable(times, values, cx, cy).evaluate(tau)
+    elif (kinds == V.BEZIER).all() and (table := _bezier_table(curve, tau.shape[0])) is not None:
+        out = table.evaluate(tau)
     else:
         out = _evaluate_segments(curve, tau)
     for side, mode in ((0, curve.extrapolation_before), (1, curve.extrapolation_after)):
@@ -105,6 +111,25 @@ def _evaluate_keys(curve: "Curve", tau: np.ndarray) -> np.ndarray:
                 key = 0 if side == 0 else len(curve) - 1
                 out[idx] = values[key] + extrapolation_slope(curve, side) * (tau[idx] - times[key])
     return out
+
+
+def _bezier_table(curve: "Curve", samples: int) -> BezierTable | None:
+    """The curve's cached Bezier table, or a new one if worth it for this many samples, or None."""
+    entry = _TABLES.get(id(curve))
+    if entry is not None and entry[0] is curve:
+        return entry[1]
+    segments = len(curve) - 1
+    if samples < _TABLE_SAMPLES_PER_SEGMENT * segments:
+        return None
+    cx, cy = segment_polynomials(curve.times, curve.values, curve.handle_left, curve.handle_right)
+    try:
+        table = BezierTable(curve.times, curve.values, cx, cy, node_budget=int(samples * _TABLE_NODES_PER_SAMPLE))
+    except TableTooLarge:
+        return None
+    _TABLES[id(curve)] = (curve, table)
+    while len(_TABLES) > _TABLES_KEPT:
+        del _TABLES[next(iter(_TABLES))]
+    return table
 
 
 def extrapolation_slope(curve: "Curve", side: int) -> float:

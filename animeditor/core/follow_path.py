@@ -194,15 +194,17 @@ def path_frames(path: SplinePath, path_world, u, up_mode: str = "world") -> tupl
     # A maps the direction of P' to the direction of A P', and path.tangent is defined where P' = 0.
     tangent = path.tangent(u) @ linear.T
     tangent = tangent / np.linalg.norm(tangent, axis=-1, keepdims=True)
-    twist = _perpendicular_unit(minimum_twist_normals(path, u) @ linear.T, tangent)
     if up_mode == "minimum_twist":
-        return tangent, twist
+        return tangent, _perpendicular_unit(minimum_twist_normals(path, u) @ linear.T, tangent)
     world = _WORLD_UP - np.sum(_WORLD_UP * tangent, axis=-1, keepdims=True) * tangent
     sin = np.linalg.norm(world, axis=-1)
+    x = np.clip(sin / _VERTICAL_BLEND, 0.0, 1.0)
+    if np.all(x == 1.0):  # nowhere near the vertical: the world up alone
+        return tangent, world / sin[..., None]
+    twist = _perpendicular_unit(minimum_twist_normals(path, u) @ linear.T, tangent)
     world = np.divide(world, sin[..., None], out=np.array(twist), where=sin[..., None] > 0.0)
     # Near the vertical, turn about the tangent from the world up towards the minimum-twist normal.
     angle = np.arctan2(np.sum(np.cross(twist, world) * tangent, axis=-1), np.sum(twist * world, axis=-1))
-    x = np.clip(sin / _VERTICAL_BLEND, 0.0, 1.0)
     w = x * x * (3.0 - 2.0 * x)  # smoothstep: flat at the vertical, where the world up spins fastest
     up = np.where((w < 1.0)[..., None], _rotate_about(twist, tangent, w * angle), world)
     return tangent, up

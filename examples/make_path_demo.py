@@ -42,7 +42,8 @@ def _loop_points(count: int = 10) -> list[list[float]]:
 
 def _linear(target: str, points, **curve_settings) -> Curve:
     """A linear curve through ``points`` = [(frame, value), ...]."""
-    keys = [Key(id=f"k{i}", time_s=frame / FPS, value=value, interp="linear") for i, (frame, value) in enumerate(points)]
+    keys = [Key(id=f"k{i}", time_s=frame / FPS, value=value, interp="linear")
+            for i, (frame, value) in enumerate(points)]
     return Curve.from_keys(target, keys, **curve_settings)
 
 

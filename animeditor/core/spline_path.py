@@ -58,7 +58,7 @@ class SplinePath:
     def __post_init__(self) -> None:
         if self.kind not in PATH_KINDS:
             raise ValueError(f"path kind must be one of {', '.join(PATH_KINDS)}; got {self.kind!r}")
-        points = np.array(self.points, dtype=np.float64)
+        points = np.array(self.points, dtype=np.float64) + 0.0  # -0.0 -> 0.0, so equal paths hash equal
         if points.ndim != 2 or points.shape[1] != 3:
             raise ValueError(f"path points must have shape (n, 3); got shape {points.shape}")
         n = points.shape[0]

@@ -232,7 +232,8 @@ def circle_doc(follower: SceneObject, **binding) -> Document:
     doc.apply_patch({
         ("objects", "circle"): SceneObject("Circle", kind="path", properties={"location": PATH_LOC,
                                            "rotation_euler": (0.0, PATH_YAW, 0.0)},
-                                           data={"path": {"points": circle_points(), "kind": "bezier", "closed": True}}),
+                                           data={"path": {"points": circle_points(), "kind": "bezier",
+                                                          "closed": True}}),
         ("objects", "plane"): SceneObject(follower.name, kind=follower.kind, parent=follower.parent,
                                           rotation_mode=follower.rotation_mode, properties=follower.properties,
                                           data={**follower.data, **data}),
@@ -263,7 +264,8 @@ def test_object_follows_a_circle_through_evaluate(rotation_mode):
 
 def test_follower_with_a_parent_is_placed_in_world_space():
     doc = circle_doc(SceneObject("Plane", parent="rig"))
-    doc.set_object("rig", SceneObject("Rig", properties={"location": (-4.0, 1.0, 2.0), "rotation_euler": (0.3, -0.8, 0.2),
+    doc.set_object("rig", SceneObject("Rig", properties={"location": (-4.0, 1.0, 2.0),
+                                                          "rotation_euler": (0.3, -0.8, 0.2),
                                                           "scale": (2.0, 2.0, 2.0)}))
     doc.set_rotation_track("plane_rot", RotationTrack.from_keys("plane/rotation_quaternion",
                                                                 [("a", 0.0, (0.0, 1.0, 0.0, 0.0), "slerp")]))

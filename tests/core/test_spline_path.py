@@ -236,7 +236,8 @@ def test_path_from_object_caches_by_data():
     assert b.arc_length_table() is a.arc_length_table() and b.length() == length
     c = path_from_object(path_object(closed=False))
     assert c is not a and c.closed is False and c != a
-    assert a == SplinePath(wavy_loop(6), "centripetal", closed=True) and hash(a) == hash(SplinePath(a.points, a.kind, True))
+    same = SplinePath(wavy_loop(6), "centripetal", closed=True)
+    assert a == same and hash(a) == hash(same)
 
 
 @pytest.mark.parametrize("obj,message", [

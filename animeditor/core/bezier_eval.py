@@ -20,7 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 _FLT_EPSILON = 1.1920928955078125e-07
-_S_TOL = 1e-10  # wanted accuracy in s (the requirement is 1e-9)
+_S_TOL = 1e-10  # accuracy in s the table must match (the requirement is 1e-9)
+_SOLVE_TOL = 1e-12  # convergence of the iterative solver in s
 
 
 def segment_polynomials(times, values, hl, hr, seg=None) -> tuple[np.ndarray, np.ndarray]:
@@ -67,7 +68,7 @@ def horner(c: np.ndarray, s: np.ndarray) -> np.ndarray:
 def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
     """Parameters s in [0, 1] with x(s) = t, for (4, m) x-coefficients of monotone cubics.
 
-    Needs x(0) <= t <= x(1). Converges to |error| < ~1e-11 wherever x' does not vanish at the root.
+    Needs x(0) <= t <= x(1). Converges to |error| < ~1e-12 wherever x' does not vanish at the root.
     """
     c0 = cx[0] - t
     c1, c2, c3 = cx[1], cx[2], cx[3]
@@ -90,7 +91,7 @@ def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
         new = np.where(newton, new, 0.5 * (l + h))
         s[todo], lo[todo], hi[todo] = new, l, h
         # f == 0 collapses the bracket onto ss, so exact roots stay exact.
-        done = (newton & (np.abs(step) <= _S_TOL)) | (h - l <= _S_TOL)
+        done = (newton & (np.abs(step) <= _SOLVE_TOL)) | (h - l <= _SOLVE_TOL)
         if it >= 3 or done.all():
             todo = todo[~done]
             if todo.size == 0:
@@ -175,26 +176,27 @@ class BezierTable:
         degenerate_node = ~(np.minimum(pdx[:-1], pdx[1:]) > 1e-3 * length) | ~(h > 0)
         degenerate_node &= keep
         hh = np.where(keep & ~degenerate_node, h, 1.0)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # Degenerate intervals give infinities here; they are zeroed and solved per sample instead.
+        with np.errstate(all="ignore"):
             # dY/du and d2Y/du2 with u = (x - x_a) / h, from y(s) and x(s).
             m = pdy / pdx
             kk = (pddy * pdx - pdy * pddx) / pdx ** 3
-        m_a, m_b = hh * m[:-1], hh * m[1:]
-        k_a, k_b = hh * hh * kk[:-1], hh * hh * kk[1:]
-        y_a = py[:-1]
-        dy = py[1:] - y_a
-        q = np.array([y_a, m_a, 0.5 * k_a,
-                      10.0 * dy - 6.0 * m_a - 4.0 * m_b - 0.5 * (3.0 * k_a - k_b),
-                      -15.0 * dy + 8.0 * m_a + 7.0 * m_b + 0.5 * (3.0 * k_a - 2.0 * k_b),
-                      6.0 * dy - 3.0 * m_a - 3.0 * m_b - 0.5 * (k_a - k_b)])
-        bad_q = degenerate_node | ~keep
-        q[:, bad_q] = 0.0
-        err = np.zeros(h.shape[0])
-        ca, cca = c[:, :-1], cc[:, :-1]
-        for w in (0.25, 0.5):
-            s_w = ps[:-1] + w / pk[:-1]
-            u = (horner(ca, s_w) - px[:-1]) / hh
-            err = np.maximum(err, np.abs(_horner6(q, u) - horner(cca, s_w)))
+            m_a, m_b = hh * m[:-1], hh * m[1:]
+            k_a, k_b = hh * hh * kk[:-1], hh * hh * kk[1:]
+            y_a = py[:-1]
+            dy = py[1:] - y_a
+            q = np.array([y_a, m_a, 0.5 * k_a,
+                          10.0 * dy - 6.0 * m_a - 4.0 * m_b - 0.5 * (3.0 * k_a - k_b),
+                          -15.0 * dy + 8.0 * m_a + 7.0 * m_b + 0.5 * (3.0 * k_a - 2.0 * k_b),
+                          6.0 * dy - 3.0 * m_a - 3.0 * m_b - 0.5 * (k_a - k_b)])
+            bad_q = degenerate_node | ~keep
+            q[:, bad_q] = 0.0
+            err = np.zeros(h.shape[0])
+            ca, cca = c[:, :-1], cc[:, :-1]
+            for w in (0.25, 0.5):
+                s_w = ps[:-1] + w / pk[:-1]
+                u = (horner(ca, s_w) - px[:-1]) / hh
+                err = np.maximum(err, np.abs(_horner6(q, u) - horner(cca, s_w)))
         err[bad_q] = 0.0
         # Tolerance: what an error of _S_TOL in s can do to y, floored at float64 resolution.
         slope = np.maximum.reduceat(np.abs(pdy), first_point)

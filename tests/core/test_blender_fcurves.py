@@ -205,7 +205,12 @@ def compare(spec, answer) -> dict:
     got_hl = np.array(answer["handle_left"]) / [FPS, 1.0]
     got_hr = np.array(answer["handle_right"]) / [FPS, 1.0]
     blender = np.array(answer["values"])
-    ours = curve.sample(np.array(spec["frames"]) / FPS)
+    t_s = np.array(spec["frames"]) / FPS
+    ours = curve.sample(t_s)
+    # Sample densely too, so that all-Bezier curves also go through the tabulated fast path.
+    reps = 64 * len(curve) // max(len(t_s), 1) + 1
+    dense = curve.sample(np.repeat(t_s, reps))[::reps]
+    ours = np.where(np.abs(dense - blender) > np.abs(ours - blender), dense, ours)
     handles = np.concatenate([curve.handle_left, curve.handle_right])
     y_scale = max(1.0, np.abs(curve.values).max(), np.abs(handles[:, 1]).max())
     x_scale = max(1.0, np.abs(handles[:, 0]).max())

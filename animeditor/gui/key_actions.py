@@ -51,11 +51,38 @@ def curves_of_objects(document: Document, object_ids: Iterable[str]) -> list[str
 
 
 def move_patch(document: Document, keys: KeysByCurve, dt_s: float, dvalue: float = 0.0) -> dict:
-    """Patch moving ``keys`` by ``dt_s`` seconds and ``dvalue`` (in each curve's own units)."""
+    """Patch moving ``keys`` by ``dt_s`` seconds and ``dvalue`` (in each curve's own units).
+
+    A move by whole frames leaves keys that were on frames exactly on frames (``t + dt`` alone can
+    miss ``(f + d) / fps`` by an ulp, and such drift would pile up over many drags)."""
     if dt_s == 0.0 and dvalue == 0.0:
         return {}
-    return {("curves", cid): edits.move_keys(document.curves[cid], ids, dt_s, dvalue)
-            for cid, ids in keys.items() if ids}
+    whole_frames = abs(dt_s * document.fps - round(dt_s * document.fps)) < 1e-9
+    patch = {}
+    for cid, ids in keys.items():
+        ids = list(ids)
+        if not ids:
+            continue
+        curve = edits.move_keys(document.curves[cid], ids, dt_s, dvalue)
+        if whole_frames and dt_s != 0.0:
+            curve = land_on_frames(curve, ids, document.fps)
+        patch[("curves", cid)] = curve
+    return patch
+
+
+def land_on_frames(curve: Curve, key_ids: Iterable[str], fps: float, tolerance_frames: float = 1e-6) -> Curve:
+    """``curve`` with those keys that lie within ``tolerance_frames`` of a whole frame put exactly on it."""
+    idx = np.array([curve.index_of(k) for k in key_ids if k in curve.key_ids], dtype=np.intp)
+    if not idx.size:
+        return curve
+    frames = np.asarray(curve.times)[idx] * fps
+    whole = np.round(frames)
+    near = np.abs(frames - whole) < tolerance_frames
+    times = np.array(curve.times)
+    times[idx[near]] = whole[near] / fps
+    if np.array_equal(times, curve.times):
+        return curve
+    return curve.with_columns(times=times)
 
 
 def scale_patch(document: Document, keys: KeysByCurve, pivot_s: float, factor: float,
@@ -258,6 +285,6 @@ def jump_to_key(document: Document, direction: int, *, selection=None) -> None:
 
 
 __all__ = ["KEYED_PROPERTIES", "copy_selected_keys", "curves_of_objects", "delete_selected_keys",
-           "insert_keys", "jump_to_key", "move_patch", "move_selected_keys", "paste_keys", "scale_patch",
+           "insert_keys", "jump_to_key", "land_on_frames", "move_patch", "move_selected_keys", "paste_keys", "scale_patch",
            "scale_selected_keys", "select_all_keys", "selected_keys_by_curve", "set_easing",
            "set_extrapolation", "set_handle_type", "set_interpolation", "snap_time"]

@@ -173,6 +173,14 @@ def test_move_selected_keys_in_time_and_value(env):
     assert (stack.count(), stack.index()) == (1, 0)   # nothing pushed for a zero move
 
 
+def test_moving_by_whole_frames_lands_exactly_on_frames(env):
+    doc, stack, sel = env
+    sel.select_keys([("bz", "k0"), ("bz", "k1")])     # frames 12 and 36
+    for _ in range(7):
+        key_actions.move_selected_keys(doc, stack, sel, 1 / FPS)
+    assert list(doc.curves["bz"].times) == [19 / FPS, 43 / FPS]
+
+
 def test_scale_selected_keys_about_a_pivot(env):
     doc, stack, sel = env
     before = dumps_project(doc)

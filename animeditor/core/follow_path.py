@@ -125,6 +125,13 @@ def _reflect_step(r, x0, t0, x1, t1):
     return _perpendicular_unit(out, t1)
 
 
+def _cross(a, b):
+    """a × b for (..., 3) arrays (np.cross costs more than the arithmetic for a few vectors)."""
+    a1, a2, a3 = a[..., 0], a[..., 1], a[..., 2]
+    b1, b2, b3 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1], axis=-1)
+
+
 def _perpendicular_unit(v, t):
     """v made perpendicular to the unit vectors t and normalised; (..., 3). Zero where v ∥ t."""
     v = v - np.sum(v * t, axis=-1, keepdims=True) * t
@@ -157,7 +164,7 @@ def _twist_table(path: SplinePath) -> _TwistTable:
         # Transport the last frame across the seam onto the first tangent; what is left over is the
         # loop's holonomy, taken out linearly in arc length.
         back = _reflect_step(r[-1], x[-1], t[-1], x[0], t[0])
-        leftover = math.atan2(float(np.dot(np.cross(r[0], back), t[0])), float(np.dot(r[0], back)))
+        leftover = math.atan2(float(np.dot(_cross(r[0], back), t[0])), float(np.dot(r[0], back)))
         twist = -leftover * table.distance / table.total
     for a in (u, x, t, r, twist):
         a.setflags(write=False)
@@ -167,7 +174,7 @@ def _twist_table(path: SplinePath) -> _TwistTable:
 def _rotate_about(v, axis, angle):
     """Rotate vectors v ⊥ unit axis by angle (radians); (..., 3), (..., 3), (...) -> (..., 3)."""
     angle = np.asarray(angle)[..., None]
-    return v * np.cos(angle) + np.cross(axis, v) * np.sin(angle)
+    return v * np.cos(angle) + _cross(axis, v) * np.sin(angle)
 
 
 def minimum_twist_normals(path: SplinePath, u) -> np.ndarray:
@@ -204,7 +211,7 @@ def path_frames(path: SplinePath, path_world, u, up_mode: str = "world") -> tupl
     twist = _perpendicular_unit(minimum_twist_normals(path, u) @ linear.T, tangent)
     world = np.divide(world, sin[..., None], out=np.array(twist), where=sin[..., None] > 0.0)
     # Near the vertical, turn about the tangent from the world up towards the minimum-twist normal.
-    angle = np.arctan2(np.sum(np.cross(twist, world) * tangent, axis=-1), np.sum(twist * world, axis=-1))
+    angle = np.arctan2(np.sum(_cross(twist, world) * tangent, axis=-1), np.sum(twist * world, axis=-1))
     w = x * x * (3.0 - 2.0 * x)  # smoothstep: flat at the vertical, where the world up spins fastest
     up = np.where((w < 1.0)[..., None], _rotate_about(twist, tangent, w * angle), world)
     return tangent, up
@@ -220,7 +227,7 @@ def place_on_path(path: SplinePath, path_world, progress, binding: FollowPath) -
     u = path.u_at_progress(progress, binding.constant_speed)
     position = path.point(u) @ m[:3, :3].T + m[:3, 3]
     tangent, up = path_frames(path, m, u, binding.up_mode)
-    right = np.cross(tangent, up)
+    right = _cross(tangent, up)
     roll = np.full(np.shape(u), binding.bank)
     if binding.bank_per_curvature != 0.0:
         d1 = path.derivative(u) @ m[:3, :3].T
@@ -231,10 +238,11 @@ def place_on_path(path: SplinePath, path_world, progress, binding: FollowPath) -
         roll = roll + binding.bank_per_curvature * lateral
     f = np.array(AXES[binding.forward_axis])
     g = np.array(AXES[binding.up_axis])
-    local = np.stack([f, g, np.cross(f, g)], axis=-1)        # columns: forward, up, right (object space)
+    local = np.stack([f, g, _cross(f, g)], axis=-1)        # columns: forward, up, right (object space)
     world = np.stack([tangent, up, right], axis=-1)          # the same axes in world space
     q = quat.from_matrix(world @ local.T)
-    q = quat.multiply(quat.from_axis_angle(tangent, roll), q)
+    if np.any(roll != 0.0):
+        q = quat.multiply(quat.from_axis_angle(tangent, roll), q)
     return position, q
 
 

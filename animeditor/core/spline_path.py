@@ -263,13 +263,17 @@ class ArcLengthTable:
         base, target = lo.copy(), s - d_lo
         tol = 1e-13 * max(total, 1.0)
         for _ in range(iterations):
-            error = _integrate_speed(self.path, base, u) - target
+            # One evaluation of P' gives both the integral (at the Gauss nodes) and the speed at u.
+            width = u - base
+            nodes = np.concatenate([base[:, None] + width[:, None] * _GL_NODES, u[:, None]], axis=1)
+            speeds = np.linalg.norm(self.path.derivative(nodes), axis=-1)
+            error = (speeds[:, :-1] @ _GL_WEIGHTS) * width - target
             converged = np.abs(error) <= tol
             if np.all(converged):
                 break
             hi = np.where(error > 0.0, u, hi)
             lo = np.where(error < 0.0, u, lo)
-            speed = np.linalg.norm(self.path.derivative(u), axis=-1)
+            speed = speeds[:, -1]
             step = np.divide(error, speed, out=np.full_like(u, np.inf), where=speed > 0.0)
             newton = u - step
             # Newton inside the bracket, bisection where it would leave it (zero speed at a cusp).

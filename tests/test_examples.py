@@ -1,6 +1,7 @@
 """Every example is code a user would copy: each script runs, and the projects it makes are the
 ones committed in examples/ (so the bundled files never drift from the scripts that make them)."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,9 @@ SCRIPTS = sorted(p for p in EXAMPLES.glob("make_*.py"))
 def test_example_script_reproduces_its_committed_project(script, tmp_path):
     name = script.stem.removeprefix("make_") + ".animproj"
     out = tmp_path / name
-    result = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True, timeout=120)
+    env = {**os.environ, "PYTHONPATH": str(EXAMPLES.parent) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    result = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True, timeout=120,
+                            env=env)
     assert result.returncode == 0, result.stderr
     committed = EXAMPLES / name
     assert committed.exists(), f"run `python examples/{script.name}` and commit examples/{name}"

@@ -10,7 +10,8 @@ thousand curves costs a handful of numpy calls, not a thousand.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+import weakref
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -24,24 +25,32 @@ from animeditor.core.target import parse_target
 class ObjectPose:
     """One object's evaluated state.
 
-    ``values`` maps each animatable property to its evaluated value ((k,) float64);
+    ``values`` maps each animatable property to its evaluated value ((k,) float64, read-only);
     ``rotation_quaternion`` (4,) is the local rotation (w, x, y, z) whatever the rotation mode;
     ``local_matrix`` and ``world_matrix`` are (4, 4), column-vector convention.
     """
 
     object_id: str
-    values: Mapping[str, np.ndarray]
+    _flat: np.ndarray
+    _slots: Mapping[str, slice]
     rotation_quaternion: np.ndarray
     local_matrix: np.ndarray
     world_matrix: np.ndarray
 
     @property
+    def values(self) -> dict[str, np.ndarray]:
+        return {p: self._flat[s] for p, s in self._slots.items()}
+
+    def value(self, prop: str) -> np.ndarray:
+        return self._flat[self._slots[prop]]
+
+    @property
     def location(self) -> np.ndarray:
-        return self.values["location"]
+        return self.value("location")
 
     @property
     def scale(self) -> np.ndarray:
-        return self.values["scale"]
+        return self.value("scale")
 
 
 @dataclass(frozen=True, slots=True)
@@ -63,14 +72,6 @@ def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.n
     return out
 
 
-def _channel_values(document: Document, time_s: float) -> dict[str, float]:
-    from animeditor.core.packed_curves import packed_curves_for
-
-    packed = packed_curves_for(document)
-    values = packed.sample_at(time_s)
-    return dict(zip(packed.targets, values.tolist()))
-
-
 def local_transform(obj: SceneObject, values: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """An object's local rotation (4,) (w, x, y, z) and local matrix (4, 4) from its evaluated values.
 
@@ -89,41 +90,142 @@ def local_transform(obj: SceneObject, values: Mapping[str, np.ndarray]) -> tuple
     return q, compose_trs(values["location"], q, values["scale"])
 
 
-def evaluate(document: Document, time_s: float) -> Pose:
-    """The document's state at ``time_s`` seconds."""
-    channels = _channel_values(document, time_s)
-    values: dict[str, dict[str, np.ndarray]] = {
-        oid: {p: np.array(obj.value(p), dtype=np.float64) for p in obj.animatable()}
-        for oid, obj in document.objects.items()
-    }
-    for target, value in channels.items():
+class _Layout:
+    """Where each object's properties live in one flat float64 array, and the index arrays that
+    let a frame gather rotations, locations and scales of all objects at once. Cached per revision."""
+
+    def __init__(self, document: Document) -> None:
+        from animeditor.core.packed_curves import packed_curves_for
+
+        self.packed = packed_curves_for(document)
+        self.order = objects_in_parent_order(document.objects)
+        self.index = {oid: i for i, oid in enumerate(self.order)}
+        self.slots: dict[str, dict[str, slice]] = {}
+        rest: list[float] = []
+        for oid in self.order:
+            obj = document.objects[oid]
+            slots = {}
+            for prop in obj.animatable():
+                value = obj.value(prop)
+                slots[prop] = slice(len(rest), len(rest) + len(value))
+                rest.extend(value)
+            self.slots[oid] = slots
+        self.rest = np.array(rest, dtype=np.float64)
+        curve_slots = []
+        for target in self.packed.targets:
+            curve_slots.append(self._flat_index(document, target))
+        self.curve_slots = np.array(curve_slots, dtype=np.intp)
+        self.curve_valid = self.curve_slots >= 0
+        self.tracks = []
+        for track in document.rotation_tracks.values():
+            t = parse_target(track.target)
+            slots = self.slots.get(t.object_id)
+            if slots and t.property == "rotation_quaternion" and t.component is None:
+                self.tracks.append((track, slots["rotation_quaternion"]))
+        n = len(self.order)
+
+        def gather(prop: str) -> np.ndarray:
+            return np.array([np.arange(self.slots[o][prop].start, self.slots[o][prop].stop) for o in self.order],
+                            dtype=np.intp).reshape(n, -1)
+
+        self.loc_idx = gather("location") if n else np.zeros((0, 3), np.intp)
+        self.scale_idx = gather("scale") if n else np.zeros((0, 3), np.intp)
+        self.quat_idx = gather("rotation_quaternion") if n else np.zeros((0, 4), np.intp)
+        euler_idx = gather("rotation_euler") if n else np.zeros((0, 3), np.intp)
+        modes: dict[str, list[int]] = {}
+        for i, oid in enumerate(self.order):
+            modes.setdefault(document.objects[oid].rotation_mode, []).append(i)
+        self.rotation_groups = [(mode, np.array(rows, dtype=np.intp), euler_idx[rows]) for mode, rows in modes.items()]
+        # Parents come first in ``order``; group children by depth so each level is one batched matmul.
+        depth = np.zeros(n, dtype=np.intp)
+        parent = np.full(n, -1, dtype=np.intp)
+        for i, oid in enumerate(self.order):
+            p = document.objects[oid].parent
+            if p is not None and p in self.index and self.index[p] < i:
+                parent[i] = self.index[p]
+                depth[i] = depth[parent[i]] + 1
+        self.levels = [(np.flatnonzero(depth == d), parent[depth == d]) for d in range(1, int(depth.max(initial=0)) + 1)]
+
+    def _flat_index(self, document: Document, target: str) -> int:
         t = parse_target(target)
         obj = document.objects.get(t.object_id)
-        if obj is None or t.property not in values[t.object_id]:
-            continue  # a dangling target is reported by Document.problems(), never fatal here
-        values[t.object_id][t.property][obj.component_index(t.property, t.component)] = value
-    # Rotation tracks are written into the values before the modifiers run, so a modifier sees
-    # (and may replace) the orientation they give.
-    for track in document.rotation_tracks.values():
-        t = parse_target(track.target)
-        if t.object_id in values and t.property == "rotation_quaternion" and t.component is None:
-            values[t.object_id]["rotation_quaternion"][:] = track.sample(np.array([time_s]))[0]
+        slots = self.slots.get(t.object_id)
+        if obj is None or slots is None or t.property not in slots:
+            return -1  # a dangling target is reported by Document.problems(), never fatal here
+        try:
+            return slots[t.property].start + obj.component_index(t.property, t.component)
+        except ValueError:
+            return -1
 
+
+class _Values(Mapping):
+    """``values[object_id][property]`` -> writable views into the flat array (made on demand)."""
+
+    def __init__(self, layout: _Layout, flat: np.ndarray) -> None:
+        self._layout = layout
+        self._flat = flat
+        self._made: dict[str, dict[str, np.ndarray]] = {}
+
+    def __getitem__(self, oid: str) -> dict[str, np.ndarray]:
+        got = self._made.get(oid)
+        if got is None:
+            got = {p: self._flat[s] for p, s in self._layout.slots[oid].items()}
+            self._made[oid] = got
+        return got
+
+    def __iter__(self):
+        return iter(self._layout.order)
+
+    def __len__(self) -> int:
+        return len(self._layout.order)
+
+    def __contains__(self, oid: object) -> bool:
+        return oid in self._layout.slots
+
+
+_LAYOUTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _layout_for(document: Document) -> _Layout:
+    entry = _LAYOUTS.get(document)
+    if entry is not None and entry[0] == document.revision:
+        return entry[1]
+    layout = _Layout(document)
+    _LAYOUTS[document] = (document.revision, layout)
+    return layout
+
+
+def evaluate(document: Document, time_s: float) -> Pose:
+    """The document's state at ``time_s`` seconds."""
+    from animeditor.core.euler import quat_from_euler
     from animeditor.core.pose_modifiers import apply_pose_modifiers
+    from animeditor.core.quaternion import normalize
+    from animeditor.core.rotation_matrix import compose_trs
 
-    apply_pose_modifiers(document, time_s, values)
+    layout = _layout_for(document)
+    curve_values = layout.packed.sample_at(time_s)
+    flat = layout.rest.copy()
+    flat[layout.curve_slots[layout.curve_valid]] = curve_values[layout.curve_valid]
+    # Rotation tracks are written before the modifiers run, so a modifier sees (and may replace) them.
+    for track, slot in layout.tracks:
+        flat[slot] = track.sample(np.array([time_s]))[0]
+    apply_pose_modifiers(document, time_s, _Values(layout, flat))
 
-    objects: dict[str, ObjectPose] = {}
-    for oid in objects_in_parent_order(document.objects):
-        obj = document.objects[oid]
-        v = values[oid]
-        q, local = local_transform(obj, v)
-        v["rotation_quaternion"] = q
-        parent = objects.get(obj.parent) if obj.parent else None
-        world = local if parent is None else parent.world_matrix @ local
-        for a in v.values():
-            a.setflags(write=False)
-        local.setflags(write=False)
-        world.setflags(write=False)
-        objects[oid] = ObjectPose(oid, v, q, local, world)
+    n = len(layout.order)
+    q = np.empty((n, 4))
+    for mode, rows, euler_idx in layout.rotation_groups:
+        if mode == "quaternion":
+            q[rows] = normalize(flat[layout.quat_idx[rows]])
+        else:
+            q[rows] = quat_from_euler(flat[euler_idx], mode)
+    flat[layout.quat_idx] = q
+    local = compose_trs(flat[layout.loc_idx], q, flat[layout.scale_idx]) if n else np.zeros((0, 4, 4))
+    world = local.copy()
+    for rows, parents in layout.levels:
+        world[rows] = world[parents] @ local[rows]
+    for a in (flat, q, local, world):
+        a.setflags(write=False)
+    objects = {oid: ObjectPose(oid, flat, layout.slots[oid], q[i], local[i], world[i])
+               for i, oid in enumerate(layout.order)}
+    channels = dict(zip(layout.packed.targets, curve_values.tolist()))
     return Pose(float(time_s), channels, objects)

@@ -36,12 +36,10 @@ import numpy as np
 from animeditor.core import quaternion as quat
 from animeditor.core.euler import quat_to_euler
 from animeditor.core.pose_modifiers import register_pose_modifier
-from animeditor.core.properties import PropertySpec, register_property
+from animeditor.core.properties import property_spec
 from animeditor.core.spline_path import SplinePath, path_from_object
 
-PATH_PROGRESS = register_property(PropertySpec(
-    "path_progress", 1, (0.0,), ("Progress",),
-    description="position along the followed path, 0 at its start to 1 at its end (see data['follow_path'])"))
+PATH_PROGRESS = property_spec("path_progress")  # registered with the other properties
 
 AXES: dict[str, tuple[float, float, float]] = {
     "x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0),

@@ -63,3 +63,6 @@ register_property(PropertySpec("rotation_quaternion", 4, (1.0, 0.0, 0.0, 0.0), (
 register_property(PropertySpec("scale", 3, (1.0, 1.0, 1.0), ("X", "Y", "Z")))
 register_property(PropertySpec("color", 4, (0.8, 0.8, 0.8, 1.0), ("R", "G", "B", "A"),
                                description="base colour and opacity, linear RGBA"))
+register_property(PropertySpec("path_progress", 1, (0.0,), ("Progress",),
+                               description="position along the followed path, 0 at its start to 1 at its end "
+                                           "(see data['follow_path'] and core.follow_path)"))

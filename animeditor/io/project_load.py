@@ -194,7 +194,9 @@ class _Loader:
             track = self._build_track(tid, t)
             if track is not None:
                 doc.rotation_tracks[tid] = track
-        self.problems += [Problem(*p) for p in doc.problems()]
+        from animeditor.core.follow_path import follow_path_problems
+
+        self.problems += [Problem(*p) for p in doc.problems() + follow_path_problems(doc)]
         view = dict(raw.get("view", {}))
         doc.view = view
         time_s = view.get("time_s")

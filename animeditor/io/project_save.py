@@ -83,18 +83,21 @@ def _key_lines(curve: Curve) -> list[str]:
     return lines
 
 
+def _keys_block(lines: list[str], inner: str) -> str:
+    """``"keys": [...]`` with one key per line."""
+    if not lines:
+        return f'{inner}"keys": []'
+    body = (",\n" + inner + "  ").join(lines)
+    return f'{inner}"keys": [\n{inner}  {body}\n{inner}]'
+
+
 def _curve_text(curve: Curve, indent: str) -> str:
     head = {"target": curve.target,
             "extrapolation": {"before": curve.extrapolation_before, "after": curve.extrapolation_after},
             "auto_smoothing": curve.auto_smoothing}
     inner = indent + "  "
     parts = [f'{inner}"{k}": {_dump(v)}' for k, v in head.items()]
-    keys = _key_lines(curve)
-    if keys:
-        body = (",\n" + inner + "  ").join(keys)
-        parts.append(f'{inner}"keys": [\n{inner}  {body}\n{inner}]')
-    else:
-        parts.append(f'{inner}"keys": []')
+    parts.append(_keys_block(_key_lines(curve), inner))
     return "{\n" + ",\n".join(parts) + "\n" + indent + "}"
 
 
@@ -104,11 +107,7 @@ def _track_text(track: RotationTrack, indent: str) -> str:
     keys = [_dump({"id": kid, "t": float(track.times[i]), "value": track.values[i].tolist(),
                    "interp": ROTATION_INTERPOLATIONS[int(track.interp[i])]})
             for i, kid in enumerate(track.key_ids)]
-    if keys:
-        body = (",\n" + inner + "  ").join(keys)
-        parts.append(f'{inner}"keys": [\n{inner}  {body}\n{inner}]')
-    else:
-        parts.append(f'{inner}"keys": []')
+    parts.append(_keys_block(keys, inner))
     return "{\n" + ",\n".join(parts) + "\n" + indent + "}"
 
 

@@ -96,6 +96,9 @@ def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
             todo = todo[~done]
             if todo.size == 0:
                 break
+    # Exactly at the segment's ends (where x' may vanish and s be ill-conditioned) s is exact.
+    s[c0 >= 0.0] = 0.0
+    s[c0 + width <= 0.0] = 1.0
     s[np.isnan(t)] = np.nan
     return s
 

@@ -230,11 +230,12 @@ def _local_handles(times, values, hl, hr, tl, tr, cycle: bool, smooth: bool, fps
         lb = np.hypot(*((p2 - hr) * scale).T)
         la_safe = np.where(la == 0.0, 1.0, la)
         lb_safe = np.where(lb == 0.0, 1.0, lb)
-        ratio = la_safe / lb_safe
-        follow_r = align & al_r & (la_safe > 1e-5)
-        hr[follow_r] = (p2 + (p2 - hl) / ratio[:, None])[follow_r]
-        follow_l = align & al_l & (lb_safe > 1e-5)
-        hl[follow_l] = (p2 + (p2 - hr) * ratio[:, None])[follow_l]
+        with np.errstate(over="ignore", under="ignore"):  # vanishing partners collapse onto the key
+            ratio = la_safe / lb_safe
+            follow_r = align & al_r & (la_safe > 1e-5)
+            hr[follow_r] = p2[follow_r] + (p2 - hl)[follow_r] / ratio[follow_r, None]
+            follow_l = align & al_l & (lb_safe > 1e-5)
+            hl[follow_l] = p2[follow_l] + (p2 - hr)[follow_l] * ratio[follow_l, None]
     return locked
 
 

@@ -1,0 +1,198 @@
+"""The outliner: the scene's objects as a tree (children under their parents).
+
+Clicking selects (Ctrl/Shift extend), double-click or F2 renames in place, and the tool bar adds
+primitives or an empty, imports a mesh, duplicates and deletes. Every change goes through
+``object_commands`` (one undo step each); the tree is rebuilt from the document's signals.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QItemSelectionModel, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QKeySequence, QUndoStack
+from PySide6.QtWidgets import (QAbstractItemView, QMenu, QToolBar, QToolButton, QTreeWidget, QTreeWidgetItem,
+                               QVBoxLayout, QWidget)
+
+from animeditor.core.document import Document
+from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
+from animeditor.gui.selection import Selection
+
+_ID_ROLE = Qt.ItemDataRole.UserRole
+_KIND_LABEL = {"mesh": "mesh", "empty": "empty", "camera": "camera", "path": "path"}
+
+
+class Outliner(QWidget):
+    """Object list with add / import / duplicate / rename / delete."""
+
+    import_mesh_requested = Signal()
+
+    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self._syncing = False
+
+        self.tree = QTreeWidget()
+        self.tree.setObjectName("outliner_tree")
+        self.tree.setHeaderLabels(["Object", "Kind"])
+        self.tree.setColumnWidth(0, 170)
+        self.tree.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
+        self.tree.setEditTriggers(QAbstractItemView.EditTrigger.DoubleClicked
+                                  | QAbstractItemView.EditTrigger.EditKeyPressed)
+        self.tree.itemSelectionChanged.connect(self._on_tree_selection_changed)
+        self.tree.itemChanged.connect(self._on_item_changed)
+
+        self.tool_bar = QToolBar()
+        self.tool_bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        add_button = QToolButton()
+        add_button.setText("Add")
+        add_button.setToolTip("Add an object at the origin")
+        add_button.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
+        self.add_menu = QMenu(add_button)
+        for label, kind in ADDABLE:
+            action = self.add_menu.addAction(label)
+            action.triggered.connect(lambda _checked=False, k=kind: self.add(k))
+        add_button.setMenu(self.add_menu)
+        self.tool_bar.addWidget(add_button)
+        self.import_action = self.tool_bar.addAction("Import…", self.import_mesh_requested.emit)
+        self.import_action.setToolTip("Import a mesh file (.obj .ply .stl .off .glb .gltf)")
+        self.duplicate_action = self._tool("Duplicate", "Duplicate the selected objects with their animation",
+                                           self.duplicate_selected, QKeySequence("Shift+D"))
+        self.rename_action = self._tool("Rename", "Rename the active object (F2)", self.rename_active,
+                                        QKeySequence(Qt.Key.Key_F2))
+        # No shortcut of its own: the window's Delete acts here when the tree has focus.
+        self.delete_action = self._tool("Delete", "Delete the selected objects and their animation (Delete)",
+                                        self.delete_selected, None)
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.tool_bar)
+        layout.addWidget(self.tree)
+
+        self.selection.objects_changed.connect(self._on_selection_objects_changed)
+        self._links = DocumentLinks(self)
+        self._links.link(document, [("objects_changed", self.rebuild)])
+        self.rebuild()
+
+    def _tool(self, text: str, tip: str, slot, key: QKeySequence | None) -> QAction:
+        action = self.tool_bar.addAction(text, slot)
+        action.setToolTip(tip)
+        if key is not None:  # only while the outliner has focus
+            action.setShortcut(key)
+            action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            self.addAction(action)
+        return action
+
+    # ------------------------------------------------------------------ document
+    def set_document(self, document: Document) -> None:
+        self.document = document
+        self._links.link(document, [("objects_changed", self.rebuild)])
+        self.rebuild()
+
+    def rebuild(self) -> None:
+        """Rebuild the tree from the document (parents before children), keeping the selection."""
+        self._syncing = True
+        try:
+            self.tree.clear()
+            items: dict[str, QTreeWidgetItem] = {}
+            objects = self.document.objects
+            pending = list(objects)
+            while pending:
+                progressed = False
+                for oid in list(pending):
+                    parent = objects[oid].parent
+                    if parent is not None and parent in objects and parent not in items:
+                        continue  # wait for the parent's item
+                    item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, "")])
+                    item.setData(0, _ID_ROLE, oid)
+                    item.setToolTip(0, f"id: {oid}")
+                    item.setFlags(item.flags() | Qt.ItemFlag.ItemIsEditable)
+                    host = items.get(parent) if parent is not None else None
+                    if host is None:
+                        self.tree.addTopLevelItem(item)
+                    else:
+                        host.addChild(item)
+                    items[oid] = item
+                    pending.remove(oid)
+                    progressed = True
+                if not progressed:  # a parent cycle (the loader reports it): show the rest flat
+                    for oid in pending:
+                        item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, "")])
+                        item.setData(0, _ID_ROLE, oid)
+                        self.tree.addTopLevelItem(item)
+                        items[oid] = item
+                    break
+            self.tree.expandAll()
+            self._items = items
+        finally:
+            self._syncing = False
+        self._on_selection_objects_changed()
+
+    def item_for(self, object_id: str) -> QTreeWidgetItem | None:
+        return self._items.get(object_id)
+
+    # ------------------------------------------------------------------ selection sync
+    def _on_tree_selection_changed(self) -> None:
+        if self._syncing:
+            return
+        ids = [item.data(0, _ID_ROLE) for item in self.tree.selectedItems()]
+        current = self.tree.currentItem()
+        active = current.data(0, _ID_ROLE) if current is not None else None
+        if active in ids:  # the clicked (current) item becomes the active object
+            ids = [i for i in ids if i != active] + [active]
+        self.selection.select_objects(ids)
+
+    def _on_selection_objects_changed(self) -> None:
+        self._syncing = True
+        try:
+            model = self.tree.selectionModel()
+            model.clearSelection()
+            for oid in self.selection.objects:
+                item = self._items.get(oid)
+                if item is not None:
+                    index = self.tree.indexFromItem(item)
+                    model.select(index, QItemSelectionModel.SelectionFlag.Select
+                                 | QItemSelectionModel.SelectionFlag.Rows)
+            active = self._items.get(self.selection.active_object or "")
+            if active is not None:
+                self.tree.setCurrentItem(active, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
+        finally:
+            self._syncing = False
+
+    # ------------------------------------------------------------------ edits
+    def add(self, kind: str) -> str:
+        object_id = add_object(self.document, self.undo_stack, kind)
+        self.selection.select_objects([object_id])
+        return object_id
+
+    def delete_selected(self) -> int:
+        return delete_objects(self.document, self.undo_stack, self.selection.objects)
+
+    def duplicate_selected(self) -> list[str]:
+        new_ids = duplicate_objects(self.document, self.undo_stack, self.selection.objects)
+        if new_ids:
+            self.selection.select_objects(new_ids)
+        return new_ids
+
+    def rename_active(self) -> None:
+        item = self._items.get(self.selection.active_object or "")
+        if item is not None:
+            self.tree.editItem(item, 0)
+
+    def _on_item_changed(self, item: QTreeWidgetItem, column: int) -> None:
+        if self._syncing or column != 0:
+            return
+        oid = item.data(0, _ID_ROLE)
+        if oid not in self.document.objects:
+            return
+        # Later, not inside the tree's own signal: the rename rebuilds the tree, deleting this item.
+        name = item.text(0)
+        QTimer.singleShot(0, lambda: self._rename(oid, name))
+
+    def _rename(self, object_id: str, name: str) -> None:
+        if object_id in self.document.objects and not rename_object(self.document, self.undo_stack,
+                                                                    object_id, name):
+            self.rebuild()  # an empty or unchanged name: show the old one again

@@ -212,11 +212,9 @@ def _local_handles(times, values, hl, hr, tl, tr, cycle: bool, smooth: bool, fps
         h2_x = p2[:, 0] - hr[:, 0]
         fix_r = left_violate
         fix_l = right_violate & ~left_violate
-        with np.errstate(divide="ignore", invalid="ignore"):
-            new_r = values + (values - hl[:, 1]) / h1_x * h2_x
-            new_l = values + (values - hr[:, 1]) / h2_x * h1_x
-        hr[fix_r, 1] = new_r[fix_r]
-        hl[fix_l, 1] = new_l[fix_l]
+        # (h1_x, h2_x are non-zero on these rows: the clamped handle is an auto one.)
+        hr[fix_r, 1] = values[fix_r] + (values[fix_r] - hl[fix_r, 1]) / h1_x[fix_r] * h2_x[fix_r]
+        hl[fix_l, 1] = values[fix_l] + (values[fix_l] - hr[fix_l, 1]) / h2_x[fix_l] * h1_x[fix_l]
 
     vec_l, vec_r = tl == V.H_VECTOR, tr == V.H_VECTOR
     hl[vec_l] = (p2 - dva / 3.0)[vec_l]

@@ -113,6 +113,25 @@ def hand_picked_cases():
     peak_loop = [key(0, 1), key(7, 0), key(15, 0.5), key(24, 1)]
     for smoothing in V.AUTO_SMOOTHINGS:
         out.append(case(f"cyclic-extreme-end-{smoothing}", peak_loop, "cycle", "cycle", smoothing, rng=rng))
+    # Every key free to move: the fully cyclic tridiagonal system (auto; auto-clamped on a rising cycle).
+    auto_loop = [key(0, 0, types=("auto", "auto")), key(5, 1, types=("auto", "auto")),
+                 key(13, -0.75, types=("auto", "auto")), key(24, 0, types=("auto", "auto"))]
+    rising = [key(0, 0), key(6, 0.5), key(10, 1.75), key(20, 2.0)]
+    for name, ks, mode in (("auto", auto_loop, "cycle"), ("rising", rising, "cycle_offset")):
+        for smoothing in V.AUTO_SMOOTHINGS:
+            out.append(case(f"full-cycle-{name}-{smoothing}", ks, mode, mode, smoothing, rng=rng))
+    # Auto-clamped bounds that lock a handle and later release it (Blender's unlock step), a plateau
+    # (zero rise: both bounds zero) and a two-key full cycle (a 1x1 cyclic system).
+    frames = [3.125, 12.125, 20.375, 29.25, 39.375, 47.625, 56.25, 56.875]
+    heights = [0.27734375, -1.9130859375, -1.4453125, 0.244140625, -0.396484375, -0.6728515625, -0.8427734375,
+               -1.87890625]
+    out.append(case("cont-accel-unlock", [key(f, v) for f, v in zip(frames, heights)], "linear", "linear",
+                    "continuous_acceleration"))
+    out.append(case("cont-accel-plateau", [key(0, 1), key(6, 1), key(9, 2), key(15, 1.5), key(20, 1.5)],
+                    "linear", "linear", "continuous_acceleration"))
+    for smoothing in V.AUTO_SMOOTHINGS:
+        out.append(case(f"two-key-cycle-{smoothing}", [key(0, 0, types=("auto", "auto")), key(10, 1, types=("auto", "auto"))],
+                        "cycle", "cycle", smoothing))
     loop = [key(0, 0), key(8, 1.5), key(14, -0.5), key(24, 0.25)]
     for before, after in [("cycle", "cycle"), ("cycle_offset", "cycle_offset"), ("ping_pong", "ping_pong"),
                           ("cycle", "constant"), ("ping_pong", "linear"), ("cycle_offset", "cycle"),
@@ -208,7 +227,7 @@ def compare(spec, answer) -> dict:
     t_s = np.array(spec["frames"]) / FPS
     ours = curve.sample(t_s)
     # Sample densely too, so that all-Bezier curves also go through the tabulated fast path.
-    reps = 64 * len(curve) // max(len(t_s), 1) + 1
+    reps = 256 * len(curve) // max(len(t_s), 1) + 1
     dense = curve.sample(np.repeat(t_s, reps))[::reps]
     ours = np.where(np.abs(dense - blender) > np.abs(ours - blender), dense, ours)
     handles = np.concatenate([curve.handle_left, curve.handle_right])

@@ -66,3 +66,9 @@ register_property(PropertySpec("color", 4, (0.8, 0.8, 0.8, 1.0), ("R", "G", "B",
 register_property(PropertySpec("path_progress", 1, (0.0,), ("Progress",),
                                description="position along the followed path, 0 at its start to 1 at its end "
                                            "(see data['follow_path'] and core.follow_path)"))
+register_property(PropertySpec("morph_weight", 0, (), kinds=("morph_mesh",),
+                               description="blend-shape weights, one per morph target named by "
+                                           "component_names['morph_weight'] (see core.morph)"))
+register_property(PropertySpec("morph_state", 1, (0.0,), ("State",), kinds=("morph_sequence",),
+                               description="fractional index into a morph sequence's states: 1.25 is a quarter "
+                                           "of the way from state 1 to state 2 (see core.morph_sequence)"))

@@ -274,7 +274,9 @@ class PropertiesPanel(QScrollArea):
         more = f" (+{len(keys) - 1} more selected: settings apply to all)" if len(keys) > 1 else ""
         self.key_label.setText(f"<b>{curve.target}</b>{more}")
         self.key_time.show_value(key.time_s * self.document.fps)
-        self.key_value.setSuffix("°" if self._is_angle(curve.target) else "")
+        suffix = "°" if self._is_angle(curve.target) else ""
+        if self.key_value.suffix() != suffix:  # setSuffix rewrites the text, even the one being typed
+            self.key_value.setSuffix(suffix)
         self.key_value.show_value(key.value * self._value_scale(curve.target))
         _set_combo(self.interp, key.interp)
         _set_combo(self.easing, key.easing)

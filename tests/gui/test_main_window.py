@@ -1,0 +1,220 @@
+"""The main window driven with real key and mouse events: keys, outliner, properties, layout, menus."""
+
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QKeySequence
+from PySide6.QtWidgets import QMenu
+
+from animeditor.core.curve import Curve, Key
+from animeditor.core.document import Document
+from animeditor.gui.main_window import MainWindow
+
+from .editor_fixtures import editor_env, make_window, scene_document  # noqa: F401
+
+pytestmark = pytest.mark.gui
+
+
+def _click_outliner(qtbot, window, object_id, modifier=Qt.KeyboardModifier.NoModifier):
+    tree = window.outliner.tree
+    rect = tree.visualItemRect(window.outliner.item_for(object_id))
+    qtbot.mouseClick(tree.viewport(), Qt.MouseButton.LeftButton, modifier, rect.center())
+
+
+def _type_into(qtbot, spin, text):
+    spin.setFocus()
+    spin.selectAll()
+    qtbot.keyClicks(spin, text)
+    qtbot.keyClick(spin, Qt.Key.Key_Return)
+
+
+def test_pressing_I_keys_the_selected_object(make_window, qtbot):
+    window = make_window(scene_document())
+    _click_outliner(qtbot, window, "ball")
+    assert window.selection.objects == ("ball",)
+    qtbot.keyClick(window, Qt.Key.Key_I)
+    doc = window.document
+    ball = {c.target: c for c in doc.curves_of("ball").values()}
+    expected = {f"ball/{p}[{i}]" for p in ("location", "rotation_euler", "scale") for i in range(3)}
+    assert set(ball) == expected and not doc.curves_of("box")
+    assert [len(c) for c in ball.values()] == [1] * 9
+    assert ball["ball/location[0]"].times[0] == 0.0 and ball["ball/location[0]"].values[0] == -2.0
+    assert ball["ball/scale[1]"].values[0] == 1.0
+    assert window.undo_stack.count() == 1 and window.is_dirty()
+
+
+def test_typing_into_an_animated_field_keys_the_frame_as_one_step(make_window, qtbot):
+    window = make_window(scene_document())
+    _click_outliner(qtbot, window, "ball")
+    qtbot.keyClick(window, Qt.Key.Key_I)
+    for _ in range(12):
+        qtbot.keyClick(window, Qt.Key.Key_Right)
+    assert window.document.frame == 12
+    assert "Frame 12" in window.time_label.text()
+    steps = window.undo_stack.count()
+    spin = window.properties.location_spins[0]
+    _type_into(qtbot, spin, "1.5")
+    assert window.undo_stack.count() == steps + 1  # three keystrokes, one undo step
+    found = window.document.curve_for("ball/location[0]")
+    curve = found[1]
+    assert len(curve) == 2 and math.isclose(curve.times[1], 0.5)
+    assert math.isclose(curve.sample([0.5])[0], 1.5)
+    assert spin.property("anim") == "keyed"
+    window.viewport.setFocus()
+    qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert len(window.document.curve_for("ball/location[0]")[1]) == 1
+    assert math.isclose(spin.value(), -2.0)
+
+
+def test_rest_values_show_in_degrees_and_edit_in_radians(make_window, qtbot):
+    doc = scene_document()
+    from dataclasses import replace
+
+    doc.objects["box"] = replace(doc.objects["box"], properties={"rotation_euler": (0.0, math.pi / 2, 0.0)})
+    window = make_window(doc)
+    _click_outliner(qtbot, window, "box")
+    spins = window.properties.euler_spins
+    assert math.isclose(spins[1].value(), 90.0)
+    _type_into(qtbot, spins[2], "-45")
+    assert np.allclose(window.document.objects["box"].rotation_euler, (0.0, math.pi / 2, -math.pi / 4))
+    combo = window.properties.rotation_mode
+    combo.setCurrentIndex(combo.findData("quaternion"))
+    assert window.document.objects["box"].rotation_mode == "quaternion"
+    assert window.properties.quat_spins[0].isVisibleTo(window.properties)
+    assert not window.properties.euler_spins[0].isVisibleTo(window.properties)
+
+
+def test_key_properties_edit_every_selected_key(make_window, qtbot):
+    doc = scene_document()
+    keys = [Key("a", 0.0, 0.0), Key("b", 0.5, 2.0), Key("c", 1.0, 1.0)]
+    doc.curves["x"] = Curve.from_keys("ball/location[0]", keys)
+    doc.curves["y"] = Curve.from_keys("ball/location[1]", keys)
+    window = make_window(doc)
+    window.selection.select_keys([("x", "b"), ("y", "a")])
+    panel = window.properties
+    assert panel.key_box.isVisible()
+    assert "ball/location[0]" in panel.key_label.text() and math.isclose(panel.key_time.value(), 12.0)
+    panel.interp.setCurrentIndex(panel.interp.findData("linear"))
+    assert window.document.curves["x"].key(1).interp == "linear"
+    assert window.document.curves["y"].key(0).interp == "linear"
+    assert window.document.curves["x"].key(0).interp == "bezier"
+    assert window.undo_stack.count() == 1
+    _type_into(qtbot, panel.key_time, "18")
+    assert math.isclose(window.document.curves["x"].key(1).time_s, 0.75)
+    _type_into(qtbot, panel.key_value, "3.25")
+    assert window.document.curves["x"].key(1).value == 3.25
+
+
+def test_outliner_add_rename_duplicate_delete(make_window, qtbot):
+    window = make_window(Document())
+    outliner = window.outliner
+    sphere = [a for a in outliner.add_menu.actions() if a.text() == "UV Sphere"][0]
+    sphere.trigger()
+    (oid,) = window.document.objects
+    assert window.document.objects[oid].data["mesh"]["primitive"] == "uv_sphere"
+    assert window.selection.active_object == oid
+    outliner.tree.setFocus()
+    qtbot.keyClick(outliner.tree, Qt.Key.Key_F2)
+    editor = outliner.tree.focusWidget()
+    editor.selectAll()
+    qtbot.keyClicks(editor, "Moon")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    qtbot.waitUntil(lambda: window.document.objects[oid].name == "Moon")
+    window.document.curves["c"] = Curve.from_keys(f"{oid}/location[1]", [Key("k", 0.0, 1.0)])
+    outliner.tree.setFocus()
+    qtbot.keyClick(outliner.tree, Qt.Key.Key_D, Qt.KeyboardModifier.ShiftModifier)
+    assert len(window.document.objects) == 2
+    copy = window.selection.active_object
+    assert copy != oid and window.document.objects[copy].name.startswith("Moon.")
+    assert window.document.curve_for(f"{copy}/location[1]") is not None  # animation came along
+    outliner.tree.setFocus()
+    qtbot.keyClick(outliner.tree, Qt.Key.Key_Delete)
+    assert copy not in window.document.objects and window.document.curve_for(f"{copy}/location[1]") is None
+    assert [outliner.tree.topLevelItem(i).text(0) for i in range(outliner.tree.topLevelItemCount())] == ["Moon"]
+
+
+def test_layout_is_saved_restored_and_reset(make_window, editor_env, qtbot):
+    window = make_window(scene_document())
+    qtbot.waitUntil(lambda: not window.dope_sheet_dock.visibleRegion().isEmpty())
+    assert window.curve_editor_dock.visibleRegion().isEmpty()  # the other tab of the bottom dock
+    assert window.tabifiedDockWidgets(window.dope_sheet_dock) == [window.curve_editor_dock]
+    qtbot.waitUntil(lambda: window.dope_sheet_dock.height() > 150)
+    viewport = window.viewport
+    assert viewport.width() > window.width() / 2 and viewport.height() > window.height() / 2
+    assert 0.22 < window.dope_sheet_dock.height() / window.height() < 0.42
+    window.properties_dock.close()
+    window.close()
+    again = make_window(scene_document())
+    assert not again.properties_dock.isVisible()
+    again.actions_.reset_layout.trigger()
+    assert again.properties_dock.isVisible() and again.outliner_dock.isVisible()
+
+
+def test_shortcuts_dialog_lists_every_action_shortcut(make_window):
+    window = make_window(Document())
+    rows = window.actions_.shortcut_rows()
+    listed = {(command, keys) for _menu, command, keys in rows}
+    for menu in window.menuBar().findChildren(QMenu):
+        for action in menu.actions():
+            if action.shortcuts() and action.menu() is None:
+                keys = ", ".join(s.toString(QKeySequence.SequenceFormat.NativeText) for s in action.shortcuts())
+                assert (action.text().replace("&", ""), keys) in listed
+    commands = {command: keys for _m, command, keys in rows}
+    assert commands["Insert Key"] == "I" and commands["Frame All"] == "Home"
+    assert "Ctrl+Y" in commands["Redo"] and "Ctrl+Shift+Z" in commands["Redo"]
+
+
+def test_space_plays_and_pauses(make_window, qtbot):
+    window = make_window(scene_document())
+    window.viewport.setFocus()
+    qtbot.keyClick(window, Qt.Key.Key_Space)
+    assert window.playback.playing
+    qtbot.wait(250)
+    qtbot.keyClick(window, Qt.Key.Key_Space)
+    assert not window.playback.playing and window.document.time_s > 0.1
+    assert "fps" in window.fps_label.text() and "–" not in window.fps_label.text()
+
+
+def test_copy_paste_keys_with_the_edit_shortcuts(make_window, qtbot):
+    doc = scene_document()
+    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    window = make_window(doc)
+    window.selection.select_keys([("x", "a"), ("x", "b")])
+    window.dope_sheet.setFocus()
+    qtbot.keyClick(window, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    window.document.set_frame(24)
+    qtbot.keyClick(window, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    curve = window.document.curves["x"]
+    assert np.allclose(curve.times, [0.0, 0.25, 1.0, 1.25]) and np.allclose(curve.values, [0, 2, 0, 2])
+
+
+def test_euler_filter_removes_a_full_turn_jump(make_window):
+    doc = scene_document()
+    doc.curves["rz"] = Curve.from_keys("box/rotation_euler[2]", [Key("a", 0.0, math.radians(10.0)),
+                                                                  Key("b", 1.0, math.radians(350.0))])
+    window = make_window(doc)
+    window.selection.select_objects(["box"])
+    action = window.actions_.euler_filter
+    assert action.isEnabled()
+    action.trigger()
+    assert np.allclose(np.degrees(window.document.curves["rz"].values), [10.0, -10.0])
+    assert window.undo_stack.count() == 1
+
+
+def test_export_is_disabled_with_a_reason(make_window):
+    window = make_window(Document())
+    export = window.actions_.export
+    assert not export.isEnabled() and "export" in export.toolTip().lower()
+
+
+def test_new_document_reaches_every_view(make_window, qtbot):
+    window = make_window(scene_document())
+    window.selection.select_objects(["ball"])
+    fresh = Document()
+    window.set_document(fresh)
+    assert window.viewport.document is fresh and window.outliner.document is fresh
+    assert window.properties.document is fresh and window.playback.document is fresh
+    assert window.selection.objects == () and window.undo_stack.count() == 0
+    assert window.outliner.tree.topLevelItemCount() == 0

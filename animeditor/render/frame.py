@@ -14,6 +14,7 @@ import numpy as np
 
 from animeditor.core.mesh import Mesh
 from animeditor.render.camera import Camera
+from animeditor.render.morph_draw import StateMorph, TargetMorph
 
 GRID_COLOR = (0.38, 0.38, 0.38, 1.0)
 GRID_MAJOR_COLOR = (0.48, 0.48, 0.48, 1.0)
@@ -49,6 +50,9 @@ class MeshDraw:
     and re-uploads a buffer only when the array in that slot is a different object than last
     frame, so a per-object key plus a new Mesh sharing the unchanged arrays (as a morph does)
     re-uploads just the positions and normals.
+
+    ``morph``: blend shapes or keyed states applied on the GPU (or the CPU) when drawn; ``mesh`` is
+    then the undeformed shape, for bounds and picking (render.morph_draw).
     """
 
     object_id: str
@@ -59,8 +63,12 @@ class MeshDraw:
     selected: bool = False
     flat_shading: bool = False
     mesh_key: str | None = None
+    morph: TargetMorph | StateMorph | None = None
 
     def __post_init__(self) -> None:
+        if self.morph is not None and not isinstance(self.morph, (TargetMorph, StateMorph)):
+            raise TypeError(f"MeshDraw {self.object_id!r}: morph must be a TargetMorph or StateMorph; "
+                            f"got {type(self.morph).__name__}")
         if not isinstance(self.mesh, Mesh):
             raise TypeError(f"MeshDraw {self.object_id!r}: mesh must be a Mesh; got {type(self.mesh).__name__}")
         object.__setattr__(self, "world_matrix", _frozen(

@@ -22,6 +22,7 @@ import numpy as np
 _FLT_EPSILON = 1.1920928955078125e-07
 _S_TOL = 1e-10  # accuracy in s the table must match (the requirement is 1e-9)
 _SOLVE_TOL = 1e-12  # convergence of the iterative solver in s
+_BLOCK = 32768  # samples per block in BezierTable.evaluate
 
 
 def segment_polynomials(times, values, hl, hr, seg=None) -> tuple[np.ndarray, np.ndarray]:
@@ -118,7 +119,7 @@ class BezierTable:
     are marked hard and evaluated through :func:`solve_s` instead.
     """
 
-    def __init__(self, times, values, cx, cy, first_nodes: int = 8, max_nodes: int = 512,
+    def __init__(self, times, values, cx, cy, first_nodes: int = 4, max_nodes: int = 512,
                  node_budget: int | None = None):
         """Build the table; raises :class:`TableTooLarge` if it would need more than
         ``node_budget`` nodes (the caller then solves per sample instead)."""
@@ -212,21 +213,30 @@ class BezierTable:
 
     def evaluate(self, t: np.ndarray) -> np.ndarray:
         """Curve values at (m,) times, constant outside the key range. Returns (m,) float64."""
-        fi = np.interp(t, self.x, self.index)
-        j = fi.astype(np.intp)
-        u = np.subtract(fi, j, out=fi)
+        out = np.empty(t.shape[0])
+        # Blocks small enough for the dozen passes below to stay in cache.
+        block = min(_BLOCK, t.shape[0])
+        fi_buf = np.empty(block)
+        j_buf = np.empty(block, dtype=np.intp)
+        tmp_buf = np.empty(block)
         q = self.q
-        buf = np.empty_like(u)
-        y = np.take(q[5], j, mode="clip")
-        for row in (4, 3, 2, 1, 0):
-            y *= u
-            y += np.take(q[row], j, out=buf, mode="clip")
-        if self.any_hard:
-            sel = np.flatnonzero(np.take(self.hard, j, mode="clip"))
-            if sel.size:
-                seg = np.take(self.seg, j[sel], mode="clip")
-                y[sel] = horner(self.cy[:, seg], solve_s(self.cx[:, seg], t[sel]))
-        return y
+        for start in range(0, t.shape[0], block):
+            tb = t[start:start + block]
+            n = tb.shape[0]
+            u, j, tmp, y = fi_buf[:n], j_buf[:n], tmp_buf[:n], out[start:start + n]
+            u[:] = np.interp(tb, self.x, self.index)
+            np.copyto(j, u, casting="unsafe")  # truncation: the interval
+            np.subtract(u, j, out=u)  # its local coordinate
+            np.take(q[5], j, out=y, mode="clip")
+            for row in (4, 3, 2, 1, 0):
+                y *= u
+                y += np.take(q[row], j, out=tmp, mode="clip")
+            if self.any_hard:
+                sel = np.flatnonzero(np.take(self.hard, j, mode="clip"))
+                if sel.size:
+                    seg = np.take(self.seg, j[sel], mode="clip")
+                    y[sel] = horner(self.cy[:, seg], solve_s(self.cx[:, seg], tb[sel]))
+        return out
 
 
 def _d1(c, s):

@@ -6,6 +6,8 @@ Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds
 - ``spinner``: a cube spinning about Y by Euler curves (0 → 360°, linear, cycle extrapolation);
 - ``wobbler``: a cube whose tilt uses easing interpolations (back, elastic, bounce);
 - ``plane``: an airplane whose rotation is a quaternion track (slerp, shortest arc);
+- ``loop`` and ``glider``: a closed centripetal Catmull-Rom path object and an arrow following it
+  at constant speed, nose along the path (``data["follow_path"]``, ``path_progress`` keyed 0 → 1);
 - ``ground``: a plane to stand on.
 Copy this script to make your own projects: it uses only the public model API.
 """
@@ -50,6 +52,17 @@ def build_showcase() -> Document:
         ("objects", "plane"): SceneObject("Airplane", kind="mesh", rotation_mode="quaternion",
                                           properties={"location": (0.0, 2.5, 1.5), "color": (0.85, 0.85, 0.9, 1.0)},
                                           data={"mesh": {"primitive": "airplane", "span": 1.6}}),
+        ("objects", "loop"): SceneObject("Loop", kind="path", data={"path": {
+            "points": [[round(4.5 * math.cos(a), 3), round(3.2 + 0.6 * math.sin(2 * a), 3), round(3.0 * math.sin(a), 3)]
+                       for a in (2 * math.pi * i / 8 for i in range(8))],
+            "kind": "centripetal", "closed": True}}),
+        ("objects", "glider"): SceneObject("Glider", kind="mesh", rotation_mode="quaternion",
+                                           properties={"scale": (0.6, 0.6, 0.6), "color": (0.95, 0.8, 0.25, 1.0)},
+                                           data={"mesh": {"primitive": "arrow", "length": 1.0},
+                                                 "follow_path": {"path": "loop", "constant_speed": True,
+                                                                 "orient_to_path": True, "forward_axis": "-z",
+                                                                 "up_axis": "y", "bank": 0.0,
+                                                                 "bank_per_curvature": 0.8}}),
     })
     # The ball: a linear path across the stage (x = x0 + (t - t0)/(t1 - t0) * (x1 - x0)) ...
     curves = {
@@ -61,6 +74,8 @@ def build_showcase() -> Document:
             Key("apex", 12 / FPS, 2.5),
             Key("floor1", 24 / FPS, 0.5, handle_left_type="vector", handle_right_type="vector"),
         ], extrapolation_before="cycle", extrapolation_after="cycle"),
+        "glider_progress": _keys("glider/path_progress", [(0, 0.0), (96, 1.0)], interp="linear",
+                                 extrapolation_before="cycle", extrapolation_after="cycle"),
         "spin_y": _keys("spinner/rotation_euler[1]", [(0, 0.0), (48, 2 * math.pi)], interp="linear",
                         extrapolation_before="cycle_offset", extrapolation_after="cycle_offset"),
         "wobble_z": Curve.from_keys("wobbler/rotation_euler[2]", [

@@ -1,7 +1,7 @@
 """The outliner: the scene's objects as a tree (children under their parents).
 
-Clicking selects (Ctrl/Shift extend), double-click or F2 renames in place, and the tool bar adds
-primitives or an empty, imports a mesh, duplicates and deletes. Every change goes through
+Clicking selects (Ctrl/Shift extend), double-click or F2 renames in place; the tool bar and the
+context menu add primitives, an empty or a mesh file, duplicate and delete (the menu renames too). Every change goes through
 ``object_commands`` (one undo step each); the tree is rebuilt from the document's signals.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QItemSelectionModel, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence, QUndoStack
-from PySide6.QtWidgets import (QAbstractItemView, QMenu, QToolBar, QToolButton, QTreeWidget, QTreeWidgetItem,
+from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, QToolButton, QTreeWidget, QTreeWidgetItem,
                                QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
@@ -37,7 +37,13 @@ class Outliner(QWidget):
         self.tree = QTreeWidget()
         self.tree.setObjectName("outliner_tree")
         self.tree.setHeaderLabels(["Object", "Kind"])
-        self.tree.setColumnWidth(0, 170)
+        header = self.tree.header()
+        header.setStretchLastSection(False)
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
+        self.tree.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.tree.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.tree.customContextMenuRequested.connect(self._on_context_menu_requested)
         self.tree.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
         self.tree.setEditTriggers(QAbstractItemView.EditTrigger.DoubleClicked
                                   | QAbstractItemView.EditTrigger.EditKeyPressed)
@@ -46,6 +52,7 @@ class Outliner(QWidget):
 
         self.tool_bar = QToolBar()
         self.tool_bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        self.tool_bar.setStyleSheet("QToolButton { padding: 1px 3px; }")
         add_button = QToolButton()
         add_button.setText("Add")
         add_button.setToolTip("Add an object at the origin")
@@ -54,14 +61,20 @@ class Outliner(QWidget):
         for label, kind in ADDABLE:
             action = self.add_menu.addAction(label)
             action.triggered.connect(lambda _checked=False, k=kind: self.add(k))
+        self.add_menu.addSeparator()
+        self.import_action = self.add_menu.addAction("Mesh from File…", self.import_mesh_requested.emit)
+        self.import_action.setToolTip("Import a mesh file (.obj .ply .stl .off .glb .gltf)")
         add_button.setMenu(self.add_menu)
         self.tool_bar.addWidget(add_button)
-        self.import_action = self.tool_bar.addAction("Import…", self.import_mesh_requested.emit)
-        self.import_action.setToolTip("Import a mesh file (.obj .ply .stl .off .glb .gltf)")
         self.duplicate_action = self._tool("Duplicate", "Duplicate the selected objects with their animation",
                                            self.duplicate_selected, QKeySequence("Shift+D"))
-        self.rename_action = self._tool("Rename", "Rename the active object (F2)", self.rename_active,
-                                        QKeySequence(Qt.Key.Key_F2))
+        # Not on the tool bar (double-click or F2 renames in place; the context menu has it).
+        self.rename_action = QAction("Rename", self)
+        self.rename_action.setToolTip("Rename the active object (F2)")
+        self.rename_action.triggered.connect(self.rename_active)
+        self.rename_action.setShortcut(QKeySequence(Qt.Key.Key_F2))
+        self.rename_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        self.addAction(self.rename_action)
         # No shortcut of its own: the window's Delete acts here when the tree has focus.
         self.delete_action = self._tool("Delete", "Delete the selected objects and their animation (Delete)",
                                         self.delete_selected, None)
@@ -161,6 +174,15 @@ class Outliner(QWidget):
                 self.tree.setCurrentItem(active, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
         finally:
             self._syncing = False
+
+    def _on_context_menu_requested(self, pos) -> None:
+        menu = QMenu(self)
+        menu.addMenu(self.add_menu).setText("Add")
+        if self.selection.objects:
+            menu.addSeparator()
+            for action in (self.duplicate_action, self.rename_action, self.delete_action):
+                menu.addAction(action)
+        menu.exec(self.tree.viewport().mapToGlobal(pos))
 
     # ------------------------------------------------------------------ edits
     def add(self, kind: str) -> str:

@@ -43,7 +43,7 @@ class FieldSpin(QDoubleSpinBox):
         self.setAccelerated(True)
         self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
         self.setAlignment(Qt.AlignmentFlag.AlignRight)
-        self.setMinimumWidth(60)
+        self.setMinimumWidth(48)
         self.merge_id = next(_merge_ids)
         self.editingFinished.connect(self._on_editing_finished)
 
@@ -65,7 +65,7 @@ class FieldSpin(QDoubleSpinBox):
 def _combo(items: tuple[str, ...]) -> QComboBox:
     box = QComboBox()
     for name in items:
-        box.addItem(name.replace("_", " ").capitalize() if name.islower() else name, name)
+        box.addItem(name.replace("_", " ").capitalize(), name)
     return box
 
 
@@ -95,6 +95,7 @@ class PropertiesPanel(QScrollArea):
         self.undo_stack = undo_stack
         self.selection = selection
         self.setWidgetResizable(True)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         body = QWidget()
         body.setStyleSheet(_STYLE)
         layout = QVBoxLayout(body)
@@ -143,7 +144,11 @@ class PropertiesPanel(QScrollArea):
         form.addRow("Rotation", self.euler_row)
         self.quat_row, self.quat_spins = self._vector("rotation_quaternion", "WXYZ", 4, 0.05)
         form.addRow("Rotation", self.quat_row)
-        self.rotation_mode = _combo(ROTATION_MODES)
+        self.rotation_mode = QComboBox()
+        for mode in ROTATION_MODES:
+            label = "Quaternion" if mode == "quaternion" else \
+                f"{mode}  ({'intrinsic' if mode.isupper() else 'extrinsic'})"
+            self.rotation_mode.addItem(label, mode)
         self.rotation_mode.setToolTip("Euler order (scipy convention: lowercase extrinsic, uppercase intrinsic) "
                                       "or quaternion")
         self.rotation_mode.currentIndexChanged.connect(self._on_rotation_mode_chosen)

@@ -128,7 +128,10 @@ def _bezier_table(curve: "Curve", samples: int) -> BezierTable | None:
         return None
     _TABLES[id(curve)] = (curve, table)
     while len(_TABLES) > _TABLES_KEPT:
-        del _TABLES[next(iter(_TABLES))]
+        try:  # another thread may be trimming too
+            _TABLES.pop(next(iter(_TABLES)), None)
+        except (StopIteration, RuntimeError):
+            break
     return table
 
 

@@ -1,0 +1,236 @@
+"""Textures into the draw list: textured meshes and billboard batches from a document and its pose.
+
+Images are cached like mesh files (resolved path + modification time + size + settings), so a
+frame reads no file unless it changed. Billboards are gathered *per batch*, not per object: which
+objects form which batch, their rest values and which curve drives which of their properties are
+worked out once per document revision; each frame then fills whole arrays — world matrices
+through one C-level ``map`` over the pose, animated values from the pose's curve channels,
+flipbook frames and UV matrices in single vectorised calls — with no Python loop per billboard.
+(Pose modifiers rewrite transforms only, so the curve channels are the evaluated values of the
+colour, flipbook and UV properties.)
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections import OrderedDict
+from collections.abc import Collection, Mapping
+from dataclasses import dataclass, replace
+from operator import attrgetter
+from pathlib import Path
+
+import numpy as np
+
+from animeditor.core.billboard import BillboardSettings
+from animeditor.core.document import Document
+from animeditor.core.flipbook import LOOP_CODE, Flipbook, flipbook_frame_pairs, frame_pairs
+from animeditor.core.scene_object import SceneObject
+from animeditor.core.target import parse_target
+from animeditor.core.texture import TextureImage, TextureSettings
+from animeditor.core.uv_transform import uv_matrices
+from animeditor.io.meshes import AssetError
+from animeditor.io.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, load_texture_image
+from animeditor.render.frame import MeshDraw
+from animeditor.render.texture_draw import PLACEHOLDER_TEXTURE, BillboardBatch, TextureBinding
+
+_IMAGE_CACHE: OrderedDict[tuple, TextureImage] = OrderedDict()
+_IMAGE_CACHE_LIMIT = 32
+_LAYOUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_WORLD = attrgetter("world_matrix")
+# Rest/animated values of a billboard, one row each: [color rgba | flipbook_frame | uv_offset uv | uv_scale uv | uv_rotation]
+_VALUE_PROPS = (("color", 0, 4), ("flipbook_frame", 4, 1), ("uv_offset", 5, 2), ("uv_scale", 7, 2), ("uv_rotation", 9, 1))
+_VALUE_WIDTH = 10
+
+
+def asset_texture(document: Document, asset_id: str) -> TextureImage:
+    """The decoded image of an image asset, loaded again only when its file or settings change.
+
+    Raises AssetError (TextureError) when the asset is missing, not an image, or unreadable.
+    """
+    asset = document.assets.get(asset_id)
+    if asset is None:
+        raise AssetError(f"texture asset {asset_id!r} is not an asset of the project")
+    if asset.kind != "image":
+        raise AssetError(f"texture asset {asset_id!r} is a {asset.kind} asset; expected an image")
+    path = Path(document.resolve_asset(asset_id)).resolve()
+    try:
+        stat = path.stat()
+    except OSError:
+        raise AssetError(f"image file {str(path)!r} does not exist") from None
+    settings = dict(asset.settings or {})
+    key = (str(path), stat.st_mtime_ns, stat.st_size, tuple(sorted(settings.items())))
+    image = _IMAGE_CACHE.get(key)
+    if image is None:
+        image = load_texture_image(path, settings, max_size_px=DEFAULT_MAX_TEXTURE_SIZE_PX)
+        _IMAGE_CACHE[key] = image
+        while len(_IMAGE_CACHE) > _IMAGE_CACHE_LIMIT:
+            _IMAGE_CACHE.popitem(last=False)
+    _IMAGE_CACHE.move_to_end(key)
+    return image
+
+
+def _texture_or_placeholder(document: Document, object_id: str, asset_id: str, problems: list[str]) -> TextureImage:
+    try:
+        image = asset_texture(document, asset_id)
+    except AssetError as error:
+        problems.append(f"object {object_id!r}: {error}")
+        return PLACEHOLDER_TEXTURE
+    problems.extend(f"object {object_id!r}: {w}" for w in image.warnings)
+    return image
+
+
+def with_texture(draw: MeshDraw, document: Document, obj: SceneObject, object_pose, time_s: float,
+                 problems: list[str]) -> MeshDraw:
+    """``draw`` with the object's ``data["texture"]`` bound (flipbook frame at ``time_s``, UV transform)
+    if it has one. A texture that cannot be used becomes the placeholder checker, its error in ``problems``.
+    """
+    if "texture" not in obj.data:
+        return draw
+    try:
+        settings = TextureSettings.from_mapping(obj.data["texture"], f"object {draw.object_id!r} texture")
+        flipbook = Flipbook.from_mapping(obj.data.get("flipbook"), f"object {draw.object_id!r} flipbook")
+    except ValueError as error:
+        problems.append(str(error))
+        return replace(draw, texture=TextureBinding(PLACEHOLDER_TEXTURE), lit=False)
+    image = _texture_or_placeholder(document, draw.object_id, settings.asset, problems)
+    value = object_pose.value
+    pairs = flipbook_frame_pairs(flipbook, image.grid.frame_count, [time_s], value("flipbook_frame")[0])
+    matrix = uv_matrices(value("uv_offset"), value("uv_scale"), value("uv_rotation")[0])
+    binding = TextureBinding(image, matrix, int(pairs.frame_a[0]), int(pairs.frame_b[0]), float(pairs.blend[0]),
+                             settings.wrap, settings.blend_mode)
+    return replace(draw, texture=binding, lit=draw.lit if settings.lit is None else settings.lit)
+
+
+@dataclass(frozen=True, slots=True)
+class _Group:
+    """Billboard objects that share an atlas and settings (one batch per frame); arrays have a row per object."""
+
+    settings: TextureSettings
+    mode: str
+    ids: tuple[str, ...]
+    index: dict                # object id -> row
+    base_sizes: np.ndarray     # (n, 2) data["billboard"]["size"]
+    rest: np.ndarray           # (n, _VALUE_WIDTH) rest values
+    fps: np.ndarray            # (n,)
+    start_s: np.ndarray        # (n,)
+    loop: np.ndarray           # (n,) LOOP_CODE
+    by_property: np.ndarray    # (n,) bool: timing "flipbook_frame"
+    blend_frames: np.ndarray   # (n,) bool
+    targets: tuple[str, ...]   # curve targets driving one of the values ...
+    target_rows: np.ndarray    # ... of this row
+    target_cols: np.ndarray    # ... and this column of ``rest``
+
+
+_VALUE_COLUMN = {prop: col for prop, col, _width in _VALUE_PROPS}
+
+
+class _Layout:
+    """Which billboards form which batch and where their animated values come from (per revision)."""
+
+    def __init__(self, document: Document) -> None:
+        self.problems: list[str] = []
+        members: dict[tuple, list[tuple[str, Flipbook, BillboardSettings, TextureSettings]]] = {}
+        for oid, obj in document.objects.items():
+            if obj.kind != "billboard" or not obj.visible:
+                continue
+            try:
+                texture = TextureSettings.from_mapping(obj.data.get("texture"), f"object {oid!r} texture")
+                flipbook = Flipbook.from_mapping(obj.data.get("flipbook"), f"object {oid!r} flipbook")
+                billboard = BillboardSettings.from_mapping(obj.data.get("billboard"), f"object {oid!r} billboard")
+            except ValueError as error:
+                self.problems.append(str(error))
+                continue
+            key = (texture.asset, billboard.mode, texture.blend_mode, texture.wrap, bool(texture.lit))
+            members.setdefault(key, []).append((oid, flipbook, billboard, texture))
+        targets_of = _targets_by_object(document)
+        self.groups = [self._group(document, rows, targets_of) for rows in members.values()]
+
+    @staticmethod
+    def _group(document: Document, rows: list, targets_of: dict) -> _Group:
+        ids = tuple(oid for oid, *_ in rows)
+        rest = np.empty((len(ids), _VALUE_WIDTH))
+        targets, target_rows, target_cols = [], [], []
+        for row, oid in enumerate(ids):
+            obj = document.objects[oid]
+            for prop, col, width in _VALUE_PROPS:
+                rest[row, col:col + width] = obj.value(prop)
+            for target, prop, component in targets_of.get(oid, ()):
+                targets.append(target)
+                target_rows.append(row)
+                target_cols.append(_VALUE_COLUMN[prop] + component)
+        flipbooks = [f for _o, f, _b, _t in rows]
+        return _Group(
+            settings=rows[0][3], mode=rows[0][2].mode, ids=ids, index={oid: i for i, oid in enumerate(ids)},
+            base_sizes=np.array([b.size for _o, _f, b, _t in rows]), rest=rest,
+            fps=np.array([f.fps for f in flipbooks]), start_s=np.array([f.start_time_s for f in flipbooks]),
+            loop=np.array([LOOP_CODE[f.loop] for f in flipbooks]),
+            by_property=np.array([f.timing == "flipbook_frame" for f in flipbooks]),
+            blend_frames=np.array([f.blend_frames for f in flipbooks]),
+            targets=tuple(targets), target_rows=np.array(target_rows, dtype=np.intp),
+            target_cols=np.array(target_cols, dtype=np.intp))
+
+
+def _targets_by_object(document: Document) -> dict[str, list[tuple[str, str, int]]]:
+    """(target, property, component index) of every curve driving a billboard's colour, flipbook or UV value."""
+    out: dict[str, list[tuple[str, str, int]]] = {}
+    for curve in document.curves.values():
+        try:
+            t = parse_target(curve.target)
+        except ValueError:
+            continue
+        obj = document.objects.get(t.object_id)
+        if obj is None or obj.kind != "billboard" or t.property not in _VALUE_COLUMN:
+            continue
+        try:
+            component = obj.component_index(t.property, t.component)
+        except ValueError:
+            continue  # reported by Document.problems(); never fatal while drawing
+        out.setdefault(t.object_id, []).append((curve.target, t.property, component))
+    return out
+
+
+def _layout_for(document: Document) -> _Layout:
+    entry = _LAYOUTS.get(document)
+    if entry is not None and entry[0] == document.revision:
+        return entry[1]
+    layout = _Layout(document)
+    _LAYOUTS[document] = (document.revision, layout)
+    return layout
+
+
+def billboard_batches(document: Document, pose, selection: Collection[str] = (),
+                      problems: list[str] | None = None) -> tuple[BillboardBatch, ...]:
+    """The billboard batches of ``document`` in ``pose`` (an ``evaluate`` result): one per atlas and settings.
+
+    Problems (bad settings, unreadable images, shrunk atlases) are appended to ``problems``.
+    """
+    layout = _layout_for(document)
+    if problems is not None:
+        problems.extend(layout.problems)
+    sink = [] if problems is None else problems
+    batches = []
+    objects: Mapping = pose.objects
+    channels: Mapping = pose.channels
+    for group in layout.groups:
+        image = _texture_or_placeholder(document, group.ids[0], group.settings.asset, sink)
+        worlds = np.array(list(map(_WORLD, map(objects.__getitem__, group.ids))))      # (n, 4, 4)
+        values = group.rest.copy()
+        if group.targets:
+            values[group.target_rows, group.target_cols] = np.fromiter(
+                map(channels.__getitem__, group.targets), dtype=np.float64, count=len(group.targets))
+        # World size: the settings' size times the object's world scale along its own x and y axes.
+        sizes = group.base_sizes * np.linalg.norm(worlds[:, :3, :2], axis=1)
+        position = np.where(group.by_property, values[:, 4], (pose.time_s - group.start_s) * group.fps)
+        pairs = frame_pairs(position, image.grid.frame_count, group.loop, group.blend_frames)
+        selected = np.zeros(len(group.ids), dtype=bool)
+        rows = [group.index[o] for o in selection if o in group.index]
+        selected[rows] = True
+        batches.append(BillboardBatch.from_arrays(
+            image, worlds[:, :3, 3], sizes, pairs.frame_a, pairs.frame_b, pairs.blend, values[:, 0:4],
+            uv_matrices(values[:, 5:7], values[:, 7:9], values[:, 9]), selected, group.ids,
+            mode=group.mode, blend_mode=group.settings.blend_mode, wrap=group.settings.wrap,
+            lit=bool(group.settings.lit)))
+    return tuple(batches)
+
+
+__all__ = ["asset_texture", "billboard_batches", "with_texture"]

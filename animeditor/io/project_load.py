@@ -197,6 +197,9 @@ class _Loader:
         from animeditor.core.follow_path import follow_path_problems
 
         self.problems += [Problem(*p) for p in doc.problems() + follow_path_problems(doc)]
+        from animeditor.core.morph_objects import morph_problems
+
+        self.problems += [Problem(*p) for p in morph_problems(doc)]
         view = dict(raw.get("view", {}))
         doc.view = view
         time_s = view.get("time_s")

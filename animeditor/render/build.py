@@ -23,6 +23,7 @@ from animeditor.core.primitives import make_primitive
 from animeditor.io.meshes import AssetError, load_mesh
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
+from animeditor.render.morph_build import MORPH_ERRORS, MORPH_KINDS, morph_mesh_draw
 
 # A mesh whose file is missing or broken is drawn as this, so the object stays visible and pickable.
 PLACEHOLDER_COLOR = (1.0, 0.0, 1.0, 1.0)
@@ -140,6 +141,8 @@ def build_frame(
     - ``"mesh"`` objects draw their mesh (``data["mesh"]``: a primitive spec or a mesh asset) at their
       evaluated world matrix in their evaluated ``color``; a mesh that cannot be loaded is drawn as a
       magenta unlit cube and its error is listed in ``RenderFrame.problems``;
+    - ``"morph_mesh"`` / ``"morph_sequence"`` objects draw their blend shapes / keyed states at the
+      evaluated ``morph_weight`` / ``morph_state`` (render.morph_build; blended on the GPU or the CPU);
     - ``"empty"`` objects draw small axes, ``"path"`` objects their spline, in world space;
     - objects in ``selection`` are highlighted; invisible objects are skipped;
     - ``motion_paths``: ids of objects whose trajectory over the document's frame range is drawn
@@ -173,6 +176,14 @@ def build_frame(
                 continue
             if mesh is not None:
                 meshes.append(MeshDraw(object_id, mesh, world, rgba, selected=is_selected))
+        elif obj.kind in MORPH_KINDS:
+            rgba = tuple(min(max(c, 0.0), 1.0) for c in object_pose.value("color").tolist())
+            try:
+                meshes.append(morph_mesh_draw(document, object_id, object_pose, world, rgba, is_selected))
+            except MORPH_ERRORS as error:
+                problems.append(f"object {object_id!r}: {error}")
+                meshes.append(MeshDraw(object_id, primitive_mesh({"primitive": "cube"}), world, PLACEHOLDER_COLOR,
+                                       lit=False, selected=is_selected))
         elif obj.kind == "empty":
             lines.append(_empty_lines(world, SELECTED_COLOR if is_selected else EMPTY_COLOR))
         elif obj.kind == "path":

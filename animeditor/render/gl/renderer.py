@@ -14,6 +14,7 @@ from OpenGL import GL
 
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame, axes_lines, grid_lines
 from animeditor.render.gl.buffers import MeshBuffers, PointBuffers, UploadStats
+from animeditor.render.gl.morph_renderer import MorphRenderer
 from animeditor.render.gl.programs import Program
 
 # A mesh not drawn for this many frames loses its GPU buffers; long enough that hiding and showing
@@ -45,6 +46,7 @@ class Renderer:
         self._overlays: list[PointBuffers] = []
         self._grid: tuple[tuple[float, float], LineDraw] | None = None
         self._axes: tuple[float, LineDraw] | None = None
+        self.morphs = MorphRenderer(stats=self.stats)  # blend shapes, keyed states; .path: GPU or CPU blend
 
     @property
     def is_initialized(self) -> bool:
@@ -68,6 +70,7 @@ class Renderer:
         """Delete every GL object this renderer made (the context must be current)."""
         for buffers in [*self._meshes.values(), *self._overlays]:
             buffers.release()
+        self.morphs.release()
         for program in self._programs.values():
             program.release()
         self._meshes, self._overlays, self._programs = {}, [], {}
@@ -122,6 +125,7 @@ class Renderer:
         GL.glDisable(GL.GL_BLEND)
         GL.glEnable(GL.GL_DEPTH_TEST)
         self._evict_unused()
+        self.morphs.end_frame()
 
     def _helper_lines(self, frame: RenderFrame) -> tuple[LineDraw, ...]:
         # Cached LineDraws keep their arrays' identity, so the grid uploads once, not every frame.
@@ -147,6 +151,10 @@ class Renderer:
         model_view = view @ np.stack([d.world_matrix for d in draws])         # (k, 4, 4), in float64
         normal_matrices = _normal_matrices(model_view[:, :3, :3])
         for draw, mv, nm in zip(draws, model_view, normal_matrices):
+            if draw.morph is not None:
+                self.morphs.draw(draw, mv, nm, projection, ortho)
+                program.use()
+                continue
             buffers = self._meshes.get(draw.cache_key)
             if buffers is None:
                 buffers = self._meshes[draw.cache_key] = MeshBuffers()

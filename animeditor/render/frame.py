@@ -15,6 +15,7 @@ import numpy as np
 from animeditor.core.mesh import Mesh
 from animeditor.render.camera import Camera
 from animeditor.render.morph_draw import StateMorph, TargetMorph
+from animeditor.render.texture_draw import BillboardBatch, TextureBinding
 
 GRID_COLOR = (0.38, 0.38, 0.38, 1.0)
 GRID_MAJOR_COLOR = (0.48, 0.48, 0.48, 1.0)
@@ -53,6 +54,8 @@ class MeshDraw:
 
     ``morph``: blend shapes or keyed states applied on the GPU (or the CPU) when drawn; ``mesh`` is
     then the undeformed shape, for bounds and picking (render.morph_draw).
+
+    ``texture``: an image seen through the mesh's uvs (flipbook frame, UV transform; render.texture_draw).
     """
 
     object_id: str
@@ -64,8 +67,12 @@ class MeshDraw:
     flat_shading: bool = False
     mesh_key: str | None = None
     morph: TargetMorph | StateMorph | None = None
+    texture: TextureBinding | None = None
 
     def __post_init__(self) -> None:
+        if self.texture is not None and not isinstance(self.texture, TextureBinding):
+            raise TypeError(f"MeshDraw {self.object_id!r}: texture must be a TextureBinding; "
+                            f"got {type(self.texture).__name__}")
         if self.morph is not None and not isinstance(self.morph, (TargetMorph, StateMorph)):
             raise TypeError(f"MeshDraw {self.object_id!r}: morph must be a TargetMorph or StateMorph; "
                             f"got {type(self.morph).__name__}")
@@ -138,6 +145,7 @@ class RenderFrame:
 
     The grid (``grid_size`` wide, lines every ``grid_step``) lies in the XZ plane through the origin.
     ``problems``: messages about what could not be drawn as asked (a missing mesh file), for the UI.
+    ``billboards``: camera-facing textured quads, one instanced batch per atlas (render.texture_draw).
     """
 
     camera: Camera
@@ -151,10 +159,12 @@ class RenderFrame:
     grid_step: float = 1.0
     axes_length: float = 1.5
     problems: tuple[str, ...] = ()
+    billboards: tuple[BillboardBatch, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "problems", tuple(self.problems))
-        for name, kind in (("meshes", MeshDraw), ("lines", LineDraw), ("points", PointDraw)):
+        for name, kind in (("meshes", MeshDraw), ("lines", LineDraw), ("points", PointDraw),
+                           ("billboards", BillboardBatch)):
             items = tuple(getattr(self, name))
             for item in items:
                 if not isinstance(item, kind):

@@ -24,6 +24,7 @@ from animeditor.io.meshes import AssetError, load_mesh
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 from animeditor.render.morph_build import MORPH_ERRORS, MORPH_KINDS, morph_mesh_draw
+from animeditor.render.texture_build import billboard_batches, with_texture
 
 # A mesh whose file is missing or broken is drawn as this, so the object stays visible and pickable.
 PLACEHOLDER_COLOR = (1.0, 0.0, 1.0, 1.0)
@@ -143,6 +144,8 @@ def build_frame(
       magenta unlit cube and its error is listed in ``RenderFrame.problems``;
     - ``"morph_mesh"`` / ``"morph_sequence"`` objects draw their blend shapes / keyed states at the
       evaluated ``morph_weight`` / ``morph_state`` (render.morph_build; blended on the GPU or the CPU);
+    - a mesh with ``data["texture"]`` shows its image (flipbook frame, UV animation; render.texture_build);
+    - ``"billboard"`` objects become camera-facing quads, one instanced batch per atlas;
     - ``"empty"`` objects draw small axes, ``"path"`` objects their spline, in world space;
     - objects in ``selection`` are highlighted; invisible objects are skipped;
     - ``motion_paths``: ids of objects whose trajectory over the document's frame range is drawn
@@ -175,7 +178,10 @@ def build_frame(
                                        lit=False, selected=is_selected))
                 continue
             if mesh is not None:
-                meshes.append(MeshDraw(object_id, mesh, world, rgba, selected=is_selected))
+                draw = MeshDraw(object_id, mesh, world, rgba, selected=is_selected)
+                if "texture" in obj.data:
+                    draw = with_texture(draw, document, obj, object_pose, pose.time_s, problems)
+                meshes.append(draw)
         elif obj.kind in MORPH_KINDS:
             rgba = tuple(min(max(c, 0.0), 1.0) for c in object_pose.value("color").tolist())
             try:
@@ -194,13 +200,14 @@ def build_frame(
                 continue
             if line is not None:
                 lines.append(line)
+    billboards = billboard_batches(document, pose, selected, problems)
     for object_id in motion_paths:
         if object_id in document.objects:
             line, ticks, keys = _motion_path_draws(document, object_id)
             lines.append(line)
             points += [ticks, keys]
     return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points),
-                       show_grid=show_grid, show_axes=show_axes, problems=tuple(problems))
+                       show_grid=show_grid, show_axes=show_axes, problems=tuple(problems), billboards=billboards)
 
 
 __all__ = ["build_frame", "file_mesh", "object_mesh", "primitive_mesh"]

@@ -4,7 +4,8 @@ The same object serves a Qt ``QOpenGLWidget`` (pass its ``defaultFramebufferObje
 0) and the headless EGL context. It never creates or makes a context current itself.
 
 Draw order: opaque meshes, ground grid and axes, depth-tested overlay lines, transparent meshes
-(back to front, no depth writes), depth-tested points, then ``on_top`` lines and points.
+(back to front, no depth writes), billboards (render.gl.texture_pass), depth-tested points, then
+``on_top`` lines and points.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame, 
 from animeditor.render.gl.buffers import MeshBuffers, PointBuffers, UploadStats
 from animeditor.render.gl.morph_renderer import MorphRenderer
 from animeditor.render.gl.programs import Program
+from animeditor.render.gl.texture_pass import TexturePass
 
 # A mesh not drawn for this many frames loses its GPU buffers; long enough that hiding and showing
 # an object does not re-upload it, short enough that deleted objects do not pile up.
@@ -47,6 +49,7 @@ class Renderer:
         self._grid: tuple[tuple[float, float], LineDraw] | None = None
         self._axes: tuple[float, LineDraw] | None = None
         self.morphs = MorphRenderer(stats=self.stats)  # blend shapes, keyed states; .path: GPU or CPU blend
+        self._texture_pass = TexturePass(self.stats)  # textured meshes and billboards
 
     @property
     def is_initialized(self) -> bool:
@@ -65,12 +68,14 @@ class Renderer:
         if (major, minor) < (3, 3):
             raise RuntimeError(f"the renderer needs OpenGL 3.3 or newer; the current context is {major}.{minor}")
         self._programs = {name: Program(name) for name in ("mesh", "line", "point")}
+        self._texture_pass.initialize()
 
     def release(self) -> None:
         """Delete every GL object this renderer made (the context must be current)."""
         for buffers in [*self._meshes.values(), *self._overlays]:
             buffers.release()
         self.morphs.release()
+        self._texture_pass.release()
         for program in self._programs.values():
             program.release()
         self._meshes, self._overlays, self._programs = {}, [], {}
@@ -102,8 +107,8 @@ class Renderer:
         view = camera.view_matrix()
         projection = camera.projection_matrix(width_px / height_px)
         view_projection = projection @ view
-        opaque = [d for d in frame.meshes if d.color[3] >= 1.0]
-        transparent = [d for d in frame.meshes if d.color[3] < 1.0]
+        opaque = [d for d in frame.meshes if d.color[3] >= 1.0 and not (d.texture and d.texture.translucent)]
+        transparent = [d for d in frame.meshes if d.color[3] < 1.0 or (d.texture and d.texture.translucent)]
         self._draw_meshes(opaque, view, projection, camera.ortho)
 
         GL.glEnable(GL.GL_BLEND)
@@ -115,6 +120,7 @@ class Renderer:
             GL.glDepthMask(GL.GL_FALSE)
             self._draw_meshes(transparent, view, projection, camera.ortho)
             GL.glDepthMask(GL.GL_TRUE)
+        self._texture_pass.draw_billboards(frame.billboards, view, projection, camera)
         slot = self._draw_points([p for p in frame.points if not p.on_top], view_projection, slot)
         GL.glDisable(GL.GL_DEPTH_TEST)
         slot = self._draw_lines([d for d in frame.lines if d.on_top], view_projection, width_px, height_px, slot)
@@ -126,6 +132,7 @@ class Renderer:
         GL.glEnable(GL.GL_DEPTH_TEST)
         self._evict_unused()
         self.morphs.end_frame()
+        self._texture_pass.end_frame()
 
     def _helper_lines(self, frame: RenderFrame) -> tuple[LineDraw, ...]:
         # Cached LineDraws keep their arrays' identity, so the grid uploads once, not every frame.
@@ -160,6 +167,10 @@ class Renderer:
                 buffers = self._meshes[draw.cache_key] = MeshBuffers()
             buffers.update(draw.mesh, self.stats)
             buffers.unused_frames = -1
+            if draw.texture is not None:
+                self._texture_pass.draw_mesh(draw, buffers, mv, nm, projection, ortho)
+                program.use()
+                continue
             program.set_mat4("u_model_view", mv)
             program.set_mat3("u_normal_matrix", nm)
             program.set_vec4("u_color", draw.color)

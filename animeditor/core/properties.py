@@ -72,3 +72,12 @@ register_property(PropertySpec("morph_weight", 0, (), kinds=("morph_mesh",),
 register_property(PropertySpec("morph_state", 1, (0.0,), ("State",), kinds=("morph_sequence",),
                                description="fractional index into a morph sequence's states: 1.25 is a quarter "
                                            "of the way from state 1 to state 2 (see core.morph_sequence)"))
+register_property(PropertySpec("flipbook_frame", 1, (0.0,), ("Frame",), kinds=("mesh", "billboard"),
+                               description="flipbook position in frames, used when data['flipbook'] has timing "
+                                           "'flipbook_frame' (key it with constant interpolation; see core.flipbook)"))
+register_property(PropertySpec("uv_offset", 2, (0.0, 0.0), ("U", "V"), kinds=("mesh", "billboard"),
+                               description="texture-coordinate offset, in image widths/heights (see core.uv_transform)"))
+register_property(PropertySpec("uv_scale", 2, (1.0, 1.0), ("U", "V"), kinds=("mesh", "billboard"),
+                               description="texture-coordinate scale about the image centre (2 = the image twice)"))
+register_property(PropertySpec("uv_rotation", 1, (0.0,), ("Angle",), kinds=("mesh", "billboard"),
+                               description="texture-coordinate rotation about the image centre, radians"))

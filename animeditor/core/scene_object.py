@@ -8,7 +8,7 @@ from typing import Any, Mapping
 
 from animeditor.core.properties import ROTATION_MODES, all_properties, property_spec
 
-OBJECT_KINDS: tuple[str, ...] = ("empty", "mesh", "camera", "path", "morph_mesh", "morph_sequence")
+OBJECT_KINDS: tuple[str, ...] = ("empty", "mesh", "camera", "path", "morph_mesh", "morph_sequence", "billboard")
 
 
 def _freeze(mapping: Mapping) -> Mapping:

@@ -39,6 +39,15 @@ def _choice(owner: str, name: str, value: Any, choices: tuple[str, ...]) -> str:
     return value
 
 
+def _own_message(exc: ValueError) -> str:
+    """The message of a value's own check without its generic owner ("atlas grid: ..."), for a caller
+    that names the owner better ("asset 'fire': ...")."""
+    text = str(exc)
+    for prefix in ("atlas grid: ", "image settings: ", "texture: "):
+        text = text.removeprefix(prefix)
+    return text
+
+
 def _unknown(owner: str, given: Mapping, known: tuple[str, ...]) -> None:
     extra = [k for k in given if k not in known]
     if extra:
@@ -100,7 +109,7 @@ class ImageSettings:
             grid = AtlasGrid(settings.get("rows", 1), settings.get("cols", 1), settings.get("frame_count"))
             return cls(grid, settings.get("filter", "linear"), settings.get("premultiplied", False))
         except ValueError as exc:
-            raise ValueError(f"{owner}: {exc}") from None
+            raise ValueError(f"{owner}: {_own_message(exc)}") from None
 
     def to_mapping(self) -> dict[str, Any]:
         """The ``Asset.settings`` that give these settings back (fixed key order, for stable files)."""
@@ -190,7 +199,7 @@ class TextureSettings:
             return cls(data.get("asset"), data.get("wrap", "repeat"), data.get("blend_mode", "alpha"),
                        data.get("lit"))
         except ValueError as exc:
-            raise ValueError(f"{owner}: {exc}") from None
+            raise ValueError(f"{owner}: {_own_message(exc)}") from None
 
     def to_mapping(self) -> dict[str, Any]:
         out: dict[str, Any] = {"asset": self.asset, "wrap": self.wrap, "blend_mode": self.blend_mode}

@@ -49,7 +49,7 @@ class Renderer:
         self._grid: tuple[tuple[float, float], LineDraw] | None = None
         self._axes: tuple[float, LineDraw] | None = None
         self.morphs = MorphRenderer(stats=self.stats)  # blend shapes, keyed states; .path: GPU or CPU blend
-        self._texture_pass = TexturePass(self.stats)  # textured meshes and billboards
+        self.texture_pass = TexturePass(self.stats)  # textured meshes, billboards; .draw_calls, .textures
 
     @property
     def is_initialized(self) -> bool:
@@ -68,14 +68,14 @@ class Renderer:
         if (major, minor) < (3, 3):
             raise RuntimeError(f"the renderer needs OpenGL 3.3 or newer; the current context is {major}.{minor}")
         self._programs = {name: Program(name) for name in ("mesh", "line", "point")}
-        self._texture_pass.initialize()
+        self.texture_pass.initialize()
 
     def release(self) -> None:
         """Delete every GL object this renderer made (the context must be current)."""
         for buffers in [*self._meshes.values(), *self._overlays]:
             buffers.release()
         self.morphs.release()
-        self._texture_pass.release()
+        self.texture_pass.release()
         for program in self._programs.values():
             program.release()
         self._meshes, self._overlays, self._programs = {}, [], {}
@@ -120,7 +120,7 @@ class Renderer:
             GL.glDepthMask(GL.GL_FALSE)
             self._draw_meshes(transparent, view, projection, camera.ortho)
             GL.glDepthMask(GL.GL_TRUE)
-        self._texture_pass.draw_billboards(frame.billboards, view, projection, camera)
+        self.texture_pass.draw_billboards(frame.billboards, view, projection, camera)
         slot = self._draw_points([p for p in frame.points if not p.on_top], view_projection, slot)
         GL.glDisable(GL.GL_DEPTH_TEST)
         slot = self._draw_lines([d for d in frame.lines if d.on_top], view_projection, width_px, height_px, slot)
@@ -132,7 +132,7 @@ class Renderer:
         GL.glEnable(GL.GL_DEPTH_TEST)
         self._evict_unused()
         self.morphs.end_frame()
-        self._texture_pass.end_frame()
+        self.texture_pass.end_frame()
 
     def _helper_lines(self, frame: RenderFrame) -> tuple[LineDraw, ...]:
         # Cached LineDraws keep their arrays' identity, so the grid uploads once, not every frame.
@@ -168,7 +168,7 @@ class Renderer:
             buffers.update(draw.mesh, self.stats)
             buffers.unused_frames = -1
             if draw.texture is not None:
-                self._texture_pass.draw_mesh(draw, buffers, mv, nm, projection, ortho)
+                self.texture_pass.draw_mesh(draw, buffers, mv, nm, projection, ortho)
                 program.use()
                 continue
             program.set_mat4("u_model_view", mv)

@@ -136,6 +136,8 @@ def build_frame(
     show_axes: bool = True,
     motion_paths: Iterable[str] = (),
     pose: Pose | None = None,
+    gimbal_for: str | None = None,
+    gimbal_order: str | None = None,
 ) -> RenderFrame:
     """What the viewport shows of ``document`` at ``time_s``.
 
@@ -149,7 +151,9 @@ def build_frame(
     - ``"empty"`` objects draw small axes, ``"path"`` objects their spline, in world space;
     - objects in ``selection`` are highlighted; invisible objects are skipped;
     - ``motion_paths``: ids of objects whose trajectory over the document's frame range is drawn
-      (a line, a dot per frame and a larger dot per key).
+      (a line, a dot per frame and a larger dot per key);
+    - ``gimbal_for``: an object whose Euler gimbal rig is drawn around it (render.gimbal_rig), in
+      ``gimbal_order`` (None: the object's own rotation mode; a quaternion-mode object then has none).
 
     ``pose``: a ``evaluate(document, time_s)`` result the caller already has, to avoid evaluating twice.
     """
@@ -206,6 +210,14 @@ def build_frame(
             line, ticks, keys = _motion_path_draws(document, object_id)
             lines.append(line)
             points += [ticks, keys]
+    if gimbal_for is not None:
+        from animeditor.render.gimbal_rig import object_rig, rig_draws
+
+        rig = object_rig(document, pose, gimbal_for, gimbal_order, meshes)
+        if rig is not None:
+            rig_lines, rig_points = rig_draws(rig)
+            lines += rig_lines
+            points += rig_points
     return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points),
                        show_grid=show_grid, show_axes=show_axes, problems=tuple(problems), billboards=billboards)
 

@@ -66,16 +66,42 @@ def horner(c: np.ndarray, s: np.ndarray) -> np.ndarray:
     return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]
 
 
-def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
+def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_iter: int = 100) -> np.ndarray:
     """Parameters s in [0, 1] with x(s) = t, for (4, m) x-coefficients of monotone cubics.
 
     Needs x(0) <= t <= x(1). Converges to |error| < ~1e-12 wherever x' does not vanish at the root.
+    Where it vanishes at s = 1 (a zero-length handle on the segment's end key), s is a square or cube
+    root of x(1) - t; given the exact end times ``x_end`` (m,), such roots are solved again in the
+    reflected variable r = 1 - s, whose constant term x_end - t is exact, so they keep full precision
+    (at s = 0 the power basis is already exact: its constant is x(0)). Only a stationary point inside
+    the segment (both handles clipped to the full length) stays limited by float64: there t itself
+    fixes s to about (2^-52 / 4)^(1/3).
     """
-    c0 = cx[0] - t
-    c1, c2, c3 = cx[1], cx[2], cx[3]
-    width = c1 + c2 + c3  # x(1) - x(0)
+    width = cx[1] + cx[2] + cx[3]  # x(1) - x(0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.clip(np.where(width > 0, -c0 / width, 0.5), 0.0, 1.0)
+        guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
+    s = _monotone_root(cx[0] - t, cx[1], cx[2], cx[3], guess, max_iter)
+    if x_end is not None:
+        end_slope = cx[1] + 2.0 * cx[2] + 3.0 * cx[3]
+        flat_end = np.flatnonzero((s > 0.5) & ~(end_slope > 1e-2 * width))
+        if flat_end.size:
+            # t - x(1 - r) as a cubic in r, increasing from t - x_end <= 0 at r = 0.
+            c = cx[:, flat_end]
+            e0 = t[flat_end] - x_end[flat_end]
+            r = _monotone_root(e0, c[1] + 2.0 * c[2] + 3.0 * c[3], -(c[2] + 3.0 * c[3]), c[3],
+                               1.0 - s[flat_end], max_iter)
+            s[flat_end] = 1.0 - r
+        s[t >= x_end] = 1.0
+    # Exactly at the segment's start s is exact.
+    s[cx[0] >= t] = 0.0
+    s[np.isnan(t)] = np.nan
+    return s
+
+
+def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
+    """Root in [0, 1] of the non-decreasing cubic c0 + c1 s + c2 s^2 + c3 s^3 (c0 <= 0 <= its value
+    at 1): Newton steps kept inside a shrinking bracket, bisection when a step would leave it."""
+    s = s.copy()
     lo = np.zeros_like(s)
     hi = np.ones_like(s)
     todo = np.arange(s.shape[0])
@@ -97,10 +123,6 @@ def solve_s(cx: np.ndarray, t: np.ndarray, max_iter: int = 100) -> np.ndarray:
             todo = todo[~done]
             if todo.size == 0:
                 break
-    # Exactly at the segment's ends (where x' may vanish and s be ill-conditioned) s is exact.
-    s[c0 >= 0.0] = 0.0
-    s[c0 + width <= 0.0] = 1.0
-    s[np.isnan(t)] = np.nan
     return s
 
 
@@ -155,6 +177,7 @@ class BezierTable:
         self.hard = np.append(hard[seg], False)
         self.any_hard = bool(self.hard.any())
         self.cx, self.cy = cx, cy
+        self.x_end = times[1:]
 
     @staticmethod
     def _build(times, cx, cy, k) -> dict:
@@ -235,7 +258,8 @@ class BezierTable:
                 sel = np.flatnonzero(np.take(self.hard, j, mode="clip"))
                 if sel.size:
                     seg = np.take(self.seg, j[sel], mode="clip")
-                    y[sel] = horner(self.cy[:, seg], solve_s(self.cx[:, seg], tb[sel]))
+                    s_sel = solve_s(self.cx[:, seg], tb[sel], self.x_end[seg])
+                    y[sel] = horner(self.cy[:, seg], s_sel)
         return out
 
 

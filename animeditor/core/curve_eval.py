@@ -196,7 +196,7 @@ def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray) -> np.ndarray:
             out[sel] = change * time / duration + v0[sel]
         elif kind == V.BEZIER:
             cx, cy = segment_polynomials(times, values, columns.handle_left, columns.handle_right, seg=i)
-            out[sel] = horner(cy, solve_s(cx, np.clip(tau[sel], times[i], times[i + 1])))
+            out[sel] = horner(cy, solve_s(cx, np.clip(tau[sel], times[i], times[i + 1]), times[i + 1]))
         else:
             out[sel] = _ease_segments(columns, kind, i, time / duration, v0[sel], change, duration)
     hit = tau == t0

@@ -97,6 +97,18 @@ def test_solve_s_inverts_x_to_better_than_1e_9():
     assert np.abs(horner(cx, s) - t).max() <= 1e-12 * np.abs(t).max()
 
 
+def test_solve_s_keeps_precision_at_an_end_where_x_prime_vanishes():
+    # Right handle clipped to the full length, next key's left handle of zero length:
+    # x(s) = x3 - L (1 - s)^3, so 1 - s is a cube root of x3 - t (exact in floating point here).
+    for x0, length in ((0.0, 0.21875), (3.5, 1.75)):
+        cx = np.array([[x0], [3 * length], [-3 * length], [length]]).repeat(5, axis=1)
+        x3 = x0 + length
+        t = x3 - length * np.array([1e-2, 1e-3, 1e-4, 1e-5, 3e-6]) ** 3
+        r_exact = np.cbrt((x3 - t) / length)
+        s = solve_s(cx, t, np.full(5, x3))
+        np.testing.assert_allclose(1.0 - s, r_exact, rtol=1e-9, atol=1e-15)
+
+
 def test_tabulated_path_agrees_with_the_solver_including_degenerate_segments():
     rng = np.random.default_rng(2)
     times = np.cumsum(rng.uniform(0.1, 1.0, 30))
@@ -113,7 +125,7 @@ def test_tabulated_path_agrees_with_the_solver_including_degenerate_segments():
     assert table.hard.any()  # the degenerate segments go to the solver
     t = np.sort(rng.uniform(times[0], times[-1], 200_000))
     seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, 28)
-    s = solve_s(cx[:, seg], t)
+    s = solve_s(cx[:, seg], t, times[seg + 1])
     exact = horner(cy[:, seg], s)
     # As good as y(s) with s to 1e-9: bounded by 1e-9 times a bound of |dy/ds| on the segment.
     slope_bound = (np.abs(cy[1]) + 2 * np.abs(cy[2]) + 3 * np.abs(cy[3]))[seg]

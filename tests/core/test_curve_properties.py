@@ -89,9 +89,8 @@ def test_corrected_segments_are_functions_of_time(c):
     # Solving dense sorted times gives non-decreasing parameters within every segment.
     for i in range(len(c) - 1):
         t = np.linspace(c.times[i], c.times[i + 1], 301)
-        s_i = solve_s(np.repeat(cx[:, i:i + 1], t.size, axis=1), t)
-        # (s is ill-conditioned where x' vanishes at an end: a root's worth of slack there.)
-        assert s_i[0] == 0.0 and s_i[-1] >= 1.0 - 1e-6
+        s_i = solve_s(np.repeat(cx[:, i:i + 1], t.size, axis=1), t, np.full(t.size, c.times[i + 1]))
+        assert s_i[0] == 0.0 and s_i[-1] == 1.0
         assert (np.diff(s_i) >= -1e-9).all()
 
 

@@ -5,9 +5,9 @@ key i+1's left handle, key i+1). ``BKE_fcurve_correct_bezpart`` first shortens a
 the other key (keeping its direction), which makes x(s) monotone on [0, 1] (each handle's x-size is
 at most the segment's duration, so the Bernstein coefficients of x' satisfy b1 >= -sqrt(b0 b2)).
 
-Two vectorised solvers give s:
+Two vectorised evaluators:
 
-* :func:`solve_s`, a bracketed Newton iteration with a bisection safeguard, for any samples;
+* :func:`solve_s`, a bracketed Newton iteration with a bisection safeguard giving s, then y(s);
 * :class:`BezierTable`, for many samples: a quintic Hermite table of y(x) built from exact node
   values and derivatives, checked to be as accurate as y(s) with s good to 1e-10. ``np.interp``
   on the node times finds the interval and the local coordinate in one pass, and evaluation is one

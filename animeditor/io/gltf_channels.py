@@ -95,7 +95,9 @@ def _errors(truth: np.ndarray, model: np.ndarray, rotation: bool) -> np.ndarray:
 
 
 def _same(a: np.ndarray, b: np.ndarray, rotation: bool, scale: float) -> np.ndarray:
-    if rotation:
+    if rotation:  # raw quaternion components (CUBICSPLINE keys) need not be unit
+        a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+        b = b / np.linalg.norm(b, axis=-1, keepdims=True)
         return np.abs(np.sum(a * b, axis=-1)) >= 1.0 - 1e-15
     return np.all(np.abs(a - b) <= EXACT_RTOL * scale, axis=-1)
 

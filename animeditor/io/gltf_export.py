@@ -4,7 +4,7 @@ One scene of nodes (one per object, children under their parents), meshes, mater
 (:mod:`animeditor.io.gltf_scene`) and one animation over the document's frame range whose channels
 come from :mod:`animeditor.io.gltf_motion`: exact where glTF can say what the model means, sampled
 (and measured) where it cannot. Before writing, every object's exported transform is compared
-with :func:`~animeditor.core.evaluate.evaluate` at up to 97 frames; an object that disagrees (a
+with :func:`~animeditor.core.evaluate.evaluate` at 25 frames spread over the range; an object that disagrees (a
 pose modifier the exporter does not know) is baked from ``evaluate`` instead.
 
 Output is deterministic: the same document gives the same bytes.

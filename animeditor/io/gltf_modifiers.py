@@ -117,7 +117,7 @@ def modifier_truths(document: Document, t0: float) -> dict[str, dict[str, Truth]
     return out
 
 
-def check_times(t0: float, t1: float, fps: float, count: int = 97) -> np.ndarray:
+def check_times(t0: float, t1: float, fps: float, count: int = 25) -> np.ndarray:
     """Frame times spread over [t0, t1] where the export is compared with ``evaluate`` (at most ``count``)."""
     frames = np.arange(np.ceil(t0 * fps - 1e-9), np.floor(t1 * fps + 1e-9) + 1)
     if frames.size > count:

@@ -1,0 +1,76 @@
+"""three.js plays every exported example as the editor does.
+
+three.js's GLTFLoader parses the .glb in node (no WebGL) and an AnimationMixer plays its clip; the
+local transforms and world matrices it computes for every node at 64 times spread over the clip
+(between frames, where sampled channels are interpolated) must match ``animeditor sample
+--objects`` of the source project to 1e-4. glTF has no Euler angles, so rotations are compared as
+quaternions up to sign.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from animeditor.io.project_load import load_project
+from tests.interop.conftest import HERE, PROJECTS, node_or_skip
+
+TOL = 1e-4
+SAMPLES = 64
+
+
+def _times(project) -> np.ndarray:
+    t0, t1 = load_project(project).time_range_s()
+    return t0 + (t1 - t0) * (np.arange(SAMPLES) + 0.4321) / SAMPLES
+
+
+def _sample(project, times) -> dict:
+    text = ",".join(repr(float(t)) for t in times)
+    result = subprocess.run([sys.executable, "-m", "animeditor", "sample", str(project), "--times", text, "--objects"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def _three(node: str, glb, times) -> dict:
+    text = ",".join(repr(float(t)) for t in times)
+    result = subprocess.run([node, str(HERE / "three_sample.mjs"), str(glb), text], capture_output=True, text=True,
+                            timeout=300, cwd=HERE)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+@pytest.mark.parametrize("name", [p.stem for p in PROJECTS])
+def test_threejs_plays_the_export_like_the_editor(name, exported):
+    node = node_or_skip()
+    project, glb = exported[name]
+    times = _times(project)
+    ours = _sample(project, times)["objects"]
+    three = _three(node, glb, times)
+    assert three["clips"], "the export has no animation clip"
+    assert set(three["objects"]) == set(ours)
+    for oid, want in ours.items():
+        got = three["objects"][oid]
+        np.testing.assert_allclose(got["position"], want["location"], atol=TOL, err_msg=f"{oid} location")
+        np.testing.assert_allclose(got["scale"], want["scale"], atol=TOL, err_msg=f"{oid} scale")
+        q_three = np.array(got["quaternion"])[:, [3, 0, 1, 2]]          # (x, y, z, w) -> (w, x, y, z)
+        q_ours = np.array(want["rotation_quaternion"])
+        sign = np.where(np.sum(q_three * q_ours, axis=1) < 0.0, -1.0, 1.0)[:, None]
+        np.testing.assert_allclose(q_three * sign, q_ours, atol=TOL, err_msg=f"{oid} rotation")
+        world_three = np.array(got["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)   # column-major
+        np.testing.assert_allclose(world_three, np.array(want["world_matrix"]), atol=TOL, err_msg=f"{oid} world")
+
+
+def test_the_comparison_can_fail(exported):
+    """Sampling the editor at shifted times must not match three.js: the oracle sees motion."""
+    node = node_or_skip()
+    project, glb = exported["showcase"] if "showcase" in exported else next(iter(exported.values()))
+    times = _times(project)
+    ours = _sample(project, times + 0.05)["objects"]
+    three = _three(node, glb, times)["objects"]
+    worst = max(float(np.max(np.abs(np.array(three[o]["position"]) - np.array(ours[o]["location"])))) for o in ours)
+    assert worst > 1e-2

@@ -90,10 +90,15 @@ def run_editor(project_path: str | None) -> int:
     app.setApplicationDisplayName("animeditor")
     apply_dark_theme(app)
 
+    from animeditor.gui.file_actions import LoadProblemsDialog, load_or_report
     from animeditor.gui.main_window import MainWindow
 
-    window = MainWindow()
-    if project_path and not window.recovered:
-        window.file_actions.open(project_path)
+    # Load before building the window, so the views are built once, on the project.
+    document = None
+    if project_path:
+        document = load_or_report(project_path, lambda path, problems: LoadProblemsDialog(path, problems).exec())
+    window = MainWindow(document)
+    if document is not None and not window.recovered:
+        window.file_actions.remember(project_path)
     window.show()
     return app.exec()

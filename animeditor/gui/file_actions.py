@@ -11,7 +11,7 @@ Every question to the user goes through one small method (``ask_unsaved``, ``ask
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 from PySide6.QtCore import QObject, QSettings, Signal
 from PySide6.QtGui import QImageReader
@@ -38,6 +38,18 @@ def new_document() -> Document:
     doc = Document(fps=24.0, frame_start=0, frame_end=96)
     doc.objects["cube"] = SceneObject(name="Cube", kind="mesh", data={"mesh": {"primitive": "cube"}})
     return doc
+
+
+def load_or_report(path: str, report: Callable[[str, list], None]) -> Document | None:
+    """The project at ``path``, or None after ``report(path, problems)`` (each with its JSON path)."""
+    from animeditor.io.project_error import ProjectError
+    from animeditor.io.project_load import load_project
+
+    try:
+        return load_project(path)
+    except ProjectError as exc:
+        report(str(path), exc.problems)
+        return None
 
 
 class LoadProblemsDialog(QDialog):
@@ -158,14 +170,11 @@ class FileActions(QObject):
 
     def load(self, path: str) -> Document | None:
         """The project at ``path``, or None after showing every problem it has."""
-        from animeditor.io.project_error import ProjectError
-        from animeditor.io.project_load import load_project
+        return load_or_report(path, self.show_load_problems)
 
-        try:
-            return load_project(path)
-        except ProjectError as exc:
-            self.show_load_problems(str(path), exc.problems)
-            return None
+    def remember(self, path: str) -> None:
+        """Put an opened project on the Open Recent list."""
+        self._add_recent(path)
 
     def save(self) -> bool:
         doc = self.window.document

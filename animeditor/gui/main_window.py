@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt, QTimer
-from PySide6.QtGui import QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QUndoStack
+from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent, QUndoStack
 from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QMessageBox, QWidget
 
 from animeditor.core.document import Document
@@ -62,6 +62,8 @@ class MainWindow(QMainWindow):
         self.setAcceptDrops(True)
         self.resize(1400, 900)
         self._layout_pending = not self._restore_layout()
+        if document is not None:
+            self.viewport.frame_all()
         self.update_title()
         self._update_time_status()
         self._update_selection_status()
@@ -70,7 +72,6 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ building
     def _build_views(self) -> None:
-        from animeditor.gui.curve_editor import CurveEditor
         from animeditor.gui.dope_sheet import DopeSheet
         from animeditor.gui.viewport import Viewport
 
@@ -81,7 +82,9 @@ class MainWindow(QMainWindow):
         self.outliner.import_mesh_requested.connect(self.file_actions.import_mesh)
         self.properties = PropertiesPanel(doc, stack, sel)
         self.dope_sheet = DopeSheet(doc, stack, sel)
-        self.curve_editor = CurveEditor(doc, stack, sel)
+        # Built when its tab is first shown: it starts hidden behind the dope sheet, and a hidden
+        # editor would only cost start-up time and redraw work.
+        self._curve_editor = None
         self.undo_history = UndoHistory(stack)
         placeholder = QLabel("The rotation inspector will live here.")
         placeholder.setAlignment(Qt.AlignmentFlag.AlignCenter)
@@ -103,13 +106,28 @@ class MainWindow(QMainWindow):
         self.properties_dock = self._dock("Properties", "properties_dock", self.properties)
         self.rotation_dock = self._dock("Rotation Inspector", "rotation_inspector_dock", self.rotation_placeholder)
         self.dope_sheet_dock = self._dock("Dope Sheet", "dope_sheet_dock", self.dope_sheet)
-        self.curve_editor_dock = self._dock("Curve Editor", "curve_editor_dock", self.curve_editor)
+        self.curve_editor_dock = self._dock("Curve Editor", "curve_editor_dock", QWidget())
+        self.curve_editor_dock.visibilityChanged.connect(self._on_curve_editor_visibility_changed)
         self.undo_dock = self._dock("Undo History", "undo_history_dock", self.undo_history)
         self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
         self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks | QMainWindow.DockOption.AllowTabbedDocks
                             | QMainWindow.DockOption.AllowNestedDocks)
         self._place_docks()
+
+    @property
+    def curve_editor(self):
+        """The curve editor (built on first use)."""
+        if self._curve_editor is None:
+            from animeditor.gui.curve_editor import CurveEditor
+
+            self._curve_editor = CurveEditor(self.document, self.undo_stack, self.selection)
+            self.curve_editor_dock.setWidget(self._curve_editor)
+        return self._curve_editor
+
+    def _on_curve_editor_visibility_changed(self, visible: bool) -> None:
+        if visible and self._curve_editor is None and not self.curve_editor_dock.visibleRegion().isEmpty():
+            self.curve_editor  # noqa: B018 - builds it
 
     def docks(self) -> list[QDockWidget]:
         return [self.outliner_dock, self.properties_dock, self.rotation_dock, self.dope_sheet_dock,
@@ -160,9 +178,6 @@ class MainWindow(QMainWindow):
             self._layout_pending = False
             QTimer.singleShot(0, self._size_docks)
 
-    def extra_actions(self) -> list[QAction]:
-        return []
-
     # ------------------------------------------------------------------ status bar
     def _build_status_bar(self) -> None:
         bar = self.statusBar()
@@ -200,7 +215,8 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ the document
     def _views(self) -> list:
-        return [self.viewport, self.outliner, self.properties, self.dope_sheet, self.curve_editor]
+        views = [self.viewport, self.outliner, self.properties, self.dope_sheet]
+        return views if self._curve_editor is None else views + [self._curve_editor]
 
     def _connect_document(self, document: Document) -> None:
         self._links.link(document, [("time_changed", self._update_time_status),
@@ -249,7 +265,7 @@ class MainWindow(QMainWindow):
         while widget is not None:
             if widget in (self.outliner, self.viewport):
                 return "objects"
-            if widget in (self.dope_sheet, self.curve_editor):
+            if widget is self.dope_sheet or (widget is self._curve_editor and widget is not None):
                 return "keys"
             widget = widget.parentWidget()
         return None

@@ -17,7 +17,7 @@ from animeditor.core import vocabulary as V
 from animeditor.gui import key_actions
 from animeditor.gui.commands import push_patch
 from animeditor.gui.preferences import PreferencesDialog
-from animeditor.gui.shortcuts_help import ShortcutsDialog, extra_rows, shortcut_rows
+from animeditor.gui.shortcuts_help import ShortcutsDialog, shortcut_rows
 
 if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
@@ -283,7 +283,7 @@ class EditorActions:
 
     def shortcut_rows(self) -> list[tuple[str, str, str]]:
         """Every shortcut of the window, read from its actions."""
-        return shortcut_rows(self.w.menuBar()) + extra_rows(self.w.extra_actions())
+        return shortcut_rows(self.w.menuBar())
 
     def show_shortcuts(self) -> None:
         ShortcutsDialog(self.shortcut_rows(), self.w).exec()

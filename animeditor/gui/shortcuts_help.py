@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QMenu, QMenuBar, QTreeWidget,
                                QTreeWidgetItem, QVBoxLayout, QWidget)
 
@@ -28,16 +28,6 @@ def shortcut_rows(menu_bar: QMenuBar) -> list[tuple[str, str, str]]:
         if action.menu() is not None:
             walk(action.menu(), action.text().replace("&", ""))
     return rows
-
-
-def extra_rows(actions: list[QAction]) -> list[tuple[str, str, str]]:
-    """Rows for window-level actions that live in no menu (e.g. the alternative redo key)."""
-    out = []
-    for action in actions:
-        keys = [s.toString(QKeySequence.SequenceFormat.NativeText) for s in action.shortcuts()]
-        if keys:
-            out.append(("(window)", action.text().replace("&", ""), ", ".join(keys)))
-    return out
 
 
 class ShortcutsDialog(QDialog):

@@ -9,6 +9,7 @@ clicking empty space clears the selection. Escape during a drag puts the camera 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -65,6 +66,7 @@ class Viewport(QOpenGLWidget):
         self.paint_count = 0
         self.gl_error: str | None = None
         self._last_frame = None
+        self._last_key: tuple | None = None
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
@@ -101,14 +103,23 @@ class Viewport(QOpenGLWidget):
 
     # ------------------------------------------------------------------ drawing
     def build(self):
-        """The RenderFrame for the current time, camera and selection."""
+        """The RenderFrame for the current time, camera and selection.
+
+        ``build_frame`` uses the camera only to hand it on, so while the scene is unchanged (an
+        orbit, a zoom, framing then painting) the last frame is reused with the new camera.
+        """
         from animeditor.render.build import build_frame
 
         active = self.selection.active_object
         paths = (active,) if self.show_motion_path and active in self.document.objects else ()
-        frame = build_frame(self.document, self.document.time_s, self.camera,
-                            selection=tuple(self.selection.objects), motion_paths=paths)
-        self._last_frame = frame
+        doc = self.document
+        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths)
+        if self._last_frame is not None and self._last_key == key:
+            if self._last_frame.camera != self.camera:
+                self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
+            return self._last_frame
+        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths)
+        self._last_frame, self._last_key = frame, key
         return frame
 
     def initializeGL(self) -> None:  # noqa: N802 - Qt override

@@ -41,13 +41,12 @@ def out_dir(tmp_path):
 
 def test_main_window_screenshot(make_window, qapp, qtbot, out_dir):
     apply_dark_theme(qapp)
-    window = make_window(show=False)
+    doc = load_project(SHOWCASE)  # as run_editor does: load, then build the window on it
+    window = make_window(doc, show=False)
     window.resize(1400, 900)
     window.show()
     window.activateWindow()
     qtbot.waitUntil(window.isActiveWindow, timeout=5000)
-    assert window.file_actions.open(str(SHOWCASE))
-    doc = window.document
     active = max(doc.objects, key=lambda oid: len(doc.curves_of(oid)))  # the most animated object
     window.selection.select_objects([active])
     window.actions_.motion_path.setChecked(True)
@@ -71,4 +70,3 @@ def test_main_window_screenshot(make_window, qapp, qtbot, out_dir):
     assert area.std() > 8.0                                    # a scene, not a blank clear colour
     colours = np.unique((area // 16).reshape(-1, 3), axis=0)
     assert len(colours) > 20
-    assert len(load_project(SHOWCASE).objects) == len(doc.objects)

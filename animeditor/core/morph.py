@@ -158,11 +158,22 @@ def blend_positions(targets: MorphTargets, weights, out: np.ndarray | None = Non
     return flat.reshape(-1, 3)
 
 
-def _normalized(vectors: np.ndarray) -> np.ndarray:
-    length = np.sqrt(np.einsum("ij,ij->i", vectors, vectors))[:, None]
-    out = np.divide(vectors, length, out=np.zeros_like(vectors), where=length > 0)
-    out[length[:, 0] == 0] = (0.0, 1.0, 0.0)
-    return out
+def normalize_rows(vectors: np.ndarray) -> np.ndarray:
+    """Normalise (n, 3) float rows in place (+Y where a row is zero or not finite); returns them.
+
+    In place and without (n, 3)-shaped temporaries: this runs on every CPU-path frame.
+    """
+    squared = np.einsum("ij,ij->i", vectors, vectors)
+    bad = ~(squared > 0)
+    any_bad = bool(bad.any())
+    if any_bad:
+        squared[bad] = 1.0
+    np.sqrt(squared, out=squared)
+    np.reciprocal(squared, out=squared)
+    np.multiply(vectors, squared[:, None], out=vectors)
+    if any_bad:
+        vectors[bad] = (0.0, 1.0, 0.0)
+    return vectors
 
 
 def blend_normals(targets: MorphTargets, weights, positions: np.ndarray | None = None,
@@ -174,7 +185,7 @@ def blend_normals(targets: MorphTargets, weights, positions: np.ndarray | None =
     """
     if mode == "blend":
         flat = gemv(extended_weights(weights, targets.target_count), targets.normal_basis)
-        return _normalized(flat.reshape(-1, 3))
+        return normalize_rows(flat.reshape(-1, 3))
     if mode == "recompute":
         if positions is None:
             positions = blend_positions(targets, weights)
@@ -196,4 +207,5 @@ def blend_mesh(targets: MorphTargets, weights, mode: str = "blend") -> Mesh:
 
 
 __all__ = ["MorphTargets", "MorphTopologyError", "NORMAL_MODES", "blend", "blend_mesh", "blend_normals",
-           "blend_positions", "build_morph_targets", "check_same_topology", "extended_weights", "gemv"]
+           "blend_positions", "build_morph_targets", "check_same_topology", "extended_weights", "gemv",
+           "normalize_rows"]

@@ -26,7 +26,7 @@ import numpy as np
 
 from animeditor.core.curve import Curve, Key
 from animeditor.core.mesh import Mesh
-from animeditor.core.morph import check_same_topology
+from animeditor.core.morph import check_same_topology, normalize_rows
 
 _UIDS = itertools.count(1)
 
@@ -111,10 +111,7 @@ def blend_states(states: MorphStates, blend: StateBlend) -> tuple[np.ndarray, np
     a, b = blend.prev, blend.next
     positions = one * states.positions[a] + s * states.positions[b]
     normals = one * states.normals[a] + s * states.normals[b]
-    length = np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
-    normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
-    normals[length[:, 0] == 0] = (0.0, 1.0, 0.0)
-    return positions, normals
+    return positions, normalize_rows(normals)
 
 
 def state_keys(object_id: str, times_s: Sequence[float], *, interp: str = "linear", easing: str = "auto",

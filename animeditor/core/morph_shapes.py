@@ -1,8 +1,8 @@
 """Procedural morph shapes: meshes that share one topology, so any two of them can be morphed.
 
 Every shape is the latitude/longitude sphere of :func:`animeditor.core.primitives.uv_sphere` with
-``segments`` x ``rings`` (same vertex count, same faces, vertex i of one shape corresponds to vertex
-i of every other), its vertices moved: a sphere, a cube (the sphere projected radially onto the
+``segments`` x ``rings`` (minus the pole copies no face uses; same vertex count, same faces,
+vertex i of one shape corresponds to vertex i of every other), its vertices moved: a sphere, a cube (the sphere projected radially onto the
 cube's surface), a five-pointed star (radius modulated around Z, flattened along Z), and a face-like
 blob with three expressions (smile, blink, puff) for blend-shape demos. Nothing is stored but the
 spec: a project names a shape as ``{"shape": "star", "segments": 32, "rings": 16, ...}`` and the
@@ -29,7 +29,7 @@ SEGMENTS, RINGS = 32, 16
 # Where the face's features sit, as unit directions from the centre (the face looks along +Z).
 _MOUTH = np.array([0.0, -0.42, 0.9])
 _EYES = (np.array([-0.36, 0.3, 0.88]), np.array([0.36, 0.3, 0.88]))
-_CHEEKS = (np.array([-0.62, -0.18, 0.76]), np.array([0.62, -0.18, 0.76]))
+_CHEEKS = (np.array([-0.8, -0.2, 0.56]), np.array([0.8, -0.2, 0.56]))
 _FACE_AXES = np.array([0.92, 1.08, 0.95])   # the blob is a slightly tall ellipsoid
 
 
@@ -71,7 +71,15 @@ def _deformed(unit: Mesh, positions: np.ndarray, name: str) -> Mesh:
 
 
 def _unit(segments: int, rings: int) -> Mesh:
-    return uv_sphere(1.0, segments, rings)
+    """The unit uv sphere without the pole copies no face uses (so files written from a shape
+    read back with the same vertices: loaders drop unreferenced vertices)."""
+    sphere_mesh = uv_sphere(1.0, segments, rings)
+    used = np.zeros(sphere_mesh.vertex_count, dtype=bool)
+    used[sphere_mesh.faces.reshape(-1)] = True
+    new_index = np.cumsum(used) - 1
+    uvs = None if sphere_mesh.uvs is None else sphere_mesh.uvs[used]
+    return Mesh(sphere_mesh.positions[used], sphere_mesh.normals[used], uvs, new_index[sphere_mesh.faces],
+                "sphere")
 
 
 def _positive(what: str, value: float) -> float:
@@ -135,8 +143,8 @@ def _face(expression: str, amount: float, segments: int, rings: int) -> Mesh:
         offset = g[:, None] * np.array([0.0, -0.09, 0.0]) - 0.1 * g[:, None] * u
     elif expression == "puff":
         # Cheeks blown out along the surface normal.
-        g = sum(_bump(u, c, 0.38) for c in _CHEEKS)
-        offset = 0.38 * g[:, None] * u
+        g = sum(_bump(u, c, 0.45) for c in _CHEEKS)
+        offset = 0.45 * g[:, None] * u
     positions = (u + _positive("face amount", amount) * offset) * _FACE_AXES
     return _deformed(unit, positions, f"face_{expression}" if expression else "face")
 

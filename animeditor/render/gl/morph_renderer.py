@@ -41,8 +41,9 @@ class MorphRenderer:
             raise ValueError(f"morph path must be one of {', '.join(MORPH_PATHS)}; got {path!r}")
         self.path = path
         self.stats = stats if stats is not None else UploadStats()   # the renderer's, to count with its own
-        self.blend_s = 0.0       # CPU time spent blending in the last frame (the CPU path's share)
-        self.upload_s = 0.0      # and uploading
+        # CPU path: seconds spent blending and uploading in the last finished frame (end_frame), and so far in this one.
+        self.frame_blend_s = self.frame_upload_s = 0.0
+        self._blend_s = self._upload_s = 0.0
         self._programs: dict[str, MorphProgram] = {}
         self._objects: dict[object, MorphBuffers] = {}
         self._scratch: list[GLBuffer] = []
@@ -196,8 +197,8 @@ class MorphRenderer:
         attribute(0, buffers.buffers["position"], 3)
         buffers.buffer("normal").upload(normals, self.stats, dynamic=True)
         attribute(1, buffers.buffers["normal"], 3)
-        self.blend_s += middle - start
-        self.upload_s += time.perf_counter() - middle
+        self._blend_s += middle - start
+        self._upload_s += time.perf_counter() - middle
         program = self.program("targets")
         program.use()
         program.set_int("u_active_count", 0)
@@ -283,7 +284,7 @@ class MorphRenderer:
         return tuple(buffer.read(np.float32, n * 3).reshape(n, 3) for buffer in self._scratch)  # type: ignore[return-value]
 
     def end_frame(self) -> None:
-        """Release the buffers of objects not drawn for a while; reset the per-frame timings."""
+        """Release the buffers of objects not drawn for a while; close the frame's timings."""
         stale = []
         for key, buffers in self._objects.items():
             buffers.unused_frames += 1
@@ -291,7 +292,8 @@ class MorphRenderer:
                 stale.append(key)
         for key in stale:
             self._objects.pop(key).release()
-        self.blend_s = self.upload_s = 0.0
+        self.frame_blend_s, self.frame_upload_s = self._blend_s, self._upload_s
+        self._blend_s = self._upload_s = 0.0
 
     @property
     def cached_object_count(self) -> int:

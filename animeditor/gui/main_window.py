@@ -241,13 +241,32 @@ class MainWindow(QMainWindow):
         self.selection.select_keys([])
         self.selection.select_objects([])
         for view in self._views():
-            view.set_document(document)
+            if hasattr(view, "set_document"):
+                view.set_document(document)
+            else:
+                self._rebuild_view(view)
         self.playback.set_document(document)
         self._connect_document(document)
         self.autosave.mark_saved()
         self.update_title()
         self._update_time_status()
         self._update_selection_status()
+
+    def _rebuild_view(self, view: QWidget) -> None:
+        """A view that cannot switch documents is replaced by a new one built on the new document."""
+        if view is self._curve_editor:
+            self._curve_editor = None  # rebuilt on the document when next shown
+            self.curve_editor_dock.setWidget(QWidget())
+            if not self.curve_editor_dock.visibleRegion().isEmpty():
+                self.curve_editor  # noqa: B018 - builds it
+        elif view is self.dope_sheet:
+            from animeditor.gui.dope_sheet import DopeSheet
+
+            self.dope_sheet = DopeSheet(self.document, self.undo_stack, self.selection)
+            self.dope_sheet_dock.setWidget(self.dope_sheet)
+        else:
+            raise TypeError(f"{type(view).__name__} has no set_document(document)")
+        view.deleteLater()
 
     def is_dirty(self) -> bool:
         return not self.undo_stack.isClean()

@@ -149,6 +149,59 @@ def rig_draws(rig: GimbalRig, width_px: float = 2.5) -> tuple[list[LineDraw], li
     return lines, points
 
 
+@dataclass(frozen=True, slots=True)
+class RigSegments:
+    """A rig as screen segments for a painter, sorted back to front.
+
+    ``xy`` (s, 2, 2) pixel end points; ``depth`` (s,) (larger is nearer); ``level`` (s,) ring level
+    (0 outermost); ``spoke`` (s,) True for the spoke pieces.
+    """
+
+    xy: np.ndarray
+    depth: np.ndarray
+    level: np.ndarray
+    spoke: np.ndarray
+
+
+def rig_screen_segments(rig: GimbalRig, view) -> RigSegments:
+    """Split the rings and spokes into short segments projected by ``view`` (render.ortho_view.OrthoView)
+    and sort them back to front, so a painter draws the rig's crossings the right way round."""
+    xy_parts, depth_parts, level_parts, spoke_parts = [], [], [], []
+    for level, ring in enumerate(rig.rings):
+        spoke = ring.spoke[0] + np.linspace(0.0, 1.0, 9)[:, None] * (ring.spoke[1] - ring.spoke[0])
+        for points, is_spoke in ((ring.points, False), (spoke, True)):
+            xy, depth = view.project(points)
+            xy_parts.append(np.stack([xy[:-1], xy[1:]], axis=1))
+            depth_parts.append(0.5 * (depth[:-1] + depth[1:]))
+            level_parts.append(np.full(len(points) - 1, level))
+            spoke_parts.append(np.full(len(points) - 1, is_spoke))
+    depth = np.concatenate(depth_parts)
+    order = np.argsort(depth, kind="stable")
+    return RigSegments(np.concatenate(xy_parts)[order], depth[order], np.concatenate(level_parts)[order],
+                       np.concatenate(spoke_parts)[order])
+
+
+def pick_ring(rig: GimbalRig, view, x_px: float, y_px: float, tolerance_px: float = 8.0) -> int | None:
+    """The angle index of the ring drawn under pixel (x, y) (within ``tolerance_px``), or None.
+
+    Where rings cross, the one nearer the viewer wins.
+    """
+    best: tuple[float, float, int] | None = None
+    p = np.array([x_px, y_px], dtype=np.float64)
+    for ring in rig.rings:
+        xy, depth = view.project(ring.points)
+        a, b = xy[:-1], xy[1:]
+        ab = b - a
+        u = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12), 0.0, 1.0)
+        distance = np.linalg.norm(a + u[:, None] * ab - p, axis=1)
+        i = int(np.argmin(distance))
+        if distance[i] <= tolerance_px:
+            candidate = (-float(depth[i]), float(distance[i]), ring.angle_index)
+            if best is None or candidate < best:
+                best = candidate
+    return None if best is None else best[2]
+
+
 def object_rig(document, pose, object_id: str, order: str | None, meshes=()) -> GimbalRig | None:
     """The rig around ``object_id`` as evaluated in ``pose`` (a ``core.evaluate.Pose``), or None.
 
@@ -189,5 +242,6 @@ def object_rig(document, pose, object_id: str, order: str | None, meshes=()) -> 
 
 
 __all__ = ["DISPLAY_LOCK_TOL_RAD", "GimbalRig", "GimbalRing", "LOCK_COLOR", "LOST_AXIS_COLOR", "RING_RADII",
-           "gimbal_rig", "object_rig", "rig_draws",
+           "RigSegments", "gimbal_rig", "object_rig", "pick_ring",
+           "rig_draws", "rig_screen_segments",
            "ring_frames"]

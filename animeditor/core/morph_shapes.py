@@ -132,11 +132,11 @@ def _face(expression: str, amount: float, segments: int, rings: int) -> Mesh:
     u = unit.positions
     offset = np.zeros_like(u)
     if expression == "smile":
-        # Mouth corners up and out, the middle of the mouth pressed in a little.
-        g = _bump(u, _MOUTH, 0.42)
-        offset[:, 0] = 0.10 * u[:, 0] * g
-        offset[:, 1] = g * (0.9 * u[:, 0] ** 2 - 0.04)
-        offset[:, 2] = -0.06 * g
+        # A crease under the mouth line, corners pulled up and out, the middle of the lips pressed in.
+        g = _bump(u, _MOUTH, 0.38)
+        offset[:, 0] = 0.12 * u[:, 0] * g
+        offset[:, 1] = g * (2.2 * u[:, 0] ** 2 - 0.1)
+        offset[:, 2] = -0.24 * g
     elif expression == "blink":
         # The eyelids: the skin over each eye slides down and sinks in.
         g = sum(_bump(u, e, 0.2) for e in _EYES)

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
-from PySide6.QtGui import QKeyEvent, QMouseEvent, QSurfaceFormat, QUndoStack, QWheelEvent
+from PySide6.QtGui import QColor, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QUndoStack, QWheelEvent
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QWidget
 
@@ -143,6 +143,13 @@ class Viewport(QOpenGLWidget):
 
     def paintGL(self) -> None:  # noqa: N802 - Qt override
         if self.renderer is None:
+            if self.gl_error:  # say why there is no picture rather than show a black rectangle
+                painter = QPainter(self)
+                painter.fillRect(self.rect(), QColor("#202020"))
+                painter.setPen(QColor("#e08080"))
+                painter.drawText(self.rect().adjusted(20, 20, -20, -20), Qt.TextFlag.TextWordWrap
+                                 | Qt.AlignmentFlag.AlignCenter, self.gl_error)
+                painter.end()
             return
         ratio = self.devicePixelRatioF()
         w, h = max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio))

@@ -221,3 +221,28 @@ def test_dropping_a_mesh_imports_it(make_window, qtbot, tmp_path):
     asset_id = window.document.objects["tri"].data["mesh"]["asset"]
     assert window.document.assets[asset_id].kind == "mesh"
     assert window.selection.active_object == "tri" and window.is_dirty()
+
+
+def test_import_image_registers_an_asset(make_window, tmp_path):
+    from PySide6.QtGui import QColor, QImage
+
+    image = QImage(8, 4, QImage.Format.Format_RGB32)
+    image.fill(QColor("orange"))
+    path = tmp_path / "sky.png"
+    assert image.save(str(path))
+    window = make_window(load_project(_saved(tmp_path)))
+    asset_id = window.file_actions.import_image(str(path))
+    asset = window.document.assets[asset_id]
+    assert asset.kind == "image" and window.document.resolve_asset(asset_id) == path.resolve()
+    assert asset.path == "sky.png"  # relative to the project's folder
+    errors = []
+    window.file_actions.show_error = lambda title, text: errors.append(text)
+    (tmp_path / "fake.png").write_text("not an image")
+    assert window.file_actions.import_image(str(tmp_path / "fake.png")) is None and errors
+
+
+def test_preferences_persist_and_set_the_autosave_interval(make_window):
+    window = make_window()
+    window.apply_preferences(Preferences(autosave_interval_s=300.0, loop_playback=False))
+    again = make_window(show=False)
+    assert again.autosave.interval_s == 300.0 and again.playback.loop is False

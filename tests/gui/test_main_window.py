@@ -218,3 +218,28 @@ def test_new_document_reaches_every_view(make_window, qtbot):
     assert window.properties.document is fresh and window.playback.document is fresh
     assert window.selection.objects == () and window.undo_stack.count() == 0
     assert window.outliner.tree.topLevelItemCount() == 0
+
+
+def test_colour_button_sets_linear_rgb_as_one_step(make_window, qtbot):
+    from PySide6.QtGui import QColor
+
+    window = make_window(scene_document())
+    _click_outliner(qtbot, window, "box")
+    window.properties.ask_color = lambda initial: QColor(255, 128, 0)
+    qtbot.mouseClick(window.properties.color_button, Qt.MouseButton.LeftButton)
+    r, g, b, a = window.document.objects["box"].value("color")
+    srgb_to_linear = lambda c: c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4  # noqa: E731
+    assert np.allclose((r, g, b), (1.0, srgb_to_linear(128 / 255), 0.0)) and a == 1.0
+    assert window.undo_stack.count() == 1
+
+
+def test_undo_history_shows_the_steps(make_window, qtbot):
+    window = make_window(scene_document())
+    window.outliner.add("cube")
+    window.outliner.add("plane")
+    window.actions_.undo_history.trigger()
+    assert window.undo_dock.isVisible()
+    view = window.undo_history.view
+    assert view.model().rowCount() == 3  # <original> + two steps
+    view.setCurrentIndex(view.model().index(1, 0))  # click back to after the first step
+    assert len(window.document.objects) == 4 and window.undo_stack.index() == 1

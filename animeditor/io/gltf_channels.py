@@ -339,8 +339,9 @@ def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> fl
     else:
         inside = ~np.isin(keys.times[:-1], windows)
         mid = (t[:-1, None] + np.diff(t)[:, None] * _CHECK_FRACTIONS[None, :])[inside].reshape(-1)
-        # At a STEP key the float32 time may round to either side of the jump: check between keys only.
-        ct = mid if keys.interpolation == STEP else np.concatenate([t, mid])
+        # A jump's keys may round (as float32 times) to either side of the jump: check them between keys only.
+        at_jump = np.concatenate([~inside, [False]]) | np.concatenate([[False], ~inside])
+        ct = mid if keys.interpolation == STEP else np.concatenate([t[~at_jump], mid])
     err = _errors(truth(ct), evaluate_keys(stored, ct), rotation)
     return float(err.max()) if err.size else 0.0
 

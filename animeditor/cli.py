@@ -3,6 +3,8 @@
     animeditor [PROJECT]                 open the editor (on PROJECT)
     animeditor check PROJECT             validate; print every problem with its JSON path
     animeditor sample PROJECT ...        print evaluated channel values (and object transforms)
+    animeditor export PROJECT -o OUT.glb / import IN.glb -o PROJECT.animproj / render PROJECT -o OUT
+                                         glTF out and in, frames to PNGs, GIF or MP4 (cli_export.py)
 
 Errors go to stderr as one line, without a traceback: exit code 1 for bad input (a broken project,
 an unknown target), 2 for bad usage (unknown options, malformed --frames).
@@ -16,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-SUBCOMMANDS = ("check", "sample")
+SUBCOMMANDS = ("check", "sample", "export", "import", "render")
 
 
 class UsageError(Exception):
@@ -118,6 +120,9 @@ def _build_parser() -> argparse.ArgumentParser:
     sample.add_argument("--objects", action="store_true",
                         help="also print each object's location, rotation_quaternion (w,x,y,z), scale and world_matrix")
     sample.add_argument("--format", choices=("json", "csv"), default="json")
+    from animeditor.cli_export import add_subparsers  # export / import / render (glTF, frames)
+
+    add_subparsers(sub)
     return parser
 
 
@@ -140,7 +145,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if argv and argv[0] in SUBCOMMANDS or argv in (["-h"], ["--help"]):
             args = _build_parser().parse_args(argv)
-            return {"check": _cmd_check, "sample": _cmd_sample}[args.command](args)
+            handler = getattr(args, "handler", None) or {"check": _cmd_check, "sample": _cmd_sample}[args.command]
+            return handler(args)
         return _gui_main(argv)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)

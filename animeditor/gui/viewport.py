@@ -67,6 +67,7 @@ class Viewport(QOpenGLWidget):
         self.gl_error: str | None = None
         self._last_frame = None
         self._last_key: tuple | None = None
+        self._last_pose = None
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
@@ -118,8 +119,11 @@ class Viewport(QOpenGLWidget):
             if self._last_frame.camera != self.camera:
                 self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
             return self._last_frame
-        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths)
-        self._last_frame, self._last_key = frame, key
+        from animeditor.core.evaluate import evaluate
+
+        pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
+        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose)
+        self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 
     def initializeGL(self) -> None:  # noqa: N802 - Qt override
@@ -160,7 +164,7 @@ class Viewport(QOpenGLWidget):
     # ------------------------------------------------------------------ picking and framing
     def pick_targets(self, object_ids=None) -> list[PickTarget]:
         """Boxes of the objects (all, or ``object_ids``) as last drawn; empties get a small box."""
-        frame = self._last_frame if self._last_frame is not None else self.build()
+        frame = self.build()  # the cached frame unless the scene changed
         wanted = set(self.document.objects) if object_ids is None else set(object_ids)
         targets = []
         seen = set()
@@ -171,9 +175,7 @@ class Viewport(QOpenGLWidget):
                 seen.add(draw.object_id)
         rest = [oid for oid in wanted if oid not in seen and oid in self.document.objects]
         if rest:
-            from animeditor.core.evaluate import evaluate
-
-            pose = evaluate(self.document, self.document.time_s)
+            pose = self._last_pose
             half = np.full(3, EMPTY_PICK_HALF_SIZE)
             for oid in rest:
                 if self.document.objects[oid].visible and oid in pose.objects:

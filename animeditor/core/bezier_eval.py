@@ -17,11 +17,14 @@ Two vectorised evaluators:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 _FLT_EPSILON = 1.1920928955078125e-07
 _S_TOL = 1e-10  # accuracy in s the table must match (the requirement is 1e-9)
 _SOLVE_TOL = 1e-12  # convergence of the iterative solver in s
+_SCALAR_FINISH = 8  # at most this many unconverged roots: finish them on Python floats
 _BLOCK = 32768  # samples per block in BezierTable.evaluate
 
 
@@ -66,10 +69,12 @@ def horner(c: np.ndarray, s: np.ndarray) -> np.ndarray:
     return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]
 
 
-def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_iter: int = 100) -> np.ndarray:
+def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_iter: int = 100,
+            guess: np.ndarray | None = None) -> np.ndarray:
     """Parameters s in [0, 1] with x(s) = t, for (4, m) x-coefficients of monotone cubics.
 
-    Needs x(0) <= t <= x(1). Converges to |error| < ~1e-12 wherever x' does not vanish at the root.
+    Needs x(0) <= t <= x(1). ``guess`` (m,) in [0, 1] replaces the chord's initial guess (see
+    :func:`x_table` / :func:`table_guess` for a close one). Converges to |error| < ~1e-12 wherever x' does not vanish at the root.
     Where it vanishes at s = 1 (a zero-length handle on the segment's end key), s is a square or cube
     root of x(1) - t; given the exact end times ``x_end`` (m,), such roots are solved again in the
     reflected variable r = 1 - s, whose constant term x_end - t is exact, so they keep full precision
@@ -78,8 +83,9 @@ def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_
     fixes s to about (2^-52 / 4)^(1/3).
     """
     width = cx[1] + cx[2] + cx[3]  # x(1) - x(0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
+    if guess is None:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
     s = _monotone_root(cx[0] - t, cx[1], cx[2], cx[3], guess, max_iter)
     if x_end is not None:
         end_slope = cx[1] + 2.0 * cx[2] + 3.0 * cx[3]
@@ -96,6 +102,29 @@ def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_
     s[cx[0] >= t] = 0.0
     s[np.isnan(t)] = np.nan
     return s
+
+
+X_TABLE_INTERVALS = 16
+
+
+def x_table(cx: np.ndarray) -> np.ndarray:
+    """x(s) at s = 0, 1/16, ..., 1 for (4, k) segments. Returns (k, 17): the table behind
+    :func:`table_guess`, for callers evaluating the same segments at many single times."""
+    s = np.linspace(0.0, 1.0, X_TABLE_INTERVALS + 1)
+    return np.ascontiguousarray(horner(cx[:, :, None], s[None, :]))
+
+
+def table_guess(table_rows: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """An initial s for x(s) = t by linear interpolation in (m, 17) rows of :func:`x_table`.
+    Close enough (~1e-3) that two or three Newton steps reach 1e-12."""
+    k = X_TABLE_INTERVALS
+    j = np.clip(np.count_nonzero(table_rows <= t[:, None], axis=1) - 1, 0, k - 1)
+    rows = np.arange(t.shape[0])
+    x0 = table_rows[rows, j]
+    dx = table_rows[rows, j + 1] - x0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(dx > 0, (t - x0) / dx, 0.5)
+    return np.clip((j + np.clip(frac, 0.0, 1.0)) / k, 0.0, 1.0)
 
 
 def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
@@ -119,11 +148,62 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
         s[todo], lo[todo], hi[todo] = new, l, h
         # f == 0 collapses the bracket onto ss, so exact roots stay exact.
         done = (newton & (np.abs(step) <= _SOLVE_TOL)) | (h - l <= _SOLVE_TOL)
-        if it >= 3 or done.all():
+        if it >= 1 or done.all():  # from the second step on, iterate only what is left
             todo = todo[~done]
             if todo.size == 0:
                 break
+            if todo.size <= _SCALAR_FINISH:
+                # A few stragglers (near-stationary x', where the bracket halves per step) cost a
+                # numpy round per iteration each; the same iteration on Python floats is ~50x cheaper.
+                for j in todo.tolist():
+                    s[j], lo[j], hi[j] = _scalar_root(float(c0[j]), float(c1[j]), float(c2[j]), float(c3[j]),
+                                                      float(s[j]), float(lo[j]), float(hi[j]), max_iter - it)
+                break
     return s
+
+
+def _cardano_root(a0: float, a1: float, a2: float, a3: float) -> float | None:
+    """The real root of a monotone cubic a0 + a1 s + a2 s^2 + a3 s^3 (None if it is not cubic)."""
+    if a3 == 0.0:
+        return None
+    b, c, d = a2 / a3, a1 / a3, a0 / a3
+    p = c - b * b / 3.0                     # depressed: u^3 + p u + q = 0 with s = u - b/3
+    q = 2.0 * b ** 3 / 27.0 - b * c / 3.0 + d
+    disc = q * q / 4.0 + p ** 3 / 27.0
+    if disc < 0.0:
+        return None  # three real roots: not monotone after all; the iteration decides
+    r = math.sqrt(disc)
+    u = math.copysign(abs(-q / 2.0 + r) ** (1.0 / 3.0), -q / 2.0 + r)
+    v = math.copysign(abs(-q / 2.0 - r) ** (1.0 / 3.0), -q / 2.0 - r)
+    return u + v - b / 3.0
+
+
+def _scalar_root(a0: float, a1: float, a2: float, a3: float, ss: float, lo: float, hi: float,
+                 iterations: int) -> tuple[float, float, float]:
+    """:func:`_monotone_root`'s iteration for one root, on floats.
+
+    The roots left over are near a stationary point of x(s), where Newton crawls and the bracket
+    only halves; Cardano's formula (a monotone cubic has one real root) lands next to them, and the
+    iteration stops once x(s) - t is at float64 resolution: s cannot be pinned better there.
+    """
+    start = _cardano_root(a0, a1, a2, a3)
+    if start is not None and lo <= start <= hi:
+        ss = start
+    scale = 4.0 * 2.0 ** -52 * (abs(a0) + abs(a1) + abs(a2) + abs(a3))
+    for _ in range(iterations):
+        f = ((a3 * ss + a2) * ss + a1) * ss + a0
+        if abs(f) <= scale:
+            return ss, ss, ss
+        lo = ss if f <= 0.0 else lo
+        hi = ss if f >= 0.0 else hi
+        fp = (3.0 * a3 * ss + 2.0 * a2) * ss + a1
+        step = f / fp if fp != 0.0 else (math.copysign(math.inf, f) if f != 0.0 else math.nan)
+        new = ss - step
+        newton = lo < new < hi
+        ss = new if newton else 0.5 * (lo + hi)
+        if (newton and abs(step) <= _SOLVE_TOL) or hi - lo <= _SOLVE_TOL:
+            break
+    return ss, lo, hi
 
 
 class TableTooLarge(Exception):

@@ -17,7 +17,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from animeditor.core import vocabulary as V
-from animeditor.core.bezier_eval import BezierTable, TableTooLarge, horner, segment_polynomials, solve_s
+from animeditor.core.bezier_eval import (
+    BezierTable, TableTooLarge, horner, segment_polynomials, solve_s, table_guess,
+)
 from animeditor.core.easing import ease
 
 if TYPE_CHECKING:
@@ -170,14 +172,16 @@ def _evaluate_segments(curve: "Curve", tau: np.ndarray) -> np.ndarray:
     return out
 
 
-def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray) -> np.ndarray:
+def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=None, x_tables=None) -> np.ndarray:
     """Values at (m,) times ``tau`` of the (m,) segments starting at keys ``seg``.
 
     ``columns`` is a Curve or any object with its key columns (``times``, ``values``,
     ``handle_left``, ``handle_right``, ``interp``, ``easing``, ``back``, ``amplitude``, ``period_s``),
     e.g. several curves' keys concatenated; each ``seg`` must have a next key and
     ``times[seg] <= tau <= times[seg + 1]``. A time exactly on ``times[seg]`` gives that key's value.
-    Returns (m,) float64.
+    ``polynomials`` may give every segment's ``segment_polynomials`` precomputed ((4, n-1) each),
+    for callers that evaluate the same keys at many single times, and ``x_tables`` their
+    ``bezier_eval.x_table`` (initial guesses for the time solve). Returns (m,) float64.
     """
     times, values = columns.times, columns.values
     t0, v0 = times[seg], values[seg]
@@ -195,8 +199,13 @@ def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray) -> np.ndarray:
         if kind == V.LINEAR:
             out[sel] = change * time / duration + v0[sel]
         elif kind == V.BEZIER:
-            cx, cy = segment_polynomials(times, values, columns.handle_left, columns.handle_right, seg=i)
-            out[sel] = horner(cy, solve_s(cx, np.clip(tau[sel], times[i], times[i + 1]), times[i + 1]))
+            if polynomials is None:
+                cx, cy = segment_polynomials(times, values, columns.handle_left, columns.handle_right, seg=i)
+            else:
+                cx, cy = polynomials[0][:, i], polynomials[1][:, i]
+            local = np.clip(tau[sel], times[i], times[i + 1])
+            guess = None if x_tables is None else table_guess(x_tables[i], local)
+            out[sel] = horner(cy, solve_s(cx, local, times[i + 1], guess=guess))
         else:
             out[sel] = _ease_segments(columns, kind, i, time / duration, v0[sel], change, duration)
     hit = tau == t0

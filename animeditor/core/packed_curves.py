@@ -13,6 +13,7 @@ import weakref
 
 import numpy as np
 
+from animeditor.core.bezier_eval import segment_polynomials, x_table
 from animeditor.core.curve_eval import evaluate_segments
 
 _FIELDS = ("times", "values", "handle_left", "handle_right", "interp", "easing", "back", "amplitude", "period_s")
@@ -71,6 +72,11 @@ class PackedCurves:
         self._before, self._after = before, after
         self._simple = bool(np.all(before == 0) and np.all(after == 0))
         self._owner_ids = np.arange(len(m), dtype=np.float64)
+        # Every segment's Bezier polynomials, once (those spanning two curves are never used).
+        with np.errstate(all="ignore"):
+            self._polynomials = (segment_polynomials(packed.times, packed.values, packed.handle_left,
+                                                     packed.handle_right) if len(packed.times) > 1 else None)
+            self._x_tables = x_table(self._polynomials[0]) if self._polynomials is not None else None
 
     def sample_at(self, time_s: float) -> np.ndarray:
         """Every curve's value at ``time_s``. Returns (c,) float64 in ``targets`` order."""
@@ -92,7 +98,7 @@ class PackedCurves:
         # Segment start key of each curve: the last key with time <= tau, within the curve.
         seg = np.searchsorted(self._search, self._owner_ids + 1j * tau, side="right") - 1
         np.clip(seg, self._first, self._last - 1, out=seg)
-        values = evaluate_segments(self._packed, tau, seg)
+        values = evaluate_segments(self._packed, tau, seg, self._polynomials, self._x_tables)
         # At or beyond the ends: exactly the end keys' values, as a single curve returns them.
         np.copyto(values, self._v0, where=tau <= self._x0)
         np.copyto(values, self._v1, where=tau >= self._x1)

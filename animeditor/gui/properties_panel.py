@@ -23,6 +23,7 @@ from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.morph_panel import MorphPanel
 from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
 from animeditor.gui.selection import Selection
 
@@ -107,6 +108,8 @@ class PropertiesPanel(QScrollArea):
         self.empty_label.setEnabled(False)
         layout.addWidget(self.empty_label)
         layout.addWidget(self.object_box)
+        self.morph_panel = MorphPanel(document, undo_stack, selection)   # morph objects only
+        layout.addWidget(self.morph_panel)
         layout.addWidget(self.key_box)
         layout.addStretch(1)
         self.setWidget(body)
@@ -206,6 +209,7 @@ class PropertiesPanel(QScrollArea):
 
     def set_document(self, document: Document) -> None:
         self.document = document
+        self.morph_panel.set_document(document)
         self._connect(document)
         self.refresh()
 

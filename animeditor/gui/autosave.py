@@ -36,9 +36,11 @@ class Autosave(QObject):
     failed = Signal(str)  # why an autosave could not be written
 
     def __init__(self, get_document: Callable[[], Document], recovery_dir: Path | None = None,
-                 interval_s: float = DEFAULT_INTERVAL_S, parent: QObject | None = None) -> None:
+                 interval_s: float = DEFAULT_INTERVAL_S, parent: QObject | None = None,
+                 is_dirty: Callable[[], bool] | None = None) -> None:
         super().__init__(parent)
         self._get_document = get_document
+        self._is_dirty = is_dirty
         self.recovery_dir = Path(recovery_dir) if recovery_dir is not None else default_recovery_dir()
         self._timer = QTimer(self)
         self._timer.timeout.connect(self._on_timer_timeout)
@@ -70,12 +72,17 @@ class Autosave(QObject):
         self.save_now()
 
     def save_now(self, *, force: bool = False) -> bool:
-        """Write the recovery file if the document changed since the last autosave (or ``force``)."""
+        """Write the recovery file if the document changed since the last autosave and has unsaved
+        changes (or ``force``); a document with nothing unsaved removes the recovery file instead."""
         from animeditor.io.atomic_write import write_atomic
         from animeditor.io.project_save import dumps_project
 
         doc = self._get_document()
         stamp = (id(doc), doc.revision)
+        if not force and self._is_dirty is not None and not self._is_dirty():
+            self.discard()  # everything is saved (or undone back to saved): nothing to recover
+            self._saved_revision = stamp
+            return False
         if not force and stamp == self._saved_revision:
             return False
         try:

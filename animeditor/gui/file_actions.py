@@ -199,6 +199,7 @@ class FileActions(QObject):
                             "Nothing was written there; your changes are still open and unsaved.")
             return False
         self.window.undo_stack.setClean()
+        self.window.autosave.save_now()  # clean now: drops a recovery file that is no longer needed
         self.window.update_title()
         self._add_recent(str(path))
         return True

@@ -44,7 +44,8 @@ class MainWindow(QMainWindow):
         self.file_actions = FileActions(self, self.settings)
         self.playback = Playback(self.document, self)
         self.playback.loop = self.prefs.loop_playback
-        self.autosave = Autosave(lambda: self.document, recovery_dir, self.prefs.autosave_interval_s, self)
+        self.autosave = Autosave(lambda: self.document, recovery_dir, self.prefs.autosave_interval_s, self,
+                                 is_dirty=self.is_dirty)
         self.autosave.mark_saved()
         self.recovered = False
 

@@ -246,3 +246,13 @@ def test_preferences_persist_and_set_the_autosave_interval(make_window):
     window.apply_preferences(Preferences(autosave_interval_s=300.0, loop_playback=False))
     again = make_window(show=False)
     assert again.autosave.interval_s == 300.0 and again.playback.loop is False
+
+
+def test_saving_removes_the_recovery_file(make_window, tmp_path):
+    path = _saved(tmp_path)
+    window = make_window(load_project(path))
+    _edit(window)
+    assert window.autosave.save_now() and window.autosave.recovery_available()
+    assert window.file_actions.save()
+    assert not window.autosave.recovery_available()
+    assert not window.autosave.save_now()  # clean: nothing to autosave

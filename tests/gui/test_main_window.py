@@ -243,3 +243,17 @@ def test_undo_history_shows_the_steps(make_window, qtbot):
     assert view.model().rowCount() == 3  # <original> + two steps
     view.setCurrentIndex(view.model().index(1, 0))  # click back to after the first step
     assert len(window.document.objects) == 4 and window.undo_stack.index() == 1
+
+
+def test_curve_editor_is_built_when_its_tab_is_shown(make_window, qtbot):
+    window = make_window(scene_document())
+    qtbot.wait(50)
+    assert window._curve_editor is None  # hidden behind the dope sheet: not built yet
+    window.curve_editor_dock.raise_()
+    qtbot.waitUntil(lambda: window._curve_editor is not None, timeout=2000)
+    assert window.curve_editor_dock.widget() is window._curve_editor
+    assert window.curve_editor.document is window.document
+    fresh = Document()
+    window.set_document(fresh)
+    qtbot.waitUntil(lambda: window._curve_editor is not None and window._curve_editor.document is fresh,
+                    timeout=2000)

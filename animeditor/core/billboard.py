@@ -64,8 +64,17 @@ class BillboardSettings:
         return {"mode": self.mode, "size": list(self.size)}
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v)
+def _unit(v: tuple[float, float, float]) -> tuple[float, float, float]:
+    length = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    return (v[0] / length, v[1] / length, v[2] / length)
+
+
+def _cross(a: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a: tuple[float, ...], b: tuple[float, ...]) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def billboard_axes(view_forward, view_up, mode: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -74,23 +83,27 @@ def billboard_axes(view_forward, view_up, mode: str) -> tuple[np.ndarray, np.nda
 
     right × up = normal, and the normal points back towards the viewer.
     """
-    forward = _unit(np.asarray(view_forward, dtype=np.float64))
-    camera_up = _unit(np.asarray(view_up, dtype=np.float64))
+    # Plain floats: this runs once per batch per frame, where numpy's per-call overhead on
+    # 3-vectors would cost more than the whole batch's arithmetic.
+    forward = _unit(tuple(float(c) for c in view_forward))
+    camera_up = _unit(tuple(float(c) for c in view_up))
     if mode == "spherical":
-        normal = -forward
-        up = _unit(camera_up - np.dot(camera_up, normal) * normal)
+        normal = (-forward[0], -forward[1], -forward[2])
+        d = _dot(camera_up, normal)
+        up = _unit((camera_up[0] - d * normal[0], camera_up[1] - d * normal[1], camera_up[2] - d * normal[2]))
     elif mode == "cylindrical":
-        up = WORLD_UP.copy()
-        towards_viewer = -forward - np.dot(-forward, up) * up
-        if np.linalg.norm(towards_viewer) < 1e-9:
+        up = (0.0, 1.0, 0.0)
+        towards_viewer = (-forward[0], 0.0, -forward[2])
+        if math.hypot(towards_viewer[0], towards_viewer[2]) < 1e-9:
             # Looking straight down (or up): the limit of the view direction tilting away is the
-            # reverse of the camera's up, flattened.
-            towards_viewer = -(camera_up - np.dot(camera_up, up) * up) * np.sign(np.dot(forward, -up) or 1.0)
+            # reverse of the camera's up (its up when looking up), flattened.
+            sign = -1.0 if forward[1] < 0 else 1.0
+            towards_viewer = (sign * camera_up[0], 0.0, sign * camera_up[2])
         normal = _unit(towards_viewer)
     else:
         raise ValueError(f"billboard mode must be one of {', '.join(BILLBOARD_MODES)}; got {mode!r}")
-    right = np.cross(up, normal)
-    return right, up, normal
+    right = _cross(up, normal)
+    return np.array(right), np.array(up), np.array(normal)
 
 
 def billboard_corners(centers, sizes, right, up) -> np.ndarray:

@@ -109,14 +109,20 @@ def _loop_codes(loop) -> np.ndarray:
     return codes
 
 
-def _step_frames(step: np.ndarray, n: np.ndarray, loop: np.ndarray) -> np.ndarray:
-    """The frame shown at integer step ``step`` for each loop mode (all arrays broadcast)."""
-    once = np.clip(step, 0, n - 1)
-    looped = np.mod(step, n)
-    period = np.maximum(2 * (n - 1), 1)           # one frame: period 1, always frame 0
-    p = np.mod(step, period)
-    ping = np.where(p <= n - 1, p, period - p)
-    return np.where(loop == LOOP_CODE["once"], once, np.where(loop == LOOP_CODE["loop"], looped, ping))
+def _step_frames(steps: np.ndarray, n: np.ndarray, loop: np.ndarray) -> np.ndarray:
+    """The frame shown at integer steps ``steps`` ((2, m): this step and the next) for each loop mode."""
+    last = n - 1
+    if loop.ndim == 0 and int(loop) == LOOP_CODE["once"]:
+        return np.minimum(np.maximum(steps, 0), last)
+    if loop.ndim == 0 and int(loop) == LOOP_CODE["loop"]:
+        return np.mod(steps, n)
+    period = np.maximum(2 * last, 1)                    # one frame: period 1, always frame 0
+    p = np.mod(steps, period)
+    ping_pong = np.minimum(p, period - p)               # up to the last frame, then back down
+    if loop.ndim == 0:
+        return ping_pong
+    return np.where(loop == LOOP_CODE["once"], np.minimum(np.maximum(steps, 0), last),
+                    np.where(loop == LOOP_CODE["loop"], np.mod(steps, n), ping_pong))
 
 
 def frame_pairs(position_frames, frame_count, loop, blend_frames=True) -> FramePairs:
@@ -130,16 +136,19 @@ def frame_pairs(position_frames, frame_count, loop, blend_frames=True) -> FrameP
     if not np.isfinite(position).all():
         raise ValueError("flipbook positions must be finite numbers; got NaN or infinity")
     codes = _loop_codes(loop)
-    position, n, codes, blend_on = np.broadcast_arrays(position, n, codes, np.asarray(blend_frames, dtype=bool))
+    blend_on = np.asarray(blend_frames, dtype=bool)
+    shape = np.broadcast_shapes(position.shape, n.shape, codes.shape, blend_on.shape)
     step = np.floor(position + _FRAME_EPSILON)
     frac = np.clip(position - step, 0.0, 1.0)
-    step = step.astype(np.int64)
-    a = _step_frames(step, n, codes)
-    b = _step_frames(step + 1, n, codes)
-    # "once" holds its end frames: no fade into (or out of) the held frame.
-    held = (codes == LOOP_CODE["once"]) & ((step >= n - 1) | (step < 0))
-    blend = np.where(blend_on & ~held & (a != b), frac, 0.0)
-    return FramePairs(a.reshape(-1), b.reshape(-1), blend.reshape(-1))
+    step = np.broadcast_to(step.astype(np.int64), shape)
+    # This step's frame and the next one's in one pass: half the numpy calls.
+    a, b = _step_frames(np.stack([step, step + 1]), n, codes)
+    # "once" holds its end frames: no fade into (or out of) the held frame. Equal frames need no fade.
+    fade = blend_on & (a != b)
+    if codes.ndim or int(codes) == LOOP_CODE["once"]:
+        fade &= ~((codes == LOOP_CODE["once"]) & ((step >= n - 1) | (step < 0)))
+    blend = np.where(fade, frac, 0.0)
+    return FramePairs(a.reshape(-1), b.reshape(-1), np.broadcast_to(blend, shape).reshape(-1))
 
 
 def flipbook_frame_pairs(flipbook: Flipbook, frame_count: int, times_s, flipbook_frame=0.0) -> FramePairs:

@@ -12,6 +12,8 @@ colour, flipbook and UV properties.)
 
 from __future__ import annotations
 
+import functools
+import os
 import weakref
 from collections import OrderedDict
 from collections.abc import Collection, Mapping
@@ -31,7 +33,8 @@ from animeditor.core.uv_transform import uv_matrices
 from animeditor.io.meshes import AssetError
 from animeditor.io.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, load_texture_image
 from animeditor.render.frame import MeshDraw
-from animeditor.render.texture_draw import PLACEHOLDER_TEXTURE, BillboardBatch, TextureBinding
+from animeditor.render.texture_draw import (
+    CENTER, COLOR, INSTANCE_FLOATS, PLACEHOLDER_TEXTURE, SELECTED, SIZE, UV, BillboardBatch, TextureBinding)
 
 _IMAGE_CACHE: OrderedDict[tuple, TextureImage] = OrderedDict()
 _IMAGE_CACHE_LIMIT = 32
@@ -42,23 +45,29 @@ _VALUE_PROPS = (("color", 0, 4), ("flipbook_frame", 4, 1), ("uv_offset", 5, 2), 
 _VALUE_WIDTH = 10
 
 
-def asset_texture(document: Document, asset_id: str) -> TextureImage:
-    """The decoded image of an image asset, loaded again only when its file or settings change.
+@functools.lru_cache(maxsize=256)
+def _real_path(path: Path) -> Path:
+    # Path.resolve costs tens of microseconds, and every frame asks for every batch's image.
+    return path.resolve()
 
-    Raises AssetError (TextureError) when the asset is missing, not an image, or unreadable.
-    """
+
+def _image_source(document: Document, asset_id: str) -> tuple[Path, dict, tuple]:
+    """(real path, settings, settings key) of an image asset; AssetError when it is not one."""
     asset = document.assets.get(asset_id)
     if asset is None:
         raise AssetError(f"texture asset {asset_id!r} is not an asset of the project")
     if asset.kind != "image":
         raise AssetError(f"texture asset {asset_id!r} is a {asset.kind} asset; expected an image")
-    path = Path(document.resolve_asset(asset_id)).resolve()
+    settings = dict(asset.settings or {})
+    return _real_path(Path(document.resolve_asset(asset_id))), settings, tuple(sorted(settings.items()))
+
+
+def _cached_image(path: Path, settings: dict, settings_key: tuple) -> TextureImage:
     try:
-        stat = path.stat()
+        stat = os.stat(path)
     except OSError:
         raise AssetError(f"image file {str(path)!r} does not exist") from None
-    settings = dict(asset.settings or {})
-    key = (str(path), stat.st_mtime_ns, stat.st_size, tuple(sorted(settings.items())))
+    key = (path, stat.st_mtime_ns, stat.st_size, settings_key)
     image = _IMAGE_CACHE.get(key)
     if image is None:
         image = load_texture_image(path, settings, max_size_px=DEFAULT_MAX_TEXTURE_SIZE_PX)
@@ -69,14 +78,36 @@ def asset_texture(document: Document, asset_id: str) -> TextureImage:
     return image
 
 
-def _texture_or_placeholder(document: Document, object_id: str, asset_id: str, problems: list[str]) -> TextureImage:
-    try:
-        image = asset_texture(document, asset_id)
-    except AssetError as error:
+def asset_texture(document: Document, asset_id: str) -> TextureImage:
+    """The decoded image of an image asset, loaded again only when its file or settings change.
+
+    Raises AssetError (TextureError) when the asset is missing, not an image, or unreadable.
+    """
+    return _cached_image(*_image_source(document, asset_id))
+
+
+def _texture_from(source, object_id: str, problems: list[str]) -> TextureImage:
+    """The image of ``source`` (an _image_source result, or the AssetError finding it raised)."""
+    error = source if isinstance(source, AssetError) else None
+    if error is None:
+        try:
+            image = _cached_image(*source)
+        except AssetError as exc:
+            error = exc
+    if error is not None:
         problems.append(f"object {object_id!r}: {error}")
         return PLACEHOLDER_TEXTURE
-    problems.extend(f"object {object_id!r}: {w}" for w in image.warnings)
+    if image.warnings:
+        problems.extend(f"object {object_id!r}: {w}" for w in image.warnings)
     return image
+
+
+def _texture_or_placeholder(document: Document, object_id: str, asset_id: str, problems: list[str]) -> TextureImage:
+    try:
+        source = _image_source(document, asset_id)
+    except AssetError as error:
+        source = error
+    return _texture_from(source, object_id, problems)
 
 
 def with_texture(draw: MeshDraw, document: Document, obj: SceneObject, object_pose, time_s: float,
@@ -119,6 +150,10 @@ class _Group:
     targets: tuple[str, ...]   # curve targets driving one of the values ...
     target_rows: np.ndarray    # ... of this row
     target_cols: np.ndarray    # ... and this column of ``rest``
+    image_source: object       # _image_source(...) of the asset, or the AssetError that found it unusable
+    template: np.ndarray       # (n, INSTANCE_FLOATS) float32: the columns no curve animates, filled in
+    colors_animated: bool
+    uv_animated: bool
 
 
 _VALUE_COLUMN = {prop: col for prop, col, _width in _VALUE_PROPS}
@@ -159,15 +194,32 @@ class _Layout:
                 target_rows.append(row)
                 target_cols.append(_VALUE_COLUMN[prop] + component)
         flipbooks = [f for _o, f, _b, _t in rows]
+        texture = rows[0][3]
+        try:
+            source = _image_source(document, texture.asset)
+        except AssetError as error:
+            source = error
+        cols = set(target_cols)
+        colors_animated = bool(cols & set(range(0, 4)))
+        uv_animated = bool(cols & set(range(5, 10)))
+        template = np.zeros((len(ids), INSTANCE_FLOATS), dtype=np.float32)
+        template[:, COLOR] = np.clip(rest[:, 0:4], 0.0, 1.0)
+        template[:, UV] = _uv_rows(rest)
         return _Group(
-            settings=rows[0][3], mode=rows[0][2].mode, ids=ids, index={oid: i for i, oid in enumerate(ids)},
+            settings=texture, mode=rows[0][2].mode, ids=ids, index={oid: i for i, oid in enumerate(ids)},
             base_sizes=np.array([b.size for _o, _f, b, _t in rows]), rest=rest,
             fps=np.array([f.fps for f in flipbooks]), start_s=np.array([f.start_time_s for f in flipbooks]),
             loop=np.array([LOOP_CODE[f.loop] for f in flipbooks]),
             by_property=np.array([f.timing == "flipbook_frame" for f in flipbooks]),
             blend_frames=np.array([f.blend_frames for f in flipbooks]),
             targets=tuple(targets), target_rows=np.array(target_rows, dtype=np.intp),
-            target_cols=np.array(target_cols, dtype=np.intp))
+            target_cols=np.array(target_cols, dtype=np.intp), image_source=source, template=template,
+            colors_animated=colors_animated, uv_animated=uv_animated)
+
+
+def _uv_rows(values: np.ndarray) -> np.ndarray:
+    """Returns the (n, 6) first two rows of the UV matrices of (n, _VALUE_WIDTH) values."""
+    return uv_matrices(values[:, 5:7], values[:, 7:9], values[:, 9])[:, :2, :].reshape(-1, 6)
 
 
 def _targets_by_object(document: Document) -> dict[str, list[tuple[str, str, int]]]:
@@ -190,11 +242,13 @@ def _targets_by_object(document: Document) -> dict[str, list[tuple[str, str, int
 
 
 def _layout_for(document: Document) -> _Layout:
+    # The project's path is part of the key: relative asset paths resolve against it.
+    key = (document.revision, document.path)
     entry = _LAYOUTS.get(document)
-    if entry is not None and entry[0] == document.revision:
+    if entry is not None and entry[0] == key:
         return entry[1]
     layout = _Layout(document)
-    _LAYOUTS[document] = (document.revision, layout)
+    _LAYOUTS[document] = (key, layout)
     return layout
 
 
@@ -212,24 +266,32 @@ def billboard_batches(document: Document, pose, selection: Collection[str] = (),
     objects: Mapping = pose.objects
     channels: Mapping = pose.channels
     for group in layout.groups:
-        image = _texture_or_placeholder(document, group.ids[0], group.settings.asset, sink)
-        worlds = np.array(list(map(_WORLD, map(objects.__getitem__, group.ids))))      # (n, 4, 4)
-        values = group.rest.copy()
+        image = _texture_from(group.image_source, group.ids[0], sink)
+        # (n, 4, 4) world matrices; concatenating the (4, 4) rows is the quickest copy numpy offers.
+        worlds = np.concatenate(list(map(_WORLD, map(objects.__getitem__, group.ids)))).reshape(-1, 4, 4)
+        values = group.rest
         if group.targets:
+            values = values.copy()
             values[group.target_rows, group.target_cols] = np.fromiter(
                 map(channels.__getitem__, group.targets), dtype=np.float64, count=len(group.targets))
+        instances = group.template.copy()
+        instances[:, CENTER] = worlds[:, :3, 3]
         # World size: the settings' size times the object's world scale along its own x and y axes.
-        sizes = group.base_sizes * np.linalg.norm(worlds[:, :3, :2], axis=1)
+        axes = worlds[:, :3, :2]
+        instances[:, SIZE] = group.base_sizes * np.sqrt(np.einsum("nij,nij->nj", axes, axes))
         position = np.where(group.by_property, values[:, 4], (pose.time_s - group.start_s) * group.fps)
         pairs = frame_pairs(position, image.grid.frame_count, group.loop, group.blend_frames)
-        selected = np.zeros(len(group.ids), dtype=bool)
-        rows = [group.index[o] for o in selection if o in group.index]
-        selected[rows] = True
-        batches.append(BillboardBatch.from_arrays(
-            image, worlds[:, :3, 3], sizes, pairs.frame_a, pairs.frame_b, pairs.blend, values[:, 0:4],
-            uv_matrices(values[:, 5:7], values[:, 7:9], values[:, 9]), selected, group.ids,
-            mode=group.mode, blend_mode=group.settings.blend_mode, wrap=group.settings.wrap,
-            lit=bool(group.settings.lit)))
+        instances[:, 5] = pairs.frame_a
+        instances[:, 6] = pairs.frame_b
+        instances[:, 7] = pairs.blend
+        if group.colors_animated:
+            instances[:, COLOR] = np.clip(values[:, 0:4], 0.0, 1.0)
+        if group.uv_animated:
+            instances[:, UV] = _uv_rows(values)
+        if selection:
+            instances[[group.index[o] for o in selection if o in group.index], SELECTED] = 1.0
+        batches.append(BillboardBatch(image, instances, group.ids, group.mode, group.settings.blend_mode,
+                                      group.settings.wrap, bool(group.settings.lit)))
     return tuple(batches)
 
 

@@ -23,7 +23,7 @@ PLACEHOLDER_TEXTURE = TextureImage(
 # Per-instance layout, float32:
 # [center xyz | size wh | frame_a frame_b blend | rgba | uv row 0 (m00 m01 m02) | uv row 1 (m10 m11 m12) | selected]
 INSTANCE_FLOATS = 19
-_CENTER, _SIZE, _FRAMES, _COLOR, _UV, _SELECTED = slice(0, 3), slice(3, 5), slice(5, 8), slice(8, 12), slice(12, 18), 18
+CENTER, SIZE, FRAMES, COLOR, UV, SELECTED = slice(0, 3), slice(3, 5), slice(5, 8), slice(8, 12), slice(12, 18), 18
 
 
 def _choice(owner: str, name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -120,17 +120,17 @@ class BillboardBatch:
         centers = np.asarray(centers, dtype=np.float64).reshape(-1, 3)
         n = len(centers)
         out = np.empty((n, INSTANCE_FLOATS), dtype=np.float32)
-        out[:, _CENTER] = centers
-        out[:, _SIZE] = np.asarray(sizes, dtype=np.float64).reshape(n, 2)
+        out[:, CENTER] = centers
+        out[:, SIZE] = np.asarray(sizes, dtype=np.float64).reshape(n, 2)
         out[:, 5] = np.asarray(frame_a).reshape(n) if np.ndim(frame_a) else frame_a
         out[:, 6] = np.asarray(frame_b).reshape(n) if np.ndim(frame_b) else frame_b
         out[:, 7] = np.asarray(blend).reshape(n) if np.ndim(blend) else blend
-        out[:, _COLOR] = np.clip(np.asarray(colors, dtype=np.float64).reshape(n, 4), 0.0, 1.0)
+        out[:, COLOR] = np.clip(np.asarray(colors, dtype=np.float64).reshape(n, 4), 0.0, 1.0)
         if uv_matrices is None:
-            out[:, _UV] = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+            out[:, UV] = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
         else:
-            out[:, _UV] = np.asarray(uv_matrices, dtype=np.float64).reshape(n, 3, 3)[:, :2, :].reshape(n, 6)
-        out[:, _SELECTED] = 0.0 if selected is None else np.asarray(selected, dtype=bool).reshape(n)
+            out[:, UV] = np.asarray(uv_matrices, dtype=np.float64).reshape(n, 3, 3)[:, :2, :].reshape(n, 6)
+        out[:, SELECTED] = 0.0 if selected is None else np.asarray(selected, dtype=bool).reshape(n)
         frames = out[:, 5:7]
         if n and (frames.min() < 0 or frames.max() > image.grid.frame_count - 1):
             raise ValueError(f"BillboardBatch frames must be in 0..{image.grid.frame_count - 1} (the atlas's "
@@ -144,22 +144,23 @@ class BillboardBatch:
     @property
     def centers(self) -> np.ndarray:
         """(n, 3) world positions of the quads' centres."""
-        return self.instances[:, _CENTER]
+        return self.instances[:, CENTER]
 
     @property
     def sizes(self) -> np.ndarray:
         """(n, 2) world width and height."""
-        return self.instances[:, _SIZE]
+        return self.instances[:, SIZE]
 
     @property
     def frames(self) -> np.ndarray:
         """(n, 3) frame a, frame b, blend."""
-        return self.instances[:, _FRAMES]
+        return self.instances[:, FRAMES]
 
     @property
     def colors(self) -> np.ndarray:
         """(n, 4) RGBA tint and opacity."""
-        return self.instances[:, _COLOR]
+        return self.instances[:, COLOR]
 
 
-__all__ = ["BillboardBatch", "INSTANCE_FLOATS", "PLACEHOLDER_TEXTURE", "TextureBinding"]
+__all__ = ["BillboardBatch", "COLOR", "CENTER", "FRAMES", "INSTANCE_FLOATS", "PLACEHOLDER_TEXTURE", "SELECTED", "SIZE",
+           "TextureBinding", "UV"]

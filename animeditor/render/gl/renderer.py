@@ -120,7 +120,7 @@ class Renderer:
             GL.glDepthMask(GL.GL_FALSE)
             self._draw_meshes(transparent, view, projection, camera.ortho)
             GL.glDepthMask(GL.GL_TRUE)
-        self.texture_pass.draw_billboards(frame.billboards, view, projection, camera)
+        self.texture_pass.draw_billboards(frame.billboards, view, projection, camera.ortho)
         slot = self._draw_points([p for p in frame.points if not p.on_top], view_projection, slot)
         GL.glDisable(GL.GL_DEPTH_TEST)
         slot = self._draw_lines([d for d in frame.lines if d.on_top], view_projection, width_px, height_px, slot)

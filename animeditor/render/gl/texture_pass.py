@@ -14,14 +14,15 @@ Either leaves the framebuffer's alpha as the renderer's default blending would.
 from __future__ import annotations
 
 import ctypes
+import time
 
 import numpy as np
 from OpenGL import GL
+from OpenGL.raw.GL.VERSION.GL_1_5 import glBufferSubData as _raw_buffer_sub_data
 from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
 from animeditor.core.billboard import billboard_axes
 from animeditor.core.texture import WRAP_MODES
-from animeditor.render.camera import Camera
 from animeditor.render.frame import MeshDraw
 from animeditor.render.gl.buffers import MeshBuffers, UploadStats
 from animeditor.render.gl.textures import IncludingProgram, TextureCache
@@ -44,9 +45,10 @@ def _premultiplied_blending(blend_mode: str) -> None:
         GL.glBlendFuncSeparate(GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
 
 
-def back_to_front(centers: np.ndarray, eye: np.ndarray, forward: np.ndarray) -> np.ndarray:
+def back_to_front(centers: np.ndarray, forward: np.ndarray) -> np.ndarray:
     """Returns the (n,) order that draws (n, 3) centers farthest first along the view direction."""
-    depth = (centers - eye) @ forward
+    # Depth along the view up to a constant (the eye's), which does not change the order.
+    depth = centers @ np.asarray(forward, dtype=centers.dtype)
     return np.argsort(-depth, kind="stable")
 
 
@@ -61,12 +63,19 @@ class TexturePass:
         self._vao = self._vbo = 0
         self._capacity = 0
         self.draw_calls = 0  # billboard draw calls in the last frame (one per batch)
+        # CPU seconds this thread spent inside them: on a GPU, queueing; under llvmpipe, vertex
+        # shading and binning done on this thread, which is GPU work however it is paid for.
+        self.draw_call_s = 0.0
 
     def initialize(self) -> None:
         if self._mesh_program is not None:
             return
         self._mesh_program = IncludingProgram("textured_mesh", "mesh.vert", "textured_mesh.frag")
         self._billboard_program = IncludingProgram("billboard", "billboard.vert", "billboard.frag")
+        for program in (self._mesh_program, self._billboard_program):
+            program.use()
+            program.set_int("u_atlas", 0)
+        GL.glUseProgram(0)
         self._vao = int(GL.glGenVertexArrays(1))
         self._vbo = int(GL.glGenBuffers(1))
         GL.glBindVertexArray(self._vao)
@@ -94,8 +103,7 @@ class TexturePass:
         self.textures.end_frame()
 
     def _set_atlas(self, program: IncludingProgram, image, wrap: str) -> None:
-        self.textures.bind(image, 0)
-        program.set_int("u_atlas", 0)
+        self.textures.bind(image, 0)   # u_atlas samples unit 0 (set once, in initialize)
         GL.glUniform2i(program.location("u_grid"), image.grid.cols, image.grid.rows)
         program.set_int("u_wrap", _WRAP_CODE[wrap])
 
@@ -131,33 +139,39 @@ class TexturePass:
             # Grow in powers of two, so a slowly growing crowd does not reallocate every frame.
             self._capacity = max(1 << (instances.nbytes - 1).bit_length(), 4096)
             GL.glBufferData(GL.GL_ARRAY_BUFFER, self._capacity, None, GL.GL_STREAM_DRAW)
-        GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, instances.nbytes, instances)
+        # The raw entry point with a plain pointer: PyOpenGL's wrapper costs more than the copy.
+        _raw_buffer_sub_data(GL.GL_ARRAY_BUFFER, 0, instances.nbytes, instances.ctypes.data_as(ctypes.c_void_p))
         self.stats.count(instances.nbytes)
 
     def draw_billboards(self, batches: tuple[BillboardBatch, ...], view: np.ndarray, projection: np.ndarray,
-                        camera: Camera) -> None:
+                        ortho: bool) -> None:
         """Draw every batch, back to front within each; alpha batches far to near, then additive ones."""
         self.draw_calls = 0
+        self.draw_call_s = 0.0
         batches = [b for b in batches if len(b)]
         if not batches:
             return
-        _right, camera_up, forward = camera.basis()
-        eye = camera.eye()
-        # Batches as wholes: alpha ones by their farthest quad, additive ones (order-free) last.
-        far = [float(np.max((b.centers - eye) @ forward)) for b in batches]
-        order = sorted(range(len(batches)), key=lambda i: (batches[i].blend_mode == "additive", -far[i]))
+        # The view matrix's rows are the camera's right, up and backward directions.
+        camera_up, forward = view[1, :3], -view[2, :3]
+        order = range(len(batches))
+        if len(batches) > 1:
+            # Batches as wholes: alpha ones by their farthest quad, additive ones (order-free) last.
+            far = [float(np.max(b.centers @ forward.astype(np.float32))) for b in batches]
+            order = sorted(order, key=lambda i: (batches[i].blend_mode == "additive", -far[i]))
         program = self._billboard_program
         program.use()
         program.set_mat4("u_view", view)
         program.set_mat4("u_projection", projection)
-        program.set_bool("u_ortho", camera.ortho)
+        program.set_bool("u_ortho", ortho)
         GL.glBindVertexArray(self._vao)
         GL.glEnable(GL.GL_BLEND)
         GL.glDepthMask(GL.GL_FALSE)
         for i in order:
             batch = batches[i]
             right, up, normal = billboard_axes(forward, camera_up, batch.mode)
-            instances = batch.instances[back_to_front(batch.centers, eye, forward)]
+            # Adding is commutative: additive sprites need no sorting.
+            instances = (batch.instances if batch.blend_mode == "additive"
+                         else batch.instances[back_to_front(batch.centers, forward)])
             self._upload(instances)
             program.set_vec3("u_right", right)
             program.set_vec3("u_up", up)
@@ -165,7 +179,9 @@ class TexturePass:
             program.set_bool("u_lit", batch.lit)
             self._set_atlas(program, batch.image, batch.wrap)
             _premultiplied_blending(batch.blend_mode)
+            start = time.thread_time()
             GL.glDrawArraysInstanced(GL.GL_TRIANGLE_STRIP, 0, 4, len(instances))
+            self.draw_call_s += time.thread_time() - start
             self.draw_calls += 1
         GL.glDepthMask(GL.GL_TRUE)
         _renderer_blending()

@@ -130,9 +130,8 @@ def run(frames: int) -> dict[str, float]:
     return {name: float(np.median(v)) for name, v in times.items()}
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    frames = int(argv[0]) if argv else 60
+def main(frames: int = 60) -> int:
+    """Run, print the table and the target; returns 0 when the target is met (for run_all)."""
     ms = run(frames)
     cpu = ms["billboards"] + ms["draw"]
     gl_draw = ms["draw"] + ms["driver"]
@@ -154,4 +153,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(int(sys.argv[1]) if len(sys.argv) > 1 else 60))

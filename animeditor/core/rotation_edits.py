@@ -197,5 +197,41 @@ def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float
     return patch
 
 
-__all__ = ["euler_angles_at", "insert_rotation_keys_patch", "nearest_euler", "orientation_at", "quaternion_at",
+def rotation_key_times(document: Document, object_id: str) -> np.ndarray:
+    """Sorted key times (k,) seconds of the object's rotation animation in its current mode.
+
+    Euler modes: the union of the ``rotation_euler`` curves' key times; quaternion mode: the rotation
+    track's key times (or the ``rotation_quaternion`` curves').
+    """
+    obj = document.objects[object_id]
+    prop = "rotation_quaternion" if obj.rotation_mode == "quaternion" else "rotation_euler"
+    times = [c.times for c in document.curves_of(object_id).values() if c.target.split("/", 1)[1].startswith(prop)]
+    if prop == "rotation_quaternion":
+        found = rotation_track_of(document, object_id)
+        if found is not None:
+            times.append(found[1].times)
+    return np.unique(np.concatenate(times)) if times else np.zeros(0)
+
+
+def keys_around(document: Document, object_id: str, time_s: float):
+    """The two rotation keys around ``time_s`` and their neighbours, as orientations, or None.
+
+    Returns (t0, t1, q0, q1, q_before, q_after): the last key at or before ``time_s`` and the next one
+    (the last two keys from the end on), their orientations (4,), and the orientations of the keys
+    before t0 and after t1 (None where there is none). None when the object has fewer than two keys.
+    """
+    times = rotation_key_times(document, object_id)
+    if len(times) < 2:
+        return None
+    i = int(np.clip(np.searchsorted(times, float(time_s) + TIME_EPSILON_S, side="right") - 1, 0, len(times) - 2))
+    wanted = times[max(i - 1, 0): i + 3]
+    q = orientations(document, object_id, wanted)
+    first = 1 if i > 0 else 0
+    q0, q1 = q[first], q[first + 1]
+    before = q[0] if i > 0 else None
+    after = q[first + 2] if first + 2 < len(q) else None
+    return float(times[i]), float(times[i + 1]), q0, q1, before, after
+
+
+__all__ = ["euler_angles_at", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler", "orientation_at", "quaternion_at",
            "rotation_track_of", "set_euler_patch", "set_orientation_patch", "set_quaternion_patch"]

@@ -20,6 +20,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QKeyEvent, QMouseEvent, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
+from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.core.primitives import airplane
 from animeditor.render.gimbal_rig import GimbalRig, pick_ring, rig_screen_segments
 from animeditor.render.ortho_view import OrthoView, shade_triangles

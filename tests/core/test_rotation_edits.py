@@ -119,3 +119,29 @@ def test_inserting_rotation_keys_keeps_the_orientation_in_every_mode():
     # A key placed on a slerp arc at its own value splits the arc without changing it.
     after = [orientation_at(doc, "a", s) for s in (0.3, 0.7, 1.6)]
     assert max(_angle(a, b) for a, b in zip(before, after)) < 1e-12
+
+
+def test_keys_around_the_playhead_in_both_modes():
+    from animeditor.core.rotation_edits import keys_around, rotation_key_times
+
+    doc = _doc("xyz")
+    assert keys_around(doc, "a", 0.0) is None
+    doc.apply_patch({
+        ("curves", "rx"): Curve.from_keys("a/rotation_euler[0]", [Key(f"k{i}", t, 0.3 * i, interp="linear")
+                                                                   for i, t in enumerate((0.0, 1.0, 2.0))]),
+        ("curves", "rz"): Curve.from_keys("a/rotation_euler[2]", [Key("k0", 0.5, 0.2), Key("k1", 3.0, -0.4)]),
+    })
+    assert np.allclose(rotation_key_times(doc, "a"), [0.0, 0.5, 1.0, 2.0, 3.0])
+    t0, t1, q0, q1, before, after = keys_around(doc, "a", 1.2)
+    assert (t0, t1) == (1.0, 2.0)
+    assert _angle(q0, orientation_at(doc, "a", 1.0)) < 1e-15 and _angle(after, orientation_at(doc, "a", 3.0)) < 1e-15
+    assert _angle(before, orientation_at(doc, "a", 0.5)) < 1e-15
+    assert keys_around(doc, "a", -1.0)[:2] == (0.0, 0.5) and keys_around(doc, "a", -1.0)[4] is None
+    last = keys_around(doc, "a", 5.0)
+    assert last[:2] == (2.0, 3.0) and last[5] is None
+    qdoc = _doc("quaternion")
+    qdoc.apply_patch({("rotation_tracks", "tr"): RotationTrack.from_keys("a/rotation_quaternion", [
+        ("k0", 0.0, _scipy_q("xyz", [0, 0, 0]), "slerp"), ("k1", 1.0, _scipy_q("xyz", [0, 90, 0]), "slerp")])})
+    t0, t1, q0, q1, before, after = keys_around(qdoc, "a", 0.4)
+    assert (t0, t1) == (0.0, 1.0) and before is None and after is None
+    assert _angle(q1, _scipy_q("xyz", [0, 90, 0])) < 1e-12

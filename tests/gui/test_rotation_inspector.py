@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPointF, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QUndoStack
-from PySide6.QtWidgets import QApplication, QComboBox
 from scipy.spatial.transform import Rotation
 
 from animeditor.core import quaternion as Q
@@ -20,11 +18,13 @@ from animeditor.core.scene_object import SceneObject
 from animeditor.gui.rotation_inspector import RotationInspector
 from animeditor.gui.selection import Selection
 
+from .rotation_helpers import choose, dark_theme, pixels, screenshot_dir, type_into  # noqa: F401 - fixtures
+from .rotation_helpers import click_tab as _click_tab
+
 pytestmark = pytest.mark.gui
 
 FPS = 24.0
 Left = Qt.MouseButton.LeftButton
-SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
 
 
 def _doc(mode="XYZ", degrees=(0.0, 0.0, 0.0)):
@@ -49,31 +49,8 @@ def make(qtbot):
     return make
 
 
-def type_into(qtbot, field, text):
-    qtbot.mouseClick(field.lineEdit(), Left)
-    qtbot.keyClick(field.lineEdit(), Qt.Key.Key_A, Qt.KeyboardModifier.ControlModifier)
-    qtbot.keyClicks(field.lineEdit(), text)
-    qtbot.keyClick(field.lineEdit(), Qt.Key.Key_Return)
-
-
-def choose(qtbot, combo: QComboBox, data: str):
-    """Open the combo with a click and click the item holding ``data``."""
-    qtbot.mouseClick(combo, Left)
-    view = combo.view()
-    qtbot.waitUntil(view.isVisible)
-    index = view.model().index(combo.findData(data), 0)
-    view.scrollTo(index)
-    qtbot.wait(QApplication.doubleClickInterval() + 50)  # the popup ignores a click right after opening
-    qtbot.mouseClick(view.viewport(), Left, pos=view.visualRect(index).center())
-    qtbot.waitUntil(lambda: not view.isVisible())
-    assert combo.currentData() == data
-
-
 def click_tab(qtbot, inspector, name):
-    bar = inspector.tabs.tabBar()
-    index = [inspector.tabs.tabText(i) for i in range(inspector.tabs.count())].index(name)
-    qtbot.mouseClick(bar, Left, pos=bar.tabRect(index).center())
-    assert inspector.tabs.currentIndex() == index
+    _click_tab(qtbot, inspector.tabs, name)
 
 
 def shown_matrix(inspector):
@@ -249,24 +226,13 @@ def test_I_keys_the_rotation_in_the_objects_mode(qtbot, make):
     assert len(doc2.rotation_tracks) == 1 and stack2.count() == 1
 
 
-@pytest.fixture
-def dark_theme(qapp):
-    """The editor's dark theme for screenshots, put back afterwards so other tests see the default."""
-    from animeditor.gui.app import apply_dark_theme
-
-    style, palette, sheet = qapp.style().name(), qapp.palette(), qapp.styleSheet()
-    apply_dark_theme(qapp)
-    yield
-    qapp.setStyleSheet(sheet)
-    qapp.setPalette(palette)
-    qapp.setStyle(style)
-
-
-def test_screenshot_of_the_inspector(qtbot, make, dark_theme):
+def test_screenshot_of_the_inspector(qtbot, make, dark_theme, screenshot_dir):
     doc = _doc("XYZ", (30.0, 90.0, 20.0))
     inspector, _ = make(doc)
     qtbot.wait(10)
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    image = inspector.grab().toImage()
-    assert image.width() >= 300 and image.height() >= 600
-    assert inspector.grab().save(str(SCREENSHOTS / "rotation_inspector.png"))
+    image = pixels(inspector.gimbal)
+    # The locked rings are drawn in the lock colour (yellow), and the lost axis in magenta.
+    yellow = (image[..., 0] > 200) & (image[..., 1] > 150) & (image[..., 2] < 90)
+    magenta = (image[..., 0] > 200) & (image[..., 1] < 140) & (image[..., 2] > 170)
+    assert yellow.sum() > 300 and magenta.sum() > 40
+    assert inspector.grab().save(str(screenshot_dir / "rotation_inspector.png"))

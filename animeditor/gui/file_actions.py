@@ -191,6 +191,8 @@ class FileActions(QObject):
     def _write(self, path: Path) -> bool:
         from animeditor.io.project_save import save_project
 
+        # The viewport camera is view state: saved with the project, never an undo step.
+        self.window.document.view["camera"] = self.window.viewport.camera_view_state()
         try:
             save_project(self.window.document, path)
         except (OSError, ValueError) as exc:

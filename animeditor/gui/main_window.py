@@ -64,7 +64,7 @@ class MainWindow(QMainWindow):
         self.resize(1400, 900)
         self._layout_pending = not self._restore_layout()
         if document is not None:
-            self.viewport.frame_all()
+            self.viewport.restore_camera()
         self.update_title()
         self._update_time_status()
         self._update_selection_status()

@@ -23,7 +23,6 @@ if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
 
 FPS_CHOICES: tuple[float, ...] = (12.0, 23.976, 24.0, 25.0, 30.0, 48.0, 50.0, 60.0)
-EXPORT_TOOLTIP = "Export (glTF, image sequences, video) arrives with the export feature; save the project meanwhile."
 
 
 def _label(name: str) -> str:
@@ -78,10 +77,16 @@ class EditorActions:
                                      tip="Add a mesh file (.obj .ply .stl .off .glb .gltf) as a new object")
         self.import_image = self._add(menu, "Import &Image…", fa.import_image,
                                       tip="Register an image file as an asset of the project")
-        self.export = self._add(menu, "&Export…", None, tip=EXPORT_TOOLTIP)
-        self.export.setEnabled(False)
+        self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
+                                "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4")
         menu.addSeparator()
         self.quit = self._add(menu, "&Quit", self.w.close, "Ctrl+Q")
+
+    def export_animation(self) -> int | None:
+        from animeditor.gui.export_dialog import ask_export_settings, run_export
+
+        settings = ask_export_settings(self.w)
+        return None if settings is None else run_export(self.w, settings)
 
     def _rebuild_recent(self) -> None:
         menu = self.recent_menu

@@ -84,7 +84,7 @@ class Viewport(QOpenGLWidget):
         self.document = document
         self._connect(document)
         self._last_frame = None
-        self.frame_all()
+        self.restore_camera()
 
     def _on_document_changed(self) -> None:
         self.update()
@@ -95,6 +95,24 @@ class Viewport(QOpenGLWidget):
     def set_show_motion_path(self, on: bool) -> None:
         self.show_motion_path = bool(on)
         self.update()
+
+    def camera_view_state(self) -> dict:
+        """The camera as the project's view state (``view["camera"]``, as ``render.offline`` reads it)."""
+        cam = self.camera
+        return {"target": [float(x) for x in cam.target], "distance": cam.distance,
+                "yaw_deg": math.degrees(cam.yaw_rad), "pitch_deg": math.degrees(cam.pitch_rad)}
+
+    def restore_camera(self) -> None:
+        """The camera saved in the document's view state, else one framing everything."""
+        saved = self.document.view.get("camera") if isinstance(self.document.view, dict) else None
+        try:
+            camera = Camera(target=saved["target"], distance=float(saved["distance"]),
+                            yaw_rad=math.radians(float(saved.get("yaw_deg", 0.0))),
+                            pitch_rad=math.radians(float(saved.get("pitch_deg", 0.0))))
+        except (TypeError, KeyError, ValueError):  # none saved, or not what we write: frame instead
+            self.frame_all()
+            return
+        self.set_camera(camera)
 
     def set_camera(self, camera: Camera) -> None:
         if camera != self.camera:

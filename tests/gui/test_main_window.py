@@ -10,7 +10,7 @@ from PySide6.QtWidgets import QMenu
 
 from animeditor.core.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.gui.main_window import MainWindow
+from animeditor.render.camera import Camera
 
 from .editor_fixtures import editor_env, make_window, scene_document  # noqa: F401
 
@@ -203,10 +203,24 @@ def test_euler_filter_removes_a_full_turn_jump(make_window):
     assert window.undo_stack.count() == 1
 
 
-def test_export_is_disabled_with_a_reason(make_window):
-    window = make_window(Document())
-    export = window.actions_.export
-    assert not export.isEnabled() and "export" in export.toolTip().lower()
+def test_export_renders_png_frames_from_the_viewport_camera(make_window, tmp_path):
+    from PySide6.QtGui import QImage
+
+    from animeditor.gui.export_dialog import ExportSettings, run_export
+
+    window = make_window(scene_document())
+    assert window.actions_.export.isEnabled()
+    window.viewport.set_camera(Camera(target=(2.0, 0.5, 0.0), distance=3.0))  # the box fills the view
+    out = tmp_path / "frames"
+    assert run_export(window, ExportSettings(str(out), 64, 48, 0, 2)) == 3
+    files = sorted(p.name for p in out.iterdir())
+    assert files == ["frame_0000.png", "frame_0001.png", "frame_0002.png"]
+    image = QImage(str(out / "frame_0001.png"))
+    assert (image.width(), image.height()) == (64, 48)
+    centre, corner = image.pixelColor(32, 24), image.pixelColor(1, 1)
+    assert centre != corner  # the box in the middle, background at the edge
+    assert window.document.view["camera"]["target"] == [2.0, 0.5, 0.0]
+    assert window.viewport.paint_count > 0 and window.viewport.gl_error is None
 
 
 def test_new_document_reaches_every_view(make_window, qtbot):
@@ -257,3 +271,13 @@ def test_curve_editor_is_built_when_its_tab_is_shown(make_window, qtbot):
     window.set_document(fresh)
     qtbot.waitUntil(lambda: window._curve_editor is not None and window._curve_editor.document is fresh,
                     timeout=2000)
+
+
+def test_export_to_an_unknown_format_says_so(make_window, tmp_path):
+    from animeditor.gui.export_dialog import ExportSettings, run_export
+
+    window = make_window(scene_document())
+    errors = []
+    window.file_actions.show_error = lambda title, text: errors.append(text)
+    assert run_export(window, ExportSettings(str(tmp_path / "movie.txt"), 32, 32, 0, 1)) is None
+    assert errors and ".txt" in errors[0] and "Nothing was written" in errors[0]

@@ -1,0 +1,67 @@
+"""examples/make_gimbal_lock.py: the two airplanes agree on every key, part between them as the
+closed forms say, and the pair can be added to the showcase."""
+
+import importlib
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from animeditor.core import quaternion as Q
+from animeditor.core.gimbal import is_locked
+from animeditor.core.rotation_edits import euler_angles_at, orientation_at
+from animeditor.io.project_load import load_project
+from animeditor.io.project_save import save_project
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _module(name):
+    if str(EXAMPLES) not in sys.path:
+        sys.path.insert(0, str(EXAMPLES))
+    return importlib.import_module(name)
+
+
+def test_the_twins_agree_on_keys_and_the_euler_one_detours_between_them():
+    demo = _module("make_gimbal_lock")
+    doc = demo.build_gimbal_lock()
+    assert not doc.problems()
+    fps = doc.fps
+    keyed = [np.radians(deg) for _, deg in demo.KEYS_DEG]
+    frames = [0, 48, 96]
+    for frame, angles in zip(frames, keyed):
+        a = orientation_at(doc, "euler_plane", frame / fps)
+        b = orientation_at(doc, "quaternion_plane", frame / fps)
+        assert Q.angle_between(a, b) < 1e-12
+        assert Q.angle_between(a, Rotation.from_euler("XYZ", angles).as_quat(scalar_first=True)) < 1e-12
+    assert is_locked(euler_angles_at(doc, "euler_plane", 2.0), "XYZ")
+    # Between keys: per-angle lerp (Euler curves) against slerp (the quaternion track), from scipy.
+    keys = Rotation.from_euler("XYZ", np.stack(keyed))
+    slerp = Slerp([0.0, 2.0, 4.0], keys)
+    for frame in (6, 24, 30, 72):
+        t = frame / fps
+        seg = 0 if t < 2.0 else 1
+        u = (t - 2.0 * seg) / 2.0
+        lerped = Rotation.from_euler("XYZ", keyed[seg] + u * (keyed[seg + 1] - keyed[seg]))
+        euler = orientation_at(doc, "euler_plane", t)
+        quat = orientation_at(doc, "quaternion_plane", t)
+        assert Q.angle_between(euler, lerped.as_quat(scalar_first=True)) < 1e-9
+        assert Q.angle_between(quat, slerp([t]).as_quat(scalar_first=True)[0]) < 1e-9
+        assert np.isclose(Q.angle_between(euler, quat), (lerped.inv() * slerp([t])).magnitude()[0])
+    assert np.degrees(Q.angle_between(orientation_at(doc, "euler_plane", 1.0),
+                                      orientation_at(doc, "quaternion_plane", 1.0))) > 30.0
+
+
+def test_the_pair_joins_the_showcase(tmp_path):
+    showcase = _module("make_showcase").build_showcase()
+    before = (set(showcase.objects), set(showcase.curves), set(showcase.rotation_tracks))
+    _module("make_gimbal_lock").add_gimbal_to_showcase(showcase)
+    added = set(showcase.objects) - before[0]
+    assert added == {"gimbal_euler", "gimbal_quaternion"}
+    assert len(set(showcase.curves) - before[1]) == 3 and len(set(showcase.rotation_tracks) - before[2]) == 1
+    assert not showcase.problems()
+    save_project(showcase, tmp_path / "s.animproj")
+    again = load_project(tmp_path / "s.animproj")
+    end = again.frame_end / again.fps
+    assert Q.angle_between(orientation_at(again, "gimbal_euler", end), orientation_at(again, "gimbal_quaternion", end)) < 1e-12

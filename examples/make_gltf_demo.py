@@ -17,7 +17,12 @@ Run ``python examples/make_gltf_demo.py [OUT]``, then ``animeditor export exampl
 - ``stepper``: a cube turning in 90° steps (Euler, constant keys: STEP quaternions, exact);
 - ``swinger``: an airplane whose ``rotation_quaternion`` components are keyed (glTF normalises a
   CUBICSPLINE rotation the way the editor normalises the components: exact);
-- ``camera``: a camera (55° vertical field of view) dollying in, looking at the stage.
+- ``camera``: a camera (55° vertical field of view) looking at the stage, turning with it;
+- ``sign``: a plane showing a 2 × 2 flipbook atlas at 4 frames per second, frames switching crisply
+  (exactly STEP keys on KHR_texture_transform's offset, through KHR_animation_pointer);
+- ``sea``: a plane whose wave texture scrolls (``uv_offset`` keyed linearly: exactly LINEAR);
+- ``flame``: a billboard playing the atlas with frame blending (glTF can neither turn a quad to
+  the camera nor cross-fade frames: both are reported). The two PNGs are written beside the project.
 Copy this script to make your own projects: it uses only the public model API.
 """
 
@@ -27,15 +32,47 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from animeditor.core.curve import Curve, Key
-from animeditor.core.document import Document
+from animeditor.core.document import Asset, Document
 from animeditor.core.euler import quat_from_euler
 from animeditor.core.rotation_track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 from animeditor.io.project_save import save_project
+from animeditor.io.textures import write_png
 
 FPS = 24.0
 FRAME_END = 96
+ATLAS = "gltf_demo_atlas.png"
+WAVES = "gltf_demo_waves.png"
+
+
+def atlas_pixels() -> np.ndarray:
+    """A 64 × 64 RGBA sprite sheet of 2 × 2 frames: a disc that grows from frame to frame."""
+    size = 32
+    y, x = np.mgrid[0:size, 0:size] + 0.5
+    out = np.zeros((2 * size, 2 * size, 4), dtype=np.uint8)
+    colours = [(230, 80, 40), (240, 150, 40), (250, 210, 60), (255, 245, 160)]
+    for frame in range(4):
+        row, col = divmod(frame, 2)
+        disc = np.hypot(x - size / 2, y - size / 2) <= 5 + 3 * frame
+        cell = out[row * size:(row + 1) * size, col * size:(col + 1) * size]
+        cell[disc] = colours[frame] + (255,)
+        cell[~disc] = (40, 40, 60, 255)
+    return out
+
+
+def wave_pixels() -> np.ndarray:
+    """A 64 × 64 RGBA texture of diagonal blue waves (it tiles seamlessly)."""
+    y, x = np.mgrid[0:64, 0:64]
+    shade = 0.5 + 0.5 * np.sin(2 * np.pi * (x + y) / 32)
+    out = np.empty((64, 64, 4), dtype=np.uint8)
+    out[..., 0] = (30 + 40 * shade).astype(np.uint8)
+    out[..., 1] = (90 + 60 * shade).astype(np.uint8)
+    out[..., 2] = (160 + 80 * shade).astype(np.uint8)
+    out[..., 3] = 255
+    return out
 
 
 def _uniform_bezier(target: str, points, **settings) -> Curve:
@@ -143,12 +180,35 @@ def build_gltf_demo() -> Document:
             ("end", 96 / FPS, _quat((0, 1, 0), 300.0), "slerp")], shortest_arc=False),
     }
     doc.apply_patch({("rotation_tracks", tid): t for tid, t in tracks.items()})
+    doc.apply_patch({
+        ("assets", "atlas"): Asset("image", ATLAS, {"rows": 2, "cols": 2, "frame_count": 4, "filter": "nearest",
+                                                     "premultiplied": False}),
+        ("assets", "waves"): Asset("image", WAVES),
+        ("objects", "sign"): SceneObject("Sign", kind="mesh", rotation_mode="xyz",
+                                         properties={"location": (4.5, 1.5, -3.0), "rotation_euler": (1.5707963267948966,
+                                                                                                      0.0, 0.0),
+                                                     "scale": (1.5, 1.0, 1.5), "color": (1.0, 1.0, 1.0, 1.0)},
+                                         data={**mesh("plane", size=1.0), "texture": {"asset": "atlas"},
+                                               "flipbook": {"fps": 4.0, "loop": "loop", "blend_frames": False}}),
+        ("objects", "sea"): SceneObject("Sea", kind="mesh", properties={"location": (0.0, 0.01, 7.0),
+                                                                         "scale": (12.0, 1.0, 2.0),
+                                                                         "color": (1.0, 1.0, 1.0, 1.0)},
+                                        data={**mesh("plane", size=1.0), "texture": {"asset": "waves"}}),
+        ("objects", "flame"): SceneObject("Flame", kind="billboard", properties={"location": (-4.5, 1.5, -3.0)},
+                                          data={"texture": {"asset": "atlas", "blend_mode": "additive"},
+                                                "flipbook": {"fps": 6.0, "loop": "ping_pong"},
+                                                "billboard": {"mode": "spherical", "size": [1.2, 1.2]}}),
+        ("curves", "sea_u"): _keys("sea/uv_offset[0]", [(0, 0.0), (96, 2.0)], "linear"),
+    })
     doc.view = {"camera": {"target": [0.0, 1.0, 0.0], "distance": 14.0, "yaw_deg": 20.0, "pitch_deg": 22.0}}
     return doc
 
 
 def main(argv: list[str]) -> int:
     out = Path(argv[0]) if argv else Path(__file__).resolve().parent / "gltf_demo.animproj"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_png(atlas_pixels(), out.parent / ATLAS)
+    write_png(wave_pixels(), out.parent / WAVES)
     save_project(build_gltf_demo(), out)
     print(f"wrote {out}")
     return 0

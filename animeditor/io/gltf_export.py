@@ -29,13 +29,24 @@ from animeditor.io.gltf_motion import (
     ChannelPlan, curves_by_component, object_channels, property_pieces, sampled_pieces,
 )
 from animeditor.io.gltf_report import Approximation, ExportCancelled, ExportReport, GltfExportError
+from animeditor.io.gltf_morph_export import MORPH_KINDS, weight_values, weights_plan
 from animeditor.io.gltf_scene import SceneParts, add_nodes
+from animeditor.io.gltf_texture_export import TEXTURE_TRANSFORM, static_transform, texture_plans
 
 POINTER = "KHR_animation_pointer"
 SUFFIXES = (".glb", ".gltf")
 _CHECK_ATOL = 1e-5
 Progress = Callable[[float], None]
 Cancel = Callable[[], bool]
+
+
+def _has_morph(document: Document, oid: str) -> bool:
+    """Whether a morph object's settings can be read (a broken one exports as an empty node)."""
+    try:
+        weight_values(document, oid, {}, [0.0])
+    except (ValueError, KeyError, TypeError):
+        return False
+    return True
 
 
 def _local_trs(pose, oid: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -126,7 +137,9 @@ def _animation(builder: BufferBuilder, plans: list[ChannelPlan], node_of: dict[s
         key = times.tobytes()
         if key not in inputs:
             inputs[key] = builder.add_accessor(times, FLOAT, bounds=True)
-        output = builder.add_accessor(_output_array(plan.keys), FLOAT)
+        values = _output_array(plan.keys)
+        # Weights are SCALAR: all targets' weights of a key, key after key.
+        output = builder.add_accessor(values.reshape(-1, 1) if plan.path == "weights" else values, FLOAT)
         samplers.append({"input": inputs[key], "interpolation": plan.keys.interpolation, "output": output})
         if plan.path.startswith("/"):
             target: dict[str, Any] = {"path": "pointer", "extensions": {POINTER: {"pointer": plan.path}}}
@@ -178,26 +191,42 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
     if shift_s:
         notes.append(f"the frame range starts before 0 s; glTF times are shifted by {shift_s:g} s")
     pose0 = evaluate(document, t0)
+    curves = curves_by_component(document)
     trs0 = {oid: _local_trs(pose0, oid) for oid in document.objects}
     colors = {oid: np.array(pose0.objects[oid].value("color")) for oid in document.objects}
+    weights0 = {oid: weight_values(document, oid, curves.get(oid, {}), [t0])[0]
+                for oid, obj in document.objects.items() if obj.kind in MORPH_KINDS and _has_morph(document, oid)}
     builder = BufferBuilder()
     parts = SceneParts(builder)
-    roots = add_nodes(parts, document, trs0, colors)
+
+    def texture_transform(oid, grid):
+        return static_transform(document, oid, grid, curves.get(oid, {}), t0)
+
+    roots = add_nodes(parts, document, trs0, colors, weights0, texture_transform)
     step(0.1)
 
     plans: dict[str, list[ChannelPlan]] = {}
     pointer_plans: list[ChannelPlan] = []
     if animate:
         warnings += _extrapolation_warnings(document, t0, t1)
-        curves = curves_by_component(document)
         baked = modifier_truths(document, t0)
         count = max(1, len(document.objects))
         for i, oid in enumerate(document.objects):
-            plans[oid] = object_channels(document, oid, curves.get(oid, {}), t0, t1, baked=baked.get(oid))
+            own = curves.get(oid, {})
+            plans[oid] = object_channels(document, oid, own, t0, t1, baked=baked.get(oid))
+            if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
+                weights = weights_plan(document, oid, own, t0, t1)
+                if weights is not None:
+                    plans[oid].append(weights)
             if oid in parts.material_of:
-                color = _color_plan(document, oid, curves.get(oid, {}), parts.material_of[oid], t0, t1)
+                color = _color_plan(document, oid, own, parts.material_of[oid], t0, t1)
                 if color is not None:
                     pointer_plans.append(color)
+            if oid in parts.grid_of:
+                texture, texture_notes = texture_plans(document, oid, parts.material_of[oid], parts.grid_of[oid],
+                                                       own, t0, t1)
+                pointer_plans += texture
+                notes += texture_notes
             step(0.1 + 0.7 * (i + 1) / count)
         for oid in _check_objects(document, plans, trs0, t0, t1):
             warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
@@ -205,10 +234,16 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
             plans[oid] = _baked_plans(document, oid, t0, t1)
         step(0.9)
     all_plans = [p for oid in document.objects for p in plans.get(oid, [])] + pointer_plans
-    if pointer_plans:
+    if any(p.path.endswith("baseColorFactor") for p in pointer_plans):
         notes.append("material colour animation uses KHR_animation_pointer; viewers without it show the "
                      "first frame's colour")
+    if any(TEXTURE_TRANSFORM in p.path for p in pointer_plans):
+        notes.append("texture animation (flipbooks, UV animation) uses KHR_texture_transform animated through "
+                     "KHR_animation_pointer; viewers without KHR_animation_pointer show the first frame")
+    notes += parts.notes
     for plan in pointer_plans:
+        if not plan.path.endswith("baseColorFactor"):
+            continue
         if np.any(plan.keys.values < 0.0) or np.any(plan.keys.values > 1.0):
             warnings.append(f"{plan.object_id}: the animated colour leaves [0, 1]; viewers may clamp it")
     warnings += parts.warnings
@@ -229,7 +264,7 @@ def _assemble(document: Document, parts: SceneParts, roots: list[int], builder: 
                              "time_shift_s": shift_s}}
     gltf: dict[str, Any] = {"asset": {"version": "2.0", "generator": f"animeditor {animeditor.__version__}",
                                       "extras": extras}}
-    used = sorted({POINTER} if any(p.path.startswith("/") for p in plans) else set())
+    used = sorted(parts.extensions | ({POINTER} if any(p.path.startswith("/") for p in plans) else set()))
     if used:
         gltf["extensionsUsed"] = used
     gltf["scene"] = 0

@@ -343,5 +343,41 @@ def stack_pieces(parts: list[Pieces], min_gap_s: float = 0.0) -> Pieces:
                   np.concatenate([s.d1 for s in split], axis=1), truth)
 
 
+def level_crossings(truth: Callable[[np.ndarray], np.ndarray], breaks: np.ndarray, levels: np.ndarray,
+                    samples_per_piece: int = 64) -> np.ndarray:
+    """Times inside the pieces where a scalar function (truth -> (m, 1)) reaches one of ``levels``.
+
+    Each piece is sampled at ``samples_per_piece`` points; every bracket where the function passes
+    a level is narrowed by bisection to rounding. (A function that goes past a level and back
+    between two samples is missed; the exporter's check of the pieces then samples that piece.)
+    """
+    a, b = breaks[:-1], breaks[1:]
+    s = np.linspace(0.0, 1.0, samples_per_piece + 1)
+    t = (a[:, None] + (b - a)[:, None] * s[None, :])
+    v = truth(t.reshape(-1))[:, 0].reshape(t.shape)
+    out = []
+    for level in np.asarray(levels, dtype=np.float64):
+        g = v - level
+        lo_i, lo_j = np.nonzero((np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0.0))
+        exact = t[:, 1:-1][g[:, 1:-1] == 0.0]
+        out.append(exact)
+        if lo_i.size == 0:
+            continue
+        lo, hi = t[lo_i, lo_j], t[lo_i, lo_j + 1]
+        g_lo = g[lo_i, lo_j]
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            g_mid = truth(mid)[:, 0] - level
+            left = np.sign(g_mid) == np.sign(g_lo)
+            lo = np.where(left, mid, lo)
+            g_lo = np.where(left, g_mid, g_lo)
+            hi = np.where(left, hi, mid)
+            if np.all(hi - lo <= 4.0 * np.spacing(np.maximum(np.abs(hi), 1.0))):
+                break
+        out.append(hi)
+    found = np.unique(np.concatenate(out)) if out else np.zeros(0)
+    return found[(found > breaks[0]) & (found < breaks[-1])]
+
+
 __all__ = ["EXACT_RTOL", "OTHER", "Pieces", "constant_pieces", "curve_breaks", "curve_pieces", "fit_pieces",
-           "hermite", "hermite_slope", "one_sided", "split_at", "stack_pieces"]
+           "hermite", "hermite_slope", "level_crossings", "one_sided", "split_at", "stack_pieces"]

@@ -4,7 +4,8 @@ three.js's GLTFLoader parses the .glb in node (no WebGL) and an AnimationMixer p
 local transforms and world matrices it computes for every node at 64 times spread over the clip
 (between frames, where sampled channels are interpolated) must match ``animeditor sample
 --objects`` of the source project to 1e-4. glTF has no Euler angles, so rotations are compared as
-quaternions up to sign.
+quaternions up to sign. Morph weights (three.js's morphTargetInfluences) must match the weights the
+editor applies to the sampled ``morph_weight`` / ``morph_state`` channels.
 """
 
 from __future__ import annotations
@@ -49,7 +50,8 @@ def test_threejs_plays_the_export_like_the_editor(name, exported):
     node = node_or_skip()
     project, glb = exported[name]
     times = _times(project)
-    ours = _sample(project, times)["objects"]
+    sampled = _sample(project, times)
+    ours = sampled["objects"]
     three = _three(node, glb, times)
     assert three["clips"], "the export has no animation clip"
     assert set(three["objects"]) == set(ours)
@@ -63,6 +65,35 @@ def test_threejs_plays_the_export_like_the_editor(name, exported):
         np.testing.assert_allclose(q_three * sign, q_ours, atol=TOL, err_msg=f"{oid} rotation")
         world_three = np.array(got["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)   # column-major
         np.testing.assert_allclose(world_three, np.array(want["world_matrix"]), atol=TOL, err_msg=f"{oid} world")
+    doc = load_project(project)
+    for oid, obj in doc.objects.items():
+        if obj.kind in ("morph_mesh", "morph_sequence"):
+            want = _editor_weights(doc, oid, sampled["channels"], times.size)
+            np.testing.assert_allclose(np.array(three["objects"][oid]["morph"]), want, atol=TOL,
+                                       err_msg=f"{oid} morph weights")
+
+
+def _editor_weights(doc, oid, channels, count) -> np.ndarray:
+    """The weights the editor shows, from ``animeditor sample``'s channels and the morph semantics of
+    core.morph_objects (clamped to each target's range) and core.morph_sequence (state blends)."""
+    from animeditor.core.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
+    from animeditor.core.morph_sequence import state_blend
+
+    obj = doc.objects[oid]
+    if obj.kind == "morph_mesh":
+        spec = morph_mesh_spec(obj)
+        raw = np.array([channels.get(f"{oid}/morph_weight[{name}]", [obj.value("morph_weight")[i]] * count)
+                        for i, name in enumerate(spec.names)]).T
+        return np.array([clamped_weights(spec, row) for row in raw])
+    states = len(morph_sequence_spec(obj).states)
+    x = channels.get(f"{oid}/morph_state", [obj.value("morph_state")[0]] * count)
+    out = np.zeros((count, states - 1))
+    for row, value in enumerate(x):
+        blend = state_blend(value, states)
+        for state, weight in ((blend.prev, 1.0 - blend.s), (blend.next, blend.s)):
+            if state >= 1:
+                out[row, state - 1] += weight
+    return out
 
 
 def test_the_comparison_can_fail(exported):

@@ -87,11 +87,13 @@ class MainWindow(QMainWindow):
         # editor would only cost start-up time and redraw work.
         self._curve_editor = None
         self.undo_history = UndoHistory(stack)
-        placeholder = QLabel("The rotation inspector will live here.")
-        placeholder.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        placeholder.setWordWrap(True)
-        placeholder.setEnabled(False)
-        self.rotation_placeholder = placeholder
+        from animeditor.gui.rotation_inspector import RotationInspector
+
+        self.rotation_inspector = RotationInspector(doc, stack, sel)
+        self.rotation_inspector.status_message.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        # While the inspector is shown, the viewport draws the gimbal rig it shows.
+        self.rotation_inspector.gimbal_changed.connect(
+            lambda oid, order: self.viewport.set_gimbal(oid or None, order or None))
 
     def _dock(self, title: str, name: str, widget: QWidget) -> QDockWidget:
         dock = QDockWidget(title, self)
@@ -105,7 +107,7 @@ class MainWindow(QMainWindow):
     def _build_docks(self) -> None:
         self.outliner_dock = self._dock("Outliner", "outliner_dock", self.outliner)
         self.properties_dock = self._dock("Properties", "properties_dock", self.properties)
-        self.rotation_dock = self._dock("Rotation Inspector", "rotation_inspector_dock", self.rotation_placeholder)
+        self.rotation_dock = self._dock("Rotation Inspector", "rotation_inspector_dock", self.rotation_inspector)
         self.dope_sheet_dock = self._dock("Dope Sheet", "dope_sheet_dock", self.dope_sheet)
         self.curve_editor_dock = self._dock("Curve Editor", "curve_editor_dock", QWidget())
         self.curve_editor_dock.visibilityChanged.connect(self._on_curve_editor_visibility_changed)
@@ -154,7 +156,7 @@ class MainWindow(QMainWindow):
     def _size_docks(self) -> None:
         """Default proportions: viewport dominant, side panels narrow, the timeline a third of the height."""
         h = Qt.Orientation.Horizontal
-        self.resizeDocks([self.outliner_dock, self.properties_dock], [270, 310], h)
+        self.resizeDocks([self.outliner_dock, self.properties_dock], [240, 340], h)
         self.resizeDocks([self.dope_sheet_dock], [max(200, self.height() // 3)], Qt.Orientation.Vertical)
 
     def reset_layout(self) -> None:
@@ -216,7 +218,7 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ the document
     def _views(self) -> list:
-        views = [self.viewport, self.outliner, self.properties, self.dope_sheet]
+        views = [self.viewport, self.outliner, self.properties, self.dope_sheet, self.rotation_inspector]
         return views if self._curve_editor is None else views + [self._curve_editor]
 
     def _connect_document(self, document: Document) -> None:

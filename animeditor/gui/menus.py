@@ -17,7 +17,7 @@ from animeditor.core import vocabulary as V
 from animeditor.gui import key_actions
 from animeditor.gui.commands import push_patch
 from animeditor.gui.preferences import PreferencesDialog
-from animeditor.gui.shortcuts_help import ShortcutsDialog, shortcut_rows
+from animeditor.gui.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
 
 if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
@@ -171,11 +171,32 @@ class EditorActions:
         self.motion_path = self._add(menu, "Show &Motion Path", lambda on: w.viewport.set_show_motion_path(on),
                                      tip="Draw the selected object's trajectory over the frame range",
                                      checkable=True)
+        self.interpolation_lab = self._add(menu, "&Interpolation Lab…", self.show_interpolation_lab,
+                                           tip="Euler lerp, matrix lerp, nlerp, slerp and squad side by side; "
+                                               "a quaternion calculator; quaternions vs matrices, measured")
         menu.addSeparator()
         panels = menu.addMenu("&Panels")
         for dock in w.docks():
             panels.addAction(dock.toggleViewAction())
         self.reset_layout = self._add(menu, "&Reset Layout", w.reset_layout, tip="Put every panel back in place")
+
+    def show_interpolation_lab(self):
+        """View ▸ Interpolation Lab: open it (or bring it forward) on the current document."""
+        from animeditor.gui.interpolation_lab import show_interpolation_lab
+
+        w = self.w
+        dialog = getattr(self, "lab_dialog", None)
+        try:
+            alive = dialog is not None and dialog.isVisible()
+        except RuntimeError:  # closed: Qt deleted it
+            alive = False
+        if alive:
+            dialog.lab.set_document(w.document)
+            dialog.raise_()
+            dialog.activateWindow()
+        else:
+            self.lab_dialog = show_interpolation_lab(w, w.document, w.selection)
+        return self.lab_dialog
 
     # ------------------------------------------------------------------ Key
     def _key_menu(self, menu: QMenu) -> None:
@@ -287,8 +308,12 @@ class EditorActions:
         self.about = self._add(menu, "&About animeditor", self.show_about)
 
     def shortcut_rows(self) -> list[tuple[str, str, str]]:
-        """Every shortcut of the window, read from its actions."""
-        return shortcut_rows(self.w.menuBar())
+        """Every shortcut of the window, read from its actions: the menus', then each panel's own."""
+        rows = shortcut_rows(self.w.menuBar())
+        in_menus = {a for m in self.w.menuBar().findChildren(QMenu) for a in m.actions()}
+        for dock in self.w.docks():
+            rows += panel_shortcut_rows(dock.windowTitle(), dock.widget(), in_menus)
+        return rows
 
     def show_shortcuts(self) -> None:
         ShortcutsDialog(self.shortcut_rows(), self.w).exec()

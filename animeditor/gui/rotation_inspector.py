@@ -75,6 +75,7 @@ class RotationInspector(QWidget):
     """Euler / matrix / quaternion views of the active object's orientation, with its gimbal."""
 
     status_message = Signal(str)
+    gimbal_changed = Signal(str, str)   # (object id, display order) whose rig the viewport should draw; ("", "") none
 
     def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
                  parent: QWidget | None = None) -> None:
@@ -90,6 +91,7 @@ class RotationInspector(QWidget):
         self._pending_quat: np.ndarray | None = None
         self._preview: tuple[int, np.ndarray] | None = None                  # (angle index, angles) in a drag
         self._drag_start = np.zeros(3)
+        self._gimbal_shown: tuple[str, str] = ("", "")
         self._build()
         selection.changed.connect(self._on_selection_changed)
         self._links = DocumentLinks(self)
@@ -170,6 +172,22 @@ class RotationInspector(QWidget):
         self._pending_quat = None
         self._preview = None
 
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        self._announce_gimbal()
+
+    def hideEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().hideEvent(event)
+        self._announce_gimbal()
+
+    def _announce_gimbal(self) -> None:
+        """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
+        oid = self.active_object()
+        wanted = (oid, self.display_order) if oid is not None and self.isVisible() else ("", "")
+        if wanted != self._gimbal_shown:
+            self._gimbal_shown = wanted
+            self.gimbal_changed.emit(*wanted)
+
     def active_object(self) -> str | None:
         oid = self.selection.active_object
         return oid if oid in self.document.objects else None
@@ -205,6 +223,7 @@ class RotationInspector(QWidget):
 
     def refresh(self) -> None:
         oid = self.active_object()
+        self._announce_gimbal()
         for w in (self.tabs, self.mode, self.key_button):
             w.setEnabled(oid is not None)
         if oid is None:

@@ -62,6 +62,7 @@ class Viewport(QOpenGLWidget):
         self.selection = selection
         self.camera = DEFAULT_CAMERA
         self.show_motion_path = False
+        self.gimbal: tuple[str, str | None] | None = None  # (object, Euler order) whose rig is drawn
         self.renderer = None
         self.paint_count = 0
         self.gl_error: str | None = None
@@ -91,6 +92,13 @@ class Viewport(QOpenGLWidget):
 
     def _on_time_changed(self, _time_s: float) -> None:
         self.update()
+
+    def set_gimbal(self, object_id: str | None, order: str | None = None) -> None:
+        """Draw the Euler gimbal rig of ``object_id`` in ``order`` (its own mode if None); None: no rig."""
+        gimbal = (object_id, order) if object_id else None
+        if gimbal != self.gimbal:
+            self.gimbal = gimbal
+            self.update()
 
     def set_show_motion_path(self, on: bool) -> None:
         self.show_motion_path = bool(on)
@@ -132,7 +140,7 @@ class Viewport(QOpenGLWidget):
         active = self.selection.active_object
         paths = (active,) if self.show_motion_path and active in self.document.objects else ()
         doc = self.document
-        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths)
+        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal)
         if self._last_frame is not None and self._last_key == key:
             if self._last_frame.camera != self.camera:
                 self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
@@ -140,7 +148,9 @@ class Viewport(QOpenGLWidget):
         from animeditor.core.evaluate import evaluate
 
         pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
-        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose)
+        gimbal_for, gimbal_order = self.gimbal or (None, None)
+        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
+                            gimbal_for=gimbal_for, gimbal_order=gimbal_order)
         self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 

@@ -156,7 +156,7 @@ class MainWindow(QMainWindow):
     def _size_docks(self) -> None:
         """Default proportions: viewport dominant, side panels narrow, the timeline a third of the height."""
         h = Qt.Orientation.Horizontal
-        self.resizeDocks([self.outliner_dock, self.properties_dock], [240, 340], h)
+        self.resizeDocks([self.outliner_dock, self.properties_dock], [230, 330], h)
         self.resizeDocks([self.dope_sheet_dock], [max(200, self.height() // 3)], Qt.Orientation.Vertical)
 
     def reset_layout(self) -> None:

@@ -79,6 +79,7 @@ class Outliner(QWidget):
         self.delete_action = self._tool("Delete", "Delete the selected objects and their animation (Delete)",
                                         self.delete_selected, None)
 
+        self.setMinimumWidth(self.tool_bar.sizeHint().width())  # every tool visible, none in an overflow menu
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)

@@ -23,6 +23,7 @@ from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.flipbook_panel import FlipbookPanel
 from animeditor.gui.morph_panel import MorphPanel
 from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
 from animeditor.gui.selection import Selection
@@ -110,6 +111,8 @@ class PropertiesPanel(QScrollArea):
         layout.addWidget(self.object_box)
         self.morph_panel = MorphPanel(document, undo_stack, selection)   # morph objects only
         layout.addWidget(self.morph_panel)
+        self.flipbook_panel = FlipbookPanel(document, undo_stack, selection)   # textured objects only
+        layout.addWidget(self.flipbook_panel)
         layout.addWidget(self.key_box)
         layout.addStretch(1)
         self.setWidget(body)
@@ -127,7 +130,7 @@ class PropertiesPanel(QScrollArea):
         spins = []
         for component, label in enumerate(labels):
             spin = FieldSpin(decimals, step, suffix)
-            spin.setPrefix(f"{label}  ")
+            spin.setPrefix(f"{label} ")
             spin.setObjectName(f"{prop}_{component}")
             spin.valueChanged.connect(lambda v, p=prop, c=component, s=spin: self._on_component_edited(p, c, v, s))
             h.addWidget(spin)
@@ -167,7 +170,7 @@ class PropertiesPanel(QScrollArea):
         self.color_button.clicked.connect(self._on_color_clicked)
         self.alpha_spin = FieldSpin(2, 0.05, limit=1.0)
         self.alpha_spin.setRange(0.0, 1.0)
-        self.alpha_spin.setPrefix("A  ")
+        self.alpha_spin.setPrefix("A ")
         self.alpha_spin.valueChanged.connect(lambda v: self._on_component_edited("color", 3, v, self.alpha_spin))
         h.addWidget(self.color_button, 2)
         h.addWidget(self.alpha_spin, 1)
@@ -210,6 +213,7 @@ class PropertiesPanel(QScrollArea):
     def set_document(self, document: Document) -> None:
         self.document = document
         self.morph_panel.set_document(document)
+        self.flipbook_panel.set_document(document)
         self._connect(document)
         self.refresh()
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from PySide6.QtGui import QKeySequence
+from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QMenu, QMenuBar, QTreeWidget,
                                QTreeWidgetItem, QVBoxLayout, QWidget)
 
@@ -27,6 +27,19 @@ def shortcut_rows(menu_bar: QMenuBar) -> list[tuple[str, str, str]]:
     for action in menu_bar.actions():
         if action.menu() is not None:
             walk(action.menu(), action.text().replace("&", ""))
+    return rows
+
+
+def panel_shortcut_rows(title: str, panel: QWidget, skip: set) -> list[tuple[str, str, str]]:
+    """(panel title, action, shortcuts) for the actions a panel holds itself (e.g. F2 in the outliner)."""
+    rows = []
+    seen = set()
+    for action in panel.findChildren(QAction):
+        keys = [s.toString(QKeySequence.SequenceFormat.NativeText) for s in action.shortcuts()]
+        label = action.text().replace("&", "")
+        if keys and action not in skip and (label, tuple(keys)) not in seen:
+            seen.add((label, tuple(keys)))
+            rows.append((title, label, ", ".join(keys)))
     return rows
 
 

@@ -163,6 +163,7 @@ def test_shortcuts_dialog_lists_every_action_shortcut(make_window):
                 assert (action.text().replace("&", ""), keys) in listed
     commands = {command: keys for _m, command, keys in rows}
     assert commands["Insert Key"] == "I" and commands["Frame All"] == "Home"
+    assert ("Outliner", "Rename", "F2") in rows and ("Outliner", "Duplicate", "Shift+D") in rows
     assert "Ctrl+Y" in commands["Redo"] and "Ctrl+Shift+Z" in commands["Redo"]
 
 

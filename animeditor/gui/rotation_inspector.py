@@ -27,7 +27,7 @@ import math
 import numpy as np
 from PySide6.QtCore import QEvent, QObject, Qt, Signal
 from PySide6.QtGui import QKeyEvent, QUndoStack
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QDockWidget, QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
 
 from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.core import quaternion as quat
@@ -51,6 +51,8 @@ from animeditor.render.gimbal_rig import gimbal_rig
 SAME_ROTATION_RAD = 1e-9      # typed values still describe the object's rotation within this
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"
+NO_OBJECT_HINT = "Select an object to inspect its rotation."
+HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
 
 
 class _KeyRotationFilter(QObject):
@@ -92,6 +94,8 @@ class RotationInspector(QWidget):
         self._preview: tuple[int, np.ndarray] | None = None                  # (angle index, angles) in a drag
         self._drag_start = np.zeros(3)
         self._gimbal_shown: tuple[str, str] = ("", "")
+        self._dock: QDockWidget | None = None
+        self._dock_shown = True
         self._build()
         selection.changed.connect(self._on_selection_changed)
         self._links = DocumentLinks(self)
@@ -174,16 +178,29 @@ class RotationInspector(QWidget):
 
     def showEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().showEvent(event)
+        dock = self.parentWidget()
+        while dock is not None and not isinstance(dock, QDockWidget):
+            dock = dock.parentWidget()
+        if dock is not None and dock is not self._dock:
+            # A dock behind another dock's tab stays isVisible(); only its visibilityChanged tells.
+            self._dock = dock
+            self._dock_shown = not dock.visibleRegion().isEmpty()
+            dock.visibilityChanged.connect(self._on_dock_visibility_changed)
         self._announce_gimbal()
 
     def hideEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().hideEvent(event)
         self._announce_gimbal()
 
+    def _on_dock_visibility_changed(self, visible: bool) -> None:
+        self._dock_shown = bool(visible)
+        self._announce_gimbal()
+
     def _announce_gimbal(self) -> None:
         """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
         oid = self.active_object()
-        wanted = (oid, self.display_order) if oid is not None and self.isVisible() else ("", "")
+        shown = self.isVisible() and (self._dock is None or self._dock_shown)
+        wanted = (oid, self.display_order) if oid is not None and shown else ("", "")
         if wanted != self._gimbal_shown:
             self._gimbal_shown = wanted
             self.gimbal_changed.emit(*wanted)
@@ -229,8 +246,10 @@ class RotationInspector(QWidget):
         if oid is None:
             self.object_label.setText("No object selected")
             self.gimbal.set_rig(None)
-            self.status.setText("Select an object to inspect its rotation.")
+            self.status.setText(NO_OBJECT_HINT)
             return
+        if self.status.text() in ("", NO_OBJECT_HINT):
+            self.status.setText(HINT)
         doc, t = self.document, self.document.time_s
         obj = doc.objects[oid]
         self.object_label.setText(f"{obj.name}  ·  frame {doc.frame:g}")

@@ -61,28 +61,45 @@ def display_map(curve: Curve, normalize: bool) -> DisplayMap:
 
 @dataclass(frozen=True, slots=True)
 class CurveSamples:
-    """Paths in plot coordinates: ``solid`` between the first and last key, ``dashed`` the
-    extrapolation before and after (one path, broken between the two sides)."""
+    """A sampled curve in plot coordinates: ``solid_x``/``solid_y`` (k,) between the first and last
+    key, ``dashed_x``/``dashed_y`` (m,) the extrapolation before and after (NaN between the sides),
+    and their paths."""
 
+    solid_x: np.ndarray
+    solid_y: np.ndarray
+    dashed_x: np.ndarray
+    dashed_y: np.ndarray
     solid: QPainterPath
     dashed: QPainterPath
-    y_range: tuple[float, float]
+
+    @staticmethod
+    def build(solid_x, solid_y, dashed_x, dashed_y) -> "CurveSamples":
+        solid = arrayToQPath(solid_x, solid_y, connect="all", finiteCheck=False) if solid_x.size else QPainterPath()
+        dashed = arrayToQPath(dashed_x, dashed_y, connect="finite", finiteCheck=False) if dashed_x.size else QPainterPath()
+        return CurveSamples(solid_x, solid_y, dashed_x, dashed_y, solid, dashed)
+
+
+_EMPTY = np.empty(0)
+
+
+def sample_grid(first_frame: float, last_frame: float, count: int) -> np.ndarray:
+    """The evenly spaced frames a view samples at (one per pixel column)."""
+    return np.linspace(first_frame, last_frame, max(count, 2))
 
 
 def sample_curve(curve: Curve, mapping: DisplayMap, fps: float, first_frame: float, last_frame: float,
                  count: int) -> CurveSamples:
     """Sample ``curve`` at ``count`` frames evenly over ``[first_frame, last_frame]`` plus its key times
     in that range (so corners sit exactly on keys)."""
-    frames = np.linspace(first_frame, last_frame, max(count, 2))
     if len(curve) == 0:
-        empty = QPainterPath()
-        return CurveSamples(empty, empty, (0.0, 0.0))
+        return CurveSamples.build(_EMPTY, _EMPTY, _EMPTY, _EMPTY)
+    frames = sample_grid(first_frame, last_frame, count)
     key_frames = np.asarray(curve.times) * fps
     k0, k1 = float(key_frames[0]), float(key_frames[-1])
     lo, hi = np.searchsorted(key_frames, (first_frame, last_frame))
     inside = frames[(frames > k0) & (frames < k1)]
-    solid_frames = np.concatenate([inside, key_frames[lo:hi], [k0, k1]])
-    solid_frames = np.unique(solid_frames)  # the end keys sit outside the view at most one segment away
+    # the end keys always join the path (off screen when the view is inside the key range)
+    solid_x = np.unique(np.concatenate([inside, key_frames[lo:hi], [k0, k1]]))
     before = frames[frames < k0]
     after = frames[frames > k1]
     parts = []
@@ -92,33 +109,107 @@ def sample_curve(curve: Curve, mapping: DisplayMap, fps: float, first_frame: flo
         if parts:
             parts.append([np.nan])
         parts.append(np.concatenate([[k1], after]))
-    dashed_frames = np.concatenate(parts) if parts else np.empty(0)
-    solid_y = mapping.to_display(curve.sample(solid_frames / fps))
-    finite = np.isfinite(dashed_frames)
-    dashed_y = np.full(dashed_frames.shape, np.nan)
-    dashed_y[finite] = mapping.to_display(curve.sample(dashed_frames[finite] / fps))
-    solid = arrayToQPath(solid_frames, solid_y, connect="all", finiteCheck=False)
-    dashed = arrayToQPath(dashed_frames, dashed_y, connect="finite", finiteCheck=False) if dashed_frames.size else QPainterPath()
-    ys = np.concatenate([solid_y, dashed_y[finite]])
-    return CurveSamples(solid, dashed, (float(np.min(ys)), float(np.max(ys))) if ys.size else (0.0, 0.0))
+    dashed_x = np.concatenate(parts) if parts else _EMPTY
+    solid_y = mapping.to_display(curve.sample(solid_x / fps))
+    finite = np.isfinite(dashed_x)
+    dashed_y = np.full(dashed_x.shape, np.nan)
+    if finite.any():
+        dashed_y[finite] = mapping.to_display(curve.sample(dashed_x[finite] / fps))
+    return CurveSamples.build(solid_x, solid_y, dashed_x, dashed_y)
+
+
+def changed_span(old: Curve, new: Curve, fps: float) -> tuple[float, float] | None | bool:
+    """Frames over which ``new`` can differ from ``old``, for two versions of one curve with the same
+    keys: ``None`` if nothing changed, the span as (first, last) frames when only inner segments
+    changed, ``True`` when the ends (and so the extrapolation) may have changed too."""
+    if (old.key_ids != new.key_ids or old.extrapolation_before != new.extrapolation_before
+            or old.extrapolation_after != new.extrapolation_after):
+        return True
+    n = len(new)
+    changed = np.zeros(n, dtype=bool)
+    for name in ("times", "values", "handle_left", "handle_right", "interp", "easing", "back", "amplitude",
+                 "period_s"):
+        a, b = getattr(old, name), getattr(new, name)
+        if a is not b:
+            diff = a != b
+            changed |= diff.any(axis=1) if diff.ndim == 2 else diff
+    hit = np.flatnonzero(changed)
+    if hit.size == 0:
+        return None
+    first, last = int(hit[0]) - 1, int(hit[-1]) + 1   # the segments touching a changed key
+    if first <= 0 or last >= n - 1:
+        return True
+    return (min(float(old.times[first]), float(new.times[first])) * fps,
+            max(float(old.times[last]), float(new.times[last])) * fps)
+
+
+def splice_samples(samples: CurveSamples, curve: Curve, mapping: DisplayMap, fps: float, span: tuple[float, float],
+                   first_frame: float, last_frame: float, count: int) -> CurveSamples:
+    """``samples`` with the part inside ``span`` (frames) re-sampled from ``curve``: exactly what
+    :func:`sample_curve` gives when only the segments inside ``span`` changed."""
+    s0, s1 = span
+    x = samples.solid_x
+    left = np.searchsorted(x, s0, side="left")
+    right = np.searchsorted(x, s1, side="right")
+    grid = sample_grid(first_frame, last_frame, count)
+    grid = grid[(grid > s0) & (grid < s1)]
+    # the key frames sample_curve would take: those in the view (first_frame <= f < last_frame)
+    key_frames = np.asarray(curve.times) * fps
+    lo, hi = np.searchsorted(key_frames, (max(s0, first_frame), last_frame))
+    keys = key_frames[lo:hi]
+    keys = keys[keys <= s1]
+    middle = np.unique(np.concatenate([grid, keys]))
+    middle_y = mapping.to_display(_segments_around(curve, s0 / fps, s1 / fps).sample(middle / fps))
+    return CurveSamples.build(np.concatenate([x[:left], middle, x[right:]]),
+                              np.concatenate([samples.solid_y[:left], middle_y, samples.solid_y[right:]]),
+                              samples.dashed_x, samples.dashed_y)
+
+
+_PER_KEY = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
+            "interp", "easing", "back", "amplitude", "period_s")
+
+
+def _segments_around(curve: Curve, t0: float, t1: float) -> Curve:
+    """The keys of ``curve`` from the one before ``t0`` to the one after ``t1``, as a curve that
+    evaluates exactly like ``curve`` on ``[t0, t1]`` (its handles are copied, not re-derived:
+    evaluating a segment needs only its two keys and their handles). Sampling a few points costs
+    in proportion to the keys involved, not to the whole curve."""
+    n = len(curve)
+    a = max(int(np.searchsorted(curve.times, t0, side="right")) - 2, 0)
+    b = min(int(np.searchsorted(curve.times, t1, side="left")) + 1, n - 1)
+    if a == 0 and b == n - 1:
+        return curve
+    return Curve(target=curve.target, key_ids=curve.key_ids[a:b + 1],
+                 extrapolation_before=curve.extrapolation_before, extrapolation_after=curve.extrapolation_after,
+                 auto_smoothing=curve.auto_smoothing, **{name: getattr(curve, name)[a:b + 1] for name in _PER_KEY})
 
 
 class SampleCache:
-    """Remembers each curve's samples; reuses them while the curve object and the view are unchanged."""
+    """Remembers each curve's samples; reuses them while the curve object and the view are
+    unchanged, and re-samples only the changed span when a new version of the curve differs from
+    the cached one in a few inner segments (a drag step)."""
 
     def __init__(self) -> None:
-        self._entries: dict[str, tuple[tuple, CurveSamples]] = {}
+        self._entries: dict[str, tuple[Curve, tuple, CurveSamples]] = {}
 
     def get(self, curve_id: str, curve: Curve, mapping: DisplayMap, fps: float, first_frame: float,
             last_frame: float, count: int) -> CurveSamples:
         token = (mapping, fps, first_frame, last_frame, count)
         hit = self._entries.get(curve_id)
-        if hit is not None and hit[0][0] is curve and hit[0][1:] == token:
-            return hit[1]
-        samples = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
-        self._entries[curve_id] = ((curve,) + token, samples)
+        if hit is not None and hit[1] == token:
+            if hit[0] is curve:
+                return hit[2]
+            span = changed_span(hit[0], curve, fps)
+            if span is None:
+                samples = hit[2]
+            elif span is True:
+                samples = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
+            else:
+                samples = splice_samples(hit[2], curve, mapping, fps, span, first_frame, last_frame, count)
+        else:
+            samples = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
+        self._entries[curve_id] = (curve, token, samples)
         return samples
-
     def forget(self, keep) -> None:
         keep = set(keep)
         for cid in [c for c in self._entries if c not in keep]:

@@ -15,21 +15,22 @@ from functools import partial
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QCursor, QIcon, QPixmap
-from PySide6.QtWidgets import (QAbstractItemView, QGraphicsRectItem, QHBoxLayout, QLabel, QListWidget,
-                               QListWidgetItem, QSplitter, QToolButton, QVBoxLayout, QWidget)
+from PySide6.QtGui import QColor, QCursor, QPixmapCache
+from PySide6.QtWidgets import QGraphicsRectItem, QHBoxLayout, QLabel, QSplitter, QToolButton, QVBoxLayout, QWidget
 
 from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
-from animeditor.core.target import parse_target
+from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.gui import editor_theme as theme
 from animeditor.gui import key_menus
-from animeditor.gui.curve_display import DisplayMap, SampleCache, display_map, unit_scale
+from animeditor.gui.curve_channels import CurveChannelList
+from animeditor.gui.curve_display import DisplayMap, SampleCache, display_map
 from animeditor.gui.curve_editor_keys import claims_key, handle_key
-from animeditor.gui.curve_layers import CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks, handle_pen
+from animeditor.gui.curve_layers import (CurveLayerItem, CurvePaths, GridItem, HandleMarks, KeyLayerItem, KeyMarks,
+                                        handle_pen)
+from animeditor.gui.curve_framing import frame_curves
 from animeditor.gui.curve_plot import CurvePlotWidget, CurveViewBox, ScrubAxis
 from animeditor.gui.curve_tool import CurveTool
-from animeditor.gui.dope_sheet_rows import build_rows
 from animeditor.gui.model_connections import connect_model
 
 MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on empty space (with or without Ctrl): box select\n"
@@ -49,11 +50,11 @@ class CurveEditor(QWidget):
         self.undo_stack = undo_stack
         self.selection = selection
         self.normalize = False
-        self._listed: list[str] = []
         self._displayed: list[str] = []
         self._preview: dict = {}
         self._maps: dict[str, tuple[object, bool, DisplayMap]] = {}
         self._marks: dict[str, tuple] = {}
+        self._masks: dict[str, tuple] = {}
         self._selected: dict[str, set[str]] = {}
         self._samples = SampleCache()
         self._pens: dict[str, tuple] = {}
@@ -66,13 +67,22 @@ class CurveEditor(QWidget):
         self.plot.key_handler = partial(handle_key, self)
         self.plot.claims_key = claims_key
         self._style_plot()
-        self.static_curves, self.active_curves = CurveLayerItem(), CurveLayerItem()
-        self.static_keys, self.active_keys = KeyLayerItem(), KeyLayerItem()
+        # Qt keeps the layers' device pixmaps in QPixmapCache; its default 10 MB holds two full-size
+        # layers, and evicting one another they would be redrawn on every repaint.
+        QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), 96 * 1024))
+        self.static_curves, self.active_curves = CurveLayerItem(), CurveLayerItem(cached=False)
+        self.static_keys, self.active_keys = KeyLayerItem(), KeyLayerItem(cached=False)
+        plot_item = self.plot.getPlotItem()
+        self.grid = GridItem(plot_item.getAxis("bottom"), plot_item.getAxis("left"))
+        self.grid.setZValue(5)
+        self.view_box.addItem(self.grid, ignoreBounds=True)
         for z, item in enumerate((self.static_curves, self.active_curves, self.static_keys, self.active_keys)):
             item.setZValue(10 + z)
             self.view_box.addItem(item, ignoreBounds=True)
         self.playhead = pg.InfiniteLine(angle=90, movable=True, pen=pg.mkPen(theme.PLAYHEAD, width=2),
-                                        hoverPen=pg.mkPen(theme.PLAYHEAD.lighter(130), width=3))
+                                        hoverPen=pg.mkPen(theme.PLAYHEAD.lighter(130), width=3),
+                                        label="{value:.0f}", labelOpts={"position": 0.97, "color": "w",
+                                                                        "fill": theme.PLAYHEAD, "movable": False})
         self.playhead.setZValue(30)
         self.playhead.sigDragged.connect(self._on_playhead_dragged)
         self.view_box.addItem(self.playhead, ignoreBounds=True)
@@ -83,13 +93,8 @@ class CurveEditor(QWidget):
         self.box_item.hide()
         self.view_box.addItem(self.box_item, ignoreBounds=True)
 
-        self.channel_list = QListWidget(self)
-        self.channel_list.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
-        self.channel_list.setToolTip("Channels shown (select some to show only those)")
-        self.channel_list.setStyleSheet(f"QListWidget {{ background: {theme.CHANNEL_PANEL.name()}; color: "
-                                        f"{theme.TEXT.name()}; border: none; }} QListWidget::item:selected "
-                                        f"{{ background: {theme.GROUP_ROW_ACTIVE.name()}; }}")
-        self.channel_list.itemSelectionChanged.connect(self._update_displayed)
+        self.channel_list = CurveChannelList(self)
+        self.channel_list.shown_changed.connect(self._update_displayed)
         splitter = QSplitter(Qt.Orientation.Horizontal, self)
         splitter.addWidget(self.channel_list)
         splitter.addWidget(self.plot)
@@ -122,11 +127,11 @@ class CurveEditor(QWidget):
         self.plot.setBackground(theme.BACKGROUND)
         item = self.plot.getPlotItem()
         item.hideButtons()
-        item.showGrid(x=True, y=True, alpha=0.12)
         for name in ("left", "bottom"):
             axis = item.getAxis(name)
             axis.setTextPen(theme.TEXT_DIM)
             axis.setPen(theme.GRID_MAJOR)
+
         item.getAxis("left").setWidth(52)
         self.view_box.setMouseEnabled(x=True, y=True)
 
@@ -162,7 +167,7 @@ class CurveEditor(QWidget):
             button.clicked.connect(slot)
             row.addWidget(button)
         row.addStretch(1)
-        help_label = QLabel("Mouse & keys ⓘ", bar)
+        help_label = QLabel("Mouse & keys (hover)", bar)
         help_label.setToolTip(MOUSE_HELP)
         row.addWidget(help_label)
         return bar
@@ -186,19 +191,17 @@ class CurveEditor(QWidget):
         self._maps[curve_id] = (curve, self.normalize, m)
         return m
 
-    def marks(self, curve_id: str) -> KeyMarks:
-        """Keys and visible handles of a curve in plot coordinates (cached)."""
-        curve = self.curve(curve_id)
+    def marks(self, curve_id: str, original: bool = False) -> KeyMarks:
+        """Keys and visible handles of a curve in plot coordinates (cached); of the document's curve
+        rather than the drag preview with ``original``."""
+        curve = self.document.curves[curve_id] if original else self.curve(curve_id)
         m = self.mapping(curve_id)
         selected = self._selected.get(curve_id, set())
-        hit = self._marks.get(curve_id)
+        hit = self._marks.get((curve_id, original))
         if hit is not None and hit[0] is curve and hit[1] == m and hit[2] is selected:
             return hit[3]
         fps = self.document.fps
-        mask = np.zeros(len(curve), dtype=bool)
-        for kid in selected:
-            if kid in curve.key_ids:
-                mask[curve.index_of(kid)] = True
+        mask = self._selected_mask(curve_id, curve, selected)
         idx = np.flatnonzero(mask)
         keys_xy = np.stack([curve.times * fps, m.to_display(curve.values)], axis=1)
         # Blender draws a left handle where the segment before is Bezier, a right one where it starts one.
@@ -213,48 +216,60 @@ class CurveEditor(QWidget):
         marks = KeyMarks(keys_xy[:, 0], keys_xy[:, 1], mask,
                          side(curve.handle_left, curve.handle_left_type, left_idx),
                          side(curve.handle_right, curve.handle_right_type, right_idx))
-        self._marks[curve_id] = (curve, m, selected, marks)
+        self._marks[(curve_id, original)] = (curve, m, selected, marks)
         return marks
 
-    def _pens_for(self, curve_id: str):
-        target = self.document.curves[curve_id].target
-        hit = self._pens.get(curve_id)
-        if hit is not None and hit[0] == target:
-            return hit[1], hit[2]
-        color = self.channel_color(curve_id)
-        pen, dashed = handle_pen(color, 2.0), handle_pen(QColor(color.red(), color.green(), color.blue(), 170), 1.5, True)
-        self._pens[curve_id] = (target, pen, dashed)
-        return pen, dashed
+    def _selected_mask(self, curve_id: str, curve, selected: set[str]) -> np.ndarray:
+        # A drag preview keeps the key_ids tuple of the curve it came from: reuse the mask then.
+        hit = self._masks.get(curve_id)
+        if hit is not None and hit[0] is curve.key_ids and hit[1] is selected:
+            return hit[2]
+        mask = np.zeros(len(curve), dtype=bool)
+        for kid in selected:
+            if kid in curve.key_ids:
+                mask[curve.index_of(kid)] = True
+        self._masks[curve_id] = (curve.key_ids, selected, mask)
+        return mask
 
-    def channel_color(self, curve_id: str) -> QColor:
-        try:
-            t = parse_target(self.document.curves[curve_id].target)
-        except ValueError:
-            return theme.TEXT
-        objects = list(self.document.objects)
-        index = t.component if isinstance(t.component, int) else 0
-        return theme.channel_color(t.property, index, objects.index(t.object_id) if t.object_id in objects else 0)
+    def _pens_for(self, curve_id: str):
+        """Curve pens, 1 px (Qt's fast cosmetic stroker: what keeps a hundred long curves cheap to
+        redraw); curves with selected keys are stroked thick, as Blender emphasises selected curves."""
+        target = self.document.curves[curve_id].target
+        emphasised = bool(self._selected.get(curve_id)) or curve_id in self._preview
+        hit = self._pens.get(curve_id)
+        if hit is not None and hit[0] == (target, emphasised):
+            return hit[1], hit[2], emphasised
+        color = theme.curve_color(self.document, curve_id)
+        pen = handle_pen(color, 1.0)
+        dashed = handle_pen(QColor(color.red(), color.green(), color.blue(), 170), 1.0, True)
+        self._pens[curve_id] = ((target, emphasised), pen, dashed)
+        return pen, dashed, emphasised
 
     # ----------------------------------------------------------------- drawing
     def refresh(self, static: bool = True, active: bool = True) -> None:
-        """Rebuild the layers' contents (samples and marks come from caches when unchanged)."""
+        """Rebuild the layers' contents (samples and marks come from caches when unchanged).
+
+        The static layers hold the curves not being dragged and, of the dragged ones, the keys that
+        stay put; the active layers hold the dragged curves and their moving keys and handles."""
         (x0, x1), _ = self.view_box.viewRange()
         margin = (x1 - x0) * 0.02
         count = int(max(self.view_box.width(), 100)) + 2
         fps = self.document.fps
-        for layer_curves, layer_keys, wanted in ((self.static_curves, self.static_keys, static),
-                                                 (self.active_curves, self.active_keys, active)):
-            if not wanted:
-                continue
-            in_preview = layer_curves is self.active_curves
-            ids = [c for c in self._displayed if (c in self._preview) == in_preview]
-            paths = []
-            for cid in ids:
-                samples = self._samples.get(cid, self.curve(cid), self.mapping(cid), fps, x0 - margin, x1 + margin, count)
-                pen, dashed = self._pens_for(cid)
-                paths.append(CurvePaths(samples.solid, samples.dashed, pen, dashed))
-            layer_curves.set_curves(paths)
-            layer_keys.set_marks([self.marks(cid) for cid in ids])
+        moving = [c for c in self._displayed if c in self._preview]
+        if static:
+            still = [c for c in self._displayed if c not in self._preview]
+            self.static_curves.set_curves([self._paths(c, x0 - margin, x1 + margin, count, fps) for c in still])
+            self.static_keys.set_marks([self.marks(c) for c in still] + [self.marks(c, original=True) for c in moving],
+                                       ["all"] * len(still) + ["unselected"] * len(moving))
+        if active:
+            self.active_curves.set_curves([self._paths(c, x0 - margin, x1 + margin, count, fps) for c in moving])
+            self.active_keys.set_marks([self.marks(c) for c in moving], ["selected"] * len(moving))
+
+    def _paths(self, curve_id: str, first_frame: float, last_frame: float, count: int, fps: float) -> CurvePaths:
+        samples = self._samples.get(curve_id, self.curve(curve_id), self.mapping(curve_id), fps,
+                                    first_frame, last_frame, count)
+        pen, dashed, thick = self._pens_for(curve_id)
+        return CurvePaths(samples.solid, samples.dashed, pen, dashed, thick)
 
     def set_preview(self, curves: dict) -> None:
         """Draw these curves instead of the document's (a drag in progress); ``{}`` ends it."""
@@ -295,37 +310,16 @@ class CurveEditor(QWidget):
 
     # ----------------------------------------------------------------- model and selection
     def _rebuild_channels(self, *args) -> None:
-        objects = set(self.selection.objects)
-        rows = build_rows(self.document, set(), objects if objects else None)
-        listed = [r.curve_id for r in rows if r.kind == "channel"]
-        names = {r.object_id: r.label for r in rows if r.kind == "object"}
-        keep = {item.data(Qt.ItemDataRole.UserRole) for item in self.channel_list.selectedItems()}
-        self.channel_list.blockSignals(True)
-        self.channel_list.clear()
-        for r in rows:
-            if r.kind != "channel":
-                continue
-            unit = " (°)" if unit_scale(self.document.curves[r.curve_id].target) != 1.0 else ""
-            item = QListWidgetItem(f"{names.get(r.object_id, r.object_id)} · {r.label}{unit}")
-            item.setData(Qt.ItemDataRole.UserRole, r.curve_id)
-            pix = QPixmap(10, 10)
-            pix.fill(self.channel_color(r.curve_id))
-            item.setIcon(QIcon(pix))
-            self.channel_list.addItem(item)
-            item.setSelected(r.curve_id in keep)
-        self.channel_list.blockSignals(False)
-        self._listed = listed
-        self._update_displayed()
+        self.channel_list.rebuild(self.document, self.selection.objects)
 
     def _update_displayed(self) -> None:
-        chosen = [item.data(Qt.ItemDataRole.UserRole) for item in self.channel_list.selectedItems()]
         was_empty = not self._displayed
-        self._displayed = [c for c in self._listed if c in set(chosen)] or list(self._listed)
+        self._displayed = self.channel_list.shown_ids()
         alive = set(self.document.curves)
         self._preview = {c: v for c, v in self._preview.items() if c in alive}
-        for cache in (self._maps, self._marks, self._pens):
-            for cid in [c for c in cache if c not in alive]:
-                del cache[cid]
+        for cache in (self._maps, self._marks, self._masks, self._pens):
+            for key in [k for k in cache if (k[0] if isinstance(k, tuple) else k) not in alive]:
+                del cache[key]
         self._samples.forget(alive)
         self.refresh()
         if was_empty and self._displayed and self.isVisible():
@@ -383,47 +377,12 @@ class CurveEditor(QWidget):
     # ----------------------------------------------------------------- framing
     def frame_all(self) -> None:
         """Fit every shown curve (Home)."""
-        self._frame(self._displayed, selected_only=False)
+        frame_curves(self, self._displayed, selected_only=False)
 
     def frame_selected(self) -> None:
         """Fit the selected keys and their handles (F); everything when no key is selected."""
-        if not self._frame([c for c in self._displayed if self._selected.get(c)], selected_only=True):
+        if not frame_curves(self, [c for c in self._displayed if self._selected.get(c)], selected_only=True):
             self.frame_all()
-
-    def _frame(self, curve_ids, selected_only: bool) -> bool:
-        xs, ys = [], []
-        for cid in curve_ids:
-            marks = self.marks(cid)
-            if not len(marks.x):
-                continue
-            pick = marks.selected if selected_only else slice(None)
-            xs.append(marks.x[pick])
-            ys.append(marks.y[pick])
-            for side in (marks.left, marks.right):
-                xs.append(side.points[:, 0])
-                ys.append(side.points[:, 1])
-            if not selected_only and len(marks.x) > 1:
-                curve = self.curve(cid)
-                t0, t1 = curve.time_range()
-                ys.append(self.mapping(cid).to_display(curve.sample(np.linspace(t0, t1, 200))))
-        xs = [a for a in xs if len(a)]
-        ys = [a for a in ys if len(a)]
-        if not xs:
-            if selected_only:
-                return False
-            doc = self.document
-            self.view_box.setRange(xRange=(doc.frame_start, doc.frame_end), yRange=(-1, 1), padding=0.05)
-            return True
-        x = np.concatenate(xs)
-        y = np.concatenate(ys)
-        x0, x1 = float(x.min()), float(x.max())
-        y0, y1 = float(y.min()), float(y.max())
-        if x1 - x0 < 1:
-            x0, x1 = x0 - 5, x1 + 5
-        if y1 - y0 < 1e-6:
-            y0, y1 = y0 - 1, y1 + 1
-        self.view_box.setRange(xRange=(x0, x1), yRange=(y0, y1), padding=0.08)
-        return True
 
     def context_menu(self, screen_pos) -> None:
         self._menu = key_menus.key_context_menu(self, self.document, self.undo_stack, self.selection)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen
+from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QTransform
 from PySide6.QtWidgets import QGraphicsItem
 
 from animeditor.core import vocabulary as V
@@ -32,12 +32,15 @@ HANDLE_COLORS = {V.H_FREE: QColor("#d0d0d0"), V.H_ALIGNED: QColor("#f033a1"), V.
 
 @dataclass(frozen=True, slots=True)
 class CurvePaths:
-    """One curve's paths (plot coordinates) and pens."""
+    """One curve's paths (plot coordinates) and 1 px pens; ``thick`` strokes the solid part twice,
+    half a pixel apart, which reads as a 2 px line (a true 2 px pen leaves Qt's fast cosmetic
+    stroker and costs ~20x more)."""
 
     solid: QPainterPath
     dashed: QPainterPath
     pen: QPen
     dashed_pen: QPen
+    thick: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,10 +67,11 @@ class KeyMarks:
 
 
 class _Layer(pg.GraphicsObject):
-    def __init__(self) -> None:
+    def __init__(self, cached: bool = True) -> None:
         super().__init__()
         self._bounds = QRectF()
-        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        if cached:  # (layers that change on every drag step are cheaper drawn directly)
+            self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
 
     def boundingRect(self) -> QRectF:  # noqa: N802 - Qt override
         if self._bounds.isNull():
@@ -86,8 +90,8 @@ class _Layer(pg.GraphicsObject):
 class CurveLayerItem(_Layer):
     """The paths of many curves."""
 
-    def __init__(self) -> None:
-        super().__init__()
+    def __init__(self, cached: bool = True) -> None:
+        super().__init__(cached)
         self._curves: list[CurvePaths] = []
 
     def set_curves(self, curves: list[CurvePaths]) -> None:
@@ -103,9 +107,15 @@ class CurveLayerItem(_Layer):
 
     def paint(self, p: QPainter, *args) -> None:
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        base = p.transform()
+        nudged = base * QTransform.fromTranslate(0.55, 0.55)  # in device pixels, after the view transform
         for c in self._curves:
             p.setPen(c.pen)
             p.drawPath(c.solid)
+            if c.thick:
+                p.setTransform(nudged)
+                p.drawPath(c.solid)
+                p.setTransform(base)
             if not c.dashed.isEmpty():
                 p.setPen(c.dashed_pen)
                 p.drawPath(c.dashed)
@@ -114,13 +124,17 @@ class CurveLayerItem(_Layer):
 class KeyLayerItem(_Layer):
     """Keys as diamonds (selected ones orange) and the handles of selected keys."""
 
-    def __init__(self) -> None:
-        super().__init__()
+    def __init__(self, cached: bool = True) -> None:
+        super().__init__(cached)
         self._marks: list[KeyMarks] = []
+        self._parts: list[str] = []
 
-    def set_marks(self, marks: list[KeyMarks]) -> None:
+    def set_marks(self, marks: list[KeyMarks], parts: list[str] | None = None) -> None:
+        """Draw these curves' keys: per curve ``"all"`` (default), ``"unselected"`` (the keys that
+        stay put during a drag) or ``"selected"`` (the moving keys, with their handles)."""
         self.prepareGeometryChange()
         self._marks = marks
+        self._parts = parts or ["all"] * len(marks)
         xs = [m.x for m in marks] + [h.points[:, 0] for m in marks for h in (m.left, m.right)]
         ys = [m.y for m in marks] + [h.points[:, 1] for m in marks for h in (m.left, m.right)]
         xs = [a for a in xs if len(a)]
@@ -149,7 +163,7 @@ class KeyLayerItem(_Layer):
 
         plain: list[tuple[np.ndarray, np.ndarray]] = []
         chosen: list[tuple[np.ndarray, np.ndarray]] = []
-        for m in self._marks:
+        for m, part in zip(self._marks, self._parts):
             if not len(m.x):
                 continue
             lo, hi = np.searchsorted(m.x, (x0, x1))
@@ -157,18 +171,20 @@ class KeyLayerItem(_Layer):
             keep = (y >= y0) & (y <= y1)
             px, py = to_px(x[keep], y[keep])
             sel = sel[keep]
-            plain.append((px[~sel], py[~sel]))
-            chosen.append((px[sel], py[sel]))
+            if part != "selected":
+                plain.append((px[~sel], py[~sel]))
+            if part != "unselected":
+                chosen.append((px[sel], py[sel]))
         p.resetTransform()
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         self._paint_handles(p, to_px)
-        for points, color in ((plain, theme.CURVE_KEY), (chosen, theme.SELECTED)):
-            xs = np.concatenate([x for x, _ in points]) if points else np.empty(0)
-            ys = np.concatenate([y for _, y in points]) if points else np.empty(0)
-            draw_diamonds(p, xs, ys, KEY_RADIUS_PX, color, theme.KEY_OUTLINE, anchor_x=-1e4)
+        draw_diamonds(p, plain, KEY_RADIUS_PX, theme.CURVE_KEY, theme.KEY_OUTLINE)
+        draw_diamonds(p, chosen, KEY_RADIUS_PX, theme.SELECTED, theme.KEY_OUTLINE)
 
     def _paint_handles(self, p: QPainter, to_px) -> None:
-        for m in self._marks:
+        for m, part in zip(self._marks, self._parts):
+            if part == "unselected":
+                continue
             for side in (m.left, m.right):
                 if not len(side.types):
                     continue
@@ -183,6 +199,44 @@ class KeyLayerItem(_Layer):
                     p.setPen(QPen(theme.KEY_OUTLINE, 1))
                     for i in idx:
                         p.drawEllipse(QPointF(hx[i], hy[i]), HANDLE_RADIUS_PX, HANDLE_RADIUS_PX)
+
+
+class GridItem(pg.GraphicsObject):
+    """Grid lines at the axes' major and minor ticks, cached as one pixmap (pyqtgraph's own grid is
+    drawn by the axes on every repaint, ~10 ms for a full plot)."""
+
+    def __init__(self, bottom: pg.AxisItem, left: pg.AxisItem) -> None:
+        super().__init__()
+        self._axes = (bottom, left)
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        self._major = handle_pen(theme.GRID_MAJOR, 1.0)
+        self._minor = handle_pen(theme.GRID, 1.0)
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 - Qt override
+        view = self.getViewBox()
+        return view.viewRect() if view is not None else QRectF()
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 - pyqtgraph hook
+        self.prepareGeometryChange()
+        self.update()
+
+    def paint(self, p: QPainter, *args) -> None:
+        view = self.getViewBox()
+        if view is None:
+            return
+        rect = view.viewRect()
+        x0, x1 = rect.left(), rect.right()
+        y0, y1 = min(rect.top(), rect.bottom()), max(rect.top(), rect.bottom())
+        size = view.sceneBoundingRect()
+        lines = {0: [], 1: []}
+        for axis, (lo, hi), length, vertical in ((self._axes[0], (x0, x1), size.width(), True),
+                                                 (self._axes[1], (y0, y1), size.height(), False)):
+            for level, (_spacing, values) in enumerate(axis.tickValues(lo, hi, length)[:2]):
+                for v in values:
+                    lines[level].append(QLineF(v, y0, v, y1) if vertical else QLineF(x0, v, x1, v))
+        for level, pen in ((1, self._minor), (0, self._major)):
+            p.setPen(pen)
+            p.drawLines(lines[level])
 
 
 def handle_pen(color: QColor, width: float = 2.0, dashed: bool = False) -> QPen:

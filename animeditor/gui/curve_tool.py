@@ -17,8 +17,10 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from animeditor.core import edits
 from animeditor.gui import key_actions
 from animeditor.gui.commands import push_patch
+from animeditor.gui.curve_preview import preview_move
 
 HIT_PX = 8.0
+KEY_BIAS_PX = 3.0
 
 
 class CurveTool:
@@ -33,36 +35,35 @@ class CurveTool:
         self._keys: dict[str, list[str]] = {}
         self._handle: tuple[str, str, str] | None = None
         self._preview: dict = {}
+        self._move = (0.0, 0.0)
 
     # ----------------------------------------------------------------- hit testing
     def hit(self, scene_pos: QPointF):
         """What is under ``scene_pos``: ``("handle", curve_id, key_id, side)``, ``("key", curve_id,
-        key_id)`` or None. Handles (drawn only for selected keys) win over keys."""
+        key_id)`` or None: the nearest within ``HIT_PX``, a key winning over a handle less than
+        ``KEY_BIAS_PX`` nearer (handles are drawn only for selected keys, and often sit on them)."""
         to_scene = self.editor.data_to_scene
         px, py = scene_pos.x(), scene_pos.y()
-        for kind in ("handle", "key"):
-            best, best_d = None, HIT_PX
-            for cid in self.editor.displayed_ids():
-                marks = self.editor.marks(cid)
-                ids = self.editor.curve(cid).key_ids
-                if kind == "key":
-                    candidates = [(None, marks.x, marks.y, np.arange(len(marks.x)))]
-                else:
-                    candidates = [(name, side.points[:, 0], side.points[:, 1], side.index)
-                                  for name, side in (("left", marks.left), ("right", marks.right))]
-                for side_name, x, y, index in candidates:
-                    if not len(x):
-                        continue
-                    sx, sy = to_scene(x, y)
-                    d = np.hypot(sx - px, sy - py)
-                    i = int(np.argmin(d))
-                    if d[i] <= best_d:
-                        best_d = float(d[i])
-                        key_id = ids[int(index[i])]
-                        best = ("key", cid, key_id) if kind == "key" else ("handle", cid, key_id, side_name)
-            if best is not None:
-                return best
-        return None
+        best, best_d = None, HIT_PX + KEY_BIAS_PX
+        for cid in self.editor.displayed_ids():
+            marks = self.editor.marks(cid)
+            ids = self.editor.curve(cid).key_ids
+            candidates = [("key", marks.x, marks.y, None, KEY_BIAS_PX)]
+            candidates += [(name, side.points[:, 0], side.points[:, 1], side.index, 0.0)
+                           for name, side in (("left", marks.left), ("right", marks.right))]
+            for kind, x, y, index, bias in candidates:
+                if not len(x):
+                    continue
+                sx, sy = to_scene(x, y)
+                d = np.hypot(sx - px, sy - py)
+                i = int(np.argmin(d))
+                if d[i] <= HIT_PX and d[i] - bias < best_d:
+                    best_d = float(d[i]) - bias
+                    if kind == "key":
+                        best = ("key", cid, ids[i])
+                    else:
+                        best = ("handle", cid, ids[int(index[i])], kind)
+        return best
 
     def keys_in_scene_rect(self, rect: QRectF) -> list[tuple[str, str]]:
         rect = rect.normalized()
@@ -146,9 +147,9 @@ class CurveTool:
             if not modifiers & Qt.KeyboardModifier.AltModifier:
                 dx_frames = float(round(dx_frames))
             self._preview = {
-                cid: edits.move_keys(self._originals[cid], ids, dx_frames / fps,
-                                     dy_display / editor.mapping(cid).scale)
+                cid: preview_move(self._originals[cid], ids, dx_frames / fps, dy_display / editor.mapping(cid).scale)
                 for cid, ids in self._keys.items()}
+            self._move = (dx_frames / fps, dy_display)
         editor.set_preview(self._preview)
 
     def end_drag(self, scene_pos: QPointF, modifiers) -> None:
@@ -157,6 +158,15 @@ class CurveTool:
         if state in ("key", "handle"):
             self.drag_to(scene_pos, modifiers)
             patch = {("curves", cid): c for cid, c in self._preview.items()}
+            if state == "key":  # the preview may be windowed: commit the edit itself
+                dt_s, dy_display = self._move
+                fps = editor.document.fps
+                patch = {}
+                for cid, ids in self._keys.items():
+                    curve = edits.move_keys(self._originals[cid], ids, dt_s, dy_display / editor.mapping(cid).scale)
+                    if dt_s != 0.0 and abs(dt_s * fps - round(dt_s * fps)) < 1e-9:
+                        curve = key_actions.land_on_frames(curve, ids, fps)  # whole-frame moves stay on frames
+                    patch[("curves", cid)] = curve
             editor.set_preview({})
             text = "Move Handle" if state == "handle" else "Move Keys"
             push_patch(editor.undo_stack, editor.document, patch, text)

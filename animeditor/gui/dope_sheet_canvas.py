@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QWidget
 
 from animeditor.gui import key_actions
 from animeditor.gui.commands import push_patch
-from animeditor.gui.dope_sheet_paint import KEY_RADIUS_PX, paint_key_area
+from animeditor.gui.dope_sheet_paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet_view import DopeSheetView
 from animeditor.gui.key_clipboard import last_copied
 from animeditor.gui.key_menus import key_context_menu
@@ -53,6 +53,7 @@ class DopeSheetCanvas(QWidget):
         self._keys: dict[str, list[str]] = {}
         self._commit: tuple | None = None
         self._menu = None
+        self._layers = KeyLayers()
 
     # ----------------------------------------------------------------- mapping (tests use these)
     def frame_to_x(self, frame: float) -> float:
@@ -114,7 +115,7 @@ class DopeSheetCanvas(QWidget):
     # ----------------------------------------------------------------- painting
     def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
         painter = QPainter(self)
-        paint_key_area(painter, self.view, self.width(), self.height(), self._box, self._hint())
+        paint_key_area(painter, self.view, self._layers, self.width(), self.height(), self._box, self._hint())
         painter.end()
 
     def _hint(self) -> str | None:
@@ -142,13 +143,13 @@ class DopeSheetCanvas(QWidget):
 
     def _update_transform(self, pos: QPointF, modifiers) -> None:
         snap = not modifiers & Qt.KeyboardModifier.AltModifier
-        fps = self.document.fps
         if self._mode in ("drag", "grab"):
             dframes = (pos.x() - self._press.x()) / self.view.axis.px_per_frame
             if snap:
                 dframes = float(round(dframes))
             self._commit = ("move", dframes, snap)
             self.view.preview = lambda f, d=dframes: f + d
+            self.view.preview_shift_frames = dframes
         else:
             pivot = self.document.frame
             x_pivot = self.frame_to_x(pivot)
@@ -157,6 +158,7 @@ class DopeSheetCanvas(QWidget):
                 reference = 100.0
             factor = max((pos.x() - x_pivot) / reference, 0.01)
             self._commit = ("scale", factor, snap)
+            self.view.preview_shift_frames = None
             if snap:
                 self.view.preview = lambda f, s=factor: np.round(pivot + (f - pivot) * s)
             else:
@@ -184,6 +186,7 @@ class DopeSheetCanvas(QWidget):
 
     def _end_transform(self) -> None:
         self.view.preview = None
+        self.view.preview_shift_frames = None
         self._commit = None
         self._keys = {}
         self._mode = None

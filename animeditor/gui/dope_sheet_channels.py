@@ -10,7 +10,6 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QFont, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QWidget
 
-from animeditor.core.target import parse_target
 from animeditor.gui import editor_theme as theme
 from animeditor.gui.dope_sheet_rows import DopeRow
 from animeditor.gui.dope_sheet_view import DopeSheetView
@@ -18,17 +17,6 @@ from animeditor.gui.time_ruler import RULER_HEIGHT_PX
 
 _TRIANGLE_PX = 20
 _INDENT_PX = 24
-
-
-def row_color(document, row: DopeRow):
-    """The curve editor's colour of a channel row (so both editors agree)."""
-    try:
-        t = parse_target(document.curves[row.curve_id].target)
-    except (KeyError, ValueError):
-        return theme.TEXT_DIM
-    index = t.component if isinstance(t.component, int) else 0
-    objects = list(document.objects)
-    return theme.channel_color(t.property, index, objects.index(t.object_id) if t.object_id in objects else 0)
 
 
 class ChannelList(QWidget):
@@ -71,7 +59,7 @@ class ChannelList(QWidget):
                            Qt.AlignmentFlag.AlignVCenter | Qt.AlignmentFlag.AlignLeft, row.label)
                 continue
             p.fillRect(rect, theme.ROW_EVEN if i % 2 == 0 else theme.ROW_ODD)
-            p.fillRect(QRectF(_INDENT_PX - 12, y + 5, 4, row.height_px - 10), row_color(doc, row))
+            p.fillRect(QRectF(_INDENT_PX - 12, y + 5, 4, row.height_px - 10), theme.curve_color(doc, row.curve_id))
             p.setFont(self.font())
             p.setPen(QPen(theme.TEXT if view.has_selected(row.curve_id) else theme.TEXT_DIM, 1))
             p.drawText(rect.adjusted(_INDENT_PX, 0, -4, 0),

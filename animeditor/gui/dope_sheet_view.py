@@ -29,6 +29,8 @@ class DopeSheetView:
         self.cache = KeyCache()
         self.index = RowIndex([])
         self.preview: Callable[[np.ndarray], np.ndarray] | None = None
+        self.preview_shift_frames: float | None = None  # set when the preview is a plain shift in time
+        self.selection_version = 0
         self._selected: dict[str, set[str]] = {}
         self._masks: dict[str, tuple[object, np.ndarray]] = {}
         self._summaries: dict[str, tuple[tuple, np.ndarray, np.ndarray]] = {}
@@ -54,6 +56,7 @@ class DopeSheetView:
         for cid, kid in self.selection.keys:
             selected.setdefault(cid, set()).add(kid)
         self._selected = selected
+        self.selection_version += 1
         self._masks.clear()
         self._summaries.clear()
 

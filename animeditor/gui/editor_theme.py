@@ -83,3 +83,16 @@ def channel_color(prop: str, component_index: int, object_index: int = 0) -> QCo
     hue = (hue + 0.045 * (object_index % 5)) % 1.0
     r, g, b = colorsys.hsv_to_rgb(hue, saturation, value)
     return QColor.fromRgbF(r, g, b)
+
+
+def curve_color(document, curve_id: str) -> QColor:
+    """The colour of a curve in both editors (from its target; grey when the target is malformed)."""
+    from animeditor.core.target import parse_target
+
+    try:
+        t = parse_target(document.curves[curve_id].target)
+    except (KeyError, ValueError):
+        return TEXT_DIM
+    objects = list(document.objects)
+    index = t.component if isinstance(t.component, int) else 0
+    return channel_color(t.property, index, objects.index(t.object_id) if t.object_id in objects else 0)

@@ -1,50 +1,69 @@
-"""Draw thousands of key diamonds with two QPainter calls.
+"""Draw thousands of key diamonds with one QPainter call per colour.
 
-All diamonds of one colour go into ONE polygon filled with the winding rule: for each key the path
-leaves an anchor point left of the painted area along the key's horizontal line, runs round the
-diamond, and returns to the anchor the same way; consecutive keys are joined along the vertical
-line through the anchor, and the polygon closes there too. Every connecting edge is retraced in
-both directions, so it encloses no area and only the diamonds are filled. The points are written
-straight into the QPolygonF's memory with numpy (pyqtgraph's helpers): no Python loop per key.
+Each colour's outlined diamond is rendered once, antialiased, into a small pixmap; the keys are
+then stamped with ``QPainter.drawPixmapFragments`` from a contiguous array of fragments that numpy
+fills (pyqtgraph's ``PrimitiveArray``, the same fast path its ScatterPlotItem uses), so no Python
+loop touches a key. (Filling one big polygon of diamonds instead is slow: Qt's antialiasing
+rasterizer runs out of cell memory on tens of thousands of edges and re-renders band by band.)
 
-Buffer layout per key at (x, y), r = radius:
-  [(anchor, y) | (x-r, y) (x, y-r) (x+r, y) (x, y+r) (x-r, y) | (anchor, y)]   7 points, float64
+Fragment array layout, one row per key, float64:
+  [x centre | y centre | source left | source top | width | height | scale x | scale y | rotation | opacity]
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor, QPainter, QPolygonF
-from pyqtgraph.functions import create_qpolygonf, ndarray_from_qpolygonf
+from pyqtgraph.Qt.internals import PrimitiveArray
+from PySide6.QtCore import QPointF, Qt
+from PySide6.QtGui import QColor, QPainter, QPixmap, QPolygonF
 
-_DX = np.array([0.0, -1.0, 0.0, 1.0, 0.0, -1.0, 0.0])
-_DY = np.array([0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0])
-_AT_ANCHOR = np.array([1.0, 0, 0, 0, 0, 0, 1.0])
+Chain = tuple[np.ndarray, np.ndarray]  # (xs, ys) pixel centres, (n,) each
 
-
-def diamonds_polygon(xs: np.ndarray, ys: np.ndarray, radius_px: float, anchor_x: float) -> QPolygonF | None:
-    """One polygon with a diamond of ``radius_px`` centred at each ``(xs[i], ys[i])`` (pixels);
-    ``anchor_x`` must be left of the painted area. None when there are no points."""
-    n = len(xs)
-    if n == 0:
-        return None
-    poly = create_qpolygonf(7 * n)
-    out = ndarray_from_qpolygonf(poly).reshape(n, 7, 2)
-    x = np.asarray(xs, dtype=np.float64)[:, None]
-    out[:, :, 0] = (x + _DX * radius_px) * (1.0 - _AT_ANCHOR) + anchor_x * _AT_ANCHOR
-    out[:, :, 1] = np.asarray(ys, dtype=np.float64)[:, None] + _DY * radius_px
-    return poly
+_STAMPS: dict[tuple, tuple[QPixmap, float]] = {}
 
 
-def draw_diamonds(painter: QPainter, xs: np.ndarray, ys: np.ndarray, radius_px: float, fill: QColor,
-                  outline: QColor, outline_px: float = 1.5, anchor_x: float = -50.0) -> None:
-    """Outlined diamonds: a larger outline-coloured diamond under each filled one (two fills)."""
-    outer = diamonds_polygon(xs, ys, radius_px + outline_px, anchor_x)
-    if outer is None:
+def _stamp(radius_px: float, fill: QColor, outline: QColor, outline_px: float, dpr: float) -> tuple[QPixmap, float]:
+    """The diamond pixmap for these parameters and its side in device pixels (cached)."""
+    token = (radius_px, fill.rgba(), outline.rgba(), outline_px, dpr)
+    hit = _STAMPS.get(token)
+    if hit is not None:
+        return hit
+    side = math.ceil(2 * (radius_px + outline_px) + 2)
+    pixmap = QPixmap(round(side * dpr), round(side * dpr))
+    pixmap.setDevicePixelRatio(dpr)
+    pixmap.fill(Qt.GlobalColor.transparent)
+    p = QPainter(pixmap)
+    p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+    p.setPen(Qt.PenStyle.NoPen)
+    c = side / 2.0
+    for r, color in ((radius_px + outline_px, outline), (radius_px, fill)):
+        p.setBrush(color)
+        p.drawPolygon(QPolygonF([QPointF(c - r, c), QPointF(c, c - r), QPointF(c + r, c), QPointF(c, c + r)]))
+    p.end()
+    _STAMPS[token] = (pixmap, side * dpr)
+    return _STAMPS[token]
+
+
+def draw_diamonds(painter: QPainter, chains: list[Chain], radius_px: float, fill: QColor, outline: QColor,
+                  outline_px: float = 1.5) -> None:
+    """Outlined diamonds centred on every point of every chain (one fragments call)."""
+    chains = [(x, y) for x, y in chains if len(x)]
+    if not chains:
         return
-    painter.setPen(Qt.PenStyle.NoPen)
-    painter.setBrush(outline)
-    painter.drawPolygon(outer, Qt.FillRule.WindingFill)
-    painter.setBrush(fill)
-    painter.drawPolygon(diamonds_polygon(xs, ys, radius_px, anchor_x), Qt.FillRule.WindingFill)
+    xs = np.concatenate([np.asarray(x, dtype=np.float64) for x, _ in chains])
+    ys = np.concatenate([np.broadcast_to(np.asarray(y, dtype=np.float64), np.shape(x)) for x, y in chains])
+    dpr = painter.device().devicePixelRatioF() if painter.device() is not None else 1.0
+    pixmap, side = _stamp(radius_px, fill, outline, outline_px, dpr)
+    fragments = PrimitiveArray(QPainter.PixmapFragment, 10)
+    fragments.resize(len(xs))
+    a = fragments.ndarray()
+    a[:, 0] = xs
+    a[:, 1] = ys
+    a[:, 2:4] = 0.0
+    a[:, 4:6] = side
+    a[:, 6:8] = 1.0 / dpr  # the source is in device pixels, the target in logical ones
+    a[:, 8] = 0.0
+    a[:, 9] = 1.0
+    painter.drawPixmapFragments(*fragments.drawargs(), pixmap)

@@ -31,7 +31,7 @@ class KeyLegend(QWidget):
         x = 4.0
         cy = self.height() / 2.0
         for name, color in _ENTRIES:
-            draw_diamonds(p, np.array([x + 5.0]), np.array([cy]), 4.5, color, theme.KEY_OUTLINE, anchor_x=-10.0)
+            draw_diamonds(p, [(np.array([x + 5.0]), np.array([cy]))], 4.5, color, theme.KEY_OUTLINE)
             p.setPen(QPen(theme.TEXT_DIM, 1))
             w = m.horizontalAdvance(name)
             p.drawText(QRectF(x + 13, 0, w + 4, self.height()), Qt.AlignmentFlag.AlignVCenter, name)

@@ -91,13 +91,11 @@ def paint_ruler(painter: QPainter, x0: float, width_px: float, axis: TimeAxis, *
     painter.fillRect(QRectF(x0, 0, width_px, h), theme.RULER)
     metrics = painter.fontMetrics()
     major, minor, step = ticks(axis, width_px, label_width(metrics, frame_end))
-    painter.setPen(QPen(theme.TEXT_DIM, 1))
-    xs_minor = axis.frame_to_x(minor) + x0
-    for x in xs_minor:
-        painter.drawLine(QPointF(x + 0.5, h - 5), QPointF(x + 0.5, h))
+    for x in axis.frame_to_x(minor) + x0:  # 1 px rectangles: much cheaper than lines
+        painter.fillRect(QRectF(math.floor(x), h - 5, 1, 5), theme.TEXT_DIM)
     painter.setPen(QPen(theme.RULER_TEXT, 1))
     for f, x in zip(major, axis.frame_to_x(major) + x0):
-        painter.drawLine(QPointF(x + 0.5, h - 10), QPointF(x + 0.5, h))
+        painter.fillRect(QRectF(math.floor(x), h - 10, 1, 10), theme.RULER_TEXT)
         painter.drawText(QRectF(x - 40, 2, 80, h - 12), Qt.AlignmentFlag.AlignCenter, str(int(f)))
     painter.setPen(QPen(theme.GRID_MAJOR, 1))
     painter.drawLine(QPointF(x0, h - 0.5), QPointF(x0 + width_px, h - 0.5))

@@ -67,9 +67,7 @@ def editor(qtbot):
 
 
 def show_only(widget, curve_id, x_range=(-4, 52), y_range=(-1.0, 2.0)):
-    items = [widget.channel_list.item(i) for i in range(widget.channel_list.count())]
-    for item in items:
-        item.setSelected(item.data(Qt.ItemDataRole.UserRole) == curve_id)
+    widget.channel_list.pick([curve_id])
     assert widget.displayed_ids() == [curve_id]
     widget.view_box.setRange(xRange=x_range, yRange=y_range, padding=0)
 
@@ -253,3 +251,70 @@ def test_home_frames_all_and_f_frames_selected(editor, qtbot):
     qtbot.keyClick(widget.plot, Qt.Key.Key_F)
     (x0, x1), (y0, y1) = widget.view_box.viewRange()
     assert 17 < x0 < 18 and 30 < x1 < 31 and y1 < 2       # key b and its handles at 18 and 30
+
+
+# ----------------------------------------------------------------------------- drag previews
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from animeditor.core import edits  # noqa: E402
+from animeditor.gui.curve_display import SampleCache, DisplayMap, sample_curve  # noqa: E402
+from animeditor.gui.curve_preview import preview_move  # noqa: E402
+
+_COLUMNS = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type", "interp",
+            "easing")
+
+
+@st.composite
+def curves_and_moves(draw):
+    n = draw(st.integers(12, 40))
+    gaps = draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    times = np.cumsum(gaps)
+    values = draw(st.lists(st.floats(-5, 5), min_size=n, max_size=n))
+    types = st.sampled_from(["auto_clamped", "auto", "vector", "aligned", "free"])
+    keys = []
+    for i in range(n):
+        lt, rt = draw(types), draw(types)
+        gap = float(gaps[i])
+        keys.append(Key(f"k{i}", float(times[i]), values[i], interp=draw(st.sampled_from(["bezier", "bezier", "linear", "sine"])),
+                        handle_left=(float(times[i]) - gap / 3, values[i] + draw(st.floats(-1, 1))),
+                        handle_right=(float(times[i]) + gap / 3, values[i] + draw(st.floats(-1, 1))),
+                        handle_left_type=lt, handle_right_type=rt))
+    extrapolation = draw(st.sampled_from(["constant", "linear"]))
+    curve = Curve.from_keys("o/location[0]", keys, extrapolation_before=extrapolation, extrapolation_after=extrapolation)
+    first = draw(st.integers(0, n - 1))
+    count = draw(st.integers(1, 4))
+    moved = [f"k{i}" for i in range(first, min(first + count, n))]
+    dt = draw(st.sampled_from([0.0, 0.0, 0.01, -0.01, 0.5]))
+    dv = draw(st.floats(-2, 2))
+    return curve, moved, dt, dv
+
+
+@settings(max_examples=50)
+@given(curves_and_moves())
+def test_preview_move_matches_edits_move_keys(case):
+    curve, moved, dt, dv = case
+    expected = edits.move_keys(curve, moved, dt, dv)
+    got = preview_move(curve, moved, dt, dv)
+    assert got.key_ids == expected.key_ids
+    for name in _COLUMNS:
+        np.testing.assert_allclose(getattr(got, name), getattr(expected, name), rtol=0, atol=1e-12, err_msg=name)
+    t = np.linspace(float(curve.times[0]) - 1, float(curve.times[-1]) + 1, 400)
+    np.testing.assert_allclose(got.sample(t), expected.sample(t), rtol=0, atol=1e-9)
+
+
+@settings(max_examples=25)
+@given(curves_and_moves())
+def test_spliced_samples_equal_fresh_samples(case):
+    # what the curve editor draws after a drag step (re-sampling only the changed span) is what it
+    # would draw sampling the new curve from scratch
+    curve, moved, dt, dv = case
+    fps, first, last, count = 24.0, float(curve.times[0]) * 24 - 5, float(curve.times[-1]) * 24 + 5, 300
+    cache = SampleCache()
+    cache.get("c", curve, DisplayMap(), fps, first, last, count)
+    new = preview_move(curve, moved, dt, dv)
+    spliced = cache.get("c", new, DisplayMap(), fps, first, last, count)
+    fresh = sample_curve(new, DisplayMap(), fps, first, last, count)
+    np.testing.assert_allclose(spliced.solid_x, fresh.solid_x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(spliced.solid_y, fresh.solid_y, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(spliced.dashed_x, fresh.dashed_x)

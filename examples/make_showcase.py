@@ -8,6 +8,12 @@ Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds
 - ``plane``: an airplane whose rotation is a quaternion track (slerp, shortest arc);
 - ``loop`` and ``glider``: a closed centripetal Catmull-Rom path object and an arrow following it
   at constant speed, nose along the path (``data["follow_path"]``, ``path_progress`` keyed 0 → 1);
+- ``blob``: a morph mesh whose smile / blink / puff target weights are ordinary curves
+  (``morph_weight[smile]`` ...), blended on the GPU;
+- ``texture_fireball``: an explosion flipbook on a camera-facing billboard (additive, frame blending):
+  orbit the camera to see that it is flat;
+- ``gimbal_euler`` / ``gimbal_quaternion``: the same three orientation keys through a 90° pitch as
+  XYZ Euler curves and as a slerp quaternion track: the Euler one makes the gimbal-lock detour;
 - ``ground``: a plane to stand on.
 Copy this script to make your own projects: it uses only the public model API.
 """
@@ -22,7 +28,12 @@ from animeditor.core.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.rotation_track import RotationTrack
 from animeditor.core.scene_object import SceneObject
+from animeditor.core.morph_objects import add_morph_to_showcase
 from animeditor.io.project_save import save_project
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling example scripts
+from make_gimbal_lock import add_gimbal_to_showcase  # noqa: E402
+from make_texture_demo import add_texture_to_showcase  # noqa: E402
 
 FPS = 24.0
 
@@ -34,7 +45,8 @@ def _keys(target: str, points, interp: str = "bezier", handle: str = "auto_clamp
     return Curve.from_keys(target, keys, **curve_settings)
 
 
-def build_showcase() -> Document:
+def build_showcase(project_dir: Path) -> Document:
+    """The showcase document; its images are written to ``project_dir``/textures."""
     doc = Document(fps=FPS, frame_start=0, frame_end=96)
     doc.apply_patch({
         ("objects", "ground"): SceneObject("Ground", kind="mesh", properties={"scale": (8.0, 1.0, 4.0),
@@ -57,7 +69,7 @@ def build_showcase() -> Document:
                        for a in (2 * math.pi * i / 8 for i in range(8))],
             "kind": "centripetal", "closed": True}}),
         ("objects", "glider"): SceneObject("Glider", kind="mesh", rotation_mode="quaternion",
-                                           properties={"scale": (0.6, 0.6, 0.6), "color": (0.95, 0.8, 0.25, 1.0)},
+                                           properties={"scale": (1.4, 1.4, 1.4), "color": (0.95, 0.8, 0.25, 1.0)},
                                            data={"mesh": {"primitive": "arrow", "length": 1.0},
                                                  "follow_path": {"path": "loop", "constant_speed": True,
                                                                  "orient_to_path": True, "forward_axis": "-z",
@@ -97,13 +109,16 @@ def build_showcase() -> Document:
         ("home", 96 / FPS, (1.0, 0.0, 0.0, 0.0), "slerp"),
     ])
     doc.apply_patch({("rotation_tracks", "plane_rot"): track})
-    doc.view = {"camera": {"target": [0.0, 1.0, 0.0], "distance": 11.0, "yaw_deg": 30.0, "pitch_deg": 20.0}}
+    add_morph_to_showcase(doc)
+    add_texture_to_showcase(doc, project_dir / "textures")
+    add_gimbal_to_showcase(doc)
+    doc.view = {"camera": {"target": [0.0, 1.2, -0.5], "distance": 10.0, "yaw_deg": 28.0, "pitch_deg": 20.0}}
     return doc
 
 
 def main(argv: list[str]) -> int:
     out = Path(argv[0]) if argv else Path(__file__).resolve().parent / "showcase.animproj"
-    save_project(build_showcase(), out)
+    save_project(build_showcase(out.parent), out)
     print(f"wrote {out}")
     return 0
 

@@ -22,7 +22,7 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.core.primitives import airplane
-from animeditor.render.gimbal_rig import GimbalRig, pick_ring, rig_screen_segments
+from animeditor.render.gimbal_rig import GimbalRig, pick_ring, rig_screen_runs
 from animeditor.render.ortho_view import OrthoView, shade_triangles
 
 BACKGROUND = QColor("#1d1f22")
@@ -96,42 +96,39 @@ class GimbalView(QWidget):
             return
         view = self.view()
         rig = self.rig
-        segments = rig_screen_segments(rig, view)
-        center_depth = float(view.project(rig.center)[1])
-        behind = segments.depth < center_depth
+        runs = rig_screen_runs(rig, view)
         # Back halves of the rings, then the object inside them, then the front halves over it.
-        self._paint_segments(p, segments, np.flatnonzero(behind), front=False)
+        self._paint_runs(p, [r for r in runs if not r.front])
         self._paint_object(p, view, 0.62 * rig.rings[-1].radius)
-        self._paint_segments(p, segments, np.flatnonzero(~behind), front=True)
+        self._paint_runs(p, [r for r in runs if r.front])
         if rig.lost_axis is not None:
             self._paint_lost_axis(p, view)
         self._paint_labels(p, view)
 
-    def _paint_segments(self, p: QPainter, segments, which: np.ndarray, front: bool) -> None:
-        for i in which:
-            ring = self.rig.rings[int(segments.level[i])]
-            spoke = bool(segments.spoke[i])
-            alpha = (0.95 if front else 0.42) * (0.75 if spoke else 1.0)
-            width = (3.4 if ring.coplanar else 2.4) * (1.0 if front else 0.8) * (0.55 if spoke else 1.0)
+    def _paint_runs(self, p: QPainter, runs) -> None:
+        for run in runs:
+            ring = self.rig.rings[run.level]
+            alpha = (0.95 if run.front else 0.42) * (0.75 if run.spoke else 1.0)
+            width = (3.4 if ring.coplanar else 2.4) * (1.0 if run.front else 0.8) * (0.55 if run.spoke else 1.0)
             if self._hover == ring.angle_index or (self._drag and self._drag[0] == ring.angle_index):
                 width += 1.6
             pen = QPen(qcolor(ring.color, alpha), width)
             pen.setCapStyle(Qt.PenCapStyle.RoundCap)
-            if spoke:
+            pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
+            if run.spoke:
                 pen.setStyle(Qt.PenStyle.DashLine)
             p.setPen(pen)
-            a, b = segments.xy[i]
-            p.drawLine(QPointF(*a), QPointF(*b))
+            p.drawPolyline(QPolygonF([QPointF(x, y) for x, y in run.xy.tolist()]))
 
     def _paint_object(self, p: QPainter, view: OrthoView, size: float) -> None:
         extent = float(np.max(np.abs(self._mesh.positions)))
         matrix = self._rotation * (size / extent)
         shaded = shade_triangles(self._mesh.positions, self._mesh.faces, matrix, view)
         p.setPen(Qt.PenStyle.NoPen)
-        for tri, shade in zip(shaded.xy, shaded.shade):
-            g = 0.32 + 0.58 * float(shade)
+        for tri, shade in zip(shaded.xy.tolist(), shaded.shade.tolist()):
+            g = 0.32 + 0.58 * shade
             p.setBrush(QColor.fromRgbF(g, g, min(1.0, g * 1.06), 1.0))
-            p.drawPolygon(QPolygonF([QPointF(*v) for v in tri]))
+            p.drawPolygon(QPolygonF([QPointF(x, y) for x, y in tri]))
 
     def _paint_lost_axis(self, p: QPainter, view: OrthoView) -> None:
         rig = self.rig

@@ -96,6 +96,7 @@ class RotationInspector(QWidget):
         self._gimbal_shown: tuple[str, str] = ("", "")
         self._dock: QDockWidget | None = None
         self._dock_shown = True
+        self._stale = True
         self._build()
         selection.changed.connect(self._on_selection_changed)
         self._links = DocumentLinks(self)
@@ -187,6 +188,8 @@ class RotationInspector(QWidget):
             self._dock_shown = not dock.visibleRegion().isEmpty()
             dock.visibilityChanged.connect(self._on_dock_visibility_changed)
         self._announce_gimbal()
+        if self._stale:
+            self.refresh()
 
     def hideEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().hideEvent(event)
@@ -195,12 +198,13 @@ class RotationInspector(QWidget):
     def _on_dock_visibility_changed(self, visible: bool) -> None:
         self._dock_shown = bool(visible)
         self._announce_gimbal()
+        if visible and self._stale:
+            self.refresh()
 
     def _announce_gimbal(self) -> None:
         """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
         oid = self.active_object()
-        shown = self.isVisible() and (self._dock is None or self._dock_shown)
-        wanted = (oid, self.display_order) if oid is not None and shown else ("", "")
+        wanted = (oid, self.display_order) if oid is not None and self._shown_to_user() else ("", "")
         if wanted != self._gimbal_shown:
             self._gimbal_shown = wanted
             self.gimbal_changed.emit(*wanted)
@@ -238,9 +242,17 @@ class RotationInspector(QWidget):
             return quat_from_euler(self._preview[1], self.display_order)
         return orientation_at(self.document, oid, self.document.time_s)
 
+    def _shown_to_user(self) -> bool:
+        return self.isVisible() and (self._dock is None or self._dock_shown)
+
     def refresh(self) -> None:
-        oid = self.active_object()
+        """Show the active object's orientation now (skipped while hidden: done when shown again)."""
         self._announce_gimbal()
+        if not self._shown_to_user():
+            self._stale = True
+            return
+        self._stale = False
+        oid = self.active_object()
         for w in (self.tabs, self.mode, self.key_button):
             w.setEnabled(oid is not None)
         if oid is None:

@@ -9,11 +9,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QDial, QGridLayout, QHBoxLayout, QLabel, QProgressBar, QPushButton, QVBoxLayout,
-                               QWidget)
+from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QPainter
+from PySide6.QtWidgets import QDial, QGridLayout, QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
 
 from animeditor.core.gimbal import coinciding_axes, lock_distance_rad
+from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.gui.rotation_fields import NumberField, fmt_vector, new_merge_id, order_combo, set_combo_data, \
     value_label
 from animeditor.render.gimbal_rig import DISPLAY_LOCK_TOL_RAD
@@ -37,11 +38,50 @@ def lock_text(angles_rad, order: str) -> tuple[str, bool]:
     return f"Middle angle {distance:.1f}° from gimbal lock", False
 
 
+def restyle(widget: QWidget, style: str) -> None:
+    """Set a style sheet only when it changes: re-polishing on every refresh costs milliseconds."""
+    if widget.styleSheet() != style:
+        widget.setStyleSheet(style)
+
+
 def _note(text: str = "", style: str = DIM_STYLE) -> QLabel:
     label = QLabel(text)
     label.setWordWrap(True)
     label.setStyleSheet(style)
     return label
+
+
+class ClosenessBar(QWidget):
+    """A bar for a value in [0, 1] with its number on it, repainted lazily (``update``), unlike
+    QProgressBar, whose setValue repaints at once and costs milliseconds per frame of playback."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setMinimumHeight(18)
+        self._value = 0.0
+        self._color = QColor("#4f8ff0")
+
+    def value(self) -> int:
+        """The value in thousandths (0..1000), as shown."""
+        return int(round(1000 * self._value))
+
+    def set_value(self, value: float, color: str) -> None:
+        value = min(max(float(value), 0.0), 1.0)
+        if value != self._value or color != self._color.name():
+            self._value, self._color = value, QColor(color)
+            self.update()
+
+    def paintEvent(self, _event) -> None:  # noqa: N802 - Qt override
+        p = QPainter(self)
+        r = QRectF(self.rect()).adjusted(0.5, 0.5, -0.5, -0.5)
+        p.setPen(QColor("#1a1a1a"))
+        p.setBrush(QColor("#242424"))
+        p.drawRect(r)
+        p.setPen(Qt.PenStyle.NoPen)
+        p.setBrush(self._color)
+        p.drawRect(QRectF(r.left() + 1, r.top() + 1, max(0.0, (r.width() - 2) * self._value), r.height() - 2))
+        p.setPen(QColor("#f0f0f0"))
+        p.drawText(r, Qt.AlignmentFlag.AlignCenter, f"{self._value:.3f}")
 
 
 class EulerPage(QWidget):
@@ -92,11 +132,8 @@ class EulerPage(QWidget):
         layout.addLayout(grid)
         bar_row = QHBoxLayout()
         bar_row.addWidget(QLabel("Lock closeness"))
-        self.closeness_bar = QProgressBar()
+        self.closeness_bar = ClosenessBar()
         self.closeness_bar.setObjectName("lock_closeness")
-        self.closeness_bar.setRange(0, 1000)
-        self.closeness_bar.setTextVisible(True)
-        self.closeness_bar.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.closeness_bar.setToolTip("How close the middle angle is to its gimbal-lock value: |sin| of it for "
                                       "Tait-Bryan orders (lock at ±90°), |cos| for proper Euler ones (lock at 0°/180°)")
         bar_row.addWidget(self.closeness_bar, 1)
@@ -129,12 +166,9 @@ class EulerPage(QWidget):
                 wrapped = (float(angles_deg[k]) + 180.0) % 360.0 - 180.0
                 self.dials[k].setValue(int(round(wrapped * _DIAL_STEPS_PER_DEG)))
                 self.dials[k].blockSignals(False)
-        self.closeness_bar.setValue(int(round(1000 * closeness)))
-        self.closeness_bar.setFormat(f"{closeness:.3f}")
-        self.closeness_bar.setStyleSheet("QProgressBar::chunk { background: %s; }" % (
-            "#e0a020" if locked else "#c0603a" if closeness > 0.95 else "#4f8ff0"))
+        self.closeness_bar.set_value(closeness, "#e0a020" if locked else "#c0603a" if closeness > 0.95 else "#4f8ff0")
         self.lock_message.setText(lock_text)
-        self.lock_message.setStyleSheet(LOCK_STYLE if locked else WARN_STYLE if closeness > 0.95 else DIM_STYLE)
+        restyle(self.lock_message, LOCK_STYLE if locked else WARN_STYLE if closeness > 0.95 else DIM_STYLE)
 
 
 class MatrixPage(QWidget):
@@ -194,20 +228,20 @@ class MatrixPage(QWidget):
         self.det_label.setText(f"det R           = {det:+.6f}")
         self.error_label.setText(f"‖RᵀR − I‖_F     = {error:.3e}")
         rotation = error < 1e-6 and det > 0
-        self.error_label.setStyleSheet("font-family: monospace;" + ("" if rotation else WARN_STYLE))
-        self.det_label.setStyleSheet("font-family: monospace;" + ("" if abs(det - 1) < 1e-6 else WARN_STYLE))
+        restyle(self.error_label, "font-family: monospace;" + ("" if rotation else WARN_STYLE))
+        restyle(self.det_label, "font-family: monospace;" + ("" if abs(det - 1) < 1e-6 else WARN_STYLE))
         self.orthonormalise.setEnabled(not rotation or pending)
         self.revert.setEnabled(pending)
         if pending and not rotation:
             self.status.setText("Not a rotation: it would scale or shear the object. Not written to the object "
                                 "until orthonormalised.")
-            self.status.setStyleSheet(WARN_STYLE)
+            restyle(self.status, WARN_STYLE)
         elif pending:
             self.status.setText("Edited matrix (a rotation).")
-            self.status.setStyleSheet(DIM_STYLE)
+            restyle(self.status, DIM_STYLE)
         else:
             self.status.setText("A rotation: orthonormal, det +1.")
-            self.status.setStyleSheet(OK_STYLE)
+            restyle(self.status, OK_STYLE)
 
 
 class QuaternionPage(QWidget):
@@ -273,7 +307,7 @@ class QuaternionPage(QWidget):
             self.fields[k].show_value(float(q[k]))
         unit = abs(norm - 1.0) < 1e-9
         self.norm_label.setText(f"|q| = {norm:.6f}")
-        self.norm_label.setStyleSheet("font-family: monospace;" + ("" if unit else WARN_STYLE))
+        restyle(self.norm_label, "font-family: monospace;" + ("" if unit else WARN_STYLE))
         self.normalise.setEnabled(not unit)
         self.axis_angle.setText(f"axis {fmt_vector(axis, 4)}\nangle {math.degrees(angle_rad):.3f}°")
         negated = [-float(c) for c in q]

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPolygonF
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
 from animeditor.core.interpolation_compare import SchemePath
 from animeditor.core.primitives import airplane
-from animeditor.render.ortho_view import OrthoView, shade_triangles
+from animeditor.render.ortho_view import OrthoView, shade_triangles, split_by_depth
 
 FORWARD_AXIS = (0.0, 0.0, -1.0)
 UP_AXIS = (0.0, 1.0, 0.0)
@@ -29,6 +29,10 @@ TEXT = QColor("#dadada")
 TEXT_DIM = QColor("#9a9a9a")
 WARN = QColor("#ff8a65")
 GHOST_SIZE = 0.72   # the ghost's largest extent, as a fraction of the sphere's radius
+
+
+def _polygon(xy: np.ndarray) -> QPolygonF:
+    return QPolygonF([QPointF(x, y) for x, y in xy.tolist()])
 
 
 def _great_circle(normal, samples: int = 73) -> np.ndarray:
@@ -52,6 +56,8 @@ class SchemePanel(QWidget):
         self._mesh = airplane()
         self._extent = float(np.max(np.linalg.norm(self._mesh.positions, axis=1)))
         self._circles = [_great_circle(n) for n in ((0, 1, 0), (1, 0, 0), (0, 0, 1))]
+        self._cache: tuple | None = None
+        self._tips = np.zeros((2, 0, 3))
         self.setMinimumSize(190, 190)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
 
@@ -79,22 +85,44 @@ class SchemePanel(QWidget):
     def paintEvent(self, _event) -> None:  # noqa: N802 - Qt override
         p = QPainter(self)
         p.setRenderHint(QPainter.RenderHint.Antialiasing)
-        p.fillRect(self.rect(), BACKGROUND)
-        p.setPen(QPen(self.color, 3.0))
-        p.drawLine(QPointF(0, 1.5), QPointF(self.width(), 1.5))
         if self.path is None:
+            p.fillRect(self.rect(), BACKGROUND)
             return
         view = self.view()
-        self._paint_sphere(p, view)
+        # What does not move with t (sphere, traces) is painted once into two layers: behind the
+        # ghost and in front of it. A change of t repaints only the ghost and the tips.
+        back, front = self._layers(view)
+        p.drawPixmap(0, 0, back)
         k = self.sample_index()
-        tips = self.path.tip_traces([FORWARD_AXIS, UP_AXIS])
-        for trace, color in zip(tips, (FORWARD_COLOR, UP_COLOR)):
-            self._paint_trace(p, view, trace, color, back=True)
         self._paint_ghost(p, view, self.path.matrices[k])
-        for trace, color in zip(tips, (FORWARD_COLOR, UP_COLOR)):
-            self._paint_trace(p, view, trace, color, back=False)
+        p.drawPixmap(0, 0, front)
+        for trace, color in zip(self._tips, (FORWARD_COLOR, UP_COLOR)):
             self._paint_tip(p, view, trace, k, color)
         self._paint_text(p, k)
+
+    def _layers(self, view: OrthoView) -> tuple[QPixmap, QPixmap]:
+        ratio = self.devicePixelRatioF()
+        key = (self.width(), self.height(), ratio, id(self.path), self.yaw_rad, self.pitch_rad)
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1], self._cache[2]
+        self._tips = self.path.tip_traces([FORWARD_AXIS, UP_AXIS])
+        layers = []
+        for front in (False, True):
+            pixmap = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
+            pixmap.setDevicePixelRatio(ratio)
+            pixmap.fill(BACKGROUND if not front else Qt.GlobalColor.transparent)
+            painter = QPainter(pixmap)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            if not front:
+                painter.setPen(QPen(self.color, 3.0))
+                painter.drawLine(QPointF(0, 1.5), QPointF(self.width(), 1.5))
+                self._paint_sphere(painter, view)
+            for trace, color in zip(self._tips, (FORWARD_COLOR, UP_COLOR)):
+                self._paint_trace(painter, view, trace, color, front)
+            painter.end()
+            layers.append(pixmap)
+        self._cache = (key, layers[0], layers[1])
+        return layers[0], layers[1]
 
     def _paint_sphere(self, p: QPainter, view: OrthoView) -> None:
         center = QPointF(*view.center_px)
@@ -104,40 +132,37 @@ class SchemePanel(QWidget):
         p.setBrush(Qt.BrushStyle.NoBrush)
         for circle in self._circles:
             xy, depth = view.project(circle)
-            for i in range(len(xy) - 1):
-                front = depth[i] + depth[i + 1] >= 0.0
-                p.setPen(QPen(SPHERE if front else SPHERE_FAINT, 0.8, Qt.PenStyle.SolidLine if front
-                              else Qt.PenStyle.DotLine))
-                p.drawLine(QPointF(*xy[i]), QPointF(*xy[i + 1]))
+            for front, run in split_by_depth(xy, depth, 0.0):
+                p.setPen(QPen(SPHERE if front else SPHERE_FAINT, 0.8,
+                              Qt.PenStyle.SolidLine if front else Qt.PenStyle.DotLine))
+                p.drawPolyline(_polygon(run))
 
-    def _paint_trace(self, p: QPainter, view: OrthoView, trace: np.ndarray, color: QColor, back: bool) -> None:
+    def _paint_trace(self, p: QPainter, view: OrthoView, trace: np.ndarray, color: QColor, front: bool) -> None:
         xy, depth = view.project(trace)
         faint = QColor(color)
         faint.setAlphaF(0.35)
-        for i in range(len(xy) - 1):
-            is_back = depth[i] + depth[i + 1] < 0.0
-            if is_back != back:
-                continue
-            p.setPen(QPen(faint if back else color, 1.6 if back else 2.4))
-            p.drawLine(QPointF(*xy[i]), QPointF(*xy[i + 1]))
-        # Start (hollow) and end (filled) of the trace.
-        p.setPen(QPen(color, 1.5))
-        p.setBrush(Qt.BrushStyle.NoBrush)
-        p.drawEllipse(QPointF(*xy[0]), 3.5, 3.5)
-        p.setBrush(color)
-        p.drawRect(QRectF(xy[-1][0] - 3.0, xy[-1][1] - 3.0, 6.0, 6.0))
+        for in_front, run in split_by_depth(xy, depth, 0.0):
+            if in_front == front:
+                p.setPen(QPen(color if front else faint, 2.4 if front else 1.6))
+                p.drawPolyline(_polygon(run))
+        if front:  # start (hollow) and end (filled) of the trace
+            p.setPen(QPen(color, 1.5))
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawEllipse(QPointF(*xy[0]), 3.5, 3.5)
+            p.setBrush(color)
+            p.drawRect(QRectF(xy[-1][0] - 3.0, xy[-1][1] - 3.0, 6.0, 6.0))
 
     def _paint_ghost(self, p: QPainter, view: OrthoView, matrix: np.ndarray) -> None:
         scaled = np.asarray(matrix) * (GHOST_SIZE / self._extent)
         shaded = shade_triangles(self._mesh.positions, self._mesh.faces, scaled, view)
         p.setPen(Qt.PenStyle.NoPen)
         base = self.color
-        for tri, shade in zip(shaded.xy, shaded.shade):
-            s = 0.45 + 0.55 * float(shade)
+        for tri, shade in zip(shaded.xy.tolist(), shaded.shade.tolist()):
+            s = 0.45 + 0.55 * shade
             p.setBrush(QColor.fromRgbF(min(1.0, 0.35 * s + 0.55 * s * base.redF()),
                                        min(1.0, 0.35 * s + 0.55 * s * base.greenF()),
                                        min(1.0, 0.35 * s + 0.55 * s * base.blueF()), 0.95))
-            p.drawPolygon(QPolygonF([QPointF(*v) for v in tri]))
+            p.drawPolygon(QPolygonF([QPointF(x, y) for x, y in tri]))
 
     def _paint_tip(self, p: QPainter, view: OrthoView, trace: np.ndarray, k: int, color: QColor) -> None:
         xy, _ = view.project(np.stack([np.zeros(3), trace[k]]))

@@ -150,35 +150,36 @@ def rig_draws(rig: GimbalRig, width_px: float = 2.5) -> tuple[list[LineDraw], li
 
 
 @dataclass(frozen=True, slots=True)
-class RigSegments:
-    """A rig as screen segments for a painter, sorted back to front.
+class RigRun:
+    """A piece of a ring or spoke on the screen: ``xy`` (k, 2) pixels, all on one side of the rig's
+    centre (``front``: nearer the viewer); ``level`` 0 is the outermost ring; ``depth`` its mean."""
 
-    ``xy`` (s, 2, 2) pixel end points; ``depth`` (s,) (larger is nearer); ``level`` (s,) ring level
-    (0 outermost); ``spoke`` (s,) True for the spoke pieces.
-    """
-
+    level: int
+    spoke: bool
+    front: bool
+    depth: float
     xy: np.ndarray
-    depth: np.ndarray
-    level: np.ndarray
-    spoke: np.ndarray
 
 
-def rig_screen_segments(rig: GimbalRig, view) -> RigSegments:
-    """Split the rings and spokes into short segments projected by ``view`` (render.ortho_view.OrthoView)
-    and sort them back to front, so a painter draws the rig's crossings the right way round."""
-    xy_parts, depth_parts, level_parts, spoke_parts = [], [], [], []
+def rig_screen_runs(rig: GimbalRig, view) -> list[RigRun]:
+    """The rings and spokes projected by ``view`` (render.ortho_view.OrthoView), cut into runs behind
+    and in front of the rig's centre, sorted back to front: a painter draws the runs behind, then
+    the object inside the rig, then the runs in front, so the rings pass behind and before it."""
+    from animeditor.render.ortho_view import split_by_depth
+
+    center_depth = float(view.project(rig.center)[1])
+    runs = []
     for level, ring in enumerate(rig.rings):
         spoke = ring.spoke[0] + np.linspace(0.0, 1.0, 9)[:, None] * (ring.spoke[1] - ring.spoke[0])
         for points, is_spoke in ((ring.points, False), (spoke, True)):
             xy, depth = view.project(points)
-            xy_parts.append(np.stack([xy[:-1], xy[1:]], axis=1))
-            depth_parts.append(0.5 * (depth[:-1] + depth[1:]))
-            level_parts.append(np.full(len(points) - 1, level))
-            spoke_parts.append(np.full(len(points) - 1, is_spoke))
-    depth = np.concatenate(depth_parts)
-    order = np.argsort(depth, kind="stable")
-    return RigSegments(np.concatenate(xy_parts)[order], depth[order], np.concatenate(level_parts)[order],
-                       np.concatenate(spoke_parts)[order])
+            start = 0
+            for front, run in split_by_depth(xy, depth, center_depth):
+                mean = float(np.mean(depth[start:start + len(run)]))
+                start += len(run) - 1
+                runs.append(RigRun(level, is_spoke, front, mean, run))
+    runs.sort(key=lambda r: (r.front, r.depth))
+    return runs
 
 
 def pick_ring(rig: GimbalRig, view, x_px: float, y_px: float, tolerance_px: float = 8.0) -> int | None:
@@ -242,6 +243,6 @@ def object_rig(document, pose, object_id: str, order: str | None, meshes=()) -> 
 
 
 __all__ = ["DISPLAY_LOCK_TOL_RAD", "GimbalRig", "GimbalRing", "LOCK_COLOR", "LOST_AXIS_COLOR", "RING_RADII",
-           "RigSegments", "gimbal_rig", "object_rig", "pick_ring",
-           "rig_draws", "rig_screen_segments",
+           "RigRun", "gimbal_rig", "object_rig", "pick_ring",
+           "rig_draws", "rig_screen_runs",
            "ring_frames"]

@@ -82,6 +82,25 @@ class OrthoView:
         return float(sign * (delta @ across) / norm / self.scale_px)
 
 
+def split_by_depth(xy, depth, threshold: float) -> list[tuple[bool, np.ndarray]]:
+    """Cut a projected polyline (xy (n, 2), depth (n,)) into runs lying in front of / behind ``threshold``.
+
+    Returns [(in_front, xy_run (k, 2)), ...] in order along the line; consecutive runs share their
+    joining point, so drawn one after the other they leave no gap. A painter draws the runs behind
+    something, then the thing, then the runs in front, with a handful of polylines instead of one
+    call per segment.
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    depth = np.asarray(depth, dtype=np.float64)
+    if len(xy) < 2:
+        return []
+    front = (depth[:-1] + depth[1:]) * 0.5 >= threshold   # per segment
+    cuts = np.flatnonzero(front[1:] != front[:-1]) + 1
+    starts = np.concatenate([[0], cuts])
+    stops = np.concatenate([cuts, [len(front)]])
+    return [(bool(front[a]), xy[a:b + 1]) for a, b in zip(starts, stops)]
+
+
 @dataclass(frozen=True, slots=True)
 class ShadedPolygons:
     """Triangles ready to paint back to front: ``xy`` (f, 3, 2) pixels, ``shade`` (f,) in [0, 1]."""
@@ -111,4 +130,4 @@ def shade_triangles(positions, faces, matrix, view: OrthoView, light=(0.4, 0.8, 
     return ShadedPolygons(xy[f][order], shade[order])
 
 
-__all__ = ["OrthoView", "ShadedPolygons", "shade_triangles"]
+__all__ = ["OrthoView", "ShadedPolygons", "shade_triangles", "split_by_depth"]

@@ -151,3 +151,27 @@ def test_shaded_triangles_come_back_to_front():
     xy, _ = view.project((mesh.positions * [1.0, 0.5, 1.0])[mesh.faces].mean(axis=1))
     assert np.all(np.diff(face_depth) >= 0)
     assert np.allclose(np.sort(shaded.xy.mean(axis=1), axis=0), np.sort(xy, axis=0))
+
+
+def test_polylines_split_where_they_cross_the_depth_threshold():
+    from animeditor.render.gimbal_rig import rig_screen_runs
+    from animeditor.render.ortho_view import split_by_depth
+
+    xy = np.arange(12.0).reshape(6, 2)
+    depth = np.array([-1.0, -0.5, 0.5, 1.0, 0.2, -0.4])
+    runs = split_by_depth(xy, depth, 0.0)
+    # Segment mid-depths: −0.75, 0, 0.75, 0.6, −0.1 → back, front, front, front, back.
+    assert [front for front, _ in runs] == [False, True, False]
+    assert [len(run) for _, run in runs] == [2, 4, 2]
+    assert np.array_equal(np.concatenate([runs[0][1], runs[1][1][1:], runs[2][1][1:]]), xy)  # nothing lost
+    view = OrthoView.looking(0.5, 0.3, 80.0, (100.0, 100.0))
+    rig = gimbal_rig(np.radians([20.0, 30.0, 40.0]), "XYZ")
+    rig_runs = rig_screen_runs(rig, view)
+    assert [r.front for r in rig_runs] == sorted(r.front for r in rig_runs)  # every back run first
+    center_depth = view.project(rig.center)[1]
+    for level in range(3):
+        rings = [r for r in rig_runs if r.level == level and not r.spoke]
+        assert {r.front for r in rings} == {False, True}  # a tilted ring passes behind and in front
+        assert sum(len(r.xy) - 1 for r in rings) == len(rig.rings[level].points) - 1
+        for r in rings:
+            assert (r.depth >= center_depth) == r.front

@@ -282,3 +282,15 @@ def test_export_to_an_unknown_format_says_so(make_window, tmp_path):
     window.file_actions.show_error = lambda title, text: errors.append(text)
     assert run_export(window, ExportSettings(str(tmp_path / "movie.txt"), 32, 32, 0, 1)) is None
     assert errors and ".txt" in errors[0] and "Nothing was written" in errors[0]
+
+
+def test_frame_rate_menu_and_loop_toggle(make_window):
+    window = make_window(scene_document())
+    thirty = [a for a in window.actions_.fps_menu.actions() if a.data() == 30.0][0]
+    thirty.trigger()
+    assert window.document.fps == 30.0 and window.undo_stack.count() == 1
+    assert "@ 30 fps" in window.time_label.text()
+    window.undo_stack.undo()
+    assert window.document.fps == 24.0
+    window.actions_.loop.trigger()
+    assert window.playback.loop is False

@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QHeaderVi
                                QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
+from animeditor.gui.flipbook_import import import_flipbook_into, is_animated_image, sequence_groups
 from animeditor.gui.object_commands import add_image_asset, add_mesh_object
 
 if TYPE_CHECKING:
@@ -234,7 +235,22 @@ class FileActions(QObject):
                             f"expected one of {', '.join(IMAGE_SUFFIXES)}")
             return None
         w = self.window
+        if is_animated_image(path):   # an animated GIF/APNG becomes a flipbook billboard
+            imported = import_flipbook_into(w, [path])
+            return imported[0] if imported else None
         return add_image_asset(w.document, w.undo_stack, path)
+
+    def ask_import_sequence(self) -> list[str]:
+        pattern = " ".join(f"*{s}" for s in IMAGE_SUFFIXES)
+        paths, _ = QFileDialog.getOpenFileNames(self.window, "Import image sequence", self._last_folder(),
+                                                f"Image files ({pattern})")
+        return sorted(paths)
+
+    def import_image_sequence(self, paths: list[str] | None = None) -> str | None:
+        """Pack numbered images (or an animated GIF/APNG) into a flipbook billboard; returns its object id."""
+        paths = paths or self.ask_import_sequence()
+        imported = import_flipbook_into(self.window, paths) if paths else None
+        return imported[1] if imported else None
 
     def open_dropped(self, paths: list[str]) -> None:
         """Files dropped on the window: a project opens, meshes and images are imported."""
@@ -245,8 +261,12 @@ class FileActions(QObject):
             suffix = Path(p).suffix.lower()
             if suffix in MESH_SUFFIXES:
                 self.import_mesh(p)
-            elif suffix in IMAGE_SUFFIXES:
-                self.import_image(p)
+        # Numbered images dropped together are one flipbook; others are imported one by one.
+        for group in sequence_groups([p for p in paths if Path(p).suffix.lower() in IMAGE_SUFFIXES]):
+            if len(group) > 1:
+                self.import_image_sequence([str(g) for g in group])
+            else:
+                self.import_image(str(group[0]))
 
     @staticmethod
     def accepts(path: str) -> bool:

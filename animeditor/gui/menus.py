@@ -77,6 +77,8 @@ class EditorActions:
                                      tip="Add a mesh file (.obj .ply .stl .off .glb .gltf) as a new object")
         self.import_image = self._add(menu, "Import &Image…", fa.import_image,
                                       tip="Register an image file as an asset of the project")
+        self.import_sequence = self._add(menu, "Import Image Se&quence…", fa.import_image_sequence,
+                                         tip="Pack numbered images or an animated GIF/APNG into a flipbook billboard")
         self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
                                 "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4")
         menu.addSeparator()

@@ -53,11 +53,13 @@ class DecodedFrames:
 
 @dataclass(frozen=True, slots=True)
 class FlipbookImport:
-    """What :func:`import_flipbook` made: the asset's path and settings, frame count, fps hint, warnings."""
+    """What :func:`import_flipbook` made: the asset's path and settings, frame count and (width,
+    height) in pixels, fps hint, warnings."""
 
     atlas_path: Path
     settings: dict[str, Any]
     frame_count: int
+    frame_size_px: tuple[int, int]
     fps_hint: float | None
     warnings: tuple[str, ...]
 
@@ -99,6 +101,14 @@ def read_image_frames(path: str | Path) -> DecodedFrames:
         except (OSError, EOFError, ValueError) as exc:
             raise TextureError(f"image file {str(path)!r} is damaged or truncated: {exc}") from None
     return DecodedFrames(tuple(frames), tuple(durations), str(path))
+
+
+def image_frame_count(path: str | Path) -> int:
+    """How many animation frames an image file has (1 for a still image), without decoding them."""
+    path = Path(path)
+    with _open_checked(path) as image:
+        count = int(getattr(image, "n_frames", 1))
+        return count - 1 if count > 1 and image.info.get("default_image") else count
 
 
 def read_image_sequence(paths: Sequence[str | Path]) -> DecodedFrames:
@@ -237,9 +247,11 @@ def import_flipbook(paths: Sequence[str | Path], atlas_path: str | Path, *,
     except OSError as exc:
         raise TextureError(f"cannot write the atlas {str(atlas_path)!r}: {exc.strerror or exc}") from None
     settings = ImageSettings(grid).to_mapping()
-    return FlipbookImport(atlas_path, settings, grid.frame_count, decoded.fps_hint, warnings)
+    frame_size = (pixels.shape[1] // grid.cols, pixels.shape[0] // grid.rows)
+    return FlipbookImport(atlas_path, settings, grid.frame_count, frame_size, decoded.fps_hint, warnings)
 
 
-__all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "DecodedFrames", "FlipbookImport", "TextureError", "import_flipbook",
+__all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "DecodedFrames", "FlipbookImport", "TextureError", "image_frame_count",
+           "import_flipbook",
            "load_texture_image", "pack_atlas", "png_bytes", "read_image_frames", "read_image_sequence",
            "write_png"]

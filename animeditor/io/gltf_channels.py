@@ -338,7 +338,10 @@ def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> fl
         ct = t
     else:
         inside = ~np.isin(keys.times[:-1], windows)
-        mid = (t[:-1, None] + np.diff(t)[:, None] * _CHECK_FRACTIONS[None, :])[inside].reshape(-1)
+        # Check points from the float64 times: the sampling refinement asked the model there already
+        # (a model evaluated frame by frame caches them).
+        kt = keys.times
+        mid = (kt[:-1, None] + np.diff(kt)[:, None] * _CHECK_FRACTIONS[None, :])[inside].reshape(-1)
         # A jump's keys may round (as float32 times) to either side of the jump: check them between keys only.
         at_jump = np.concatenate([~inside, [False]]) | np.concatenate([[False], ~inside])
         ct = mid if keys.interpolation == STEP else np.concatenate([t[~at_jump], mid])

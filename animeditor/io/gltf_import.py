@@ -26,17 +26,20 @@ import numpy as np
 from animeditor.core.curve import Curve
 from animeditor.core.document import Asset, Document
 from animeditor.core.rotation_matrix import decompose_trs
-from animeditor.core.scene_object import SceneObject
-from animeditor.io.gltf_buffer import GltfFormatError, read_gltf, read_image_bytes
-from animeditor.io.gltf_channels import CUBICSPLINE
+from animeditor.core.scene_object import SceneObject, with_data, with_property
+from animeditor.io.gltf_buffer import GltfFormatError, read_gltf
+from animeditor.io.gltf_channels import CUBICSPLINE, SamplerKeys, evaluate_keys
 from animeditor.io.gltf_import_animation import (
     guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
 )
+from animeditor.io.gltf_import_material import import_material, offset_shift
 from animeditor.io.gltf_mesh_assets import gltf_mesh, write_mesh_glb
 from animeditor.io.gltf_scene import CAMERA_DEFAULTS
 
 _ID_BAD = re.compile(r"[/\[\]]")
 _COLOR_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorFactor$")
+_TEXTURE_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorTexture/extensions/"
+                              r"KHR_texture_transform/(offset|rotation|scale)$")
 _PATHS = {"translation": ("location", 3), "scale": ("scale", 3)}
 
 
@@ -157,27 +160,34 @@ class _Importer:
         self.doc = doc
         self.fps, self.shift = fps, shift
         material_users: dict[int, list[str]] = {}
-        mesh_assets: dict[int, tuple[str | None, list[int]]] = {}
-        taken: set[str] = set()
+        mesh_assets: dict[int, tuple[str | None, list[int], tuple[str, ...]]] = {}
+        self.taken: set[str] = set()
         for index in order:
             node, oid = nodes[index], ids[index]
             loc, q, scale = _rest_trs(node)
             props: dict[str, tuple] = {"location": loc, "rotation_quaternion": q, "scale": scale}
             data: dict[str, Any] = {}
+            names: dict[str, tuple[str, ...]] = {}
             kind = "empty"
             if "mesh" in node:
                 kind = "mesh"
                 if node["mesh"] not in mesh_assets:
-                    mesh_assets[node["mesh"]] = self._mesh_asset(node["mesh"], taken)
-                asset_id, materials = mesh_assets[node["mesh"]]
-                if asset_id is not None:
+                    mesh_assets[node["mesh"]] = self._mesh_asset(node["mesh"])
+                asset_id, materials, targets = mesh_assets[node["mesh"]]
+                if asset_id is not None and targets:
+                    kind = "morph_mesh"
+                    data["morph"] = {"base": {"asset": asset_id}, "normals": "blend",
+                                     "targets": [{"name": n, "mesh": {"asset": asset_id, "morph_target": n},
+                                                  "min": 0.0, "max": 1.0} for n in targets]}
+                    names["morph_weight"] = targets
+                    weights = node.get("weights", gltf["meshes"][node["mesh"]].get("weights", [0.0] * len(targets)))
+                    props["morph_weight"] = tuple(float(w) for w in list(weights)[:len(targets)])
+                elif asset_id is not None:
                     data["mesh"] = {"asset": asset_id}
                 material = materials[0] if materials else -1
                 if material >= 0:
                     material_users.setdefault(material, []).append(oid)
-                    props["color"], texture = self._material(material, taken)
-                    if texture is not None:
-                        data["material"] = {"base_color_texture": texture}
+                    self._material(material, props, data, kind)
             elif "camera" in node:
                 kind = "camera"
                 data["camera"] = self._camera(node["camera"], oid)
@@ -185,7 +195,7 @@ class _Importer:
                 self.warnings.append(f"node {oid!r} is skinned; skins are not imported")
             doc.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
                                            parent=ids.get(parent.get(index)), rotation_mode="quaternion",
-                                           properties=props, data=data)
+                                           properties=props, component_names=names, data=data)
         if animation is not None:
             self._animation(animation, ids, material_users)
         return doc
@@ -198,46 +208,40 @@ class _Importer:
         parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0] for s in animation.get("samplers", [])]
         return np.concatenate(parts) if parts else np.zeros(0)
 
-    def _mesh_asset(self, mesh_index: int, taken: set[str]) -> tuple[str | None, list[int]]:
-        mesh, materials, warnings = gltf_mesh(self.gltf, self.buffers, mesh_index)
+    def _mesh_asset(self, mesh_index: int) -> tuple[str | None, list[int], tuple[str, ...]]:
+        mesh, materials, warnings, targets = gltf_mesh(self.gltf, self.buffers, mesh_index)
         self.warnings += warnings
         if mesh is None:
-            return None, materials
-        path = self._asset_path(mesh.name or f"mesh{mesh_index}", ".glb", taken)
+            return None, materials, ()
+        path = self._asset_path(mesh.name or f"mesh{mesh_index}", ".glb", self.taken)
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_mesh_glb(mesh, path)
+        write_mesh_glb(mesh, path, targets)
         self.written.append(path)
         asset_id = self.doc.new_id("assets", path.stem)
         self.doc.assets[asset_id] = Asset("mesh", self._relative(path))
         if len(set(materials)) > 1:
             self.warnings.append(f"mesh {mesh.name!r} has primitives with {len(set(materials))} materials; "
                                  f"the object takes the first one's colour")
-        return asset_id, materials
+        return asset_id, materials, tuple(name for name, _ in targets)
 
-    def _material(self, index: int, taken: set[str]) -> tuple[tuple, str | None]:
-        material = self.gltf.get("materials", [])[index]
-        pbr = material.get("pbrMetallicRoughness", {})
-        color = tuple(float(c) for c in pbr.get("baseColorFactor", [1.0, 1.0, 1.0, 1.0]))
-        texture = pbr.get("baseColorTexture")
-        if texture is None:
-            return color, None
-        try:
-            image_index = self.gltf["textures"][texture["index"]]["source"]
-            data = read_image_bytes(self.gltf, self.buffers, image_index, self.path.parent)
-        except (KeyError, IndexError, OSError, GltfFormatError) as exc:
-            self.warnings.append(f"material {material.get('name', index)!r}: its texture cannot be read ({exc})")
-            return color, None
-        key = f"image{image_index}"
-        if key in self.doc.assets:
-            return color, key
-        suffix = ".jpg" if data[:3] == b"\xff\xd8\xff" else ".png"
-        name = self.gltf["images"][image_index].get("name") or key
-        path = self._asset_path(name, suffix, taken)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_bytes(data)
-        self.written.append(path)
-        self.doc.assets[key] = Asset("image", self._relative(path))
-        return color, key
+    def _material(self, index: int, props: dict, data: dict, kind: str) -> None:
+        got = import_material(self.gltf, self.buffers, index, self.path.parent, self.warnings)
+        props["color"] = got.color
+        if got.image is None:
+            return
+        if got.image_key not in self.doc.assets:
+            name, encoded, settings = got.image
+            suffix = ".jpg" if encoded[:3] == b"\xff\xd8\xff" else ".png"
+            path = self._asset_path(name, suffix, self.taken)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(encoded)
+            self.written.append(path)
+            self.doc.assets[got.image_key] = Asset("image", self._relative(path), settings or None)
+        if kind not in ("mesh",):
+            self.warnings.append(f"a {kind} cannot show a texture in the editor; its texture is left out")
+            return
+        data["texture"] = {"asset": got.image_key, **got.texture}
+        props.update(got.uv)
 
     def _camera(self, index: int, oid: str) -> dict:
         camera = self.gltf.get("cameras", [])[index]
@@ -249,6 +253,7 @@ class _Importer:
                 "far": float(p.get("zfar", CAMERA_DEFAULTS["far"]))}
 
     def _animation(self, animation: dict, ids: dict[int, str], material_users: dict[int, list[str]]) -> None:
+        texture_channels: dict[str, dict] = {}
         for c, channel in enumerate(animation.get("channels", [])):
             where = f"animations[0].channels[{c}]"
             target = channel.get("target", {})
@@ -256,12 +261,16 @@ class _Importer:
             sampler = animation["samplers"][channel["sampler"]]
             if path == "pointer":
                 pointer = target.get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer", "")
-                match = _COLOR_POINTER.match(pointer)
+                match = _COLOR_POINTER.match(pointer) or _TEXTURE_POINTER.match(pointer)
                 users = material_users.get(int(match.group(1)), []) if match else []
-                if len(users) != 1:
+                if len(users) != 1 or (match.re is _TEXTURE_POINTER and "texture" not in self.doc.objects[users[0]].data):
                     self.warnings.append(f"{where}: animation of {pointer!r} is not imported")
                     continue
-                self._vector(users[0], "color", 4, read_sampler(self.gltf, self.buffers, sampler, False, where))
+                keys = read_sampler(self.gltf, self.buffers, sampler, False, where)
+                if match.re is _COLOR_POINTER:
+                    self._vector(users[0], "color", 4, keys)
+                else:
+                    texture_channels.setdefault(users[0], {})[match.group(2)] = keys
                 continue
             oid = ids.get(target.get("node"))
             if oid is None:
@@ -272,8 +281,57 @@ class _Importer:
                 self._vector(oid, *_PATHS[path], keys)
             elif path == "rotation":
                 self._rotation(oid, keys)
+            elif path == "weights" and self.doc.objects[oid].kind == "morph_mesh":
+                self._weights(oid, keys)
             else:
                 self.warnings.append(f"{where}: {path!r} animation is not imported")
+        for oid, channels in texture_channels.items():
+            self._texture_transform(oid, channels)
+
+    def _weights(self, oid: str, keys) -> None:
+        obj = self.doc.objects[oid]
+        names = obj.component_names.get("morph_weight", ())
+        self._vector(oid, "morph_weight", len(names), keys)
+        # The editor clamps weights to each target's range: make it wide enough for every key.
+        low = np.minimum(0.0, keys.values.min(axis=0))
+        high = np.maximum(1.0, keys.values.max(axis=0))
+        morph = dict(obj.data["morph"])
+        morph["targets"] = [{**t, "min": float(max(-10.0, low[i])), "max": float(min(10.0, high[i]))}
+                            for i, t in enumerate(morph["targets"])]
+        self.doc.objects[oid] = with_data(self.doc.objects[oid], morph=morph)
+
+    def _texture_transform(self, oid: str, channels: dict) -> None:
+        """KHR_texture_transform channels as uv curves; the offset maps exactly (affinely) while
+        rotation and scale hold still, else it is sampled from all three."""
+        obj = self.doc.objects[oid]
+        if "rotation" in channels:
+            self._vector(oid, "uv_rotation", 1, channels["rotation"])
+        if "scale" in channels:
+            self._vector(oid, "uv_scale", 2, channels["scale"])
+        offset = channels.get("offset")
+        if offset is None:
+            return
+        if "rotation" not in channels and "scale" not in channels:
+            k = offset_shift(obj.value("uv_rotation")[0], obj.value("uv_scale"))
+            flip = np.array([1.0, -1.0])
+            mapped = SamplerKeys(offset.interpolation, offset.times, offset.values * flip + k,
+                                 None if offset.in_tangents is None else offset.in_tangents * flip,
+                                 None if offset.out_tangents is None else offset.out_tangents * flip)
+            self._vector(oid, "uv_offset", 2, mapped)
+            return
+        times = np.unique(np.concatenate([c.times for c in channels.values()]))
+        fine = np.unique(np.concatenate([times, np.linspace(times[0], times[-1], 8 * times.size + 1)]))
+
+        def at(name, default):
+            return evaluate_keys(channels[name], fine) if name in channels else np.tile(default, (fine.size, 1))
+
+        rotation = at("rotation", obj.value("uv_rotation"))[:, 0]
+        scale = at("scale", obj.value("uv_scale"))
+        values = evaluate_keys(offset, fine) * np.array([1.0, -1.0])
+        values += np.array([offset_shift(r, sc) for r, sc in zip(rotation, scale)])
+        self._vector(oid, "uv_offset", 2, SamplerKeys("LINEAR", fine, values))
+        self.warnings.append(f"{oid}: its texture offset animates together with rotation or scale; sampled "
+                             f"at {fine.size} times")
 
     def _times(self, keys) -> np.ndarray:
         return snap_times(keys.times - self.shift, self.fps)
@@ -283,14 +341,14 @@ class _Importer:
         times = self._times(keys)
         obj = doc.objects[oid]
         rest = list(obj.value(prop))
+        names = obj.component_names.get(prop, ())
         for i in range(min(size, keys.values.shape[1])):
             if is_constant(keys, i):
                 rest[i] = float(keys.values[0, i])
                 continue
-            target = f"{oid}/{prop}[{i}]"
-            doc.curves[doc.new_id("curves", f"{oid}_{prop}_{i}")] = scalar_curve(target, keys, i, times)
-        from animeditor.core.scene_object import with_property
-
+            component = names[i] if i < len(names) else i
+            target = f"{oid}/{prop}[{component}]"
+            doc.curves[doc.new_id("curves", f"{oid}_{prop}_{component}")] = scalar_curve(target, keys, i, times)
         doc.objects[oid] = with_property(obj, prop, rest)
 
     def _rotation(self, oid: str, keys) -> None:
@@ -312,6 +370,8 @@ def import_gltf(path: str | Path, project_path: str | Path | None = None) -> tup
     path = Path(path)
     importer = _Importer(path, Path(project_path).resolve() if project_path is not None else None)
     doc = importer.run()
+    # Asset paths are relative to the project it is meant to become; say where that is.
+    doc.path = importer.project_path
     curves: dict[str, Curve] = doc.curves
     report = ImportReport(path, len(doc.objects), len(curves), len(doc.rotation_tracks), tuple(importer.written),
                           tuple(importer.warnings))

@@ -200,6 +200,9 @@ class _Loader:
         from animeditor.core.morph_objects import morph_problems
 
         self.problems += [Problem(*p) for p in morph_problems(doc)]
+        from animeditor.core.texture import texture_problems
+
+        self.problems += [Problem(*p) for p in texture_problems(doc)]
         view = dict(raw.get("view", {}))
         doc.view = view
         time_s = view.get("time_s")

@@ -138,3 +138,24 @@ def test_the_schema_names_the_same_texture_settings_as_the_core():
     assert tuple(settings["filter"]["enum"]) == texture.FILTERS
     assert "billboard" in d["object"]["properties"]["kind"]["enum"]
     json.dumps(d)  # still plain JSON
+
+
+def test_loading_a_project_names_bad_texture_references_and_settings(tmp_path):
+    from animeditor.core.document import Asset, Document
+    from animeditor.core.scene_object import SceneObject
+    from animeditor.io.project_error import ProjectError
+    from animeditor.io.project_load import load_project
+    from animeditor.io.project_save import save_project
+
+    solid(COLORS[0], (8, 8)).save(tmp_path / "sheet.png")
+    doc = Document()
+    doc.apply_patch({
+        ("assets", "sheet"): Asset("image", "sheet.png", {"rows": 2, "cols": 2, "frame_count": 9}),
+        ("objects", "fire"): SceneObject("Fire", kind="billboard", data={"texture": {"asset": "smoke"}}),
+    })
+    save_project(doc, tmp_path / "bad.animproj")
+    with pytest.raises(ProjectError) as caught:
+        load_project(tmp_path / "bad.animproj")
+    found = {p.path: p.found for p in caught.value.problems}
+    assert found["objects.fire.data.texture.asset"] == "'smoke' (no such asset)"
+    assert "frame_count 9 does not fit in 2 rows × 2 cols" in found["assets.sheet.settings"]

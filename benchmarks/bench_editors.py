@@ -107,8 +107,8 @@ def _report(name: str, samples: list[float]) -> bool:
     median = statistics.median(samples)
     p90 = samples[int(0.9 * (len(samples) - 1))]
     ok = median <= TARGET_MS
-    print(f"  {name:<34} median {median:7.2f} ms   p90 {p90:7.2f} ms   target <= {TARGET_MS:.0f} ms  "
-          f"ratio {median / TARGET_MS:.2f}  {'ok' if ok else 'SLOW'}")
+    print(f"  {name:<30} median {median:6.2f} ms  p90 {p90:6.2f} ms  min {samples[0]:6.2f} ms  "
+          f"target <= {TARGET_MS:.0f} ms  ratio {median / TARGET_MS:.2f}  {'ok' if ok else 'SLOW'}")
     return ok
 
 
@@ -232,7 +232,8 @@ def main() -> int:
         app = QApplication.instance() or QApplication([])
         t0 = time.perf_counter()
         doc = build_document()
-        print(f"document: {len(doc.curves)} curves x {KEYS} keys (built in {time.perf_counter() - t0:.2f} s)")
+        print(f"document: {len(doc.curves)} curves x {KEYS} keys (built in {time.perf_counter() - t0:.2f} s); "
+              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (other work inflates the times)")
         ok = bench_dope_sheet(app, doc)
         ok &= bench_curve_editor(app, build_document())
         print("all targets met" if ok else "some targets missed")

@@ -16,17 +16,17 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QCursor, QPixmapCache
-from PySide6.QtWidgets import QGraphicsRectItem, QHBoxLayout, QLabel, QSplitter, QToolButton, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsRectItem, QHBoxLayout, QLabel, QSplitter, QToolButton, QVBoxLayout, QWidget
 
 from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
-from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
+from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.gui import editor_theme as theme
 from animeditor.gui import key_menus
 from animeditor.gui.curve_channels import CurveChannelList
 from animeditor.gui.curve_display import DisplayMap, SampleCache, display_map
 from animeditor.gui.curve_editor_keys import claims_key, handle_key
-from animeditor.gui.curve_layers import (CurveLayerItem, CurvePaths, GridItem, HandleMarks, KeyLayerItem, KeyMarks,
+from animeditor.gui.curve_layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
                                         handle_pen)
 from animeditor.gui.curve_framing import frame_curves
 from animeditor.gui.curve_plot import CurvePlotWidget, CurveViewBox, ScrubAxis
@@ -70,12 +70,10 @@ class CurveEditor(QWidget):
         # Qt keeps the layers' device pixmaps in QPixmapCache; its default 10 MB holds two full-size
         # layers, and evicting one another they would be redrawn on every repaint.
         QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), 96 * 1024))
-        self.static_curves, self.active_curves = CurveLayerItem(), CurveLayerItem(cached=False)
-        self.static_keys, self.active_keys = KeyLayerItem(), KeyLayerItem(cached=False)
         plot_item = self.plot.getPlotItem()
-        self.grid = GridItem(plot_item.getAxis("bottom"), plot_item.getAxis("left"))
-        self.grid.setZValue(5)
-        self.view_box.addItem(self.grid, ignoreBounds=True)
+        self.static_curves = CurveLayerItem(grid_axes=(plot_item.getAxis("bottom"), plot_item.getAxis("left")))
+        self.active_curves = CurveLayerItem(cached=False)
+        self.static_keys, self.active_keys = KeyLayerItem(), KeyLayerItem(cached=False)
         for z, item in enumerate((self.static_curves, self.active_curves, self.static_keys, self.active_keys)):
             item.setZValue(10 + z)
             self.view_box.addItem(item, ignoreBounds=True)
@@ -131,6 +129,9 @@ class CurveEditor(QWidget):
             axis = item.getAxis(name)
             axis.setTextPen(theme.TEXT_DIM)
             axis.setPen(theme.GRID_MAJOR)
+            # Replaying an axis' labels costs ~1 ms a repaint, a cached pixmap a blit (pyqtgraph
+            # invalidates it when the range changes).
+            axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
 
         item.getAxis("left").setWidth(52)
         self.view_box.setMouseEnabled(x=True, y=True)

@@ -88,11 +88,25 @@ class _Layer(pg.GraphicsObject):
 
 
 class CurveLayerItem(_Layer):
-    """The paths of many curves."""
+    """The paths of many curves, over the plot's grid when given the axes to take the ticks from
+    (pyqtgraph's own grid is drawn by the axes on every repaint, ~3 ms for a full plot; here it is
+    part of one cached pixmap)."""
 
-    def __init__(self, cached: bool = True) -> None:
+    def __init__(self, cached: bool = True, grid_axes=None) -> None:
         super().__init__(cached)
         self._curves: list[CurvePaths] = []
+        self._grid_axes = grid_axes
+        self._grid_pens = (handle_pen(theme.GRID_MAJOR, 1.0), handle_pen(theme.GRID, 1.0))
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 - Qt override
+        rect = super().boundingRect()
+        view = self.getViewBox() if self._grid_axes is not None else None
+        return rect.united(view.viewRect()) if view is not None else rect
+
+    def viewTransformChanged(self) -> None:  # noqa: N802 - pyqtgraph hook
+        super().viewTransformChanged()
+        if self._grid_axes is not None:
+            self.update()  # new ticks
 
     def set_curves(self, curves: list[CurvePaths]) -> None:
         self.prepareGeometryChange()
@@ -106,6 +120,9 @@ class CurveLayerItem(_Layer):
         self.update()
 
     def paint(self, p: QPainter, *args) -> None:
+        view = self.getViewBox()
+        if self._grid_axes is not None and view is not None:
+            paint_grid(p, view, self._grid_axes, *self._grid_pens)
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         base = p.transform()
         nudged = base * QTransform.fromTranslate(0.55, 0.55)  # in device pixels, after the view transform
@@ -201,42 +218,21 @@ class KeyLayerItem(_Layer):
                         p.drawEllipse(QPointF(hx[i], hy[i]), HANDLE_RADIUS_PX, HANDLE_RADIUS_PX)
 
 
-class GridItem(pg.GraphicsObject):
-    """Grid lines at the axes' major and minor ticks, cached as one pixmap (pyqtgraph's own grid is
-    drawn by the axes on every repaint, ~10 ms for a full plot)."""
-
-    def __init__(self, bottom: pg.AxisItem, left: pg.AxisItem) -> None:
-        super().__init__()
-        self._axes = (bottom, left)
-        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
-        self._major = handle_pen(theme.GRID_MAJOR, 1.0)
-        self._minor = handle_pen(theme.GRID, 1.0)
-
-    def boundingRect(self) -> QRectF:  # noqa: N802 - Qt override
-        view = self.getViewBox()
-        return view.viewRect() if view is not None else QRectF()
-
-    def viewTransformChanged(self) -> None:  # noqa: N802 - pyqtgraph hook
-        self.prepareGeometryChange()
-        self.update()
-
-    def paint(self, p: QPainter, *args) -> None:
-        view = self.getViewBox()
-        if view is None:
-            return
-        rect = view.viewRect()
-        x0, x1 = rect.left(), rect.right()
-        y0, y1 = min(rect.top(), rect.bottom()), max(rect.top(), rect.bottom())
-        size = view.sceneBoundingRect()
-        lines = {0: [], 1: []}
-        for axis, (lo, hi), length, vertical in ((self._axes[0], (x0, x1), size.width(), True),
-                                                 (self._axes[1], (y0, y1), size.height(), False)):
-            for level, (_spacing, values) in enumerate(axis.tickValues(lo, hi, length)[:2]):
-                for v in values:
-                    lines[level].append(QLineF(v, y0, v, y1) if vertical else QLineF(x0, v, x1, v))
-        for level, pen in ((1, self._minor), (0, self._major)):
-            p.setPen(pen)
-            p.drawLines(lines[level])
+def paint_grid(p: QPainter, view, axes, major: QPen, minor: QPen) -> None:
+    """Grid lines over ``view``'s visible range at the ticks of ``axes`` (bottom, left)."""
+    rect = view.viewRect()
+    x0, x1 = rect.left(), rect.right()
+    y0, y1 = min(rect.top(), rect.bottom()), max(rect.top(), rect.bottom())
+    size = view.sceneBoundingRect()
+    lines: dict[int, list[QLineF]] = {0: [], 1: []}
+    for axis, (lo, hi), length, vertical in ((axes[0], (x0, x1), size.width(), True),
+                                             (axes[1], (y0, y1), size.height(), False)):
+        for level, (_spacing, values) in enumerate(axis.tickValues(lo, hi, length)[:2]):
+            for v in values:
+                lines[level].append(QLineF(v, y0, v, y1) if vertical else QLineF(x0, v, x1, v))
+    for level, pen in ((1, minor), (0, major)):
+        p.setPen(pen)
+        p.drawLines(lines[level])
 
 
 def handle_pen(color: QColor, width: float = 2.0, dashed: bool = False) -> QPen:

@@ -6,6 +6,8 @@ import os
 # inside Qt's xcb QOpenGLWidget; Qt's offscreen platform cannot create GL contexts, so GUI tests use xcb.
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
+# PyOpenGL talks EGL, so Qt's xcb windows must get their GL contexts through EGL too (not GLX).
+os.environ.setdefault("QT_XCB_GL_INTEGRATION", "xcb_egl")
 
 from hypothesis import HealthCheck, settings  # noqa: E402
 

@@ -129,10 +129,20 @@ class Document:
         """Install new values: ``{("curves", id): Curve | None, ("settings", "fps"): 30.0, ...}``.
 
         Validates the whole patch before changing anything, then applies it, emits the signals
-        once per changed item, and returns the inverse patch (applying it restores the document).
+        once per changed item, and returns the inverse patch (applying it restores the document,
+        the order of its items included: new items go last, and when items are added or removed the
+        inverse carries ``("order", collection): (ids...)`` so undoing a deletion puts the item back
+        where it was; such an entry reorders the collection after the other changes).
         """
         inverse: Patch = {}
+        orders: dict[str, tuple] = {}
         for (collection, key), value in patch.items():
+            if collection == "order":
+                if key not in COLLECTIONS:
+                    raise KeyError(f"unknown document collection {key!r} to order")
+                continue
+            if collection in COLLECTIONS and (value is None) != (key not in getattr(self, collection)):
+                orders.setdefault(collection, tuple(getattr(self, collection)))
             if collection == "settings":
                 if key not in SETTINGS:
                     raise KeyError(f"unknown document setting {key!r}; expected one of {', '.join(SETTINGS)}")
@@ -145,8 +155,12 @@ class Document:
                                f"one of {', '.join(COLLECTIONS)}")
         if not patch:
             return inverse
+        for collection, ids in orders.items():
+            inverse[("order", collection)] = ids
         emit: list[tuple[Signal, tuple]] = []
         for (collection, key), value in patch.items():
+            if collection == "order":
+                continue
             if collection == "settings":
                 setattr(self, key, float(value) if key == "fps" else
                         (None if value is None else tuple(value)) if key == "preview_range" else int(value))
@@ -168,6 +182,13 @@ class Document:
                 emit.append((self.rotation_track_changed, (key,)))
             else:
                 emit.append((self.assets_changed, ()))
+        for (collection, key), value in patch.items():
+            if collection == "order":
+                store = getattr(self, key)
+                ranked = {oid: i for i, oid in enumerate(value)}
+                items = sorted(store.items(), key=lambda kv: ranked.get(kv[0], len(ranked)))
+                store.clear()
+                store.update(items)
         self._revision += 1
         seen = set()
         for signal, args in emit:

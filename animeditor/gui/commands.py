@@ -27,7 +27,8 @@ class PatchCommand(QUndoCommand):
         self._merge_id = merge_id
 
     def redo(self) -> None:
-        self.document.apply_patch(self.after)
+        # The inverse the document returns also restores the order of added/removed items.
+        self.before = self.document.apply_patch(self.after)
 
     def undo(self) -> None:
         self.document.apply_patch(self.before)

@@ -23,7 +23,7 @@ def test_patch_returns_inverse_and_emits_past_tense_signals():
     doc.changed.connect(lambda: seen.append("changed"))
     inverse = doc.apply_patch({("objects", "a"): SceneObject("A"),
                                ("curves", "c"): _linear("a/location[0]", (0, 0), (1, 1))})
-    assert inverse == {("objects", "a"): None, ("curves", "c"): None}
+    assert inverse == {("objects", "a"): None, ("curves", "c"): None, ("order", "objects"): (), ("order", "curves"): ()}
     assert "objects" in seen and ("curve", "c") in seen and "curves" in seen and seen[-1] == "changed"
     rev = doc.revision
     doc.apply_patch(inverse)
@@ -92,3 +92,14 @@ def test_quaternion_mode_uses_the_rotation_track():
                          "p/rotation_quaternion", [("a", 0.0, (1, 0, 0, 0), "slerp"), ("b", 1.0, (s, 0, s, 0), "slerp")])})
     q = evaluate(doc, 0.5).objects["p"].rotation_quaternion
     np.testing.assert_allclose(q, [math.cos(math.pi / 8), 0, math.sin(math.pi / 8), 0], atol=1e-12)
+
+
+def test_undoing_a_removal_restores_the_order_of_the_collection():
+    doc = Document()
+    doc.apply_patch({("objects", k): SceneObject(k.upper()) for k in "abcd"})
+    inverse = doc.apply_patch({("objects", "b"): None, ("objects", "e"): SceneObject("E")})
+    assert list(doc.objects) == ["a", "c", "d", "e"]
+    doc.apply_patch(inverse)
+    assert list(doc.objects) == ["a", "b", "c", "d"]
+    changed = doc.apply_patch({("objects", "c"): SceneObject("C2")})  # a plain change keeps the place
+    assert list(doc.objects) == ["a", "b", "c", "d"] and ("order", "objects") not in changed

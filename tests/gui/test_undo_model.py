@@ -4,12 +4,9 @@ After every push the saved JSON (``dumps_project``) is recorded as the state at 
 every undo and redo must reproduce the recorded state, and at the end undoing everything gives the
 original document and redoing everything gives the final one.
 
-The saved JSON is compared parsed (``json.loads``), i.e. ignoring the order of object / curve ids:
-``Document.apply_patch`` re-inserts a restored item at the end of its collection, so undoing a
-delete restores every value but not the item's place in the file.
+The saved JSON is compared as text, exactly: undoing a deletion also puts the item back in its
+place (``Document.apply_patch`` returns the collection's order in the inverse patch).
 """
-
-import json
 
 import pytest
 from hypothesis import settings
@@ -22,15 +19,11 @@ from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
 from animeditor.gui import key_actions, object_commands
 from animeditor.gui.selection import Selection
-from animeditor.io.project_save import dumps_project as _dumps
+from animeditor.io.project_save import dumps_project
 
 pytestmark = pytest.mark.gui
 
 frames = st.integers(min_value=0, max_value=48)
-
-
-def dumps_project(doc):
-    return json.loads(_dumps(doc))
 
 
 class UndoMachine(RuleBasedStateMachine):

@@ -190,3 +190,19 @@ def test_importing_an_animated_gif_and_bad_sequences(make_window, tmp_path):
     count = len(window.document.objects)
     assert window.file_actions.import_image_sequence([str(p) for p in mixed]) is None
     assert len(window.document.objects) == count and "5 × 4 px but frame 0" in errors[0]
+
+
+def test_the_viewport_draws_textures_and_billboards_in_qts_context(make_window, qtbot):
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    window = make_window(load_project(examples / "texture_demo.animproj"))
+    window.document.set_time(0.5)
+    qtbot.waitUntil(lambda: window.viewport.paint_count > 0, timeout=5000)
+    window.viewport.update()
+    qtbot.waitUntil(lambda: window.viewport.paint_count > 1, timeout=5000)
+    assert window.viewport.gl_error is None
+    renderer = window.viewport.renderer
+    assert renderer.texture_pass.draw_calls == 2                      # the two fireball batches
+    assert len(renderer.texture_pass.textures) == 5                   # explosion (x2 filters), face, sea, sky
+    image = window.viewport.grabFramebuffer()
+    pixels = np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), image.bytesPerLine())
+    assert pixels.std() > 5.0

@@ -233,3 +233,17 @@ def test_many_billboards_are_one_instanced_draw_and_the_atlas_uploads_once(rende
     draw(renderer, gl_context, frame_of(sprites))
     assert len(renderer.texture_pass.textures) == textures_after_first == 1
     assert renderer.stats.total - uploads == 1                       # only the instance buffer
+
+
+def test_premultiplied_and_straight_alpha_images_composite_alike(renderer, gl_context):
+    # Half-covered red: straight (255, 0, 0, 128) is premultiplied (128, 0, 0, 128).
+    straight = TextureImage(solid_atlas(colors=((255, 0, 0),), cols=1, alpha=128), AtlasGrid())
+    pre_pixels = solid_atlas(colors=((128, 0, 0),), cols=1, alpha=128)
+    premultiplied = TextureImage(pre_pixels, AtlasGrid(), premultiplied=True)
+    a = draw(renderer, gl_context, frame_of(batch(straight, [0, 0, 0])))[60, 80, :3].astype(int)
+    b = draw(renderer, gl_context, frame_of(batch(premultiplied, [0, 0, 0])))[60, 80, :3].astype(int)
+    over = (1 - 128 / 255) * BACKGROUND_U8 + 128 / 255 * np.array([255, 0, 0])
+    assert a == pytest.approx(over, abs=1.5) and b == pytest.approx(over, abs=1.5)
+    # A semi-transparent tint fades the sprite the same way.
+    faded = draw(renderer, gl_context, frame_of(batch(ATLAS, [0, 0, 0], colors=((1, 1, 1, 0.25),))))[60, 80, :3]
+    assert faded == pytest.approx(0.75 * BACKGROUND_U8 + 0.25 * np.array(FRAME_COLORS[0]), abs=1.5)

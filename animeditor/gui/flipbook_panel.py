@@ -142,7 +142,8 @@ class FlipbookPanel(QGroupBox):
         self.loop.currentIndexChanged.connect(lambda _i: self._set_flipbook("", loop=self.loop.currentData()))
         self.timing.currentIndexChanged.connect(lambda _i: self._set_flipbook("", timing=self.timing.currentData()))
         self.blend_frames.toggled.connect(lambda on: self._set_flipbook("", blend_frames=bool(on)))
-        self.blend_mode.currentIndexChanged.connect(lambda _i: self._set_texture(blend_mode=self.blend_mode.currentData()))
+        self.blend_mode.currentIndexChanged.connect(
+            lambda _i: self._set_texture(blend_mode=self.blend_mode.currentData()))
         self.wrap.currentIndexChanged.connect(lambda _i: self._set_texture(wrap=self.wrap.currentData()))
         self.billboard_mode.currentIndexChanged.connect(self._on_billboard_mode_chosen)
         self.shown_frames: tuple[int, int, float] | None = None
@@ -342,8 +343,9 @@ class FlipbookPanel(QGroupBox):
             return
         settings = ImageSettings.from_mapping(asset.settings)
         settings = replace(settings, **({"grid": grid} if grid is not None else {}), **changes)
-        push_patch(self.undo_stack, self.document, {("assets", asset_id): replace(asset, settings=settings.to_mapping())},
-                   f"Image {asset_id}: {', '.join(['grid'] if grid is not None else []) or ', '.join(changes)}")
+        what = "atlas grid" if grid is not None else ", ".join(changes)
+        push_patch(self.undo_stack, self.document,
+                   {("assets", asset_id): replace(asset, settings=settings.to_mapping())}, f"Image {asset_id}: {what}")
 
     def _on_grid_edited(self, which: str, value: int) -> None:
         _asset_id, asset = self._image_asset()
@@ -353,7 +355,8 @@ class FlipbookPanel(QGroupBox):
             old = ImageSettings.from_mapping(asset.settings).grid
         except ValueError:
             return
-        rows, cols = (value, old.cols) if which == "rows" else (old.rows, value) if which == "cols" else (old.rows, old.cols)
+        rows = value if which == "rows" else old.rows
+        cols = value if which == "cols" else old.cols
         if which == "frame_count":
             count = min(value, rows * cols)
         else:

@@ -40,8 +40,10 @@ _IMAGE_CACHE: OrderedDict[tuple, TextureImage] = OrderedDict()
 _IMAGE_CACHE_LIMIT = 32
 _LAYOUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _WORLD = attrgetter("world_matrix")
-# Rest/animated values of a billboard, one row each: [color rgba | flipbook_frame | uv_offset uv | uv_scale uv | uv_rotation]
-_VALUE_PROPS = (("color", 0, 4), ("flipbook_frame", 4, 1), ("uv_offset", 5, 2), ("uv_scale", 7, 2), ("uv_rotation", 9, 1))
+# A billboard's rest/animated values, one row each:
+# [color rgba | flipbook_frame | uv_offset uv | uv_scale uv | uv_rotation]   (property, first column, width)
+_VALUE_PROPS = (("color", 0, 4), ("flipbook_frame", 4, 1), ("uv_offset", 5, 2), ("uv_scale", 7, 2),
+                ("uv_rotation", 9, 1))
 _VALUE_WIDTH = 10
 
 

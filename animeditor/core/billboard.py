@@ -2,7 +2,8 @@
 
 A ``"billboard"`` object draws its texture (``data["texture"]``, often a flipbook atlas) on a quad
 of ``size`` (width, height) world units, times the object's world scale along its x and y axes, centred
-on the object's world position. ``data["billboard"]`` (:class:`BillboardSettings`) picks how it turns:
+on the object's world position; its rotation does not turn the quad (the camera does), and its
+``color`` tints it and sets its opacity. ``data["billboard"]`` (:class:`BillboardSettings`) picks how it turns:
 
 - ``"spherical"``: the quad lies in the view plane — its normal is the reverse view direction and
   its up is the camera's up, so it looks the same from every side (smoke, fire, explosions);

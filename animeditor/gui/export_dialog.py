@@ -20,7 +20,9 @@ if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
 
 FORMATS: tuple[tuple[str, str], ...] = (("PNG frames (a folder)", ""), ("GIF animation", ".gif"),
-                                        ("MP4 video (H.264)", ".mp4"))
+                                        ("MP4 video (H.264)", ".mp4"), ("glTF 2.0 binary (.glb)", ".glb"),
+                                        ("glTF 2.0 JSON (.gltf)", ".gltf"))
+GLTF_SUFFIXES = (".glb", ".gltf")   # exported as glTF (gui.gltf_actions), not rendered
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,7 +80,7 @@ class ExportDialog(QDialog):
 
     def _on_kind_chosen(self, _index: int) -> None:
         path = Path(self.path.text())
-        base = path.with_suffix("") if path.suffix.lower() in (".gif", ".mp4") else path
+        base = path.with_suffix("") if path.suffix.lower() in (".gif", ".mp4") + GLTF_SUFFIXES else path
         self.path.setText(str(base) + self.kind.currentData())
 
     def _on_browse_clicked(self) -> None:
@@ -103,6 +105,9 @@ def ask_export_settings(window: "MainWindow") -> ExportSettings | None:
 def run_export(window: "MainWindow", settings: ExportSettings) -> int | None:
     """Render with a progress dialog; returns the number of frames written (None after an error).
 
+    A ``.glb``/``.gltf`` output is a glTF export instead (:mod:`animeditor.gui.gltf_actions`, with its
+    own cancellable progress); it returns the number of animation channels written.
+
     The frames are rendered on a worker thread: its headless EGL context is current on that thread
     only, so the viewport repainting meanwhile (which makes Qt's context current on this thread)
     cannot pull the render's framebuffer out from under it. The document is only read there, while
@@ -112,6 +117,11 @@ def run_export(window: "MainWindow", settings: ExportSettings) -> int | None:
     from animeditor.render.gl.context import GLUnavailableError
     from animeditor.render.offline import frame_numbers, render_to_file
 
+    if Path(settings.out_path).suffix.lower() in GLTF_SUFFIXES:
+        from animeditor.gui.gltf_actions import export_gltf_with_progress
+
+        report = export_gltf_with_progress(window, settings.out_path)
+        return None if report is None else report.channel_count
     doc = window.document
     window.playback.pause()
     doc.view["camera"] = window.viewport.camera_view_state()  # render what the viewport shows

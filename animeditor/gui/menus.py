@@ -25,6 +25,12 @@ if TYPE_CHECKING:
 FPS_CHOICES: tuple[float, ...] = (12.0, 23.976, 24.0, 25.0, 30.0, 48.0, 50.0, 60.0)
 
 
+def _import_gltf(window) -> bool:
+    from animeditor.gui.gltf_actions import import_gltf_dialog
+
+    return import_gltf_dialog(window)
+
+
 def _label(name: str) -> str:
     return name.replace("_", " ").capitalize()
 
@@ -79,8 +85,11 @@ class EditorActions:
                                       tip="Register an image file as an asset of the project")
         self.import_sequence = self._add(menu, "Import Image Se&quence…", fa.import_image_sequence,
                                          tip="Pack numbered images or an animated GIF/APNG into a flipbook billboard")
+        self.import_gltf = self._add(menu, "Import &glTF…", lambda: _import_gltf(self.w),
+                                     tip="Make a project of a glTF 2.0 file (.glb, .gltf): nodes, meshes, animation")
         self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
-                                "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4")
+                                "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4, "
+                                "or export it as glTF 2.0 (.glb, .gltf)")
         menu.addSeparator()
         self.quit = self._add(menu, "&Quit", self.w.close, "Ctrl+Q")
 

@@ -53,15 +53,21 @@ def test_the_twins_agree_on_keys_and_the_euler_one_detours_between_them():
                                       orientation_at(doc, "quaternion_plane", 1.0))) > 30.0
 
 
-def test_the_pair_joins_the_showcase(tmp_path):
-    showcase = _module("make_showcase").build_showcase()
-    before = (set(showcase.objects), set(showcase.curves), set(showcase.rotation_tracks))
-    _module("make_gimbal_lock").add_gimbal_to_showcase(showcase)
-    added = set(showcase.objects) - before[0]
-    assert added == {"gimbal_euler", "gimbal_quaternion"}
-    assert len(set(showcase.curves) - before[1]) == 3 and len(set(showcase.rotation_tracks) - before[2]) == 1
-    assert not showcase.problems()
-    save_project(showcase, tmp_path / "s.animproj")
+def test_the_pair_joins_another_document(tmp_path):
+    from animeditor.core.document import Document
+    from animeditor.core.scene_object import SceneObject
+
+    doc = Document(fps=30.0, frame_start=10, frame_end=70)
+    doc.apply_patch({("objects", "gimbal_euler"): SceneObject("Already here")})  # ids are not overwritten
+    _module("make_gimbal_lock").add_gimbal_to_showcase(doc)
+    assert set(doc.objects) == {"gimbal_euler", "gimbal_euler.001", "gimbal_quaternion"}
+    assert doc.objects["gimbal_euler"].name == "Already here"
+    assert len(doc.curves) == 3 and len(doc.rotation_tracks) == 1 and not doc.problems()
+    # Keyed over this document's range: first, middle and last frame.
+    assert sorted({float(t) for c in doc.curves.values() for t in c.times}) == [10 / 30, 40 / 30, 70 / 30]
+    save_project(doc, tmp_path / "s.animproj")
     again = load_project(tmp_path / "s.animproj")
-    end = again.frame_end / again.fps
-    assert Q.angle_between(orientation_at(again, "gimbal_euler", end), orientation_at(again, "gimbal_quaternion", end)) < 1e-12
+    for frame in (10, 40, 70):
+        a = orientation_at(again, "gimbal_euler.001", frame / 30)
+        b = orientation_at(again, "gimbal_quaternion", frame / 30)
+        assert Q.angle_between(a, b) < 1e-12

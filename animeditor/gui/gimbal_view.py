@@ -20,7 +20,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QKeyEvent, QMouseEvent, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
+from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.core.primitives import airplane
 from animeditor.render.gimbal_rig import GimbalRig, pick_ring, rig_screen_runs
 from animeditor.render.ortho_view import OrthoView, shade_triangles
@@ -123,12 +123,15 @@ class GimbalView(QWidget):
     def _paint_object(self, p: QPainter, view: OrthoView, size: float) -> None:
         extent = float(np.max(np.abs(self._mesh.positions)))
         matrix = self._rotation * (size / extent)
-        shaded = shade_triangles(self._mesh.positions, self._mesh.faces, matrix, view)
+        shaded = shade_triangles(self._mesh.positions, self._mesh.faces, matrix, view, cull_back_faces=True)
         p.setPen(Qt.PenStyle.NoPen)
+        # Antialiased edges would let the background show through the seams between faces.
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, False)
         for tri, shade in zip(shaded.xy.tolist(), shaded.shade.tolist()):
             g = 0.32 + 0.58 * shade
             p.setBrush(QColor.fromRgbF(g, g, min(1.0, g * 1.06), 1.0))
             p.drawPolygon(QPolygonF([QPointF(x, y) for x, y in tri]))
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
 
     def _paint_lost_axis(self, p: QPainter, view: OrthoView) -> None:
         rig = self.rig

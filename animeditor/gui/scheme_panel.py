@@ -13,7 +13,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from animeditor.gui import none_refcount  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None refs
+from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.core.interpolation_compare import SchemePath
 from animeditor.core.primitives import airplane
 from animeditor.render.ortho_view import OrthoView, shade_triangles, split_by_depth
@@ -154,8 +154,10 @@ class SchemePanel(QWidget):
 
     def _paint_ghost(self, p: QPainter, view: OrthoView, matrix: np.ndarray) -> None:
         scaled = np.asarray(matrix) * (GHOST_SIZE / self._extent)
-        shaded = shade_triangles(self._mesh.positions, self._mesh.faces, scaled, view)
+        shaded = shade_triangles(self._mesh.positions, self._mesh.faces, scaled, view, cull_back_faces=True)
         p.setPen(Qt.PenStyle.NoPen)
+        # Antialiased edges would let the background show through the seams between faces.
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, False)
         base = self.color
         for tri, shade in zip(shaded.xy.tolist(), shaded.shade.tolist()):
             s = 0.45 + 0.55 * shade
@@ -163,6 +165,7 @@ class SchemePanel(QWidget):
                                        min(1.0, 0.35 * s + 0.55 * s * base.greenF()),
                                        min(1.0, 0.35 * s + 0.55 * s * base.blueF()), 0.95))
             p.drawPolygon(QPolygonF([QPointF(x, y) for x, y in tri]))
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
 
     def _paint_tip(self, p: QPainter, view: OrthoView, trace: np.ndarray, k: int, color: QColor) -> None:
         xy, _ = view.project(np.stack([np.zeros(3), trace[k]]))

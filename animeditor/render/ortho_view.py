@@ -110,17 +110,24 @@ class ShadedPolygons:
 
 
 def shade_triangles(positions, faces, matrix, view: OrthoView, light=(0.4, 0.8, 0.6),
-                    ambient: float = 0.25) -> ShadedPolygons:
+                    ambient: float = 0.25, cull_back_faces: bool = False) -> ShadedPolygons:
     """Project a mesh transformed by ``matrix`` (3, 3) (any linear map: a sheared ghost is fine),
     sorted back to front, with Lambert shading (two-sided) from the view-space ``light`` direction.
 
-    positions (v, 3), faces (f, 3) vertex indices.
+    positions (v, 3), faces (f, 3) vertex indices, wound counter-clockwise seen from outside.
+    ``cull_back_faces`` drops the faces turned away from the viewer (for closed meshes: half the
+    painting for the same picture); a mirroring ``matrix`` (det < 0) flips the winding, which is
+    accounted for.
     """
-    p = np.asarray(positions, dtype=np.float64) @ np.asarray(matrix, dtype=np.float64).T
+    m = np.asarray(matrix, dtype=np.float64)
+    p = np.asarray(positions, dtype=np.float64) @ m.T
     f = np.asarray(faces, dtype=np.intp)
     xy, depth = view.project(p)
     tri = p[f]
     normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    if cull_back_faces:
+        facing = (normals @ view.rotation[2]) * np.sign(np.linalg.det(m)) > 0.0
+        f, tri, normals = f[facing], tri[facing], normals[facing]
     length = np.linalg.norm(normals, axis=-1)
     normals = np.divide(normals, length[:, None], out=np.zeros_like(normals), where=(length > 0)[:, None])
     light_world = np.asarray(light, dtype=np.float64) @ view.rotation

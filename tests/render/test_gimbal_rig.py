@@ -175,3 +175,20 @@ def test_polylines_split_where_they_cross_the_depth_threshold():
         assert sum(len(r.xy) - 1 for r in rings) == len(rig.rings[level].points) - 1
         for r in rings:
             assert (r.depth >= center_depth) == r.front
+
+
+def test_back_face_culling_keeps_the_faces_turned_to_the_viewer_even_when_mirrored():
+    from animeditor.core.primitives import cube
+
+    mesh = cube()
+    view = OrthoView.looking(0.0, 0.0, 10.0, (0.0, 0.0))  # looking down −Z from +Z
+    toward = view.rotation[2]
+    for matrix in (np.eye(3), np.diag([-1.0, 1.0, 1.0])):
+        kept = shade_triangles(mesh.positions, mesh.faces, matrix, view, cull_back_faces=True)
+        everything = shade_triangles(mesh.positions, mesh.faces, matrix, view)
+        assert len(everything.xy) == len(mesh.faces)
+        # Seen straight on, a cube shows one face: two triangles.
+        assert len(kept.xy) == 2
+        front = mesh.positions[mesh.faces] @ matrix.T
+        facing = front.mean(axis=1) @ toward > 0.4
+        assert facing.sum() == 2

@@ -18,6 +18,7 @@ from PySide6.QtGui import QPainterPath
 
 from animeditor.core.curve import Curve
 from animeditor.core.target import parse_target
+from animeditor.gui.curve_concat import concatenate, window
 
 DEG_PER_RAD = 180.0 / math.pi
 
@@ -143,73 +144,99 @@ def changed_span(old: Curve, new: Curve, fps: float) -> tuple[float, float] | No
             max(float(old.times[last]), float(new.times[last])) * fps)
 
 
-def splice_samples(samples: CurveSamples, curve: Curve, mapping: DisplayMap, fps: float, span: tuple[float, float],
-                   first_frame: float, last_frame: float, count: int) -> CurveSamples:
-    """``samples`` with the part inside ``span`` (frames) re-sampled from ``curve``: exactly what
-    :func:`sample_curve` gives when only the segments inside ``span`` changed."""
+@dataclass(frozen=True, slots=True)
+class _Splice:
+    """How to re-sample a span: keep ``solid_x[:left]`` and ``solid_x[right:]``, evaluate ``middle``
+    (frames) on keys ``first..last`` of the new curve."""
+
+    left: int
+    right: int
+    middle: np.ndarray
+    first: int
+    last: int
+
+
+def _plan_splice(samples: CurveSamples, curve: Curve, fps: float, span: tuple[float, float],
+                 first_frame: float, last_frame: float, count: int) -> _Splice:
     s0, s1 = span
     x = samples.solid_x
-    left = np.searchsorted(x, s0, side="left")
-    right = np.searchsorted(x, s1, side="right")
     grid = sample_grid(first_frame, last_frame, count)
     grid = grid[(grid > s0) & (grid < s1)]
     # the key frames sample_curve would take: those in the view (first_frame <= f < last_frame)
     key_frames = np.asarray(curve.times) * fps
     lo, hi = np.searchsorted(key_frames, (max(s0, first_frame), last_frame))
     keys = key_frames[lo:hi]
-    keys = keys[keys <= s1]
-    middle = np.unique(np.concatenate([grid, keys]))
-    middle_y = mapping.to_display(_segments_around(curve, s0 / fps, s1 / fps).sample(middle / fps))
-    return CurveSamples.build(np.concatenate([x[:left], middle, x[right:]]),
-                              np.concatenate([samples.solid_y[:left], middle_y, samples.solid_y[right:]]),
+    middle = np.unique(np.concatenate([grid, keys[keys <= s1]]))
+    # the keys whose segments cover the span, one more each side for safety
+    n = len(curve)
+    first = max(int(np.searchsorted(curve.times, s0 / fps, side="right")) - 2, 0)
+    last = min(int(np.searchsorted(curve.times, s1 / fps, side="left")) + 1, n - 1)
+    return _Splice(int(np.searchsorted(x, s0, side="left")), int(np.searchsorted(x, s1, side="right")),
+                   middle, first, last)
+
+
+def _apply_splice(samples: CurveSamples, plan: _Splice, middle_y: np.ndarray) -> CurveSamples:
+    x, y = samples.solid_x, samples.solid_y
+    return CurveSamples.build(np.concatenate([x[:plan.left], plan.middle, x[plan.right:]]),
+                              np.concatenate([y[:plan.left], middle_y, y[plan.right:]]),
                               samples.dashed_x, samples.dashed_y)
 
 
-_PER_KEY = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
-            "interp", "easing", "back", "amplitude", "period_s")
-
-
-def _segments_around(curve: Curve, t0: float, t1: float) -> Curve:
-    """The keys of ``curve`` from the one before ``t0`` to the one after ``t1``, as a curve that
-    evaluates exactly like ``curve`` on ``[t0, t1]`` (its handles are copied, not re-derived:
-    evaluating a segment needs only its two keys and their handles). Sampling a few points costs
-    in proportion to the keys involved, not to the whole curve."""
-    n = len(curve)
-    a = max(int(np.searchsorted(curve.times, t0, side="right")) - 2, 0)
-    b = min(int(np.searchsorted(curve.times, t1, side="left")) + 1, n - 1)
-    if a == 0 and b == n - 1:
-        return curve
-    return Curve(target=curve.target, key_ids=curve.key_ids[a:b + 1],
-                 extrapolation_before=curve.extrapolation_before, extrapolation_after=curve.extrapolation_after,
-                 auto_smoothing=curve.auto_smoothing, **{name: getattr(curve, name)[a:b + 1] for name in _PER_KEY})
+def splice_samples(samples: CurveSamples, curve: Curve, mapping: DisplayMap, fps: float, span: tuple[float, float],
+                   first_frame: float, last_frame: float, count: int) -> CurveSamples:
+    """``samples`` with the part inside ``span`` (frames) re-sampled from ``curve``: exactly what
+    :func:`sample_curve` gives when only the segments inside ``span`` changed. Only the keys
+    around the span are evaluated (a window of the curve: evaluating a segment needs only its two
+    keys and their handles), so the cost follows the span, not the curve."""
+    plan = _plan_splice(samples, curve, fps, span, first_frame, last_frame, count)
+    values = window(curve, plan.first, plan.last).sample(plan.middle / fps)
+    return _apply_splice(samples, plan, mapping.to_display(values))
 
 
 class SampleCache:
     """Remembers each curve's samples; reuses them while the curve object and the view are
     unchanged, and re-samples only the changed span when a new version of the curve differs from
-    the cached one in a few inner segments (a drag step)."""
+    the cached one in a few inner segments (a drag step), for several curves in one evaluation."""
 
     def __init__(self) -> None:
         self._entries: dict[str, tuple[Curve, tuple, CurveSamples]] = {}
 
     def get(self, curve_id: str, curve: Curve, mapping: DisplayMap, fps: float, first_frame: float,
             last_frame: float, count: int) -> CurveSamples:
-        token = (mapping, fps, first_frame, last_frame, count)
-        hit = self._entries.get(curve_id)
-        if hit is not None and hit[1] == token:
-            if hit[0] is curve:
-                return hit[2]
-            span = changed_span(hit[0], curve, fps)
+        return self.get_many([(curve_id, curve, mapping)], fps, first_frame, last_frame, count)[0]
+
+    def get_many(self, items, fps: float, first_frame: float, last_frame: float, count: int) -> list[CurveSamples]:
+        """Samples of ``(curve_id, curve, mapping)`` items over the same view."""
+        out: list[CurveSamples | None] = [None] * len(items)
+        pending = []
+        for i, (cid, curve, mapping) in enumerate(items):
+            token = (mapping, fps, first_frame, last_frame, count)
+            hit = self._entries.get(cid)
+            span = True
+            if hit is not None and hit[1] == token:
+                span = None if hit[0] is curve else changed_span(hit[0], curve, fps)
             if span is None:
-                samples = hit[2]
+                out[i] = hit[2]
             elif span is True:
-                samples = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
+                out[i] = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
             else:
-                samples = splice_samples(hit[2], curve, mapping, fps, span, first_frame, last_frame, count)
-        else:
-            samples = sample_curve(curve, mapping, fps, first_frame, last_frame, count)
-        self._entries[curve_id] = (curve, token, samples)
-        return samples
+                pending.append((i, _plan_splice(hit[2], curve, fps, span, first_frame, last_frame, count)))
+                continue
+            self._entries[cid] = (curve, token, out[i])
+        if pending:
+            windows = [window(items[i][1], plan.first, plan.last) for i, plan in pending]
+            if len(windows) == 1:
+                values = [windows[0].sample(pending[0][1].middle / fps)]
+            else:  # one evaluation for all (see curve_concat)
+                joined = concatenate(windows)
+                t = np.concatenate([plan.middle / fps + shift for (_, plan), shift in zip(pending, joined.shifts)])
+                values = np.split(joined.curve.sample(t), np.cumsum([len(plan.middle) for _, plan in pending])[:-1])
+            for (i, plan), y in zip(pending, values):
+                cid, curve, mapping = items[i]
+                out[i] = _apply_splice(self._entries[cid][2], plan, mapping.to_display(y))
+                self._entries[cid] = (curve, (mapping, fps, first_frame, last_frame, count), out[i])
+        return out
+
     def forget(self, keep) -> None:
         keep = set(keep)
         for cid in [c for c in self._entries if c not in keep]:

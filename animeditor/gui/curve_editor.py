@@ -257,20 +257,23 @@ class CurveEditor(QWidget):
         count = int(max(self.view_box.width(), 100)) + 2
         fps = self.document.fps
         moving = [c for c in self._displayed if c in self._preview]
+        span = (x0 - margin, x1 + margin, count, fps)
         if static:
             still = [c for c in self._displayed if c not in self._preview]
-            self.static_curves.set_curves([self._paths(c, x0 - margin, x1 + margin, count, fps) for c in still])
+            self.static_curves.set_curves(self._paths(still, *span))
             self.static_keys.set_marks([self.marks(c) for c in still] + [self.marks(c, original=True) for c in moving],
                                        ["all"] * len(still) + ["unselected"] * len(moving))
         if active:
-            self.active_curves.set_curves([self._paths(c, x0 - margin, x1 + margin, count, fps) for c in moving])
+            self.active_curves.set_curves(self._paths(moving, *span))
             self.active_keys.set_marks([self.marks(c) for c in moving], ["selected"] * len(moving))
 
-    def _paths(self, curve_id: str, first_frame: float, last_frame: float, count: int, fps: float) -> CurvePaths:
-        samples = self._samples.get(curve_id, self.curve(curve_id), self.mapping(curve_id), fps,
-                                    first_frame, last_frame, count)
-        pen, dashed, thick = self._pens_for(curve_id)
-        return CurvePaths(samples.solid, samples.dashed, pen, dashed, thick)
+    def _paths(self, curve_ids, first_frame: float, last_frame: float, count: int, fps: float) -> list[CurvePaths]:
+        items = [(c, self.curve(c), self.mapping(c)) for c in curve_ids]
+        out = []
+        for cid, samples in zip(curve_ids, self._samples.get_many(items, fps, first_frame, last_frame, count)):
+            pen, dashed, thick = self._pens_for(cid)
+            out.append(CurvePaths(samples.solid, samples.dashed, pen, dashed, thick))
+        return out
 
     def set_preview(self, curves: dict) -> None:
         """Draw these curves instead of the document's (a drag in progress); ``{}`` ends it."""

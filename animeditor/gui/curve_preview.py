@@ -18,41 +18,69 @@ import numpy as np
 from animeditor.core import edits
 from animeditor.core.bezier_handles import is_cyclic
 from animeditor.core.curve import Curve
+from animeditor.gui.curve_concat import PER_KEY, concatenate, window
 
-_PER_KEY = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
-            "interp", "easing", "back", "amplitude", "period_s")
 _MARGIN = 2  # keys beyond the moved ones: their neighbours' handles change, theirs do not
 
 
 def preview_move(curve: Curve, key_ids, dt_s: float, dvalue: float) -> Curve:
     """The curve ``edits.move_keys(curve, key_ids, dt_s, dvalue)`` returns (to rounding)."""
-    key_ids = list(key_ids)
+    return preview_moves([(curve, key_ids, dt_s, dvalue)])[0]
+
+
+def preview_moves(moves) -> list[Curve]:
+    """:func:`preview_move` for several ``(curve, key_ids, dt_s, dvalue)`` at once: the windows of
+    the moves with the same ``(dt_s, dvalue)`` go through ONE ``edits.move_keys`` call, laid end
+    to end (:mod:`curve_concat`)."""
+    out: list[Curve | None] = [None] * len(moves)
+    groups: dict[tuple[float, float], list[tuple[int, int, int]]] = {}
+    for i, (curve, key_ids, dt_s, dvalue) in enumerate(moves):
+        span = _window_span(curve, list(key_ids), dt_s)
+        if span is None:
+            out[i] = edits.move_keys(curve, list(key_ids), dt_s, dvalue)
+        elif span[0] == 0 or span[1] == len(curve) - 1:
+            # a window holding a real end key needs the curve's own extrapolation: on its own
+            moved = edits.move_keys(window(curve, *span), list(key_ids), dt_s, dvalue)
+            out[i] = _stitch(curve, *span, {name: getattr(moved, name) for name in PER_KEY})
+        else:
+            groups.setdefault((dt_s, dvalue), []).append((i, *span))
+    for (dt_s, dvalue), members in groups.items():
+        joined = concatenate([window(moves[i][0], a, b) for i, a, b in members], gap_s=1.0 + 2.0 * abs(dt_s))
+        ids = [joined.key_id(k, kid) for k, (i, _, _) in enumerate(members) for kid in moves[i][1]]
+        moved = edits.move_keys(joined.curve, ids, dt_s, dvalue)
+        for k, (i, a, b) in enumerate(members):
+            out[i] = _stitch(moves[i][0], a, b, joined.part(k, moved))
+    return out
+
+
+def _window_span(curve: Curve, key_ids: list[str], dt_s: float) -> tuple[int, int] | None:
+    """Keys ``(a, b)`` of the window that makes the move exact, or None when only the full edit is."""
     n = len(curve)
     if (curve.auto_smoothing != "none" or is_cyclic(curve.extrapolation_before, curve.extrapolation_after)
             or n < 4 * _MARGIN or not key_ids):
-        return edits.move_keys(curve, key_ids, dt_s, dvalue)
+        return None
     idx = np.sort(np.fromiter((curve.index_of(k) for k in key_ids), dtype=np.intp, count=len(key_ids)))
     if dt_s != 0.0:
         times = np.array(curve.times)
         times[idx] += dt_s
         if not np.all(np.diff(times) > edits.TIME_EPSILON_S):
-            return edits.move_keys(curve, key_ids, dt_s, dvalue)  # keys re-sort or overwrite others
+            return None  # keys re-sort or overwrite others
     a = max(int(idx[0]) - _MARGIN, 0)
     b = min(int(idx[-1]) + _MARGIN, n - 1)
     if b - a + 1 > n // 2:
-        return edits.move_keys(curve, key_ids, dt_s, dvalue)  # no window worth the bookkeeping
-    # The window's handles are the curve's, already derived: no need to derive them again here.
-    window = Curve(target=curve.target, key_ids=curve.key_ids[a:b + 1],
-                   extrapolation_before=curve.extrapolation_before, extrapolation_after=curve.extrapolation_after,
-                   auto_smoothing=curve.auto_smoothing, **{name: getattr(curve, name)[a:b + 1] for name in _PER_KEY})
-    moved = edits.move_keys(window, key_ids, dt_s, dvalue)
+        return None  # no window worth the bookkeeping
+    return a, b
+
+
+def _stitch(curve: Curve, a: int, b: int, moved: dict[str, np.ndarray]) -> Curve:
     # The window's first and last keys are ends only inside the window; keep the real ones' data.
+    n = len(curve)
     lo = a if a == 0 else a + 1
     hi = b if b == n - 1 else b - 1
     columns = {}
-    for name in _PER_KEY:
+    for name in PER_KEY:
         column = np.array(getattr(curve, name))
-        column[lo:hi + 1] = getattr(moved, name)[lo - a:hi - a + 1]
+        column[lo:hi + 1] = moved[name][lo - a:hi - a + 1]
         columns[name] = column
     return Curve(target=curve.target, key_ids=curve.key_ids, extrapolation_before=curve.extrapolation_before,
                  extrapolation_after=curve.extrapolation_after, auto_smoothing=curve.auto_smoothing, **columns)

@@ -17,7 +17,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from animeditor.core import edits
 from animeditor.gui import key_actions
 from animeditor.gui.commands import push_patch
-from animeditor.gui.curve_preview import preview_move
+from animeditor.gui.curve_preview import preview_moves
 
 HIT_PX = 8.0
 KEY_BIAS_PX = 3.0
@@ -146,9 +146,10 @@ class CurveTool:
                     dx_frames = 0.0
             if not modifiers & Qt.KeyboardModifier.AltModifier:
                 dx_frames = float(round(dx_frames))
-            self._preview = {
-                cid: preview_move(self._originals[cid], ids, dx_frames / fps, dy_display / editor.mapping(cid).scale)
-                for cid, ids in self._keys.items()}
+            cids = list(self._keys)
+            moved = preview_moves([(self._originals[c], self._keys[c], dx_frames / fps,
+                                    dy_display / editor.mapping(c).scale) for c in cids])
+            self._preview = dict(zip(cids, moved))
             self._move = (dx_frames / fps, dy_display)
         editor.set_preview(self._preview)
 

@@ -318,3 +318,24 @@ def test_spliced_samples_equal_fresh_samples(case):
     np.testing.assert_allclose(spliced.solid_x, fresh.solid_x, rtol=0, atol=1e-9)
     np.testing.assert_allclose(spliced.solid_y, fresh.solid_y, rtol=0, atol=1e-9)
     np.testing.assert_array_equal(spliced.dashed_x, fresh.dashed_x)
+
+
+@settings(max_examples=25)
+@given(st.lists(curves_and_moves(), min_size=2, max_size=4), st.floats(-2, 2))
+def test_batched_previews_and_samples_match_separate_ones(cases, dv):
+    # several curves dragged together: one move_keys and one sample call serve all their windows
+    from animeditor.gui.curve_preview import preview_moves
+
+    moves = [(curve, moved, 0.0, dv) for curve, moved, _dt, _dv in cases]
+    batched = preview_moves(moves)
+    cache = SampleCache()
+    fps, first, last, count = 24.0, 0.0, 40 * 24.0, 500
+    cache.get_many([(str(i), c, DisplayMap(2.0, 1.0)) for i, (c, *_rest) in enumerate(moves)], fps, first, last, count)
+    spliced = cache.get_many([(str(i), c, DisplayMap(2.0, 1.0)) for i, c in enumerate(batched)], fps, first, last, count)
+    for (curve, moved, dt, dvalue), got, samples in zip(moves, batched, spliced):
+        expected = edits.move_keys(curve, moved, dt, dvalue)
+        for name in _COLUMNS:
+            np.testing.assert_allclose(getattr(got, name), getattr(expected, name), rtol=0, atol=1e-9, err_msg=name)
+        fresh = sample_curve(expected, DisplayMap(2.0, 1.0), fps, first, last, count)
+        np.testing.assert_allclose(samples.solid_x, fresh.solid_x, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(samples.solid_y, fresh.solid_y, rtol=0, atol=1e-8)

@@ -23,3 +23,19 @@ fi
 
 . scripts/python-env.sh
 "$PY" -m pip install -q --disable-pip-version-check -e ".[test]"
+
+# The interoperability tests (tests/interop) run the Khronos glTF validator and three.js under node:
+# the exact versions of tests/interop/package-lock.json, into tests/interop/node_modules (gitignored).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  if command -v apt-get >/dev/null 2>&1; then
+    SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
+  fi
+fi
+if command -v npm >/dev/null 2>&1; then
+  if [ ! -f tests/interop/node_modules/.package-lock.json ] || \
+     ! cmp -s tests/interop/package-lock.json tests/interop/node_modules/.lock-installed 2>/dev/null; then
+    (cd tests/interop && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.lock-installed)
+  fi
+fi

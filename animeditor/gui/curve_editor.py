@@ -40,6 +40,8 @@ MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on emp
               "Home: frame all · F: frame selected · Delete/X · Ctrl+C/Ctrl+V · T/V/Shift+E/Ctrl+E: key menus\n"
               "Drag the playhead or click the frame axis to scrub")
 
+_NO_KEYS: frozenset = frozenset()  # one object, so "no key selected" hits the caches
+
 
 class CurveEditor(QWidget):
     """Curve editor for the bottom dock."""
@@ -197,11 +199,11 @@ class CurveEditor(QWidget):
         rather than the drag preview with ``original``."""
         curve = self.document.curves[curve_id] if original else self.curve(curve_id)
         m = self.mapping(curve_id)
-        selected = self._selected.get(curve_id, set())
+        selected = self._selected.get(curve_id, _NO_KEYS)
         hit = self._marks.get((curve_id, original))
-        if hit is not None and hit[0] is curve and hit[1] == m and hit[2] is selected:
-            return hit[3]
         fps = self.document.fps
+        if hit is not None and hit[0] is curve and hit[1] == (m, fps) and hit[2] is selected:
+            return hit[3]
         mask = self._selected_mask(curve_id, curve, selected)
         idx = np.flatnonzero(mask)
         keys_xy = np.stack([curve.times * fps, m.to_display(curve.values)], axis=1)
@@ -217,7 +219,7 @@ class CurveEditor(QWidget):
         marks = KeyMarks(keys_xy[:, 0], keys_xy[:, 1], mask,
                          side(curve.handle_left, curve.handle_left_type, left_idx),
                          side(curve.handle_right, curve.handle_right_type, right_idx))
-        self._marks[(curve_id, original)] = (curve, m, selected, marks)
+        self._marks[(curve_id, original)] = (curve, (m, fps), selected, marks)
         return marks
 
     def _selected_mask(self, curve_id: str, curve, selected: set[str]) -> np.ndarray:
@@ -314,6 +316,7 @@ class CurveEditor(QWidget):
 
     # ----------------------------------------------------------------- model and selection
     def _rebuild_channels(self, *args) -> None:
+        self.tool.abandon_if_stale()
         self.channel_list.rebuild(self.document, self.selection.objects)
 
     def _update_displayed(self) -> None:
@@ -330,6 +333,7 @@ class CurveEditor(QWidget):
             self.frame_all()
 
     def _on_curve_changed(self, curve_id: str) -> None:
+        self.tool.abandon_if_stale()
         if curve_id in self._displayed and curve_id in self.document.curves:
             self.refresh(static=curve_id not in self._preview, active=curve_id in self._preview)
 

@@ -191,6 +191,12 @@ class CurveTool:
         self.state = "cancelled"  # until the mouse button comes up
         return True
 
+    def abandon_if_stale(self) -> None:
+        """Cancel a drag whose curves changed under it (an undo during the drag)."""
+        if self.state in ("key", "handle") and any(
+                self.editor.document.curves.get(cid) is not curve for cid, curve in self._originals.items()):
+            self.cancel()
+
     def _reset(self) -> None:
         self.state = None
         self._originals = {}

@@ -96,10 +96,12 @@ class DopeSheet(QWidget):
 
     # ----------------------------------------------------------------- model and selection
     def _on_layout_changed(self, *args) -> None:
+        self.canvas.abandon_stale_transform()
         self.view.rebuild()
         self._on_view_changed()
 
     def _on_curve_changed(self, curve_id: str) -> None:
+        self.canvas.abandon_stale_transform()
         self.view.selection_changed()  # masks are per curve object; a new curve needs new ones
         self.canvas.update()
 

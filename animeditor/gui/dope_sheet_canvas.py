@@ -51,6 +51,7 @@ class DopeSheetCanvas(QWidget):
         self._press_pairs: list[tuple[str, str]] = []
         self._box: QRectF | None = None
         self._keys: dict[str, list[str]] = {}
+        self._originals: dict = {}
         self._commit: tuple | None = None
         self._menu = None
         self._layers = KeyLayers()
@@ -133,6 +134,7 @@ class DopeSheetCanvas(QWidget):
         if not keys or self._mode in ("drag", "grab", "scale"):
             return False
         self._keys = keys
+        self._originals = {cid: self.document.curves[cid] for cid in keys}
         start = self._last_mouse
         if start is None or not self.rect().contains(start.toPoint()):
             start = QPointF(self.mapFromGlobal(QCursor.pos()))
@@ -184,11 +186,22 @@ class DopeSheetCanvas(QWidget):
         """End the drag/G/S leaving the document as it was."""
         self._end_transform()
 
+    def abandon_stale_transform(self) -> None:
+        """Cancel a running drag/G/S whose curves changed under it (an undo, a script): what it
+        previews no longer matches the document."""
+        if self._mode in ("drag", "grab", "scale") and any(
+                self.document.curves.get(cid) is not curve for cid, curve in self._originals.items()):
+            dragging = self._mode == "drag"
+            self.cancel_transform()
+            if dragging:
+                self._mode = "cancelled"
+
     def _end_transform(self) -> None:
         self.view.preview = None
         self.view.preview_shift_frames = None
         self._commit = None
         self._keys = {}
+        self._originals = {}
         self._mode = None
         self.update()
 
@@ -249,6 +262,7 @@ class DopeSheetCanvas(QWidget):
         elif mode == "press_key":
             if (pos - self._press).manhattanLength() >= _DRAG_START_PX:
                 self._keys = key_actions.selected_keys_by_curve(self.document, self.selection)
+                self._originals = {cid: self.document.curves[cid] for cid in self._keys}
                 self._mode = "drag" if self._keys else None
                 if self._keys:
                     self._update_transform(pos, event.modifiers())

@@ -96,7 +96,10 @@ def paint_ruler(painter: QPainter, x0: float, width_px: float, axis: TimeAxis, *
     painter.setPen(QPen(theme.RULER_TEXT, 1))
     for f, x in zip(major, axis.frame_to_x(major) + x0):
         painter.fillRect(QRectF(math.floor(x), h - 10, 1, 10), theme.RULER_TEXT)
-        painter.drawText(QRectF(x - 40, 2, 80, h - 12), Qt.AlignmentFlag.AlignCenter, str(int(f)))
+        label = str(int(f))
+        half = metrics.horizontalAdvance(label) / 2 + 1
+        if x - half >= x0 and x + half <= x0 + width_px:  # no label cut by the edges
+            painter.drawText(QRectF(x - 40, 2, 80, h - 12), Qt.AlignmentFlag.AlignCenter, label)
     painter.setPen(QPen(theme.GRID_MAJOR, 1))
     painter.drawLine(QPointF(x0, h - 0.5), QPointF(x0 + width_px, h - 0.5))
     # the playhead's frame number in a box, as in Blender

@@ -339,3 +339,40 @@ def test_batched_previews_and_samples_match_separate_ones(cases, dv):
         fresh = sample_curve(expected, DisplayMap(2.0, 1.0), fps, first, last, count)
         np.testing.assert_allclose(samples.solid_x, fresh.solid_x, rtol=0, atol=1e-9)
         np.testing.assert_allclose(samples.solid_y, fresh.solid_y, rtol=0, atol=1e-8)
+
+
+def test_screenshot_of_a_sample_document(qtbot, tmp_path):
+    import os
+
+    from animeditor.gui import editor_theme as theme
+
+    from .key_editor_samples import sample_document
+
+    doc = sample_document()
+    stack, sel = QUndoStack(), Selection()
+    sel.select_objects(["ball"])
+    sel.select_keys([("ball/location[1]", "k2"), ("ball/scale[1]", "k3")])
+    doc.set_frame(30)
+    widget = CurveEditor(doc, stack, sel)
+    qtbot.addWidget(widget)
+    widget.resize(1100, 420)
+    widget.show()
+    qtbot.waitExposed(widget)
+    qtbot.mouseClick(widget.normalize_button, Left)
+    out = os.environ.get("ANIMEDITOR_SCREENSHOTS", str(tmp_path))
+    widget.grab().save(os.path.join(out, "curve_editor.png"))
+    image = widget.plot.grab().toImage()
+
+    def color_at(point):
+        return image.pixelColor(widget.plot.viewport().mapTo(widget.plot, point))
+
+    def close(color, expected, tolerance=40):
+        return all(abs(a - b) <= tolerance for a, b in zip(color.getRgb()[:3], expected.getRgb()[:3]))
+
+    assert close(color_at(widget.key_pos("ball/location[1]", "k2")), theme.SELECTED)
+    assert close(color_at(widget.key_pos("ball/location[1]", "k4")), theme.CURVE_KEY)
+    # the aligned handles of the selected scale key are drawn in Blender's aligned colour
+    from animeditor.gui.curve_layers import HANDLE_COLORS
+
+    assert close(color_at(widget.handle_pos("ball/scale[1]", "k3", "right")), HANDLE_COLORS[V.H_ALIGNED])
+    assert widget.displayed_ids() == [c for c in doc.curves if c.startswith("ball/")]

@@ -18,6 +18,8 @@ from animeditor.gui.selection import Selection
 from animeditor.gui.time_ruler import RULER_HEIGHT_PX
 from animeditor.io.project_save import dumps_project
 
+from .key_editor_samples import sample_document
+
 pytestmark = pytest.mark.gui
 
 FPS = 24.0
@@ -97,6 +99,17 @@ def test_escape_during_a_drag_restores(sheet, qtbot):
     assert doc.curves["bx"] is original
     assert stack.count() == 0
     assert widget.view.preview is None
+
+
+def test_an_undo_during_a_drag_cancels_it(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    canvas = widget.canvas
+    sel.select_keys([("bx", "k2")])
+    qtbot.keyClick(canvas, Qt.Key.Key_Delete)
+    start = canvas.key_pos("bx", "k0")
+    drag(qtbot, canvas, start, start + QPoint(40, 0), before_release=stack.undo)  # brings k2 back
+    assert frames_of(doc, "bx") == [10, 20, 30]
+    assert stack.count() == 1 and stack.index() == 0
 
 
 def test_alt_drag_does_not_snap(sheet, qtbot):
@@ -242,3 +255,38 @@ def test_collapsing_a_group_hides_its_channels(sheet, qtbot):
     qtbot.mouseClick(widget.channels, Left, NoMod, QPoint(8, y))
     assert len(widget.view.rows) == rows_before - 2
     assert widget.view.index.find("bx") is None
+
+
+def _close(color, expected, tolerance=40):
+    return all(abs(a - b) <= tolerance for a, b in zip((color.red(), color.green(), color.blue()),
+                                                       (expected.red(), expected.green(), expected.blue())))
+
+
+def test_screenshot_of_a_sample_document(qtbot, tmp_path):
+    import os
+
+    from animeditor.gui import editor_theme as theme
+
+    doc = sample_document()
+    stack, sel = QUndoStack(), Selection()
+    sel.select_objects(["ball"])
+    sel.select_keys([("ball/location[1]", "k2"), ("cube/scale[0]", "k1")])
+    doc.set_frame(30)
+    widget = DopeSheet(doc, stack, sel)
+    qtbot.addWidget(widget)
+    widget.resize(1100, 330)
+    widget.show()
+    qtbot.waitExposed(widget)
+    image = widget.canvas.grab().toImage()
+    out = os.environ.get("ANIMEDITOR_SCREENSHOTS", str(tmp_path))
+    widget.grab().save(os.path.join(out, "dope_sheet.png"))
+    canvas = widget.canvas
+    selected = canvas.key_pos("ball/location[1]", "k2")
+    assert _close(image.pixelColor(selected), theme.SELECTED)
+    bezier = canvas.key_pos("ball/location[1]", "k4")
+    assert _close(image.pixelColor(bezier), theme.KEY_FILL[0])
+    constant = canvas.key_pos("ball/scale[1]", "k1")
+    assert _close(image.pixelColor(constant), theme.KEY_FILL[2])
+    outside = QPoint(round(canvas.frame_to_x(-2)), round(canvas.row_y("ball/location[1]")))
+    inside = QPoint(round(canvas.frame_to_x(2)), outside.y())
+    assert image.pixelColor(outside).value() < image.pixelColor(inside).value()   # frame range shading

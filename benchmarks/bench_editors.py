@@ -96,19 +96,28 @@ def _show(app, widget) -> None:
     app.processEvents()
 
 
+_cpu: list[float] = []
+
+
 def _timed(fn) -> float:
+    """Wall-clock ms of ``fn()``; its CPU time (this process only: what the editor itself spent,
+    not the time other processes took the cores) goes to ``_cpu``."""
+    c0 = time.process_time()
     t0 = time.perf_counter()
     fn()
-    return (time.perf_counter() - t0) * 1000.0
+    wall = (time.perf_counter() - t0) * 1000.0
+    _cpu.append((time.process_time() - c0) * 1000.0)
+    return wall
 
 
-def _report(name: str, samples: list[float]) -> bool:
+def _report(name: str, samples: list[float], cpu: list[float]) -> bool:
     samples = sorted(samples)
     median = statistics.median(samples)
     p90 = samples[int(0.9 * (len(samples) - 1))]
     ok = median <= TARGET_MS
     print(f"  {name:<30} median {median:6.2f} ms  p90 {p90:6.2f} ms  min {samples[0]:6.2f} ms  "
-          f"target <= {TARGET_MS:.0f} ms  ratio {median / TARGET_MS:.2f}  {'ok' if ok else 'SLOW'}")
+          f"(cpu median {statistics.median(cpu):5.2f} ms)  target <= {TARGET_MS:.0f} ms  "
+          f"ratio {median / TARGET_MS:.2f}  {'ok' if ok else 'SLOW'}")
     return ok
 
 
@@ -153,8 +162,10 @@ def bench_dope_sheet(app, doc) -> bool:
     rows = sum(1 for i in widget.view.index.visible(0, canvas.height()))
     print(f"dope sheet {canvas.width()}x{canvas.height()} px, {rows} rows in view, all 2,000 frames in view")
     scrub = []
+    _cpu.clear()
     for i in range(REPS):
         scrub.append(_timed(lambda: (doc.set_frame(100 + 37 * i), canvas.repaint())))
+    scrub_cpu = list(_cpu)
     # select the keys of frames 400..800 in every channel (~20,000 keys), grab one and drag it
     sel.select_keys((cid, c.key_ids[j]) for cid, c in doc.curves.items() for j in range(200, 400))
     app.processEvents()
@@ -162,16 +173,18 @@ def bench_dope_sheet(app, doc) -> bool:
     start = canvas.key_pos(first, doc.curves[first].key_ids[300])
     _button(canvas, "press", start)
     drag = []
+    _cpu.clear()
     for i in range(REPS + 1):
         pos = start + QPoint(3 + 2 * i, 0)
         t = _timed(lambda: (_move(canvas, pos, Qt.MouseButton.LeftButton), canvas.repaint()))
         if i:
             drag.append(t)
+    drag_cpu = _cpu[1:]
     _button(canvas, "release", start + QPoint(3 + 2 * REPS, 0))
     assert stack.count() == 1, "the drag should have pushed one undo command"
     assert painted.count >= 2 * REPS, f"only {painted.count} paints for {2 * REPS + 1} repaints"
-    ok = _report("scrub (set_time + repaint)", scrub)
-    ok &= _report("key drag step (move + repaint)", drag)
+    ok = _report("scrub (set_time + repaint)", scrub, scrub_cpu)
+    ok &= _report("key drag step (move + repaint)", drag, drag_cpu)
     widget.close()
     return ok
 
@@ -195,8 +208,10 @@ def bench_curve_editor(app, doc) -> bool:
     print(f"curve editor {vp.width()}x{vp.height()} px, {len(widget.displayed_ids())} curves shown, "
           f"all keys in view")
     scrub = []
+    _cpu.clear()
     for i in range(REPS):
         scrub.append(_timed(lambda: (doc.set_frame(100 + 37 * i), vp.repaint())))
+    scrub_cpu = list(_cpu)
     drags = {}
     # drag keys up in value (a drag in time across the neighbours, at 1.6 px per frame, would
     # overwrite them): 10 keys of one curve, then 50 keys spread over 5 curves
@@ -207,6 +222,7 @@ def bench_curve_editor(app, doc) -> bool:
         before = stack.count()
         _button(vp, "press", start)
         times = []
+        _cpu.clear()
         for i in range(REPS + 2):
             pos = start + QPoint(0, -8 - 2 * i)
             t = _timed(lambda: (_move(vp, pos, Qt.MouseButton.LeftButton), vp.repaint()))
@@ -214,11 +230,11 @@ def bench_curve_editor(app, doc) -> bool:
                 times.append(t)
         _button(vp, "release", start + QPoint(0, -8 - 2 * (REPS + 1)))
         assert stack.count() == before + 1, "the drag should have pushed one undo command"
-        drags[label] = times
+        drags[label] = (times, _cpu[2:])
     assert painted.count >= 3 * REPS, f"only {painted.count} paints for {3 * REPS + 4} repaints"
-    ok = _report("scrub (set_time + repaint)", scrub)
-    for label, times in drags.items():
-        ok &= _report(f"drag step, {label}", times)
+    ok = _report("scrub (set_time + repaint)", scrub, scrub_cpu)
+    for label, (times, cpu) in drags.items():
+        ok &= _report(f"drag step, {label}", times, cpu)
     widget.close()
     return ok
 

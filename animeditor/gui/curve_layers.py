@@ -1,10 +1,10 @@
 """Graphics items of the curve editor: curve paths, and keys with their Bezier handles.
 
-Each item draws MANY curves (not one item per curve) and is cached by Qt as one device-coordinate
-pixmap, so a repaint that only moves the playhead blits two pixmaps. The editor keeps two of each:
-a *static* pair for the curves not being edited and an *active* pair for the curves a drag changes,
-so a drag step redraws only what moves. Keys and handles are drawn in pixel space (fixed size
-whatever the zoom) with the polygon trick of ``key_diamonds``.
+Each item draws MANY curves (not one item per curve). The editor keeps two of each: a *static*
+pair (the grid, the curves not being edited, the keys that stay put), cached by Qt as device
+pixmaps so a repaint that only moves the playhead blits them, and an *active* pair drawn directly
+(the curves a drag changes and their moving keys), so a drag step redraws only what moves. Keys and
+handles are drawn in pixel space (fixed size whatever the zoom), stamped by ``key_diamonds``.
 """
 
 from __future__ import annotations

@@ -20,7 +20,6 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsRectItem, QHBoxLayout, QLa
 
 from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.gui import editor_theme as theme
 from animeditor.gui import key_menus
 from animeditor.gui.curve_channels import CurveChannelList

@@ -13,7 +13,6 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QHBoxLayout, QScrollBar, QSplitter, QToolButton, QVBoxLayout, QWidget
 
 from animeditor.core.document import Document
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.gui import editor_theme as theme
 from animeditor.gui.dope_sheet_canvas import DopeSheetCanvas
 from animeditor.gui.dope_sheet_channels import ChannelList

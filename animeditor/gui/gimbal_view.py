@@ -20,7 +20,6 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QKeyEvent, QMouseEvent, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.core.primitives import airplane
 from animeditor.render.gimbal_rig import GimbalRig, pick_ring, rig_screen_runs
 from animeditor.render.ortho_view import OrthoView, shade_triangles

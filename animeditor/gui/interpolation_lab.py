@@ -21,7 +21,6 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (QComboBox, QDialog, QGridLayout, QHBoxLayout, QLabel, QPushButton, QSlider,
                                QSplitter, QTabWidget, QVBoxLayout, QWidget)
 
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.core.document import Document
 from animeditor.core.euler import quat_from_euler, quat_to_euler
 from animeditor.core.interpolation_compare import PRESETS, SCHEMES, InterpolationComparison, compare_interpolations

@@ -18,7 +18,6 @@ from animeditor.core.curve import Curve
 from animeditor.core.document import Document
 from animeditor.core.edits import TIME_EPSILON_S
 from animeditor.core.target import format_target
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.gui.commands import push_patch
 from animeditor.gui.key_clipboard import (KeyClipboard, copy_selected_keys, merge_keys, paste_targets,
                                         shift_key)

@@ -14,7 +14,6 @@ from PySide6.QtGui import QColor, QPainter
 from PySide6.QtWidgets import QDial, QGridLayout, QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
 
 from animeditor.core.gimbal import coinciding_axes, lock_distance_rad
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.gui.rotation_fields import NumberField, fmt_vector, new_merge_id, order_combo, set_combo_data, \
     value_label
 from animeditor.render.gimbal_rig import DISPLAY_LOCK_TOL_RAD

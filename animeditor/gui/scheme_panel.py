@@ -13,7 +13,6 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from animeditor.gui import refcount_guard  # noqa: F401 - PySide6 6.12 on CPython 3.11 leaks None/True refs
 from animeditor.core.interpolation_compare import SchemePath
 from animeditor.core.primitives import airplane
 from animeditor.render.ortho_view import OrthoView, shade_triangles, split_by_depth

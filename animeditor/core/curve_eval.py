@@ -46,7 +46,7 @@ def sample_curve(curve: "Curve", t: np.ndarray) -> np.ndarray:
     if t.ndim != 1:
         raise ValueError(f"sample_curve expects a 1-D array of times; got shape {t.shape}")
     n = len(curve)
-    if n == 0:
+    if n == 0 or t.shape[0] == 0:
         return np.zeros(t.shape[0])
     if n == 1:
         return np.where(np.isnan(t), np.nan, float(curve.values[0]))

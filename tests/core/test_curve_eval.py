@@ -276,3 +276,11 @@ def test_nan_times_give_nan_and_shapes_are_checked():
     with pytest.raises(ValueError, match="1-D array"):
         sample_curve(c, np.zeros((2, 2)))
     assert c.sample(np.zeros((2, 3))).shape == (2, 3)
+
+
+def test_sampling_no_times_gives_no_values_even_after_dense_sampling():
+    from animeditor.core.curve import Curve
+
+    c = Curve.from_arrays("o/location[0]", key_ids=["a", "b", "c"], times=[0.0, 1.0, 2.0], values=[0.0, 1.0, 0.0])
+    c.sample(np.linspace(0, 2, 100_000))  # builds the cached dense table
+    assert c.sample(np.empty(0)).shape == (0,)

@@ -32,9 +32,6 @@ from animeditor.core.morph_shapes import coincident_groups, welded_normals
 
 NORMAL_MODES: tuple[str, ...] = ("blend", "recompute")
 _UIDS = itertools.count(1)
-# gemv in column blocks: each block of the output stays in cache while the k rows stream past it,
-# instead of the output being re-read once per few rows (what one call over 3M columns does).
-_BLOCK = 16384
 
 
 class MorphTopologyError(ValueError):
@@ -142,14 +139,14 @@ def extended_weights(weights: Sequence[float] | np.ndarray, count: int) -> np.nd
 
 
 def gemv(weights: np.ndarray, basis: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Returns ``weights @ basis`` ((r,) @ (r, c) float32 -> (c,)), computed in column blocks."""
-    columns = basis.shape[1]
+    """Returns ``weights @ basis`` ((r,) @ (r, c) float32 -> (c,)) as one BLAS sgemv.
+
+    One call over all columns: BLAS threads it and streams the rows at memory speed (splitting it
+    into column blocks was measured slower: every block pays the threads' start-up).
+    """
     if out is None:
-        out = np.empty(columns, dtype=np.float32)
-    for start in range(0, columns, _BLOCK):
-        stop = min(start + _BLOCK, columns)
-        np.matmul(weights, basis[:, start:stop], out=out[start:stop])
-    return out
+        out = np.empty(basis.shape[1], dtype=np.float32)
+    return np.matmul(weights, basis, out=out)
 
 
 def blend_positions(targets: MorphTargets, weights, out: np.ndarray | None = None) -> np.ndarray:

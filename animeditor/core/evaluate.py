@@ -115,7 +115,8 @@ class _Layout:
         for target in self.packed.targets:
             curve_slots.append(self._flat_index(document, target))
         self.curve_slots = np.array(curve_slots, dtype=np.intp)
-        self.curve_valid = self.curve_slots >= 0
+        # A curve without keys drives nothing: the property keeps its rest value.
+        self.curve_valid = (self.curve_slots >= 0) & (self.packed.key_counts > 0)
         self.tracks = []
         for track in document.rotation_tracks.values():
             t = parse_target(track.target)

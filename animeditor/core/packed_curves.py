@@ -39,6 +39,7 @@ class PackedCurves:
         self._curves = curves
         sizes = np.array([len(c) for c in curves], dtype=np.intp)
         self._sizes = sizes
+        self.key_counts = sizes  # (c,) keys per curve, in ``targets`` order
         starts = np.zeros(len(curves), dtype=np.intp)
         if len(curves):
             starts[1:] = np.cumsum(sizes)[:-1]

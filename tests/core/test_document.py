@@ -103,3 +103,10 @@ def test_undoing_a_removal_restores_the_order_of_the_collection():
     assert list(doc.objects) == ["a", "b", "c", "d"]
     changed = doc.apply_patch({("objects", "c"): SceneObject("C2")})  # a plain change keeps the place
     assert list(doc.objects) == ["a", "b", "c", "d"] and ("order", "objects") not in changed
+
+
+def test_a_curve_without_keys_leaves_the_rest_value():
+    doc = Document()
+    doc.apply_patch({("objects", "a"): SceneObject("A", properties={"location": (5, 6, 7)}),
+                     ("curves", "c"): Curve.from_keys("a/location[1]", [])})
+    np.testing.assert_array_equal(evaluate(doc, 0.3).objects["a"].location, [5, 6, 7])

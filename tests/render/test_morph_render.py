@@ -187,3 +187,17 @@ def test_build_frame_draws_morph_objects_at_their_evaluated_weights_and_reports_
     assert any("'broken'" in p and "gone.glb" in p for p in frame.problems)
     # the cached targets are the same object frame after frame: the GPU keeps its buffers
     assert build_frame(doc, 0.5, CAMERA).meshes[0].morph.targets is draws["face"].morph.targets
+
+
+def test_the_path_rule_picks_the_cpu_on_software_rasterisers_only(face, renderer, gl_context):
+    from animeditor.render.gl.morph_choice import is_software_renderer
+    from animeditor.render.gl.renderer import gl_info
+
+    assert is_software_renderer("llvmpipe (LLVM 15.0.6, 256 bits)")
+    assert is_software_renderer("Google SwiftShader")
+    assert not is_software_renderer("NVIDIA GeForce RTX 3060/PCIe/SSE2")
+    assert not is_software_renderer("AMD Radeon RX 6800 (radeonsi, navi21, LLVM 15.0.7, DRM 3.49)")
+    base, targets = face
+    assert renderer.morphs.path is None   # chosen at the first morph draw, in its context
+    _render(renderer, gl_context, _draw(TargetMorph(targets, np.zeros(3)), base))
+    assert renderer.morphs.path == ("cpu" if is_software_renderer(gl_info()["renderer"]) else "gpu")

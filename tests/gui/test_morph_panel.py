@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QUndoStack
@@ -193,3 +196,34 @@ def test_in_the_window_I_over_a_slider_keys_the_weight_not_the_object(make_windo
     assert doc.curve_for("face/morph_weight[smile]") is not None
     assert doc.curve_for("face/location[0]") is None   # the window's Insert Key did not run
     assert window.undo_stack.count() == 1
+
+
+@pytest.mark.parametrize("path", ["gpu", "cpu"])
+def test_the_viewport_draws_the_morph_on_either_path(make_window, qtbot, path):
+    from animeditor.render.camera import Camera
+
+    doc = _doc()
+    window = make_window(doc)
+    viewport = window.viewport
+    qtbot.waitUntil(lambda: viewport.paint_count > 0, timeout=5000)
+    assert viewport.renderer is not None and viewport.gl_error is None
+    viewport.renderer.morphs.path = path
+    viewport.set_camera(Camera((0.0, 0.0, 0.0), 4.0, 0.0, 0.0))
+    window.selection.select_objects([])
+
+    def grab():
+        count = viewport.paint_count
+        viewport.update()
+        qtbot.waitUntil(lambda: viewport.paint_count > count, timeout=5000)
+        image = viewport.grabFramebuffer()
+        return np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), image.bytesPerLine()).copy()
+
+    doc.apply_patch({("objects", "box"): None, ("objects", "seq"): None})
+    rest = grab()
+    face = doc.objects["face"]
+    doc.apply_patch({("objects", "face"): replace(face, properties={**face.properties, "morph_weight": (0.0, 0.0, 1.0)}),
+                     ("curves", "puff"): None})
+    puffed = grab()
+    assert viewport._last_frame.problems == ()
+    changed = np.any(rest != puffed, axis=1)
+    assert changed.sum() > 20   # the cheeks moved pixels, whichever path drew them

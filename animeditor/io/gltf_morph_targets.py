@@ -6,7 +6,8 @@ accessors (any component type, normalised integers, byte strides, sparse accesso
 is the first one, in node order, with morph targets; all its triangle primitives are joined. A
 target's POSITION and NORMAL accessors are displacements (glTF's definition); a target without
 NORMAL leaves the normals as they are. Target names come from ``mesh.extras.targetNames`` (what
-Blender and three.js write), else ``target0``, ``target1``... The node's world transform is applied,
+Blender and three.js write; made valid and unique as ``gltf_mesh_assets.target_names`` does), else
+``target0``, ``target1``... The node's world transform is applied,
 as :func:`io.meshes.load_mesh` applies it.
 """
 
@@ -22,6 +23,7 @@ from urllib.parse import unquote
 import numpy as np
 
 from animeditor.core.mesh import Mesh
+from animeditor.io.gltf_mesh_assets import target_names
 from animeditor.io.meshes import AssetError
 
 _COMPONENTS = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32, 5126: np.float32}
@@ -202,8 +204,7 @@ def _read(path: Path) -> GltfMorph:
         uv[:, 1] = 1.0 - uv[:, 1]   # glTF's v runs down the image; ours runs up (OpenGL)
     tri = np.concatenate(faces)
     base = Mesh(pos, nor, uv, tri, name)
-    names = list((spec.get("extras") or {}).get("targetNames") or [])
-    names = [str(n) for n in names[:k]] + [f"target{j}" for j in range(len(names), k)]
+    names = target_names(spec, k)   # as the glTF scene importer names them, so its asset refs resolve here
     targets = []
     for j in range(k):
         tn = nor + np.concatenate(ndeltas[j])

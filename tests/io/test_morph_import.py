@@ -145,3 +145,14 @@ def test_unusable_gltf_files_say_why(tmp_path, face):
         load_gltf_morph(garbage)
     with pytest.raises(AssetError, match="expected a .gltf or .glb"):
         load_gltf_morph(tmp_path / "face.obj")
+
+
+def test_target_names_that_cannot_be_components_are_made_valid_and_unique(tmp_path, face):
+    base, targets = face
+    renamed = [("jaw/open", targets[0][1]), ("jaw/open", targets[1][1]), ("brow[l]", targets[2][1])]
+    morph = load_gltf_morph(write_gltf(tmp_path / "odd.gltf", base, renamed))
+    assert morph.names == ("jaw_open", "jaw_open.001", "brow_l_")
+    doc = Document()
+    patch, oid = morph_import_patch(doc, [tmp_path / "odd.gltf"])
+    doc.apply_patch(patch)
+    assert doc.objects[oid].component_names["morph_weight"] == morph.names and morph_problems(doc) == []

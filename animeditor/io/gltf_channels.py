@@ -15,7 +15,7 @@ model at the quarter points of every key interval using the float32 values the f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -25,7 +25,7 @@ from animeditor.io.gltf_pieces import EXACT_RTOL, OTHER, Pieces, hermite
 
 STEP, LINEAR, CUBICSPLINE = "STEP", "LINEAR", "CUBICSPLINE"
 _CAPABILITY = {STEP: 0, LINEAR: 1, CUBICSPLINE: 3}
-SAMPLE_TOLERANCE = 2e-5       # units of the channel (m, rad, weight): well inside the 1e-4 promised
+SAMPLE_TOLERANCE = 5e-5       # units of the channel (m, rad, weight): half the 1e-4 promised (float32 adds ~1e-7)
 MAX_REFINEMENT = 8            # at most 2**8 samples per frame
 JUMP_WIDTH_S = 1e-5
 _CHECK_FRACTIONS = np.array([0.25, 0.5, 0.75])
@@ -64,6 +64,39 @@ class ChannelFit:
     sample_rate_hz: float = 0.0
     jumps: int = 0
     unmet: bool = False
+
+
+class MemoTruth:
+    """A model function of time that remembers what it was asked: sampling refines on nested grids
+    and the error measure checks the very times the refinement checked, so most later calls are
+    answered from memory. Called with (m,) times, returns (m, c)."""
+
+    def __init__(self, truth, width: int) -> None:
+        self._truth = truth
+        self._times = np.zeros(0)
+        self._values = np.zeros((0, width))
+
+    def __call__(self, times) -> np.ndarray:
+        t = np.asarray(times, dtype=np.float64).reshape(-1)
+        known = self._times
+        if known.size:
+            at = np.minimum(np.searchsorted(known, t), known.size - 1)
+            hit = known[at] == t
+        else:
+            at, hit = np.zeros(t.shape, dtype=np.intp), np.zeros(t.shape, dtype=bool)
+        out = np.empty((t.shape[0], self._values.shape[1]))
+        if np.any(hit):
+            out[hit] = self._values[at[hit]]
+        miss = ~hit
+        if np.any(miss):
+            new_t = np.unique(t[miss])
+            new_v = np.asarray(self._truth(new_t), dtype=np.float64).reshape(new_t.shape[0], -1)
+            out[miss] = new_v[np.searchsorted(new_t, t[miss])]
+            merged = np.concatenate([known, new_t])
+            order = np.argsort(merged, kind="stable")
+            self._times = merged[order]
+            self._values = np.concatenate([self._values, new_v])[order]
+        return out
 
 
 def evaluate_keys(keys: SamplerKeys, times_s) -> np.ndarray:
@@ -214,6 +247,8 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     interpolation = choose_interpolation(int(deg.min()) if np.any(deg < 0) else int(deg.max()), allowed)
     sampled = interpolation is None
     if sampled:
+        p = replace(p, truth=MemoTruth(p.truth, p.width))
+    if sampled:
         interpolation = LINEAR
     scale = max(1.0, float(np.max(np.abs(np.concatenate([p.v0, p.v1]))))) if k else 1.0
     end_value = p.truth(p.breaks[-1:])[0]
@@ -235,7 +270,8 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
         keep_ends = (deg == 0) | ((deg == 1) & (LINEAR in allowed))
         samples, sample_windows, finest, _ = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
 
-    times: list[float] = []
+    # Keys in chunks (single keys, and each sampled piece's samples as one block of rows).
+    times: list[np.ndarray] = []
     values: list[np.ndarray] = []
     tin: list[np.ndarray] = []
     tout: list[np.ndarray] = []
@@ -243,10 +279,10 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     zero = np.zeros(p.width)
 
     def add(t, v, d_in, d_out):
-        times.append(float(t))
-        values.append(v)
-        tin.append(d_in)
-        tout.append(d_out)
+        times.append(np.array([t], dtype=np.float64))
+        values.append(np.array(v, dtype=np.float64, ndmin=2))
+        tin.append(np.array(d_in, dtype=np.float64, ndmin=2))
+        tout.append(np.array(d_out, dtype=np.float64, ndmin=2))   # a copy: the next piece may set it
 
     eps_of = lambda j: min(JUMP_WIDTH_S, 0.25 * float(p.breaks[j + 1] - p.breaks[j]))  # noqa: E731
     start_shift = 0.0
@@ -255,10 +291,14 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
         if j == 0 or interpolation == STEP:
             add(a + start_shift, p.v0[j], zero, p.d0[j])
         else:
-            tout[-1] = p.d0[j]   # the key ending the previous piece (or its jump) starts this one
+            tout[-1][-1] = p.d0[j]   # the key ending the previous piece (or its jump) starts this one
         start_shift = 0.0
-        for t, v in zip(*samples.get(j, ((), ()))):
-            add(t, v, zero, zero)
+        if j in samples:
+            st, sv = samples[j]
+            times.append(st)
+            values.append(sv)
+            tin.append(np.zeros_like(sv))
+            tout.append(np.zeros_like(sv))
         b = float(p.breaks[j + 1])
         if interpolation == STEP:
             if j == k - 1:
@@ -295,10 +335,10 @@ def _inside(p: Pieces, j: int, t: float) -> np.ndarray:
 
 
 def _finish(interpolation, times, values, tin, tout, rotation) -> SamplerKeys:
-    t = np.array(times, dtype=np.float64)
-    v = np.array(values, dtype=np.float64).reshape(t.shape[0], -1)
-    ti = np.array(tin, dtype=np.float64).reshape(v.shape)
-    to = np.array(tout, dtype=np.float64).reshape(v.shape)
+    t = np.concatenate(times)
+    v = np.concatenate(values).reshape(t.shape[0], -1)
+    ti = np.concatenate(tin).reshape(v.shape)
+    to = np.concatenate(tout).reshape(v.shape)
     if interpolation == STEP and t.shape[0] > 2:
         # A STEP key repeating the value before it changes nothing.
         keep = np.ones(t.shape[0], dtype=bool)
@@ -307,12 +347,7 @@ def _finish(interpolation, times, values, tin, tout, rotation) -> SamplerKeys:
     # The file holds float32 times: keys that would not stay strictly increasing are dropped.
     t32 = t.astype(np.float32)
     keep = np.ones(t.shape[0], dtype=bool)
-    last = t32[0]
-    for i in range(1, t.shape[0]):
-        if t32[i] <= last:
-            keep[i] = False
-        else:
-            last = t32[i]
+    keep[1:] = t32[1:] > np.maximum.accumulate(t32)[:-1]
     t, v, ti, to = t[keep], v[keep], ti[keep], to[keep]
     if rotation and interpolation != CUBICSPLINE:
         v = quat.align_hemisphere(quat.normalize(v))

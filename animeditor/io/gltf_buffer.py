@@ -150,9 +150,11 @@ def read_gltf(path: str | Path) -> tuple[dict, list[bytes]]:
             try:
                 buffers.append((path.parent / unquote(uri)).read_bytes())
             except OSError as exc:
-                raise GltfFormatError(f"{path}: buffers[{i}].uri {uri!r} cannot be read ({exc.strerror or exc})") from None
+                raise GltfFormatError(f"{path}: buffers[{i}].uri {uri!r} cannot be read "
+                                      f"({exc.strerror or exc})") from None
         if len(buffers[-1]) < int(buf.get("byteLength", 0)):
-            raise GltfFormatError(f"{path}: buffers[{i}] has {len(buffers[-1])} bytes; byteLength says {buf['byteLength']}")
+            raise GltfFormatError(f"{path}: buffers[{i}] has {len(buffers[-1])} bytes; "
+                                  f"byteLength says {buf['byteLength']}")
     return gltf, buffers
 
 

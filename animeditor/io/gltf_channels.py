@@ -149,7 +149,7 @@ def _distance(a: np.ndarray, b: np.ndarray, rotation: bool) -> np.ndarray:
     return _errors(a, b, rotation)
 
 
-def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.ndarray, ...]:
     """Narrow each interval (lo, hi) by bisection onto where its value changes most, until it is at
     most JUMP_WIDTH_S wide: a jump inside a sampled piece (say, a bank angle following a curvature
     that is discontinuous at a path's control points) becomes two keys that close."""

@@ -263,7 +263,9 @@ class _Importer:
                 pointer = target.get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer", "")
                 match = _COLOR_POINTER.match(pointer) or _TEXTURE_POINTER.match(pointer)
                 users = material_users.get(int(match.group(1)), []) if match else []
-                if len(users) != 1 or (match.re is _TEXTURE_POINTER and "texture" not in self.doc.objects[users[0]].data):
+                untextured = match is not None and match.re is _TEXTURE_POINTER and len(users) == 1 \
+                    and "texture" not in self.doc.objects[users[0]].data
+                if len(users) != 1 or untextured:
                     self.warnings.append(f"{where}: animation of {pointer!r} is not imported")
                     continue
                 keys = read_sampler(self.gltf, self.buffers, sampler, False, where)

@@ -220,7 +220,8 @@ def one_sided(truth: Callable[[np.ndarray], np.ndarray], t: np.ndarray, side: in
 def fit_pieces(truth: Callable[[np.ndarray], np.ndarray], breaks: np.ndarray, degree: np.ndarray) -> Pieces:
     """Fit every piece's polynomial from interior samples of ``truth`` and check it.
 
-    ``truth(times) -> (m, c)``. The ends of degree -1 pieces take :func:`one_sided` values. A piece whose polynomial misses the truth at the check points becomes -1; a
+    ``truth(times) -> (m, c)``. The ends of degree -1 pieces take :func:`one_sided` values. A piece
+    whose polynomial misses the truth at the check points becomes -1; a
     cubic that is a line (or a line that is flat) is demoted to the lower degree.
     """
     a, b = breaks[:-1], breaks[1:]

@@ -28,7 +28,9 @@ from animeditor.core.document import Document
 from animeditor.core.mesh import Mesh
 from animeditor.core.primitives import make_primitive
 from animeditor.core.texture import AtlasGrid, TextureSettings
-from animeditor.io.gltf_buffer import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT, BufferBuilder
+from animeditor.io.gltf_buffer import (
+    ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT, BufferBuilder,
+)
 from animeditor.io.gltf_morph_export import MORPH_KINDS, morph_geometry, morph_target_accessors
 from animeditor.io.meshes import AssetError, load_mesh
 
@@ -68,7 +70,8 @@ def object_mesh(document: Document, object_id: str) -> tuple[Any, Mesh] | None:
         return None
     if "primitive" in ref:
         params = {k: v for k, v in ref.items() if k != "primitive"}
-        return ("primitive", ref["primitive"], tuple(sorted(params.items()))), make_primitive(ref["primitive"], **params)
+        key = ("primitive", ref["primitive"], tuple(sorted(params.items())))
+        return key, make_primitive(ref["primitive"], **params)
     asset_id = ref.get("asset")
     if asset_id not in document.assets:
         raise AssetError(f"object {object_id!r} uses mesh asset {asset_id!r}, which the project does not have")

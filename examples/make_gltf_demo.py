@@ -204,6 +204,29 @@ def build_gltf_demo() -> Document:
     return doc
 
 
+def add_gltf_to_showcase(doc: Document, *, camera_id: str = "camera", stepper_id: str = "stepper") -> None:
+    """Add what glTF export shows best to a project, in one patch: a camera object (55° vertical
+    field of view, 14 m out looking at the origin; ``animeditor render --camera Camera`` and every
+    glTF viewer use it) and a cube turning in 90° steps on constant keys (exactly glTF STEP keys)."""
+    camera = doc.new_id("objects", camera_id)
+    stepper = doc.new_id("objects", stepper_id)
+    pitch = quat_from_euler([-math.radians(14.0), 0.0, 0.0], "xyz")
+    fps = doc.fps
+    steps = [(round(i * fps), i * math.pi / 2) for i in range(5)]
+    doc.apply_patch({
+        ("objects", camera): SceneObject("Camera", kind="camera", rotation_mode="quaternion",
+                                         properties={"location": (0.0, 3.5, 14.0),
+                                                     "rotation_quaternion": tuple(float(x) for x in pitch)},
+                                         data={"camera": {"fov_y_rad": math.radians(55.0), "near": 0.1,
+                                                          "far": 200.0}}),
+        ("objects", stepper): SceneObject("Stepper", kind="mesh", properties={
+            "location": (-2.5, 0.5, 2.5), "scale": (0.5, 0.5, 0.5), "color": (0.7, 0.4, 0.85, 1.0)},
+            data={"mesh": {"primitive": "cube", "size": 1.0}}),
+        ("curves", doc.new_id("curves", f"{stepper}_steps")): Curve.from_keys(f"{stepper}/rotation_euler[1]", [
+            Key(f"k{i}", frame / fps, value, interp="constant") for i, (frame, value) in enumerate(steps)]),
+    })
+
+
 def main(argv: list[str]) -> int:
     out = Path(argv[0]) if argv else Path(__file__).resolve().parent / "gltf_demo.animproj"
     out.parent.mkdir(parents=True, exist_ok=True)

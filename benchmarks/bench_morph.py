@@ -1,13 +1,15 @@
 """Morph targets: ``python benchmarks/bench_morph.py [--quick]``.
 
 1. CPU blend of 1,000,000 vertices x 8 and x 32 float32 targets (``base + weights @ deltas`` as one
-   blocked gemv over the (k + 1, n*3) basis) against the time to read the delta array once
-   (``deltas.max()``, the memory-bandwidth floor). Target: ratio <= 1.5.
+   gemv of [1, w] over the (k + 1, n*3) basis) against the time to read the delta array once
+   (``deltas.max()``, the memory-bandwidth floor). Target: ratio <= 1.5. Also shown: positions and
+   renormalised normals together, against reading both delta arrays.
 2. Frames per second of the GPU path (targets in texture buffers, weights as uniforms) and of the
    CPU path (numpy blend + upload of positions and normals) for 100,000 and 1,000,000 vertices x 8
    targets on this machine's GL (llvmpipe when headless), with the per-frame split into CPU blend,
-   upload and draw (``glFinish`` included), and whether ``choose_morph_path`` picked the faster one.
-All ratios come from one run; times are the best of several repeats (the machine is shared).
+   upload and draw (``glFinish`` included), and whether ``choose_morph_path`` picked the faster one
+   (frame times within 10% of each other count as a tie).
+All ratios come from one run; times are the best of several interleaved repeats (the machine is shared).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from animeditor.core.morph import MorphTargets, blend_normals, blend_positions, 
 from animeditor.core.primitives import uv_sphere  # noqa: E402
 
 TARGET_RATIO = 1.5
+TIE = 0.10   # frame times closer than this are a tie: below what a shared machine can resolve
 WIDTH, HEIGHT = 640, 360
 
 
@@ -91,8 +94,13 @@ def cpu_blend_ratios(vertices: int = 1_000_000, counts=(8, 32), repeats: int = 7
     return ratios
 
 
-def gpu_vs_cpu(vertex_counts=(100_000, 1_000_000), k: int = 8, frames: int = 6) -> dict[int, dict[str, float]]:
-    """Print and return mean frame times per path and the split of the CPU path's frame."""
+def gpu_vs_cpu(vertex_counts=(100_000, 1_000_000), k: int = 8, frames: int = 8,
+               tie: float = TIE) -> dict[int, dict[str, float]]:
+    """Print and return the fastest frame time per path, that frame's split, and the verdict.
+
+    The two paths draw alternately (one renderer each, same context), so load from elsewhere on the
+    machine lands on both alike; frame 0 (uploads, shader compiles) is left out.
+    """
     from OpenGL import GL
 
     from animeditor.render.camera import Camera
@@ -107,41 +115,45 @@ def gpu_vs_cpu(vertex_counts=(100_000, 1_000_000), k: int = 8, frames: int = 6) 
         info = gl_info()
         chosen = choose_morph_path()
         print(f"\nGPU path vs CPU-upload path, {k} targets, {WIDTH}x{HEIGHT}, {info['renderer']} (GL {info['version']})")
-        print(f"choose_morph_path() -> {chosen!r}")
+        print(f"choose_morph_path() -> {chosen!r}; fastest of {frames} alternating frames per path")
         print(f"{'vertices':>10} {'path':>4} {'fps':>7} {'frame ms':>9} {'CPU blend':>10} {'upload':>8} {'draw':>8}")
         camera = Camera((0.0, 0.0, 0.0), 4.0, 0.3, 0.2)
         for vertices in vertex_counts:
             targets = synthetic_targets(vertices, k)
-            row: dict[str, float] = {}
+            renderers = {}
             for path in ("gpu", "cpu"):
-                renderer = Renderer()
-                renderer.initialize()
-                renderer.morphs.path = path
-                split = {"blend": [], "upload": [], "frame": []}
-                for i in range(frames + 1):
-                    # New weights every frame, so the CPU path really has to blend each time.
-                    weights = 0.5 + 0.5 * np.sin(np.arange(k) + i * 0.7)
-                    draw = MeshDraw("morph", targets.base, mesh_key="morph", morph=TargetMorph(targets, weights))
-                    frame = RenderFrame(camera, (draw,), show_grid=False, show_axes=False)
+                renderers[path] = Renderer()
+                renderers[path].initialize()
+                renderers[path].morphs.path = path
+            split = {path: {"blend": [], "upload": [], "frame": []} for path in renderers}
+            for i in range(frames + 1):
+                # New weights every frame, so the CPU path really has to blend each time.
+                weights = 0.5 + 0.5 * np.sin(np.arange(k) + i * 0.7)
+                draw = MeshDraw("morph", targets.base, mesh_key="morph", morph=TargetMorph(targets, weights))
+                frame = RenderFrame(camera, (draw,), show_grid=False, show_axes=False)
+                for path, renderer in renderers.items():
                     start = time.perf_counter()
                     renderer.draw(frame, WIDTH, HEIGHT, context.framebuffer)
-                    blend_s, upload_s = renderer.morphs.frame_blend_s, renderer.morphs.frame_upload_s
                     GL.glFinish()
                     elapsed = time.perf_counter() - start
-                    if i:   # frame 0 uploads the targets / compiles the programs
-                        split["frame"].append(elapsed)
-                        split["blend"].append(blend_s)
-                        split["upload"].append(upload_s)
+                    if i:
+                        split[path]["frame"].append(elapsed)
+                        split[path]["blend"].append(renderer.morphs.frame_blend_s)
+                        split[path]["upload"].append(renderer.morphs.frame_upload_s)
+            for renderer in renderers.values():
                 renderer.release()
-                frame_s = float(np.median(split["frame"]))
-                blend_s = float(np.median(split["blend"]))
-                upload_s = float(np.median(split["upload"]))
+            row: dict[str, float] = {}
+            for path in renderers:
+                # The fastest frame, and its split: what the machine does when nothing else runs on it.
+                best = int(np.argmin(split[path]["frame"]))
+                frame_s, blend_s, upload_s = (split[path][part][best] for part in ("frame", "blend", "upload"))
                 row[path] = frame_s
                 print(f"{targets.vertex_count:>10,} {path:>4} {1 / frame_s:>7.1f} {frame_s * 1e3:>9.1f} "
                       f"{blend_s * 1e3:>10.1f} {upload_s * 1e3:>8.1f} {(frame_s - blend_s - upload_s) * 1e3:>8.1f}")
             faster = "gpu" if row["gpu"] < row["cpu"] else "cpu"
-            print(f"{'':>10} faster: {faster} ({max(row.values()) / min(row.values()):.2f}x); "
-                  f"chosen: {chosen} -> {'right' if faster == chosen else 'WRONG'}")
+            ratio = max(row.values()) / min(row.values())
+            verdict = "right" if faster == chosen else f"a tie (within {tie:.0%})" if ratio < 1 + tie else "WRONG"
+            print(f"{'':>10} faster: {faster} ({ratio:.2f}x); chosen: {chosen} -> {verdict}")
             results[targets.vertex_count] = row
     return results
 
@@ -149,8 +161,8 @@ def gpu_vs_cpu(vertex_counts=(100_000, 1_000_000), k: int = 8, frames: int = 6) 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     quick = "--quick" in argv
-    ratios = cpu_blend_ratios(vertices=200_000 if quick else 1_000_000, repeats=3 if quick else 9)
-    gpu_vs_cpu((20_000, 100_000) if quick else (100_000, 1_000_000), frames=3 if quick else 6)
+    ratios = cpu_blend_ratios(vertices=200_000 if quick else 1_000_000, repeats=3 if quick else 15)
+    gpu_vs_cpu((20_000, 100_000) if quick else (100_000, 1_000_000), frames=4 if quick else 12)
     return 0 if max(ratios.values()) <= TARGET_RATIO else 1
 
 

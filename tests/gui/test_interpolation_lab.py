@@ -157,7 +157,7 @@ def test_the_comparison_panel_shows_measured_counts_and_drift(qtbot, lab):
 
 
 def test_the_lab_opens_as_a_window_and_a_screenshot(qtbot, dark_theme, screenshot_dir):
-    from PySide6.QtWidgets import QWidget
+    from PySide6.QtWidgets import QApplication, QWidget
 
     doc, _ = _doc()
     parent = QWidget()
@@ -171,3 +171,5 @@ def test_the_lab_opens_as_a_window_and_a_screenshot(qtbot, dark_theme, screensho
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 50  # a drawing, not a flat colour
     assert dialog.grab().save(str(screenshot_dir / "interpolation_lab.png"))
     dialog.close()
+    parent.deleteLater()  # deleted by Qt now, not by the garbage collector in some later paint
+    QApplication.processEvents()

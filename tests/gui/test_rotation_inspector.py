@@ -36,7 +36,9 @@ def _doc(mode="XYZ", degrees=(0.0, 0.0, 0.0)):
 
 
 @pytest.fixture
-def make(qtbot):
+def make(qtbot, qapp):
+    made = []
+
     def make(doc):
         stack, sel = QUndoStack(), Selection()
         sel.select_objects(["plane"])
@@ -45,8 +47,19 @@ def make(qtbot):
         qtbot.addWidget(inspector)
         inspector.show()
         qtbot.waitExposed(inspector)
+        made.append((inspector, stack, sel))
         return inspector, stack
-    return make
+
+    # The widgets stay referenced until they are deleted by Qt, outside any paint: a parentless
+    # widget whose last Python reference went with the test function could otherwise be collected
+    # by the garbage collector in the middle of its own paintEvent ("Cannot destroy paint device
+    # that is being painted").
+    yield make
+    for inspector, _, _ in made:
+        inspector.close()
+        inspector.deleteLater()
+    qapp.processEvents()
+    made.clear()
 
 
 def click_tab(qtbot, inspector, name):

@@ -2,8 +2,8 @@
 
 Every shape is the latitude/longitude sphere of :func:`animeditor.core.primitives.uv_sphere` with
 ``segments`` x ``rings`` (minus the pole copies no face uses; same vertex count, same faces,
-vertex i of one shape corresponds to vertex i of every other), its vertices moved: a sphere, a cube (the sphere projected radially onto the
-cube's surface), a five-pointed star (radius modulated around Z, flattened along Z), and a face-like
+vertex i of one shape corresponds to vertex i of every other), its vertices moved: a sphere, a cube
+(the sphere projected radially onto the cube's surface), a five-pointed star (radius modulated around Z, flattened along Z), and a face-like
 blob with three expressions (smile, blink, puff) for blend-shape demos. Nothing is stored but the
 spec: a project names a shape as ``{"shape": "star", "segments": 32, "rings": 16, ...}`` and the
 mesh is rebuilt from it, so projects hold no large vertex arrays.

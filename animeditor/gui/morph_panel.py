@@ -249,7 +249,8 @@ class MorphPanel(QGroupBox):
         if found is not None:
             # set_property finds curves by component index; weights' curves are named: key them here.
             curve_id, curve = found
-            near = [i for i in range(len(curve)) if abs(float(curve.times[i]) - self.document.time_s) <= edits.TIME_EPSILON_S]
+            t = self.document.time_s
+            near = [i for i in range(len(curve)) if abs(float(curve.times[i]) - t) <= edits.TIME_EPSILON_S]
             new = (edits.set_values(curve, [curve.key_ids[near[0]]], [value]) if near
                    else edits.insert_value(curve, self.document.time_s, value))
             push_patch(self.undo_stack, self.document, {("curves", curve_id): new},
@@ -269,8 +270,8 @@ class MorphPanel(QGroupBox):
             curve_id, curve = self.document.new_id("curves", target), edits.empty_curve(target)
         else:
             curve_id, curve = found
-        push_patch(self.undo_stack, self.document, {("curves", curve_id): edits.insert_value(curve, self.document.time_s, value)},
-                   f"Insert key {target}")
+        keyed = edits.insert_value(curve, self.document.time_s, value)
+        push_patch(self.undo_stack, self.document, {("curves", curve_id): keyed}, f"Insert key {target}")
 
     def _on_normals_chosen(self, _index: int) -> None:
         oid = self.active_object()

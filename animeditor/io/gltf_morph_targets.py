@@ -140,7 +140,8 @@ def _node_matrix(node: dict) -> np.ndarray:
     from animeditor.core.rotation_matrix import compose_trs
 
     x, y, z, w = node.get("rotation", (0.0, 0.0, 0.0, 1.0))   # glTF quaternions are (x, y, z, w)
-    return compose_trs(node.get("translation", (0.0, 0.0, 0.0)), np.array([w, x, y, z]), node.get("scale", (1.0, 1.0, 1.0)))
+    return compose_trs(node.get("translation", (0.0, 0.0, 0.0)), np.array([w, x, y, z]),
+                       node.get("scale", (1.0, 1.0, 1.0)))
 
 
 def _mesh_nodes(doc: dict) -> list[tuple[int, np.ndarray]]:
@@ -186,7 +187,10 @@ def _read(path: Path) -> GltfMorph:
         attrs = p["attributes"]
         pos = f.accessor(attrs["POSITION"])
         n = len(pos)
-        tri = f.accessor(p["indices"]).reshape(-1, 3).astype(np.int64) if "indices" in p else np.arange(n).reshape(-1, 3)
+        if "indices" in p:
+            tri = f.accessor(p["indices"]).reshape(-1, 3).astype(np.int64)
+        else:
+            tri = np.arange(n).reshape(-1, 3)
         nor = f.accessor(attrs["NORMAL"]) if "NORMAL" in attrs else Mesh.from_triangles(pos, tri).normals
         positions.append(pos)
         normals.append(nor)

@@ -67,7 +67,8 @@ def load_morph_states(paths: Sequence[str | os.PathLike],
     return states
 
 
-def load_morph_targets(base_path: str | os.PathLike, target_paths: Sequence[str | os.PathLike]) -> tuple[Mesh, list[tuple[str, Mesh]]]:
+def load_morph_targets(base_path: str | os.PathLike,
+                       target_paths: Sequence[str | os.PathLike]) -> tuple[Mesh, list[tuple[str, Mesh]]]:
     """A base mesh file and one file per target (named after the files), each checked against the base."""
     base = load_mesh(base_path)
     targets = [(Path(p).stem, load_mesh(p)) for p in target_paths]

@@ -33,7 +33,8 @@ def _compile(stage: int, name: str, defines: tuple[str, ...]) -> int:
     if not GL.glGetShaderiv(shader, GL.GL_COMPILE_STATUS):
         log = GL.glGetShaderInfoLog(shader)
         GL.glDeleteShader(shader)
-        raise ShaderError(f"{name} failed to compile:\n{log.decode(errors='replace') if isinstance(log, bytes) else log}")
+        text = log.decode(errors="replace") if isinstance(log, bytes) else log
+        raise ShaderError(f"{name} failed to compile:\n{text}")
     return shader
 
 
@@ -44,7 +45,7 @@ class MorphProgram(Program):
     """
 
     def __init__(self, vertex_name: str, *, varyings: tuple[str, ...] = FEEDBACK_VARYINGS,
-                 defines: tuple[str, ...] = ()) -> None:  # noqa: D107 - Program.__init__ is replaced, not extended
+                 defines: tuple[str, ...] = ()) -> None:   # replaces Program.__init__: linking differs
         shaders = [_compile(GL.GL_VERTEX_SHADER, f"{vertex_name}.vert", defines),
                    _compile(GL.GL_FRAGMENT_SHADER, "mesh.frag", ())]
         self.name = vertex_name
@@ -54,8 +55,8 @@ class MorphProgram(Program):
             GL.glAttachShader(self.handle, shader)
         if varyings:
             names = (ctypes.c_char_p * len(varyings))(*(v.encode() for v in varyings))
-            GL.glTransformFeedbackVaryings(self.handle, len(varyings), ctypes.cast(names, ctypes.POINTER(ctypes.POINTER(GL.GLchar))),
-                                           GL.GL_SEPARATE_ATTRIBS)
+            pointers = ctypes.cast(names, ctypes.POINTER(ctypes.POINTER(GL.GLchar)))
+            GL.glTransformFeedbackVaryings(self.handle, len(varyings), pointers, GL.GL_SEPARATE_ATTRIBS)
         GL.glLinkProgram(self.handle)
         for shader in shaders:
             GL.glDetachShader(self.handle, shader)

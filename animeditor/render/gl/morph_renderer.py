@@ -23,7 +23,7 @@ from animeditor.render.frame import MeshDraw
 from animeditor.render.gl.buffers import UploadStats
 from animeditor.render.gl.morph_buffers import GLBuffer, MorphBuffers, attribute, ring_arrays
 from animeditor.render.gl.morph_choice import MORPH_PATHS, choose_morph_path
-from animeditor.render.gl.morph_programs import MorphProgram
+from animeditor.render.gl.morph_programs import FEEDBACK_VARYINGS, MorphProgram
 from animeditor.render.morph_draw import StateMorph, TargetMorph
 
 MAX_ACTIVE = 256           # the uniform arrays' size in morph_targets.vert
@@ -74,7 +74,7 @@ class MorphRenderer:
         if got is None:
             defines = ("SCALAR_TEXELS",) if self._scalar_texels else ()
             vertex = "morph_targets" if name == "targets_positions" else f"morph_{name}"
-            varyings = ("f_object_position",) if name == "targets_positions" else ("f_object_position", "f_object_normal")
+            varyings = ("f_object_position",) if name == "targets_positions" else FEEDBACK_VARYINGS
             got = self._programs[name] = MorphProgram(vertex, varyings=varyings, defines=defines)
             got.use()
             samplers = {"targets": ("u_position_deltas", "u_normal_deltas"),
@@ -281,7 +281,8 @@ class MorphRenderer:
         program.use()
         self._capture(self._scratch, n)
         GL.glBindVertexArray(0)
-        return tuple(buffer.read(np.float32, n * 3).reshape(n, 3) for buffer in self._scratch)  # type: ignore[return-value]
+        positions, normals = (buffer.read(np.float32, n * 3).reshape(n, 3) for buffer in self._scratch)
+        return positions, normals
 
     def end_frame(self) -> None:
         """Release the buffers of objects not drawn for a while; close the frame's timings."""

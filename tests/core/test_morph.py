@@ -178,3 +178,23 @@ def test_a_curve_keyed_on_morph_weight_drives_the_blend_through_evaluate(face):
     w = clamped_weights(morph_mesh_spec(doc.objects["f"]), evaluate(doc, 0.25).objects["f"].value("morph_weight"))
     np.testing.assert_allclose(w, (0.0, 0.25, 0.0))
     np.testing.assert_allclose(blend_positions(mt, w), longhand(base, targets, (0.0, 0.25, 0.0)), atol=2e-6)
+
+
+def test_at_each_key_time_the_evaluated_mesh_is_exactly_the_keyed_target(face):
+    base, targets, mt = face
+    doc = Document(fps=24)
+    doc.apply_patch({("objects", "f"): morph_mesh_object("F", {"shape": "face"},
+                                                         [TargetSpec(n, {"shape": f"face_{n}"}) for n in NAMES])})
+    # smile peaks at 1 s, blink at 2 s, puff at 3 s: each Bezier curve is 0 at its neighbours' peaks
+    for i, name in enumerate(NAMES):
+        doc.apply_patch({("curves", name): weight_curve("f", name, [(float(i), 0.0), (1.0 + i, 1.0), (2.0 + i, 0.0)])})
+    spec = morph_mesh_spec(doc.objects["f"])
+    for i, (_, target) in enumerate(targets):
+        w = clamped_weights(spec, evaluate(doc, 1.0 + i).objects["f"].value("morph_weight"))
+        assert w.tolist() == [1.0 if j == i else 0.0 for j in range(3)]
+        np.testing.assert_allclose(blend_positions(mt, w), target.positions, rtol=0, atol=4e-7)
+    w0 = clamped_weights(spec, evaluate(doc, 0.0).objects["f"].value("morph_weight"))
+    assert not w0.any() and np.array_equal(blend_positions(mt, w0), base.positions.astype(np.float32))
+    halfway = clamped_weights(spec, evaluate(doc, 1.5).objects["f"].value("morph_weight"))
+    assert 0 < halfway[0] < 1 and 0 < halfway[1] < 1
+    np.testing.assert_allclose(blend_positions(mt, halfway), longhand(base, targets, halfway), atol=2e-6)

@@ -14,7 +14,6 @@ Each line prints the ratio next to its target (medians over the repetitions).
 
 from __future__ import annotations
 
-import math
 import os
 import statistics
 import sys

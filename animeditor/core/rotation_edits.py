@@ -233,5 +233,6 @@ def keys_around(document: Document, object_id: str, time_s: float):
     return float(times[i]), float(times[i + 1]), q0, q1, before, after
 
 
-__all__ = ["euler_angles_at", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler", "orientation_at", "quaternion_at",
+__all__ = ["euler_angles_at", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler",
+           "orientation_at", "quaternion_at",
            "rotation_track_of", "set_euler_patch", "set_orientation_patch", "set_quaternion_patch"]

@@ -11,7 +11,7 @@ import html
 
 import numpy as np
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QVBoxLayout, QWidget
 
 from animeditor.core import quaternion as quat
 from animeditor.core.document import Document
@@ -126,8 +126,8 @@ class QuaternionCalculator(QWidget):
                                                             "   (not zero: the product does not commute)"))]
         for name, q in (("q1", q1), ("q2", q2)):
             n = float(quat.norm(q))
-            rows.append((f"|{name}|", f"{n:.6f}" + ("" if abs(n - 1.0) < UNIT_TOLERANCE else "   (not unit: it rotates as "
-                                                                                   f"{name}/|{name}|)")))
+            note = "" if abs(n - 1.0) < UNIT_TOLERANCE else f"   (not unit: it rotates as {name}/|{name}|)"
+            rows.append((f"|{name}|", f"{n:.6f}{note}"))
             rows.append((f"{name}*", fmt_vector(quat.conjugate(q))))
             if n > 0.0:
                 axis, angle = quat.to_axis_angle(q)

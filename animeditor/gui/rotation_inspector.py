@@ -25,51 +25,35 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QEvent, QObject, Qt, Signal
-from PySide6.QtGui import QKeyEvent, QUndoStack
-from PySide6.QtWidgets import QDockWidget, QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QUndoStack
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
 
 from animeditor.core import quaternion as quat
 from animeditor.core.document import Document
-from animeditor.core.euler import quat_from_euler, quat_to_euler
+from animeditor.core.euler import quat_from_euler
 from animeditor.core.gimbal import lock_closeness
 from animeditor.core.rotation_conversion import convert_rotation_mode
 from animeditor.core.rotation_edits import (
-    euler_angles_at, insert_rotation_keys_patch, nearest_euler, orientation_at, quaternion_at, rotation_track_of,
-    set_euler_patch, set_orientation_patch, set_quaternion_patch,
+    insert_rotation_keys_patch, orientation_at, rotation_track_of, set_euler_patch, set_orientation_patch,
+    set_quaternion_patch,
 )
 from animeditor.core.rotation_matrix import orthonormality_error, orthonormalize
 from animeditor.gui.commands import push_patch
+from animeditor.gui.dock_presence import DockPresence
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.gimbal_view import GimbalView
+from animeditor.gui.local_key import LocalKey
 from animeditor.gui.rotation_fields import order_combo, order_label, set_combo_data
+from animeditor.gui.rotation_view_state import RotationViewState
 from animeditor.gui.rotation_pages import DIM_STYLE, EulerPage, MatrixPage, QuaternionPage, lock_text
 from animeditor.gui.selection import Selection
 from animeditor.render.gimbal_rig import gimbal_rig
 
-SAME_ROTATION_RAD = 1e-9      # typed values still describe the object's rotation within this
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"
 NO_OBJECT_HINT = "Select an object to inspect its rotation."
 HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
-
-
-class _KeyRotationFilter(QObject):
-    """Takes ``I`` inside the inspector before the window's Insert Key shortcut does."""
-
-    def __init__(self, inspector: "RotationInspector") -> None:
-        super().__init__(inspector)
-        self.inspector = inspector
-
-    def eventFilter(self, watched: QObject, event: QEvent) -> bool:  # noqa: N802 - Qt override
-        if event.type() in (QEvent.Type.ShortcutOverride, QEvent.Type.KeyPress):
-            key_event: QKeyEvent = event  # type: ignore[assignment]
-            if key_event.key() == Qt.Key.Key_I and key_event.modifiers() == Qt.KeyboardModifier.NoModifier:
-                event.accept()
-                if event.type() == QEvent.Type.KeyPress and not key_event.isAutoRepeat():
-                    self.inspector.insert_rotation_keys()
-                return True
-        return False
 
 
 class RotationInspector(QWidget):
@@ -86,23 +70,15 @@ class RotationInspector(QWidget):
         self.document = document
         self.undo_stack = undo_stack
         self.selection = selection
-        self.display_order = DEFAULT_DISPLAY_ORDER
-        self._shown: tuple[str, str, np.ndarray, np.ndarray] | None = None  # (object, order, angles, q)
-        self._pending_matrix: tuple[np.ndarray, np.ndarray] | None = None   # (matrix, orientation then)
-        self._pending_quat: np.ndarray | None = None
-        self._preview: tuple[int, np.ndarray] | None = None                  # (angle index, angles) in a drag
-        self._drag_start = np.zeros(3)
+        self.state = RotationViewState(DEFAULT_DISPLAY_ORDER)
         self._gimbal_shown: tuple[str, str] = ("", "")
-        self._dock: QDockWidget | None = None
-        self._dock_shown = True
         self._stale = True
+        self._presence = DockPresence(self, self._on_presence_changed)
         self._build()
         selection.changed.connect(self._on_selection_changed)
         self._links = DocumentLinks(self)
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
-        self._key_filter = _KeyRotationFilter(self)
-        for widget in [self, *self.findChildren(QWidget)]:
-            widget.installEventFilter(self._key_filter)
+        LocalKey(self, Qt.Key.Key_I, self.insert_rotation_keys).install()
         self.refresh()
 
     # ------------------------------------------------------------------ building
@@ -167,43 +143,34 @@ class RotationInspector(QWidget):
         self.refresh()
 
     def _on_time_changed(self, _time_s: float) -> None:
-        self._pending_matrix = None
+        self.state.pending_matrix = None
         self.refresh()
 
     def _forget_typed(self) -> None:
-        self._shown = None
-        self._pending_matrix = None
-        self._pending_quat = None
-        self._preview = None
+        self.state.forget()
+
+    @property
+    def display_order(self) -> str:
+        """The Euler page's order (view state; the object's own mode is separate)."""
+        return self.state.display_order
 
     def showEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().showEvent(event)
-        dock = self.parentWidget()
-        while dock is not None and not isinstance(dock, QDockWidget):
-            dock = dock.parentWidget()
-        if dock is not None and dock is not self._dock:
-            # A dock behind another dock's tab stays isVisible(); only its visibilityChanged tells.
-            self._dock = dock
-            self._dock_shown = not dock.visibleRegion().isEmpty()
-            dock.visibilityChanged.connect(self._on_dock_visibility_changed)
-        self._announce_gimbal()
-        if self._stale:
-            self.refresh()
+        self._presence.widget_shown()
 
     def hideEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().hideEvent(event)
-        self._announce_gimbal()
+        self._presence.widget_hidden()
 
-    def _on_dock_visibility_changed(self, visible: bool) -> None:
-        self._dock_shown = bool(visible)
+    def _on_presence_changed(self) -> None:
         self._announce_gimbal()
-        if visible and self._stale:
+        if self._stale and self._presence.shown:
             self.refresh()
 
     def _announce_gimbal(self) -> None:
         """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
         oid = self.active_object()
-        wanted = (oid, self.display_order) if oid is not None and self._shown_to_user() else ("", "")
+        wanted = (oid, self.display_order) if oid is not None and self._presence.shown else ("", "")
         if wanted != self._gimbal_shown:
             self._gimbal_shown = wanted
             self.gimbal_changed.emit(*wanted)
@@ -216,38 +183,17 @@ class RotationInspector(QWidget):
     def shown_angles(self) -> np.ndarray | None:
         """The Euler angles (3,) radians in the display order as shown (the preview during a drag)."""
         oid = self.active_object()
-        if oid is None:
-            return None
-        if self._preview is not None:
-            return self._preview[1].copy()
-        doc, t, order = self.document, self.document.time_s, self.display_order
-        obj = doc.objects[oid]
-        q = orientation_at(doc, oid, t)
-        if order == obj.rotation_mode:
-            return euler_angles_at(doc, oid, t)
-        shown = self._shown
-        if shown is not None and shown[0] == oid and shown[1] == order:
-            if float(quat.angle_between(shown[3], q)) < SAME_ROTATION_RAD:
-                return shown[2].copy()
-            return nearest_euler(quat_to_euler(q, order), shown[2], order)
-        return quat_to_euler(q, order)
+        return None if oid is None else self.state.angles(self.document, oid)
 
     def shown_quaternion(self) -> np.ndarray | None:
         """The orientation as shown (4,) unit: the object's, or the previewed one during a drag."""
         oid = self.active_object()
-        if oid is None:
-            return None
-        if self._preview is not None:
-            return quat_from_euler(self._preview[1], self.display_order)
-        return orientation_at(self.document, oid, self.document.time_s)
-
-    def _shown_to_user(self) -> bool:
-        return self.isVisible() and (self._dock is None or self._dock_shown)
+        return None if oid is None else self.state.orientation(self.document, oid)
 
     def refresh(self) -> None:
         """Show the active object's orientation now (skipped while hidden: done when shown again)."""
         self._announce_gimbal()
-        if not self._shown_to_user():
+        if not self._presence.shown:
             self._stale = True
             return
         self._stale = False
@@ -261,13 +207,13 @@ class RotationInspector(QWidget):
             return
         if self.status.text() in ("", NO_OBJECT_HINT):
             self.status.setText(HINT)
-        doc, t = self.document, self.document.time_s
+        doc = self.document
         obj = doc.objects[oid]
         self.object_label.setText(f"{obj.name}  ·  frame {doc.frame:g}")
         set_combo_data(self.mode, obj.rotation_mode)
         angles = self.shown_angles()
         q = self.shown_quaternion()
-        self._shown = (oid, self.display_order, angles, q)
+        self.state.remember(oid, angles, q)
         order = self.display_order
         closeness = float(lock_closeness(angles, order))
         text, locked = lock_text(angles, order)
@@ -275,32 +221,14 @@ class RotationInspector(QWidget):
         rig = gimbal_rig(angles, order)
         self.gimbal.set_rig(rig, quat.to_matrix(q), f"{order_label(order)} · outer → inner: "
                             + " → ".join(r.axis_name for r in rig.rings))
-        pending = self._pending_matrix
-        if pending is not None and float(quat.angle_between(pending[1], q)) > SAME_ROTATION_RAD:
-            pending = self._pending_matrix = None
-        matrix = pending[0] if pending is not None else quat.to_matrix(q)
+        matrix, pending = self.state.matrix(q)
         self.matrix_page.show_matrix(matrix, float(np.linalg.det(matrix)), float(orthonormality_error(matrix)),
-                                     pending is not None)
+                                     pending)
         stored_raw = obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None
-        shown_q = self._typed_quaternion(oid, q, stored_raw)
+        shown_q = self.state.quaternion(doc, oid, q, stored_raw)
         axis, angle = quat.to_axis_angle(shown_q)
         rotated = quat.rotate_vectors_sandwich(quat.normalize(shown_q), np.array(self.quat_page.test_vector()))
         self.quat_page.show_quaternion(shown_q, float(quat.norm(shown_q)), axis, float(angle), rotated, stored_raw)
-
-    def _typed_quaternion(self, oid: str, q: np.ndarray, stored_raw: bool) -> np.ndarray:
-        if self._preview is not None:
-            return quat.canonical(q)
-        if stored_raw:
-            return quaternion_at(self.document, oid, self.document.time_s)
-        typed = self._pending_quat
-        if typed is not None and float(quat.norm(typed)) > 0 and \
-                float(quat.angle_between(quat.normalize(typed), q)) < SAME_ROTATION_RAD:
-            return typed
-        self._pending_quat = None
-        stored = quaternion_at(self.document, oid, self.document.time_s)
-        if self.document.objects[oid].rotation_mode == "quaternion":
-            return quat.normalize(stored)
-        return quat.canonical(q)
 
     # ------------------------------------------------------------------ writing
     def _push(self, patch, text: str, merge_id: int = -1) -> None:
@@ -311,7 +239,7 @@ class RotationInspector(QWidget):
         oid = self.active_object()
         doc, t, order = self.document, self.document.time_s, self.display_order
         q = quat_from_euler(angles, order)
-        self._shown = (oid, order, np.array(angles), q)
+        self.state.remember(oid, angles, q)
         if doc.objects[oid].rotation_mode == order:
             patch = set_euler_patch(doc, oid, angles, t)
         else:
@@ -328,8 +256,8 @@ class RotationInspector(QWidget):
 
     def _on_display_order_chosen(self, order: str) -> None:
         if order and order != self.display_order:
-            self.display_order = order
-            self._shown = None
+            self.state.display_order = order
+            self.state.shown = None
             self.refresh()
 
     def _on_cell_edited(self, i: int, j: int, value: float, merge_id: int) -> None:
@@ -337,15 +265,15 @@ class RotationInspector(QWidget):
         if oid is None:
             return
         q_now = orientation_at(self.document, oid, self.document.time_s)
-        base = self._pending_matrix[0] if self._pending_matrix is not None else quat.to_matrix(q_now)
+        base = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
         matrix = np.array(base)
         matrix[i, j] = value
         if float(orthonormality_error(matrix)) <= ROTATION_TOLERANCE and np.linalg.det(matrix) > 0:
-            self._pending_matrix = None
+            self.state.pending_matrix = None
             self._push(set_orientation_patch(self.document, oid, quat.from_matrix(matrix), self.document.time_s),
                        f"Set rotation matrix of {self.document.objects[oid].name}", merge_id)
         else:
-            self._pending_matrix = (matrix, q_now)
+            self.state.pending_matrix = (matrix, q_now)
         self.refresh()
 
     def _on_orthonormalise(self) -> None:
@@ -353,18 +281,18 @@ class RotationInspector(QWidget):
         if oid is None:
             return
         q_now = orientation_at(self.document, oid, self.document.time_s)
-        matrix = self._pending_matrix[0] if self._pending_matrix is not None else quat.to_matrix(q_now)
+        matrix = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
         if abs(np.linalg.det(matrix)) < 1e-12:
             self.status.setText("This matrix is singular: it has no nearest rotation. Revert, or edit it further.")
             return
         nearest = orthonormalize(matrix)
-        self._pending_matrix = None
+        self.state.pending_matrix = None
         self._push(set_orientation_patch(self.document, oid, quat.from_matrix(nearest), self.document.time_s),
                    f"Orthonormalise rotation of {self.document.objects[oid].name}")
         self.refresh()
 
     def _on_matrix_revert(self) -> None:
-        self._pending_matrix = None
+        self.state.pending_matrix = None
         self.refresh()
 
     def _on_quat_edited(self, k: int, value: float, merge_id: int) -> None:
@@ -381,7 +309,7 @@ class RotationInspector(QWidget):
         if obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
             patch = set_quaternion_patch(doc, oid, q, t)
         else:
-            self._pending_quat = q
+            self.state.pending_quat = q
             patch = set_orientation_patch(doc, oid, quat.normalize(q), t)
         self._push(patch, f"Set quaternion of {obj.name}", merge_id)
         self.refresh()
@@ -397,7 +325,7 @@ class RotationInspector(QWidget):
         if doc.objects[oid].rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
             self._push(set_quaternion_patch(doc, oid, quat.normalize(q), t), f"Normalise quaternion of "
                        f"{doc.objects[oid].name}")
-        self._pending_quat = None  # elsewhere the object already stores this rotation as a unit value
+        self.state.pending_quat = None  # elsewhere the object already stores this rotation as a unit value
         self.refresh()
 
     def _on_mode_chosen(self, _index: int) -> None:
@@ -409,13 +337,13 @@ class RotationInspector(QWidget):
         patch, report = convert_rotation_mode(self.document, oid, mode)
         self._push(patch, f"Convert rotation of {self.document.objects[oid].name} to {order_label(mode)}")
         if mode != "quaternion" and self.display_order == old:
-            self.display_order = mode
+            self.state.display_order = mode
         message = (f"Converted {self.document.objects[oid].name}: {order_label(old)} → {order_label(mode)}, "
                    f"{report.frames} frame{'s' * (report.frames != 1)} keyed; largest orientation error "
                    f"{report.max_error_rad:.2e} rad ({math.degrees(report.max_error_rad):.2e}°)")
         self.status.setText(message)
         self.status_message.emit(message)
-        self._shown = None
+        self.state.shown = None
         self.refresh()
 
     def insert_rotation_keys(self) -> None:
@@ -427,7 +355,8 @@ class RotationInspector(QWidget):
         obj = self.document.objects[oid]
         self._push(insert_rotation_keys_patch(self.document, oid, self.document.time_s),
                    f"Key rotation of {obj.name}")
-        message = f"Keyed the rotation of {obj.name} ({order_label(obj.rotation_mode)}) at frame {self.document.frame:g}"
+        message = (f"Keyed the rotation of {obj.name} ({order_label(obj.rotation_mode)}) "
+                   f"at frame {self.document.frame:g}")
         self.status.setText(message)
         self.status_message.emit(message)
 
@@ -435,17 +364,17 @@ class RotationInspector(QWidget):
     def _on_ring_drag_moved(self, angle_index: int, delta_rad: float) -> None:
         if self.active_object() is None:
             return
-        if self._preview is None or self._preview[0] != angle_index:
-            self._preview = (angle_index, self.shown_angles())
-            self._drag_start = self._preview[1].copy()
-        angles = self._drag_start.copy()
+        if self.state.preview is None or self.state.preview[0] != angle_index:
+            self.state.preview = (angle_index, self.shown_angles())
+            self.state.drag_start = self.state.preview[1].copy()
+        angles = self.state.drag_start.copy()
         angles[angle_index] += delta_rad
-        self._preview = (angle_index, angles)
+        self.state.preview = (angle_index, angles)
         self.refresh()
 
     def _on_ring_drag_finished(self, angle_index: int, delta_rad: float) -> None:
-        start = self._drag_start.copy() if self._preview is not None else self.shown_angles()
-        self._preview = None
+        start = self.state.drag_start.copy() if self.state.preview is not None else self.shown_angles()
+        self.state.preview = None
         if self.active_object() is None or delta_rad == 0.0:
             self.refresh()
             return
@@ -453,7 +382,7 @@ class RotationInspector(QWidget):
         self._write_angles(start, -1, f"Turn {self.display_order[angle_index]} ring")
 
     def _on_ring_drag_cancelled(self) -> None:
-        self._preview = None
+        self.state.preview = None
         self.refresh()
 
 

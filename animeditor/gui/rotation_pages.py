@@ -133,8 +133,9 @@ class EulerPage(QWidget):
         bar_row.addWidget(QLabel("Lock closeness"))
         self.closeness_bar = ClosenessBar()
         self.closeness_bar.setObjectName("lock_closeness")
-        self.closeness_bar.setToolTip("How close the middle angle is to its gimbal-lock value: |sin| of it for "
-                                      "Tait-Bryan orders (lock at ±90°), |cos| for proper Euler ones (lock at 0°/180°)")
+        self.closeness_bar.setToolTip("How close the middle angle is to its gimbal-lock value: |sin| of it "
+                                      "for Tait-Bryan orders (lock at ±90°), |cos| for proper Euler ones "
+                                      "(lock at 0°/180°)")
         bar_row.addWidget(self.closeness_bar, 1)
         layout.addLayout(bar_row)
         self.lock_message = _note()

@@ -140,7 +140,8 @@ def rig_draws(rig: GimbalRig, width_px: float = 2.5) -> tuple[list[LineDraw], li
         spoke_color = (*ring.color[:3], SPOKE_ALPHA)
         lines.append(LineDraw(ring.spoke, np.tile(spoke_color, (2, 1)), "lines", 1.5, on_top=True))
     if rig.lost_axis is not None:
-        ends = np.stack([rig.center - 1.25 * rig.radius * rig.lost_axis, rig.center + 1.25 * rig.radius * rig.lost_axis])
+        half = 1.25 * rig.radius * rig.lost_axis
+        ends = np.stack([rig.center - half, rig.center + half])
         dashes = np.linspace(0.0, 1.0, 21)
         along = ends[0] + dashes[:, None] * (ends[1] - ends[0])
         segments = along[:20].reshape(10, 2, 3).reshape(-1, 3)  # every other piece: a dashed line

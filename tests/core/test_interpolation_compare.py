@@ -61,7 +61,8 @@ def test_matrix_lerp_shrinks_by_the_closed_form_on_the_half_turn():
     q0, q1, _, _ = p.quaternions()
     c = compare_interpolations(q0, q1, p.order, samples=101)
     m = c.path("matrix_lerp")
-    r0, r1 = Rotation.from_quat(q0, scalar_first=True).as_matrix(), Rotation.from_quat(q1, scalar_first=True).as_matrix()
+    r0 = Rotation.from_quat(q0, scalar_first=True).as_matrix()
+    r1 = Rotation.from_quat(q1, scalar_first=True).as_matrix()
     assert np.allclose(m.matrices, (1 - m.t)[:, None, None] * r0 + m.t[:, None, None] * r1, atol=1e-14)
     # Halfway between I and a turn by θ about Y the matrix is (I + R_y(θ)) / 2, of determinant cos²(θ/2).
     theta = np.radians(170.0)

@@ -136,7 +136,8 @@ def test_the_quaternion_calculator_shows_both_products(qtbot, lab):
     assert "does not commute" in rows["q1·q2 − q2·q1"]
     v = np.array([1.0, 0.0, 0.0])
     assert np.allclose(parse(rows["(q1·q2) v (q1·q2)⁻¹"]), (r1 * r2).apply(v), atol=1e-4)
-    assert np.allclose(parse(rows["q1⁻¹ = q1*/|q1|²"]), r1.inv().as_quat(scalar_first=True) * np.sign(q1[0]), atol=1e-4)
+    inverse = r1.inv().as_quat(scalar_first=True) * np.sign(q1[0])
+    assert np.allclose(parse(rows["q1⁻¹ = q1*/|q1|²"]), inverse, atol=1e-4)
     choose(qtbot, calc.pickers[1], "box", stays=False)  # the picker goes back to "From object…"
     box = Rotation.from_euler("xyz", [0.1, 0.2, 0.3]).as_quat(scalar_first=True)
     assert np.allclose(calc.quaternions()[1], box, atol=1e-6)

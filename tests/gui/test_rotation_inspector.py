@@ -180,7 +180,8 @@ def test_a_matrix_edit_that_breaks_orthonormality_is_shown_not_written(qtbot, ma
 
     nearest = polar(edited)[0]
     assert stack.count() == 1
-    assert Q.angle_between(orientation_at(doc, "plane", 0.0), Rotation.from_matrix(nearest).as_quat(scalar_first=True)) < 1e-9
+    expected = Rotation.from_matrix(nearest).as_quat(scalar_first=True)
+    assert Q.angle_between(orientation_at(doc, "plane", 0.0), expected) < 1e-9
     assert np.allclose(shown_matrix(inspector), nearest, atol=5e-5)
 
 

@@ -2,10 +2,12 @@
 
 One scene of nodes (one per object, children under their parents), meshes, materials and cameras
 (:mod:`animeditor.io.gltf_scene`) and one animation over the document's frame range whose channels
-come from :mod:`animeditor.io.gltf_motion`: exact where glTF can say what the model means, sampled
-(and measured) where it cannot. Before writing, every object's exported transform is compared
-with :func:`~animeditor.core.evaluate.evaluate` at 25 frames spread over the range; an object that disagrees (a
-pose modifier the exporter does not know) is baked from ``evaluate`` instead.
+come from :mod:`animeditor.io.gltf_motion` (transforms), :mod:`animeditor.io.gltf_morph_export`
+(morph weights) and :mod:`animeditor.io.gltf_texture_export` (colour and texture transforms through
+KHR_animation_pointer): exact where glTF can say what the model means, sampled (and measured) where
+it cannot. Before writing, every object's exported transform is compared with
+:func:`~animeditor.core.evaluate.evaluate` at 25 frames spread over the range; an object that
+disagrees (a pose modifier the exporter does not know) is baked from ``evaluate`` instead.
 
 Output is deterministic: the same document gives the same bytes.
 """

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import statistics
+import compileall
 import subprocess
 import sys
 import tempfile
@@ -128,6 +129,10 @@ def main() -> int:
     if not SHOWCASE.is_file():
         print(f"expected the showcase project at {SHOWCASE} (make it with examples/make_showcase.py)")
         return 1
+    # An installed package has its bytecode compiled (pip does it); an editable checkout under
+    # PYTHONDONTWRITEBYTECODE=1 (as on this machine) would recompile ~150 modules on every start,
+    # while the baseline's site-packages are compiled: compile ours too, so both start alike.
+    compileall.compile_dir(str(ROOT / "animeditor"), quiet=1)
     display = _ensure_display()
     try:
         editor_s, baseline_s = [], []

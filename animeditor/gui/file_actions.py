@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QHeaderVi
                                QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
+from animeditor.gui.commands import push_patch
 from animeditor.gui.flipbook_import import import_flipbook_into, is_animated_image, sequence_groups
 from animeditor.gui.object_commands import add_image_asset, add_mesh_object
 
@@ -251,6 +252,27 @@ class FileActions(QObject):
         paths = paths or self.ask_import_sequence()
         imported = import_flipbook_into(self.window, paths) if paths else None
         return imported[1] if imported else None
+
+    def import_morph(self, paths: list[str] | None = None) -> str | None:
+        """A glTF file with morph targets (a morph mesh) or several mesh files with the same vertices
+        (keyed mesh states, an OBJ sequence); one undo step; returns the new object's id."""
+        if not paths:
+            pattern = " ".join(f"*{s}" for s in MESH_SUFFIXES)
+            paths, _ = QFileDialog.getOpenFileNames(self.window, "Import morph", self._last_folder(),
+                                                    f"Mesh files ({pattern})")
+        if not paths:
+            return None
+        from animeditor.io.morph_import import MorphImportError, morph_import_patch
+
+        w = self.window
+        try:
+            patch, object_id = morph_import_patch(w.document, paths)
+        except MorphImportError as exc:  # nothing was added
+            self.show_error("Could not import morph", str(exc))
+            return None
+        push_patch(w.undo_stack, w.document, patch, f"Import morph '{patch[('objects', object_id)].name}'")
+        w.selection.select_objects([object_id])
+        return object_id
 
     def open_dropped(self, paths: list[str]) -> None:
         """Files dropped on the window: a project opens, meshes and images are imported."""

@@ -85,6 +85,9 @@ class EditorActions:
                                       tip="Register an image file as an asset of the project")
         self.import_sequence = self._add(menu, "Import Image Se&quence…", fa.import_image_sequence,
                                          tip="Pack numbered images or an animated GIF/APNG into a flipbook billboard")
+        self.import_morph = self._add(menu, "Import M&orph…", fa.import_morph,
+                                      tip="A glTF file with morph targets, or mesh files with the same vertices "
+                                          "(an OBJ sequence) as keyed mesh states")
         self.import_gltf = self._add(menu, "Import &glTF…", lambda: _import_gltf(self.w),
                                      tip="Make a project of a glTF 2.0 file (.glb, .gltf): nodes, meshes, animation")
         self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",

@@ -18,7 +18,7 @@ from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, 
 from animeditor.gui.selection import Selection
 
 _ID_ROLE = Qt.ItemDataRole.UserRole
-_KIND_LABEL = {"mesh": "mesh", "empty": "empty", "camera": "camera", "path": "path"}
+_KIND_LABEL = {"morph_mesh": "morph", "morph_sequence": "morph states"}  # others show their kind
 
 
 class Outliner(QWidget):
@@ -120,7 +120,7 @@ class Outliner(QWidget):
                     parent = objects[oid].parent
                     if parent is not None and parent in objects and parent not in items:
                         continue  # wait for the parent's item
-                    item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, "")])
+                    item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, objects[oid].kind)])
                     item.setData(0, _ID_ROLE, oid)
                     item.setToolTip(0, f"id: {oid}")
                     item.setFlags(item.flags() | Qt.ItemFlag.ItemIsEditable)
@@ -134,7 +134,7 @@ class Outliner(QWidget):
                     progressed = True
                 if not progressed:  # a parent cycle (the loader reports it): show the rest flat
                     for oid in pending:
-                        item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, "")])
+                        item = QTreeWidgetItem([objects[oid].name, _KIND_LABEL.get(objects[oid].kind, objects[oid].kind)])
                         item.setData(0, _ID_ROLE, oid)
                         self.tree.addTopLevelItem(item)
                         items[oid] = item

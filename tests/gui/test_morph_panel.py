@@ -227,3 +227,29 @@ def test_the_viewport_draws_the_morph_on_either_path(make_window, qtbot, path):
     assert viewport._last_frame.problems == ()
     changed = np.any(rest != puffed, axis=1)
     assert changed.sum() > 20   # the cheeks moved pixels, whichever path drew them
+
+
+def test_file_import_morph_adds_a_state_sequence_in_one_undo_step(make_window, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+    from animeditor.core import morph_shapes
+    from tests.io.morph_files import write_obj
+
+    window = make_window(Document(), show=False)
+    meshes = [morph_shapes.sphere(), morph_shapes.cube()]  # same vertices by construction
+    paths = [str(write_obj(tmp_path / f"{i}_state.obj", m)) for i, m in enumerate(meshes)]
+    monkeypatch.setattr(QFileDialog, "getOpenFileNames", lambda *a, **k: (paths, ""))
+    window.actions_.import_morph.trigger()
+    (oid,) = window.document.objects
+    assert window.document.objects[oid].kind == "morph_sequence" and window.undo_stack.count() == 1
+    window.undo_stack.undo()
+    assert not window.document.objects and not window.document.assets
+    # a mismatched sequence is refused with a message, and nothing is added
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: errors.append(text))
+    from animeditor.core.primitives import cube, uv_sphere
+
+    bad = [str(write_obj(tmp_path / "a.obj", uv_sphere())), str(write_obj(tmp_path / "b.obj", cube()))]
+    monkeypatch.setattr(QFileDialog, "getOpenFileNames", lambda *a, **k: (bad, ""))
+    window.actions_.import_morph.trigger()
+    assert errors and "vertices" in errors[0] and not window.document.objects

@@ -9,6 +9,7 @@ the inverse patch, so an undo command is just ``(patch, inverse)``.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -95,15 +96,21 @@ class Document:
         prefix = object_id + "/"
         return {tid: t for tid, t in self.rotation_tracks.items() if t.target.startswith(prefix)}
 
-    def new_id(self, collection: str, stem: str) -> str:
-        """An id not used in ``collection``: ``stem``, else ``stem.001``, ``stem.002``, ..."""
+    def new_id(self, collection: str, stem: str, also_taken=()) -> str:
+        """An id not used in ``collection`` (nor in ``also_taken``): ``stem``, else ``stem.001``, ..."""
         taken = getattr(self, collection)
-        if stem not in taken:
-            return stem
-        i = 1
-        while f"{stem}.{i:03d}" in taken:
-            i += 1
-        return f"{stem}.{i:03d}"
+        return unique_name(stem, lambda name: name in taken or name in also_taken)
+
+    def asset_path_for(self, path) -> str:
+        """How an asset file is named in this project: relative to the project's folder when the
+        project has one (portable), else absolute; POSIX separators."""
+        path = Path(path).resolve()
+        if self.path is not None:
+            try:
+                return Path(os.path.relpath(path, self.path.parent)).as_posix()
+            except ValueError:  # another drive on Windows
+                pass
+        return path.as_posix()
 
     def resolve_asset(self, asset_id: str) -> Path:
         """Absolute path of an asset (relative paths are relative to the project file's folder)."""
@@ -250,6 +257,20 @@ class Document:
                 out.append((f"objects.{oid}.parent", "the id of an object", f"{obj.parent!r} (no such object)"))
         out.extend(_parent_cycles(self.objects))
         return out
+
+
+def unique_name(stem: str, is_taken) -> str:
+    """``stem`` if ``is_taken(stem)`` is false, else the first free ``stem.001``, ``stem.002``, ...
+    (Blender's naming). ``is_taken`` is a predicate or a container."""
+    if not callable(is_taken):
+        container = is_taken
+        is_taken = container.__contains__
+    if not is_taken(stem):
+        return stem
+    i = 1
+    while is_taken(f"{stem}.{i:03d}"):
+        i += 1
+    return f"{stem}.{i:03d}"
 
 
 def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:

@@ -17,7 +17,7 @@ import numpy as np
 
 from animeditor.core import quaternion as quat
 from animeditor.core.curve import Curve
-from animeditor.core.document import Document, Patch
+from animeditor.core.document import Document, Patch, unique_name
 from animeditor.core.euler import quat_from_euler, quat_to_euler
 from animeditor.core.euler_filter import filter_euler
 from animeditor.core.properties import ROTATION_MODES
@@ -114,10 +114,7 @@ def convert_rotation_mode(document: Document, object_id: str, to_mode: str) -> t
         angles = filter_euler(quat_to_euler(q, to_mode), to_mode).angles
         taken = set(document.curves) - {k for (c, k) in patch if c == "curves"}
         for axis in range(3):
-            stem = f"{object_id}_rot{'xyz'[axis]}"
-            cid, i = stem, 1
-            while cid in taken:
-                cid, i = f"{stem}.{i:03d}", i + 1
+            cid = unique_name(f"{object_id}_rot{'xyz'[axis]}", taken)
             taken.add(cid)
             patch[("curves", cid)] = Curve.from_arrays(
                 f"{object_id}/rotation_euler[{axis}]", key_ids=ids, times=times, values=angles[:, axis],

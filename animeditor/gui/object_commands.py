@@ -16,7 +16,7 @@ from typing import Iterable, Mapping, Sequence
 from PySide6.QtGui import QUndoStack
 
 from animeditor.core.curve import with_settings
-from animeditor.core.document import Asset, Document, Patch
+from animeditor.core.document import Asset, Document, Patch, unique_name
 from animeditor.core.edits import TIME_EPSILON_S, insert_value, set_values
 from animeditor.core.scene_object import SceneObject, with_property
 from animeditor.core.target import format_target, parse_target
@@ -35,13 +35,7 @@ def _id_stem(name: str) -> str:
 
 
 def _unique_name(document: Document, name: str) -> str:
-    taken = {o.name for o in document.objects.values()}
-    if name not in taken:
-        return name
-    i = 1
-    while f"{name}.{i:03d}" in taken:
-        i += 1
-    return f"{name}.{i:03d}"
+    return unique_name(name, {o.name for o in document.objects.values()})
 
 
 def add_object(document: Document, stack: QUndoStack, kind: str, *, name: str | None = None,
@@ -62,14 +56,7 @@ def add_object(document: Document, stack: QUndoStack, kind: str, *, name: str | 
 
 
 def _asset_path_for(document: Document, path: Path) -> str:
-    """Relative to the project's folder when the project has one (portable), else absolute."""
-    path = path.resolve()
-    if document.path is not None:
-        try:
-            return Path(os.path.relpath(path, document.path.parent)).as_posix()
-        except ValueError:  # another drive on Windows
-            pass
-    return path.as_posix()
+    return document.asset_path_for(path)
 
 
 def add_mesh_object(document: Document, stack: QUndoStack, path: str | os.PathLike) -> str:
@@ -174,13 +161,7 @@ def duplicate_objects(document: Document, stack: QUndoStack, object_ids: Iterabl
 
 
 def _fresh_id(document: Document, patch: Patch, collection: str, stem: str) -> str:
-    taken = set(getattr(document, collection)) | {k for c, k in patch if c == collection}
-    if stem not in taken:
-        return stem
-    i = 1
-    while f"{stem}.{i:03d}" in taken:
-        i += 1
-    return f"{stem}.{i:03d}"
+    return document.new_id(collection, stem, {k for c, k in patch if c == collection})
 
 
 def set_rotation_mode(document: Document, stack: QUndoStack, object_id: str, mode: str) -> None:

@@ -102,14 +102,7 @@ def morph_ref_mesh(ref: Mapping[str, Any], resolve_asset: Callable[[str], Path],
 
 
 def _asset_path(document: Document, path: Path) -> str:
-    """Relative to the project's folder when it has one (portable), else absolute."""
-    path = path.resolve()
-    if document.path is not None:
-        try:
-            return Path(os.path.relpath(path, document.path.parent)).as_posix()
-        except ValueError:   # another drive on Windows
-            pass
-    return path.as_posix()
+    return document.asset_path_for(path)
 
 
 def _stem_id(text: str) -> str:

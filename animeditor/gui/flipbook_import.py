@@ -66,12 +66,7 @@ def _atlas_path(document: Document, first: Path) -> Path:
 
 
 def _relative(document: Document, path: Path) -> str:
-    if document.path is not None:
-        try:
-            return Path(os.path.relpath(path.resolve(), document.path.parent)).as_posix()
-        except ValueError:
-            pass
-    return path.resolve().as_posix()
+    return document.asset_path_for(path)
 
 
 def import_flipbook_files(document: Document, stack: QUndoStack, paths: Sequence[str | os.PathLike], *,

@@ -23,8 +23,7 @@ from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
-from animeditor.gui.flipbook_panel import FlipbookPanel
-from animeditor.gui.morph_panel import MorphPanel
+from animeditor.gui.morph_panel import MORPH_KINDS, MorphPanel
 from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
 from animeditor.gui.selection import Selection
 
@@ -109,10 +108,12 @@ class PropertiesPanel(QScrollArea):
         self.empty_label.setEnabled(False)
         layout.addWidget(self.empty_label)
         layout.addWidget(self.object_box)
-        self.morph_panel = MorphPanel(document, undo_stack, selection)   # morph objects only
-        layout.addWidget(self.morph_panel)
-        self.flipbook_panel = FlipbookPanel(document, undo_stack, selection)   # textured objects only
-        layout.addWidget(self.flipbook_panel)
+        # The morph and texture panels are built when an object first needs them (or on first
+        # access): most scenes start with nothing selected, and each costs start-up time (the morph
+        # panel also installs an app-wide event filter).
+        self._body, self._layout = body, layout
+        self._morph_panel: MorphPanel | None = None         # morph objects only
+        self._flipbook_panel = None                          # textured objects only
         layout.addWidget(self.key_box)
         layout.addStretch(1)
         self.setWidget(body)
@@ -122,6 +123,34 @@ class PropertiesPanel(QScrollArea):
         self.refresh()
 
     # ------------------------------------------------------------------ building
+    @property
+    def morph_panel(self) -> MorphPanel:
+        """Sliders of the active morph object (built on first need), just below the object box."""
+        if self._morph_panel is None:
+            # Parented before its first refresh, so showing itself never opens a top-level window.
+            self._morph_panel = MorphPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._layout.insertWidget(self._layout.indexOf(self.object_box) + 1, self._morph_panel)
+        return self._morph_panel
+
+    @property
+    def flipbook_panel(self):
+        """Texture and flipbook settings of the active textured object (built on first need)."""
+        if self._flipbook_panel is None:
+            from animeditor.gui.flipbook_panel import FlipbookPanel
+
+            self._flipbook_panel = FlipbookPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._layout.insertWidget(self._layout.indexOf(self.key_box), self._flipbook_panel)
+        return self._flipbook_panel
+
+    def _build_needed_panels(self, oid: str | None) -> None:
+        if oid is None:
+            return
+        obj = self.document.objects[oid]
+        if obj.kind in MORPH_KINDS:
+            self.morph_panel  # noqa: B018 - builds it; it shows itself for morph objects
+        if "texture" in obj.data:
+            self.flipbook_panel  # noqa: B018 - builds it; it shows itself for textured objects
+
     def _vector(self, prop: str, labels: str, decimals: int, step: float, suffix: str = "") -> tuple[QWidget, list[FieldSpin]]:
         row = QWidget()
         h = QHBoxLayout(row)
@@ -212,8 +241,9 @@ class PropertiesPanel(QScrollArea):
 
     def set_document(self, document: Document) -> None:
         self.document = document
-        self.morph_panel.set_document(document)
-        self.flipbook_panel.set_document(document)
+        for panel in (self._morph_panel, self._flipbook_panel):
+            if panel is not None:
+                panel.set_document(document)
         self._connect(document)
         self.refresh()
 
@@ -233,6 +263,7 @@ class PropertiesPanel(QScrollArea):
 
     def refresh(self) -> None:
         oid = self.active_object()
+        self._build_needed_panels(oid)
         self.object_box.setVisible(oid is not None)
         if oid is not None:
             self._show_object(oid)

@@ -53,6 +53,9 @@ from animeditor.render.gimbal_rig import gimbal_rig
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"
 NO_OBJECT_HINT = "Select an object to inspect its rotation."
+# The widgets _build makes, built on first access (see RotationInspector.__getattr__).
+_CONTENT = frozenset({"object_label", "key_button", "mode", "gimbal", "tabs", "euler_page", "matrix_page",
+                      "quat_page", "status"})
 HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
 
 
@@ -74,14 +77,33 @@ class RotationInspector(QWidget):
         self._gimbal_shown: tuple[str, str] = ("", "")
         self._stale = True
         self._presence = DockPresence(self, self._on_presence_changed)
-        self._build()
+        # The content is built when the inspector is first in front of the user (or a part of it is
+        # first asked for): its tab starts behind Properties, and it would only cost start-up time.
+        self._built = False
         selection.changed.connect(self._on_selection_changed)
         self._links = DocumentLinks(self)
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
-        LocalKey(self, Qt.Key.Key_I, self.insert_rotation_keys).install()
         self.refresh()
 
     # ------------------------------------------------------------------ building
+    def __getattr__(self, name: str):
+        # Only reached for attributes not set yet: the content's widgets before it is built.
+        if name in _CONTENT and not self.__dict__.get("_built", True):
+            self._ensure_built()
+            return getattr(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _ensure_built(self) -> None:
+        if self._built:
+            return
+        self._built = True
+        self._build()
+        LocalKey(self, Qt.Key.Key_I, self.insert_rotation_keys).install()   # after the children exist
+        # Widgets added to an already visible parent would only appear on the next event loop turn.
+        for child in self.findChildren(QWidget, options=Qt.FindChildOption.FindDirectChildrenOnly):
+            if not (child.isHidden() and child.testAttribute(Qt.WidgetAttribute.WA_WState_ExplicitShowHide)):
+                child.show()
+
     def _build(self) -> None:
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -197,6 +219,7 @@ class RotationInspector(QWidget):
             self._stale = True
             return
         self._stale = False
+        self._ensure_built()
         oid = self.active_object()
         for w in (self.tabs, self.mode, self.key_button):
             w.setEnabled(oid is not None)

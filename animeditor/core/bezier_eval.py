@@ -133,6 +133,11 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
     s = s.copy()
     lo = np.zeros_like(s)
     hi = np.ones_like(s)
+    if s.shape[0] <= _SCALAR_FINISH:  # a handful of roots: a numpy round per step costs more
+        for j in range(s.shape[0]):
+            s[j] = _scalar_root(float(c0[j]), float(c1[j]), float(c2[j]), float(c3[j]),
+                                float(s[j]), 0.0, 1.0, max_iter)[0]
+        return s
     todo = np.arange(s.shape[0])
     for it in range(max_iter):
         ss, a0, a1, a2, a3 = s[todo], c0[todo], c1[todo], c2[todo], c3[todo]

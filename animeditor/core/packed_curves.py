@@ -13,7 +13,9 @@ import weakref
 
 import numpy as np
 
-from animeditor.core.bezier_eval import segment_polynomials, x_table
+from animeditor.core import vocabulary as V
+from animeditor.core.bezier_eval import horner, segment_polynomials, x_table
+from animeditor.core.bezier_inverse import BezierInverse
 from animeditor.core.curve_eval import evaluate_segments
 
 _FIELDS = ("times", "values", "handle_left", "handle_right", "interp", "easing", "back", "amplitude", "period_s")
@@ -78,6 +80,13 @@ class PackedCurves:
             self._polynomials = (segment_polynomials(packed.times, packed.values, packed.handle_left,
                                                      packed.handle_right) if len(packed.times) > 1 else None)
             self._x_tables = x_table(self._polynomials[0]) if self._polynomials is not None else None
+        # Bezier segments inside a curve (not the joins between curves) get a tabulated inverse.
+        self._inverse = None
+        if self._polynomials is not None:
+            inside = np.ones(len(packed.times) - 1, dtype=bool)
+            inside[self._last[:-1]] = False
+            bezier = inside & (packed.interp[:-1] == V.BEZIER)
+            self._inverse = BezierInverse(self._polynomials[0], bezier)
 
     def sample_at(self, time_s: float) -> np.ndarray:
         """Every curve's value at ``time_s``. Returns (c,) float64 in ``targets`` order."""
@@ -99,7 +108,22 @@ class PackedCurves:
         # Segment start key of each curve: the last key with time <= tau, within the curve.
         seg = np.searchsorted(self._search, self._owner_ids + 1j * tau, side="right") - 1
         np.clip(seg, self._first, self._last - 1, out=seg)
-        values = evaluate_segments(self._packed, tau, seg, self._polynomials, self._x_tables)
+        fast = self._inverse.fast[seg] if self._inverse is not None else None
+        if fast is not None and fast.any():
+            values = np.empty(tau.shape[0])
+            j = np.flatnonzero(fast)
+            i = seg[j]
+            times = self._packed.times
+            local = np.clip(tau[j], times[i], times[i + 1])
+            values[j] = horner(self._polynomials[1][:, i], self._inverse.solve(i, local))
+            at_key = local == times[i]  # exactly the key's value there, as the kernel gives it
+            values[j[at_key]] = self._packed.values[i[at_key]]
+            rest = np.flatnonzero(~fast)
+            if rest.size:
+                values[rest] = evaluate_segments(self._packed, tau[rest], seg[rest], self._polynomials,
+                                                 self._x_tables)
+        else:
+            values = evaluate_segments(self._packed, tau, seg, self._polynomials, self._x_tables)
         # At or beyond the ends: exactly the end keys' values, as a single curve returns them.
         np.copyto(values, self._v0, where=tau <= self._x0)
         np.copyto(values, self._v1, where=tau >= self._x1)

@@ -32,6 +32,12 @@ _TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": ""}
 _STYLE = "".join(f'QDoubleSpinBox[anim="{k}"] {{ background-color: {c}; }}' for k, c in _TINT.items() if c)
 
 
+# The widgets each lazily built box makes (see PropertiesPanel.__getattr__).
+_BOX_OF = dict.fromkeys(("name_edit", "location_spins", "euler_row", "euler_spins", "quat_row", "quat_spins",
+                         "rotation_mode", "scale_spins", "color_button", "alpha_spin", "_form"), "object_box") | \
+    dict.fromkeys(("key_label", "key_time", "key_value", "interp", "easing", "handle_left", "handle_right"), "key_box")
+
+
 class FieldSpin(QDoubleSpinBox):
     """A spin box whose edits share one merge id until editing finishes."""
 
@@ -101,21 +107,19 @@ class PropertiesPanel(QScrollArea):
         body.setStyleSheet(_STYLE)
         layout = QVBoxLayout(body)
         layout.setContentsMargins(6, 6, 6, 6)
-        self.object_box = self._build_object_box()
-        self.key_box = self._build_key_box()
         self.empty_label = QLabel("Select an object in the viewport or the outliner.")
         self.empty_label.setWordWrap(True)
         self.empty_label.setEnabled(False)
         layout.addWidget(self.empty_label)
-        layout.addWidget(self.object_box)
-        # The morph and texture panels are built when an object first needs them (or on first
-        # access): most scenes start with nothing selected, and each costs start-up time (the morph
-        # panel also installs an app-wide event filter).
+        layout.addStretch(1)
+        # The object box, the morph and texture panels and the key box are built when first needed
+        # (or asked for), in that order below the hint: most scenes start with nothing selected, and
+        # each costs start-up time (the morph panel also installs an app-wide event filter).
         self._body, self._layout = body, layout
+        self._object_box: QGroupBox | None = None
         self._morph_panel: MorphPanel | None = None         # morph objects only
         self._flipbook_panel = None                          # textured objects only
-        layout.addWidget(self.key_box)
-        layout.addStretch(1)
+        self._key_box: QGroupBox | None = None
         self.setWidget(body)
         selection.changed.connect(self.refresh)
         self._links = DocumentLinks(self)
@@ -123,13 +127,43 @@ class PropertiesPanel(QScrollArea):
         self.refresh()
 
     # ------------------------------------------------------------------ building
+    def __getattr__(self, name: str):
+        # Only reached for attributes not set yet: the widgets of a box before it is built.
+        box = _BOX_OF.get(name)
+        if box is not None and self.__dict__.get(f"_{box}", 0) is None:
+            getattr(self, box)   # builds it
+            self.refresh()       # and shows it as refresh decides
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _insert_after(self, widget: QWidget, *before: QWidget | None) -> None:
+        """Put ``widget`` after the first of ``before`` already built (the hint label always is)."""
+        anchor = next(w for w in (*before, self.empty_label) if w is not None)
+        widget.hide()   # until refresh decides (an added widget would show itself on the next event loop turn)
+        self._layout.insertWidget(self._layout.indexOf(anchor) + 1, widget)
+
+    @property
+    def object_box(self) -> QGroupBox:
+        if self._object_box is None:
+            self._object_box = self._build_object_box()
+            self._insert_after(self._object_box)
+        return self._object_box
+
+    @property
+    def key_box(self) -> QGroupBox:
+        if self._key_box is None:
+            self._key_box = self._build_key_box()
+            self._insert_after(self._key_box, self._flipbook_panel, self._morph_panel, self._object_box)
+        return self._key_box
+
     @property
     def morph_panel(self) -> MorphPanel:
         """Sliders of the active morph object (built on first need), just below the object box."""
         if self._morph_panel is None:
             # Parented before its first refresh, so showing itself never opens a top-level window.
             self._morph_panel = MorphPanel(self.document, self.undo_stack, self.selection, self._body)
-            self._layout.insertWidget(self._layout.indexOf(self.object_box) + 1, self._morph_panel)
+            self._insert_after(self._morph_panel, self._object_box)
+            self._morph_panel.refresh()
         return self._morph_panel
 
     @property
@@ -139,7 +173,8 @@ class PropertiesPanel(QScrollArea):
             from animeditor.gui.flipbook_panel import FlipbookPanel
 
             self._flipbook_panel = FlipbookPanel(self.document, self.undo_stack, self.selection, self._body)
-            self._layout.insertWidget(self._layout.indexOf(self.key_box), self._flipbook_panel)
+            self._insert_after(self._flipbook_panel, self._morph_panel, self._object_box)
+            self._flipbook_panel.refresh()
         return self._flipbook_panel
 
     def _build_needed_panels(self, oid: str | None) -> None:
@@ -264,11 +299,13 @@ class PropertiesPanel(QScrollArea):
     def refresh(self) -> None:
         oid = self.active_object()
         self._build_needed_panels(oid)
-        self.object_box.setVisible(oid is not None)
+        if oid is not None or self._object_box is not None:
+            self.object_box.setVisible(oid is not None)
         if oid is not None:
             self._show_object(oid)
         keys = self.selected_keys()
-        self.key_box.setVisible(bool(keys))
+        if keys or self._key_box is not None:
+            self.key_box.setVisible(bool(keys))
         if keys:
             self._show_keys(keys)
         self.empty_label.setVisible(oid is None and not keys)

@@ -25,6 +25,7 @@ _FLT_EPSILON = 1.1920928955078125e-07
 _S_TOL = 1e-10  # accuracy in s the table must match (the requirement is 1e-9)
 _SOLVE_TOL = 1e-12  # convergence of the iterative solver in s
 _SCALAR_FINISH = 8  # at most this many unconverged roots: finish them on Python floats
+_SCALAR_START = 32  # at most this many roots in all: solve them on Python floats from the start
 _BLOCK = 32768  # samples per block in BezierTable.evaluate
 
 
@@ -133,7 +134,7 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
     s = s.copy()
     lo = np.zeros_like(s)
     hi = np.ones_like(s)
-    if s.shape[0] <= _SCALAR_FINISH:  # a handful of roots: a numpy round per step costs more
+    if s.shape[0] <= _SCALAR_START:  # a few dozen roots: closed form on floats beats numpy rounds
         for j in range(s.shape[0]):
             s[j] = _scalar_root(float(c0[j]), float(c1[j]), float(c2[j]), float(c3[j]),
                                 float(s[j]), 0.0, 1.0, max_iter)[0]
@@ -167,20 +168,29 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
     return s
 
 
-def _cardano_root(a0: float, a1: float, a2: float, a3: float) -> float | None:
-    """The real root of a monotone cubic a0 + a1 s + a2 s^2 + a3 s^3 (None if it is not cubic)."""
+def _cubic_root_in(a0: float, a1: float, a2: float, a3: float, lo: float, hi: float) -> float | None:
+    """A real root of a0 + a1 s + a2 s^2 + a3 s^3 in [lo, hi] in closed form (Cardano's formula, or
+    the trigonometric one when there are three real roots); None if it is not a cubic or no root
+    lies there."""
     if a3 == 0.0:
         return None
     b, c, d = a2 / a3, a1 / a3, a0 / a3
     p = c - b * b / 3.0                     # depressed: u^3 + p u + q = 0 with s = u - b/3
     q = 2.0 * b ** 3 / 27.0 - b * c / 3.0 + d
     disc = q * q / 4.0 + p ** 3 / 27.0
-    if disc < 0.0:
-        return None  # three real roots: not monotone after all; the iteration decides
-    r = math.sqrt(disc)
-    u = math.copysign(abs(-q / 2.0 + r) ** (1.0 / 3.0), -q / 2.0 + r)
-    v = math.copysign(abs(-q / 2.0 - r) ** (1.0 / 3.0), -q / 2.0 - r)
-    return u + v - b / 3.0
+    if not math.isfinite(disc):
+        return None  # NaN times and overflowing coefficients: the iteration decides
+    if disc >= 0.0:
+        r = math.sqrt(disc)
+        u = math.copysign(abs(-q / 2.0 + r) ** (1.0 / 3.0), -q / 2.0 + r)
+        v = math.copysign(abs(-q / 2.0 - r) ** (1.0 / 3.0), -q / 2.0 - r)
+        candidates = [u + v - b / 3.0]
+    else:
+        m = 2.0 * math.sqrt(-p / 3.0)
+        phi = math.acos(max(-1.0, min(1.0, 3.0 * q / (p * m))))
+        candidates = [m * math.cos((phi - 2.0 * math.pi * k) / 3.0) - b / 3.0 for k in range(3)]
+    inside = [x for x in candidates if lo <= x <= hi]
+    return inside[0] if inside else None
 
 
 def _scalar_root(a0: float, a1: float, a2: float, a3: float, ss: float, lo: float, hi: float,
@@ -191,8 +201,8 @@ def _scalar_root(a0: float, a1: float, a2: float, a3: float, ss: float, lo: floa
     only halves; Cardano's formula (a monotone cubic has one real root) lands next to them, and the
     iteration stops once x(s) - t is at float64 resolution: s cannot be pinned better there.
     """
-    start = _cardano_root(a0, a1, a2, a3)
-    if start is not None and lo <= start <= hi:
+    start = _cubic_root_in(a0, a1, a2, a3, lo, hi)
+    if start is not None:
         ss = start
     scale = 4.0 * 2.0 ** -52 * (abs(a0) + abs(a1) + abs(a2) + abs(a3))
     for _ in range(iterations):

@@ -108,22 +108,28 @@ class PackedCurves:
         # Segment start key of each curve: the last key with time <= tau, within the curve.
         seg = np.searchsorted(self._search, self._owner_ids + 1j * tau, side="right") - 1
         np.clip(seg, self._first, self._last - 1, out=seg)
-        fast = self._inverse.fast[seg] if self._inverse is not None else None
-        if fast is not None and fast.any():
-            values = np.empty(tau.shape[0])
-            j = np.flatnonzero(fast)
-            i = seg[j]
-            times = self._packed.times
-            local = np.clip(tau[j], times[i], times[i + 1])
-            values[j] = horner(self._polynomials[1][:, i], self._inverse.solve(i, local))
-            at_key = local == times[i]  # exactly the key's value there, as the kernel gives it
-            values[j[at_key]] = self._packed.values[i[at_key]]
-            rest = np.flatnonzero(~fast)
-            if rest.size:
-                values[rest] = evaluate_segments(self._packed, tau[rest], seg[rest], self._polynomials,
-                                                 self._x_tables)
+        packed = self._packed
+        times, keys = packed.times, packed.values
+        kind = packed.interp[seg]
+        values = keys[seg]  # constant segments, and every time exactly at a key
+        linear = np.flatnonzero(kind == V.LINEAR)
+        if linear.size:
+            i = seg[linear]
+            values[linear] += (keys[i + 1] - keys[i]) * (tau[linear] - times[i]) / (times[i + 1] - times[i])
+        if self._inverse is None:
+            fast = np.zeros(kind.shape[0], dtype=bool)
         else:
-            values = evaluate_segments(self._packed, tau, seg, self._polynomials, self._x_tables)
+            fast = (kind == V.BEZIER) & self._inverse.fast[seg]
+            j = np.flatnonzero(fast)
+            if j.size:
+                i = seg[j]
+                local = np.clip(tau[j], times[i], times[i + 1])
+                values[j] = horner(self._polynomials[1][:, i], self._inverse.solve(i, local))
+        rest = np.flatnonzero((kind > V.LINEAR) & ~fast)  # ill-conditioned Bezier and easing segments
+        if rest.size:
+            values[rest] = evaluate_segments(packed, tau[rest], seg[rest], self._polynomials, self._x_tables)
+        at_key = tau == times[seg]  # exactly the key's value there, as a single curve gives it
+        values[at_key] = keys[seg[at_key]]
         # At or beyond the ends: exactly the end keys' values, as a single curve returns them.
         np.copyto(values, self._v0, where=tau <= self._x0)
         np.copyto(values, self._v1, where=tau >= self._x1)

@@ -187,7 +187,7 @@ def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=Non
     t0, v0 = times[seg], values[seg]
     out = np.empty(tau.shape[0])
     kind_of = columns.interp[seg]
-    for kind in np.unique(kind_of):
+    for kind in np.flatnonzero(np.bincount(kind_of, minlength=1)):  # (np.unique would import numpy.ma)
         sel = np.flatnonzero(kind_of == kind)
         if kind == V.CONSTANT:
             out[sel] = v0[sel]
@@ -217,7 +217,7 @@ def _ease_segments(columns, kind, i, t01, begin, change, duration):
     """Easing of one interpolation kind on samples in the segments ``i``."""
     result = np.empty(i.shape[0])
     easing_of = columns.easing[i]
-    for easing in np.unique(easing_of):
+    for easing in np.flatnonzero(np.bincount(easing_of, minlength=1)):
         part = np.flatnonzero(easing_of == easing)
         k = i[part]
         result[part] = ease(int(kind), int(easing), t01[part], begin[part], change[part],

@@ -48,25 +48,14 @@ class MorphProgram(Program):
                  defines: tuple[str, ...] = ()) -> None:   # replaces Program.__init__: linking differs
         shaders = [_compile(GL.GL_VERTEX_SHADER, f"{vertex_name}.vert", defines),
                    _compile(GL.GL_FRAGMENT_SHADER, "mesh.frag", ())]
-        self.name = vertex_name
         self.varyings = varyings
-        self.handle = GL.glCreateProgram()
-        for shader in shaders:
-            GL.glAttachShader(self.handle, shader)
-        if varyings:
+
+        def feedback_varyings(handle: int) -> None:
             names = (ctypes.c_char_p * len(varyings))(*(v.encode() for v in varyings))
             pointers = ctypes.cast(names, ctypes.POINTER(ctypes.POINTER(GL.GLchar)))
-            GL.glTransformFeedbackVaryings(self.handle, len(varyings), pointers, GL.GL_SEPARATE_ATTRIBS)
-        GL.glLinkProgram(self.handle)
-        for shader in shaders:
-            GL.glDetachShader(self.handle, shader)
-            GL.glDeleteShader(shader)
-        if not GL.glGetProgramiv(self.handle, GL.GL_LINK_STATUS):
-            log = GL.glGetProgramInfoLog(self.handle)
-            GL.glDeleteProgram(self.handle)
-            raise ShaderError(f"program {vertex_name!r} failed to link:\n"
-                              f"{log.decode(errors='replace') if isinstance(log, bytes) else log}")
-        self._locations: dict[str, int] = {}
+            GL.glTransformFeedbackVaryings(handle, len(varyings), pointers, GL.GL_SEPARATE_ATTRIBS)
+
+        self._linked(vertex_name, shaders, feedback_varyings if varyings else None)
 
     def set_int(self, uniform: str, value: int) -> None:
         GL.glUniform1i(self.location(uniform), int(value))

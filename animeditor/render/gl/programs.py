@@ -47,11 +47,17 @@ class Program:
         paths = [folder / f"{name}{suffix}" for suffix in _STAGES if (folder / f"{name}{suffix}").exists()]
         if not any(p.suffix == ".vert" for p in paths) or not any(p.suffix == ".frag" for p in paths):
             raise ShaderError(f"program {name!r} needs {name}.vert and {name}.frag in {folder}")
-        shaders = [_compile(p) for p in paths]
+        self._linked(name, [_compile(p) for p in paths])
+
+    def _linked(self, name: str, shaders: list[int], before_link=None) -> None:
+        """Link compiled ``shaders`` into this program (they are deleted either way); ``before_link``
+        (handle) may set what must be set before linking, such as transform-feedback varyings."""
         self.name = name
         self.handle = GL.glCreateProgram()
         for shader in shaders:
             GL.glAttachShader(self.handle, shader)
+        if before_link is not None:
+            before_link(self.handle)
         GL.glLinkProgram(self.handle)
         for shader in shaders:
             GL.glDetachShader(self.handle, shader)

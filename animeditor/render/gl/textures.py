@@ -132,19 +132,7 @@ class IncludingProgram(Program):
             for shader in shaders:
                 GL.glDeleteShader(shader)
             raise
-        self.name = name
-        self.handle = GL.glCreateProgram()
-        for shader in shaders:
-            GL.glAttachShader(self.handle, shader)
-        GL.glLinkProgram(self.handle)
-        for shader in shaders:
-            GL.glDetachShader(self.handle, shader)
-            GL.glDeleteShader(shader)
-        if not GL.glGetProgramiv(self.handle, GL.GL_LINK_STATUS):
-            log = GL.glGetProgramInfoLog(self.handle)
-            GL.glDeleteProgram(self.handle)
-            raise ShaderError(f"program {name!r} failed to link:\n{_text(log)}")
-        self._locations = {}
+        self._linked(name, shaders)
 
     def set_int(self, uniform: str, value: int) -> None:
         GL.glUniform1i(self.location(uniform), int(value))

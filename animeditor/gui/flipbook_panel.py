@@ -104,10 +104,12 @@ class FlipbookPanel(QGroupBox):
         self.rows, self.cols, self.frame_count = (self._int_spin(n, p) for n, p in
                                                   (("atlas_rows", "Rows "), ("atlas_cols", "Cols "),
                                                    ("atlas_frames", "Frames ")))
-        for spin in (self.rows, self.cols, self.frame_count):
+        for spin in (self.rows, self.cols):
             g.addWidget(spin)
         self.grid_row = grid_row
         form.addRow("Atlas", grid_row)
+        # its own row: three spin boxes side by side are wider than the dock is by default
+        form.addRow("", self.frame_count)
         self.filter = _combo("texture_filter", FILTERS)
         form.addRow("Filter", self.filter)
         self.fps = self._float_spin("flipbook_fps", 0.01, 1000.0, 2, " fps")

@@ -13,6 +13,7 @@ Reports (approximations, warnings) go to stdout; errors are one line on stderr (
 from __future__ import annotations
 
 import re
+import signal
 import sys
 from pathlib import Path
 
@@ -125,21 +126,27 @@ def cmd_render(args) -> int:
         written[0] += 1
         bar.update(1)
 
+    # Ctrl-C asks the frame loop to stop after the frame in hand: a KeyboardInterrupt raised inside
+    # a GL or ctypes call would surface as another error (ctypes wraps it in ArgumentError).
+    interrupted = []
+    previous = signal.signal(signal.SIGINT, lambda *_: interrupted.append(True))
     try:
         from animeditor.render.gl.context import GLUnavailableError
 
         try:
-            render_to_file(doc, args.output, frames, width, height, camera, on_frame=on_frame)
+            render_to_file(doc, args.output, frames, width, height, camera, on_frame=on_frame,
+                           cancel=lambda: bool(interrupted))
         except GLUnavailableError as exc:
             raise input_error(f"cannot render: {exc}") from None
         except (ExportError, OSError) as exc:
             raise input_error(f"{args.output}: {exc}") from None
-    except KeyboardInterrupt:
-        bar.close()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    bar.close()
+    if interrupted:
         print(f"animeditor: interrupted; {written[0]} of {len(frames)} frames written to {args.output}",
               file=sys.stderr)
         return 130
-    bar.close()
     print(f"{args.output}: {written[0]} frames, {width}x{height}")
     return 0
 

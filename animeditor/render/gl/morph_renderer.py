@@ -224,12 +224,7 @@ class MorphRenderer:
         GL.glBindVertexArray(buffers.vao)
         program.set_mat4("u_projection", projection)
         program.set_bool("u_ortho", ortho)
-        program.set_mat4("u_model_view", model_view)
-        program.set_mat3("u_normal_matrix", normal_matrix)
-        program.set_vec4("u_color", draw.color)
-        program.set_bool("u_lit", draw.lit)
-        program.set_bool("u_flat", draw.flat_shading)
-        program.set_bool("u_selected", draw.selected)
+        program.set_mesh_draw(draw, model_view, normal_matrix)
         GL.glDrawElements(GL.GL_TRIANGLES, buffers.index_count, GL.GL_UNSIGNED_INT, ctypes.c_void_p(0))
 
     def _complete_framebuffer(self) -> int | None:

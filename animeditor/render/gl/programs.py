@@ -98,6 +98,15 @@ class Program:
     def set_bool(self, uniform: str, value: bool) -> None:
         GL.glUniform1i(self.location(uniform), int(bool(value)))
 
+    def set_mesh_draw(self, draw, model_view: np.ndarray, normal_matrix: np.ndarray) -> None:
+        """The per-object uniforms every mesh program (mesh.frag) takes, from a ``MeshDraw``."""
+        self.set_mat4("u_model_view", model_view)
+        self.set_mat3("u_normal_matrix", normal_matrix)
+        self.set_vec4("u_color", draw.color)
+        self.set_bool("u_lit", draw.lit)
+        self.set_bool("u_flat", draw.flat_shading)
+        self.set_bool("u_selected", draw.selected)
+
     def release(self) -> None:
         if self.handle:
             GL.glDeleteProgram(self.handle)

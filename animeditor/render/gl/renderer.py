@@ -171,12 +171,7 @@ class Renderer:
                 self.texture_pass.draw_mesh(draw, buffers, mv, nm, projection, ortho)
                 program.use()
                 continue
-            program.set_mat4("u_model_view", mv)
-            program.set_mat3("u_normal_matrix", nm)
-            program.set_vec4("u_color", draw.color)
-            program.set_bool("u_lit", draw.lit)
-            program.set_bool("u_flat", draw.flat_shading)
-            program.set_bool("u_selected", draw.selected)
+            program.set_mesh_draw(draw, mv, nm)
             buffers.draw()
 
     def _overlay(self, slot: int) -> PointBuffers:

@@ -7,14 +7,15 @@ written so far are kept, and an error says what went wrong and what was written.
 
 from __future__ import annotations
 
-import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import (QApplication, QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
                                QHBoxLayout, QLineEdit, QProgressDialog, QPushButton, QSpinBox, QWidget)
+
+from animeditor.gui.background_task import run_with_progress
 
 if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
@@ -135,26 +136,17 @@ def run_export(window: "MainWindow", settings: ExportSettings) -> int | None:
     progress.setWindowTitle("Export")
     progress.setWindowModality(Qt.WindowModality.WindowModal)
     progress.setMinimumDuration(300)
-    state = {"written": 0, "cancel": False, "count": None, "error": None}
+    state = {"written": 0, "count": None, "error": None}
 
-    def work() -> None:
+    def work(cancelled) -> None:
         try:
             state["count"] = render_to_file(doc, settings.out_path, frames, settings.width_px, settings.height_px,
                                             on_frame=lambda i: state.__setitem__("written", i + 1),
-                                            cancel=lambda: state["cancel"])
+                                            cancel=cancelled)
         except (ExportError, GLUnavailableError, OSError) as exc:
             state["error"] = exc
 
-    worker = threading.Thread(target=work, name="animeditor-export", daemon=True)
-    worker.start()
-    try:
-        while worker.is_alive():
-            worker.join(0.02)
-            progress.setValue(state["written"])
-            QApplication.processEvents()
-            state["cancel"] = state["cancel"] or progress.wasCanceled()
-    finally:
-        progress.close()
+    run_with_progress(progress, work, lambda: state["written"], "animeditor-export")
     written = state["written"]
     if state["error"] is not None:
         kept = f"{written} frame{'s' * (written != 1)} had been written." if written else "Nothing was written."

@@ -9,12 +9,13 @@ images are written beside that project), imports, saves and opens it.
 
 from __future__ import annotations
 
-import threading
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox, QProgressDialog
+
+from animeditor.gui.background_task import run_with_progress
 
 if TYPE_CHECKING:
     from animeditor.gui.main_window import MainWindow
@@ -34,27 +35,18 @@ def export_gltf_with_progress(window: "MainWindow", path: str, show_report: bool
     progress.setWindowTitle("Export glTF")
     progress.setWindowModality(Qt.WindowModality.WindowModal)
     progress.setMinimumDuration(300)
-    state: dict = {"fraction": 0.0, "cancel": False, "report": None, "error": None}
+    state: dict = {"fraction": 0.0, "report": None, "error": None}
 
-    def work() -> None:
+    def work(cancelled) -> None:
         try:
             state["report"] = export_gltf(doc, path, progress=lambda f: state.__setitem__("fraction", f),
-                                          cancel=lambda: state["cancel"])
+                                          cancel=cancelled)
         except ExportCancelled:
             pass
         except (GltfExportError, OSError, ValueError) as exc:
             state["error"] = exc
 
-    worker = threading.Thread(target=work, name="animeditor-gltf-export", daemon=True)
-    worker.start()
-    try:
-        while worker.is_alive():
-            worker.join(0.02)
-            progress.setValue(int(1000 * state["fraction"]))
-            QApplication.processEvents()
-            state["cancel"] = state["cancel"] or progress.wasCanceled()
-    finally:
-        progress.close()
+    run_with_progress(progress, work, lambda: int(1000 * state["fraction"]), "animeditor-gltf-export")
     if state["error"] is not None:
         window.file_actions.show_error("glTF export failed", f"{state['error']}\n\nNothing was written.")
         return None

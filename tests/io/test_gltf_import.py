@@ -18,7 +18,7 @@ from animeditor.io.gltf_buffer import GltfFormatError, read_gltf
 from animeditor.io.gltf_channels import evaluate_keys
 from animeditor.io.gltf_export import export_gltf
 from animeditor.io.gltf_import import import_gltf, import_gltf_project
-from animeditor.io.gltf_import_animation import read_sampler
+from tests.io.test_gltf_export import _channels as _file_channels
 from animeditor.io.meshes import load_mesh
 from animeditor.io.project_load import load_project
 
@@ -26,18 +26,7 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def _channels(path) -> dict:
-    gltf, buffers = read_gltf(path)
-    out = {}
-    animation = gltf["animations"][0]
-    for channel in animation["channels"]:
-        target = channel["target"]
-        if target["path"] == "pointer":
-            key = (target["extensions"]["KHR_animation_pointer"]["pointer"], "pointer")
-        else:
-            key = (gltf["nodes"][target["node"]]["extras"]["animeditor"]["id"], target["path"])
-        out[key] = read_sampler(gltf, buffers, animation["samplers"][channel["sampler"]],
-                                target["path"] == "rotation", str(key))
-    return out
+    return _file_channels(*read_gltf(path))
 
 
 @pytest.mark.parametrize("project", sorted(EXAMPLES.glob("*.animproj")), ids=lambda p: p.stem)

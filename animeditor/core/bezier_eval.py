@@ -149,11 +149,14 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             step = f / fp
         new = ss - step
-        newton = (new > l) & (new < h)
-        new = np.where(newton, new, 0.5 * (l + h))
+        # A converged step is taken even when rounding puts it a hair outside the bracket (kept
+        # inside): bisecting there instead would throw away the converged root.
+        small = np.abs(step) <= _SOLVE_TOL
+        newton = ((new > l) & (new < h)) | small
+        new = np.where(newton, np.minimum(np.maximum(new, l), h), 0.5 * (l + h))
         s[todo], lo[todo], hi[todo] = new, l, h
         # f == 0 collapses the bracket onto ss, so exact roots stay exact.
-        done = (newton & (np.abs(step) <= _SOLVE_TOL)) | (h - l <= _SOLVE_TOL)
+        done = small | (h - l <= _SOLVE_TOL)
         if it >= 1 or done.all():  # from the second step on, iterate only what is left
             todo = todo[~done]
             if todo.size == 0:
@@ -214,9 +217,10 @@ def _scalar_root(a0: float, a1: float, a2: float, a3: float, ss: float, lo: floa
         fp = (3.0 * a3 * ss + 2.0 * a2) * ss + a1
         step = f / fp if fp != 0.0 else (math.copysign(math.inf, f) if f != 0.0 else math.nan)
         new = ss - step
-        newton = lo < new < hi
-        ss = new if newton else 0.5 * (lo + hi)
-        if (newton and abs(step) <= _SOLVE_TOL) or hi - lo <= _SOLVE_TOL:
+        small = abs(step) <= _SOLVE_TOL
+        newton = lo < new < hi or small
+        ss = min(max(new, lo), hi) if newton else 0.5 * (lo + hi)
+        if small or hi - lo <= _SOLVE_TOL:
             break
     return ss, lo, hi
 

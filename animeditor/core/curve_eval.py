@@ -18,7 +18,7 @@ import numpy as np
 
 from animeditor.core import vocabulary as V
 from animeditor.core.bezier_eval import (
-    BezierTable, TableTooLarge, horner, segment_polynomials, solve_s, table_guess,
+    BezierTable, TableTooLarge, horner, segment_polynomials, solve_s,
 )
 from animeditor.core.easing import ease
 
@@ -172,7 +172,7 @@ def _evaluate_segments(curve: "Curve", tau: np.ndarray) -> np.ndarray:
     return out
 
 
-def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=None, x_tables=None) -> np.ndarray:
+def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=None) -> np.ndarray:
     """Values at (m,) times ``tau`` of the (m,) segments starting at keys ``seg``.
 
     ``columns`` is a Curve or any object with its key columns (``times``, ``values``,
@@ -180,8 +180,7 @@ def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=Non
     e.g. several curves' keys concatenated; each ``seg`` must have a next key and
     ``times[seg] <= tau <= times[seg + 1]``. A time exactly on ``times[seg]`` gives that key's value.
     ``polynomials`` may give every segment's ``segment_polynomials`` precomputed ((4, n-1) each),
-    for callers that evaluate the same keys at many single times, and ``x_tables`` their
-    ``bezier_eval.x_table`` (initial guesses for the time solve). Returns (m,) float64.
+    for callers that evaluate the same keys at many single times. Returns (m,) float64.
     """
     times, values = columns.times, columns.values
     t0, v0 = times[seg], values[seg]
@@ -204,8 +203,7 @@ def evaluate_segments(columns, tau: np.ndarray, seg: np.ndarray, polynomials=Non
             else:
                 cx, cy = polynomials[0][:, i], polynomials[1][:, i]
             local = np.clip(tau[sel], times[i], times[i + 1])
-            guess = None if x_tables is None else table_guess(x_tables[i], local)
-            out[sel] = horner(cy, solve_s(cx, local, times[i + 1], guess=guess))
+            out[sel] = horner(cy, solve_s(cx, local, times[i + 1]))
         else:
             out[sel] = _ease_segments(columns, kind, i, time / duration, v0[sel], change, duration)
     hit = tau == t0

@@ -36,3 +36,16 @@ def test_ill_conditioned_segments_are_left_to_the_solver():
     cx = np.array([[0.0], [3.0], [-6.0], [4.0]])  # x(s) = 3s - 6s^2 + 4s^3 = ((2s-1)^3 + 1)/2
     assert not BezierInverse(cx, np.array([True])).fast[0]
     assert not BezierInverse(np.array([[0.0], [1.0], [0.0], [0.0]]), np.array([False])).fast[0]
+
+
+def test_nearly_stationary_segments_are_cut_equal_in_s():
+    # x(s) = ((2s-1)^3 + 1)/2 + a s: x'(1/2) = a, a thousandth of the mean slope and below
+    for a in (3e-3, 2e-4):
+        cx = np.array([[0.0], [3.0 + a], [-6.0], [4.0]])
+        inverse = BezierInverse(cx, np.array([True]))
+        assert inverse.fast[0] and inverse.by_parameter[0]
+        t = np.linspace(0.0, 1.0 + a, 2001)
+        seg = np.zeros(t.size, dtype=np.intp)
+        s = inverse.solve(seg, t)
+        np.testing.assert_allclose(s, solve_s(np.repeat(cx, t.size, axis=1), t, np.full(t.size, 1.0 + a)),
+                                   rtol=0, atol=1e-12)

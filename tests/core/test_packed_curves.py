@@ -37,3 +37,96 @@ def test_constant_keys_switch_exactly_at_their_time():
     packed = PackedCurves([a, b])
     assert packed.sample_at(1 / 3).tolist() == [2.0, 5.0]
     assert packed.sample_at(np.nextafter(1 / 3, 0)).tolist() == [1.0, 5.0]
+
+
+@st.composite
+def free_handle_curves(draw):
+    """Bezier curves with free handles anywhere: steep, flat and near-stationary x(s) included."""
+    n = draw(st.integers(2, 7))
+    times = np.cumsum(draw(st.lists(st.floats(0.05, 2.0), min_size=n, max_size=n)))
+    values = np.array(draw(st.lists(st.floats(-10, 10), min_size=n, max_size=n)))
+    reach = st.floats(0.0, 3.0)
+    left = np.array(draw(st.lists(reach, min_size=n, max_size=n)))
+    right = np.array(draw(st.lists(reach, min_size=n, max_size=n)))
+    lift = st.floats(-20, 20)
+    hl = np.stack([times - left, values + np.array(draw(st.lists(lift, min_size=n, max_size=n)))], axis=1)
+    hr = np.stack([times + right, values + np.array(draw(st.lists(lift, min_size=n, max_size=n)))], axis=1)
+    free = V.HANDLE_CODE["free"]
+    return Curve.from_arrays("o/location[0]", key_ids=[f"k{i}" for i in range(n)], times=times, values=values,
+                             interp=[V.BEZIER] * n, handle_left=hl, handle_right=hr,
+                             handle_left_type=[free] * n, handle_right_type=[free] * n)
+
+
+@settings(max_examples=80)
+@given(st.lists(free_handle_curves(), min_size=1, max_size=5), st.lists(st.floats(0, 1), min_size=1, max_size=8))
+def test_packed_bezier_sampling_matches_to_float_resolution(cs, fractions):
+    packed = PackedCurves(cs)
+    end = max(float(c.times[-1]) for c in cs)
+    for t in [f * end for f in fractions] + [float(t) for c in cs for t in c.times]:
+        expect = np.array([c.sample(np.array([t]))[0] for c in cs])
+        np.testing.assert_allclose(packed.sample_at(t), expect, rtol=0, atol=1e-10)
+
+
+def _bezier(x1, x2, target="o/location[0]"):
+    """One segment from (0, 0) to (1, 1) with free handles at times x1 and x2."""
+    free = V.HANDLE_CODE["free"]
+    return Curve.from_arrays(target, key_ids=["a", "b"], times=[0.0, 1.0], values=[0.0, 1.0], interp=[V.BEZIER] * 2,
+                             handle_left=[[-0.3, 0.0], [x2, 0.2]], handle_right=[[x1, 0.9], [1.3, 1.0]],
+                             handle_left_type=[free] * 2, handle_right_type=[free] * 2)
+
+
+def test_each_kind_of_segment_takes_its_path_and_agrees():
+    # x(s) = 3 x1 s (1-s)^2 + 3 x2 s^2 (1-s) + s^3: min x' = 3(x1 + x2 - ...) — from steep to stationary
+    easy, flat, stationary = _bezier(0.3, 0.7), _bezier(0.99, 0.0), _bezier(1.0, 0.0)
+    eased = Curve.from_arrays("o/location[1]", key_ids=["a", "b"], times=[0.0, 1.0], values=[2.0, 5.0],
+                              interp=[V.INTERP_CODE["bounce"], 0])
+    from animeditor.core import packed_curves as P
+
+    packed = PackedCurves([easy, flat, stationary, eased])
+    for t in np.linspace(0.0, 1.0, 41):
+        got = packed.sample_at(float(t))
+        expect = np.array([c.sample(np.array([t]))[0] for c in (easy, flat, stationary, eased)])
+        np.testing.assert_allclose(got, expect, rtol=0, atol=1e-12)
+        assert got[2] == expect[2] and got[3] == expect[3]  # the solver's own code: the same bits
+    states = packed._states[packed._first_row + 1]
+    assert states.tolist() == [P.READY, P.SEARCHED, P.SOLVED, P.EASED]
+
+
+def test_rows_of_unchanged_curves_survive_an_edit():
+    from animeditor.core import packed_curves as P
+    from animeditor.core.document import Document
+    from animeditor.core.packed_curves import packed_curves_for
+    from animeditor.core.scene_object import SceneObject
+
+    doc = Document(fps=24, frame_start=0, frame_end=48)
+    doc.apply_patch({("objects", "o"): SceneObject("O"), ("curves", "a"): _bezier(0.3, 0.7),
+                     ("curves", "b"): _bezier(0.99, 0.0, "o/location[1]")})
+    first = packed_curves_for(doc)
+    first.sample_at(0.5)  # tabulates both segments
+    assert first._states[first._first_row + 1].tolist() == [P.READY, P.SEARCHED]
+    doc.apply_patch({("curves", "a"): _bezier(0.2, 0.6)})
+    second = packed_curves_for(doc)
+    assert second is not first
+    assert second._states[second._first_row + 1].tolist() == [P.UNTABULATED, P.SEARCHED]
+    for t in (0.25, 0.5, 0.9):
+        expect = [c.sample(np.array([t]))[0] for c in doc.curves.values()]
+        np.testing.assert_allclose(second.sample_at(t), expect, rtol=0, atol=1e-12)
+
+
+def test_many_keys_and_a_compacted_store():
+    rng = np.random.default_rng(3)
+    n = 3000
+    times = np.cumsum(rng.uniform(0.001, 0.01, n))
+    long = Curve.from_arrays("o/location[0]", key_ids=[f"k{i}" for i in range(n)], times=times,
+                             values=rng.normal(size=n), interp=rng.integers(0, 3, n))
+    short = _bezier(0.3, 0.7, "o/location[1]")
+    first = PackedCurves([long, short])
+    first._store.append(np.zeros((9, 70_000)), np.zeros(70_000), np.zeros(70_000))  # garbage of past edits
+    probe = np.concatenate([rng.uniform(-0.5, times[-1] + 0.5, 300), times[::37]])
+    for t in probe[:100]:
+        first.sample_at(float(t))
+    second = PackedCurves([long, short], previous=first)
+    assert second._store is not first._store and second._store.size < 70_000
+    for t in probe:
+        expect = [long.sample(np.array([t]))[0], short.sample(np.array([t]))[0]]
+        np.testing.assert_allclose(second.sample_at(float(t)), expect, rtol=0, atol=1e-12)

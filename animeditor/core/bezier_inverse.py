@@ -141,7 +141,7 @@ class BezierInverse:
         for by_parameter, first, last in ((False, _FIRST_PIECES, _MAX_PIECES),
                                           (True, _FIRST_PIECES_BY_PARAMETER, _MAX_PIECES_BY_PARAMETER)):
             if by_parameter:  # what equal times could not fit, and the segments with a flatter x(s)
-                pending = np.union1d(pending, np.flatnonzero(candidate & ~steep))
+                pending = np.sort(np.concatenate([pending, np.flatnonzero(candidate & ~steep)]))  # (disjoint)
             pieces = first
             while pending.size and pieces <= last:
                 with np.errstate(all="ignore"):

@@ -27,9 +27,19 @@ import numpy as np
 
 PATH_KINDS: tuple[str, ...] = ("polyline", "catmull_rom", "centripetal", "bezier")
 
-_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(8)
-_GL_NODES = (_GL_NODES + 1.0) / 2.0  # on [0, 1]
-_GL_WEIGHTS = _GL_WEIGHTS / 2.0
+
+
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n-point Gauss-Legendre nodes and weights on [0, 1] (Golub-Welsch: the eigenvalues of the
+    Legendre recurrence's Jacobi matrix, weights from the eigenvectors' first components; what
+    ``numpy.polynomial.legendre.leggauss`` computes, without importing numpy.polynomial)."""
+    k = np.arange(1, n)
+    off = k / np.sqrt(4.0 * k * k - 1.0)
+    nodes, vectors = np.linalg.eigh(np.diag(off, 1) + np.diag(off, -1))
+    return (nodes + 1.0) / 2.0, vectors[0] ** 2  # weights 2 v0^2 on [-1, 1], halved on [0, 1]
+
+
+_GL_NODES, _GL_WEIGHTS = _gauss_legendre(8)
 _CENTRIPETAL_ALPHA = 0.5
 
 

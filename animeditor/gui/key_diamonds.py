@@ -2,8 +2,9 @@
 
 Each colour's outlined diamond is rendered once, antialiased, into a small pixmap; the keys are
 then stamped with ``QPainter.drawPixmapFragments`` from a contiguous array of fragments that numpy
-fills (pyqtgraph's ``PrimitiveArray``, the same fast path its ScatterPlotItem uses), so no Python
-loop touches a key. (Filling one big polygon of diamonds instead is slow: Qt's antialiasing
+fills (PySide takes a pointer to the first ``PixmapFragment`` and a count: the fast path pyqtgraph's
+ScatterPlotItem uses too, without importing pyqtgraph, which the dope sheet otherwise does not
+need), so no Python loop touches a key. (Filling one big polygon of diamonds instead is slow: Qt's antialiasing
 rasterizer runs out of cell memory on tens of thousands of edges and re-renders band by band.)
 
 Fragment array layout, one row per key, float64:
@@ -15,9 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QColor, QPainter, QPixmap, QPolygonF
+from shiboken6 import Shiboken
 
 Chain = tuple[np.ndarray, np.ndarray]  # (xs, ys) pixel centres, (n,) each
 
@@ -56,9 +57,7 @@ def draw_diamonds(painter: QPainter, chains: list[Chain], radius_px: float, fill
     ys = np.concatenate([np.broadcast_to(np.asarray(y, dtype=np.float64), np.shape(x)) for x, y in chains])
     dpr = painter.device().devicePixelRatioF() if painter.device() is not None else 1.0
     pixmap, side = _stamp(radius_px, fill, outline, outline_px, dpr)
-    fragments = PrimitiveArray(QPainter.PixmapFragment, 10)
-    fragments.resize(len(xs))
-    a = fragments.ndarray()
+    a = np.empty((len(xs), 10))  # C-contiguous rows laid out as QPainter::PixmapFragment (10 qreals)
     a[:, 0] = xs
     a[:, 1] = ys
     a[:, 2:4] = 0.0
@@ -66,4 +65,5 @@ def draw_diamonds(painter: QPainter, chains: list[Chain], radius_px: float, fill
     a[:, 6:8] = 1.0 / dpr  # the source is in device pixels, the target in logical ones
     a[:, 8] = 0.0
     a[:, 9] = 1.0
-    painter.drawPixmapFragments(*fragments.drawargs(), pixmap)
+    first = Shiboken.wrapInstance(a.ctypes.data, QPainter.PixmapFragment)
+    painter.drawPixmapFragments(first, len(xs), pixmap)  # ``a`` outlives the call

@@ -42,13 +42,10 @@ from animeditor.core.rotation_matrix import orthonormality_error, orthonormalize
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dock_presence import DockPresence
 from animeditor.gui.document_links import DocumentLinks
-from animeditor.gui.gimbal_view import GimbalView
 from animeditor.gui.local_key import LocalKey
 from animeditor.gui.rotation_fields import order_combo, order_label, set_combo_data
 from animeditor.gui.rotation_view_state import RotationViewState
-from animeditor.gui.rotation_pages import DIM_STYLE, EulerPage, MatrixPage, QuaternionPage, lock_text
 from animeditor.gui.selection import Selection
-from animeditor.render.gimbal_rig import gimbal_rig
 
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"
@@ -105,6 +102,10 @@ class RotationInspector(QWidget):
                 child.show()
 
     def _build(self) -> None:
+        # the content's modules load with it, on first show (see _ensure_built)
+        from animeditor.gui.gimbal_view import GimbalView
+        from animeditor.gui.rotation_pages import DIM_STYLE, EulerPage, MatrixPage, QuaternionPage
+
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         header = QHBoxLayout()
@@ -218,6 +219,9 @@ class RotationInspector(QWidget):
         if not self._presence.shown:
             self._stale = True
             return
+        from animeditor.gui.rotation_pages import lock_text
+        from animeditor.render.gimbal_rig import gimbal_rig
+
         self._stale = False
         self._ensure_built()
         oid = self.active_object()

@@ -253,3 +253,12 @@ def test_path_from_object_caches_by_data():
 def test_path_from_object_errors_name_the_object(obj, message):
     with pytest.raises(ValueError, match=message):
         path_from_object(obj)
+
+
+def test_gauss_legendre_rule_matches_numpy():
+    from animeditor.core.spline_path import _gauss_legendre
+
+    nodes, weights = _gauss_legendre(8)
+    x, w = np.polynomial.legendre.leggauss(8)
+    np.testing.assert_allclose(nodes, (x + 1.0) / 2.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(weights, w / 2.0, rtol=0, atol=1e-15)

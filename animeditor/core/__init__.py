@@ -1,1 +1,1 @@
-"""The animation model and its math: stdlib + numpy + psygnal only (no Qt, OpenGL, trimesh, Pillow)."""
+"""The animation model and its math: stdlib + numpy only (signals: ``core.signals``) (no Qt, OpenGL, trimesh, Pillow)."""

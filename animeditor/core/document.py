@@ -14,10 +14,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from psygnal import Signal
-
 from animeditor.core.curve import Curve
 from animeditor.core.scene_object import SceneObject
+from animeditor.core.signals import Signal
 from animeditor.core.target import parse_target
 
 COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets")

@@ -1,7 +1,7 @@
-"""A widget's connections to its document's psygnal signals, undone on a document swap or when Qt
+"""A widget's connections to its document's signals (``core.signals``), undone on a document swap or when Qt
 destroys the widget (a signal reaching a deleted C++ widget would raise RuntimeError).
 
-Slots are remembered weakly (psygnal holds bound methods weakly too), so the links never keep a
+Slots are remembered weakly (the signals hold bound methods weakly too), so the links never keep a
 widget alive.
 """
 
@@ -34,7 +34,7 @@ class DocumentLinks:
                 try:
                     signal.disconnect(slot)
                 except (ValueError, RuntimeError):
-                    pass  # psygnal already dropped it with its dead receiver
+                    pass  # the signal already dropped it with its dead receiver
         self._links = []
 
     def _on_owner_destroyed(self, *_args) -> None:

@@ -1,6 +1,6 @@
-"""Connecting a widget to the document's psygnal signals for exactly the widget's lifetime.
+"""Connecting a widget to the document's signals (``core.signals``) for exactly the widget's lifetime.
 
-psygnal holds bound methods weakly, but a Qt widget's C++ half can be deleted (its parent closed)
+The signals hold bound methods weakly, but a Qt widget's C++ half can be deleted (its parent closed)
 while the Python wrapper lives on; a signal arriving then would call into a deleted object. So the
 connections are undone when Qt destroys the widget. The slots are remembered weakly, so this does
 not keep the widget alive either.
@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QWidget
 
 
 def connect_model(widget: QWidget, pairs: Iterable[tuple[object, Callable]]) -> None:
-    """Connect each ``(psygnal signal instance, bound method)`` until ``widget`` is destroyed."""
+    """Connect each ``(signal instance, bound method)`` until ``widget`` is destroyed."""
     remembered = []
     for signal, slot in pairs:
         signal.connect(slot)
@@ -28,6 +28,6 @@ def connect_model(widget: QWidget, pairs: Iterable[tuple[object, Callable]]) -> 
                 try:
                     signal.disconnect(slot)
                 except (ValueError, RuntimeError):
-                    pass  # psygnal already dropped it
+                    pass  # the signal already dropped it
 
     widget.destroyed.connect(disconnect)

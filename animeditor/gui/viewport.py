@@ -154,16 +154,7 @@ class Viewport(QOpenGLWidget):
         self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 
-    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
-        super().showEvent(event)
-        from animeditor.render.gl import preload
-
-        preload.start()  # PyOpenGL imports while Qt maps the window (see render.gl.preload)
-
     def initializeGL(self) -> None:  # noqa: N802 - Qt override
-        from animeditor.render.gl import preload
-
-        preload.wait()
         from animeditor.render.gl.renderer import Renderer
 
         renderer = Renderer()

@@ -64,11 +64,6 @@ class FlipbookImport:
     warnings: tuple[str, ...]
 
 
-def import_decoder() -> None:
-    """Import Pillow and its PNG plugin now (the editor does it off the main thread at start-up)."""
-    from PIL import Image, PngImagePlugin  # noqa: F401
-
-
 def _open_checked(path: Path):
     from PIL import Image, UnidentifiedImageError
 

@@ -4,12 +4,16 @@ Run: ``python benchmarks/bench_startup.py`` (starts a virtual X display when DIS
 Each measurement is a fresh Python process, timed from just before it is spawned until it reports
 that its first ``paintGL`` finished:
 
-* editor: ``MainWindow`` opening ``examples/showcase.animproj`` (theme, docks, dope sheet, curve
-  editor, viewport with the real renderer);
+* editor: ``MainWindow`` opening ``examples/showcase.animproj`` (theme, docks, outliner,
+  properties, dope sheet, viewport with the real renderer; the curve editor and the rotation
+  inspector's content are built when first shown). QOpenGLWidget initialises and paints in its
+  first resize event, inside ``show()``, so the first viewport frame comes before the other panels'
+  first paint in both programs;
 * baseline: a minimal PySide6 window holding one pyqtgraph ``PlotWidget`` and one
   ``QOpenGLWidget`` (GL 3.3 core), the least a Qt + pyqtgraph + OpenGL editor could start with.
 
-Both run alternately ``RUNS`` times under the same environment; the medians are compared.
+Both run alternately ``RUNS`` times under the same environment; the medians are compared (this
+shared machine's speed drifts between runs by up to ±20 %, hence nine pairs).
 Target: editor / baseline <= 1.5.
 """
 
@@ -28,7 +32,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SHOWCASE = ROOT / "examples" / "showcase.animproj"
 TARGET_RATIO = 1.5
-RUNS = 5
+RUNS = 9
 MARKER = "FIRST_FRAME"
 
 EDITOR = textwrap.dedent(f"""

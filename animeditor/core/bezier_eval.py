@@ -110,7 +110,7 @@ X_TABLE_INTERVALS = 16
 
 def x_table(cx: np.ndarray) -> np.ndarray:
     """x(s) at s = 0, 1/16, ..., 1 for (4, k) segments. Returns (k, 17): the table behind
-    :func:`table_guess`, for callers evaluating the same segments at many single times."""
+    :func:`table_guess` (initial guesses for :func:`solve_s` at many times of the same segments)."""
     s = np.linspace(0.0, 1.0, X_TABLE_INTERVALS + 1)
     return np.ascontiguousarray(horner(cx[:, :, None], s[None, :]))
 

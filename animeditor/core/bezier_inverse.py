@@ -1,14 +1,21 @@
-"""The inverse s(x) of Bezier segments' time polynomials, tabulated once for single-time evaluation.
+"""The inverse s(x) of Bezier segments' time polynomials, tabulated for single-time evaluation.
 
 Evaluating a Bezier F-curve segment at time t solves x(s) = t, then returns y(s). For one sample
 per segment (a document frame: every curve at one time) the iterative solve dominates. Where x(s)
 is monotone with x' bounded away from zero, s(x) is analytic: a degree-8 polynomial on each of P
-equal time pieces of the segment (P = 4, 8, ..., 256, as many as the segment needs) lands close
-enough that two Newton steps reach the root to float64 resolution, with no convergence test and no
-bracket. "Close enough" is per segment: Newton's error after a step is at most K e^2 with
-K = max|x''| / (2 min x'), so the fit must be within (1e-16 / K^3)^(1/4) (with a margin of 10) for
-two steps to leave 1e-16. Segments whose slope falls below a thousandth of their mean slope, or
-that 256 pieces cannot fit, are left to :func:`animeditor.core.bezier_eval.solve_s`.
+pieces of the segment lands close enough that three Newton steps reach the root to float64
+resolution, with no convergence test and no bracket.
+
+"Close enough" is checked per piece: after a step Newton's error is at most K e^2 with
+K = max|x''| / (2 min x') over the piece's range of s, so three steps leave K^7 e^8; the fit's
+error e is measured at the extrema of the node polynomial (and the piece ends) and taken twice
+over, and the bound must come out below 1e-16.
+
+Pieces are equal in time (P = 4, 8, ..., 64: the piece is floor((t - x0) P / width)) where that
+suffices. Where x'(s) gets small, s(x) turns steep over a short time, and equal times would need
+thousands of pieces; those segments (and any with min x' down to 1e-5 of the mean slope) are cut
+into pieces equal in s instead (P = 16, ..., 512), whose piece for a time is found by a search
+over their start times. What neither covers is left to :func:`animeditor.core.bezier_eval.solve_s`.
 
 The pieces are stored in the power basis of the local coordinate u in [-1, 1] (Chebyshev
 interpolation at the nodes, converted once), so evaluation is one Horner scheme.

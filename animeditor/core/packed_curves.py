@@ -14,11 +14,12 @@ constant extrapolation). A frame then costs:
   Newton steps on x(s) = t, y(s).
 
 Bezier rows are tabulated the first time a frame lands in them, so a project with millions of
-keys pays only for the intervals it shows. Intervals the tabulation does not cover (easing presets,
-Bezier segments whose x'(s) nearly vanishes) are marked and evaluated through
-:func:`animeditor.core.curve_eval.evaluate_segments`; so are curves beyond their ends with cyclic or
-linear extrapolation. The pack is cached per document revision, and a new pack takes over the rows
-(and tabulated inverses) of every curve the edit left unchanged.
+keys pays only for the intervals it shows; a row cut into pieces equal in s finds its piece by one
+search over all such rows. What the pass does not cover runs the single-curve code, so its values
+are the same to the bit: Bezier segments whose x'(s) nearly vanishes (``solve_s``), easing presets
+(:func:`animeditor.core.curve_eval.evaluate_segments`), and curves beyond their ends with cyclic or
+linear extrapolation (``Curve.sample``). The pack is cached per document revision, and a new pack
+takes over the rows (and tabulated inverses) of every curve the edit left unchanged.
 """
 
 from __future__ import annotations
@@ -42,7 +43,10 @@ _CODES = {"constant": 0, "linear": 1, "cycle": 2, "cycle_offset": 3, "ping_pong"
 X0, SCALE, C0, C1, C2, C3, D1, D2, Y0, Y1, Y2, Y3 = range(12)
 _FLOATS = 12
 BASE, LAST_PIECE = range(2)  # int row fields: first piece row in the store, pieces - 1
-READY, UNTABULATED, EASED, SOLVED, SEARCHED = 0, 1, 2, 3, 4  # row states (see PackedCurves.sample_at)
+# row states: READY (the uniform pass; pieces equal in time, or none), UNTABULATED (Bezier, its
+# pieces made on first use), EASED (an easing preset: evaluate_segments), SOLVED (Bezier the pieces
+# cannot cover: solve_s), SEARCHED (the uniform pass, its piece found by search)
+READY, UNTABULATED, EASED, SOLVED, SEARCHED = 0, 1, 2, 3, 4
 _ZERO_PIECE, _LINEAR_PIECE = 0, 1  # store rows: s = 0 and s = (u + 1) / 2
 _GRID_CELLS_PER_KEY = 4
 _TABULATE_LOCK = threading.Lock()

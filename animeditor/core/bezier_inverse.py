@@ -74,10 +74,10 @@ def newton(c0t: np.ndarray, c1, c2, c3, d1, d2, s: np.ndarray) -> np.ndarray:
     return s
 
 
-def _fit(cx: np.ndarray, pieces: int, by_parameter: bool):
-    """Pieces of s(x) for (4, r) segments: power-basis coefficients (r, P, D+1), each piece's start
-    time (r, P) and 2 / its duration (r, P), and whether all of a segment's pieces are close enough
-    for the Newton steps (r,) bool.
+def _fit(cx: np.ndarray, table: np.ndarray, pieces: int, by_parameter: bool):
+    """Pieces of s(x) for (4, r) segments (``table``: their ``x_table`` rows, for initial guesses):
+    power-basis coefficients (r, P, D+1), each piece's start time (r, P) and 2 / its duration
+    (r, P), and whether all of a segment's pieces are close enough for the Newton steps (r,) bool.
 
     The pieces are equal in time, or (``by_parameter``) equal in s: near a point where x'(s) is
     small s(x) changes fast, and pieces equal in s put many short ones there. The fit error is
@@ -94,8 +94,6 @@ def _fit(cx: np.ndarray, pieces: int, by_parameter: bool):
     else:
         start = x0[:, None] + width[:, None] * j[None, :] / pieces
         duration = np.repeat((width / pieces)[:, None], pieces, axis=1)
-    table = x_table(cx)
-
     def exact(u):  # solve_s at the times of points u of every piece: (r, P, len(u))
         times = start[:, :, None] + duration[:, :, None] * 0.5 * (u[None, None, :] + 1.0)
         times = np.clip(times, x0[:, None, None], (x0 + width)[:, None, None]).reshape(-1)
@@ -144,6 +142,7 @@ class BezierInverse:
         self.by_parameter = np.zeros(k, dtype=bool)
         blocks, starts, scales = [], [], []
         columns = 0
+        table = x_table(cx)  # once: every level's fit starts its solves from it
         pending = np.flatnonzero(candidate & steep)
         for by_parameter, first, last in ((False, _FIRST_PIECES, _MAX_PIECES),
                                           (True, _FIRST_PIECES_BY_PARAMETER, _MAX_PIECES_BY_PARAMETER)):
@@ -152,7 +151,7 @@ class BezierInverse:
             pieces = first
             while pending.size and pieces <= last:
                 with np.errstate(all="ignore"):
-                    coeffs, start, scale, ok = _fit(cx[:, pending], pieces, by_parameter)
+                    coeffs, start, scale, ok = _fit(cx[:, pending], table[pending], pieces, by_parameter)
                 done = pending[ok]
                 self.pieces[done] = pieces
                 self.base[done] = columns + pieces * np.arange(done.size)

@@ -239,7 +239,6 @@ class PackedCurves:
         between lines g and g + 1, sorted by time, are ``_event_time/_event_curve[_event_start[g+1]:
         _event_start[g+2]]``."""
         c = len(curves)
-        self._lead_rows = self._first_row.copy()
         self._n_curves = c
         if not sizes.sum():
             self._lines = np.zeros(0)
@@ -266,7 +265,7 @@ class PackedCurves:
         lines = self._lines
         g = int(np.searchsorted(lines, t, side="right")) - 1
         if g < 0:
-            return self._lead_rows
+            return self._first_row  # before every key: each curve's leading row
         if g >= len(lines) - 1:
             return self._rows_at[-1]
         lo, hi = self._event_start[g + 1], self._event_start[g + 2]
@@ -305,7 +304,8 @@ class PackedCurves:
             r = rows[~fast]
             self._states[r] = SOLVED
             for j, row in zip(np.flatnonzero(~fast).tolist(), r.tolist()):
-                self._solver[row] = (inverse.cx[:, j].copy(), float(self._curve_end(row)))
+                # the interval ends where the next row starts (the next key's time)
+                self._solver[row] = (inverse.cx[:, j].copy(), float(f[X0, row + 1]))
             f[C0, r], f[C1, r] = f[X0, r], 1.0  # the frame's arithmetic sees a constant row there
             f[C2:D2 + 1, r] = 0.0
             self._has_solver_rows = True
@@ -381,10 +381,6 @@ class PackedCurves:
         eased = np.flatnonzero(states == EASED)
         if eased.size:
             values[eased] = evaluate_segments(self._key_columns(), np.full(eased.size, t), self._key_of_row[row[eased]])
-
-    def _curve_end(self, row: int) -> float:
-        """End time of the interval of row ``row`` (its next key's time)."""
-        return self._key_columns().times[self._key_of_row[row] + 1]
 
     def _extrapolate(self, t: float, values: np.ndarray) -> None:
         # The few curves that cycle or extrapolate linearly beyond their keys, one by one.

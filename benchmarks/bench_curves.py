@@ -27,8 +27,8 @@ from scipy.interpolate import PPoly
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from animeditor.core import vocabulary as V  # noqa: E402
-from animeditor.core.curve import Curve  # noqa: E402
-from animeditor.core.curve_eval import evaluate_segments  # noqa: E402
+from animeditor.core.curves.curve import Curve  # noqa: E402
+from animeditor.core.curves.curve_eval import evaluate_segments  # noqa: E402
 
 
 def best_time_s(fn, repeats: int = 7) -> float:

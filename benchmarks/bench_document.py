@@ -18,12 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-from animeditor.core.curve import Curve
+from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Document
-from animeditor.core.packed_curves import packed_curves_for
+from animeditor.core.curves.packed_curves import packed_curves_for
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import save_project
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import save_project
 
 
 def best_of(fn, repeat: int = 7, number: int = 1) -> float:

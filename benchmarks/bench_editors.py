@@ -46,7 +46,7 @@ def build_document():
     import numpy as np
 
     from animeditor.core import vocabulary as V
-    from animeditor.core.curve import Curve
+    from animeditor.core.curves.curve import Curve
     from animeditor.core.document import Document
     from animeditor.core.scene_object import SceneObject
     from animeditor.core.target import format_target
@@ -149,7 +149,7 @@ def bench_dope_sheet(app, doc) -> bool:
     from PySide6.QtCore import QPoint, Qt
     from PySide6.QtGui import QUndoStack
 
-    from animeditor.gui.dope_sheet import DopeSheet
+    from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
     from animeditor.gui.selection import Selection
 
     stack, sel = QUndoStack(), Selection()
@@ -194,7 +194,7 @@ def bench_curve_editor(app, doc) -> bool:
     from PySide6.QtCore import QPoint, Qt
     from PySide6.QtGui import QUndoStack
 
-    from animeditor.gui.curve_editor import CurveEditor
+    from animeditor.gui.curve_editor.curve_editor import CurveEditor
     from animeditor.gui.selection import Selection
 
     pg.setConfigOption("mouseRateLimit", -1)  # let every synthetic move through, as a real fast mouse would

@@ -20,12 +20,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from animeditor.core.curve import Curve  # noqa: E402
+from animeditor.core.curves.curve import Curve  # noqa: E402
 from animeditor.core import vocabulary as V  # noqa: E402
 from animeditor.core.document import Document  # noqa: E402
-from animeditor.core.morph_objects import TargetSpec, morph_mesh_object  # noqa: E402
+from animeditor.core.mesh.morph_objects import TargetSpec, morph_mesh_object  # noqa: E402
 from animeditor.core.scene_object import SceneObject  # noqa: E402
-from animeditor.io.gltf_export import export_gltf  # noqa: E402
+from animeditor.io.gltf.export import export_gltf  # noqa: E402
 
 OBJECTS = 200
 KEYS = 300
@@ -87,7 +87,7 @@ def measure(doc: Document) -> tuple[float, float, int, object]:
 
 
 def main() -> int:
-    from animeditor.core.morph_shapes import shape_mesh
+    from animeditor.core.mesh.morph_shapes import shape_mesh
 
     vertices = shape_mesh({"shape": "face", **MORPH}).vertex_count
     print(f"project: {OBJECTS} objects x 9 channels x {KEYS} keys, morph mesh of {vertices} vertices x "

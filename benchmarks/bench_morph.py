@@ -23,9 +23,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from animeditor.core.mesh import Mesh  # noqa: E402
-from animeditor.core.morph import MorphTargets, blend_normals, blend_positions, build_morph_targets  # noqa: E402
-from animeditor.core.primitives import uv_sphere  # noqa: E402
+from animeditor.core.mesh.mesh import Mesh  # noqa: E402
+from animeditor.core.mesh.morph import MorphTargets, blend_normals, blend_positions, build_morph_targets  # noqa: E402
+from animeditor.core.mesh.primitives import uv_sphere  # noqa: E402
 
 TARGET_RATIO = 1.5
 TIE = 0.10   # frame times closer than this are a tie: below what a shared machine can resolve

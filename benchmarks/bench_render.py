@@ -17,7 +17,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from animeditor.core.curve import Curve, Key  # noqa: E402
+from animeditor.core.curves.curve import Curve, Key  # noqa: E402
 from animeditor.core.document import Document  # noqa: E402
 from animeditor.core.evaluate import evaluate  # noqa: E402
 from animeditor.core.scene_object import SceneObject  # noqa: E402

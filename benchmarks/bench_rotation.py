@@ -15,9 +15,9 @@ from scipy.spatial.transform import Rotation, Slerp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from animeditor.core import quaternion as quat  # noqa: E402
-from animeditor.core.euler import quat_from_euler  # noqa: E402
-from animeditor.core.quaternion_keys import QUAT_SLERP, sample_quaternion_keys  # noqa: E402
+from animeditor.core.rotation import quaternion as quat  # noqa: E402
+from animeditor.core.rotation.euler import quat_from_euler  # noqa: E402
+from animeditor.core.rotation.quaternion_keys import QUAT_SLERP, sample_quaternion_keys  # noqa: E402
 
 
 def best_time_s(fn, repeats: int) -> float:

@@ -47,10 +47,10 @@ def _row(name: str, value_s: float, baseline_s: float, target: float | None, bas
 
 
 def bench_core() -> None:
-    from animeditor.core import quaternion as quat
-    from animeditor.core.interpolation_compare import PRESETS, compare_interpolations
-    from animeditor.core.rotation_matrix import random_quaternions
-    from animeditor.io.project_load import load_project
+    from animeditor.core.rotation import quaternion as quat
+    from animeditor.core.rotation.interpolation_compare import PRESETS, compare_interpolations
+    from animeditor.core.rotation.matrix import random_quaternions
+    from animeditor.io.project.load import load_project
     from animeditor.render.build import build_frame
     from animeditor.render.camera import Camera
 
@@ -98,10 +98,10 @@ def bench_gui() -> None:
     from PySide6.QtGui import QUndoStack
     from PySide6.QtWidgets import QApplication
 
-    from animeditor.gui.interpolation_lab import InterpolationLab
-    from animeditor.gui.rotation_inspector import RotationInspector
+    from animeditor.gui.inspector.interpolation_lab import InterpolationLab
+    from animeditor.gui.inspector.rotation_inspector import RotationInspector
     from animeditor.gui.selection import Selection
-    from animeditor.io.project_load import load_project
+    from animeditor.io.project.load import load_project
 
     app = QApplication.instance() or QApplication([])
     doc = load_project(ROOT / "examples" / "gimbal_lock.animproj")

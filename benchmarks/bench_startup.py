@@ -37,7 +37,7 @@ MARKER = "FIRST_FRAME"
 
 EDITOR = textwrap.dedent(f"""
     import os, sys
-    from animeditor.gui import app as editor_app
+    from animeditor.gui.app import launch as editor_app
     editor_app.prepare_gl_environment()
     from PySide6.QtCore import QSettings, QStandardPaths
     from PySide6.QtWidgets import QApplication
@@ -46,8 +46,8 @@ EDITOR = textwrap.dedent(f"""
     qapp.setOrganizationName("animeditor-bench")
     qapp.setApplicationName("animeditor-bench")
     editor_app.apply_dark_theme(qapp)
-    from animeditor.gui.file_actions import load_or_report
-    from animeditor.gui.main_window import MainWindow
+    from animeditor.gui.app.file_actions import load_or_report
+    from animeditor.gui.app.main_window import MainWindow
     scratch = sys.argv[1]
     # As run_editor does: load, then build the window on the document.
     document = load_or_report(sys.argv[2], lambda path, problems: sys.exit(f"{{path}}: {{problems}}"))
@@ -102,7 +102,7 @@ def _ensure_display():
 def _child_env() -> dict[str, str]:
     env = dict(os.environ)
     env["QT_QPA_PLATFORM"] = "xcb"
-    # Both programs get their GL context through EGL on X11, as the editor does (see gui.app).
+    # Both programs get their GL context through EGL on X11, as the editor does (see gui.app.launch).
     env.setdefault("QT_XCB_GL_INTEGRATION", "xcb_egl")
     env.setdefault("PYOPENGL_PLATFORM", "egl")
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")

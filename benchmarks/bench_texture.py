@@ -31,11 +31,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from animeditor.core.curve import Curve, Key  # noqa: E402
+from animeditor.core.curves.curve import Curve, Key  # noqa: E402
 from animeditor.core.document import Asset, Document  # noqa: E402
 from animeditor.core.evaluate import evaluate  # noqa: E402
 from animeditor.core.scene_object import SceneObject  # noqa: E402
-from animeditor.io.textures import write_png  # noqa: E402
+from animeditor.io.media.textures import write_png  # noqa: E402
 from animeditor.render.camera import Camera  # noqa: E402
 from animeditor.render.frame import RenderFrame  # noqa: E402
 from animeditor.render.gl.context import HeadlessContext  # noqa: E402

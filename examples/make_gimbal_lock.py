@@ -24,12 +24,12 @@ import math
 import sys
 from pathlib import Path
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.euler import quat_from_euler
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.project_save import save_project
+from animeditor.io.project.save import save_project
 
 FPS = 24.0
 FRAME_END = 96

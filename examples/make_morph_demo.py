@@ -18,11 +18,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.morph_objects import TargetSpec, morph_mesh_object, morph_sequence_object, weight_curve
+from animeditor.core.mesh.morph_objects import TargetSpec, morph_mesh_object, morph_sequence_object, weight_curve
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.project_save import save_project
+from animeditor.io.project.save import save_project
 
 FPS = 24.0
 FRAME_END = 144

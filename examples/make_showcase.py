@@ -24,12 +24,12 @@ import math
 import sys
 from pathlib import Path
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
-from animeditor.core.morph_objects import add_morph_to_showcase
-from animeditor.io.project_save import save_project
+from animeditor.core.mesh.morph_objects import add_morph_to_showcase
+from animeditor.io.project.save import save_project
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling example scripts
 from make_gimbal_lock import add_gimbal_to_showcase  # noqa: E402

@@ -27,11 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.project_save import save_project
-from animeditor.io.textures import write_png
+from animeditor.io.project.save import save_project
+from animeditor.io.media.textures import write_png
 
 FPS = 24.0
 FRAME_END = 96

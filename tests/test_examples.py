@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from animeditor.io.project_load import load_project
+from animeditor.io.project.load import load_project
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 SCRIPTS = sorted(p for p in EXAMPLES.glob("make_*.py"))

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core import quaternion as Q
-from animeditor.core.gimbal import is_locked
-from animeditor.core.rotation_edits import euler_angles_at, orientation_at
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import save_project
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation.gimbal import is_locked
+from animeditor.core.rotation.edits import euler_angles_at, orientation_at
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import save_project
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

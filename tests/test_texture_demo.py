@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from animeditor.core.document import Document
-from animeditor.core.texture import AtlasGrid
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import save_project
+from animeditor.core.texture.texture import AtlasGrid
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import save_project
 from animeditor.render.build import build_frame
 from animeditor.render.camera import Camera
 from animeditor.render.texture_build import asset_texture

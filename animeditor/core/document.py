@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from animeditor.core.curve import Curve
+from animeditor.core.curves.curve import Curve
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.signals import Signal
 from animeditor.core.target import parse_target

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from animeditor.core import follow_path as _follow_path  # noqa: F401  (registers path_progress and its pose modifier)
+from animeditor.core.paths import follow_path as _follow_path  # noqa: F401  (registers path_progress and its pose modifier)
 from animeditor.core.document import Document, objects_in_parent_order
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.target import parse_target
@@ -78,9 +78,9 @@ def local_transform(obj: SceneObject, values: Mapping[str, np.ndarray]) -> tuple
     The rotation is ``rotation_quaternion`` (normalised) in quaternion mode, else ``rotation_euler``
     in the object's rotation mode.
     """
-    from animeditor.core.euler import quat_from_euler
-    from animeditor.core.quaternion import normalize
-    from animeditor.core.rotation_matrix import compose_trs
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.quaternion import normalize
+    from animeditor.core.rotation.matrix import compose_trs
 
     if obj.rotation_mode == "quaternion":
         q = normalize(values["rotation_quaternion"])
@@ -95,7 +95,7 @@ class _Layout:
     let a frame gather rotations, locations and scales of all objects at once. Cached per revision."""
 
     def __init__(self, document: Document) -> None:
-        from animeditor.core.packed_curves import packed_curves_for
+        from animeditor.core.curves.packed_curves import packed_curves_for
 
         self.packed = packed_curves_for(document)
         self.order = objects_in_parent_order(document.objects)
@@ -198,10 +198,10 @@ def _layout_for(document: Document) -> _Layout:
 
 def evaluate(document: Document, time_s: float) -> Pose:
     """The document's state at ``time_s`` seconds."""
-    from animeditor.core.euler import quat_from_euler
+    from animeditor.core.rotation.euler import quat_from_euler
     from animeditor.core.pose_modifiers import apply_pose_modifiers
-    from animeditor.core.quaternion import normalize
-    from animeditor.core.rotation_matrix import compose_trs
+    from animeditor.core.rotation.quaternion import normalize
+    from animeditor.core.rotation.matrix import compose_trs
 
     layout = _layout_for(document)
     curve_values = layout.packed.sample_at(time_s)

@@ -65,18 +65,18 @@ register_property(PropertySpec("color", 4, (0.8, 0.8, 0.8, 1.0), ("R", "G", "B",
                                description="base colour and opacity, linear RGBA"))
 register_property(PropertySpec("path_progress", 1, (0.0,), ("Progress",),
                                description="position along the followed path, 0 at its start to 1 at its end "
-                                           "(see data['follow_path'] and core.follow_path)"))
+                                           "(see data['follow_path'] and core.paths.follow_path)"))
 register_property(PropertySpec("morph_weight", 0, (), kinds=("morph_mesh",),
                                description="blend-shape weights, one per morph target named by "
-                                           "component_names['morph_weight'] (see core.morph)"))
+                                           "component_names['morph_weight'] (see core.mesh.morph)"))
 register_property(PropertySpec("morph_state", 1, (0.0,), ("State",), kinds=("morph_sequence",),
                                description="fractional index into a morph sequence's states: 1.25 is a quarter "
-                                           "of the way from state 1 to state 2 (see core.morph_sequence)"))
+                                           "of the way from state 1 to state 2 (see core.mesh.morph_sequence)"))
 register_property(PropertySpec("flipbook_frame", 1, (0.0,), ("Frame",), kinds=("mesh", "billboard"),
                                description="flipbook position in frames, used when data['flipbook'] has timing "
-                                           "'flipbook_frame' (key it with constant interpolation; see core.flipbook)"))
+                                           "'flipbook_frame' (key it with constant interpolation; see core.texture.flipbook)"))
 register_property(PropertySpec("uv_offset", 2, (0.0, 0.0), ("U", "V"), kinds=("mesh", "billboard"),
-                               description="texture-coordinate offset, in image widths/heights (see core.uv_transform)"))
+                               description="texture-coordinate offset, in image widths/heights (see core.texture.uv_transform)"))
 register_property(PropertySpec("uv_scale", 2, (1.0, 1.0), ("U", "V"), kinds=("mesh", "billboard"),
                                description="texture-coordinate scale about the image centre (2 = the image twice)"))
 register_property(PropertySpec("uv_rotation", 1, (0.0,), ("Angle",), kinds=("mesh", "billboard"),

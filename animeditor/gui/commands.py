@@ -1,6 +1,6 @@
 """Undo commands: every document change is a QUndoCommand holding (patch, inverse patch).
 
-A command is built from the *after* values (computed by the pure functions of ``core.edits``); the
+A command is built from the *after* values (computed by the pure functions of ``core.curves.edits``); the
 *before* values are read from the document when the command is created, so redo installs after and
 undo installs before, exactly. Commands with the same ``merge_id`` pushed in a row (a slider drag,
 typing in a spin box) merge into one undo step.

@@ -15,9 +15,9 @@ from typing import Iterable, Mapping, Sequence
 
 from PySide6.QtGui import QUndoStack
 
-from animeditor.core.curve import with_settings
+from animeditor.core.curves.curve import with_settings
 from animeditor.core.document import Asset, Document, Patch, unique_name
-from animeditor.core.edits import TIME_EPSILON_S, insert_value, set_values
+from animeditor.core.curves.edits import TIME_EPSILON_S, insert_value, set_values
 from animeditor.core.scene_object import SceneObject, with_property
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
@@ -62,7 +62,7 @@ def _asset_path_for(document: Document, path: Path) -> str:
 def add_mesh_object(document: Document, stack: QUndoStack, path: str | os.PathLike) -> str:
     """Register a mesh file as an asset and add an object showing it (one undo step); returns the id.
 
-    The caller has checked that the file loads (``io.meshes.load_mesh``).
+    The caller has checked that the file loads (``io.media.meshes.load_mesh``).
     """
     path = Path(path)
     asset_id = document.new_id("assets", _id_stem(path.stem))

@@ -1,1 +1,8 @@
-"""Input/output: project files, mesh and image loading, glTF, image/video export (the only trimesh/Pillow imports)."""
+"""Input/output: project files, media (meshes, images, frames), glTF (the only trimesh/Pillow imports).
+
+Subpackages: ``project`` (``.animproj`` load/save), ``gltf`` (glTF 2.0 export and import),
+``media`` (mesh and image files in, rendered frames out). Top level: ``atomic_write`` (files written
+whole or not at all).
+
+May import: ``core``, trimesh, Pillow, imageio. Imported by: render, gui, cli.
+"""

@@ -18,9 +18,9 @@ import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.evaluate import Pose, evaluate
-from animeditor.core.mesh import Mesh
-from animeditor.core.primitives import make_primitive
-from animeditor.io.meshes import AssetError, load_mesh
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.primitives import make_primitive
+from animeditor.io.media.meshes import AssetError, load_mesh
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 from animeditor.render.morph_build import MORPH_ERRORS, MORPH_KINDS, morph_mesh_draw
@@ -100,7 +100,7 @@ def _empty_lines(world: np.ndarray, color: tuple) -> LineDraw:
 
 
 def _path_lines(document: Document, object_id: str, world: np.ndarray, color: tuple) -> LineDraw | None:
-    from animeditor.core.spline_path import path_from_object
+    from animeditor.core.paths.spline_path import path_from_object
 
     path = path_from_object(document.objects[object_id])
     if path.segment_count == 0:
@@ -111,7 +111,7 @@ def _path_lines(document: Document, object_id: str, world: np.ndarray, color: tu
 
 
 def _motion_path_draws(document: Document, object_id: str) -> tuple[LineDraw, PointDraw, PointDraw]:
-    from animeditor.core.motion_path import motion_path, motion_path_draw_data
+    from animeditor.core.paths.motion_path import motion_path, motion_path_draw_data
 
     cache = _MOTION_CACHE.setdefault(document, OrderedDict())
     key = (document.revision, object_id, document.frame_start, document.frame_end, document.fps)

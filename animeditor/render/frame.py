@@ -12,7 +12,7 @@ from typing import Literal
 
 import numpy as np
 
-from animeditor.core.mesh import Mesh
+from animeditor.core.mesh.mesh import Mesh
 from animeditor.render.camera import Camera
 from animeditor.render.morph_draw import StateMorph, TargetMorph
 from animeditor.render.texture_draw import BillboardBatch, TextureBinding

@@ -1,7 +1,7 @@
 """The gimbal rig of an Euler rotation: three nested rings, as geometry (pure numpy) and as draws.
 
 An Euler sequence is a gimbal: the outermost ring turns about a fixed axis of the parent space and
-carries the middle ring, which carries the innermost one (``core.gimbal.gimbal_nesting``). Ring k is
+carries the middle ring, which carries the innermost one (``core.rotation.gimbal.gimbal_nesting``). Ring k is
 the circle perpendicular to the axis its angle turns about, drawn in the frame of the rings outside
 it turned by its own angle, so a spoke across it shows that angle and the rings outside visibly carry
 it. Rings are coloured by axis (X red, Y green, Z blue, as the world axes); when two rings become
@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animeditor.core.euler import parse_euler_order
-from animeditor.core.gimbal import gimbal_nesting, lock_closeness, lock_distance_rad
-from animeditor.core.rotation_matrix import axis_rotation_matrix
+from animeditor.core.rotation.euler import parse_euler_order
+from animeditor.core.rotation.gimbal import gimbal_nesting, lock_closeness, lock_distance_rad
+from animeditor.core.rotation.matrix import axis_rotation_matrix
 from animeditor.render.frame import AXIS_COLORS, LineDraw, PointDraw
 
 # The inspector and the viewport call the rig locked within this angle of the lock (typing 90° is
@@ -52,7 +52,7 @@ class GimbalRing:
 class GimbalRig:
     """The rig of ``angles`` (3,) radians in ``order``; ``rings`` outermost first.
 
-    ``closeness``: ``core.gimbal.lock_closeness`` (1 locked); ``locked`` within DISPLAY_LOCK_TOL_RAD;
+    ``closeness``: ``core.rotation.gimbal.lock_closeness`` (1 locked); ``locked`` within DISPLAY_LOCK_TOL_RAD;
     ``lost_axis`` (3,) unit world direction no ring turns about, when locked (else None).
     """
 
@@ -79,7 +79,7 @@ def ring_frames(angles, order: str) -> np.ndarray:
     """(3, 3, 3): for each angle k (order-string order), the frame its ring is drawn in.
 
     Frame k = (product of the rotations of the rings outside k) @ R_axis_k(angle_k); its column
-    ``axes[k]`` is ring k's world axis (``core.gimbal.rotation_axes_world`` row k).
+    ``axes[k]`` is ring k's world axis (``core.rotation.gimbal.rotation_axes_world`` row k).
     """
     spec = parse_euler_order(order)
     a = np.asarray(angles, dtype=np.float64).reshape(3)
@@ -213,7 +213,7 @@ def object_rig(document, pose, object_id: str, order: str | None, meshes=()) -> 
     the object's world origin, in its parent's frame, a little wider than its drawn mesh (``meshes``:
     the frame's MeshDraws; 1 unit for objects without one).
     """
-    from animeditor.core.euler import quat_to_euler
+    from animeditor.core.rotation.euler import quat_to_euler
 
     obj = document.objects.get(object_id)
     object_pose = pose.objects.get(object_id)

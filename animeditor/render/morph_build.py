@@ -18,14 +18,14 @@ from typing import Any
 import numpy as np
 
 from animeditor.core.document import Document
-from animeditor.core.mesh import Mesh
-from animeditor.core.morph import MorphTargets, MorphTopologyError, build_morph_targets
-from animeditor.core.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
-from animeditor.core.morph_sequence import MorphStates, build_morph_states, state_blend
-from animeditor.core.morph_shapes import shape_mesh
-from animeditor.io.gltf_morph_targets import GltfMorph, load_gltf_morph
-from animeditor.io.meshes import AssetError
-from animeditor.io.morph_import import morph_ref_mesh
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.morph import MorphTargets, MorphTopologyError, build_morph_targets
+from animeditor.core.mesh.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
+from animeditor.core.mesh.morph_sequence import MorphStates, build_morph_states, state_blend
+from animeditor.core.mesh.morph_shapes import shape_mesh
+from animeditor.io.gltf.morph_targets import GltfMorph, load_gltf_morph
+from animeditor.io.media.meshes import AssetError
+from animeditor.io.media.morph_import import morph_ref_mesh
 from animeditor.render.frame import MeshDraw
 from animeditor.render.morph_draw import StateMorph, TargetMorph
 

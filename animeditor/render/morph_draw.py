@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animeditor.core.morph import MorphTargets, NORMAL_MODES, blend
-from animeditor.core.morph_sequence import MorphStates, StateBlend, blend_states
+from animeditor.core.mesh.morph import MorphTargets, NORMAL_MODES, blend
+from animeditor.core.mesh.morph_sequence import MorphStates, StateBlend, blend_states
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -3,7 +3,7 @@
 ``render_frames`` opens a :class:`~animeditor.render.gl.context.HeadlessContext`, draws
 ``build_frame`` of every frame with :class:`~animeditor.render.gl.Renderer` and yields the images
 one at a time, so a long render never holds the animation in memory; ``render_to_file`` streams
-them into :func:`animeditor.io.image_export.write_frames` (PNG folder, GIF or MP4). Stopping the
+them into :func:`animeditor.io.media.image_export.write_frames` (PNG folder, GIF or MP4). Stopping the
 iteration (a cancel, Ctrl-C) closes the context and keeps the frames written so far.
 
 The picture is seen through a scene camera object (``--camera``: its evaluated world transform
@@ -23,7 +23,7 @@ import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.io.image_export import output_kind, write_frames
+from animeditor.io.media.image_export import output_kind, write_frames
 from animeditor.render.build import build_frame
 from animeditor.render.camera import Camera
 

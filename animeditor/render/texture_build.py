@@ -23,15 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-from animeditor.core.billboard import BillboardSettings
+from animeditor.core.texture.billboard import BillboardSettings
 from animeditor.core.document import Document
-from animeditor.core.flipbook import LOOP_CODE, Flipbook, flipbook_frame_pairs, frame_pairs
+from animeditor.core.texture.flipbook import LOOP_CODE, Flipbook, flipbook_frame_pairs, frame_pairs
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.target import parse_target
-from animeditor.core.texture import TextureImage, TextureSettings
-from animeditor.core.uv_transform import uv_matrices
-from animeditor.io.meshes import AssetError
-from animeditor.io.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, load_texture_image
+from animeditor.core.texture.texture import TextureImage, TextureSettings
+from animeditor.core.texture.uv_transform import uv_matrices
+from animeditor.io.media.meshes import AssetError
+from animeditor.io.media.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, load_texture_image
 from animeditor.render.frame import MeshDraw
 from animeditor.render.texture_draw import (
     CENTER, COLOR, INSTANCE_FLOATS, PLACEHOLDER_TEXTURE, SELECTED, SIZE, UV, BillboardBatch, TextureBinding)

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from animeditor.core.billboard import BILLBOARD_MODES
-from animeditor.core.texture import BLEND_MODES, WRAP_MODES, AtlasGrid, TextureImage
+from animeditor.core.texture.billboard import BILLBOARD_MODES
+from animeditor.core.texture.texture import BLEND_MODES, WRAP_MODES, AtlasGrid, TextureImage
 
 # A 2 x 2 magenta/black checker: what an object whose texture cannot be loaded shows.
 PLACEHOLDER_TEXTURE = TextureImage(
@@ -35,8 +35,8 @@ def _choice(owner: str, name: str, value: str, choices: tuple[str, ...]) -> None
 class TextureBinding:
     """How a mesh shows a texture.
 
-    uv_matrix: (3, 3) mesh uv -> lookup coordinates (core.uv_transform). ``frame_a``/``frame_b``/
-    ``blend``: the atlas frames cross-faded (core.flipbook); ``wrap`` and ``blend_mode`` as in core.texture.
+    uv_matrix: (3, 3) mesh uv -> lookup coordinates (core.texture.uv_transform). ``frame_a``/``frame_b``/
+    ``blend``: the atlas frames cross-faded (core.texture.flipbook); ``wrap`` and ``blend_mode`` as in core.texture.texture.
     """
 
     image: TextureImage

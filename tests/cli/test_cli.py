@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from animeditor.cli import main
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.project_save import save_project
+from animeditor.io.project.save import save_project
 
 
 @pytest.fixture

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from animeditor.cli import main
-from animeditor.io.gltf_buffer import read_gltf
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.project.load import load_project
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 DEMO = EXAMPLES / "gltf_demo.animproj"

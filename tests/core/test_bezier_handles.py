@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from animeditor.core import vocabulary as V
-from animeditor.core.bezier_eval import segment_polynomials
-from animeditor.core.bezier_handles import end_extends_constant, is_cyclic, recalc_handles
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.bezier_eval import segment_polynomials
+from animeditor.core.curves.bezier_handles import end_extends_constant, is_cyclic, recalc_handles
+from animeditor.core.curves.curve import Curve, Key
 
 AUTO_X = 1.0 / 2.5614  # Blender's classic auto handle: x size = interval / 2.5614
 

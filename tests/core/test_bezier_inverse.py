@@ -2,9 +2,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from animeditor.core.bezier_eval import segment_polynomials, solve_s
-from animeditor.core.bezier_inverse import BezierInverse
-from animeditor.core.curve import Curve
+from animeditor.core.curves.bezier_eval import segment_polynomials, solve_s
+from animeditor.core.curves.bezier_inverse import BezierInverse
+from animeditor.core.curves.curve import Curve
 
 
 @settings(max_examples=40)

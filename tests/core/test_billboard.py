@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from animeditor.core.billboard import BillboardSettings, billboard_axes, billboard_corners
+from animeditor.core.texture.billboard import BillboardSettings, billboard_axes, billboard_corners
 
 
 def camera_frame(yaw, pitch):

@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 
 from animeditor.core import vocabulary as V
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 
 FPS = 24.0
 TOLERANCE = 1e-6

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from animeditor.core import vocabulary as V
-from animeditor.core.bezier_eval import BezierTable, horner, segment_polynomials, solve_s
-from animeditor.core.curve import Curve, Key
-from animeditor.core.curve_eval import evaluate_segments, sample_curve
-from animeditor.core.easing import ease, resolve_easing
+from animeditor.core.curves.bezier_eval import BezierTable, horner, segment_polynomials, solve_s
+from animeditor.core.curves.curve import Curve, Key
+from animeditor.core.curves.curve_eval import evaluate_segments, sample_curve
+from animeditor.core.curves.easing import ease, resolve_easing
 
 
 def curve(times, values, interp="linear", **kw) -> Curve:
@@ -279,7 +279,7 @@ def test_nan_times_give_nan_and_shapes_are_checked():
 
 
 def test_sampling_no_times_gives_no_values_even_after_dense_sampling():
-    from animeditor.core.curve import Curve
+    from animeditor.core.curves.curve import Curve
 
     c = Curve.from_arrays("o/location[0]", key_ids=["a", "b", "c"], times=[0.0, 1.0, 2.0], values=[0.0, 1.0, 0.0])
     c.sample(np.linspace(0, 2, 100_000))  # builds the cached dense table

@@ -9,8 +9,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from animeditor.core import vocabulary as V
-from animeditor.core.bezier_eval import segment_polynomials, solve_s
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.bezier_eval import segment_polynomials, solve_s
+from animeditor.core.curves.curve import Curve, Key
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 values_st = st.floats(-100, 100, allow_nan=False)

@@ -3,10 +3,10 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document, objects_in_parent_order
 from animeditor.core.evaluate import evaluate
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 
 

@@ -3,8 +3,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from animeditor.core import edits
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves import edits
+from animeditor.core.curves.curve import Curve, Key
 
 
 def _curve(*points, interp="bezier"):

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as Q
-from animeditor.core.euler import (
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation.euler import (
     EULER_ORDERS, euler_from_matrix, matrix_from_euler, parse_euler_order, quat_from_euler, quat_to_euler,
     quat_to_euler_and_lock,
 )

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core.euler import EULER_ORDERS, parse_euler_order
-from animeditor.core.euler_filter import filter_euler
+from animeditor.core.rotation.euler import EULER_ORDERS, parse_euler_order
+from animeditor.core.rotation.euler_filter import filter_euler
 
 
 def _rotations_equal(a, b, order, tol=1e-12):

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from animeditor.core.flipbook import LOOP_CODE, Flipbook, flipbook_frame_pairs, frame_pairs, playhead_frames
+from animeditor.core.texture.flipbook import LOOP_CODE, Flipbook, flipbook_frame_pairs, frame_pairs, playhead_frames
 
 
 def frames_at_steps(n, loop, steps):

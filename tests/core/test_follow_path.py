@@ -7,16 +7,16 @@ import sys
 import numpy as np
 import pytest
 
-from animeditor.core import quaternion as quat
-from animeditor.core.curve import Curve, Key
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.core.follow_path import (AXES, FollowPath, follow_path_problems, minimum_twist_normals,
+from animeditor.core.paths.follow_path import (AXES, FollowPath, follow_path_problems, minimum_twist_normals,
                                          path_frames, place_on_path)
-from animeditor.core.rotation_matrix import compose_trs
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.matrix import compose_trs
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
-from animeditor.core.spline_path import SplinePath
+from animeditor.core.paths.spline_path import SplinePath
 
 RNG = np.random.default_rng(11)
 

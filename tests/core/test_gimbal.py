@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as Q
-from animeditor.core import rotation_interpolation as I
-from animeditor.core.euler import EULER_ORDERS, euler_from_matrix, parse_euler_order, quat_to_euler
-from animeditor.core.gimbal import (
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation import interpolation as I
+from animeditor.core.rotation.euler import EULER_ORDERS, euler_from_matrix, parse_euler_order, quat_to_euler
+from animeditor.core.rotation.gimbal import (
     coinciding_axes, gimbal_nesting, is_locked, lock_closeness, lock_distance_rad, rotation_axes_world,
 )
 

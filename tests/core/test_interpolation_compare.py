@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core import quaternion as Q
-from animeditor.core.gimbal import lock_distance_rad
-from animeditor.core.interpolation_compare import PRESETS, SCHEMES, compare_interpolations
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation.gimbal import lock_distance_rad
+from animeditor.core.rotation.interpolation_compare import PRESETS, SCHEMES, compare_interpolations
 
 PAIRS = Rotation.random(8, random_state=31)
 

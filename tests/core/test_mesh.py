@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core.mesh import Mesh, concatenate
+from animeditor.core.mesh.mesh import Mesh, concatenate
 
 TWO_TRIANGLES = dict(
     positions=[(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 2), (0, 2, 0)],

@@ -4,16 +4,16 @@ against the targets themselves at w = 1, and against Mesh.with_smooth_normals fo
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.core.mesh import Mesh
-from animeditor.core.morph import (MorphTopologyError, blend, blend_mesh, blend_normals, blend_positions,
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.morph import (MorphTopologyError, blend, blend_mesh, blend_normals, blend_positions,
                                    build_morph_targets, normalize_rows)
-from animeditor.core.morph_objects import (TargetSpec, clamped_weights, morph_mesh_object, morph_mesh_spec,
+from animeditor.core.mesh.morph_objects import (TargetSpec, clamped_weights, morph_mesh_object, morph_mesh_spec,
                                            morph_problems, weight_curve)
-from animeditor.core.morph_shapes import make_morph_shape, welded_normals
-from animeditor.core.primitives import cube, icosphere
+from animeditor.core.mesh.morph_shapes import make_morph_shape, welded_normals
+from animeditor.core.mesh.primitives import cube, icosphere
 
 NAMES = ("smile", "blink", "puff")
 

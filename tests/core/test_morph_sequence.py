@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.core.morph import MorphTopologyError
-from animeditor.core.morph_objects import morph_problems, morph_sequence_object, morph_sequence_spec
-from animeditor.core.morph_sequence import StateBlend, blend_states, build_morph_states, state_blend, state_keys
-from animeditor.core.morph_shapes import MORPH_SHAPES, make_morph_shape, morph_shape_parameters
+from animeditor.core.mesh.morph import MorphTopologyError
+from animeditor.core.mesh.morph_objects import morph_problems, morph_sequence_object, morph_sequence_spec
+from animeditor.core.mesh.morph_sequence import StateBlend, blend_states, build_morph_states, state_blend, state_keys
+from animeditor.core.mesh.morph_shapes import MORPH_SHAPES, make_morph_shape, morph_shape_parameters
 
 STATES = ("sphere", "cube", "star")
 

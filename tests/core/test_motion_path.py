@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.core.motion_path import key_frames_of, motion_path, motion_path_draw_data
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.paths.motion_path import key_frames_of, motion_path, motion_path_draw_data
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 
 FPS = 24.0

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import operation_counts as ops
-from animeditor.core import quaternion as Q
-from animeditor.core import rotation_costs as costs
-from animeditor.core.rotation_matrix import orthonormality_error, orthonormalize
+from animeditor.core.rotation import operation_counts as ops
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation import costs
+from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
 
 RNG = np.random.default_rng(5)
 ROTATIONS = Rotation.random(12, random_state=8)

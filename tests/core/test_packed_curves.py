@@ -3,8 +3,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from animeditor.core import vocabulary as V
-from animeditor.core.curve import Curve
-from animeditor.core.packed_curves import PackedCurves
+from animeditor.core.curves.curve import Curve
+from animeditor.core.curves.packed_curves import PackedCurves
 
 _EXTRAPOLATIONS = st.sampled_from(V.EXTRAPOLATIONS)
 
@@ -80,8 +80,7 @@ def test_each_kind_of_segment_takes_its_path_and_agrees():
     easy, flat, stationary = _bezier(0.3, 0.7), _bezier(0.99, 0.0), _bezier(1.0, 0.0)
     eased = Curve.from_arrays("o/location[1]", key_ids=["a", "b"], times=[0.0, 1.0], values=[2.0, 5.0],
                               interp=[V.INTERP_CODE["bounce"], 0])
-    from animeditor.core import packed_curves as P
-
+    from animeditor.core.curves import packed_curves as P
     packed = PackedCurves([easy, flat, stationary, eased])
     for t in np.linspace(0.0, 1.0, 41):
         got = packed.sample_at(float(t))
@@ -93,9 +92,9 @@ def test_each_kind_of_segment_takes_its_path_and_agrees():
 
 
 def test_rows_of_unchanged_curves_survive_an_edit():
-    from animeditor.core import packed_curves as P
+    from animeditor.core.curves import packed_curves as P
     from animeditor.core.document import Document
-    from animeditor.core.packed_curves import packed_curves_for
+    from animeditor.core.curves.packed_curves import packed_curves_for
     from animeditor.core.scene_object import SceneObject
 
     doc = Document(fps=24, frame_start=0, frame_end=48)

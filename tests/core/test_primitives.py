@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.mesh import Mesh
-from animeditor.core.primitives import (
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.primitives import (
     PRIMITIVES, airplane, arrow, cube, icosphere, make_primitive, plane, uv_sphere,
 )
 

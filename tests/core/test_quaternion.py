@@ -6,8 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as Q
-
+from animeditor.core.rotation import quaternion as Q
 N = 10_000
 
 

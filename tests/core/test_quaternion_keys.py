@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core import quaternion as Q
-from animeditor.core import rotation_interpolation as I
-from animeditor.core.quaternion_keys import (
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation import interpolation as I
+from animeditor.core.rotation.quaternion_keys import (
     QUAT_CONSTANT, QUAT_NLERP, QUAT_SLERP, QUAT_SQUAD, sample_quaternion_keys,
 )
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as quat
-from animeditor.core.curve import Curve, Key
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.rotation_conversion import convert_rotation_mode, orientations
+from animeditor.core.rotation.conversion import convert_rotation_mode, orientations
 from animeditor.core.scene_object import SceneObject
 
 

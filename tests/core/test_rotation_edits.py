@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as Q
-from animeditor.core.curve import Curve, Key
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
-from animeditor.core.rotation_edits import (
+from animeditor.core.rotation.edits import (
     euler_angles_at, insert_rotation_keys_patch, nearest_euler, orientation_at, quaternion_at,
     rotation_track_of, set_euler_patch, set_orientation_patch, set_quaternion_patch,
 )
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 
 FPS = 24.0
@@ -122,7 +122,7 @@ def test_inserting_rotation_keys_keeps_the_orientation_in_every_mode():
 
 
 def test_keys_around_the_playhead_in_both_modes():
-    from animeditor.core.rotation_edits import keys_around, rotation_key_times
+    from animeditor.core.rotation.edits import keys_around, rotation_key_times
 
     doc = _doc("xyz")
     assert keys_around(doc, "a", 0.0) is None

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core import quaternion as Q
-from animeditor.core import rotation_interpolation as I
-from animeditor.core.euler import matrix_from_euler, quat_from_euler
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation import interpolation as I
+from animeditor.core.rotation.euler import matrix_from_euler, quat_from_euler
 
 N = 10_000
 

@@ -6,9 +6,8 @@ from scipy.linalg import polar
 from scipy.spatial.transform import Rotation
 from scipy.stats import kstest
 
-from animeditor.core import quaternion as Q
-from animeditor.core import rotation_matrix as M
-
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.rotation import matrix as M
 N = 10_000
 
 

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from animeditor.core.scene_object import SceneObject
-from animeditor.core.spline_path import PATH_KINDS, SplinePath, path_from_object
+from animeditor.core.paths.spline_path import PATH_KINDS, SplinePath, path_from_object
 
 RNG = np.random.default_rng(7)
 
@@ -256,7 +256,7 @@ def test_path_from_object_errors_name_the_object(obj, message):
 
 
 def test_gauss_legendre_rule_matches_numpy():
-    from animeditor.core.spline_path import _gauss_legendre
+    from animeditor.core.paths.spline_path import _gauss_legendre
 
     nodes, weights = _gauss_legendre(8)
     x, w = np.polynomial.legendre.leggauss(8)

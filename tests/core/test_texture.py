@@ -5,7 +5,7 @@ import pytest
 
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.core.texture import AtlasGrid, ImageSettings, TextureImage, TextureSettings, texture_problems
+from animeditor.core.texture.texture import AtlasGrid, ImageSettings, TextureImage, TextureSettings, texture_problems
 
 
 def test_frame_rects_run_left_to_right_then_top_to_bottom_with_v_up():

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.uv_transform import transform_uvs, uv_matrices, wrap_uvs
+from animeditor.core.texture.uv_transform import transform_uvs, uv_matrices, wrap_uvs
 
 
 def translate(u, v):

@@ -48,7 +48,7 @@ def editor_env(tmp_path, monkeypatch, qapp):
 
 @pytest.fixture
 def make_window(editor_env, qtbot):
-    from animeditor.gui.main_window import MainWindow
+    from animeditor.gui.app.main_window import MainWindow
 
     windows = []
 

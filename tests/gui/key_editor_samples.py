@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
 

@@ -40,7 +40,7 @@ def click_tab(qtbot, tabs, name: str) -> None:
 @pytest.fixture
 def dark_theme(qapp):
     """The editor's dark theme for screenshots, put back afterwards so other tests see the default."""
-    from animeditor.gui.app import apply_dark_theme
+    from animeditor.gui.app.launch import apply_dark_theme
 
     style, palette, sheet = qapp.style().name(), qapp.palette(), qapp.styleSheet()
     apply_dark_theme(qapp)

@@ -11,12 +11,12 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QUndoStack
 
 from animeditor.core import vocabulary as V
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.curve_editor import CurveEditor
+from animeditor.gui.curve_editor.curve_editor import CurveEditor
 from animeditor.gui.selection import Selection
-from animeditor.io.project_save import dumps_project
+from animeditor.io.project.save import dumps_project
 
 pytestmark = pytest.mark.gui
 
@@ -257,9 +257,9 @@ def test_home_frames_all_and_f_frames_selected(editor, qtbot):
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from animeditor.core import edits  # noqa: E402
-from animeditor.gui.curve_display import SampleCache, DisplayMap, sample_curve  # noqa: E402
-from animeditor.gui.curve_preview import preview_move  # noqa: E402
+from animeditor.core.curves import edits  # noqa: E402
+from animeditor.gui.curve_editor.display import SampleCache, DisplayMap, sample_curve  # noqa: E402
+from animeditor.gui.curve_editor.preview import preview_move  # noqa: E402
 
 _COLUMNS = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type", "interp",
             "easing")
@@ -324,7 +324,7 @@ def test_spliced_samples_equal_fresh_samples(case):
 @given(st.lists(curves_and_moves(), min_size=2, max_size=4), st.floats(-2, 2))
 def test_batched_previews_and_samples_match_separate_ones(cases, dv):
     # several curves dragged together: one move_keys and one sample call serve all their windows
-    from animeditor.gui.curve_preview import preview_moves
+    from animeditor.gui.curve_editor.preview import preview_moves
 
     moves = [(curve, moved, 0.0, dv) for curve, moved, _dt, _dv in cases]
     batched = preview_moves(moves)
@@ -344,8 +344,7 @@ def test_batched_previews_and_samples_match_separate_ones(cases, dv):
 def test_screenshot_of_a_sample_document(qtbot, tmp_path):
     import os
 
-    from animeditor.gui import editor_theme as theme
-
+    from animeditor.gui.keys import theme
     from .key_editor_samples import sample_document
 
     doc = sample_document()
@@ -372,7 +371,7 @@ def test_screenshot_of_a_sample_document(qtbot, tmp_path):
     assert close(color_at(widget.key_pos("ball/location[1]", "k2")), theme.SELECTED)
     assert close(color_at(widget.key_pos("ball/location[1]", "k4")), theme.CURVE_KEY)
     # the aligned handles of the selected scale key are drawn in Blender's aligned colour
-    from animeditor.gui.curve_layers import HANDLE_COLORS
+    from animeditor.gui.curve_editor.layers import HANDLE_COLORS
 
     assert close(color_at(widget.handle_pos("ball/scale[1]", "k3", "right")), HANDLE_COLORS[V.H_ALIGNED])
     assert widget.displayed_ids() == [c for c in doc.curves if c.startswith("ball/")]

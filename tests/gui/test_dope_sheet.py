@@ -10,13 +10,13 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QUndoStack, QWheelEvent
 from PySide6.QtWidgets import QApplication
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.dope_sheet import DopeSheet
+from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
 from animeditor.gui.selection import Selection
-from animeditor.gui.time_ruler import RULER_HEIGHT_PX
-from animeditor.io.project_save import dumps_project
+from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
+from animeditor.io.project.save import dumps_project
 
 from .key_editor_samples import sample_document
 
@@ -265,8 +265,7 @@ def _close(color, expected, tolerance=40):
 def test_screenshot_of_a_sample_document(qtbot, tmp_path):
     import os
 
-    from animeditor.gui import editor_theme as theme
-
+    from animeditor.gui.keys import theme
     doc = sample_document()
     stack, sel = QUndoStack(), Selection()
     sel.select_objects(["ball"])

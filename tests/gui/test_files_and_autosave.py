@@ -9,10 +9,10 @@ from PySide6.QtCore import QMimeData, QPointF, QStandardPaths, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
 
-from animeditor.gui.autosave import default_recovery_dir
-from animeditor.gui.preferences import Preferences
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import dumps_project, save_project
+from animeditor.gui.app.autosave import default_recovery_dir
+from animeditor.gui.app.preferences import Preferences
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import dumps_project, save_project
 
 from .editor_fixtures import answer_modal, editor_env, make_window, scene_document  # noqa: F401
 
@@ -109,7 +109,7 @@ def test_failed_save_shows_error_and_keeps_dirty(make_window, monkeypatch, tmp_p
     def full_disk(target, data):
         raise OSError(errno.ENOSPC, "No space left on device", str(target))
 
-    monkeypatch.setattr("animeditor.io.project_save.write_atomic", full_disk)
+    monkeypatch.setattr("animeditor.io.project.save.write_atomic", full_disk)
     errors = []
     window.file_actions.show_error = lambda title, text: errors.append(text)
     window.actions_.save.trigger()
@@ -137,7 +137,7 @@ def test_recovery_after_a_crash(make_window, monkeypatch, tmp_path):
         offered.append(original)
         return True
 
-    from animeditor.gui.main_window import MainWindow
+    from animeditor.gui.app.main_window import MainWindow
 
     monkeypatch.setattr(MainWindow, "ask_recover", accept_offer)
     window = make_window()
@@ -153,7 +153,7 @@ def test_declined_recovery_starts_fresh(make_window, monkeypatch):
     first = make_window(scene_document())
     _edit(first)
     first.autosave.save_now()
-    from animeditor.gui.main_window import MainWindow
+    from animeditor.gui.app.main_window import MainWindow
 
     monkeypatch.setattr(MainWindow, "ask_recover", lambda self, original: False)
     window = make_window()

@@ -14,12 +14,12 @@ from PySide6.QtWidgets import QApplication
 
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.flipbook_import import sequence_groups
-from animeditor.gui.properties_panel import PropertiesPanel
+from animeditor.gui.panels.flipbook_import import sequence_groups
+from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import save_project
-from animeditor.io.textures import write_png
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import save_project
+from animeditor.io.media.textures import write_png
 
 from .editor_fixtures import editor_env, make_window  # noqa: F401
 

@@ -9,11 +9,11 @@ import pytest
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import QMessageBox, QProgressDialog, QPushButton
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.gltf_buffer import read_gltf
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.project.load import load_project
 
 from .editor_fixtures import editor_env, make_window, scene_document  # noqa: F401
 
@@ -22,7 +22,7 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def test_the_file_menu_offers_gltf_import_and_export(make_window):
-    from animeditor.gui.export_dialog import ExportDialog
+    from animeditor.gui.app.export_dialog import ExportDialog
 
     window = make_window(scene_document())
     file_menu = window.menuBar().actions()[0].menu()
@@ -36,7 +36,7 @@ def test_the_file_menu_offers_gltf_import_and_export(make_window):
 
 
 def test_export_writes_the_document_as_glb_and_shows_the_report(make_window, qtbot, tmp_path):
-    from animeditor.gui.export_dialog import ExportSettings, run_export
+    from animeditor.gui.app.export_dialog import ExportSettings, run_export
 
     window = make_window(load_project(EXAMPLES / "gltf_demo.animproj"))
     out = tmp_path / "demo.glb"
@@ -63,7 +63,7 @@ def _busy_document() -> Document:
 
 
 def test_cancelling_the_export_writes_nothing(make_window, qtbot, tmp_path):
-    from animeditor.gui.gltf_actions import export_gltf_with_progress
+    from animeditor.gui.app.gltf_actions import export_gltf_with_progress
 
     window = make_window(_busy_document())
     out = tmp_path / "busy.glb"
@@ -82,8 +82,8 @@ def test_cancelling_the_export_writes_nothing(make_window, qtbot, tmp_path):
 
 
 def test_import_makes_a_project_beside_its_meshes_and_opens_it(make_window, tmp_path):
-    from animeditor.gui.gltf_actions import import_gltf_dialog
-    from animeditor.io.gltf_export import export_gltf
+    from animeditor.gui.app.gltf_actions import import_gltf_dialog
+    from animeditor.io.gltf.export import export_gltf
 
     source = tmp_path / "in.glb"
     export_gltf(load_project(EXAMPLES / "showcase.animproj"), source)
@@ -100,7 +100,7 @@ def test_import_makes_a_project_beside_its_meshes_and_opens_it(make_window, tmp_
 
 
 def test_a_broken_file_is_reported_and_nothing_changes(make_window, tmp_path):
-    from animeditor.gui.gltf_actions import import_gltf_dialog
+    from animeditor.gui.app.gltf_actions import import_gltf_dialog
 
     bad = tmp_path / "bad.glb"
     bad.write_bytes(b"glTF\x01\x00\x00\x00")

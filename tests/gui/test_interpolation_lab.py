@@ -8,12 +8,12 @@ import pytest
 from PySide6.QtCore import Qt
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core import quaternion as Q
+from animeditor.core.rotation import quaternion as Q
 from animeditor.core.document import Document
-from animeditor.core.interpolation_compare import PRESETS
-from animeditor.core.rotation_track import RotationTrack
+from animeditor.core.rotation.interpolation_compare import PRESETS
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.interpolation_lab import InterpolationLab, show_interpolation_lab
+from animeditor.gui.inspector.interpolation_lab import InterpolationLab, show_interpolation_lab
 from animeditor.gui.selection import Selection
 
 from .rotation_helpers import choose, click_tab, dark_theme, pixels, screenshot_dir, type_into  # noqa: F401

@@ -10,12 +10,12 @@ import pytest
 from PySide6.QtGui import QUndoStack
 
 from animeditor.core import vocabulary as V
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui import key_actions
+from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.selection import Selection
-from animeditor.io.project_save import dumps_project
+from animeditor.io.project.save import dumps_project
 
 pytestmark = pytest.mark.gui
 

@@ -8,7 +8,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import QMenu
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.render.camera import Camera
 
@@ -207,7 +207,7 @@ def test_euler_filter_removes_a_full_turn_jump(make_window):
 def test_export_renders_png_frames_from_the_viewport_camera(make_window, tmp_path):
     from PySide6.QtGui import QImage
 
-    from animeditor.gui.export_dialog import ExportSettings, run_export
+    from animeditor.gui.app.export_dialog import ExportSettings, run_export
 
     window = make_window(scene_document())
     assert window.actions_.export.isEnabled()
@@ -275,7 +275,7 @@ def test_curve_editor_is_built_when_its_tab_is_shown(make_window, qtbot):
 
 
 def test_export_to_an_unknown_format_says_so(make_window, tmp_path):
-    from animeditor.gui.export_dialog import ExportSettings, run_export
+    from animeditor.gui.app.export_dialog import ExportSettings, run_export
 
     window = make_window(scene_document())
     errors = []

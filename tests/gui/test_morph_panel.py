@@ -11,9 +11,9 @@ from PySide6.QtGui import QUndoStack
 from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionSlider
 
 from animeditor.core.document import Document
-from animeditor.core.morph_objects import TargetSpec, morph_mesh_object, morph_mesh_spec, morph_sequence_object, weight_curve
+from animeditor.core.mesh.morph_objects import TargetSpec, morph_mesh_object, morph_mesh_spec, morph_sequence_object, weight_curve
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.properties_panel import PropertiesPanel
+from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
 
 from .editor_fixtures import editor_env, make_window  # noqa: F401
@@ -232,7 +232,7 @@ def test_the_viewport_draws_the_morph_on_either_path(make_window, qtbot, path):
 def test_file_import_morph_adds_a_state_sequence_in_one_undo_step(make_window, tmp_path, monkeypatch):
     from PySide6.QtWidgets import QFileDialog, QMessageBox
 
-    from animeditor.core import morph_shapes
+    from animeditor.core.mesh import morph_shapes
     from tests.io.morph_files import write_obj
 
     window = make_window(Document(), show=False)
@@ -247,7 +247,7 @@ def test_file_import_morph_adds_a_state_sequence_in_one_undo_step(make_window, t
     # a mismatched sequence is refused with a message, and nothing is added
     errors = []
     monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: errors.append(text))
-    from animeditor.core.primitives import cube, uv_sphere
+    from animeditor.core.mesh.primitives import cube, uv_sphere
 
     bad = [str(write_obj(tmp_path / "a.obj", uv_sphere())), str(write_obj(tmp_path / "b.obj", cube()))]
     monkeypatch.setattr(QFileDialog, "getOpenFileNames", lambda *a, **k: (bad, ""))

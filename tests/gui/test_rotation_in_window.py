@@ -9,7 +9,7 @@ from PySide6.QtCore import Qt
 
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.rotation_inspector import RotationInspector
+from animeditor.gui.inspector.rotation_inspector import RotationInspector
 from animeditor.render.gimbal_rig import RING_SAMPLES
 
 from .editor_fixtures import editor_env, make_window  # noqa: F401

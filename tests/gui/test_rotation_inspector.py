@@ -10,12 +10,12 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QUndoStack
 from scipy.spatial.transform import Rotation
 
-from animeditor.core import quaternion as Q
-from animeditor.core.curve import Curve, Key
+from animeditor.core.rotation import quaternion as Q
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.rotation_edits import orientation_at
+from animeditor.core.rotation.edits import orientation_at
 from animeditor.core.scene_object import SceneObject
-from animeditor.gui.rotation_inspector import RotationInspector
+from animeditor.gui.inspector.rotation_inspector import RotationInspector
 from animeditor.gui.selection import Selection
 
 from .rotation_helpers import choose, dark_theme, pixels, screenshot_dir, type_into  # noqa: F401 - fixtures

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from PySide6.QtGui import QImage
 
-from animeditor.gui.app import apply_dark_theme
-from animeditor.io.project_load import load_project
+from animeditor.gui.app.launch import apply_dark_theme
+from animeditor.io.project.load import load_project
 
 from .editor_fixtures import editor_env, make_window  # noqa: F401
 

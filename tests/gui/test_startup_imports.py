@@ -14,19 +14,19 @@ ROOT = Path(__file__).resolve().parents[2]
 
 PROGRAM = textwrap.dedent("""
     import os, sys
-    from animeditor.gui import app as editor_app
+    from animeditor.gui.app import launch as editor_app
     editor_app.prepare_gl_environment()
     from PySide6.QtCore import QSettings, QStandardPaths, QTimer
     from PySide6.QtWidgets import QApplication
     QStandardPaths.setTestModeEnabled(True)
     qapp = QApplication(sys.argv[:1])
-    from animeditor.gui.file_actions import load_or_report
-    from animeditor.gui.main_window import MainWindow
+    from animeditor.gui.app.file_actions import load_or_report
+    from animeditor.gui.app.main_window import MainWindow
     document = load_or_report(sys.argv[2], lambda path, problems: sys.exit(f"{path}: {problems}"))
     window = MainWindow(document, settings=QSettings(os.path.join(sys.argv[1], "s.ini"), QSettings.Format.IniFormat),
                         recovery_dir=sys.argv[1], offer_recovery=False)
     def first():
-        print("first frame:", "pyqtgraph" in sys.modules, "animeditor.gui.gimbal_view" in sys.modules,
+        print("first frame:", "pyqtgraph" in sys.modules, "animeditor.gui.inspector.gimbal_view" in sys.modules,
               "OpenGL.GL" in sys.modules, flush=True)
         window.viewport.frame_drawn.disconnect(first)
         window.curve_editor_dock.raise_()  # the curve editor tab: now pyqtgraph is needed

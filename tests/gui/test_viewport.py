@@ -141,7 +141,7 @@ def test_home_frames_all_and_f_frames_the_selection(window, qtbot):
 
 
 def test_motion_path_toggle_and_redraw_on_time_change(window, qtbot):
-    from animeditor.core.curve import Curve, Key
+    from animeditor.core.curves.curve import Curve, Key
 
     doc = window.document
     doc.apply_patch({("curves", "bx"): Curve.from_keys("ball/location[0]", [Key("a", 0.0, -2.0), Key("b", 2.0, 2.0)])})

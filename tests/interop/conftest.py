@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from animeditor.io.gltf_export import export_gltf
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.export import export_gltf
+from animeditor.io.project.load import load_project
 
 HERE = Path(__file__).resolve().parent
 EXAMPLES = HERE.parent.parent / "examples"

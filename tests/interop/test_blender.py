@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from animeditor.core.evaluate import evaluate
-from animeditor.io.gltf_buffer import read_gltf
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.project.load import load_project
 from tests.interop.conftest import HERE
 
 pytestmark = pytest.mark.blender

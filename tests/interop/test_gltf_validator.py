@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 import subprocess
 
-from animeditor.io.gltf_export import export_gltf
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.export import export_gltf
+from animeditor.io.project.load import load_project
 from tests.interop.conftest import HERE, node_or_skip
 
 
@@ -37,8 +37,8 @@ def test_the_validator_is_a_real_oracle(exported, tmp_path):
     """A broken file (a rotation key that is not unit length) must be reported, or the test above proves nothing."""
     node = node_or_skip()
     name, (project, _) = next(iter(exported.items()))
-    from animeditor.io.gltf_buffer import glb_bytes
-    from animeditor.io.gltf_export import build_gltf
+    from animeditor.io.gltf.buffer import glb_bytes
+    from animeditor.io.gltf.export import build_gltf
 
     gltf, binary, _ = build_gltf(load_project(project))
     gltf["nodes"][0]["rotation"] = [0.0, 0.0, 0.5, 0.5]

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 
-from animeditor.io.project_load import load_project
+from animeditor.io.project.load import load_project
 from tests.interop.conftest import HERE, PROJECTS, node_or_skip
 
 TOL = 1e-4
@@ -75,9 +75,9 @@ def test_threejs_plays_the_export_like_the_editor(name, exported):
 
 def _editor_weights(doc, oid, channels, count) -> np.ndarray:
     """The weights the editor shows, from ``animeditor sample``'s channels and the morph semantics of
-    core.morph_objects (clamped to each target's range) and core.morph_sequence (state blends)."""
-    from animeditor.core.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
-    from animeditor.core.morph_sequence import state_blend
+    core.mesh.morph_objects (clamped to each target's range) and core.mesh.morph_sequence (state blends)."""
+    from animeditor.core.mesh.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
+    from animeditor.core.mesh.morph_sequence import state_blend
 
     obj = doc.objects[oid]
     if obj.kind == "morph_mesh":

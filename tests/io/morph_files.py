@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from animeditor.core.mesh import Mesh
+from animeditor.core.mesh.mesh import Mesh
 
 
 def write_obj(path: Path, mesh: Mesh) -> Path:

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from animeditor.core.curve import Curve, Key
-from animeditor.core.rotation_track import RotationTrack
-from animeditor.io.gltf_channels import (
+from animeditor.core.curves.curve import Curve, Key
+from animeditor.core.rotation.track import RotationTrack
+from animeditor.io.gltf.channels import (
     CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, as_stored, build_sampler, evaluate_keys,
 )
-from animeditor.io.gltf_motion import euler_rotation_pieces, track_pieces
-from animeditor.io.gltf_pieces import curve_pieces, stack_pieces
+from animeditor.io.gltf.motion import euler_rotation_pieces, track_pieces
+from animeditor.io.gltf.pieces import curve_pieces, stack_pieces
 
 FPS = 24.0
 

@@ -11,15 +11,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.gltf_buffer import read_accessor, read_gltf
-from animeditor.io.gltf_channels import evaluate_keys
-from animeditor.io.gltf_export import ExportCancelled, GltfExportError, build_gltf, export_gltf
-from animeditor.io.gltf_import_animation import read_sampler
-from animeditor.io.project_load import load_project
+from animeditor.io.gltf.buffer import read_accessor, read_gltf
+from animeditor.io.gltf.channels import evaluate_keys
+from animeditor.io.gltf.export import ExportCancelled, GltfExportError, build_gltf, export_gltf
+from animeditor.io.gltf.import_animation import read_sampler
+from animeditor.io.project.load import load_project
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -137,7 +137,7 @@ def test_reported_errors_bound_the_real_ones_and_exact_channels_are_exact(demo, 
             continue
         got = evaluate_keys(keys, times)
         if path == "rotation":
-            from animeditor.core.quaternion import angle_between
+            from animeditor.core.rotation.quaternion import angle_between
 
             error = angle_between(np.array([p.objects[oid].rotation_quaternion for p in pose]), got)
         else:
@@ -175,11 +175,11 @@ def test_flipbook_and_scrolling_uvs_become_texture_transform_keys(demo, demo_fil
 
 
 def test_texture_lookups_match_the_editors_uv_transform(demo):
-    """Where the editor samples the texture (core.uv_transform + the atlas cell) is where glTF's
+    """Where the editor samples the texture (core.texture.uv_transform + the atlas cell) is where glTF's
     KHR_texture_transform samples it, for flipbook cells and rotated, scaled, offset uvs."""
-    from animeditor.core.texture import AtlasGrid
-    from animeditor.core.uv_transform import transform_uvs, uv_matrices
-    from animeditor.io.gltf_texture_export import gltf_transforms, transform_matrices
+    from animeditor.core.texture.texture import AtlasGrid
+    from animeditor.core.texture.uv_transform import transform_uvs, uv_matrices
+    from animeditor.io.gltf.texture_export import gltf_transforms, transform_matrices
 
     rng = np.random.default_rng(3)
     uv = rng.uniform(0.2, 0.8, (50, 2))
@@ -199,8 +199,8 @@ def test_texture_lookups_match_the_editors_uv_transform(demo):
 
 
 def test_morph_targets_and_their_weights(tmp_path):
-    from animeditor.core.morph_objects import morph_mesh_spec
-    from animeditor.io.morph_import import morph_ref_mesh
+    from animeditor.core.mesh.morph_objects import morph_mesh_spec
+    from animeditor.io.media.morph_import import morph_ref_mesh
 
     doc = load_project(EXAMPLES / "morph_demo.animproj")
     path = tmp_path / "morph.glb"

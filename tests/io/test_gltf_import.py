@@ -12,15 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from animeditor.core import quaternion as quat
+from animeditor.core.rotation import quaternion as quat
 from animeditor.core.evaluate import evaluate
-from animeditor.io.gltf_buffer import GltfFormatError, read_gltf
-from animeditor.io.gltf_channels import evaluate_keys
-from animeditor.io.gltf_export import export_gltf
-from animeditor.io.gltf_import import import_gltf, import_gltf_project
+from animeditor.io.gltf.buffer import GltfFormatError, read_gltf
+from animeditor.io.gltf.channels import evaluate_keys
+from animeditor.io.gltf.export import export_gltf
+from animeditor.io.gltf.importer import import_gltf, import_gltf_project
 from tests.io.test_gltf_export import _channels as _file_channels
-from animeditor.io.meshes import load_mesh
-from animeditor.io.project_load import load_project
+from animeditor.io.media.meshes import load_mesh
+from animeditor.io.project.load import load_project
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

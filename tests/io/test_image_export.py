@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from animeditor.io.image_export import ExportError, write_frames
+from animeditor.io.media.image_export import ExportError, write_frames
 
 
 def frames(n=5, h=24, w=32, channels=4):

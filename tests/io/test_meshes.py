@@ -8,7 +8,7 @@ import pytest
 import trimesh
 from scipy.spatial.transform import Rotation
 
-from animeditor.io.meshes import AssetError, load_mesh, load_meshes
+from animeditor.io.media.meshes import AssetError, load_mesh, load_meshes
 
 FORMATS = ["obj", "ply", "stl", "off", "glb", "gltf"]
 KEEPS_UVS = {"obj", "ply", "glb", "gltf"}   # STL and OFF have no texture coordinates
@@ -164,6 +164,6 @@ def test_asset_error_is_a_value_error():
 
 
 def test_importing_the_module_does_not_import_trimesh():
-    code = "import sys, animeditor.io.meshes; print('trimesh' in sys.modules)"
+    code = "import sys, animeditor.io.media.meshes; print('trimesh' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -5,14 +5,14 @@ import numpy as np
 import pytest
 
 from animeditor.core.document import Document
-from animeditor.core.morph_objects import morph_mesh_spec, morph_problems, morph_sequence_spec
-from animeditor.core.morph_shapes import make_morph_shape
-from animeditor.io.gltf_morph_targets import load_gltf_morph
-from animeditor.io.meshes import AssetError
-from animeditor.io.morph_import import (MorphImportError, load_morph_states, load_morph_targets, morph_import_patch,
+from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_problems, morph_sequence_spec
+from animeditor.core.mesh.morph_shapes import make_morph_shape
+from animeditor.io.gltf.morph_targets import load_gltf_morph
+from animeditor.io.media.meshes import AssetError
+from animeditor.io.media.morph_import import (MorphImportError, load_morph_states, load_morph_targets, morph_import_patch,
                                         sorted_sequence)
-from animeditor.io.project_load import load_project
-from animeditor.io.project_save import save_project
+from animeditor.io.project.load import load_project
+from animeditor.io.project.save import save_project
 from tests.io.morph_files import write_gltf, write_obj
 
 NAMES = ("smile", "blink", "puff")

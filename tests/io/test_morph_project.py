@@ -6,14 +6,14 @@ import json
 import pytest
 
 from animeditor.core.document import Document
-from animeditor.core.morph_objects import TargetSpec, add_morph_to_showcase, morph_mesh_object, morph_sequence_object
-from animeditor.core.morph_sequence import state_keys
-from animeditor.core.morph_shapes import MORPH_SHAPES
+from animeditor.core.mesh.morph_objects import TargetSpec, add_morph_to_showcase, morph_mesh_object, morph_sequence_object
+from animeditor.core.mesh.morph_sequence import state_keys
+from animeditor.core.mesh.morph_shapes import MORPH_SHAPES
 from animeditor.core.scene_object import OBJECT_KINDS
-from animeditor.io.json_schema import project_schema
-from animeditor.io.project_error import ProjectError
-from animeditor.io.project_load import loads_project
-from animeditor.io.project_save import dumps_project
+from animeditor.io.project.json_schema import project_schema
+from animeditor.io.project.errors import ProjectError
+from animeditor.io.project.load import loads_project
+from animeditor.io.project.save import dumps_project
 
 
 def test_the_schema_names_the_object_kinds_and_morph_shapes_the_core_has():

@@ -10,15 +10,15 @@ import jsonschema
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
 from animeditor.io import atomic_write
-from animeditor.io.json_schema import project_schema
-from animeditor.io.project_error import ProjectError
-from animeditor.io.project_load import check_project, load_project, loads_project
-from animeditor.io.project_migrations import MIGRATIONS
-from animeditor.io.project_save import dumps_project, save_project
+from animeditor.io.project.json_schema import project_schema
+from animeditor.io.project.errors import ProjectError
+from animeditor.io.project.load import check_project, load_project, loads_project
+from animeditor.io.project.migrations import MIGRATIONS
+from animeditor.io.project.save import dumps_project, save_project
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -114,8 +114,8 @@ def test_all_problems_are_reported_at_once():
 def test_migrations_run_before_validation(monkeypatch):
     """A file of an older version is migrated, then validated: simulate a format 2 whose keys
     renamed 'interpolation' (version 1) to 'interp'."""
-    from animeditor.io import project_load, project_migrations
-
+    from animeditor.io.project import load as project_load
+    from animeditor.io.project import migrations as project_migrations
     raw = _raw()
     for k in raw["curves"]["c1"]["keys"]:
         k["interpolation"] = k.pop("interp")
@@ -188,9 +188,9 @@ def test_saved_key_times_and_values_are_exact():
 
 def test_the_schema_and_the_core_name_the_same_things():
     from animeditor.core import vocabulary as V
-    from animeditor.core.primitives import PRIMITIVES
+    from animeditor.core.mesh.primitives import PRIMITIVES
     from animeditor.core.properties import ROTATION_MODES
-    from animeditor.core.rotation_track import ROTATION_INTERPOLATIONS
+    from animeditor.core.rotation.track import ROTATION_INTERPOLATIONS
 
     d = project_schema()["$defs"]
     key = d["key"]["properties"]

@@ -8,10 +8,10 @@ import random
 import jsonschema
 import pytest
 
-from animeditor.io.json_schema import project_schema
-from animeditor.io.project_error import ProjectError
-from animeditor.io.project_load import loads_project
-from animeditor.io.project_save import dumps_project
+from animeditor.io.project.json_schema import project_schema
+from animeditor.io.project.errors import ProjectError
+from animeditor.io.project.load import loads_project
+from animeditor.io.project.save import dumps_project
 
 from tests.io.test_project_files import _doc
 

@@ -7,9 +7,13 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from animeditor.core import billboard, flipbook, texture
-from animeditor.io.json_schema import project_schema
-from animeditor.io.textures import (
+from animeditor.core.texture import billboard
+
+from animeditor.core.texture import flipbook
+
+from animeditor.core.texture import texture
+from animeditor.io.project.json_schema import project_schema
+from animeditor.io.media.textures import (
     TextureError, import_flipbook, load_texture_image, pack_atlas, png_bytes, read_image_frames, read_image_sequence)
 
 COLORS = [(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 0), (255, 0, 255)]
@@ -143,9 +147,9 @@ def test_the_schema_names_the_same_texture_settings_as_the_core():
 def test_loading_a_project_names_bad_texture_references_and_settings(tmp_path):
     from animeditor.core.document import Asset, Document
     from animeditor.core.scene_object import SceneObject
-    from animeditor.io.project_error import ProjectError
-    from animeditor.io.project_load import load_project
-    from animeditor.io.project_save import save_project
+    from animeditor.io.project.errors import ProjectError
+    from animeditor.io.project.load import load_project
+    from animeditor.io.project.save import save_project
 
     solid(COLORS[0], (8, 8)).save(tmp_path / "sheet.png")
     doc = Document()

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
 from animeditor.render import build as build_module
@@ -148,8 +148,7 @@ def test_motion_paths_follow_the_evaluated_trajectory_and_are_cached(doc, monkey
     np.testing.assert_allclose(keys.positions, [[0, 1, 0], [2, -1, 0]], atol=1e-5)
     assert keys.size_px > ticks.size_px
 
-    from animeditor.core import motion_path
-
+    from animeditor.core.paths import motion_path
     monkeypatch.setattr(motion_path, "motion_path", lambda *a: pytest.fail("recomputed without an edit"))
     again = build_frame(doc, 0.7, CAMERA, motion_paths=("ball",))
     assert again.lines[0] is line

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from animeditor.core.primitives import cube
+from animeditor.core.mesh.primitives import cube
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame, axes_lines, grid_lines
 

@@ -1,4 +1,4 @@
-"""The gimbal rig's geometry against core.gimbal and scipy, its viewport draws, and the small ortho view."""
+"""The gimbal rig's geometry against core.rotation.gimbal and scipy, its viewport draws, and the small ortho view."""
 
 import math
 
@@ -7,9 +7,9 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from animeditor.core.document import Document
-from animeditor.core.euler import EULER_ORDERS
-from animeditor.core.gimbal import gimbal_nesting, rotation_axes_world
-from animeditor.core.primitives import airplane
+from animeditor.core.rotation.euler import EULER_ORDERS
+from animeditor.core.rotation.gimbal import gimbal_nesting, rotation_axes_world
+from animeditor.core.mesh.primitives import airplane
 from animeditor.core.scene_object import SceneObject
 from animeditor.render.build import build_frame
 from animeditor.render.camera import Camera
@@ -178,7 +178,7 @@ def test_polylines_split_where_they_cross_the_depth_threshold():
 
 
 def test_back_face_culling_keeps_the_faces_turned_to_the_viewer_even_when_mirrored():
-    from animeditor.core.primitives import cube
+    from animeditor.core.mesh.primitives import cube
 
     mesh = cube()
     view = OrthoView.looking(0.0, 0.0, 10.0, (0.0, 0.0))  # looking down −Z from +Z

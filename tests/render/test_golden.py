@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from animeditor.core.primitives import airplane, cube, icosphere, plane, uv_sphere
+from animeditor.core.mesh.primitives import airplane, cube, icosphere, plane, uv_sphere
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from animeditor.core.document import Asset, Document
-from animeditor.core.morph import build_morph_targets
-from animeditor.core.morph_objects import TargetSpec, morph_mesh_object, morph_sequence_object, weight_curve
-from animeditor.core.morph_sequence import build_morph_states, state_blend, state_keys
-from animeditor.core.morph_shapes import make_morph_shape
+from animeditor.core.mesh.morph import build_morph_targets
+from animeditor.core.mesh.morph_objects import TargetSpec, morph_mesh_object, morph_sequence_object, weight_curve
+from animeditor.core.mesh.morph_sequence import build_morph_states, state_blend, state_keys
+from animeditor.core.mesh.morph_shapes import make_morph_shape
 from animeditor.render.build import build_frame
 from animeditor.render.camera import Camera
 from animeditor.render.frame import MeshDraw, RenderFrame
@@ -23,7 +23,7 @@ BACKGROUND = (0.2, 0.4, 0.6, 1.0)
 BACKGROUND_U8 = [51, 102, 153, 255]
 RED = (1.0, 0.0, 0.0, 1.0)
 CAMERA = Camera.from_look_at((0.0, 0.0, 3.2), (0.0, 0.0, 0.0), math.radians(60))
-FACE_AXES = np.array([0.92, 1.08, 0.95])   # the face blob's ellipsoid (core.morph_shapes)
+FACE_AXES = np.array([0.92, 1.08, 0.95])   # the face blob's ellipsoid (core.mesh.morph_shapes)
 
 
 @pytest.fixture(scope="module")

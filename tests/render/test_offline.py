@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
-from animeditor.core.euler import quat_from_euler
+from animeditor.core.rotation.euler import quat_from_euler
 from animeditor.core.scene_object import SceneObject
 from animeditor.render.offline import ObjectCamera, find_camera, frame_numbers, render_frames, render_to_file
 
@@ -32,7 +32,7 @@ def _stage(camera_moves: bool = False) -> Document:
 
 def test_object_camera_view_is_the_inverse_of_its_unscaled_world_matrix():
     q = quat_from_euler([0.3, -0.7, 0.2], "xyz")
-    from animeditor.core.rotation_matrix import compose_trs
+    from animeditor.core.rotation.matrix import compose_trs
 
     world = compose_trs([1.0, 2.0, 3.0], q, [2.0, 2.0, 2.0])
     camera = ObjectCamera(world=world, fov_y_rad=1.0, near_m=0.5, far_m=50.0)

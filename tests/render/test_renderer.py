@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.mesh import Mesh
-from animeditor.core.primitives import cube, icosphere, plane, uv_sphere
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.primitives import cube, icosphere, plane, uv_sphere
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 

@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
+from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Asset
 from animeditor.core.scene_object import SceneObject
 from animeditor.render.build import build_frame
@@ -112,7 +112,7 @@ def test_images_are_read_once_and_again_when_the_file_changes(tmp_path):
     doc = atlas_document(tmp_path)
     first = asset_texture(doc, "atlas")
     assert asset_texture(doc, "atlas") is first
-    from animeditor.io.textures import write_png
+    from animeditor.io.media.textures import write_png
 
     write_png(solid_atlas(colors=((1, 2, 3),) * 4), tmp_path / "atlas.png")
     stat = os.stat(tmp_path / "atlas.png")

@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from animeditor.core.curve import Curve, Key
-from animeditor.core.primitives import cube, plane
+from animeditor.core.curves.curve import Curve, Key
+from animeditor.core.mesh.primitives import cube, plane
 from animeditor.core.scene_object import SceneObject
-from animeditor.core.texture import AtlasGrid, TextureImage
-from animeditor.core.uv_transform import uv_matrices
+from animeditor.core.texture.texture import AtlasGrid, TextureImage
+from animeditor.core.texture.uv_transform import uv_matrices
 from animeditor.render.build import build_frame
 from animeditor.render.camera import Camera
 from animeditor.render.frame import MeshDraw, RenderFrame

@@ -6,7 +6,7 @@ import numpy as np
 
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.textures import write_png
+from animeditor.io.media.textures import write_png
 
 # Frame k of the 2 x 2 test atlas is FRAME_COLORS[k] (opaque).
 FRAME_COLORS = ((255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 0))

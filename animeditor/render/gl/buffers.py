@@ -16,7 +16,7 @@ from OpenGL import GL
 # GLX QOpenGLWidget context. Our pointers are buffer offsets, so there is nothing to keep alive.
 from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
-from animeditor.core.mesh import Mesh
+from animeditor.core.mesh.mesh import Mesh
 
 
 class UploadStats:

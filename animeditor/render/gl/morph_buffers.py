@@ -28,7 +28,7 @@ import numpy as np
 from OpenGL import GL
 from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
-from animeditor.core.morph import MorphTargets
+from animeditor.core.mesh.morph import MorphTargets
 from animeditor.render.gl.buffers import UploadStats
 
 

@@ -21,8 +21,8 @@ from OpenGL import GL
 from OpenGL.raw.GL.VERSION.GL_1_5 import glBufferSubData as _raw_buffer_sub_data
 from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
-from animeditor.core.billboard import billboard_axes
-from animeditor.core.texture import WRAP_MODES
+from animeditor.core.texture.billboard import billboard_axes
+from animeditor.core.texture.texture import WRAP_MODES
 from animeditor.render.frame import MeshDraw
 from animeditor.render.gl.buffers import MeshBuffers, UploadStats
 from animeditor.render.gl.textures import IncludingProgram, TextureCache

@@ -4,7 +4,7 @@ A TextureImage is uploaded once (keyed by its uid) and kept while frames use it.
 premultiplied by alpha first (unless the image already is), so linear filtering between a
 transparent and an opaque texel does not drag the transparent texel's colour in, and one blend
 function serves both alpha and additive blending. Rows go up bottom first, so v = 1 is the image's
-top row, as core.texture.AtlasGrid assumes. No mipmaps: a flipbook cell's edges would blur into its
+top row, as core.texture.texture.AtlasGrid assumes. No mipmaps: a flipbook cell's edges would blur into its
 neighbours at small mip levels.
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from OpenGL import GL
 
-from animeditor.core.texture import TextureImage
+from animeditor.core.texture.texture import TextureImage
 from animeditor.render.gl.buffers import UploadStats
 from animeditor.render.gl.programs import Program, ShaderError, shader_dir
 

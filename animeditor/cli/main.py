@@ -1,0 +1,71 @@
+"""The ``animeditor`` command: the editor by default, subcommands for headless work.
+
+    animeditor [PROJECT]                 open the editor (on PROJECT)
+    animeditor check PROJECT             validate; print every problem with its JSON path
+    animeditor sample PROJECT ...        print evaluated channel values (and object transforms)
+    animeditor export PROJECT -o OUT.glb / import IN.glb -o PROJECT.animproj / render PROJECT -o OUT
+                                         glTF out and in, frames to PNGs, GIF or MP4 (cli/export.py)
+
+Errors go to stderr as one line, without a traceback: exit code 1 for bad input (a broken project,
+an unknown target), 2 for bad usage (unknown options, malformed --frames).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from animeditor.cli.common import InputError, Parser, UsageError
+
+SUBCOMMANDS = ("check", "sample", "export", "import", "render")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = Parser(prog="animeditor", description="Keyframe-animation editor. Without a subcommand, opens the editor.")
+    sub = parser.add_subparsers(dest="command", parser_class=Parser)
+    from animeditor.cli.sample import add_subparsers as add_inspection  # check / sample
+    add_inspection(sub)
+    from animeditor.cli.export import add_subparsers  # export / import / render (glTF, frames)
+
+    add_subparsers(sub)
+    return parser
+
+
+def _gui_main(argv: list[str]) -> int:
+    parser = Parser(prog="animeditor", description="Open the editor (subcommands: " + ", ".join(SUBCOMMANDS) + ").")
+    parser.add_argument("project", nargs="?", help="an .animproj file to open")
+    args = parser.parse_args(argv)
+    if args.project is not None and not Path(args.project).exists():
+        raise InputError(f"{args.project}: no such file")
+    try:
+        from animeditor.gui.app.launch import run_editor
+    except ImportError as exc:
+        raise InputError(f"the editor cannot start: {exc}") from None
+    return run_editor(args.project)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if argv and argv[0] in SUBCOMMANDS or argv in (["-h"], ["--help"]):
+            args = _build_parser().parse_args(argv)
+            handler = args.handler
+            return handler(args)
+        return _gui_main(argv)
+    except UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except InputError as exc:
+        print(f"animeditor: error: {exc}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:
+        return 1
+    except KeyboardInterrupt:
+        print("animeditor: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""``animeditor check`` and ``animeditor sample``: problems of a project; evaluated channel values and object transforms as JSON or CSV.
+
+JSON: ``{"fps": 24, "times": [...], "channels": {"<target>": [v0, v1, ...]}}`` and, with
+``--objects``, ``"objects": {"<id>": {"location": [[x, y, z], ...], "rotation_quaternion":
+[[w, x, y, z], ...], "scale": [...], "world_matrix": [4x4 row-major lists, column-vector convention]}}``,
+one entry per time.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+from typing import IO
+
+import numpy as np
+
+from animeditor.cli.common import InputError, UsageError, load_or_fail
+from animeditor.core.document import Document
+from animeditor.core.evaluate import evaluate, sample_channels
+
+
+def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: bool = False) -> dict:
+    """The report as a JSON-ready dict."""
+    channels = sample_channels(doc, times_s, targets=set(targets) if targets else None)
+    report: dict = {"fps": doc.fps, "times": [float(t) for t in times_s],
+                    "channels": {k: v.tolist() for k, v in sorted(channels.items())}}
+    if objects:
+        per_object: dict[str, dict[str, list]] = {
+            oid: {"location": [], "rotation_quaternion": [], "scale": [], "world_matrix": []} for oid in doc.objects}
+        for t in times_s:
+            pose = evaluate(doc, float(t))
+            for oid, op in pose.objects.items():
+                entry = per_object[oid]
+                entry["location"].append(op.location.tolist())
+                entry["rotation_quaternion"].append(op.rotation_quaternion.tolist())
+                entry["scale"].append(op.scale.tolist())
+                entry["world_matrix"].append(op.world_matrix.tolist())
+        report["objects"] = per_object
+    return report
+
+
+def write_json(report: dict, out: IO[str]) -> None:
+    json.dump(report, out, indent=1, allow_nan=False)
+    out.write("\n")
+
+
+def write_csv(report: dict, out: IO[str]) -> None:
+    """One row per time: ``time_s``, each channel, then (with objects) ``<id>.location[0]`` ... columns."""
+    columns: list[tuple[str, list]] = [(name, values) for name, values in report["channels"].items()]
+    for oid, entry in report.get("objects", {}).items():
+        for field in ("location", "rotation_quaternion", "scale"):
+            rows = entry[field]
+            for i in range(len(rows[0]) if rows else 0):
+                columns.append((f"{oid}.{field}[{i}]", [r[i] for r in rows]))
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["time_s"] + [name for name, _ in columns])
+    for j, t in enumerate(report["times"]):
+        writer.writerow([repr(t)] + [repr(values[j]) for _, values in columns])
+
+
+def add_subparsers(sub) -> None:
+    """Add ``check`` and ``sample`` to the ``animeditor`` parser's subparsers."""
+    check = sub.add_parser("check", help="validate a project and print every problem with its JSON path")
+    check.add_argument("project")
+    check.set_defaults(handler=cmd_check)
+    sample = sub.add_parser("sample", help="print evaluated channel values at given times or frames")
+    sample.add_argument("project")
+    when = sample.add_mutually_exclusive_group(required=True)
+    when.add_argument("--times", help="seconds, comma-separated: 0,0.5,1")
+    when.add_argument("--frames", help="START:END[:STEP] whole frames, END included: 0:48:2")
+    sample.add_argument("--target", action="append", help="only this channel (repeatable), e.g. ball/location[0]")
+    sample.add_argument("--objects", action="store_true",
+                        help="also print each object's location, rotation_quaternion (w,x,y,z), scale and world_matrix")
+    sample.add_argument("--format", choices=("json", "csv"), default="json")
+    sample.set_defaults(handler=cmd_sample)
+
+
+def _parse_times(text: str) -> np.ndarray:
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise UsageError(f"--times expects seconds separated by commas like 0,0.5,1; got {text!r}") from None
+    if not values or not np.all(np.isfinite(values)):
+        raise UsageError(f"--times expects finite seconds separated by commas; got {text!r}")
+    return np.array(values)
+
+
+def _parse_frames(text: str) -> np.ndarray:
+    parts = text.split(":")
+    try:
+        if len(parts) not in (2, 3):
+            raise ValueError
+        start, end = int(parts[0]), int(parts[1])
+        step = int(parts[2]) if len(parts) == 3 else 1
+    except ValueError:
+        raise UsageError(f"--frames expects START:END[:STEP] in whole frames like 0:48:2; got {text!r}") from None
+    if step <= 0 or end < start:
+        raise UsageError(f"--frames expects END ≥ START and STEP > 0; got {text!r}")
+    return np.arange(start, end + 1, step, dtype=np.float64)
+
+
+def cmd_check(args) -> int:
+    from animeditor.io.project.load import check_project
+
+    problems = check_project(args.project)
+    for p in problems:
+        print(f"{args.project}: {p}")
+    if problems:
+        print(f"{len(problems)} problem{'s' if len(problems) != 1 else ''}", file=sys.stderr)
+        return 1
+    print(f"{args.project}: ok")
+    return 0
+
+
+def cmd_sample(args) -> int:
+    doc = load_or_fail(args.project)
+    if args.times is not None:
+        times = _parse_times(args.times)
+    else:
+        times = _parse_frames(args.frames) / doc.fps
+    known = {c.target for c in doc.curves.values()}
+    for t in args.target or ():
+        if t not in known:
+            raise InputError(f"no curve targets {t!r}; the project animates: {', '.join(sorted(known)) or 'nothing'}")
+    try:
+        report = sample_report(doc, times, targets=args.target, objects=args.objects)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    if args.format == "csv":
+        write_csv(report, sys.stdout)
+    else:
+        write_json(report, sys.stdout)
+    return 0

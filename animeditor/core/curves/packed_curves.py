@@ -1,0 +1,403 @@
+"""Packed evaluation of many curves at one time: the per-frame path of ``evaluate``.
+
+Every curve becomes a run of *rows*, one per interval between its keys plus one before its first
+key and one after its last (n keys: n + 1 rows; no keys: one row). Each row holds the polynomials
+of its interval in one uniform form: x(s) and y(s) cubics in s, and a tabulated inverse s(x)
+(:mod:`animeditor.core.curves.bezier_inverse`). A constant interval is y = value, a linear one x and y
+linear in s, a Bezier one its two cubics; the rows outside the keys are constants (the curves'
+constant extrapolation). A frame then costs:
+
+* finding each curve's row, which is the number of its keys at or before t: a table over a uniform
+  grid of times gives that count at each grid line, and the keys between two lines, sorted by time,
+  add theirs (one ``bincount``);
+* one pass of the same arithmetic over all curves at once: the inverse's initial guess, three
+  Newton steps on x(s) = t, y(s).
+
+Bezier rows are tabulated the first time a frame lands in them, so a project with millions of
+keys pays only for the intervals it shows; a row cut into pieces equal in s finds its piece by one
+search over all such rows. What the pass does not cover runs the single-curve code, so its values
+are the same to the bit: Bezier segments whose x'(s) nearly vanishes (``solve_s``), easing presets
+(:func:`animeditor.core.curves.curve_eval.evaluate_segments`), and curves beyond their ends with cyclic or
+linear extrapolation (``Curve.sample``). The pack is cached per document revision, and a new pack
+takes over the rows (and tabulated inverses) of every curve the edit left unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import weakref
+
+import numpy as np
+
+from animeditor.core import vocabulary as V
+from animeditor.core.curves.bezier_eval import horner, segment_polynomials, solve_s
+from animeditor.core.curves.bezier_inverse import NODES, BezierInverse, horner_u, newton
+from animeditor.core.curves.curve_eval import evaluate_segments
+
+_KEY_FIELDS = ("times", "values", "handle_left", "handle_right", "interp", "easing", "back", "amplitude", "period_s")
+_CODES = {"constant": 0, "linear": 1, "cycle": 2, "cycle_offset": 3, "ping_pong": 4}
+
+# float row fields: interval start, piece scale (pieces / width), x(s) = c0 + c1 s + c2 s^2 + c3 s^3
+# with d1 = 2 c2, d2 = 3 c3 (for x'), y(s) = y0 + y1 s + y2 s^2 + y3 s^3
+X0, SCALE, C0, C1, C2, C3, D1, D2, Y0, Y1, Y2, Y3 = range(12)
+_FLOATS = 12
+BASE, LAST_PIECE = range(2)  # int row fields: first piece row in the store, pieces - 1
+# row states: READY (the uniform pass; pieces equal in time, or none), UNTABULATED (Bezier, its
+# pieces made on first use), EASED (an easing preset: evaluate_segments), SOLVED (Bezier the pieces
+# cannot cover: solve_s), SEARCHED (the uniform pass, its piece found by search)
+READY, UNTABULATED, EASED, SOLVED, SEARCHED = 0, 1, 2, 3, 4
+_ZERO_PIECE, _LINEAR_PIECE = 0, 1  # store rows: s = 0 and s = (u + 1) / 2
+_GRID_CELLS_PER_KEY = 4
+_TABULATE_LOCK = threading.Lock()
+_GRID_MAX_CELLS = 4096
+_GRID_MAX_ENTRIES = 2_000_000
+
+
+def _starts(counts: np.ndarray) -> np.ndarray:
+    """Where each of consecutive runs of ``counts`` items begins."""
+    return (np.cumsum(counts) - counts).astype(np.intp)
+
+
+class _PieceStore:
+    """Append-only pieces of s(x), shared by successive packs of one document: power-basis
+    coefficients ((D+1, size) in ``array``), each piece's start time and 2 / its duration
+    (``start``, ``scale``: u = (t - start) * scale - 1, used for pieces found by search). Columns 0
+    and 1 are the constant and linear rows' pieces."""
+
+    def __init__(self, capacity: int = 4096) -> None:
+        capacity = max(capacity, 2)
+        self.array = np.zeros((NODES, capacity))
+        self.start = np.zeros(capacity)
+        self.scale = np.zeros(capacity)
+        self.array[0, _LINEAR_PIECE] = self.array[1, _LINEAR_PIECE] = 0.5
+        self.size = 2
+
+    def append(self, coeffs: np.ndarray, start: np.ndarray, scale: np.ndarray) -> int:
+        """Store k pieces ((D+1, k) coefficients, (k,) starts and scales); returns the first's column."""
+        k = coeffs.shape[1]
+        if self.size + k > self.array.shape[1]:
+            capacity = max(2 * self.array.shape[1], self.size + k)
+            for name in ("array", "start", "scale"):
+                old = getattr(self, name)
+                grown = np.zeros(old.shape[:-1] + (capacity,))
+                grown[..., :self.size] = old[..., :self.size]
+                setattr(self, name, grown)
+        first = self.size
+        self.array[:, first:first + k] = coeffs
+        self.start[first:first + k] = start
+        self.scale[first:first + k] = scale
+        self.size += k
+        return first
+
+
+class _Keys:
+    """Duck-typed Curve columns (what :func:`evaluate_segments` reads): all curves' keys in a row."""
+
+    __slots__ = _KEY_FIELDS
+
+
+def _curve_rows(curves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rows of curves packed for the first time: floats (F, R), ints (2, R), states (R,)."""
+    sizes = np.array([len(c) for c in curves], dtype=np.intp)
+    rows_per = sizes + 1
+    first_row = _starts(rows_per)
+    n_rows = int(rows_per.sum())
+    floats = np.zeros((_FLOATS, n_rows))
+    ints = np.zeros((2, n_rows), dtype=np.intp)
+    states = np.full(n_rows, READY, dtype=np.int8)
+    floats[C1] = 1.0  # constant rows: x(s) = x0 + s, y = y0
+    with_keys = [c for c in curves if len(c)]
+    if not with_keys:
+        return floats, ints, states
+    times = np.concatenate([c.times for c in with_keys])
+    values = np.concatenate([c.values for c in with_keys])
+    n = sizes[sizes > 0]
+    key_start = _starts(n)
+    rows0 = first_row[sizes > 0]
+    # the constants before the first key and after the last
+    for row, key in ((rows0, key_start), (rows0 + n, key_start + n - 1)):
+        floats[X0, row] = floats[C0, row] = times[key]
+        floats[Y0, row] = values[key]
+    # the intervals: key j of a curve starts row (its curve's first row) + 1 + j
+    owner = np.repeat(np.arange(len(with_keys)), n)
+    local = np.arange(times.shape[0]) - key_start[owner]
+    inner = np.flatnonzero(local < n[owner] - 1)
+    if not inner.size:
+        return floats, ints, states
+    row = rows0[owner[inner]] + 1 + local[inner]
+    interp = np.concatenate([c.interp for c in with_keys])[inner]
+    t0, t1 = times[inner], times[inner + 1]
+    v0, v1 = values[inner], values[inner + 1]
+    floats[X0, row] = floats[C0, row] = t0
+    floats[Y0, row] = v0
+    linear = interp == V.LINEAR
+    r = row[linear]
+    floats[SCALE, r] = 1.0 / (t1 - t0)[linear]
+    floats[C1, r] = (t1 - t0)[linear]
+    floats[Y1, r] = (v1 - v0)[linear]
+    ints[BASE, r] = _LINEAR_PIECE
+    bezier = np.flatnonzero(interp == V.BEZIER)
+    if bezier.size:
+        hl = np.concatenate([c.handle_left for c in with_keys])
+        hr = np.concatenate([c.handle_right for c in with_keys])
+        cx, cy = segment_polynomials(times, values, hl, hr, seg=inner[bezier])
+        r = row[bezier]
+        floats[C0:C3 + 1, r] = cx
+        floats[D1, r] = 2.0 * cx[2]
+        floats[D2, r] = 3.0 * cx[3]
+        floats[Y0:Y3 + 1, r] = cy
+        # a flat segment (Blender's test: constant y) is a constant row
+        curved = np.any(cy[1:] != 0.0, axis=0)
+        flat = r[~curved]
+        floats[C0, flat], floats[C1, flat] = floats[X0, flat], 1.0
+        floats[C2:D2 + 1, flat] = 0.0
+        states[r[curved]] = UNTABULATED
+    states[row[interp > V.BEZIER]] = EASED  # easing presets
+    return floats, ints, states
+
+
+class PackedCurves:
+    """Curves packed for evaluation at a single time.
+
+    ``targets`` (c,) target paths in pack order and ``key_counts`` (c,) their keys;
+    ``sample_at(t)`` returns (c,) float64 values equal to ``curve.sample([t])`` of each curve.
+    ``previous``, an earlier pack of the same document, lends the rows of curves it also holds.
+    """
+
+    def __init__(self, curves, previous: "PackedCurves | None" = None) -> None:
+        curves = list(curves)
+        self.targets = tuple(c.target for c in curves)
+        self._curves = curves
+        sizes = np.array([len(c) for c in curves], dtype=np.intp)
+        self.key_counts = sizes
+        rows_per = sizes + 1
+        self._first_row = _starts(rows_per)
+        n_rows = int(rows_per.sum())
+        self._store = previous._store if previous is not None else _PieceStore()
+        self._floats = np.empty((_FLOATS, n_rows))
+        self._ints = np.empty((2, n_rows), dtype=np.intp)
+        self._states = np.empty(n_rows, dtype=np.int8)
+        self._solver = {}  # row -> (x(s) coefficients (4,), end time) of Bezier rows left to solve_s
+        old_index = {id(c): i for i, c in enumerate(previous._curves)} if previous is not None else {}
+        reused = [i for i, c in enumerate(curves) if id(c) in old_index]
+        fresh = [i for i, c in enumerate(curves) if id(c) not in old_index]
+        if reused:
+            old = [old_index[id(curves[i])] for i in reused]
+            src = np.concatenate([previous._first_row[j] + np.arange(rows_per[i]) for i, j in zip(reused, old)])
+            dst = np.concatenate([self._first_row[i] + np.arange(rows_per[i]) for i in reused])
+            self._floats[:, dst] = previous._floats[:, src]
+            self._ints[:, dst] = previous._ints[:, src]
+            self._states[dst] = previous._states[src]
+            if previous._solver:
+                moved = np.full(previous._states.shape[0], -1, dtype=np.intp)
+                moved[src] = dst
+                self._solver = {int(moved[r]): v for r, v in previous._solver.items() if moved[r] >= 0}
+        if fresh:
+            floats, ints, states = _curve_rows([curves[i] for i in fresh])
+            dst = np.concatenate([self._first_row[i] + np.arange(rows_per[i]) for i in fresh])
+            self._floats[:, dst], self._ints[:, dst], self._states[dst] = floats, ints, states
+        self._compact_store()
+        self._has_solver_rows = bool(np.any((self._states == EASED) | (self._states == SOLVED)))
+        self._has_searched_rows = bool(np.any(self._states == SEARCHED))
+        self._search = None  # (keys, columns) of the pieces of SEARCHED rows, built on first need
+        self._keys: _Keys | None = None
+        key_start = _starts(sizes)
+        self._key_of_row = np.repeat(key_start - self._first_row - 1, rows_per) + np.arange(n_rows)
+        self._grid(curves, sizes)
+        # curves that extrapolate other than by holding their end values, and where that starts
+        with_keys = np.flatnonzero(sizes > 0)
+        self._first_time = np.array([curves[i].times[0] for i in with_keys])
+        self._last_time = np.array([curves[i].times[-1] for i in with_keys])
+        before = np.array([_CODES[curves[i].extrapolation_before] != 0 for i in with_keys], dtype=bool)
+        after = np.array([_CODES[curves[i].extrapolation_after] != 0 for i in with_keys], dtype=bool)
+        self._with_keys, self._before, self._after = with_keys, before, after
+        self._before_until = float(self._first_time[before].max()) if before.any() else -math.inf
+        self._after_from = float(self._last_time[after].min()) if after.any() else math.inf
+
+    # ------------------------------------------------------------------ building
+    def _compact_store(self) -> None:
+        """Copy the pieces this pack's rows use into a fresh store once most of the shared one is
+        garbage (pieces of curves edits have replaced)."""
+        tabulated = np.flatnonzero(((self._states == READY) & (self._ints[BASE] > _LINEAR_PIECE))
+                                   | (self._states == SEARCHED))
+        live = int((self._ints[LAST_PIECE, tabulated] + 1).sum())
+        if self._store.size <= 2 * live + 65536:
+            return
+        store = _PieceStore(live + 2)
+        if tabulated.size:
+            counts = self._ints[LAST_PIECE, tabulated] + 1
+            starts = _starts(counts)
+            gather = np.repeat(self._ints[BASE, tabulated] - starts, counts) + np.arange(live)
+            first = store.append(self._store.array[:, gather], self._store.start[gather], self._store.scale[gather])
+            self._ints[BASE, tabulated] = first + starts
+        self._store = store
+
+    def _grid(self, curves, sizes) -> None:
+        """The row-finding table: for grid line g and curve c, ``_rows_at[g, c]`` is c's row for a
+        time on the line (its first row plus its keys at or before the line); the keys strictly
+        between lines g and g + 1, sorted by time, are ``_event_time/_event_curve[_event_start[g+1]:
+        _event_start[g+2]]``."""
+        c = len(curves)
+        self._n_curves = c
+        if not sizes.sum():
+            self._lines = np.zeros(0)
+            return
+        times = np.concatenate([curves[i].times for i in np.flatnonzero(sizes)])
+        owner = np.repeat(np.arange(c), sizes)
+        lo, hi = float(times.min()), float(times.max())
+        cells = int(np.clip(_GRID_CELLS_PER_KEY * times.shape[0] // max(c, 1), 1, _GRID_MAX_CELLS))
+        cells = max(1, min(cells, _GRID_MAX_ENTRIES // max(c, 1) - 1))
+        self._lines = np.linspace(lo, hi, cells + 1) if hi > lo else np.array([lo])
+        g = len(self._lines) - 1
+        line_of_key = np.searchsorted(self._lines, times, side="left")  # first line at or after the key
+        counts = np.zeros((g + 1, c), dtype=np.intp)
+        np.add.at(counts, (line_of_key, owner), 1)
+        self._rows_at = np.cumsum(counts, axis=0) + self._first_row[None, :]
+        order = np.lexsort((times, line_of_key))
+        self._event_time = times[order]
+        self._event_curve = owner[order]
+        self._event_start = np.searchsorted(line_of_key[order], np.arange(g + 2), side="left")
+
+    # ------------------------------------------------------------------ evaluating
+    def _locate(self, t: float) -> np.ndarray:
+        """Each curve's row at time t: (c,) row indices."""
+        lines = self._lines
+        g = int(np.searchsorted(lines, t, side="right")) - 1
+        if g < 0:
+            return self._first_row  # before every key: each curve's leading row
+        if g >= len(lines) - 1:
+            return self._rows_at[-1]
+        lo, hi = self._event_start[g + 1], self._event_start[g + 2]
+        n = int(np.searchsorted(self._event_time[lo:hi], t, side="right"))
+        if not n:
+            return self._rows_at[g]
+        return self._rows_at[g] + np.bincount(self._event_curve[lo:lo + n], minlength=self._n_curves)
+
+    def _tabulate(self, rows: np.ndarray) -> None:
+        """Tabulate the inverse of Bezier rows ``rows`` (first use); those it cannot cover go to the solver.
+
+        Under a lock: a render thread and the editor may sample the same pack, and the piece store
+        is shared."""
+        with _TABULATE_LOCK:
+            rows = rows[self._states[rows] == UNTABULATED]
+            if rows.size:
+                self._tabulate_locked(rows)
+
+    def _tabulate_locked(self, rows: np.ndarray) -> None:
+        f = self._floats
+        inverse = BezierInverse(f[C0:C3 + 1, rows], np.ones(rows.shape[0], dtype=bool))
+        fast = inverse.fast
+        if fast.any():
+            first = self._store.append(inverse.coeffs, inverse.piece_start, inverse.piece_scale)
+            r = rows[fast]
+            self._ints[BASE, r] = first + inverse.base[fast]
+            self._ints[LAST_PIECE, r] = inverse.pieces[fast] - 1
+            equal_times = ~inverse.by_parameter[fast]
+            f[SCALE, r[equal_times]] = (inverse.pieces / inverse.width)[fast][equal_times]
+            self._states[r[equal_times]] = READY
+            self._states[r[~equal_times]] = SEARCHED  # SCALE stays 0: the pass starts at the first piece
+            if not equal_times.all():
+                self._search = None
+                self._has_searched_rows = True
+        if not fast.all():
+            r = rows[~fast]
+            self._states[r] = SOLVED
+            for j, row in zip(np.flatnonzero(~fast).tolist(), r.tolist()):
+                # the interval ends where the next row starts (the next key's time)
+                self._solver[row] = (inverse.cx[:, j].copy(), float(f[X0, row + 1]))
+            f[C0, r], f[C1, r] = f[X0, r], 1.0  # the frame's arithmetic sees a constant row there
+            f[C2:D2 + 1, r] = 0.0
+            self._has_solver_rows = True
+
+    def _key_columns(self) -> _Keys:
+        if self._keys is None:
+            keys = _Keys()
+            for name in _KEY_FIELDS:
+                parts = [getattr(c, name) for c in self._curves]
+                setattr(keys, name, np.concatenate(parts) if parts else np.zeros(0))
+            self._keys = keys
+        return self._keys
+
+    def sample_at(self, time_s: float) -> np.ndarray:
+        """Every curve's value at ``time_s``. Returns (c,) float64 in ``targets`` order."""
+        t = float(time_s)
+        if not self._n_curves:
+            return np.zeros(0)
+        if not math.isfinite(t):
+            return np.array([c.sample(np.array([t]))[0] if len(c) else 0.0 for c in self._curves])
+        row = self._locate(t)
+        states = self._states.take(row)
+        if states.any():
+            untabulated = row[states == UNTABULATED]
+            if untabulated.size:
+                self._tabulate(untabulated)
+                states = self._states.take(row)
+        f = self._floats.take(row, axis=1)
+        ints = self._ints.take(row, axis=1)
+        where = (t - f[X0]) * f[SCALE]
+        piece = np.minimum(where.astype(np.intp), ints[LAST_PIECE])
+        column = ints[BASE] + piece
+        u = 2.0 * (where - piece) - 1.0
+        if self._has_searched_rows:
+            self._search_pieces(t, row, states, column, u)
+        s = horner_u(self._store.array.take(column, axis=1), u)
+        s = newton(f[C0] - t, f[C1], f[C2], f[C3], f[D1], f[D2], s)
+        values = ((f[Y3] * s + f[Y2]) * s + f[Y1]) * s + f[Y0]
+        values = np.where(f[X0] == t, f[Y0], values)  # exactly the key's value on a key
+        if self._has_solver_rows:
+            self._solve(t, row, states, f, values)
+        if t < self._before_until or t > self._after_from:
+            self._extrapolate(t, values)
+        return values
+
+    def _search_pieces(self, t: float, row, states, column, u) -> None:
+        # Rows cut into pieces equal in s: the piece is the last one starting at or before t, found
+        # by one search over all such rows' piece starts (complex numbers row + 1j * start).
+        searched = np.flatnonzero(states == SEARCHED)
+        if not searched.size:
+            return
+        if self._search is None:
+            rows = np.flatnonzero(self._states == SEARCHED)
+            counts = self._ints[LAST_PIECE, rows] + 1
+            starts = _starts(counts)
+            columns = np.repeat(self._ints[BASE, rows] - starts, counts) + np.arange(int(counts.sum()))
+            self._search = (np.repeat(rows, counts) + 1j * self._store.start[columns], columns)
+        keys, columns = self._search
+        found = columns[np.searchsorted(keys, row[searched] + 1j * t, side="right") - 1]
+        column[searched] = found
+        u[searched] = (t - self._store.start[found]) * self._store.scale[found] - 1.0
+
+    def _solve(self, t: float, row, states, f, values) -> None:
+        # Rows the uniform pass does not cover, with the single-curve path's own code (so the values
+        # are the same to the bit): Bezier segments whose x'(s) nearly vanishes, and easing presets.
+        solved = np.flatnonzero(states == SOLVED)
+        if solved.size:
+            entries = [self._solver[r] for r in row[solved].tolist()]
+            cx = np.stack([e[0] for e in entries], axis=1)
+            end = np.array([e[1] for e in entries])
+            local = np.minimum(np.maximum(np.full(solved.size, t), cx[0]), end)
+            values[solved] = horner(f[Y0:Y3 + 1, solved], solve_s(cx, local, end))
+        eased = np.flatnonzero(states == EASED)
+        if eased.size:
+            values[eased] = evaluate_segments(self._key_columns(), np.full(eased.size, t), self._key_of_row[row[eased]])
+
+    def _extrapolate(self, t: float, values: np.ndarray) -> None:
+        # The few curves that cycle or extrapolate linearly beyond their keys, one by one.
+        special = ((self._before & (t < self._first_time)) | (self._after & (t > self._last_time)))
+        for i in self._with_keys[special]:
+            values[i] = self._curves[i].sample(np.array([t]))[0]
+
+
+_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def packed_curves_for(document) -> PackedCurves:
+    """The document's curves packed for evaluation, rebuilt only when the document changed (and
+    then reusing the rows of the curves that did not)."""
+    entry = _CACHE.get(document)
+    if entry is not None and entry[0] == document.revision:
+        return entry[1]
+    packed = PackedCurves(document.curves.values(), previous=entry[1] if entry is not None else None)
+    _CACHE[document] = (document.revision, packed)
+    return packed

@@ -1,0 +1,238 @@
+"""Reading and setting an object's orientation at a time, in whatever rotation mode it has.
+
+The rotation inspector edits one orientation through three views (Euler angles, matrix, quaternion);
+these pure functions turn "the orientation at time t should be q" into the patch that says so in the
+object's own rotation mode, as typing into a property field would:
+
+- Euler modes: the three ``rotation_euler`` components; an animated component (a curve drives it)
+  gets a key at t (an existing key there just changes value), the others change their rest value.
+  Angles converted from a quaternion are chosen, among the equivalent triples (±2π, the flipped
+  triple), nearest the current ones, so an edit never makes the curves jump by a turn.
+- ``"quaternion"``: the rotation track's key at t (inserted if none is there), else the
+  ``rotation_quaternion`` rest value (or its component curves); the sign is chosen on the current
+  orientation's hemisphere (q and −q are the same rotation).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.curves.curve import Curve
+from animeditor.core.document import Document, Patch
+from animeditor.core.curves.edits import TIME_EPSILON_S, empty_curve, insert_value, set_values
+from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
+from animeditor.core.rotation.euler_filter import filter_euler
+from animeditor.core.rotation.conversion import orientations
+from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
+from animeditor.core.scene_object import with_property
+from animeditor.core.target import format_target
+
+
+def _component_value(document: Document, object_id: str, prop: str, component: int, time_s: float) -> float:
+    found = document.curve_for(format_target(object_id, prop, component))
+    if found is not None and len(found[1]):
+        return float(found[1].sample(np.array([time_s]))[0])
+    return float(document.objects[object_id].value(prop)[component])
+
+
+def euler_angles_at(document: Document, object_id: str, time_s: float) -> np.ndarray:
+    """The object's ``rotation_euler`` (3,) radians at ``time_s`` (curves where animated, else rest)."""
+    return np.array([_component_value(document, object_id, "rotation_euler", c, time_s) for c in range(3)])
+
+
+def orientation_at(document: Document, object_id: str, time_s: float) -> np.ndarray:
+    """The object's keyed local rotation at ``time_s``: (4,) unit quaternion (w, x, y, z).
+
+    Pose modifiers (follow path) are not applied: this is the rotation the object's own properties give.
+    """
+    return orientations(document, object_id, np.array([float(time_s)]))[0]
+
+
+def rotation_track_of(document: Document, object_id: str) -> tuple[str, RotationTrack] | None:
+    """(id, track) of the rotation track driving the object's quaternion, or None."""
+    target = format_target(object_id, "rotation_quaternion")
+    for tid, track in document.tracks_of(object_id).items():
+        if track.target == target:
+            return tid, track
+    return None
+
+
+def quaternion_at(document: Document, object_id: str, time_s: float) -> np.ndarray:
+    """The quaternion as stored (4,): the track's unit value, else the rest/curve components (any norm)."""
+    found = rotation_track_of(document, object_id)
+    if found is not None and len(found[1]):
+        return found[1].sample(np.array([float(time_s)]))[0]
+    return np.array([_component_value(document, object_id, "rotation_quaternion", c, time_s) for c in range(4)])
+
+
+def nearest_euler(angles, reference, order: str) -> np.ndarray:
+    """The triple equivalent to ``angles`` (3,) (same rotation) nearest ``reference`` (3,), in radians."""
+    pair = np.stack([np.asarray(reference, dtype=np.float64), np.asarray(angles, dtype=np.float64)])
+    return np.array(filter_euler(pair, order).angles[1])
+
+
+def _key_component(document: Document, object_id: str, prop: str, values: dict[int, float],
+                   time_s: float, patch: Patch) -> None:
+    obj = patch.get(("objects", object_id), document.objects[object_id])
+    rest = list(obj.value(prop))
+    for component, value in values.items():
+        found = document.curve_for(format_target(object_id, prop, component))
+        if found is None or not len(found[1]):
+            rest[component] = float(value)
+            continue
+        curve_id, curve = found
+        patch[("curves", curve_id)] = _key_curve(curve, time_s, float(value))
+    if tuple(rest) != tuple(obj.value(prop)):
+        patch[("objects", object_id)] = with_property(obj, prop, rest)
+
+
+def _key_curve(curve: Curve, time_s: float, value: float) -> Curve:
+    near = np.flatnonzero(np.abs(curve.times - time_s) <= TIME_EPSILON_S)
+    if near.size:
+        return set_values(curve, [curve.key_ids[int(near[0])]], [value])
+    return insert_value(curve, time_s, value)
+
+
+def set_euler_patch(document: Document, object_id: str, angles, time_s: float) -> Patch:
+    """Patch setting the Euler angles (3,) radians, in the object's (Euler) rotation mode, at ``time_s``."""
+    obj = document.objects[object_id]
+    if obj.rotation_mode == "quaternion":
+        raise ValueError(f"object {object_id!r} is in quaternion mode; expected an Euler rotation mode "
+                         "(use set_orientation_patch)")
+    a = np.asarray(angles, dtype=np.float64).reshape(3)
+    patch: Patch = {}
+    _key_component(document, object_id, "rotation_euler", {c: float(a[c]) for c in range(3)}, time_s, patch)
+    return patch
+
+
+def _track_with_key(track: RotationTrack, time_s: float, q: np.ndarray) -> RotationTrack:
+    times, values, interp, ids = list(track.times), [tuple(v) for v in track.values], list(track.interp), \
+        list(track.key_ids)
+    near = [i for i, t in enumerate(times) if abs(t - time_s) <= TIME_EPSILON_S]
+    if near:
+        values[near[0]] = tuple(q)
+    else:
+        i = int(np.searchsorted(track.times, time_s))
+        n, taken = len(ids), set(ids)
+        while f"k{n}" in taken:
+            n += 1
+        code = int(interp[i - 1]) if i > 0 else ROTATION_INTERP_CODE["slerp"]
+        times.insert(i, float(time_s))
+        values.insert(i, tuple(q))
+        interp.insert(i, code)
+        ids.insert(i, f"k{n}")
+    return RotationTrack.from_arrays(track.target, ids, times, values, interp, shortest_arc=track.shortest_arc)
+
+
+def set_quaternion_patch(document: Document, object_id: str, q, time_s: float) -> Patch:
+    """Patch setting the quaternion (4,) of a quaternion-mode object at ``time_s`` (see module docstring).
+
+    With a rotation track the key at ``time_s`` is set (inserted if none is there; the track stores
+    it normalised); without one the components are written as given, any norm, as the property
+    fields do (evaluation normalises).
+    """
+    obj = document.objects[object_id]
+    if obj.rotation_mode != "quaternion":
+        raise ValueError(f"object {object_id!r} is in rotation mode {obj.rotation_mode!r}; expected 'quaternion' "
+                         "(use set_orientation_patch)")
+    q = quat.as_quaternions(q).reshape(4)
+    current = quaternion_at(document, object_id, time_s)
+    if float(quat.dot(q, current)) < 0.0:
+        q = -q
+    found = rotation_track_of(document, object_id)
+    if found is not None and len(found[1]):
+        return {("rotation_tracks", found[0]): _track_with_key(found[1], float(time_s), q)}
+    patch: Patch = {}
+    _key_component(document, object_id, "rotation_quaternion", {c: float(q[c]) for c in range(4)}, time_s, patch)
+    return patch
+
+
+def set_orientation_patch(document: Document, object_id: str, q, time_s: float) -> Patch:
+    """Patch making the object's orientation at ``time_s`` the rotation of q (4,), in its own mode.
+
+    Euler modes get the equivalent triple nearest their current angles; quaternion mode the unit q.
+    """
+    obj = document.objects[object_id]
+    q = quat.normalize(quat.as_quaternions(q).reshape(4))
+    if obj.rotation_mode == "quaternion":
+        return set_quaternion_patch(document, object_id, q, time_s)
+    current = euler_angles_at(document, object_id, time_s)
+    angles = nearest_euler(quat_to_euler(q, obj.rotation_mode), current, obj.rotation_mode)
+    # Keep the current triple when it already is this rotation (no churn from rounding).
+    if float(quat.angle_between(quat_from_euler(current, obj.rotation_mode), q)) < 1e-12:
+        angles = current
+    return set_euler_patch(document, object_id, angles, time_s)
+
+
+def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float) -> Patch:
+    """Patch keying the object's rotation at ``time_s`` with its value there, in its rotation mode.
+
+    Euler modes key all three ``rotation_euler`` curves (creating missing ones, named after their
+    targets as the editor's Insert Key does); quaternion mode keys the rotation track (creating one,
+    with slerp keys, if the object has none).
+    """
+    obj = document.objects[object_id]
+    t = float(time_s)
+    patch: Patch = {}
+    if obj.rotation_mode == "quaternion":
+        q = orientation_at(document, object_id, t)
+        found = rotation_track_of(document, object_id)
+        if found is not None:
+            patch[("rotation_tracks", found[0])] = _track_with_key(found[1], t, q) if len(found[1]) else \
+                RotationTrack.from_arrays(found[1].target, ["k0"], [t], [q], [ROTATION_INTERP_CODE["slerp"]])
+        else:
+            tid = document.new_id("rotation_tracks", f"{object_id}_rotation")
+            patch[("rotation_tracks", tid)] = RotationTrack.from_arrays(
+                format_target(object_id, "rotation_quaternion"), ["k0"], [t], [q], [ROTATION_INTERP_CODE["slerp"]])
+        return patch
+    angles = euler_angles_at(document, object_id, t)
+    for c in range(3):
+        target = format_target(object_id, "rotation_euler", c)
+        found = document.curve_for(target)
+        if found is None:
+            patch[("curves", document.new_id("curves", target))] = insert_value(empty_curve(target), t, angles[c])
+        else:
+            patch[("curves", found[0])] = _key_curve(found[1], t, float(angles[c]))
+    return patch
+
+
+def rotation_key_times(document: Document, object_id: str) -> np.ndarray:
+    """Sorted key times (k,) seconds of the object's rotation animation in its current mode.
+
+    Euler modes: the union of the ``rotation_euler`` curves' key times; quaternion mode: the rotation
+    track's key times (or the ``rotation_quaternion`` curves').
+    """
+    obj = document.objects[object_id]
+    prop = "rotation_quaternion" if obj.rotation_mode == "quaternion" else "rotation_euler"
+    times = [c.times for c in document.curves_of(object_id).values() if c.target.split("/", 1)[1].startswith(prop)]
+    if prop == "rotation_quaternion":
+        found = rotation_track_of(document, object_id)
+        if found is not None:
+            times.append(found[1].times)
+    return np.unique(np.concatenate(times)) if times else np.zeros(0)
+
+
+def keys_around(document: Document, object_id: str, time_s: float):
+    """The two rotation keys around ``time_s`` and their neighbours, as orientations, or None.
+
+    Returns (t0, t1, q0, q1, q_before, q_after): the last key at or before ``time_s`` and the next one
+    (the last two keys from the end on), their orientations (4,), and the orientations of the keys
+    before t0 and after t1 (None where there is none). None when the object has fewer than two keys.
+    """
+    times = rotation_key_times(document, object_id)
+    if len(times) < 2:
+        return None
+    i = int(np.clip(np.searchsorted(times, float(time_s) + TIME_EPSILON_S, side="right") - 1, 0, len(times) - 2))
+    wanted = times[max(i - 1, 0): i + 3]
+    q = orientations(document, object_id, wanted)
+    first = 1 if i > 0 else 0
+    q0, q1 = q[first], q[first + 1]
+    before = q[0] if i > 0 else None
+    after = q[first + 2] if first + 2 < len(q) else None
+    return float(times[i]), float(times[i + 1]), q0, q1, before, after
+
+
+__all__ = ["euler_angles_at", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler",
+           "orientation_at", "quaternion_at",
+           "rotation_track_of", "set_euler_patch", "set_orientation_patch", "set_quaternion_patch"]

@@ -1,0 +1,10 @@
+"""The editor's application: main window, menus, file actions, autosave, preferences, playback.
+
+``launch`` (the QApplication, its GL format and theme), ``main_window`` (docks, the one Document,
+the undo stack), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
+Save, Import, the unsaved-changes prompt), ``autosave`` (recovery files), ``preferences``,
+``playback`` (wall-clock playback), ``export_dialog`` / ``gltf_actions`` / ``background_task``
+(exports on a worker thread), ``shortcuts_help``, ``undo_history``.
+
+May import: every other gui package, render, io and core. Imported by: the cli (to open the editor).
+"""

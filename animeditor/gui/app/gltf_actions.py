@@ -1,0 +1,109 @@
+"""File ▸ Export… to glTF, and File ▸ Import glTF…
+
+Export runs :func:`animeditor.io.gltf.export.export_gltf` on a worker thread behind a cancellable
+QProgressDialog (the document is only read there, while the window-modal dialog keeps the user
+from editing it); the report (every approximation with its measured error, warnings, notes) is
+shown afterwards. Import asks for the glTF file and for the project to make of it (its meshes and
+images are written beside that project), imports, saves and opens it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox, QProgressDialog
+
+from animeditor.gui.app.background_task import run_with_progress
+
+if TYPE_CHECKING:
+    from animeditor.gui.app.main_window import MainWindow
+    from animeditor.io.gltf.report import ExportReport
+
+GLTF_SUFFIXES = (".glb", ".gltf")
+
+
+def export_gltf_with_progress(window: "MainWindow", path: str, show_report: bool = True) -> "ExportReport | None":
+    """Export the window's document to ``path`` with a cancellable progress dialog; the report, or
+    None when it was cancelled or failed (an error dialog then says why; nothing is written)."""
+    from animeditor.io.gltf.export import ExportCancelled, GltfExportError, export_gltf
+
+    window.playback.pause()
+    doc = window.document
+    progress = QProgressDialog(f"Exporting glTF to {path}…", "Cancel", 0, 1000, window)
+    progress.setWindowTitle("Export glTF")
+    progress.setWindowModality(Qt.WindowModality.WindowModal)
+    progress.setMinimumDuration(300)
+    state: dict = {"fraction": 0.0, "report": None, "error": None}
+
+    def work(cancelled) -> None:
+        try:
+            state["report"] = export_gltf(doc, path, progress=lambda f: state.__setitem__("fraction", f),
+                                          cancel=cancelled)
+        except ExportCancelled:
+            pass
+        except (GltfExportError, OSError, ValueError) as exc:
+            state["error"] = exc
+
+    run_with_progress(progress, work, lambda: int(1000 * state["fraction"]), "animeditor-gltf-export")
+    if state["error"] is not None:
+        window.file_actions.show_error("glTF export failed", f"{state['error']}\n\nNothing was written.")
+        return None
+    report = state["report"]
+    if report is None:
+        window.statusBar().showMessage("glTF export cancelled; nothing was written", 8000)
+        return None
+    window.statusBar().showMessage(f"Exported {path} ({report.channel_count} animation channels, "
+                                   f"{len(report.approximations)} approximations)", 8000)
+    if show_report and (report.approximations or report.warnings or report.notes):
+        box = QMessageBox(QMessageBox.Icon.Information, "glTF export", report.lines()[0], parent=window)
+        box.setDetailedText("\n".join(report.lines()[1:]))
+        box.setInformativeText(f"{len(report.approximations)} channels approximated (largest error "
+                               f"{report.max_error:.2g}), {len(report.warnings)} warnings, {len(report.notes)} notes.")
+        box.setObjectName("gltf_export_report")
+        box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        box.open()   # window-modal, without blocking the caller
+    return report
+
+
+def import_gltf_dialog(window: "MainWindow", source: str | None = None, project: str | None = None) -> bool:
+    """Make a project of a glTF file and open it; False when nothing was imported."""
+    from animeditor.io.gltf.buffer import GltfFormatError
+    from animeditor.io.gltf.importer import import_gltf_project
+
+    if not window.file_actions.maybe_save():
+        return False
+    if source is None:
+        source, _ = QFileDialog.getOpenFileName(window, "Import glTF", str(Path.home()),
+                                                "glTF 2.0 (*.glb *.gltf);;All files (*)")
+        if not source:
+            return False
+    if project is None:
+        default = str(Path(source).with_suffix(".animproj"))
+        project, _ = QFileDialog.getSaveFileName(window, "Save the imported project as", default,
+                                                 "animeditor projects (*.animproj)")
+        if not project:
+            return False
+    if not project.lower().endswith(".animproj"):
+        project += ".animproj"
+    QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+    try:
+        report = import_gltf_project(source, project)
+    except (GltfFormatError, ValueError, KeyError, IndexError, TypeError, OSError) as exc:
+        QApplication.restoreOverrideCursor()
+        window.file_actions.show_error("glTF import failed", f"{source}: {exc}\n\nNothing was imported.")
+        return False
+    QApplication.restoreOverrideCursor()
+    document = window.file_actions.load(project)
+    if document is None:
+        return False
+    window.set_document(document)   # (the unsaved-changes question was asked above)
+    window.file_actions.remember(project)
+    if report.warnings:
+        window.statusBar().showMessage(f"Imported {source} with {len(report.warnings)} warnings: "
+                                       + "; ".join(report.warnings[:2]), 12000)
+    return True
+
+
+__all__ = ["GLTF_SUFFIXES", "export_gltf_with_progress", "import_gltf_dialog"]

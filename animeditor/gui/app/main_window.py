@@ -1,0 +1,360 @@
+"""The main window: viewport in the centre, panels in rearrangeable docks, menus, status bar.
+
+It owns the one Document being edited, the undo stack, the selection, playback, file actions and
+autosave. New/Open build a fresh Document and swap it into every view with ``set_document``; the
+window title shows the project name and ``*`` while the undo stack is not clean.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent, QUndoStack
+from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QMessageBox, QWidget
+
+from animeditor.core.document import Document
+from animeditor.gui.app.autosave import Autosave
+from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.app.file_actions import FileActions, new_document
+from animeditor.gui.app.menus import EditorActions
+from animeditor.gui.panels.outliner import Outliner
+from animeditor.gui.app.playback import Playback
+from animeditor.gui.app.preferences import Preferences
+from animeditor.gui.panels.properties_panel import PropertiesPanel
+from animeditor.gui.selection import Selection
+from animeditor.gui.app.undo_history import UndoHistory
+
+_LAYOUT_VERSION = 1
+APP_TITLE = "animeditor"
+
+
+class MainWindow(QMainWindow):
+    """The editor window. ``settings`` and ``recovery_dir`` default to the user's; tests pass their own."""
+
+    def __init__(self, document: Document | None = None, *, settings: QSettings | None = None,
+                 recovery_dir: Path | None = None, offer_recovery: bool = True) -> None:
+        super().__init__()
+        self.setObjectName("main_window")
+        self.settings = settings if settings is not None else QSettings()
+        self.prefs = Preferences.load(self.settings)
+        self.undo_stack = QUndoStack(self)
+        self.selection = Selection(self)
+        self.document = document if document is not None else new_document()
+        self.file_actions = FileActions(self, self.settings)
+        self.playback = Playback(self.document, self)
+        self.playback.loop = self.prefs.loop_playback
+        self.autosave = Autosave(lambda: self.document, recovery_dir, self.prefs.autosave_interval_s, self,
+                                 is_dirty=self.is_dirty)
+        self.autosave.mark_saved()
+        self.recovered = False
+
+        self._build_views()
+        self._build_docks()
+        self.actions_ = EditorActions(self)
+        self._build_status_bar()
+        self._links = DocumentLinks(self)
+        self._connect_document(self.document)
+        self.undo_stack.cleanChanged.connect(self.update_title)
+        self.selection.changed.connect(self._update_selection_status)
+        self.playback.fps_measured.connect(self._on_playback_fps_measured)
+        self.playback.playing_changed.connect(self._on_playback_playing_changed)
+        self.autosave.failed.connect(lambda why: self.statusBar().showMessage(why, 8000))
+        self.setAcceptDrops(True)
+        self.resize(1400, 900)
+        self._layout_pending = not self._restore_layout()
+        if document is not None:
+            self.viewport.restore_camera()
+        self.update_title()
+        self._update_time_status()
+        self._update_selection_status()
+        if offer_recovery and self.autosave.recovery_available():
+            self.recovered = self._offer_recovery()
+
+    # ------------------------------------------------------------------ building
+    def _build_views(self) -> None:
+        from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
+        from animeditor.gui.viewport.viewport import Viewport
+
+        doc, stack, sel = self.document, self.undo_stack, self.selection
+        self.viewport = Viewport(doc, stack, sel)
+        self.setCentralWidget(self.viewport)
+        self.outliner = Outliner(doc, stack, sel)
+        self.outliner.import_mesh_requested.connect(self.file_actions.import_mesh)
+        self.properties = PropertiesPanel(doc, stack, sel)
+        self.dope_sheet = DopeSheet(doc, stack, sel)
+        # Built when its tab is first shown: it starts hidden behind the dope sheet, and a hidden
+        # editor would only cost start-up time and redraw work.
+        self._curve_editor = None
+        self.undo_history = UndoHistory(stack)
+        from animeditor.gui.inspector.rotation_inspector import RotationInspector
+
+        self.rotation_inspector = RotationInspector(doc, stack, sel)
+        self.rotation_inspector.status_message.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        # While the inspector is shown, the viewport draws the gimbal rig it shows.
+        self.rotation_inspector.gimbal_changed.connect(
+            lambda oid, order: self.viewport.set_gimbal(oid or None, order or None))
+
+    def _dock(self, title: str, name: str, widget: QWidget) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)  # saveState/restoreState find docks by object name
+        dock.setWidget(widget)
+        dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                         | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+        return dock
+
+    def _build_docks(self) -> None:
+        self.outliner_dock = self._dock("Outliner", "outliner_dock", self.outliner)
+        self.properties_dock = self._dock("Properties", "properties_dock", self.properties)
+        self.rotation_dock = self._dock("Rotation Inspector", "rotation_inspector_dock", self.rotation_inspector)
+        self.dope_sheet_dock = self._dock("Dope Sheet", "dope_sheet_dock", self.dope_sheet)
+        self.curve_editor_dock = self._dock("Curve Editor", "curve_editor_dock", QWidget())
+        self.curve_editor_dock.visibilityChanged.connect(self._on_curve_editor_visibility_changed)
+        self.undo_dock = self._dock("Undo History", "undo_history_dock", self.undo_history)
+        self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
+        self.setDockOptions(QMainWindow.DockOption.AnimatedDocks | QMainWindow.DockOption.AllowTabbedDocks
+                            | QMainWindow.DockOption.AllowNestedDocks)
+        self._place_docks()
+
+    @property
+    def curve_editor(self):
+        """The curve editor (built on first use)."""
+        if self._curve_editor is None:
+            from animeditor.gui.curve_editor.curve_editor import CurveEditor
+
+            self._curve_editor = CurveEditor(self.document, self.undo_stack, self.selection)
+            self.curve_editor_dock.setWidget(self._curve_editor)
+        return self._curve_editor
+
+    def _on_curve_editor_visibility_changed(self, visible: bool) -> None:
+        if visible and self._curve_editor is None and not self.curve_editor_dock.visibleRegion().isEmpty():
+            self.curve_editor  # noqa: B018 - builds it
+
+    def docks(self) -> list[QDockWidget]:
+        return [self.outliner_dock, self.properties_dock, self.rotation_dock, self.dope_sheet_dock,
+                self.curve_editor_dock, self.undo_dock]
+
+    def _place_docks(self) -> None:
+        area = Qt.DockWidgetArea
+        for dock in self.docks():
+            dock.setFloating(False)
+        self.addDockWidget(area.LeftDockWidgetArea, self.outliner_dock)
+        self.addDockWidget(area.RightDockWidgetArea, self.properties_dock)
+        self.addDockWidget(area.RightDockWidgetArea, self.rotation_dock)
+        self.tabifyDockWidget(self.properties_dock, self.rotation_dock)
+        self.addDockWidget(area.BottomDockWidgetArea, self.dope_sheet_dock)
+        self.addDockWidget(area.BottomDockWidgetArea, self.curve_editor_dock)
+        self.tabifyDockWidget(self.dope_sheet_dock, self.curve_editor_dock)
+        self.addDockWidget(area.LeftDockWidgetArea, self.undo_dock)
+        for dock in self.docks():
+            dock.setVisible(dock is not self.undo_dock)
+        self.properties_dock.raise_()
+        self.dope_sheet_dock.raise_()
+
+    def _size_docks(self) -> None:
+        """Default proportions: viewport dominant, side panels narrow, the timeline a third of the height."""
+        h = Qt.Orientation.Horizontal
+        self.resizeDocks([self.outliner_dock, self.properties_dock], [230, 330], h)
+        self.resizeDocks([self.dope_sheet_dock], [max(200, self.height() // 3)], Qt.Orientation.Vertical)
+
+    def reset_layout(self) -> None:
+        """View ▸ Reset Layout: every panel back in its default place and size."""
+        self._place_docks()
+        self._size_docks()
+
+    def _restore_layout(self) -> bool:
+        geometry = self.settings.value("window/geometry")
+        state = self.settings.value("window/state")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        return state is not None and self.restoreState(state, _LAYOUT_VERSION)
+
+    def save_layout(self) -> None:
+        self.settings.setValue("window/geometry", self.saveGeometry())
+        self.settings.setValue("window/state", self.saveState(_LAYOUT_VERSION))
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        if self._layout_pending:  # sizes only make sense once the window has its real size
+            self._layout_pending = False
+            QTimer.singleShot(0, self._size_docks)
+
+    # ------------------------------------------------------------------ status bar
+    def _build_status_bar(self) -> None:
+        bar = self.statusBar()
+        self.time_label = QLabel()
+        self.selection_label = QLabel()
+        self.fps_label = QLabel("Playback: –")
+        for label in (self.selection_label, self.time_label, self.fps_label):
+            label.setContentsMargins(8, 0, 8, 0)
+            bar.addPermanentWidget(label)
+
+    def _update_time_status(self, _time_s: float | None = None) -> None:
+        doc = self.document
+        self.time_label.setText(f"Frame {doc.frame:.0f}  ({doc.time_s:.3f} s)   "
+                                f"range {doc.frame_start}–{doc.frame_end} @ {doc.fps:g} fps")
+
+    def _update_selection_status(self) -> None:
+        sel, doc = self.selection, self.document
+        names = [doc.objects[o].name for o in sel.objects if o in doc.objects]
+        if not names:
+            text = "Nothing selected"
+        elif len(names) == 1:
+            text = names[0]
+        else:
+            text = f"{len(names)} objects (active: {names[-1]})"
+        n = len(sel.keys)
+        if n:
+            text += f" · {n} key{'s' * (n != 1)}"
+        self.selection_label.setText(text)
+
+    def _on_playback_fps_measured(self, fps: float) -> None:
+        self.fps_label.setText(f"Playback: {fps:.1f} fps (target {self.document.fps:g})")
+
+    def _on_playback_playing_changed(self, playing: bool) -> None:
+        self.actions_.play.setText("&Pause" if playing else "&Play")
+
+    # ------------------------------------------------------------------ the document
+    def _views(self) -> list:
+        views = [self.viewport, self.outliner, self.properties, self.dope_sheet, self.rotation_inspector]
+        return views if self._curve_editor is None else views + [self._curve_editor]
+
+    def _connect_document(self, document: Document) -> None:
+        self._links.link(document, [("time_changed", self._update_time_status),
+                                    ("settings_changed", self._update_time_status),
+                                    ("objects_changed", self._on_document_items_changed),
+                                    ("curves_changed", self._on_document_items_changed)])
+
+    def _on_document_items_changed(self) -> None:
+        sel, doc = self.selection, self.document
+        gone = any(o not in doc.objects for o in sel.objects) or any(
+            c not in doc.curves or k not in doc.curves[c].key_ids for c, k in sel.keys)
+        if gone:  # undo or delete took away something selected
+            sel.prune(doc)
+        self._update_selection_status()
+
+    def set_document(self, document: Document) -> None:
+        """Replace the whole document (New, Open, recovery): every view switches to it, undo restarts."""
+        self.playback.pause()
+        self._links.unlink()
+        self.undo_stack.clear()
+        self.document = document
+        self.selection.select_keys([])
+        self.selection.select_objects([])
+        for view in self._views():
+            if hasattr(view, "set_document"):
+                view.set_document(document)
+            else:
+                self._rebuild_view(view)
+        self.playback.set_document(document)
+        self._connect_document(document)
+        self.autosave.mark_saved()
+        self.update_title()
+        self._update_time_status()
+        self._update_selection_status()
+
+    def _rebuild_view(self, view: QWidget) -> None:
+        """A view that cannot switch documents is replaced by a new one built on the new document."""
+        if view is self._curve_editor:
+            self._curve_editor = None  # rebuilt on the document when next shown
+            self.curve_editor_dock.setWidget(QWidget())
+            if not self.curve_editor_dock.visibleRegion().isEmpty():
+                self.curve_editor  # noqa: B018 - builds it
+        elif view is self.dope_sheet:
+            from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
+
+            self.dope_sheet = DopeSheet(self.document, self.undo_stack, self.selection)
+            self.dope_sheet_dock.setWidget(self.dope_sheet)
+        else:
+            raise TypeError(f"{type(view).__name__} has no set_document(document)")
+        view.deleteLater()
+
+    def is_dirty(self) -> bool:
+        return not self.undo_stack.isClean()
+
+    def project_name(self) -> str:
+        path = self.document.path
+        return path.stem if path is not None else "Untitled"
+
+    def update_title(self, *_args) -> None:
+        self.setWindowTitle(f"{self.project_name()}{'*' if self.is_dirty() else ''} — {APP_TITLE}")
+
+    def focus_area(self) -> str | None:
+        """'objects' when the outliner or the viewport has focus, 'keys' in the dope sheet or curve editor."""
+        widget = QApplication.focusWidget()
+        while widget is not None:
+            if widget in (self.outliner, self.viewport):
+                return "objects"
+            if widget is self.dope_sheet or (widget is self._curve_editor and widget is not None):
+                return "keys"
+            widget = widget.parentWidget()
+        return None
+
+    # ------------------------------------------------------------------ preferences
+    def apply_preferences(self, prefs: Preferences) -> None:
+        self.prefs = prefs
+        prefs.store(self.settings)
+        self.autosave.set_interval(prefs.autosave_interval_s)
+        self.playback.loop = prefs.loop_playback
+        self.actions_.loop.setChecked(prefs.loop_playback)
+
+    # ------------------------------------------------------------------ recovery
+    def ask_recover(self, original: Path | None) -> bool:
+        """Whether to open the autosaved document left by a crash (tests replace this method)."""
+        where = f" of {original.name}" if original is not None else ""
+        answer = QMessageBox.question(
+            self, "Recover unsaved work?",
+            f"animeditor did not close cleanly last time. An autosaved copy{where} was found.\n\n"
+            "Recover it? (It opens as unsaved changes; the project file itself was not touched.)",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No, QMessageBox.StandardButton.Yes)
+        return answer == QMessageBox.StandardButton.Yes
+
+    def _offer_recovery(self) -> bool:
+        from animeditor.io.project.errors import ProjectError
+
+        if not self.ask_recover(self.autosave.recovered_project_path()):
+            return False
+        try:
+            document = self.autosave.load_recovery()
+        except ProjectError as exc:
+            self.file_actions.show_load_problems(str(self.autosave.recovery_path), exc.problems)
+            return False
+        self.set_document(document)
+        self.undo_stack.resetClean()  # recovered work is unsaved until the user saves it
+        self.update_title()
+        return True
+
+    # ------------------------------------------------------------------ closing and dropping
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 - Qt override
+        if not self.file_actions.maybe_save():
+            event.ignore()
+            return
+        self.playback.pause()
+        self.save_layout()
+        self.autosave.stop()
+        self.autosave.discard()  # a clean close: nothing to recover next time
+        event.accept()
+
+    def _dropped_paths(self, mime) -> list[str]:
+        if not mime.hasUrls():
+            return []
+        return [u.toLocalFile() for u in mime.urls() if u.isLocalFile() and self.file_actions.accepts(u.toLocalFile())]
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:  # noqa: N802 - Qt override
+        if self._dropped_paths(event.mimeData()):
+            event.acceptProposedAction()
+        else:
+            event.ignore()
+
+    def dragMoveEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if self._dropped_paths(event.mimeData()):
+            event.acceptProposedAction()
+
+    def dropEvent(self, event: QDropEvent) -> None:  # noqa: N802 - Qt override
+        paths = self._dropped_paths(event.mimeData())
+        if paths:
+            event.acceptProposedAction()
+            # After the drop returns: opening may ask questions, which must not run inside the drag.
+            QTimer.singleShot(0, lambda: self.file_actions.open_dropped(paths))

@@ -1,0 +1,340 @@
+"""The main window's menus, actions and shortcuts (File, Edit, View, Key, Playback, Help).
+
+Actions live on the window (``Qt.WindowShortcut``), so their keys work wherever focus is, except
+in text fields, which take their own keys first. Edit ▸ Delete / Select All act on objects when
+the outliner or the viewport has focus and on keys otherwise.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from typing import TYPE_CHECKING, Callable
+
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox
+
+from animeditor.core import vocabulary as V
+from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.commands import push_patch
+from animeditor.gui.app.preferences import PreferencesDialog
+from animeditor.gui.app.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
+
+if TYPE_CHECKING:
+    from animeditor.gui.app.main_window import MainWindow
+
+FPS_CHOICES: tuple[float, ...] = (12.0, 23.976, 24.0, 25.0, 30.0, 48.0, 50.0, 60.0)
+
+
+def _import_gltf(window) -> bool:
+    from animeditor.gui.app.gltf_actions import import_gltf_dialog
+
+    return import_gltf_dialog(window)
+
+
+def _label(name: str) -> str:
+    return name.replace("_", " ").capitalize()
+
+
+class EditorActions:
+    """Builds the menu bar of ``window`` and keeps every action as an attribute."""
+
+    def __init__(self, window: "MainWindow") -> None:
+        self.w = window
+        self.clipboard = None
+        bar = window.menuBar()
+        self._file_menu(bar.addMenu("&File"))
+        self._edit_menu(bar.addMenu("&Edit"))
+        self._view_menu(bar.addMenu("&View"))
+        self._key_menu(bar.addMenu("&Key"))
+        self._playback_menu(bar.addMenu("&Playback"))
+        self._help_menu(bar.addMenu("&Help"))
+        for menu in bar.findChildren(QMenu):
+            menu.setToolTipsVisible(True)
+
+    def _add(self, menu: QMenu, text: str, slot: Callable | None, shortcut=None, tip: str = "",
+             checkable: bool = False) -> QAction:
+        action = QAction(text, self.w)
+        if shortcut is not None:
+            shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
+            action.setShortcuts([QKeySequence(s) for s in shortcuts])
+        if tip:
+            action.setToolTip(tip)
+            action.setStatusTip(tip)
+        action.setCheckable(checkable)
+        if slot is not None:
+            action.triggered.connect(lambda checked=False: slot(checked) if checkable else slot())
+        menu.addAction(action)
+        return action
+
+    # ------------------------------------------------------------------ File
+    def _file_menu(self, menu: QMenu) -> None:
+        fa = self.w.file_actions
+        S = QKeySequence.StandardKey
+        self.new = self._add(menu, "&New", fa.new, S.New)
+        self.open = self._add(menu, "&Open…", fa.open, S.Open)
+        self.recent_menu = menu.addMenu("Open &Recent")
+        fa.recent_changed.connect(self._rebuild_recent)
+        self._rebuild_recent()
+        menu.addSeparator()
+        self.save = self._add(menu, "&Save", fa.save, S.Save)
+        self.save_as = self._add(menu, "Save &As…", fa.save_as, "Ctrl+Shift+S")
+        menu.addSeparator()
+        self.import_mesh = self._add(menu, "Import &Mesh…", fa.import_mesh,
+                                     tip="Add a mesh file (.obj .ply .stl .off .glb .gltf) as a new object")
+        self.import_image = self._add(menu, "Import &Image…", fa.import_image,
+                                      tip="Register an image file as an asset of the project")
+        self.import_sequence = self._add(menu, "Import Image Se&quence…", fa.import_image_sequence,
+                                         tip="Pack numbered images or an animated GIF/APNG into a flipbook billboard")
+        self.import_morph = self._add(menu, "Import M&orph…", fa.import_morph,
+                                      tip="A glTF file with morph targets, or mesh files with the same vertices "
+                                          "(an OBJ sequence) as keyed mesh states")
+        self.import_gltf = self._add(menu, "Import &glTF…", lambda: _import_gltf(self.w),
+                                     tip="Make a project of a glTF 2.0 file (.glb, .gltf): nodes, meshes, animation")
+        self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
+                                "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4, "
+                                "or export it as glTF 2.0 (.glb, .gltf)")
+        menu.addSeparator()
+        self.quit = self._add(menu, "&Quit", self.w.close, "Ctrl+Q")
+
+    def export_animation(self) -> int | None:
+        from animeditor.gui.app.export_dialog import ask_export_settings, run_export
+
+        settings = ask_export_settings(self.w)
+        return None if settings is None else run_export(self.w, settings)
+
+    def _rebuild_recent(self) -> None:
+        menu = self.recent_menu
+        menu.clear()
+        recent = self.w.file_actions.recent_files()
+        for i, path in enumerate(recent):
+            action = menu.addAction(f"&{i + 1}  {path}" if i < 9 else path)
+            action.triggered.connect(lambda _c=False, p=path: self.w.file_actions.open(p))
+        if recent:
+            menu.addSeparator()
+            menu.addAction("Clear Menu", self.w.file_actions.clear_recent)
+        menu.setEnabled(bool(recent))
+
+    # ------------------------------------------------------------------ Edit
+    def _edit_menu(self, menu: QMenu) -> None:
+        w = self.w
+        self.undo = w.undo_stack.createUndoAction(w, "&Undo")
+        self.undo.setShortcut(QKeySequence.StandardKey.Undo)
+        menu.addAction(self.undo)
+        self.redo = w.undo_stack.createRedoAction(w, "&Redo")
+        self.redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        menu.addAction(self.redo)
+        menu.addSeparator()
+        self.cut = self._add(menu, "Cu&t", self.cut_keys, QKeySequence.StandardKey.Cut, "Cut the selected keys")
+        self.copy = self._add(menu, "&Copy", self.copy_keys, QKeySequence.StandardKey.Copy, "Copy the selected keys")
+        self.paste = self._add(menu, "&Paste", self.paste_keys, QKeySequence.StandardKey.Paste,
+                               "Paste copied keys at the current frame")
+        self.delete = self._add(menu, "&Delete", self.delete_selected, QKeySequence.StandardKey.Delete,
+                                "Delete the selected keys (objects, when the outliner or viewport has focus)")
+        self.select_all = self._add(menu, "Select &All", self.select_all_items, QKeySequence.StandardKey.SelectAll)
+        menu.addSeparator()
+        self.undo_history = w.undo_dock.toggleViewAction()
+        self.undo_history.setText("Undo &History")
+        menu.addAction(self.undo_history)
+        self.preferences = self._add(menu, "Pre&ferences…", self.edit_preferences)
+
+    def copy_keys(self) -> int:
+        self.clipboard = key_actions.copy_selected_keys(self.w.document, self.w.selection)
+        n = self.clipboard.key_count
+        self.w.statusBar().showMessage(f"Copied {n} key{'s' * (n != 1)}" if n else "Nothing copied: select keys",
+                                       3000)
+        return n
+
+    def cut_keys(self) -> int:
+        n = self.copy_keys()
+        if n:
+            key_actions.delete_selected_keys(self.w.document, self.w.undo_stack, self.w.selection)
+        return n
+
+    def paste_keys(self) -> int:
+        if not self.clipboard:
+            self.w.statusBar().showMessage("Nothing to paste: copy keys first", 3000)
+            return 0
+        w = self.w
+        return key_actions.paste_keys(w.document, w.undo_stack, w.selection, self.clipboard, w.document.time_s)
+
+    def delete_selected(self) -> int:
+        w = self.w
+        if w.focus_area() != "objects" and w.selection.keys:
+            return key_actions.delete_selected_keys(w.document, w.undo_stack, w.selection)
+        return w.outliner.delete_selected()
+
+    def select_all_items(self) -> None:
+        w = self.w
+        if w.focus_area() == "objects":
+            w.selection.select_objects(list(w.document.objects))
+        else:
+            key_actions.select_all_keys(w.document, w.selection, w.selection.objects or None)
+
+    def edit_preferences(self) -> None:
+        dialog = PreferencesDialog(self.w.prefs, self.w)
+        if dialog.exec():
+            self.w.apply_preferences(dialog.preferences())
+
+    # ------------------------------------------------------------------ View
+    def _view_menu(self, menu: QMenu) -> None:
+        w = self.w
+        self.frame_all = self._add(menu, "Frame &All", lambda: w.viewport.frame_all(), "Home",
+                                   "Fit every object into the viewport")
+        self.frame_selected = self._add(menu, "Frame &Selected", lambda: w.viewport.frame_selected(), "F",
+                                        "Fit the selected objects into the viewport")
+        self.motion_path = self._add(menu, "Show &Motion Path", lambda on: w.viewport.set_show_motion_path(on),
+                                     tip="Draw the selected object's trajectory over the frame range",
+                                     checkable=True)
+        self.interpolation_lab = self._add(menu, "&Interpolation Lab…", self.show_interpolation_lab,
+                                           tip="Euler lerp, matrix lerp, nlerp, slerp and squad side by side; "
+                                               "a quaternion calculator; quaternions vs matrices, measured")
+        menu.addSeparator()
+        panels = menu.addMenu("&Panels")
+        for dock in w.docks():
+            panels.addAction(dock.toggleViewAction())
+        self.reset_layout = self._add(menu, "&Reset Layout", w.reset_layout, tip="Put every panel back in place")
+
+    def show_interpolation_lab(self):
+        """View ▸ Interpolation Lab: open it (or bring it forward) on the current document."""
+        from animeditor.gui.inspector.interpolation_lab import show_interpolation_lab
+
+        w = self.w
+        dialog = getattr(self, "lab_dialog", None)
+        try:
+            alive = dialog is not None and dialog.isVisible()
+        except RuntimeError:  # closed: Qt deleted it
+            alive = False
+        if alive:
+            dialog.lab.set_document(w.document)
+            dialog.raise_()
+            dialog.activateWindow()
+        else:
+            self.lab_dialog = show_interpolation_lab(w, w.document, w.selection)
+        return self.lab_dialog
+
+    # ------------------------------------------------------------------ Key
+    def _key_menu(self, menu: QMenu) -> None:
+        w = self.w
+        self.insert_key = self._add(menu, "&Insert Key", self.insert_keys, "I",
+                                    "Key location, rotation and scale of the selected objects at the current frame")
+        self.delete_key = self._add(menu, "&Delete Key", self.delete_keys, "Alt+I", "Delete the selected keys")
+        menu.addSeparator()
+        self.interpolation_menu = self._choices(menu, "I&nterpolation", V.INTERPOLATIONS,
+                                                lambda n: key_actions.set_interpolation(w.document, w.undo_stack,
+                                                                                        w.selection, n))
+        self.handle_menu = self._choices(menu, "&Handle Type", V.HANDLE_TYPES,
+                                         lambda n: key_actions.set_handle_type(w.document, w.undo_stack,
+                                                                               w.selection, n))
+        self.easing_menu = self._choices(menu, "&Easing", V.EASINGS,
+                                         lambda n: key_actions.set_easing(w.document, w.undo_stack, w.selection, n))
+        self.extrapolation_menu = self._choices(menu, "E&xtrapolation", V.EXTRAPOLATIONS,
+                                                lambda n: key_actions.set_extrapolation(w.document, w.undo_stack,
+                                                                                        w.selection, n, n))
+        menu.addSeparator()
+        self.euler_filter = self._add(menu, "Euler &Filter", self.run_euler_filter,
+                                      tip="Remove ±360° jumps and gimbal flips from the selected objects' "
+                                          "Euler rotation keys")
+        if importlib.util.find_spec("animeditor.core.rotation.euler_filter") is None:
+            self.euler_filter.setEnabled(False)
+            self.euler_filter.setToolTip("Needs animeditor.core.rotation.euler_filter, which this installation lacks")
+
+    def _choices(self, parent: QMenu, title: str, names: tuple[str, ...], apply: Callable[[str], None]) -> QMenu:
+        menu = parent.addMenu(title)
+        for name in names:
+            action = menu.addAction(_label(name))
+            action.setData(name)
+            action.triggered.connect(lambda _c=False, n=name: apply(n))
+        return menu
+
+    def insert_keys(self) -> int:
+        w = self.w
+        n = key_actions.insert_keys(w.document, w.undo_stack, w.selection)
+        if not n:
+            w.statusBar().showMessage("Nothing keyed: select an object first", 3000)
+        return n
+
+    def delete_keys(self) -> int:
+        w = self.w
+        return key_actions.delete_selected_keys(w.document, w.undo_stack, w.selection)
+
+    def run_euler_filter(self) -> int:
+        from animeditor.gui.keys.euler_filter_command import euler_filter_objects
+
+        w = self.w
+        n = euler_filter_objects(w.document, w.undo_stack, w.selection.objects or list(w.document.objects))
+        w.statusBar().showMessage(f"Euler filter changed {n} curve{'s' * (n != 1)}", 3000)
+        return n
+
+    # ------------------------------------------------------------------ Playback
+    def _playback_menu(self, menu: QMenu) -> None:
+        w = self.w
+        pb = w.playback
+        self.play = self._add(menu, "&Play / Pause", pb.toggle, "Space")
+        menu.addSeparator()
+        self.prev_frame = self._add(menu, "Previous &Frame", lambda: pb.step(-1), "Left")
+        self.next_frame = self._add(menu, "&Next Frame", lambda: pb.step(1), "Right")
+        self.prev_key = self._add(menu, "Pre&vious Key", lambda: self._jump_key(-1), "Down")
+        self.next_key = self._add(menu, "Next &Key", lambda: self._jump_key(1), "Up")
+        self.jump_start = self._add(menu, "Jump to &Start", pb.jump_to_start, "Shift+Left")
+        self.jump_end = self._add(menu, "Jump to &End", pb.jump_to_end, "Shift+Right")
+        menu.addSeparator()
+        self.loop = self._add(menu, "&Loop", self._set_loop, checkable=True,
+                              tip="Loop over the frame range (or the preview range); off: stop at the end")
+        self.loop.setChecked(pb.loop)
+        self.fps_menu = menu.addMenu("Frame &Rate")
+        self.fps_group = QActionGroup(w)
+        for fps in FPS_CHOICES:
+            action = self.fps_menu.addAction(f"{fps:g} fps")
+            action.setCheckable(True)
+            action.setData(fps)
+            self.fps_group.addAction(action)
+            action.triggered.connect(lambda _c=False, f=fps: self.set_fps(f))
+        self.fps_menu.addSeparator()
+        self.fps_menu.addAction("Custom…", self._ask_fps)
+        self.fps_menu.aboutToShow.connect(self._check_fps)
+
+    def _jump_key(self, direction: int) -> None:
+        self.w.playback.pause()
+        key_actions.jump_to_key(self.w.document, direction, selection=self.w.selection)
+
+    def _set_loop(self, on: bool) -> None:
+        self.w.playback.loop = on
+
+    def set_fps(self, fps: float) -> None:
+        """Change the document's frame rate (undoable); key times stay in seconds."""
+        w = self.w
+        if fps != w.document.fps:
+            push_patch(w.undo_stack, w.document, {("settings", "fps"): float(fps)}, f"Frame rate {fps:g} fps")
+
+    def _check_fps(self) -> None:
+        for action in self.fps_group.actions():
+            action.setChecked(action.data() == self.w.document.fps)
+
+    def _ask_fps(self) -> None:
+        fps, ok = QInputDialog.getDouble(self.w, "Frame rate", "Frames per second:", self.w.document.fps,
+                                         1.0, 1000.0, 3)
+        if ok:
+            self.set_fps(fps)
+
+    # ------------------------------------------------------------------ Help
+    def _help_menu(self, menu: QMenu) -> None:
+        self.shortcuts = self._add(menu, "&Keyboard Shortcuts", self.show_shortcuts, "Ctrl+F1")
+        self.about = self._add(menu, "&About animeditor", self.show_about)
+
+    def shortcut_rows(self) -> list[tuple[str, str, str]]:
+        """Every shortcut of the window, read from its actions: the menus', then each panel's own."""
+        rows = shortcut_rows(self.w.menuBar())
+        in_menus = {a for m in self.w.menuBar().findChildren(QMenu) for a in m.actions()}
+        for dock in self.w.docks():
+            rows += panel_shortcut_rows(dock.windowTitle(), dock.widget(), in_menus)
+        return rows
+
+    def show_shortcuts(self) -> None:
+        ShortcutsDialog(self.shortcut_rows(), self.w).exec()
+
+    def show_about(self) -> None:
+        from animeditor import __version__
+
+        QMessageBox.about(self.w, "About animeditor",
+                          f"<b>animeditor {__version__}</b><p>A keyframe-animation editor: F-curves with "
+                          "Blender's semantics, quaternion rotation tracks, meshes, motion paths.</p>")

@@ -1,0 +1,69 @@
+"""Edit ▸ Preferences: settings of the editor (not of a project), kept in QSettings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import (QCheckBox, QDialog, QDialogButtonBox, QFormLayout, QSpinBox, QVBoxLayout,
+                               QWidget)
+
+from animeditor.gui.app.autosave import DEFAULT_INTERVAL_S
+
+
+@dataclass(frozen=True, slots=True)
+class Preferences:
+    """``autosave_interval_s`` 0 means autosave is off."""
+
+    autosave_interval_s: float = DEFAULT_INTERVAL_S
+    loop_playback: bool = True
+
+    @staticmethod
+    def load(settings: QSettings) -> "Preferences":
+        def number(key: str, default: float) -> float:
+            try:
+                value = float(settings.value(key, default))
+            except (TypeError, ValueError):
+                return default  # a hand-edited settings file should not stop the editor
+            return value if value >= 0 else default
+
+        loop = settings.value("playback/loop", True)
+        return Preferences(autosave_interval_s=number("autosave/interval_s", DEFAULT_INTERVAL_S),
+                           loop_playback=loop not in (False, "false", "0", 0))
+
+    def store(self, settings: QSettings) -> None:
+        settings.setValue("autosave/interval_s", float(self.autosave_interval_s))
+        settings.setValue("playback/loop", bool(self.loop_playback))
+
+
+class PreferencesDialog(QDialog):
+    """Autosave on/off and its interval in minutes; loop playback by default."""
+
+    def __init__(self, prefs: Preferences, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Preferences")
+        self.autosave_enabled = QCheckBox("Autosave to a recovery file")
+        self.autosave_enabled.setChecked(prefs.autosave_interval_s > 0)
+        self.autosave_minutes = QSpinBox()
+        self.autosave_minutes.setRange(1, 120)
+        self.autosave_minutes.setSuffix(" min")
+        minutes = prefs.autosave_interval_s / 60.0 if prefs.autosave_interval_s > 0 else DEFAULT_INTERVAL_S / 60.0
+        self.autosave_minutes.setValue(max(1, round(minutes)))
+        self.autosave_minutes.setEnabled(self.autosave_enabled.isChecked())
+        self.autosave_enabled.toggled.connect(self.autosave_minutes.setEnabled)
+        self.loop_playback = QCheckBox("Loop playback")
+        self.loop_playback.setChecked(prefs.loop_playback)
+        form = QFormLayout()
+        form.addRow(self.autosave_enabled)
+        form.addRow("Autosave every", self.autosave_minutes)
+        form.addRow(self.loop_playback)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addLayout(form)
+        layout.addWidget(buttons)
+
+    def preferences(self) -> Preferences:
+        interval = self.autosave_minutes.value() * 60.0 if self.autosave_enabled.isChecked() else 0.0
+        return Preferences(autosave_interval_s=interval, loop_playback=self.loop_playback.isChecked())

@@ -1,0 +1,396 @@
+"""The curve editor (Blender's Graph Editor) on a pyqtgraph plot: x in frames, y in display units.
+
+Shows the channels of the selected objects (all curves when none is selected; pick some in the
+channel list to narrow it down), each evaluated densely from the model in its own colour with the
+extrapolation dashed, keys as diamonds and the Bezier handles of the selected keys. Keys and
+handles drag (:mod:`curve_tool`), the toolbar and the right-click menu set interpolation, easing,
+handle type and extrapolation of the selected keys (:mod:`key_actions`), "Normalize" scales each
+curve to -1...1 for display only, and the playhead line and the frame axis scrub.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QCursor, QPixmapCache
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsRectItem, QHBoxLayout, QLabel, QSplitter, QToolButton, QVBoxLayout, QWidget
+
+from animeditor.core import vocabulary as V
+from animeditor.core.document import Document
+from animeditor.gui.keys import theme
+from animeditor.gui.keys import menus as key_menus
+from animeditor.gui.curve_editor.channels import CurveChannelList
+from animeditor.gui.curve_editor.display import DisplayMap, SampleCache, display_map
+from animeditor.gui.curve_editor.keys import claims_key, handle_key
+from animeditor.gui.curve_editor.layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
+                                        handle_pen)
+from animeditor.gui.curve_editor.framing import frame_curves
+from animeditor.gui.curve_editor.plot import CurvePlotWidget, CurveViewBox, ScrubAxis
+from animeditor.gui.curve_editor.tool import CurveTool
+from animeditor.gui.model_connections import connect_model
+
+MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on empty space (with or without Ctrl): box select\n"
+              "Drag a key: move in time and value (whole frames; Alt: free; Shift: lock to one axis)\n"
+              "Drag a handle of a selected key: shape the curve (auto handles become aligned, vector free)\n"
+              "Esc or right button while dragging: cancel · right click: key menu · wheel: zoom · middle drag: pan\n"
+              "Home: frame all · F: frame selected · Delete/X · Ctrl+C/Ctrl+V · T/V/Shift+E/Ctrl+E: key menus\n"
+              "Drag the playhead or click the frame axis to scrub")
+
+_NO_KEYS: frozenset = frozenset()  # one object, so "no key selected" hits the caches
+
+
+class CurveEditor(QWidget):
+    """Curve editor for the bottom dock."""
+
+    def __init__(self, document: Document, undo_stack, selection, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.normalize = False
+        self._displayed: list[str] = []
+        self._preview: dict = {}
+        self._maps: dict[str, tuple[object, bool, DisplayMap]] = {}
+        self._marks: dict[str, tuple] = {}
+        self._masks: dict[str, tuple] = {}
+        self._selected: dict[str, set[str]] = {}
+        self._samples = SampleCache()
+        self._pens: dict[str, tuple] = {}
+        self._framed = False
+        self._menu = None
+
+        self.tool = CurveTool(self)
+        self.view_box = CurveViewBox(self.tool)
+        self.plot = CurvePlotWidget(self.view_box, ScrubAxis(self._scrub_to_frame), self)
+        self.plot.key_handler = partial(handle_key, self)
+        self.plot.claims_key = claims_key
+        self._style_plot()
+        # Qt keeps the layers' device pixmaps in QPixmapCache; its default 10 MB holds two full-size
+        # layers, and evicting one another they would be redrawn on every repaint.
+        QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), 96 * 1024))
+        plot_item = self.plot.getPlotItem()
+        self.static_curves = CurveLayerItem(grid_axes=(plot_item.getAxis("bottom"), plot_item.getAxis("left")))
+        self.active_curves = CurveLayerItem(cached=False)
+        self.static_keys, self.active_keys = KeyLayerItem(), KeyLayerItem(cached=False)
+        for z, item in enumerate((self.static_curves, self.active_curves, self.static_keys, self.active_keys)):
+            item.setZValue(10 + z)
+            self.view_box.addItem(item, ignoreBounds=True)
+        self.playhead = pg.InfiniteLine(angle=90, movable=True, pen=pg.mkPen(theme.PLAYHEAD, width=2),
+                                        hoverPen=pg.mkPen(theme.PLAYHEAD.lighter(130), width=3),
+                                        label="{value:.0f}", labelOpts={"position": 0.97, "color": "w",
+                                                                        "fill": theme.PLAYHEAD, "movable": False})
+        self.playhead.setZValue(30)
+        self.playhead.sigDragged.connect(self._on_playhead_dragged)
+        self.view_box.addItem(self.playhead, ignoreBounds=True)
+        self.box_item = QGraphicsRectItem()
+        self.box_item.setPen(handle_pen(theme.BOX_EDGE, 1))
+        self.box_item.setBrush(theme.BOX_FILL)
+        self.box_item.setZValue(40)
+        self.box_item.hide()
+        self.view_box.addItem(self.box_item, ignoreBounds=True)
+
+        self.channel_list = CurveChannelList(self)
+        self.channel_list.shown_changed.connect(self._update_displayed)
+        splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        splitter.addWidget(self.channel_list)
+        splitter.addWidget(self.plot)
+        splitter.setStretchFactor(1, 1)
+        splitter.setSizes([180, 800])
+        splitter.setHandleWidth(2)
+        splitter.setStyleSheet(theme.SPLITTER_STYLE)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self._build_toolbar())
+        layout.addWidget(splitter, 1)
+        self.setFocusProxy(self.plot)
+
+        self.view_box.sigXRangeChanged.connect(self._on_range_changed)
+        self.view_box.sigResized.connect(self._on_range_changed)
+        selection.changed.connect(self._on_selection_changed)
+        connect_model(self, [
+            (document.curves_changed, self._rebuild_channels),
+            (document.objects_changed, self._rebuild_channels),
+            (document.curve_changed, self._on_curve_changed),
+            (document.time_changed, self._on_time_changed),
+            (document.settings_changed, self._on_settings_changed),
+        ])
+        self._on_selection_changed()
+        self._on_time_changed(document.time_s)
+
+    # ----------------------------------------------------------------- construction
+    def _style_plot(self) -> None:
+        self.plot.setBackground(theme.BACKGROUND)
+        item = self.plot.getPlotItem()
+        item.hideButtons()
+        for name in ("left", "bottom"):
+            axis = item.getAxis(name)
+            axis.setTextPen(theme.TEXT_DIM)
+            axis.setPen(theme.GRID_MAJOR)
+            # Replaying an axis' labels costs ~1 ms a repaint, a cached pixmap a blit (pyqtgraph
+            # invalidates it when the range changes).
+            axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+
+        item.getAxis("left").setWidth(52)
+        self.view_box.setMouseEnabled(x=True, y=True)
+
+    def _build_toolbar(self) -> QWidget:
+        bar = QWidget(self)
+        bar.setObjectName("editorHeader")
+        bar.setAttribute(Qt.WidgetAttribute.WA_StyledBackground, True)
+        bar.setStyleSheet(theme.HEADER_STYLE)
+        row = QHBoxLayout(bar)
+        row.setContentsMargins(6, 2, 6, 2)
+        doc, stack, sel = self.document, self.undo_stack, self.selection
+        self._toolbar_menus = []
+        for title, build in (("Interpolation", key_menus.interpolation_menu), ("Easing", key_menus.easing_menu),
+                             ("Handle Type", key_menus.handle_type_menu),
+                             ("Extrapolation", key_menus.extrapolation_menu)):
+            button = QToolButton(bar, text=title + " ▾")
+            menu = build(button, doc, stack, sel)
+            self._toolbar_menus.append(menu)
+            button.setMenu(menu)
+            button.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
+            button.setToolTip(f"{title} of the selected keys" if title != "Extrapolation" else
+                              "Extrapolation of the selected keys' curves (or the selected objects' curves)")
+            row.addWidget(button)
+        row.addSpacing(12)
+        self.normalize_button = QToolButton(bar, text="Normalize", checkable=True)
+        self.normalize_button.setToolTip("Show each curve scaled to -1…1 (display only; edits stay in real units)")
+        self.normalize_button.toggled.connect(self.set_normalize)
+        row.addWidget(self.normalize_button)
+        for title, slot, tip in (("Frame All", self.frame_all, "Fit all shown curves (Home)"),
+                                 ("Frame Selected", self.frame_selected, "Fit the selected keys (F)")):
+            button = QToolButton(bar, text=title)
+            button.setToolTip(tip)
+            button.clicked.connect(slot)
+            row.addWidget(button)
+        row.addStretch(1)
+        help_label = QLabel("Mouse & keys (hover)", bar)
+        help_label.setToolTip(MOUSE_HELP)
+        row.addWidget(help_label)
+        return bar
+
+    # ----------------------------------------------------------------- what is shown
+    def displayed_ids(self) -> list[str]:
+        """Ids of the curves drawn, in channel-list order."""
+        return self._displayed
+
+    def curve(self, curve_id: str):
+        """The curve as drawn: the drag preview if one is running, else the document's."""
+        return self._preview.get(curve_id) or self.document.curves[curve_id]
+
+    def mapping(self, curve_id: str) -> DisplayMap:
+        """Display mapping of a curve (from the document's curve, so it holds still during a drag)."""
+        curve = self.document.curves[curve_id]
+        hit = self._maps.get(curve_id)
+        if hit is not None and hit[0] is curve and hit[1] == self.normalize:
+            return hit[2]
+        m = display_map(curve, self.normalize)
+        self._maps[curve_id] = (curve, self.normalize, m)
+        return m
+
+    def marks(self, curve_id: str, original: bool = False) -> KeyMarks:
+        """Keys and visible handles of a curve in plot coordinates (cached); of the document's curve
+        rather than the drag preview with ``original``."""
+        curve = self.document.curves[curve_id] if original else self.curve(curve_id)
+        m = self.mapping(curve_id)
+        selected = self._selected.get(curve_id, _NO_KEYS)
+        hit = self._marks.get((curve_id, original))
+        fps = self.document.fps
+        if hit is not None and hit[0] is curve and hit[1] == (m, fps) and hit[2] is selected:
+            return hit[3]
+        mask = self._selected_mask(curve_id, curve, selected)
+        idx = np.flatnonzero(mask)
+        keys_xy = np.stack([curve.times * fps, m.to_display(curve.values)], axis=1)
+        # Blender draws a left handle where the segment before is Bezier, a right one where it starts one.
+        bezier = curve.interp == V.BEZIER
+        left_idx = idx[(idx == 0) | bezier[np.maximum(idx - 1, 0)]]
+        right_idx = idx[bezier[idx]]
+
+        def side(points, types, index):
+            xy = np.stack([points[index, 0] * fps, m.to_display(points[index, 1])], axis=1)
+            return HandleMarks(keys_xy[index], xy, np.asarray(types)[index], index)
+
+        marks = KeyMarks(keys_xy[:, 0], keys_xy[:, 1], mask,
+                         side(curve.handle_left, curve.handle_left_type, left_idx),
+                         side(curve.handle_right, curve.handle_right_type, right_idx))
+        self._marks[(curve_id, original)] = (curve, (m, fps), selected, marks)
+        return marks
+
+    def _selected_mask(self, curve_id: str, curve, selected: set[str]) -> np.ndarray:
+        # A drag preview keeps the key_ids tuple of the curve it came from: reuse the mask then.
+        hit = self._masks.get(curve_id)
+        if hit is not None and hit[0] is curve.key_ids and hit[1] is selected:
+            return hit[2]
+        mask = np.zeros(len(curve), dtype=bool)
+        for kid in selected:
+            if kid in curve.key_ids:
+                mask[curve.index_of(kid)] = True
+        self._masks[curve_id] = (curve.key_ids, selected, mask)
+        return mask
+
+    def _pens_for(self, curve_id: str):
+        """Curve pens, 1 px (Qt's fast cosmetic stroker: what keeps a hundred long curves cheap to
+        redraw); curves with selected keys are stroked thick, as Blender emphasises selected curves."""
+        target = self.document.curves[curve_id].target
+        emphasised = bool(self._selected.get(curve_id)) or curve_id in self._preview
+        hit = self._pens.get(curve_id)
+        if hit is not None and hit[0] == (target, emphasised):
+            return hit[1], hit[2], emphasised
+        color = theme.curve_color(self.document, curve_id)
+        pen = handle_pen(color, 1.0)
+        dashed = handle_pen(QColor(color.red(), color.green(), color.blue(), 170), 1.0, True)
+        self._pens[curve_id] = ((target, emphasised), pen, dashed)
+        return pen, dashed, emphasised
+
+    # ----------------------------------------------------------------- drawing
+    def refresh(self, static: bool = True, active: bool = True) -> None:
+        """Rebuild the layers' contents (samples and marks come from caches when unchanged).
+
+        The static layers hold the curves not being dragged and, of the dragged ones, the keys that
+        stay put; the active layers hold the dragged curves and their moving keys and handles."""
+        (x0, x1), _ = self.view_box.viewRange()
+        margin = (x1 - x0) * 0.02
+        count = int(max(self.view_box.width(), 100)) + 2
+        fps = self.document.fps
+        moving = [c for c in self._displayed if c in self._preview]
+        span = (x0 - margin, x1 + margin, count, fps)
+        if static:
+            still = [c for c in self._displayed if c not in self._preview]
+            self.static_curves.set_curves(self._paths(still, *span))
+            self.static_keys.set_marks([self.marks(c) for c in still] + [self.marks(c, original=True) for c in moving],
+                                       ["all"] * len(still) + ["unselected"] * len(moving))
+        if active:
+            self.active_curves.set_curves(self._paths(moving, *span))
+            self.active_keys.set_marks([self.marks(c) for c in moving], ["selected"] * len(moving))
+
+    def _paths(self, curve_ids, first_frame: float, last_frame: float, count: int, fps: float) -> list[CurvePaths]:
+        items = [(c, self.curve(c), self.mapping(c)) for c in curve_ids]
+        out = []
+        for cid, samples in zip(curve_ids, self._samples.get_many(items, fps, first_frame, last_frame, count)):
+            pen, dashed, thick = self._pens_for(cid)
+            out.append(CurvePaths(samples.solid, samples.dashed, pen, dashed, thick))
+        return out
+
+    def set_preview(self, curves: dict) -> None:
+        """Draw these curves instead of the document's (a drag in progress); ``{}`` ends it."""
+        moved_set = set(curves) != set(self._preview)
+        self._preview = dict(curves)
+        self.refresh(static=moved_set, active=True)
+
+    def show_box(self, rect: QRectF | None) -> None:
+        if rect is None:
+            self.box_item.hide()
+        else:
+            self.box_item.setRect(rect.normalized())
+            self.box_item.show()
+
+    def data_to_scene(self, x, y):
+        """Plot coordinates (arrays) to scene pixels."""
+        self.view_box.updateMatrix()  # pyqtgraph applies a new range lazily
+        t = self.view_box.childGroup.sceneTransform()
+        return x * t.m11() + y * t.m21() + t.dx(), x * t.m12() + y * t.m22() + t.dy()
+
+    def scene_to_data(self, scene_pos: QPointF) -> QPointF:
+        return self.view_box.mapSceneToView(scene_pos)
+
+    def plot_pos(self, frame: float, display_value: float):
+        """Widget position (in ``self.plot.viewport()``) of a plot point; tests aim with it."""
+        return self.plot.mapFromScene(self.view_box.mapViewToScene(QPointF(frame, display_value)))
+
+    def key_pos(self, curve_id: str, key_id: str):
+        curve = self.curve(curve_id)
+        i = curve.index_of(key_id)
+        return self.plot_pos(float(curve.times[i]) * self.document.fps,
+                             float(self.mapping(curve_id).to_display(curve.values[i])))
+
+    def handle_pos(self, curve_id: str, key_id: str, side: str):
+        curve = self.curve(curve_id)
+        t, v = (curve.handle_left if side == "left" else curve.handle_right)[curve.index_of(key_id)]
+        return self.plot_pos(float(t) * self.document.fps, float(self.mapping(curve_id).to_display(v)))
+
+    # ----------------------------------------------------------------- model and selection
+    def _rebuild_channels(self, *args) -> None:
+        self.tool.abandon_if_stale()
+        self.channel_list.rebuild(self.document, self.selection.objects)
+
+    def _update_displayed(self) -> None:
+        was_empty = not self._displayed
+        self._displayed = self.channel_list.shown_ids()
+        alive = set(self.document.curves)
+        self._preview = {c: v for c, v in self._preview.items() if c in alive}
+        for cache in (self._maps, self._marks, self._masks, self._pens):
+            for key in [k for k in cache if (k[0] if isinstance(k, tuple) else k) not in alive]:
+                del cache[key]
+        self._samples.forget(alive)
+        self.refresh()
+        if was_empty and self._displayed and self.isVisible():
+            self.frame_all()
+
+    def _on_curve_changed(self, curve_id: str) -> None:
+        self.tool.abandon_if_stale()
+        if curve_id in self._displayed and curve_id in self.document.curves:
+            self.refresh(static=curve_id not in self._preview, active=curve_id in self._preview)
+
+    def _on_selection_changed(self) -> None:
+        selected: dict[str, set[str]] = {}
+        for cid, kid in self.selection.keys:
+            selected.setdefault(cid, set()).add(kid)
+        old = self._selected
+        self._selected = {c: (old[c] if old.get(c) == s else s) for c, s in selected.items()}
+        objects = tuple(self.selection.objects)
+        if getattr(self, "_listed_for", None) != objects:
+            self._listed_for = objects
+            self._rebuild_channels()
+        else:
+            self.refresh()
+
+    def _on_time_changed(self, time_s: float) -> None:
+        self.playhead.setValue(time_s * self.document.fps)
+
+    def _on_settings_changed(self) -> None:
+        self._on_time_changed(self.document.time_s)
+        self.refresh()
+
+    def _on_range_changed(self, *args) -> None:
+        self.refresh()
+
+    def _on_playhead_dragged(self, line) -> None:
+        self._scrub_to_frame(line.value())
+
+    def _scrub_to_frame(self, frame: float) -> None:
+        self.document.set_time(round(frame) / self.document.fps)
+        self._on_time_changed(self.document.time_s)  # snap the line even if the time did not change
+
+    def set_normalize(self, on: bool) -> None:
+        """Show curves scaled to -1...1 (display only)."""
+        if self.normalize_button.isChecked() != on:
+            self.normalize_button.setChecked(on)
+            return
+        self.normalize = bool(on)
+        self.refresh()
+        self.frame_all()
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        if not self._framed:
+            self._framed = True
+            self.frame_all()
+
+    # ----------------------------------------------------------------- framing
+    def frame_all(self) -> None:
+        """Fit every shown curve (Home)."""
+        frame_curves(self, self._displayed, selected_only=False)
+
+    def frame_selected(self) -> None:
+        """Fit the selected keys and their handles (F); everything when no key is selected."""
+        if not frame_curves(self, [c for c in self._displayed if self._selected.get(c)], selected_only=True):
+            self.frame_all()
+
+    def context_menu(self, screen_pos) -> None:
+        self._menu = key_menus.key_context_menu(self, self.document, self.undo_stack, self.selection)
+        self._menu.popup(screen_pos if screen_pos is not None else QCursor.pos())

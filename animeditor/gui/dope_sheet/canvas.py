@@ -1,0 +1,386 @@
+"""The dope sheet's key area: painting (see ``dope_sheet_paint``) and the mouse/keyboard tools.
+
+Tools, as in Blender's Dope Sheet: click selects a key (the keys under a summary diamond), Shift
+extends, Ctrl toggles; dragging on empty space box-selects; dragging a key moves the selected keys
+in time, snapped to whole frames unless Alt is held; ``G`` grabs and ``S`` scales the selected keys
+about the playhead (click or Enter confirms, Esc or right-click cancels); the ruler scrubs; the wheel
+zooms time about the cursor, Shift+wheel scrolls the rows, Ctrl+wheel and middle drag pan.
+A drag only changes ``view.preview`` (what is drawn) and pushes one undo command when it ends.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QEvent, QPoint, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QCursor, QKeySequence, QPainter
+from PySide6.QtWidgets import QWidget
+
+from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.commands import push_patch
+from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
+from animeditor.gui.dope_sheet.view import DopeSheetView
+from animeditor.gui.keys.clipboard import last_copied
+from animeditor.gui.keys.menus import key_context_menu
+from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
+
+_DRAG_START_PX = 3
+_HIT_PX = KEY_RADIUS_PX + 2.5
+_OWN_KEYS = {Qt.Key.Key_G, Qt.Key.Key_S, Qt.Key.Key_I, Qt.Key.Key_X, Qt.Key.Key_Delete, Qt.Key.Key_Backspace,
+             Qt.Key.Key_Home, Qt.Key.Key_Escape, Qt.Key.Key_A, Qt.Key.Key_Return, Qt.Key.Key_Enter}
+
+
+class DopeSheetCanvas(QWidget):
+    """Keys, ruler and playhead of the dope sheet, with its tools."""
+
+    view_changed = Signal()  # zoom, pan or vertical scroll changed
+
+    def __init__(self, view: DopeSheetView, stack, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.view = view
+        self.document = view.document
+        self.selection = view.selection
+        self.stack = stack
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMouseTracking(True)  # G/S follow the mouse without a button held
+        self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent, True)
+        self.setMinimumSize(200, RULER_HEIGHT_PX + 40)
+        self._mode: str | None = None   # scrub | pan | press_key | drag | box | grab | scale | cancelled
+        self._press = QPointF()
+        self._last_pan = QPointF()
+        self._last_mouse: QPointF | None = None
+        self._press_pairs: list[tuple[str, str]] = []
+        self._box: QRectF | None = None
+        self._keys: dict[str, list[str]] = {}
+        self._originals: dict = {}
+        self._commit: tuple | None = None
+        self._menu = None
+        self._layers = KeyLayers()
+
+    # ----------------------------------------------------------------- mapping (tests use these)
+    def frame_to_x(self, frame: float) -> float:
+        return float(self.view.axis.frame_to_x(frame))
+
+    def x_to_frame(self, x: float) -> float:
+        return float(self.view.axis.x_to_frame(x))
+
+    def row_y(self, curve_id: str, kind: str = "channel") -> float:
+        """Widget y of the centre of the channel row of ``curve_id`` (or of the group row holding it)."""
+        row = self.view.index.find(curve_id, kind)
+        if row is None:
+            raise KeyError(f"no {kind} row shows curve {curve_id!r} (collapsed or filtered out?)")
+        return RULER_HEIGHT_PX + row.center_px - self.view.scroll_px
+
+    def key_pos(self, curve_id: str, key_id: str) -> QPoint:
+        """Widget position of a key's diamond in its channel row."""
+        curve = self.document.curves[curve_id]
+        frame = float(curve.times[curve.index_of(key_id)]) * self.document.fps
+        return QPoint(round(self.frame_to_x(frame)), round(self.row_y(curve_id)))
+
+    # ----------------------------------------------------------------- hit tests
+    def keys_at(self, pos: QPointF) -> list[tuple[str, str]]:
+        """The key under ``pos`` (nearest within a few pixels), or every key under a summary diamond."""
+        i = self.view.index.row_at(pos.y() - RULER_HEIGHT_PX + self.view.scroll_px)
+        if i is None:
+            return []
+        row = self.view.rows[i]
+        tol = _HIT_PX / self.view.axis.px_per_frame
+        frame = self.x_to_frame(pos.x())
+        hits = self.view.keys_in_frames(row, frame - tol, frame + tol)
+        if not hits:
+            return []
+        fps = self.document.fps
+
+        def distance(pair):
+            curve = self.document.curves[pair[0]]
+            return abs(float(curve.times[curve.index_of(pair[1])]) * fps - frame)
+
+        nearest = min(hits, key=distance)
+        if row.kind == "channel":
+            return [nearest]
+        best = distance(nearest)
+        return [p for p in hits if abs(distance(p) - best) < 1e-6]
+
+    def keys_in_rect(self, rect: QRectF) -> list[tuple[str, str]]:
+        """Keys whose diamonds' centres lie in ``rect`` (widget coordinates)."""
+        rect = rect.normalized()
+        y0 = rect.top() - RULER_HEIGHT_PX + self.view.scroll_px
+        y1 = rect.bottom() - RULER_HEIGHT_PX + self.view.scroll_px
+        f0, f1 = self.x_to_frame(rect.left()), self.x_to_frame(rect.right())
+        out = []
+        for i in self.view.index.visible(y0, y1 + 1):
+            row = self.view.rows[i]
+            if y0 <= row.center_px <= y1:
+                out += self.view.keys_in_frames(row, f0, f1)
+        return out
+
+    # ----------------------------------------------------------------- painting
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
+        painter = QPainter(self)
+        paint_key_area(painter, self.view, self._layers, self.width(), self.height(), self._box, self._hint())
+        painter.end()
+
+    def _hint(self) -> str | None:
+        if self._commit is None or self._mode not in ("drag", "grab", "scale"):
+            return None
+        kind, value = self._commit[0], self._commit[1]
+        if kind == "move":
+            return f"Move: {value:+.2f} frames" if value != round(value) else f"Move: {value:+.0f} frames"
+        return f"Scale: ×{value:.3f} about frame {self.document.frame:g}"
+
+    # ----------------------------------------------------------------- transforms (drag, G, S)
+    def start_transform(self, kind: str) -> bool:
+        """Begin moving (``"grab"``) or scaling (``"scale"``) the selected keys with the mouse."""
+        keys = key_actions.selected_keys_by_curve(self.document, self.selection)
+        if not keys or self._mode in ("drag", "grab", "scale"):
+            return False
+        self._keys = keys
+        self._originals = {cid: self.document.curves[cid] for cid in keys}
+        start = self._last_mouse
+        if start is None or not self.rect().contains(start.toPoint()):
+            start = QPointF(self.mapFromGlobal(QCursor.pos()))
+        self._press = start
+        self._mode = kind
+        self._update_transform(start, Qt.KeyboardModifier.NoModifier)
+        return True
+
+    def _update_transform(self, pos: QPointF, modifiers) -> None:
+        snap = not modifiers & Qt.KeyboardModifier.AltModifier
+        if self._mode in ("drag", "grab"):
+            dframes = (pos.x() - self._press.x()) / self.view.axis.px_per_frame
+            if snap:
+                dframes = float(round(dframes))
+            self._commit = ("move", dframes, snap)
+            self.view.preview = lambda f, d=dframes: f + d
+            self.view.preview_shift_frames = dframes
+        else:
+            pivot = self.document.frame
+            x_pivot = self.frame_to_x(pivot)
+            reference = self._press.x() - x_pivot
+            if abs(reference) < 8:  # started on the playhead: measure from 100 px away instead
+                reference = 100.0
+            factor = max((pos.x() - x_pivot) / reference, 0.01)
+            self._commit = ("scale", factor, snap)
+            self.view.preview_shift_frames = None
+            if snap:
+                self.view.preview = lambda f, s=factor: np.round(pivot + (f - pivot) * s)
+            else:
+                self.view.preview = lambda f, s=factor: pivot + (f - pivot) * s
+        self.update()
+
+    def commit_transform(self) -> None:
+        """End the drag/G/S: push ONE undo command with the previewed change."""
+        if self._commit is not None:
+            kind, value, snap = self._commit
+            fps = self.document.fps
+            if kind == "move":
+                patch = key_actions.move_patch(self.document, self._keys, value / fps)
+                text = "Move Keys"
+            else:
+                patch = key_actions.scale_patch(self.document, self._keys, self.document.time_s, value,
+                                                snap_fps=fps if snap else None)
+                text = "Scale Keys"
+            push_patch(self.stack, self.document, patch, text)
+        self._end_transform()
+
+    def cancel_transform(self) -> None:
+        """End the drag/G/S leaving the document as it was."""
+        self._end_transform()
+
+    def abandon_stale_transform(self) -> None:
+        """Cancel a running drag/G/S whose curves changed under it (an undo, a script): what it
+        previews no longer matches the document."""
+        if self._mode in ("drag", "grab", "scale") and any(
+                self.document.curves.get(cid) is not curve for cid, curve in self._originals.items()):
+            dragging = self._mode == "drag"
+            self.cancel_transform()
+            if dragging:
+                self._mode = "cancelled"
+
+    def _end_transform(self) -> None:
+        self.view.preview = None
+        self.view.preview_shift_frames = None
+        self._commit = None
+        self._keys = {}
+        self._originals = {}
+        self._mode = None
+        self.update()
+
+    # ----------------------------------------------------------------- mouse
+    def mousePressEvent(self, event) -> None:  # noqa: N802 - Qt override
+        pos = event.position()
+        button = event.button()
+        self.setFocus(Qt.FocusReason.MouseFocusReason)
+        if self._mode in ("grab", "scale"):
+            self.commit_transform() if button == Qt.MouseButton.LeftButton else self.cancel_transform()
+            return
+        if self._mode == "drag" and button == Qt.MouseButton.RightButton:
+            self.cancel_transform()
+            self._mode = "cancelled"
+            return
+        if button == Qt.MouseButton.MiddleButton:
+            self._mode, self._last_pan = "pan", pos
+            return
+        if button == Qt.MouseButton.RightButton:
+            self._menu = key_context_menu(self, self.document, self.stack, self.selection)
+            self._menu.popup(event.globalPosition().toPoint())
+            return
+        if button != Qt.MouseButton.LeftButton:
+            return
+        self._press = pos
+        if pos.y() < RULER_HEIGHT_PX:
+            self._mode = "scrub"
+            self._scrub(pos.x())
+            return
+        pairs = self.keys_at(pos)
+        mods = event.modifiers()
+        if not pairs:
+            self._mode, self._box = "box", QRectF(pos, pos)
+            return
+        if mods & Qt.KeyboardModifier.ControlModifier:
+            self.selection.select_keys(pairs, toggle=True)
+        elif mods & Qt.KeyboardModifier.ShiftModifier:
+            self.selection.select_keys(pairs, extend=True)
+        elif not set(pairs) & self.selection.keys:
+            self.selection.select_keys(pairs)
+        self._press_pairs = pairs
+        self._mode = "press_key"
+
+    def mouseMoveEvent(self, event) -> None:  # noqa: N802 - Qt override
+        pos = event.position()
+        self._last_mouse = pos
+        mode = self._mode
+        if mode == "pan":
+            delta = pos - self._last_pan
+            self._last_pan = pos
+            self.view.axis.pan(delta.x())
+            self.view.scroll_px -= int(delta.y())
+            self.view.clamp_scroll(self.height() - RULER_HEIGHT_PX)
+            self.view_changed.emit()
+            self.update()
+        elif mode == "scrub":
+            self._scrub(pos.x())
+        elif mode == "press_key":
+            if (pos - self._press).manhattanLength() >= _DRAG_START_PX:
+                self._keys = key_actions.selected_keys_by_curve(self.document, self.selection)
+                self._originals = {cid: self.document.curves[cid] for cid in self._keys}
+                self._mode = "drag" if self._keys else None
+                if self._keys:
+                    self._update_transform(pos, event.modifiers())
+        elif mode in ("drag", "grab", "scale"):
+            self._update_transform(pos, event.modifiers())
+        elif mode == "box":
+            self._box = QRectF(self._press, pos)
+            self.update()
+
+    def mouseReleaseEvent(self, event) -> None:  # noqa: N802 - Qt override
+        mode = self._mode
+        if mode in ("grab", "scale"):
+            return
+        if event.button() == Qt.MouseButton.MiddleButton and mode == "pan":
+            self._mode = None
+            return
+        if event.button() != Qt.MouseButton.LeftButton:
+            return
+        mods = event.modifiers()
+        if mode == "drag":
+            self._update_transform(event.position(), mods)
+            self.commit_transform()
+        elif mode == "press_key" and not mods & (Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.ControlModifier):
+            self.selection.select_keys(self._press_pairs)
+        elif mode == "box":
+            self._finish_box(QRectF(self._press, event.position()), mods)
+        self._mode = None
+
+    def _finish_box(self, rect: QRectF, mods) -> None:
+        self._box = None
+        self.update()
+        shift = bool(mods & Qt.KeyboardModifier.ShiftModifier)
+        ctrl = bool(mods & Qt.KeyboardModifier.ControlModifier)
+        if abs(rect.width()) + abs(rect.height()) < _DRAG_START_PX:
+            if not (shift or ctrl):
+                self.selection.select_keys([])  # a click on empty space deselects
+            return
+        pairs = self.keys_in_rect(rect)
+        if ctrl:
+            self.selection.select_keys(self.selection.keys - set(pairs))
+        else:
+            self.selection.select_keys(pairs, extend=shift)
+
+    def _scrub(self, x: float) -> None:
+        frame = round(self.x_to_frame(x))
+        self.document.set_time(frame / self.document.fps)
+
+    def wheelEvent(self, event) -> None:  # noqa: N802 - Qt override
+        delta = event.angleDelta()
+        mods = event.modifiers()
+        steps = (delta.y() or delta.x()) / 120.0
+        if mods & Qt.KeyboardModifier.ShiftModifier:
+            self.view.scroll_px -= int(steps * 3 * 20)
+            self.view.clamp_scroll(self.height() - RULER_HEIGHT_PX)
+        elif mods & Qt.KeyboardModifier.ControlModifier or (delta.x() and not delta.y()):
+            self.view.axis.pan(steps * 60)
+        else:
+            self.view.axis.zoom(1.2 ** steps, event.position().x())
+        self.view_changed.emit()
+        self.update()
+        event.accept()
+
+    # ----------------------------------------------------------------- keyboard
+    def event(self, event) -> bool:  # noqa: A003 - Qt override
+        # Claim our keys before window-level shortcuts (the main window's Delete, I, Ctrl+C...) see them.
+        if event.type() == QEvent.Type.ShortcutOverride and self._handles(event):
+            event.accept()
+            return True
+        return super().event(event)
+
+    def _handles(self, event) -> bool:
+        if event.matches(QKeySequence.StandardKey.Copy) or event.matches(QKeySequence.StandardKey.Paste):
+            return True
+        mods = event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier
+        return event.key() in _OWN_KEYS and mods in (Qt.KeyboardModifier.NoModifier, Qt.KeyboardModifier.AltModifier)
+
+    def keyPressEvent(self, event) -> None:  # noqa: N802 - Qt override
+        key = event.key()
+        doc, stack, sel = self.document, self.stack, self.selection
+        alt = bool(event.modifiers() & Qt.KeyboardModifier.AltModifier)
+        if key == Qt.Key.Key_Escape:
+            if self._mode in ("drag", "grab", "scale"):
+                dragging = self._mode == "drag"
+                self.cancel_transform()
+                if dragging:
+                    self._mode = "cancelled"  # ignore the rest of this drag
+            elif self._mode == "box":
+                self._box, self._mode = None, "cancelled"
+                self.update()
+        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter) and self._mode in ("grab", "scale"):
+            self.commit_transform()
+        elif self._mode is not None:
+            return  # no other tool while one runs
+        elif event.matches(QKeySequence.StandardKey.Copy):
+            key_actions.copy_selected_keys(doc, sel)
+        elif event.matches(QKeySequence.StandardKey.Paste):
+            key_actions.paste_keys(doc, stack, sel, last_copied(), doc.time_s)
+        elif key == Qt.Key.Key_G:
+            self.start_transform("grab")
+        elif key == Qt.Key.Key_S:
+            self.start_transform("scale")
+        elif key in (Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace):
+            key_actions.delete_selected_keys(doc, stack, sel)
+        elif key == Qt.Key.Key_I:
+            key_actions.insert_keys(doc, stack, sel)
+        elif key == Qt.Key.Key_A:
+            if alt:
+                sel.select_keys([])
+            else:
+                key_actions.select_all_keys(doc, sel, {r.object_id for r in self.view.rows})
+        elif key == Qt.Key.Key_Home:
+            self.frame_all()
+        else:
+            super().keyPressEvent(event)
+
+    def frame_all(self) -> None:
+        """Fit the time axis to all keys (or the frame range when there are none)."""
+        span = self.view.key_frame_range() or (self.document.frame_start, self.document.frame_end)
+        self.view.axis.fit(span[0], span[1], self.width())
+        self.view_changed.emit()
+        self.update()

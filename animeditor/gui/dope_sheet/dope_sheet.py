@@ -1,0 +1,155 @@
+"""The dope sheet / timeline: every animated channel as a row of keys, grouped by object.
+
+``DopeSheet(document, undo_stack, selection)`` is a header (filter, frame all, key-colour legend),
+the channel list (:mod:`dope_sheet_channels`), the key canvas with its ruler and tools
+(:mod:`dope_sheet_canvas`) and a vertical scroll bar. It listens to the model: the row layout is
+rebuilt only when curves or objects are added or removed (or a group collapses); a changed curve
+or a time change only repaints, and painting reuses per-curve caches.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QHBoxLayout, QScrollBar, QSplitter, QToolButton, QVBoxLayout, QWidget
+
+from animeditor.core.document import Document
+from animeditor.gui.keys import theme
+from animeditor.gui.dope_sheet.canvas import DopeSheetCanvas
+from animeditor.gui.dope_sheet.channels import ChannelList
+from animeditor.gui.dope_sheet.view import DopeSheetView
+from animeditor.gui.keys.legend import KeyLegend
+from animeditor.gui.model_connections import connect_model
+from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
+
+TOOLS_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag empty space: box select\n"
+              "Drag keys: move (whole frames; Alt: free) · G: grab · S: scale about the playhead · Esc: cancel\n"
+              "Delete/X: delete · Ctrl+C/Ctrl+V: copy/paste at the playhead · I: insert keys · A / Alt+A: select all / none\n"
+              "Ruler: scrub · wheel: zoom · Shift+wheel: scroll rows · middle drag: pan · Home: frame all")
+
+
+class DopeSheet(QWidget):
+    """Dope sheet widget for the bottom dock; give it keyboard focus to use its keys."""
+
+    def __init__(self, document: Document, undo_stack, selection, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.view = DopeSheetView(document, selection)
+
+        header = QWidget(self)
+        header.setObjectName("editorHeader")
+        header.setAttribute(Qt.WidgetAttribute.WA_StyledBackground, True)
+        header.setStyleSheet(theme.HEADER_STYLE)
+        bar = QHBoxLayout(header)
+        bar.setContentsMargins(6, 2, 6, 2)
+        self.only_selected_button = QToolButton(header, text="Only Selected", checkable=True)
+        self.only_selected_button.setToolTip("Show only the channels of the selected objects")
+        self.only_selected_button.toggled.connect(self._on_only_selected_toggled)
+        frame_all = QToolButton(header, text="Frame All")
+        frame_all.setToolTip("Fit all keys in view (Home)")
+        header.setToolTip(TOOLS_HELP)
+        bar.addWidget(self.only_selected_button)
+        bar.addWidget(frame_all)
+        bar.addStretch(1)
+        bar.addWidget(KeyLegend(header))
+
+        self.channels = ChannelList(self.view, self)
+        self.canvas = DopeSheetCanvas(self.view, undo_stack, self)
+        frame_all.clicked.connect(self.canvas.frame_all)
+        self.scrollbar = QScrollBar(Qt.Orientation.Vertical, self)
+        self.scrollbar.valueChanged.connect(self._on_scrollbar_moved)
+        right = QWidget(self)
+        right_layout = QHBoxLayout(right)
+        right_layout.setContentsMargins(0, 0, 0, 0)
+        right_layout.setSpacing(0)
+        right_layout.addWidget(self.canvas, 1)
+        right_layout.addWidget(self.scrollbar)
+        self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        self.splitter.addWidget(self.channels)
+        self.splitter.addWidget(right)
+        self.splitter.setStretchFactor(1, 1)
+        self.splitter.setSizes([190, 800])
+        self.splitter.setHandleWidth(2)
+        self.splitter.setStyleSheet(theme.SPLITTER_STYLE)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(header)
+        layout.addWidget(self.splitter, 1)
+        self.setFocusProxy(self.canvas)
+
+        self.canvas.view_changed.connect(self._on_view_changed)
+        self.channels.view_changed.connect(self._on_view_changed)
+        self.channels.layout_changed.connect(self._on_layout_changed)
+        selection.changed.connect(self._on_selection_changed)
+        connect_model(self, [
+            (document.curves_changed, self._on_layout_changed),
+            (document.objects_changed, self._on_layout_changed),
+            (document.curve_changed, self._on_curve_changed),
+            (document.time_changed, self._on_time_changed),
+            (document.settings_changed, self._on_settings_changed),
+        ])
+        self._framed = False
+        self.view.rebuild()
+
+    # ----------------------------------------------------------------- model and selection
+    def _on_layout_changed(self, *args) -> None:
+        self.canvas.abandon_stale_transform()
+        self.view.rebuild()
+        self._on_view_changed()
+
+    def _on_curve_changed(self, curve_id: str) -> None:
+        self.canvas.abandon_stale_transform()
+        self.view.selection_changed()  # masks are per curve object; a new curve needs new ones
+        self.canvas.update()
+
+    def _on_time_changed(self, time_s: float) -> None:
+        self.canvas.update()
+        self.channels.update(0, 0, self.channels.width(), RULER_HEIGHT_PX)
+
+    def _on_settings_changed(self) -> None:
+        self.canvas.update()
+        self.channels.update()
+
+    def _on_selection_changed(self) -> None:
+        self.view.selection_changed()
+        if self.view.only_selected:
+            self.view.rebuild()
+            self._on_view_changed()
+        self.canvas.update()
+        self.channels.update()
+
+    def _on_only_selected_toggled(self, checked: bool) -> None:
+        self.view.only_selected = checked
+        self._on_layout_changed()
+
+    # ----------------------------------------------------------------- scrolling
+    def _on_view_changed(self) -> None:
+        visible = max(self.canvas.height() - RULER_HEIGHT_PX, 0)
+        self.view.clamp_scroll(visible)
+        self.scrollbar.blockSignals(True)
+        self.scrollbar.setRange(0, max(0, self.view.index.height_px - visible))
+        self.scrollbar.setPageStep(max(visible, 1))
+        self.scrollbar.setSingleStep(20)
+        self.scrollbar.setValue(self.view.scroll_px)
+        self.scrollbar.blockSignals(False)
+        self.canvas.update()
+        self.channels.update()
+
+    def _on_scrollbar_moved(self, value: int) -> None:
+        self.view.scroll_px = value
+        self.canvas.update()
+        self.channels.update()
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        if not self._framed:
+            self._framed = True
+            doc = self.document
+            self.view.axis.fit(doc.frame_start, doc.frame_end, max(self.canvas.width(), 200))
+        self._on_view_changed()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        self._on_view_changed()

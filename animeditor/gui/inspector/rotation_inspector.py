@@ -1,0 +1,416 @@
+"""The rotation inspector: the active object's orientation at the current time, three ways at once.
+
+The gimbal (``gui/inspector/gimbal_view.py``) sits on top, then three pages (``gui/inspector/rotation_pages.py``) that
+all edit the same orientation: Euler angles in a chosen display order, the 3×3 matrix, the
+quaternion. An edit in one updates the others at once. Every edit is one undo step (typing into a
+field or turning a dial merges into one step per editing session; a ring drag previews in the
+inspector without touching the undo stack and pushes one step when it ends, Escape cancels it).
+Edits are written in the object's own rotation mode by ``core.rotation.edits`` (animated channels get
+a key at the playhead). ``I`` (while the inspector has focus) keys the rotation at the playhead.
+
+What is written, and what stays in the inspector:
+- Euler: angles typed in the object's own order are written as typed; in another display order the
+  rotation they make is written (converted to the object's mode, nearest its current angles).
+- Matrix: an edited matrix that is not a rotation (‖RᵀR − I‖ > 1e-9 or det ≤ 0) is kept in the
+  inspector with its determinant and error and written only when orthonormalised (nearest rotation).
+- Quaternion: a quaternion-mode object without a rotation track stores the four numbers as typed
+  (evaluation uses q/|q|; Normalise writes q/|q|); otherwise the rotation of q/|q| is written and the
+  typed numbers stay in the inspector while they still describe the object's rotation.
+- Rotation mode: choosing another mode converts the object's animation (``core.rotation.conversion``)
+  as one undo step and reports the largest orientation error (``status_message`` and a label).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QUndoStack
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
+
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.document import Document
+from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.gimbal import lock_closeness
+from animeditor.core.rotation.conversion import convert_rotation_mode
+from animeditor.core.rotation.edits import (
+    insert_rotation_keys_patch, orientation_at, rotation_track_of, set_euler_patch, set_orientation_patch,
+    set_quaternion_patch,
+)
+from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
+from animeditor.gui.commands import push_patch
+from animeditor.gui.dock_presence import DockPresence
+from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.local_key import LocalKey
+from animeditor.gui.inspector.rotation_fields import order_combo, order_label, set_combo_data
+from animeditor.gui.inspector.rotation_view_state import RotationViewState
+from animeditor.gui.selection import Selection
+
+ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
+DEFAULT_DISPLAY_ORDER = "XYZ"
+NO_OBJECT_HINT = "Select an object to inspect its rotation."
+# The widgets _build makes, built on first access (see RotationInspector.__getattr__).
+_CONTENT = frozenset({"object_label", "key_button", "mode", "gimbal", "tabs", "euler_page", "matrix_page",
+                      "quat_page", "status"})
+HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
+
+
+class RotationInspector(QWidget):
+    """Euler / matrix / quaternion views of the active object's orientation, with its gimbal."""
+
+    status_message = Signal(str)
+    gimbal_changed = Signal(str, str)   # (object id, display order) whose rig the viewport should draw; ("", "") none
+
+    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("rotation_inspector")
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.state = RotationViewState(DEFAULT_DISPLAY_ORDER)
+        self._gimbal_shown: tuple[str, str] = ("", "")
+        self._stale = True
+        self._presence = DockPresence(self, self._on_presence_changed)
+        # The content is built when the inspector is first in front of the user (or a part of it is
+        # first asked for): its tab starts behind Properties, and it would only cost start-up time.
+        self._built = False
+        selection.changed.connect(self._on_selection_changed)
+        self._links = DocumentLinks(self)
+        self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
+        self.refresh()
+
+    # ------------------------------------------------------------------ building
+    def __getattr__(self, name: str):
+        # Only reached for attributes not set yet: the content's widgets before it is built.
+        if name in _CONTENT and not self.__dict__.get("_built", True):
+            self._ensure_built()
+            return getattr(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _ensure_built(self) -> None:
+        if self._built:
+            return
+        self._built = True
+        self._build()
+        LocalKey(self, Qt.Key.Key_I, self.insert_rotation_keys).install()   # after the children exist
+        # Widgets added to an already visible parent would only appear on the next event loop turn.
+        for child in self.findChildren(QWidget, options=Qt.FindChildOption.FindDirectChildrenOnly):
+            if not (child.isHidden() and child.testAttribute(Qt.WidgetAttribute.WA_WState_ExplicitShowHide)):
+                child.show()
+
+    def _build(self) -> None:
+        # the content's modules load with it, on first show (see _ensure_built)
+        from animeditor.gui.inspector.gimbal_view import GimbalView
+        from animeditor.gui.inspector.rotation_pages import DIM_STYLE, EulerPage, MatrixPage, QuaternionPage
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        header = QHBoxLayout()
+        self.object_label = QLabel()
+        self.object_label.setStyleSheet("font-weight: bold;")
+        header.addWidget(self.object_label, 1)
+        self.key_button = QPushButton("Key (I)")
+        self.key_button.setObjectName("key_rotation")
+        self.key_button.setToolTip("Insert rotation keys at the playhead, in the object's rotation mode")
+        self.key_button.clicked.connect(self.insert_rotation_keys)
+        header.addWidget(self.key_button)
+        layout.addLayout(header)
+        mode_row = QHBoxLayout()
+        mode_row.addWidget(QLabel("Rotation mode"))
+        self.mode = order_combo(with_quaternion=True)
+        self.mode.setObjectName("rotation_mode")
+        self.mode.setToolTip("How the object stores its rotation. Choosing another converts its animation "
+                             "frame by frame (one undo step) and reports the largest orientation error.")
+        self.mode.currentIndexChanged.connect(self._on_mode_chosen)
+        mode_row.addWidget(self.mode, 1)
+        layout.addLayout(mode_row)
+        self.gimbal = GimbalView()
+        self.gimbal.ring_drag_moved.connect(self._on_ring_drag_moved)
+        self.gimbal.ring_drag_finished.connect(self._on_ring_drag_finished)
+        self.gimbal.ring_drag_cancelled.connect(self._on_ring_drag_cancelled)
+        layout.addWidget(self.gimbal, 3)
+        self.tabs = QTabWidget()
+        self.euler_page = EulerPage()
+        self.matrix_page = MatrixPage()
+        self.quat_page = QuaternionPage()
+        self.tabs.addTab(self.euler_page, "Euler")
+        self.tabs.addTab(self.matrix_page, "Matrix")
+        self.tabs.addTab(self.quat_page, "Quaternion")
+        layout.addWidget(self.tabs, 4)
+        self.status = QLabel()
+        self.status.setObjectName("inspector_status")
+        self.status.setWordWrap(True)
+        self.status.setStyleSheet(DIM_STYLE)
+        layout.addWidget(self.status)
+        self.euler_page.order_chosen.connect(self._on_display_order_chosen)
+        self.euler_page.angle_edited.connect(self._on_angle_edited)
+        self.matrix_page.cell_edited.connect(self._on_cell_edited)
+        self.matrix_page.orthonormalise_clicked.connect(self._on_orthonormalise)
+        self.matrix_page.revert_clicked.connect(self._on_matrix_revert)
+        self.quat_page.component_edited.connect(self._on_quat_edited)
+        self.quat_page.normalise_clicked.connect(self._on_normalise)
+        self.quat_page.vector_edited.connect(self.refresh)
+
+    # ------------------------------------------------------------------ document and selection
+    def set_document(self, document: Document) -> None:
+        self.document = document
+        self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
+        self._forget_typed()
+        self.refresh()
+
+    def _on_selection_changed(self) -> None:
+        self._forget_typed()
+        self.refresh()
+
+    def _on_time_changed(self, _time_s: float) -> None:
+        self.state.pending_matrix = None
+        self.refresh()
+
+    def _forget_typed(self) -> None:
+        self.state.forget()
+
+    @property
+    def display_order(self) -> str:
+        """The Euler page's order (view state; the object's own mode is separate)."""
+        return self.state.display_order
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        self._presence.widget_shown()
+
+    def hideEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().hideEvent(event)
+        self._presence.widget_hidden()
+
+    def _on_presence_changed(self) -> None:
+        self._announce_gimbal()
+        if self._stale and self._presence.shown:
+            self.refresh()
+
+    def _announce_gimbal(self) -> None:
+        """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
+        oid = self.active_object()
+        wanted = (oid, self.display_order) if oid is not None and self._presence.shown else ("", "")
+        if wanted != self._gimbal_shown:
+            self._gimbal_shown = wanted
+            self.gimbal_changed.emit(*wanted)
+
+    def active_object(self) -> str | None:
+        oid = self.selection.active_object
+        return oid if oid in self.document.objects else None
+
+    # ------------------------------------------------------------------ what is shown
+    def shown_angles(self) -> np.ndarray | None:
+        """The Euler angles (3,) radians in the display order as shown (the preview during a drag)."""
+        oid = self.active_object()
+        return None if oid is None else self.state.angles(self.document, oid)
+
+    def shown_quaternion(self) -> np.ndarray | None:
+        """The orientation as shown (4,) unit: the object's, or the previewed one during a drag."""
+        oid = self.active_object()
+        return None if oid is None else self.state.orientation(self.document, oid)
+
+    def refresh(self) -> None:
+        """Show the active object's orientation now (skipped while hidden: done when shown again)."""
+        self._announce_gimbal()
+        if not self._presence.shown:
+            self._stale = True
+            return
+        from animeditor.gui.inspector.rotation_pages import lock_text
+        from animeditor.render.gimbal_rig import gimbal_rig
+
+        self._stale = False
+        self._ensure_built()
+        oid = self.active_object()
+        for w in (self.tabs, self.mode, self.key_button):
+            w.setEnabled(oid is not None)
+        if oid is None:
+            self.object_label.setText("No object selected")
+            self.gimbal.set_rig(None)
+            self.status.setText(NO_OBJECT_HINT)
+            return
+        if self.status.text() in ("", NO_OBJECT_HINT):
+            self.status.setText(HINT)
+        doc = self.document
+        obj = doc.objects[oid]
+        self.object_label.setText(f"{obj.name}  ·  frame {doc.frame:g}")
+        set_combo_data(self.mode, obj.rotation_mode)
+        angles = self.shown_angles()
+        q = self.shown_quaternion()
+        self.state.remember(oid, angles, q)
+        order = self.display_order
+        closeness = float(lock_closeness(angles, order))
+        text, locked = lock_text(angles, order)
+        self.euler_page.show_angles(order, np.degrees(angles), closeness, text, locked)
+        rig = gimbal_rig(angles, order)
+        self.gimbal.set_rig(rig, quat.to_matrix(q), f"{order_label(order)} · outer → inner: "
+                            + " → ".join(r.axis_name for r in rig.rings))
+        matrix, pending = self.state.matrix(q)
+        self.matrix_page.show_matrix(matrix, float(np.linalg.det(matrix)), float(orthonormality_error(matrix)),
+                                     pending)
+        stored_raw = obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None
+        shown_q = self.state.quaternion(doc, oid, q, stored_raw)
+        axis, angle = quat.to_axis_angle(shown_q)
+        rotated = quat.rotate_vectors_sandwich(quat.normalize(shown_q), np.array(self.quat_page.test_vector()))
+        self.quat_page.show_quaternion(shown_q, float(quat.norm(shown_q)), axis, float(angle), rotated, stored_raw)
+
+    # ------------------------------------------------------------------ writing
+    def _push(self, patch, text: str, merge_id: int = -1) -> None:
+        push_patch(self.undo_stack, self.document, patch, text, merge_id)
+
+    def _write_angles(self, angles: np.ndarray, merge_id: int, text: str) -> None:
+        """Angles (3,) radians in the display order become the object's rotation at the playhead."""
+        oid = self.active_object()
+        doc, t, order = self.document, self.document.time_s, self.display_order
+        q = quat_from_euler(angles, order)
+        self.state.remember(oid, angles, q)
+        if doc.objects[oid].rotation_mode == order:
+            patch = set_euler_patch(doc, oid, angles, t)
+        else:
+            patch = set_orientation_patch(doc, oid, q, t)
+        self._push(patch, f"{text} of {doc.objects[oid].name}", merge_id)
+        self.refresh()
+
+    def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:
+        if self.active_object() is None:
+            return
+        angles = self.shown_angles()
+        angles[k] = math.radians(degrees)
+        self._write_angles(angles, merge_id, f"Set {self.display_order[k]} angle")
+
+    def _on_display_order_chosen(self, order: str) -> None:
+        if order and order != self.display_order:
+            self.state.display_order = order
+            self.state.shown = None
+            self.refresh()
+
+    def _on_cell_edited(self, i: int, j: int, value: float, merge_id: int) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        q_now = orientation_at(self.document, oid, self.document.time_s)
+        base = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
+        matrix = np.array(base)
+        matrix[i, j] = value
+        if float(orthonormality_error(matrix)) <= ROTATION_TOLERANCE and np.linalg.det(matrix) > 0:
+            self.state.pending_matrix = None
+            self._push(set_orientation_patch(self.document, oid, quat.from_matrix(matrix), self.document.time_s),
+                       f"Set rotation matrix of {self.document.objects[oid].name}", merge_id)
+        else:
+            self.state.pending_matrix = (matrix, q_now)
+        self.refresh()
+
+    def _on_orthonormalise(self) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        q_now = orientation_at(self.document, oid, self.document.time_s)
+        matrix = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
+        if abs(np.linalg.det(matrix)) < 1e-12:
+            self.status.setText("This matrix is singular: it has no nearest rotation. Revert, or edit it further.")
+            return
+        nearest = orthonormalize(matrix)
+        self.state.pending_matrix = None
+        self._push(set_orientation_patch(self.document, oid, quat.from_matrix(nearest), self.document.time_s),
+                   f"Orthonormalise rotation of {self.document.objects[oid].name}")
+        self.refresh()
+
+    def _on_matrix_revert(self) -> None:
+        self.state.pending_matrix = None
+        self.refresh()
+
+    def _on_quat_edited(self, k: int, value: float, merge_id: int) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        doc, t = self.document, self.document.time_s
+        obj = doc.objects[oid]
+        q = np.array([field.value() for field in self.quat_page.fields])
+        q[k] = value
+        if float(quat.norm(q)) < 1e-12:
+            self.status.setText("q = 0 is not a rotation; nothing was changed.")
+            return
+        if obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
+            patch = set_quaternion_patch(doc, oid, q, t)
+        else:
+            self.state.pending_quat = q
+            patch = set_orientation_patch(doc, oid, quat.normalize(q), t)
+        self._push(patch, f"Set quaternion of {obj.name}", merge_id)
+        self.refresh()
+
+    def _on_normalise(self) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        doc, t = self.document, self.document.time_s
+        q = np.array([f.value() for f in self.quat_page.fields])
+        if float(quat.norm(q)) < 1e-12:
+            return
+        if doc.objects[oid].rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
+            self._push(set_quaternion_patch(doc, oid, quat.normalize(q), t), f"Normalise quaternion of "
+                       f"{doc.objects[oid].name}")
+        self.state.pending_quat = None  # elsewhere the object already stores this rotation as a unit value
+        self.refresh()
+
+    def _on_mode_chosen(self, _index: int) -> None:
+        oid = self.active_object()
+        mode = self.mode.currentData()
+        if oid is None or not mode or mode == self.document.objects[oid].rotation_mode:
+            return
+        old = self.document.objects[oid].rotation_mode
+        patch, report = convert_rotation_mode(self.document, oid, mode)
+        self._push(patch, f"Convert rotation of {self.document.objects[oid].name} to {order_label(mode)}")
+        if mode != "quaternion" and self.display_order == old:
+            self.state.display_order = mode
+        message = (f"Converted {self.document.objects[oid].name}: {order_label(old)} → {order_label(mode)}, "
+                   f"{report.frames} frame{'s' * (report.frames != 1)} keyed; largest orientation error "
+                   f"{report.max_error_rad:.2e} rad ({math.degrees(report.max_error_rad):.2e}°)")
+        self.status.setText(message)
+        self.status_message.emit(message)
+        self.state.shown = None
+        self.refresh()
+
+    def insert_rotation_keys(self) -> None:
+        """Key the active object's rotation at the playhead, in its rotation mode (one undo step)."""
+        oid = self.active_object()
+        if oid is None:
+            self.status_message.emit("Nothing keyed: select an object first")
+            return
+        obj = self.document.objects[oid]
+        self._push(insert_rotation_keys_patch(self.document, oid, self.document.time_s),
+                   f"Key rotation of {obj.name}")
+        message = (f"Keyed the rotation of {obj.name} ({order_label(obj.rotation_mode)}) "
+                   f"at frame {self.document.frame:g}")
+        self.status.setText(message)
+        self.status_message.emit(message)
+
+    # ------------------------------------------------------------------ ring drags
+    def _on_ring_drag_moved(self, angle_index: int, delta_rad: float) -> None:
+        if self.active_object() is None:
+            return
+        if self.state.preview is None or self.state.preview[0] != angle_index:
+            self.state.preview = (angle_index, self.shown_angles())
+            self.state.drag_start = self.state.preview[1].copy()
+        angles = self.state.drag_start.copy()
+        angles[angle_index] += delta_rad
+        self.state.preview = (angle_index, angles)
+        self.refresh()
+
+    def _on_ring_drag_finished(self, angle_index: int, delta_rad: float) -> None:
+        start = self.state.drag_start.copy() if self.state.preview is not None else self.shown_angles()
+        self.state.preview = None
+        if self.active_object() is None or delta_rad == 0.0:
+            self.refresh()
+            return
+        start[angle_index] += delta_rad
+        self._write_angles(start, -1, f"Turn {self.display_order[angle_index]} ring")
+
+    def _on_ring_drag_cancelled(self) -> None:
+        self.state.preview = None
+        self.refresh()
+
+
+__all__ = ["RotationInspector"]

@@ -1,0 +1,290 @@
+"""Key editing actions shared by the dope sheet, the curve editor and the Key/Edit menus.
+
+Each action computes the new curves with the pure functions of ``core.curves.edits`` and pushes ONE undo
+command through ``gui.commands.push_patch`` (nothing when there is nothing to do). The ``*_patch``
+functions compute the same patches without pushing them, so a drag can preview exactly what its
+release will commit.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Mapping
+
+import numpy as np
+
+from animeditor.core.curves import edits
+from animeditor.core import vocabulary as V
+from animeditor.core.curves.curve import Curve
+from animeditor.core.document import Document
+from animeditor.core.curves.edits import TIME_EPSILON_S
+from animeditor.core.target import format_target
+from animeditor.gui.commands import push_patch
+from animeditor.gui.keys.clipboard import (KeyClipboard, copy_selected_keys, merge_keys, paste_targets,
+                                        shift_key)
+
+# What pressing I keys on an object (Blender's "Location, Rotation & Scale" keying set).
+KEYED_PROPERTIES: tuple[str, ...] = ("location", "rotation_euler", "scale")
+
+KeysByCurve = Mapping[str, Iterable[str]]
+
+
+# ----------------------------------------------------------------------------- helpers
+def snap_time(time_s: float, fps: float) -> float:
+    """``time_s`` rounded to the nearest whole frame."""
+    return round(time_s * fps) / fps
+
+
+def selected_keys_by_curve(document: Document, selection) -> dict[str, list[str]]:
+    """The selected keys that exist, as ``{curve_id: [key_id, ...]}`` (key ids in time order)."""
+    out: dict[str, set[str]] = {}
+    for curve_id, key_id in selection.keys:
+        curve = document.curves.get(curve_id)
+        if curve is not None and key_id in curve.key_ids:
+            out.setdefault(curve_id, set()).add(key_id)
+    return {cid: sorted(ids, key=document.curves[cid].index_of) for cid, ids in out.items()}
+
+
+def curves_of_objects(document: Document, object_ids: Iterable[str]) -> list[str]:
+    """Ids of the curves animating these objects, in document order."""
+    wanted = {o + "/" for o in object_ids}
+    return [cid for cid, c in document.curves.items() if c.target[: c.target.find("/") + 1] in wanted]
+
+
+def move_patch(document: Document, keys: KeysByCurve, dt_s: float, dvalue: float = 0.0) -> dict:
+    """Patch moving ``keys`` by ``dt_s`` seconds and ``dvalue`` (in each curve's own units).
+
+    A move by whole frames leaves keys that were on frames exactly on frames (``t + dt`` alone can
+    miss ``(f + d) / fps`` by an ulp, and such drift would pile up over many drags)."""
+    if dt_s == 0.0 and dvalue == 0.0:
+        return {}
+    whole_frames = abs(dt_s * document.fps - round(dt_s * document.fps)) < 1e-9
+    patch = {}
+    for cid, ids in keys.items():
+        ids = list(ids)
+        if not ids:
+            continue
+        curve = edits.move_keys(document.curves[cid], ids, dt_s, dvalue)
+        if whole_frames and dt_s != 0.0:
+            curve = land_on_frames(curve, ids, document.fps)
+        patch[("curves", cid)] = curve
+    return patch
+
+
+def land_on_frames(curve: Curve, key_ids: Iterable[str], fps: float, tolerance_frames: float = 1e-6) -> Curve:
+    """``curve`` with those keys that lie within ``tolerance_frames`` of a whole frame put exactly on it."""
+    idx = np.array([curve.index_of(k) for k in key_ids if k in curve.key_ids], dtype=np.intp)
+    if not idx.size:
+        return curve
+    frames = np.asarray(curve.times)[idx] * fps
+    whole = np.round(frames)
+    near = np.abs(frames - whole) < tolerance_frames
+    times = np.array(curve.times)
+    times[idx[near]] = whole[near] / fps
+    if np.array_equal(times, curve.times):
+        return curve
+    return curve.with_columns(times=times)
+
+
+def scale_patch(document: Document, keys: KeysByCurve, pivot_s: float, factor: float,
+                snap_fps: float | None = None) -> dict:
+    """Patch scaling ``keys``' times about ``pivot_s``; with ``snap_fps`` each scaled key then moves
+    to its nearest whole frame (two keys landing on one frame merge, the later one wins)."""
+    if factor == 1.0:
+        return {}
+    patch = {}
+    for cid, ids in keys.items():
+        ids = list(ids)
+        if not ids:
+            continue
+        curve = edits.scale_keys(document.curves[cid], ids, pivot_s, factor)
+        if snap_fps is not None:
+            curve = _snap_keys(curve, ids, snap_fps)
+        patch[("curves", cid)] = curve
+    return patch
+
+
+def _snap_keys(curve: Curve, key_ids: list[str], fps: float) -> Curve:
+    # Keys sharing a rounding offset move together, so a regular spacing costs one edit, not one per key.
+    # The offset is exact (t and its frame are within a factor 2, so frame - t is exact and t + offset
+    # lands on the frame's time exactly).
+    by_offset: dict[float, list[str]] = {}
+    for kid in key_ids:
+        if kid not in curve.key_ids:
+            continue  # overwritten by another scaled key
+        t = float(curve.times[curve.index_of(kid)])
+        dt = snap_time(t, fps) - t
+        if abs(dt) > TIME_EPSILON_S:
+            by_offset.setdefault(dt, []).append(kid)
+    for dt, ids in by_offset.items():
+        alive = [k for k in ids if k in curve.key_ids]
+        if alive:
+            curve = edits.move_keys(curve, alive, dt)
+    return curve
+
+
+def _new_curve_id(document: Document, patch: Mapping, target: str) -> str:
+    # Curves are named after their target (readable in the project file); new_id adds .001 on a clash.
+    cid = document.new_id("curves", target)
+    i = 1
+    while ("curves", cid) in patch:
+        cid = document.new_id("curves", f"{target}.{i:03d}")
+        i += 1
+    return cid
+
+
+# ----------------------------------------------------------------------------- actions
+def insert_keys(document: Document, stack, selection, time_s: float | None = None) -> int:
+    """Key the selected objects' location, rotation_euler and scale (all components) at ``time_s``
+    (default: the playhead) with their values there (the rest value where not animated).
+
+    Objects in quaternion rotation mode key location and scale: their rotation lives in a rotation
+    track, not in ``rotation_euler``. Returns the number of keys inserted (or replaced)."""
+    t = document.time_s if time_s is None else float(time_s)
+    patch = {}
+    for object_id in selection.objects:
+        obj = document.objects.get(object_id)
+        if obj is None:
+            continue
+        for prop in KEYED_PROPERTIES:
+            if prop not in obj.animatable() or (prop == "rotation_euler" and obj.rotation_mode == "quaternion"):
+                continue
+            for i, rest in enumerate(obj.value(prop)):
+                target = format_target(object_id, prop, i)
+                found = document.curve_for(target)
+                if found is None:
+                    cid, curve, value = _new_curve_id(document, patch, target), edits.empty_curve(target), rest
+                else:
+                    cid, curve = found
+                    value = float(curve.sample(np.array([t]))[0]) if len(curve) else rest
+                patch[("curves", cid)] = edits.insert_value(curve, t, value)
+    push_patch(stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
+    return len(patch)
+
+
+def delete_selected_keys(document: Document, stack, selection) -> int:
+    """Delete the selected keys; a curve left without keys is removed, as Blender removes empty
+    F-curves. Returns the number of keys deleted."""
+    keys = selected_keys_by_curve(document, selection)
+    patch = {}
+    count = 0
+    for cid, ids in keys.items():
+        curve = document.curves[cid]
+        count += len(ids)
+        patch[("curves", cid)] = None if len(ids) == len(curve) else edits.delete_keys(curve, ids)
+    if count:
+        push_patch(stack, document, patch, f"Delete {count} Key{'s' * (count != 1)}")
+        selection.select_keys([])
+    return count
+
+
+def _per_selected_curve(document, stack, selection, text, edit) -> None:
+    keys = selected_keys_by_curve(document, selection)
+    patch = {("curves", cid): edit(document.curves[cid], ids) for cid, ids in keys.items()}
+    push_patch(stack, document, patch, text)
+
+
+def set_interpolation(document: Document, stack, selection, interp: str) -> None:
+    """Set the interpolation of the selected keys (``constant``, ``linear``, ``bezier``, an easing)."""
+    V.check_name("interpolation", interp, V.INTERPOLATIONS)
+    _per_selected_curve(document, stack, selection, f"Interpolation: {interp}",
+                        lambda c, ids: edits.set_interpolation(c, ids, interp))
+
+
+def set_easing(document: Document, stack, selection, easing: str) -> None:
+    """Set the easing (``auto``, ``ease_in``, ``ease_out``, ``ease_in_out``) of the selected keys."""
+    V.check_name("easing", easing, V.EASINGS)
+    _per_selected_curve(document, stack, selection, f"Easing: {easing}",
+                        lambda c, ids: edits.set_easing(c, ids, easing))
+
+
+def set_handle_type(document: Document, stack, selection, handle_type: str) -> None:
+    """Set both handle types of the selected keys."""
+    V.check_name("handle type", handle_type, V.HANDLE_TYPES)
+    _per_selected_curve(document, stack, selection, f"Handle Type: {handle_type}",
+                        lambda c, ids: edits.set_handle_types(c, ids, handle_type))
+
+
+def set_extrapolation(document: Document, stack, selection, before: str | None, after: str | None) -> None:
+    """Set the extrapolation of the curves of the selected keys (or of the selected objects' curves
+    when no keys are selected); ``None`` leaves that side alone."""
+    for side in (before, after):
+        if side is not None:
+            V.check_name("extrapolation", side, V.EXTRAPOLATIONS)
+    curve_ids = list(selected_keys_by_curve(document, selection)) or curves_of_objects(document, selection.objects)
+    patch = {("curves", cid): edits.set_extrapolation(document.curves[cid], before, after) for cid in curve_ids}
+    patch = {k: c for k, c in patch.items() if c != document.curves[k[1]]}
+    push_patch(stack, document, patch, "Extrapolation: " + " / ".join(s for s in (before, after) if s))
+
+
+def select_all_keys(document: Document, selection, object_ids: Iterable[str] | None = None) -> None:
+    """Select every key (of the curves of ``object_ids`` when given)."""
+    curve_ids = list(document.curves) if object_ids is None else curves_of_objects(document, object_ids)
+    selection.select_keys((cid, kid) for cid in curve_ids for kid in document.curves[cid].key_ids)
+
+
+def move_selected_keys(document: Document, stack, selection, dt_s: float, dvalue: float = 0.0) -> None:
+    """Move the selected keys by ``dt_s`` seconds and ``dvalue`` in value."""
+    patch = move_patch(document, selected_keys_by_curve(document, selection), dt_s, dvalue)
+    push_patch(stack, document, patch, "Move Keys")
+
+
+def scale_selected_keys(document: Document, stack, selection, pivot_s: float, factor: float) -> None:
+    """Scale the selected keys' times about ``pivot_s`` by ``factor`` (> 0)."""
+    if not factor > 0:
+        raise ValueError(f"time scale factor must be > 0; got {factor!r}")
+    patch = scale_patch(document, selected_keys_by_curve(document, selection), pivot_s, factor)
+    push_patch(stack, document, patch, "Scale Keys")
+
+
+def paste_keys(document: Document, stack, selection, clipboard: KeyClipboard, time_s: float) -> int:
+    """Paste ``clipboard`` with its first key at ``time_s``: onto the channels the keys came from, or
+    onto the same properties of the selected objects (see ``key_clipboard.paste_targets``); missing
+    curves are created. The pasted keys become the key selection. Returns the number of keys pasted."""
+    placements = paste_targets(document, clipboard, selection.objects)
+    incoming: dict[str, list] = {}
+    for target, channel in placements:
+        if target.split("/", 1)[0] not in document.objects:
+            continue
+        incoming.setdefault(target, []).extend(shift_key(k, time_s) for k in channel.keys)
+    patch = {}
+    pasted: list[tuple[str, str]] = []
+    for target, keys in incoming.items():
+        found = document.curve_for(target)
+        if found is None:
+            found = (_new_curve_id(document, patch, target), edits.empty_curve(target))
+        cid, curve = found
+        merged, ids = merge_keys(curve, keys)
+        patch[("curves", cid)] = merged
+        pasted += [(cid, kid) for kid in ids]
+    if not pasted:
+        return 0
+    push_patch(stack, document, patch, f"Paste {len(pasted)} Key{'s' * (len(pasted) != 1)}")
+    selection.select_keys(pasted)
+    return len(pasted)
+
+
+def jump_to_key(document: Document, direction: int, *, selection=None) -> None:
+    """Move the playhead to the previous (``direction < 0``) or next key time of any curve; with a
+    ``selection`` that has selected objects, of those objects' curves only. No key there: no move."""
+    curve_ids = list(document.curves)
+    if selection is not None and selection.objects:
+        curve_ids = curves_of_objects(document, selection.objects)
+    times = [document.curves[cid].times for cid in curve_ids if len(document.curves[cid])]
+    if not times:
+        return
+    all_times = np.unique(np.concatenate(times))
+    now = document.time_s
+    if direction < 0:
+        earlier = all_times[all_times < now - TIME_EPSILON_S]
+        if earlier.size:
+            document.set_time(float(earlier[-1]))
+    else:
+        later = all_times[all_times > now + TIME_EPSILON_S]
+        if later.size:
+            document.set_time(float(later[0]))
+
+
+__all__ = ["KEYED_PROPERTIES", "copy_selected_keys", "curves_of_objects", "delete_selected_keys",
+           "insert_keys", "jump_to_key", "land_on_frames", "move_patch", "move_selected_keys", "paste_keys", "scale_patch",
+           "scale_selected_keys", "select_all_keys", "selected_keys_by_curve", "set_easing",
+           "set_extrapolation", "set_handle_type", "set_interpolation", "snap_time"]

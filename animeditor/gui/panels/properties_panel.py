@@ -1,0 +1,454 @@
+"""The properties panel: the active object's properties and the selected keys, edited numerically.
+
+Fields show values at the current time (degrees for rotations, frames for key times). Each edit is
+one undo step; typing into one spin box merges into one step until editing finishes (Enter or
+focus out), so undo does not replay every keystroke. A field driven by a curve is tinted (green:
+animated, yellow: keyed on this frame) and typing into it keys the current frame.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor, QUndoStack
+from PySide6.QtWidgets import (QAbstractSpinBox, QColorDialog, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
+                               QHBoxLayout, QLabel, QLineEdit, QPushButton, QScrollArea, QVBoxLayout, QWidget)
+
+from animeditor.core import vocabulary as V
+from animeditor.core.curves import edits
+from animeditor.core.document import Document
+from animeditor.core.properties import ROTATION_MODES
+from animeditor.core.target import format_target, parse_target
+from animeditor.gui.commands import push_patch
+from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.panels.morph_panel import MORPH_KINDS, MorphPanel
+from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
+from animeditor.gui.selection import Selection
+
+_merge_ids = itertools.count(20_000)  # one id per editing session of one field
+_TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": ""}
+_STYLE = "".join(f'QDoubleSpinBox[anim="{k}"] {{ background-color: {c}; }}' for k, c in _TINT.items() if c)
+
+
+# The widgets each lazily built box makes (see PropertiesPanel.__getattr__).
+_BOX_OF = dict.fromkeys(("name_edit", "location_spins", "euler_row", "euler_spins", "quat_row", "quat_spins",
+                         "rotation_mode", "scale_spins", "color_button", "alpha_spin", "_form"), "object_box") | \
+    dict.fromkeys(("key_label", "key_time", "key_value", "interp", "easing", "handle_left", "handle_right"), "key_box")
+
+
+class FieldSpin(QDoubleSpinBox):
+    """A spin box whose edits share one merge id until editing finishes."""
+
+    def __init__(self, decimals: int, step: float, suffix: str = "", limit: float = 1e7) -> None:
+        super().__init__()
+        self.setRange(-limit, limit)
+        self.setDecimals(decimals)
+        self.setSingleStep(step)
+        self.setSuffix(suffix)
+        self.setAccelerated(True)
+        self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
+        self.setAlignment(Qt.AlignmentFlag.AlignRight)
+        self.setMinimumWidth(48)
+        self.merge_id = next(_merge_ids)
+        self.editingFinished.connect(self._on_editing_finished)
+
+    def _on_editing_finished(self) -> None:
+        self.merge_id = next(_merge_ids)
+
+    def show_value(self, value: float, anim: str = "") -> None:
+        """Display ``value`` without emitting; leave a field being typed into alone if it agrees."""
+        if not (self.hasFocus() and abs(self.value() - value) < 0.5 * 10 ** -self.decimals()):
+            self.blockSignals(True)
+            self.setValue(value)
+            self.blockSignals(False)
+        if self.property("anim") != anim:
+            self.setProperty("anim", anim)
+            self.style().unpolish(self)
+            self.style().polish(self)
+
+
+def _combo(items: tuple[str, ...]) -> QComboBox:
+    box = QComboBox()
+    for name in items:
+        box.addItem(name.replace("_", " ").capitalize(), name)
+    return box
+
+
+def _set_combo(box: QComboBox, name: str | None) -> None:
+    box.blockSignals(True)
+    box.setCurrentIndex(box.findData(name) if name is not None else -1)
+    box.blockSignals(False)
+
+
+def srgb_from_linear(c: float) -> float:
+    c = min(max(c, 0.0), 1.0)
+    return 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+
+
+def linear_from_srgb(c: float) -> float:
+    c = min(max(c, 0.0), 1.0)
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
+class PropertiesPanel(QScrollArea):
+    """Object and key properties of the current selection."""
+
+    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.setWidgetResizable(True)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        body = QWidget()
+        body.setStyleSheet(_STYLE)
+        layout = QVBoxLayout(body)
+        layout.setContentsMargins(6, 6, 6, 6)
+        self.empty_label = QLabel("Select an object in the viewport or the outliner.")
+        self.empty_label.setWordWrap(True)
+        self.empty_label.setEnabled(False)
+        layout.addWidget(self.empty_label)
+        layout.addStretch(1)
+        # The object box, the morph and texture panels and the key box are built when first needed
+        # (or asked for), in that order below the hint: most scenes start with nothing selected, and
+        # each costs start-up time (the morph panel also installs an app-wide event filter).
+        self._body, self._layout = body, layout
+        self._object_box: QGroupBox | None = None
+        self._morph_panel: MorphPanel | None = None         # morph objects only
+        self._flipbook_panel = None                          # textured objects only
+        self._key_box: QGroupBox | None = None
+        self.setWidget(body)
+        selection.changed.connect(self.refresh)
+        self._links = DocumentLinks(self)
+        self._connect(document)
+        self.refresh()
+
+    # ------------------------------------------------------------------ building
+    def __getattr__(self, name: str):
+        # Only reached for attributes not set yet: the widgets of a box before it is built.
+        box = _BOX_OF.get(name)
+        if box is not None and self.__dict__.get(f"_{box}", 0) is None:
+            getattr(self, box)   # builds it
+            self.refresh()       # and shows it as refresh decides
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _insert_after(self, widget: QWidget, *before: QWidget | None) -> None:
+        """Put ``widget`` after the first of ``before`` already built (the hint label always is)."""
+        anchor = next(w for w in (*before, self.empty_label) if w is not None)
+        widget.hide()   # until refresh decides (an added widget would show itself on the next event loop turn)
+        self._layout.insertWidget(self._layout.indexOf(anchor) + 1, widget)
+
+    @property
+    def object_box(self) -> QGroupBox:
+        if self._object_box is None:
+            self._object_box = self._build_object_box()
+            self._insert_after(self._object_box)
+        return self._object_box
+
+    @property
+    def key_box(self) -> QGroupBox:
+        if self._key_box is None:
+            self._key_box = self._build_key_box()
+            self._insert_after(self._key_box, self._flipbook_panel, self._morph_panel, self._object_box)
+        return self._key_box
+
+    @property
+    def morph_panel(self) -> MorphPanel:
+        """Sliders of the active morph object (built on first need), just below the object box."""
+        if self._morph_panel is None:
+            # Parented before its first refresh, so showing itself never opens a top-level window.
+            self._morph_panel = MorphPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._insert_after(self._morph_panel, self._object_box)
+            self._morph_panel.refresh()
+        return self._morph_panel
+
+    @property
+    def flipbook_panel(self):
+        """Texture and flipbook settings of the active textured object (built on first need)."""
+        if self._flipbook_panel is None:
+            from animeditor.gui.panels.flipbook_panel import FlipbookPanel
+
+            self._flipbook_panel = FlipbookPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._insert_after(self._flipbook_panel, self._morph_panel, self._object_box)
+            self._flipbook_panel.refresh()
+        return self._flipbook_panel
+
+    def _build_needed_panels(self, oid: str | None) -> None:
+        if oid is None:
+            return
+        obj = self.document.objects[oid]
+        if obj.kind in MORPH_KINDS:
+            self.morph_panel  # noqa: B018 - builds it; it shows itself for morph objects
+        if "texture" in obj.data:
+            self.flipbook_panel  # noqa: B018 - builds it; it shows itself for textured objects
+
+    def _vector(self, prop: str, labels: str, decimals: int, step: float, suffix: str = "") -> tuple[QWidget, list[FieldSpin]]:
+        row = QWidget()
+        h = QHBoxLayout(row)
+        h.setContentsMargins(0, 0, 0, 0)
+        h.setSpacing(3)
+        spins = []
+        for component, label in enumerate(labels):
+            spin = FieldSpin(decimals, step, suffix)
+            spin.setPrefix(f"{label} ")
+            spin.setObjectName(f"{prop}_{component}")
+            spin.valueChanged.connect(lambda v, p=prop, c=component, s=spin: self._on_component_edited(p, c, v, s))
+            h.addWidget(spin)
+            spins.append(spin)
+        return row, spins
+
+    def _build_object_box(self) -> QGroupBox:
+        box = QGroupBox("Object")
+        form = QFormLayout(box)
+        self.name_edit = QLineEdit()
+        self.name_edit.setObjectName("name")
+        self.name_edit.editingFinished.connect(self._on_name_edited)
+        form.addRow("Name", self.name_edit)
+        row, self.location_spins = self._vector("location", "XYZ", 3, 0.1)
+        form.addRow("Location", row)
+        self.euler_row, self.euler_spins = self._vector("rotation_euler", "XYZ", 2, 5.0, "°")
+        form.addRow("Rotation", self.euler_row)
+        self.quat_row, self.quat_spins = self._vector("rotation_quaternion", "WXYZ", 4, 0.05)
+        form.addRow("Rotation", self.quat_row)
+        self.rotation_mode = QComboBox()
+        for mode in ROTATION_MODES:
+            label = "Quaternion" if mode == "quaternion" else \
+                f"{mode}  ({'intrinsic' if mode.isupper() else 'extrinsic'})"
+            self.rotation_mode.addItem(label, mode)
+        self.rotation_mode.setToolTip("Euler order (scipy convention: lowercase extrinsic, uppercase intrinsic) "
+                                      "or quaternion")
+        self.rotation_mode.currentIndexChanged.connect(self._on_rotation_mode_chosen)
+        form.addRow("Mode", self.rotation_mode)
+        row, self.scale_spins = self._vector("scale", "XYZ", 3, 0.1)
+        form.addRow("Scale", row)
+        color_row = QWidget()
+        h = QHBoxLayout(color_row)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.color_button = QPushButton()
+        self.color_button.setObjectName("color")
+        self.color_button.setToolTip("Base colour (click to choose)")
+        self.color_button.clicked.connect(self._on_color_clicked)
+        self.alpha_spin = FieldSpin(2, 0.05, limit=1.0)
+        self.alpha_spin.setRange(0.0, 1.0)
+        self.alpha_spin.setPrefix("A ")
+        self.alpha_spin.valueChanged.connect(lambda v: self._on_component_edited("color", 3, v, self.alpha_spin))
+        h.addWidget(self.color_button, 2)
+        h.addWidget(self.alpha_spin, 1)
+        form.addRow("Colour", color_row)
+        self._form = form
+        return box
+
+    def _build_key_box(self) -> QGroupBox:
+        box = QGroupBox("Key")
+        form = QFormLayout(box)
+        self.key_label = QLabel()
+        self.key_label.setWordWrap(True)
+        form.addRow(self.key_label)
+        self.key_time = FieldSpin(2, 1.0, " f")
+        self.key_time.setObjectName("key_time")
+        self.key_time.valueChanged.connect(self._on_key_time_edited)
+        form.addRow("Frame", self.key_time)
+        self.key_value = FieldSpin(4, 0.1)
+        self.key_value.setObjectName("key_value")
+        self.key_value.valueChanged.connect(self._on_key_value_edited)
+        form.addRow("Value", self.key_value)
+        self.interp = _combo(V.INTERPOLATIONS)
+        self.interp.currentIndexChanged.connect(lambda _i: self._on_key_setting("interp"))
+        form.addRow("Interpolation", self.interp)
+        self.easing = _combo(V.EASINGS)
+        self.easing.currentIndexChanged.connect(lambda _i: self._on_key_setting("easing"))
+        form.addRow("Easing", self.easing)
+        self.handle_left = _combo(V.HANDLE_TYPES)
+        self.handle_left.currentIndexChanged.connect(lambda _i: self._on_key_setting("left"))
+        form.addRow("Left handle", self.handle_left)
+        self.handle_right = _combo(V.HANDLE_TYPES)
+        self.handle_right.currentIndexChanged.connect(lambda _i: self._on_key_setting("right"))
+        form.addRow("Right handle", self.handle_right)
+        return box
+
+    # ------------------------------------------------------------------ document
+    def _connect(self, document: Document) -> None:
+        self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
+
+    def set_document(self, document: Document) -> None:
+        self.document = document
+        for panel in (self._morph_panel, self._flipbook_panel):
+            if panel is not None:
+                panel.set_document(document)
+        self._connect(document)
+        self.refresh()
+
+    def _on_time_changed(self, _time_s: float) -> None:
+        if self.isVisible():  # fields follow the playhead; skip the work while hidden
+            self.refresh()
+
+    # ------------------------------------------------------------------ showing
+    def active_object(self) -> str | None:
+        oid = self.selection.active_object
+        return oid if oid in self.document.objects else None
+
+    def selected_keys(self) -> list[tuple[str, str]]:
+        """Selected (curve id, key id) pairs that exist, in a stable order."""
+        curves = self.document.curves
+        return sorted((c, k) for c, k in self.selection.keys if c in curves and k in curves[c].key_ids)
+
+    def refresh(self) -> None:
+        oid = self.active_object()
+        self._build_needed_panels(oid)
+        if oid is not None or self._object_box is not None:
+            self.object_box.setVisible(oid is not None)
+        if oid is not None:
+            self._show_object(oid)
+        keys = self.selected_keys()
+        if keys or self._key_box is not None:
+            self.key_box.setVisible(bool(keys))
+        if keys:
+            self._show_keys(keys)
+        self.empty_label.setVisible(oid is None and not keys)
+
+    def _channel(self, oid: str, prop: str, component: int, rest: float) -> tuple[float, str]:
+        found = self.document.curve_for(format_target(oid, prop, component))
+        if found is None or len(found[1]) == 0:
+            return rest, ""
+        curve = found[1]
+        t = self.document.time_s
+        keyed = bool(len(curve)) and float(min(abs(curve.times - t))) <= edits.TIME_EPSILON_S
+        return float(curve.sample([t])[0]), "keyed" if keyed else "animated"
+
+    def _show_object(self, oid: str) -> None:
+        obj = self.document.objects[oid]
+        if not self.name_edit.hasFocus():
+            self.name_edit.setText(obj.name)
+        for prop, spins, scale in (("location", self.location_spins, 1.0), ("scale", self.scale_spins, 1.0),
+                                   ("rotation_euler", self.euler_spins, 180.0 / math.pi)):
+            rest = obj.value(prop)
+            for c, spin in enumerate(spins):
+                value, anim = self._channel(oid, prop, c, rest[c])
+                spin.show_value(value * scale, anim)
+        quat = obj.value("rotation_quaternion")
+        tracks = [t for t in self.document.tracks_of(oid).values() if t.target == f"{oid}/rotation_quaternion"]
+        if tracks and len(tracks[0].times):
+            quat = tuple(float(x) for x in tracks[0].sample([self.document.time_s])[0])
+        for c, spin in enumerate(self.quat_spins):
+            spin.show_value(quat[c], "animated" if tracks else "")
+            spin.setEnabled(not tracks)
+            spin.setToolTip("Animated by a rotation track: edit its keys" if tracks else "")
+        is_quat = obj.rotation_mode == "quaternion"
+        self._form.setRowVisible(self.euler_row, not is_quat)
+        self._form.setRowVisible(self.quat_row, is_quat)
+        _set_combo(self.rotation_mode, obj.rotation_mode)
+        rgba = [self._channel(oid, "color", c, obj.value("color")[c])[0] for c in range(4)]
+        self._color = rgba
+        shown = QColor.fromRgbF(*(srgb_from_linear(c) for c in rgba[:3]))
+        self.color_button.setStyleSheet(f"background-color: {shown.name()}; min-height: 18px;")
+        self.color_button.setText("")
+        self.alpha_spin.show_value(rgba[3])
+
+    def _show_keys(self, keys: list[tuple[str, str]]) -> None:
+        curve_id, key_id = keys[0]
+        curve = self.document.curves[curve_id]
+        key = curve.key(curve.index_of(key_id))
+        more = f" (+{len(keys) - 1} more selected: settings apply to all)" if len(keys) > 1 else ""
+        self.key_label.setText(f"<b>{curve.target}</b>{more}")
+        self.key_time.show_value(key.time_s * self.document.fps)
+        suffix = "°" if self._is_angle(curve.target) else ""
+        if self.key_value.suffix() != suffix:  # setSuffix rewrites the text, even the one being typed
+            self.key_value.setSuffix(suffix)
+        self.key_value.show_value(key.value * self._value_scale(curve.target))
+        _set_combo(self.interp, key.interp)
+        _set_combo(self.easing, key.easing)
+        self.easing.setEnabled(key.interp in V.EASING_INTERPOLATIONS)
+        _set_combo(self.handle_left, key.handle_left_type)
+        _set_combo(self.handle_right, key.handle_right_type)
+
+    @staticmethod
+    def _is_angle(target: str) -> bool:
+        try:
+            return parse_target(target).property == "rotation_euler"
+        except ValueError:
+            return False
+
+    def _value_scale(self, target: str) -> float:
+        return 180.0 / math.pi if self._is_angle(target) else 1.0
+
+    # ------------------------------------------------------------------ editing
+    def _on_name_edited(self) -> None:
+        oid = self.active_object()
+        if oid is not None and not rename_object(self.document, self.undo_stack, oid, self.name_edit.text()):
+            self.name_edit.setText(self.document.objects[oid].name)
+
+    def _on_component_edited(self, prop: str, component: int, shown: float, spin: FieldSpin) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        value = math.radians(shown) if prop == "rotation_euler" else shown
+        set_property(self.document, self.undo_stack, oid, prop, {component: value}, merge_id=spin.merge_id)
+
+    def _on_rotation_mode_chosen(self, _index: int) -> None:
+        oid = self.active_object()
+        mode = self.rotation_mode.currentData()
+        if oid is not None and mode:
+            set_rotation_mode(self.document, self.undo_stack, oid, mode)
+
+    def ask_color(self, initial: QColor) -> QColor | None:
+        """The colour chosen in a dialog (None if cancelled); tests replace this method."""
+        color = QColorDialog.getColor(initial, self, "Object colour")
+        return color if color.isValid() else None
+
+    def _on_color_clicked(self) -> None:
+        oid = self.active_object()
+        if oid is None:
+            return
+        initial = QColor.fromRgbF(*(srgb_from_linear(c) for c in self._color[:3]))
+        chosen = self.ask_color(initial)
+        if chosen is None:
+            return
+        rgb = (linear_from_srgb(chosen.redF()), linear_from_srgb(chosen.greenF()), linear_from_srgb(chosen.blueF()))
+        set_property(self.document, self.undo_stack, oid, "color", dict(enumerate(rgb)))
+
+    def _on_key_time_edited(self, frame: float) -> None:
+        keys = self.selected_keys()
+        if not keys:
+            return
+        curve_id, key_id = keys[0]
+        curve = self.document.curves[curve_id]
+        new = edits.set_key(curve, key_id, time_s=frame / self.document.fps)
+        push_patch(self.undo_stack, self.document, {("curves", curve_id): new}, "Set key time",
+                   self.key_time.merge_id)
+        if key_id not in new.key_ids:  # cannot happen today (the moved key wins); keep the selection sane
+            self.selection.prune(self.document)
+
+    def _on_key_value_edited(self, shown: float) -> None:
+        keys = self.selected_keys()
+        if not keys:
+            return
+        curve_id, key_id = keys[0]
+        curve = self.document.curves[curve_id]
+        new = edits.set_values(curve, [key_id], [shown / self._value_scale(curve.target)])
+        push_patch(self.undo_stack, self.document, {("curves", curve_id): new}, "Set key value",
+                   self.key_value.merge_id)
+
+    def _on_key_setting(self, which: str) -> None:
+        """Interpolation / easing / handle type for every selected key: one step."""
+        by_curve: dict[str, list[str]] = {}
+        for c, k in self.selected_keys():
+            by_curve.setdefault(c, []).append(k)
+        patch = {}
+        for curve_id, key_ids in by_curve.items():
+            curve = self.document.curves[curve_id]
+            if which == "interp":
+                new = edits.set_interpolation(curve, key_ids, self.interp.currentData())
+            elif which == "easing":
+                new = edits.set_easing(curve, key_ids, self.easing.currentData())
+            elif which == "left":
+                new = edits.set_handle_types(curve, key_ids, self.handle_left.currentData(), "left")
+            else:
+                new = edits.set_handle_types(curve, key_ids, self.handle_right.currentData(), "right")
+            patch[("curves", curve_id)] = new
+        text = {"interp": "Set interpolation", "easing": "Set easing", "left": "Set left handle type",
+                "right": "Set right handle type"}[which]
+        push_patch(self.undo_stack, self.document, patch, text)

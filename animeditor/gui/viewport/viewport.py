@@ -1,0 +1,305 @@
+"""The 3-D viewport: a QOpenGLWidget hosting ``render.gl.Renderer``.
+
+``paintGL`` draws the RenderFrame that ``render.build.build_frame`` made for the current time and
+camera; the widget holds no drawing or camera math (``render/camera.py`` has it). Navigation:
+orbit with a left drag (or Alt+left), pan with a middle drag (or Shift+left), zoom with the wheel;
+a left click without dragging selects the object under the cursor (Ctrl/Shift+click extends),
+clicking empty space clears the selection. Escape during a drag puts the camera back.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtGui import QColor, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QUndoStack, QWheelEvent
+from PySide6.QtOpenGLWidgets import QOpenGLWidget
+from PySide6.QtWidgets import QWidget
+
+from animeditor.core.document import Document
+from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.viewport.picking import PickTarget, pick, world_bounds
+from animeditor.gui.selection import Selection
+from animeditor.render.camera import Camera
+
+ORBIT_RAD_PER_PX = 0.008
+WHEEL_DOLLY_PER_NOTCH = 0.88      # one wheel notch moves 12 % closer
+CLICK_SLOP_PX = 4                 # a press that moves less than this is a click, not a drag
+EMPTY_PICK_HALF_SIZE = 0.25       # empties have no mesh: click within this box around their origin
+DEFAULT_CAMERA = Camera(target=(0.0, 0.5, 0.0), distance=9.0, yaw_rad=math.radians(35.0),
+                        pitch_rad=math.radians(24.0))
+
+
+def surface_format() -> QSurfaceFormat:
+    """OpenGL 3.3 core with depth and 4x multisampling: what the renderer's shaders need."""
+    fmt = QSurfaceFormat()
+    fmt.setRenderableType(QSurfaceFormat.RenderableType.OpenGL)
+    fmt.setVersion(3, 3)
+    fmt.setProfile(QSurfaceFormat.OpenGLContextProfile.CoreProfile)
+    fmt.setDepthBufferSize(24)
+    fmt.setStencilBufferSize(8)
+    fmt.setSamples(4)
+    return fmt
+
+
+class Viewport(QOpenGLWidget):
+    """Draws the document at its current time; ``frame_drawn`` after every paint."""
+
+    frame_drawn = Signal()
+    camera_changed = Signal()
+
+    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("viewport")
+        self.setFormat(surface_format())
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMinimumSize(200, 150)
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.camera = DEFAULT_CAMERA
+        self.show_motion_path = False
+        self.gimbal: tuple[str, str | None] | None = None  # (object, Euler order) whose rig is drawn
+        self.renderer = None
+        self.paint_count = 0
+        self.gl_error: str | None = None
+        self._last_frame = None
+        self._last_key: tuple | None = None
+        self._last_pose = None
+        self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
+        self._drag_start_camera: Camera | None = None
+        self._dragging = False
+        selection.changed.connect(self.update)
+        self._links = DocumentLinks(self)
+        self._connect(document)
+
+    # ------------------------------------------------------------------ document
+    def _connect(self, document: Document) -> None:
+        self._links.link(document, [("changed", self._on_document_changed),
+                                    ("time_changed", self._on_time_changed)])
+
+    def set_document(self, document: Document) -> None:
+        self.document = document
+        self._connect(document)
+        self._last_frame = None
+        self.restore_camera()
+
+    def _on_document_changed(self) -> None:
+        self.update()
+
+    def _on_time_changed(self, _time_s: float) -> None:
+        self.update()
+
+    def set_gimbal(self, object_id: str | None, order: str | None = None) -> None:
+        """Draw the Euler gimbal rig of ``object_id`` in ``order`` (its own mode if None); None: no rig."""
+        gimbal = (object_id, order) if object_id else None
+        if gimbal != self.gimbal:
+            self.gimbal = gimbal
+            self.update()
+
+    def set_show_motion_path(self, on: bool) -> None:
+        self.show_motion_path = bool(on)
+        self.update()
+
+    def camera_view_state(self) -> dict:
+        """The camera as the project's view state (``view["camera"]``, as ``render.offline`` reads it)."""
+        cam = self.camera
+        return {"target": [float(x) for x in cam.target], "distance": cam.distance,
+                "yaw_deg": math.degrees(cam.yaw_rad), "pitch_deg": math.degrees(cam.pitch_rad)}
+
+    def restore_camera(self) -> None:
+        """The camera saved in the document's view state, else one framing everything."""
+        saved = self.document.view.get("camera") if isinstance(self.document.view, dict) else None
+        try:
+            camera = Camera(target=saved["target"], distance=float(saved["distance"]),
+                            yaw_rad=math.radians(float(saved.get("yaw_deg", 0.0))),
+                            pitch_rad=math.radians(float(saved.get("pitch_deg", 0.0))))
+        except (TypeError, KeyError, ValueError):  # none saved, or not what we write: frame instead
+            self.frame_all()
+            return
+        self.set_camera(camera)
+
+    def set_camera(self, camera: Camera) -> None:
+        if camera != self.camera:
+            self.camera = camera
+            self.camera_changed.emit()
+            self.update()
+
+    # ------------------------------------------------------------------ drawing
+    def build(self):
+        """The RenderFrame for the current time, camera and selection.
+
+        ``build_frame`` uses the camera only to hand it on, so while the scene is unchanged (an
+        orbit, a zoom, framing then painting) the last frame is reused with the new camera.
+        """
+        from animeditor.render.build import build_frame
+
+        active = self.selection.active_object
+        paths = (active,) if self.show_motion_path and active in self.document.objects else ()
+        doc = self.document
+        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal)
+        if self._last_frame is not None and self._last_key == key:
+            if self._last_frame.camera != self.camera:
+                self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
+            return self._last_frame
+        from animeditor.core.evaluate import evaluate
+
+        pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
+        gimbal_for, gimbal_order = self.gimbal or (None, None)
+        frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
+                            gimbal_for=gimbal_for, gimbal_order=gimbal_order)
+        self._last_frame, self._last_key, self._last_pose = frame, key, pose
+        return frame
+
+    def initializeGL(self) -> None:  # noqa: N802 - Qt override
+        from animeditor.render.gl.renderer import Renderer
+
+        renderer = Renderer()
+        try:
+            renderer.initialize()
+        except Exception as exc:  # no GL 3.3 here: say so in the viewport instead of crashing the editor
+            self.gl_error = f"OpenGL 3.3 is not available: {exc}"
+            return
+        self.renderer = renderer
+        self.context().aboutToBeDestroyed.connect(self._release_gl)
+
+    def _release_gl(self) -> None:
+        if self.renderer is not None:
+            self.makeCurrent()
+            self.renderer.release()
+            self.renderer = None
+            self.doneCurrent()
+
+    def paintGL(self) -> None:  # noqa: N802 - Qt override
+        if self.renderer is None:
+            if self.gl_error:  # say why there is no picture rather than show a black rectangle
+                painter = QPainter(self)
+                painter.fillRect(self.rect(), QColor("#202020"))
+                painter.setPen(QColor("#e08080"))
+                painter.drawText(self.rect().adjusted(20, 20, -20, -20), Qt.TextFlag.TextWordWrap
+                                 | Qt.AlignmentFlag.AlignCenter, self.gl_error)
+                painter.end()
+            return
+        ratio = self.devicePixelRatioF()
+        w, h = max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio))
+        self.renderer.draw(self.build(), w, h, framebuffer=self.defaultFramebufferObject())
+        self.paint_count += 1
+        self.frame_drawn.emit()
+
+    # ------------------------------------------------------------------ picking and framing
+    def pick_targets(self, object_ids=None) -> list[PickTarget]:
+        """Boxes of the objects (all, or ``object_ids``) as last drawn; empties get a small box."""
+        frame = self.build()  # the cached frame unless the scene changed
+        wanted = set(self.document.objects) if object_ids is None else set(object_ids)
+        targets = []
+        seen = set()
+        for draw in frame.meshes:
+            if draw.object_id in wanted and draw.mesh.vertex_count:
+                bmin, bmax = draw.mesh.bounds()
+                targets.append(PickTarget(draw.object_id, bmin, bmax, draw.world_matrix))
+                seen.add(draw.object_id)
+        rest = [oid for oid in wanted if oid not in seen and oid in self.document.objects]
+        if rest:
+            pose = self._last_pose
+            half = np.full(3, EMPTY_PICK_HALF_SIZE)
+            for oid in rest:
+                if self.document.objects[oid].visible and oid in pose.objects:
+                    world = np.eye(4)
+                    world[:3, 3] = pose.objects[oid].world_matrix[:3, 3]
+                    targets.append(PickTarget(oid, -half, half, world))
+        return targets
+
+    def object_at(self, x_px: float, y_px: float) -> str | None:
+        """The object under widget position (x, y) (logical pixels from the top-left), or None."""
+        w, h = max(1, self.width()), max(1, self.height())
+        origin, direction = self.camera.ray_from_pixel(x_px, y_px, w, h)
+        return pick(origin, direction, self.pick_targets())
+
+    def _aspect(self) -> float:
+        return max(1, self.width()) / max(1, self.height())
+
+    def frame_all(self) -> None:
+        """Fit every object into view (keeping the view direction)."""
+        self._frame_targets(self.pick_targets())
+
+    def frame_selected(self) -> None:
+        """Fit the selected objects into view; everything when nothing is selected."""
+        targets = self.pick_targets(self.selection.objects) if self.selection.objects else []
+        self._frame_targets(targets or self.pick_targets())
+
+    def _frame_targets(self, targets: list[PickTarget]) -> None:
+        bounds = world_bounds(targets)
+        if bounds is None:
+            self.set_camera(DEFAULT_CAMERA)
+            return
+        self.set_camera(self.camera.frame_bounds(bounds[0], bounds[1], self._aspect()))
+
+    # ------------------------------------------------------------------ mouse
+    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 - Qt override
+        button, mods = event.button(), event.modifiers()
+        if button == Qt.MouseButton.LeftButton:
+            mode = "pan" if mods & Qt.KeyboardModifier.ShiftModifier and not mods & Qt.KeyboardModifier.AltModifier \
+                else "orbit"
+        elif button == Qt.MouseButton.MiddleButton:
+            mode = "pan"
+        else:
+            return super().mousePressEvent(event)
+        self.setFocus(Qt.FocusReason.MouseFocusReason)
+        self._press = (event.position(), button, mode)
+        self._drag_start_camera = self.camera
+        self._dragging = False
+        event.accept()
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:  # noqa: N802 - Qt override
+        if self._press is None:
+            return super().mouseMoveEvent(event)
+        start, _button, mode = self._press
+        delta = event.position() - start
+        if not self._dragging and max(abs(delta.x()), abs(delta.y())) < CLICK_SLOP_PX:
+            return
+        self._dragging = True
+        base = self._drag_start_camera
+        if mode == "orbit":
+            camera = base.orbit(-delta.x() * ORBIT_RAD_PER_PX, delta.y() * ORBIT_RAD_PER_PX)
+        else:
+            camera = base.pan(delta.x(), delta.y(), max(1, self.height()))
+        self.set_camera(camera)
+        event.accept()
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:  # noqa: N802 - Qt override
+        if self._press is None or event.button() != self._press[1]:
+            return super().mouseReleaseEvent(event)
+        clicked = not self._dragging and self._press[1] == Qt.MouseButton.LeftButton
+        self._press = None
+        self._dragging = False
+        if clicked:
+            self._select_at(event.position(), event.modifiers())
+        event.accept()
+
+    def _select_at(self, pos: QPointF, mods) -> None:
+        hit = self.object_at(pos.x(), pos.y())
+        extend = bool(mods & (Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier))
+        if hit is None:
+            if not extend:
+                self.selection.select_objects([])
+        else:
+            self.selection.select_objects([hit], extend=extend)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802 - Qt override
+        notches = event.angleDelta().y() / 120.0
+        if notches:
+            self.set_camera(self.camera.dolly(WHEEL_DOLLY_PER_NOTCH ** notches))
+        event.accept()
+
+    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802 - Qt override
+        if event.key() == Qt.Key.Key_Escape and self._press is not None:
+            if self._drag_start_camera is not None:
+                self.set_camera(self._drag_start_camera)
+            self._press = None
+            self._dragging = False
+            event.accept()
+            return
+        super().keyPressEvent(event)

@@ -1,0 +1,13 @@
+"""glTF 2.0 out and in: export, import and their pieces.
+
+Export: ``export`` (a Document as ``.glb``/``.gltf``), ``scene`` (nodes, meshes, materials, cameras),
+``motion`` (an object's channels), ``pieces`` / ``channels`` (exact sampler keys where glTF can say
+it, sampled where not), ``modifiers`` (pose modifiers as functions of time), ``morph_export``,
+``texture_export`` (KHR_texture_transform), ``report`` (approximations and their errors).
+Import: ``importer`` (a file as a project), ``import_animation``, ``import_material``,
+``mesh_assets`` (meshes as single-mesh ``.glb`` assets), ``morph_targets`` (meshes with their
+targets). Shared: ``buffer`` (buffers, accessors, the GLB container).
+
+May import: ``core``, ``io.project``, ``io.media`` and ``io``'s top-level modules. Imported by:
+``io.media.morph_import``, render (morph meshes from ``.glb``), the gui and the cli.
+"""

@@ -1,0 +1,388 @@
+"""glTF sampler keys for an animated channel: exact where glTF can say it, sampled where it cannot.
+
+A channel arrives as :class:`~animeditor.io.gltf.pieces.Pieces` (polynomial degree per piece).
+The sampler takes the simplest interpolation that the channel's kind allows and that covers every
+piece: STEP for degree 0, LINEAR for degree <= 1, CUBICSPLINE for degree <= 3 (tangents are the
+pieces' one-sided time derivatives). Any other piece makes the sampler LINEAR and is sampled on the
+frame grid, refined (2×, 4×, ... the frame rate) piece by piece until linear interpolation (slerp
+for rotations) between the samples stays within the tolerance at the quarter points of every
+interval; pieces that are exactly linear keep just their two ends.
+
+A value that jumps inside a LINEAR or CUBICSPLINE sampler (a constant key next to moving keys, the
+seam of a cycle) becomes two keys ``JUMP_WIDTH_S`` apart. Every fit is then measured against the
+model at the quarter points of every key interval using the float32 values the file holds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.rotation.interpolation import slerp
+from animeditor.io.gltf.pieces import EXACT_RTOL, OTHER, Pieces, hermite
+
+STEP, LINEAR, CUBICSPLINE = "STEP", "LINEAR", "CUBICSPLINE"
+_CAPABILITY = {STEP: 0, LINEAR: 1, CUBICSPLINE: 3}
+SAMPLE_TOLERANCE = 5e-5       # units of the channel (m, rad, weight): half the 1e-4 promised (float32 adds ~1e-7)
+MAX_REFINEMENT = 8            # at most 2**8 samples per frame
+JUMP_WIDTH_S = 1e-5
+_CHECK_FRACTIONS = np.array([0.25, 0.5, 0.75])
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SamplerKeys:
+    """The keys of one glTF animation sampler.
+
+    ``times`` (k,) seconds strictly increasing (also as float32); ``values`` (k, c); for CUBICSPLINE
+    ``in_tangents``/``out_tangents`` (k, c) in value per second (else None). ``rotation``: the
+    values are unit quaternions (x, y, z, w after :func:`to_gltf_order`; (w, x, y, z) here),
+    LINEAR means slerp and CUBICSPLINE results are normalised.
+    """
+
+    interpolation: str
+    times: np.ndarray
+    values: np.ndarray
+    in_tangents: np.ndarray | None = None
+    out_tangents: np.ndarray | None = None
+    rotation: bool = False
+
+    @property
+    def count(self) -> int:
+        return self.times.shape[0]
+
+
+@dataclass(frozen=True, slots=True)
+class ChannelFit:
+    """How a channel was represented: ``exact`` or ``sampled`` (at up to ``sample_rate_hz``),
+    the largest error measured against the model (outside jump windows) and the jumps spread over
+    ``JUMP_WIDTH_S``; ``unmet`` when refinement stopped above the tolerance."""
+
+    method: str
+    max_error: float
+    sample_rate_hz: float = 0.0
+    jumps: int = 0
+    unmet: bool = False
+
+
+class MemoTruth:
+    """A model function of time that remembers what it was asked: sampling refines on nested grids
+    and the error measure checks the very times the refinement checked, so most later calls are
+    answered from memory. Called with (m,) times, returns (m, c)."""
+
+    def __init__(self, truth, width: int) -> None:
+        self._truth = truth
+        self._times = np.zeros(0)
+        self._values = np.zeros((0, width))
+
+    def __call__(self, times) -> np.ndarray:
+        t = np.asarray(times, dtype=np.float64).reshape(-1)
+        known = self._times
+        if known.size:
+            at = np.minimum(np.searchsorted(known, t), known.size - 1)
+            hit = known[at] == t
+        else:
+            at, hit = np.zeros(t.shape, dtype=np.intp), np.zeros(t.shape, dtype=bool)
+        out = np.empty((t.shape[0], self._values.shape[1]))
+        if np.any(hit):
+            out[hit] = self._values[at[hit]]
+        miss = ~hit
+        if np.any(miss):
+            new_t = np.unique(t[miss])
+            new_v = np.asarray(self._truth(new_t), dtype=np.float64).reshape(new_t.shape[0], -1)
+            out[miss] = new_v[np.searchsorted(new_t, t[miss])]
+            merged = np.concatenate([known, new_t])
+            order = np.argsort(merged, kind="stable")
+            self._times = merged[order]
+            self._values = np.concatenate([self._values, new_v])[order]
+        return out
+
+
+def evaluate_keys(keys: SamplerKeys, times_s) -> np.ndarray:
+    """The sampler's value at (m,) times as a glTF viewer computes it. Returns (m, c) float64."""
+    t = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    kt = np.asarray(keys.times, dtype=np.float64)
+    v = np.asarray(keys.values, dtype=np.float64)
+    n = kt.shape[0]
+    if n == 1:
+        return np.repeat(v, t.shape[0], axis=0)
+    i = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, n - 2)
+    if keys.interpolation == STEP:
+        j = np.where(t >= kt[-1], n - 1, i)
+        return v[np.where(t < kt[0], 0, j)]
+    h = kt[i + 1] - kt[i]
+    s = np.clip((t - kt[i]) / h, 0.0, 1.0)[:, None]
+    if keys.interpolation == LINEAR:
+        if keys.rotation:
+            return slerp(v[i], v[i + 1], s[:, 0], shortest=True)
+        return v[i] + (v[i + 1] - v[i]) * s
+    out = hermite(v[i], keys.out_tangents[i], v[i + 1], keys.in_tangents[i + 1], h[:, None], s)
+    return quat.normalize(out) if keys.rotation else out
+
+
+def _errors(truth: np.ndarray, model: np.ndarray, rotation: bool) -> np.ndarray:
+    if rotation:
+        return quat.angle_between(truth, model)
+    return np.max(np.abs(truth - model), axis=1) if truth.shape[1] else np.zeros(truth.shape[0])
+
+
+def _same(a: np.ndarray, b: np.ndarray, rotation: bool, scale: float) -> np.ndarray:
+    if rotation:  # raw quaternion components (CUBICSPLINE keys) need not be unit
+        a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+        b = b / np.linalg.norm(b, axis=-1, keepdims=True)
+        return np.abs(np.sum(a * b, axis=-1)) >= 1.0 - 1e-15
+    return np.all(np.abs(a - b) <= EXACT_RTOL * scale, axis=-1)
+
+
+def _grid_samples(a: np.ndarray, b: np.ndarray, rate: float, gap: float) -> tuple[np.ndarray, np.ndarray]:
+    """Times j / rate strictly inside each (a, b) at least ``gap`` from its ends; returns (times, piece index)."""
+    first = np.ceil((a + gap) * rate)
+    last = np.floor((b - gap) * rate)
+    counts = np.maximum(0, (last - first + 1)).astype(np.int64)
+    piece = np.repeat(np.arange(a.shape[0]), counts)
+    offsets = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    return (np.repeat(first, counts) + offsets) / rate, piece
+
+
+def _distance(a: np.ndarray, b: np.ndarray, rotation: bool) -> np.ndarray:
+    return _errors(a, b, rotation)
+
+
+def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.ndarray, ...]:
+    """Narrow each interval (lo, hi) by bisection onto where its value changes most, until it is at
+    most JUMP_WIDTH_S wide: a jump inside a sampled piece (say, a bank angle following a curvature
+    that is discontinuous at a path's control points) becomes two keys that close."""
+    lo_t, hi_t, lo_v, hi_v = lo_t.copy(), hi_t.copy(), lo_v.copy(), hi_v.copy()
+    for _ in range(60):
+        wide = np.flatnonzero(hi_t - lo_t > JUMP_WIDTH_S)
+        if wide.size == 0:
+            break
+        mid_t = 0.5 * (lo_t[wide] + hi_t[wide])
+        mid_v = truth(mid_t)
+        left = _distance(lo_v[wide], mid_v, rotation) >= _distance(mid_v, hi_v[wide], rotation)
+        go_left, go_right = wide[left], wide[~left]
+        hi_t[go_left], hi_v[go_left] = mid_t[left], mid_v[left]
+        lo_t[go_right], lo_v[go_right] = mid_t[~left], mid_v[~left]
+    return lo_t, hi_t, lo_v, hi_v
+
+
+def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol: float):
+    """Interior samples of the pieces ``which``: ({piece: (times (m,), values (m, c))}, jump window
+    start times, the finest rate used, whether some piece stayed above ``tol``)."""
+    out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    windows: list[float] = []
+    pending = np.asarray(which, dtype=np.intp)
+    finest, unmet = 0.0, False
+    for level in range(MAX_REFINEMENT + 1):
+        if pending.size == 0:
+            break
+        rate = fps * 2.0 ** level
+        a, b = p.breaks[pending], p.breaks[pending + 1]
+        st, sp = _grid_samples(a, b, rate, 0.25 / rate)
+        sv = p.truth(st) if st.size else np.zeros((0, p.width))
+        # Keys per piece: its start, the samples, its end (the samples are sorted within a piece).
+        kt = np.concatenate([a, st, b])
+        kp = np.concatenate([np.arange(pending.size), sp, np.arange(pending.size)])
+        rank = np.concatenate([np.zeros(pending.size), np.ones(st.size), np.full(pending.size, 2.0)])
+        order = np.lexsort((kt, rank, kp))
+        kt, kp = kt[order], kp[order]
+        kv = np.concatenate([p.v0[pending], sv, p.v1[pending]])[order]
+        same = kp[1:] == kp[:-1]
+        lo = np.flatnonzero(same)
+        hi = lo + 1
+        ct = (kt[lo][:, None] + (kt[hi] - kt[lo])[:, None] * _CHECK_FRACTIONS[None, :]).reshape(-1)
+        s = np.tile(_CHECK_FRACTIONS, lo.size)
+        v_lo, v_hi = np.repeat(kv[lo], 3, axis=0), np.repeat(kv[hi], 3, axis=0)
+        model = slerp(v_lo, v_hi, s, shortest=True) if rotation else v_lo + (v_hi - v_lo) * s[:, None]
+        err = _errors(p.truth(ct), model, rotation) if ct.size else np.zeros(0)
+        interval_err = err.reshape(-1, 3).max(axis=1) if err.size else np.zeros(0)
+        piece_err = np.zeros(pending.size)
+        np.maximum.at(piece_err, kp[lo], interval_err)
+        last = level == MAX_REFINEMENT
+        done = (piece_err <= tol) | last
+        extra: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
+        if last and np.any(piece_err > tol):
+            bad = np.flatnonzero(interval_err > tol)
+            jl, jh, jvl, jvh = _locate_jumps(p.truth, kt[lo][bad], kt[hi][bad], kv[lo][bad], kv[hi][bad], rotation)
+            for i, j in enumerate(bad):
+                piece = int(kp[lo][j])
+                keep = [(t, v) for t, v, orig in ((jl[i], jvl[i], kt[lo][j]), (jh[i], jvh[i], kt[hi][j])) if t != orig]
+                extra.setdefault(piece, []).extend(keep)
+                windows.append(float(jl[i]))
+        for j in np.flatnonzero(done):
+            mask = sp == j
+            times, values = st[mask], sv[mask]
+            if j in extra:
+                times = np.concatenate([times, [t for t, _ in extra[j]]])
+                values = np.concatenate([values, np.array([v for _, v in extra[j]]).reshape(-1, p.width)])
+                order_j = np.argsort(times, kind="stable")
+                times, values = times[order_j], values[order_j]
+            out[int(pending[j])] = (times, values)
+        if np.any(done & (np.bincount(sp, minlength=pending.size) > 0)):
+            finest = max(finest, rate)
+        pending = pending[~done]
+    return out, windows, finest, unmet
+
+
+def choose_interpolation(max_degree: int, allowed: tuple[str, ...]) -> str | None:
+    """The simplest allowed interpolation that represents pieces up to ``max_degree`` (-1: none)."""
+    if max_degree < 0:
+        return None
+    for name in (STEP, LINEAR, CUBICSPLINE):
+        if name in allowed and _CAPABILITY[name] >= max_degree:
+            return name
+    return None
+
+
+def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LINEAR, CUBICSPLINE),
+                  rotation: bool = False, tol: float = SAMPLE_TOLERANCE) -> tuple[SamplerKeys, ChannelFit]:
+    """Sampler keys for the channel ``p`` over its breaks, and how well they fit.
+
+    ``allowed``: the interpolations that mean what the channel means (quaternion tracks: STEP and
+    LINEAR = slerp; Euler angles: STEP only, since glTF has no Euler; vectors: all three).
+    """
+    k = p.count
+    deg = p.degree
+    interpolation = choose_interpolation(int(deg.min()) if np.any(deg < 0) else int(deg.max()), allowed)
+    sampled = interpolation is None
+    if sampled:
+        p = replace(p, truth=MemoTruth(p.truth, p.width))
+    if sampled:
+        interpolation = LINEAR
+    scale = max(1.0, float(np.max(np.abs(np.concatenate([p.v0, p.v1]))))) if k else 1.0
+    end_value = p.truth(p.breaks[-1:])[0]
+    # Jumps between pieces (and at the very end, where the model's value at t1 may differ).
+    lefts = p.v1
+    rights = np.concatenate([p.v0[1:], end_value[None, :]])
+    at = p.breaks[1:]
+    jump = ~_same(lefts, rights, rotation, scale)
+    if interpolation == STEP:
+        jump[:] = False  # STEP keys hold until the next key: jumps are what it does
+    values_at = p.truth(at[:-1]) if k > 1 else np.zeros((0, p.width))
+    right_continuous = np.ones(k, dtype=bool)
+    if k > 1:
+        right_continuous[:-1] = _same(values_at, rights[:-1], rotation, scale) | ~_same(values_at, lefts[:-1],
+                                                                                       rotation, scale)
+    samples: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    finest = 0.0
+    if sampled:
+        keep_ends = (deg == 0) | ((deg == 1) & (LINEAR in allowed))
+        samples, sample_windows, finest, _ = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
+
+    # Keys in chunks (single keys, and each sampled piece's samples as one block of rows).
+    times: list[np.ndarray] = []
+    values: list[np.ndarray] = []
+    tin: list[np.ndarray] = []
+    tout: list[np.ndarray] = []
+    windows: list[float] = list(sample_windows) if sampled else []  # jump windows, not measured
+    zero = np.zeros(p.width)
+
+    def add(t, v, d_in, d_out):
+        times.append(np.array([t], dtype=np.float64))
+        values.append(np.array(v, dtype=np.float64, ndmin=2))
+        tin.append(np.array(d_in, dtype=np.float64, ndmin=2))
+        tout.append(np.array(d_out, dtype=np.float64, ndmin=2))   # a copy: the next piece may set it
+
+    eps_of = lambda j: min(JUMP_WIDTH_S, 0.25 * float(p.breaks[j + 1] - p.breaks[j]))  # noqa: E731
+    start_shift = 0.0
+    for j in range(k):
+        a = float(p.breaks[j])
+        if j == 0 or interpolation == STEP:
+            add(a + start_shift, p.v0[j], zero, p.d0[j])
+        else:
+            tout[-1][-1] = p.d0[j]   # the key ending the previous piece (or its jump) starts this one
+        start_shift = 0.0
+        if j in samples:
+            st, sv = samples[j]
+            times.append(st)
+            values.append(sv)
+            tin.append(np.zeros_like(sv))
+            tout.append(np.zeros_like(sv))
+        b = float(p.breaks[j + 1])
+        if interpolation == STEP:
+            if j == k - 1:
+                add(b, end_value, zero, zero)
+            elif not right_continuous[j]:
+                start_shift = eps_of(j + 1)   # the next key starts just after the left-continuous seam
+            continue
+        if not jump[j]:
+            add(b, p.v1[j] if j == k - 1 else rights[j], p.d1[j], zero)
+            continue
+        if right_continuous[j]:
+            eps = min(eps_of(j), eps_of(j + 1)) if j < k - 1 else eps_of(j)
+            add(b - eps, _inside(p, j, b - eps), p.d1[j], zero)
+            windows.append(b - eps)
+            add(b, rights[j], zero, zero)
+        else:
+            eps = eps_of(j + 1)
+            add(b, p.v1[j], p.d1[j], zero)
+            windows.append(b)
+            add(b + eps, _inside(p, j + 1, b + eps), zero, zero)
+    keys = _finish(interpolation, times, values, tin, tout, rotation)
+    error = measure(keys, p.truth, np.array(windows), rotation)
+    # Float32 storage adds its own rounding on top of the sampling tolerance; twice it means refinement failed.
+    fit = ChannelFit("sampled" if sampled else "exact", error, finest, int(len(windows)), sampled and error > 2 * tol)
+    return keys, fit
+
+
+def _inside(p: Pieces, j: int, t: float) -> np.ndarray:
+    """The value of piece j at a time t strictly inside it (its polynomial, or the model)."""
+    if p.degree[j] == OTHER:
+        return p.truth(np.array([t]))[0]
+    a, b = p.breaks[j], p.breaks[j + 1]
+    return hermite(p.v0[j], p.d0[j], p.v1[j], p.d1[j], b - a, (t - a) / (b - a))
+
+
+def _finish(interpolation, times, values, tin, tout, rotation) -> SamplerKeys:
+    t = np.concatenate(times)
+    v = np.concatenate(values).reshape(t.shape[0], -1)
+    ti = np.concatenate(tin).reshape(v.shape)
+    to = np.concatenate(tout).reshape(v.shape)
+    if interpolation == STEP and t.shape[0] > 2:
+        # A STEP key repeating the value before it changes nothing.
+        keep = np.ones(t.shape[0], dtype=bool)
+        keep[1:-1] = ~_same(v[1:-1], v[:-2], rotation, 1.0)
+        t, v, ti, to = t[keep], v[keep], ti[keep], to[keep]
+    # The file holds float32 times: keys that would not stay strictly increasing are dropped.
+    t32 = t.astype(np.float32)
+    keep = np.ones(t.shape[0], dtype=bool)
+    keep[1:] = t32[1:] > np.maximum.accumulate(t32)[:-1]
+    t, v, ti, to = t[keep], v[keep], ti[keep], to[keep]
+    if rotation and interpolation != CUBICSPLINE:
+        v = quat.align_hemisphere(quat.normalize(v))
+    cubic = interpolation == CUBICSPLINE
+    return SamplerKeys(interpolation, t, v, ti if cubic else None, to if cubic else None, rotation)
+
+
+def as_stored(keys: SamplerKeys) -> SamplerKeys:
+    """The keys as the file stores them (float32), back in float64."""
+    def f32(a):
+        return None if a is None else a.astype(np.float32).astype(np.float64)
+
+    return SamplerKeys(keys.interpolation, f32(keys.times), f32(keys.values), f32(keys.in_tangents),
+                       f32(keys.out_tangents), keys.rotation)
+
+
+def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> float:
+    """Largest error of the stored keys against ``truth`` at the keys and the quarter points of every
+    key interval, except inside jump windows (intervals starting at ``windows``)."""
+    stored = as_stored(keys)
+    t = stored.times
+    if t.shape[0] < 2:
+        ct = t
+    else:
+        inside = ~np.isin(keys.times[:-1], windows)
+        # Check points from the float64 times: the sampling refinement asked the model there already
+        # (a model evaluated frame by frame caches them).
+        kt = keys.times
+        mid = (kt[:-1, None] + np.diff(kt)[:, None] * _CHECK_FRACTIONS[None, :])[inside].reshape(-1)
+        # A jump's keys may round (as float32 times) to either side of the jump: check them between keys only.
+        at_jump = np.concatenate([~inside, [False]]) | np.concatenate([[False], ~inside])
+        ct = mid if keys.interpolation == STEP else np.concatenate([t[~at_jump], mid])
+    err = _errors(truth(ct), evaluate_keys(stored, ct), rotation)
+    return float(err.max()) if err.size else 0.0
+
+
+__all__ = ["CUBICSPLINE", "JUMP_WIDTH_S", "LINEAR", "MAX_REFINEMENT", "SAMPLE_TOLERANCE", "STEP", "ChannelFit",
+           "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys", "measure"]

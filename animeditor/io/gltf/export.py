@@ -1,0 +1,310 @@
+"""glTF 2.0 export: a Document as a ``.glb`` (binary) or ``.gltf`` (JSON, buffer embedded) file.
+
+One scene of nodes (one per object, children under their parents), meshes, materials and cameras
+(:mod:`animeditor.io.gltf.scene`) and one animation over the document's frame range whose channels
+come from :mod:`animeditor.io.gltf.motion` (transforms), :mod:`animeditor.io.gltf.morph_export`
+(morph weights) and :mod:`animeditor.io.gltf.texture_export` (colour and texture transforms through
+KHR_animation_pointer): exact where glTF can say what the model means, sampled (and measured) where
+it cannot. Before writing, every object's exported transform is compared with
+:func:`~animeditor.core.evaluate.evaluate` at 25 frames spread over the range; an object that
+disagrees (a pose modifier the exporter does not know) is baked from ``evaluate`` instead.
+
+Output is deterministic: the same document gives the same bytes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+import animeditor
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.document import Document
+from animeditor.core.evaluate import evaluate
+from animeditor.io.atomic_write import write_atomic
+from animeditor.io.gltf.buffer import FLOAT, BufferBuilder, glb_bytes, gltf_text
+from animeditor.io.gltf.channels import CUBICSPLINE, JUMP_WIDTH_S, LINEAR, SamplerKeys, build_sampler, evaluate_keys
+from animeditor.io.gltf.modifiers import EvaluatedTruth, check_times, evaluated_locals, modifier_truths
+from animeditor.io.gltf.motion import (
+    ChannelPlan, curves_by_component, object_channels, property_pieces, sampled_pieces,
+)
+from animeditor.io.gltf.report import Approximation, ExportCancelled, ExportReport, GltfExportError
+from animeditor.io.gltf.morph_export import MORPH_KINDS, weight_values, weights_plan
+from animeditor.io.gltf.scene import SceneParts, add_nodes
+from animeditor.io.gltf.texture_export import TEXTURE_TRANSFORM, static_transform, texture_plans
+
+POINTER = "KHR_animation_pointer"
+SUFFIXES = (".glb", ".gltf")
+_CHECK_ATOL = 1e-5
+Progress = Callable[[float], None]
+Cancel = Callable[[], bool]
+
+
+def _has_morph(document: Document, oid: str) -> bool:
+    """Whether a morph object's settings can be read (a broken one exports as an empty node)."""
+    try:
+        weight_values(document, oid, {}, [0.0])
+    except (ValueError, KeyError, TypeError):
+        return False
+    return True
+
+
+def _local_trs(pose, oid: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    op = pose.objects[oid]
+    return np.array(op.location), np.array(op.rotation_quaternion), np.array(op.scale)
+
+
+def _extrapolation_warnings(document: Document, t0: float, t1: float) -> list[str]:
+    out = []
+    for cid, curve in document.curves.items():
+        if len(curve) < 2:
+            continue
+        first, last = curve.time_range()
+        sides = [(mode, side) for mode, side, beyond in
+                 ((curve.extrapolation_before, "before", t0 < first), (curve.extrapolation_after, "after", t1 > last))
+                 if beyond and mode != "constant"]
+        for mode, side in sides:
+            out.append(f"curve {cid!r} ({curve.target}) extrapolates {side} its keys ({mode}); glTF cannot, so it "
+                       f"is baked over the frame range")
+        if first < t0 or last > t1:
+            out.append(f"curve {cid!r} ({curve.target}) has keys outside the frame range; the export covers the "
+                       f"frame range only")
+    return out
+
+
+def _check_objects(document: Document, plans: dict[str, list[ChannelPlan]],
+                   trs0: dict[str, tuple], t0: float, t1: float) -> list[str]:
+    """Objects whose exported local transform differs from ``evaluate`` at the check frames."""
+    times = check_times(t0, t1, document.fps)
+    truth = evaluated_locals(document, times)
+    bad = []
+    for oid in document.objects:
+        by_path = {p.path: p for p in plans.get(oid, [])}
+        for index, path in enumerate(("translation", "rotation", "scale")):
+            want = truth[oid][index]
+            plan = by_path.get(path)
+            got = evaluate_keys(plan.keys, times) if plan else np.repeat(trs0[oid][index][None], times.size, axis=0)
+            if path == "rotation":
+                wrong = np.any(quat.angle_between(want, got) > _CHECK_ATOL)
+            else:
+                wrong = np.any(np.abs(want - got) > _CHECK_ATOL * np.maximum(1.0, np.abs(want)))
+            if wrong:
+                bad.append(oid)
+                break
+    return bad
+
+
+def _baked_plans(document: Document, oid: str, t0: float, t1: float) -> list[ChannelPlan]:
+    truths = EvaluatedTruth(document, oid).truths()
+    out = []
+    for prop, path, rotation, unit in (("location", "translation", False, "m"), ("rotation", "rotation", True, "rad"),
+                                       ("scale", "scale", False, "")):
+        pieces = sampled_pieces(truths[prop], t0, t1, document.fps, rotation=rotation)
+        keys, fit = build_sampler(pieces, fps=document.fps, allowed=() if rotation else (LINEAR,),
+                                  rotation=rotation)
+        if not np.all(keys.values == keys.values[0]):
+            out.append(ChannelPlan(oid, path, keys, fit, f"{prop} (evaluated frame by frame)", unit, truths[prop]))
+    return out
+
+
+def _color_plan(document: Document, oid: str, curves: dict, material: int, t0: float, t1: float) -> ChannelPlan | None:
+    if not curves.get("color"):
+        return None
+    pieces = property_pieces(curves["color"], document.objects[oid].value("color"), t0, t1)
+    keys, fit = build_sampler(pieces, fps=document.fps)
+    if np.all(keys.values == keys.values[0]):
+        return None
+    return ChannelPlan(oid, f"/materials/{material}/pbrMetallicRoughness/baseColorFactor", keys, fit,
+                       "color curves", "", pieces.truth)
+
+
+def _output_array(keys: SamplerKeys) -> np.ndarray:
+    """Sampler output values in glTF's layout: rotations (x, y, z, w); CUBICSPLINE [in, value, out] per key."""
+    def order(a):
+        return a[:, [1, 2, 3, 0]] if keys.rotation else a
+
+    if keys.interpolation != CUBICSPLINE:
+        return order(keys.values)
+    stacked = np.stack([order(keys.in_tangents), order(keys.values), order(keys.out_tangents)], axis=1)
+    return stacked.reshape(-1, keys.values.shape[1])
+
+
+def _animation(builder: BufferBuilder, plans: list[ChannelPlan], node_of: dict[str, int], shift_s: float) -> dict:
+    samplers, channels = [], []
+    inputs: dict[bytes, int] = {}
+    for plan in plans:
+        times = (plan.keys.times + shift_s).astype(np.float32)
+        key = times.tobytes()
+        if key not in inputs:
+            inputs[key] = builder.add_accessor(times, FLOAT, bounds=True)
+        values = _output_array(plan.keys)
+        # Weights are SCALAR: all targets' weights of a key, key after key.
+        output = builder.add_accessor(values.reshape(-1, 1) if plan.path == "weights" else values, FLOAT)
+        samplers.append({"input": inputs[key], "interpolation": plan.keys.interpolation, "output": output})
+        if plan.path.startswith("/"):
+            target: dict[str, Any] = {"path": "pointer", "extensions": {POINTER: {"pointer": plan.path}}}
+        else:
+            target = {"node": node_of[plan.object_id], "path": plan.path}
+        channels.append({"sampler": len(samplers) - 1, "target": target})
+    return {"name": "Animation", "samplers": samplers, "channels": channels}
+
+
+def _approximations(plans: list[ChannelPlan], warnings: list[str]) -> list[Approximation]:
+    out = []
+    for plan in plans:
+        target = f"{plan.object_id}/{plan.path}"
+        fit = plan.fit
+        if fit.method == "sampled":
+            how = "slerp" if plan.keys.rotation else "linear"
+            out.append(Approximation(target, plan.source, f"sampled ({how}) at up to {fit.sample_rate_hz:g} samples/s",
+                                     plan.keys.count, fit.max_error, plan.unit))
+        if fit.jumps:
+            out.append(Approximation(target, plan.source, f"{fit.jumps} jump(s) spread over {JUMP_WIDTH_S * 1e6:g} µs "
+                                     f"each (error outside them measured)", plan.keys.count, fit.max_error, plan.unit))
+        if fit.unmet:
+            warnings.append(f"{target}: sampling at {fit.sample_rate_hz:g} samples/s still leaves an error of "
+                            f"{fit.max_error:.3g} {plan.unit}".rstrip())
+    return out
+
+
+def build_gltf(document: Document, *, progress: Progress | None = None,
+               cancel: Cancel | None = None) -> tuple[dict, bytes, ExportReport]:
+    """The glTF JSON, its binary buffer and the report (without writing anything).
+
+    ``progress(fraction)`` is called as objects are done; when ``cancel()`` returns True the
+    export stops with :class:`ExportCancelled`.
+    """
+    def step(fraction: float) -> None:
+        if cancel is not None and cancel():
+            raise ExportCancelled("the glTF export was cancelled")
+        if progress is not None:
+            progress(min(max(fraction, 0.0), 1.0))
+
+    t0, t1 = document.time_range_s()
+    warnings: list[str] = []
+    notes: list[str] = []
+    animate = t1 > t0
+    if not animate:
+        warnings.append(f"the frame range [{document.frame_start}, {document.frame_end}] is a single frame; "
+                        f"exported without animation")
+    shift_s = max(0.0, -t0)   # glTF times may not be negative
+    if shift_s:
+        notes.append(f"the frame range starts before 0 s; glTF times are shifted by {shift_s:g} s")
+    pose0 = evaluate(document, t0)
+    curves = curves_by_component(document)
+    trs0 = {oid: _local_trs(pose0, oid) for oid in document.objects}
+    colors = {oid: np.array(pose0.objects[oid].value("color")) for oid in document.objects}
+    weights0 = {oid: weight_values(document, oid, curves.get(oid, {}), [t0])[0]
+                for oid, obj in document.objects.items() if obj.kind in MORPH_KINDS and _has_morph(document, oid)}
+    builder = BufferBuilder()
+    parts = SceneParts(builder)
+
+    def texture_transform(oid, grid):
+        return static_transform(document, oid, grid, curves.get(oid, {}), t0)
+
+    roots = add_nodes(parts, document, trs0, colors, weights0, texture_transform)
+    step(0.1)
+
+    plans: dict[str, list[ChannelPlan]] = {}
+    pointer_plans: list[ChannelPlan] = []
+    if animate:
+        warnings += _extrapolation_warnings(document, t0, t1)
+        baked = modifier_truths(document, t0)
+        count = max(1, len(document.objects))
+        for i, oid in enumerate(document.objects):
+            own = curves.get(oid, {})
+            plans[oid] = object_channels(document, oid, own, t0, t1, baked=baked.get(oid))
+            if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
+                weights = weights_plan(document, oid, own, t0, t1)
+                if weights is not None:
+                    plans[oid].append(weights)
+            if oid in parts.material_of:
+                color = _color_plan(document, oid, own, parts.material_of[oid], t0, t1)
+                if color is not None:
+                    pointer_plans.append(color)
+            if oid in parts.grid_of:
+                texture, texture_notes = texture_plans(document, oid, parts.material_of[oid], parts.grid_of[oid],
+                                                       own, t0, t1)
+                pointer_plans += texture
+                notes += texture_notes
+            step(0.1 + 0.7 * (i + 1) / count)
+        for oid in _check_objects(document, plans, trs0, t0, t1):
+            warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
+                            f"baked from the evaluated model instead")
+            plans[oid] = _baked_plans(document, oid, t0, t1)
+        step(0.9)
+    all_plans = [p for oid in document.objects for p in plans.get(oid, [])] + pointer_plans
+    if any(p.path.endswith("baseColorFactor") for p in pointer_plans):
+        notes.append("material colour animation uses KHR_animation_pointer; viewers without it show the "
+                     "first frame's colour")
+    if any(TEXTURE_TRANSFORM in p.path for p in pointer_plans):
+        notes.append("texture animation (flipbooks, UV animation) uses KHR_texture_transform animated through "
+                     "KHR_animation_pointer; viewers without KHR_animation_pointer show the first frame")
+    notes += parts.notes
+    for plan in pointer_plans:
+        if not plan.path.endswith("baseColorFactor"):
+            continue
+        if np.any(plan.keys.values < 0.0) or np.any(plan.keys.values > 1.0):
+            warnings.append(f"{plan.object_id}: the animated colour leaves [0, 1]; viewers may clamp it")
+    warnings += parts.warnings
+    gltf = _assemble(document, parts, roots, builder, all_plans, shift_s)
+    binary = builder.data()
+    approximations = _approximations(all_plans, warnings)
+    report = ExportReport(None, 0, len(parts.nodes), len(parts.meshes), len(all_plans),
+                          sum(1 for p in all_plans if p.fit.method == "exact"), tuple(approximations),
+                          tuple(warnings), tuple(notes), tuple(gltf.get("extensionsUsed", ())))
+    step(1.0)
+    return gltf, binary, report
+
+
+def _assemble(document: Document, parts: SceneParts, roots: list[int], builder: BufferBuilder,
+              plans: list[ChannelPlan], shift_s: float) -> dict:
+    animation = _animation(builder, plans, parts.node_of, shift_s) if plans else None
+    extras = {"animeditor": {"fps": document.fps, "frame_range": [document.frame_start, document.frame_end],
+                             "time_shift_s": shift_s}}
+    gltf: dict[str, Any] = {"asset": {"version": "2.0", "generator": f"animeditor {animeditor.__version__}",
+                                      "extras": extras}}
+    used = sorted(parts.extensions | ({POINTER} if any(p.path.startswith("/") for p in plans) else set()))
+    if used:
+        gltf["extensionsUsed"] = used
+    gltf["scene"] = 0
+    gltf["scenes"] = [{"name": "Scene", "nodes": roots}] if roots else [{"name": "Scene"}]
+    for name, items in (("nodes", parts.nodes), ("meshes", parts.meshes), ("materials", parts.materials),
+                        ("textures", parts.textures), ("images", parts.images), ("samplers", parts.samplers),
+                        ("cameras", parts.cameras)):
+        if items:
+            gltf[name] = items
+    if animation is not None:
+        gltf["animations"] = [animation]
+    if builder.accessors:
+        gltf["accessors"] = builder.accessors
+        gltf["bufferViews"] = builder.buffer_views
+        gltf["buffers"] = [{"byteLength": builder.byte_length}]
+    return gltf
+
+
+def export_gltf(document: Document, path: str | Path, progress: Progress | None = None,
+                cancel: Cancel | None = None) -> ExportReport:
+    """Write ``document`` to ``path`` (``.glb`` or ``.gltf``) atomically and report what was done.
+
+    Raises GltfExportError for an unsupported suffix, ExportCancelled when ``cancel()`` said so
+    (nothing written), OSError when the file cannot be written.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise GltfExportError(f"cannot export glTF to {str(path)!r}: expected a .glb or .gltf file; got "
+                              f"{suffix or 'no suffix'!r}")
+    gltf, binary, report = build_gltf(document, progress=progress, cancel=cancel)
+    data = glb_bytes(gltf, binary) if suffix == ".glb" else gltf_text(gltf, binary)
+    if cancel is not None and cancel():
+        raise ExportCancelled("the glTF export was cancelled")
+    write_atomic(path, data)
+    return ExportReport(path, len(data), report.node_count, report.mesh_count, report.channel_count,
+                        report.exact_channel_count, report.approximations, report.warnings, report.notes,
+                        report.extensions_used)
+
+
+__all__ = ["SUFFIXES", "build_gltf", "export_gltf", "ExportCancelled", "ExportReport", "GltfExportError"]

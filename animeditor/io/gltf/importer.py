@@ -1,0 +1,392 @@
+"""glTF 2.0 import: a ``.glb``/``.gltf`` file as a project.
+
+- Nodes of the default scene become objects (ids from ``extras.animeditor.id`` when the file came
+  from animeditor, else from the node names), with their parents; a node's TRS (or matrix) is the
+  object's rest location / rotation (quaternion mode) / scale;
+- meshes are written beside the project as mesh assets, one single-mesh ``.glb`` per glTF mesh in
+  ``<project stem>_meshes/`` (read back through :mod:`animeditor.io.media.meshes`); a primitive's
+  material gives the object its colour, and a base-colour texture becomes an image asset there too;
+- perspective cameras become ``"camera"`` objects (``data["camera"]``: fov_y_rad, near, far);
+- the first animation becomes curves and rotation tracks (:mod:`animeditor.io.gltf.import_animation`):
+  translation/scale as location/scale curves, rotations as quaternion tracks with the matching
+  interpolation (CUBICSPLINE ones as component curves), colour animation through
+  KHR_animation_pointer as colour curves. Frame rate and range come from the file's animeditor
+  extras, else from the key times.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from animeditor.core.curves.curve import Curve
+from animeditor.core.document import Asset, Document
+from animeditor.core.rotation.matrix import decompose_trs
+from animeditor.core.scene_object import SceneObject, with_data, with_property
+from animeditor.io.gltf.buffer import GltfFormatError, read_gltf
+from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
+from animeditor.io.gltf.import_animation import (
+    guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
+)
+from animeditor.io.gltf.import_material import import_material, offset_shift
+from animeditor.io.gltf.mesh_assets import gltf_mesh, write_mesh_glb
+from animeditor.io.gltf.scene import CAMERA_DEFAULTS
+
+_ID_BAD = re.compile(r"[/\[\]]")
+_COLOR_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorFactor$")
+_TEXTURE_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorTexture/extensions/"
+                              r"KHR_texture_transform/(offset|rotation|scale)$")
+_PATHS = {"translation": ("location", 3), "scale": ("scale", 3)}
+
+
+@dataclass(frozen=True, slots=True)
+class ImportReport:
+    """What an import made: counts, the files written beside the project, and what was left out."""
+
+    source: Path
+    object_count: int
+    curve_count: int
+    rotation_track_count: int
+    files_written: tuple[Path, ...]
+    warnings: tuple[str, ...]
+
+    def lines(self) -> list[str]:
+        out = [f"{self.source}: {self.object_count} objects, {self.curve_count} curves, "
+               f"{self.rotation_track_count} rotation tracks, {len(self.files_written)} asset files written"]
+        return out + ["warning: " + w for w in self.warnings]
+
+
+def _object_ids(nodes: list[dict], order: list[int]) -> dict[int, str]:
+    """A unique, valid object id per node."""
+    out: dict[int, str] = {}
+    taken: set[str] = set()
+    for index in order:
+        node = nodes[index]
+        extras = node.get("extras", {})
+        wanted = extras.get("animeditor", {}).get("id") if isinstance(extras, dict) else None
+        if not isinstance(wanted, str) or not wanted or _ID_BAD.search(wanted):
+            wanted = _ID_BAD.sub("_", str(node.get("name") or f"node{index}")) or f"node{index}"
+        oid, i = wanted, 1
+        while oid in taken:
+            oid = f"{wanted}.{i:03d}"
+            i += 1
+        taken.add(oid)
+        out[index] = oid
+    return out
+
+
+def _scene_nodes(gltf: dict) -> tuple[list[int], dict[int, int]]:
+    """Nodes of the default scene (depth first from its roots) and each child's parent node."""
+    nodes = gltf.get("nodes", [])
+    scenes = gltf.get("scenes", [])
+    roots = scenes[gltf.get("scene", 0)].get("nodes", []) if scenes else list(range(len(nodes)))
+    parent: dict[int, int] = {}
+    order: list[int] = []
+    stack = list(reversed(roots))
+    seen: set[int] = set()
+    while stack:
+        index = stack.pop()
+        if index in seen or not 0 <= index < len(nodes):
+            continue
+        seen.add(index)
+        order.append(index)
+        for child in reversed(nodes[index].get("children", [])):
+            if child not in seen:
+                parent[child] = index
+                stack.append(child)
+    return order, parent
+
+
+def _rest_trs(node: dict) -> tuple[tuple, tuple, tuple]:
+    if "matrix" in node:
+        m = np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T   # glTF stores column-major
+        loc, q, scale = decompose_trs(m)
+        return tuple(loc), tuple(q), tuple(scale)
+    x, y, z, w = node.get("rotation", [0.0, 0.0, 0.0, 1.0])
+    return tuple(node.get("translation", [0.0, 0.0, 0.0])), (w, x, y, z), tuple(node.get("scale", [1.0, 1.0, 1.0]))
+
+
+class _Importer:
+    def __init__(self, path: Path, project_path: Path | None) -> None:
+        self.path = path
+        self.gltf, self.buffers = read_gltf(path)
+        self.project_path = project_path
+        stem = project_path.stem if project_path is not None else path.stem
+        self.asset_dir = (project_path.parent if project_path is not None else path.parent) / f"{stem}_meshes"
+        self.warnings: list[str] = []
+        self.written: list[Path] = []
+        self.doc: Document | None = None
+
+    def _asset_path(self, name: str, suffix: str, taken: set[str]) -> Path:
+        stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("._") or "asset"
+        candidate, i = stem, 1
+        while candidate in taken:
+            candidate = f"{stem}_{i}"
+            i += 1
+        taken.add(candidate)
+        return self.asset_dir / f"{candidate}{suffix}"
+
+    def _relative(self, path: Path) -> str:
+        if self.project_path is None:
+            return str(path.resolve())
+        return path.resolve().relative_to(self.project_path.parent.resolve()).as_posix()
+
+    def run(self) -> Document:
+        gltf = self.gltf
+        extras = gltf.get("asset", {}).get("extras", {})
+        info = extras.get("animeditor", {}) if isinstance(extras, dict) else {}
+        order, parent = _scene_nodes(gltf)
+        order = sorted(order)  # the file's node order (an animeditor export's object order)
+        nodes = gltf.get("nodes", [])
+        ids = _object_ids(nodes, order)
+        animation = (gltf.get("animations") or [None])[0]
+        if len(gltf.get("animations", [])) > 1:
+            self.warnings.append(f"the file has {len(gltf['animations'])} animations; imported the first, "
+                                 f"{gltf['animations'][0].get('name', '0')!r}")
+        times = self._all_times(animation)
+        fps = float(info.get("fps") or guess_fps(times))
+        shift = float(info.get("time_shift_s", 0.0))
+        frame_range = info.get("frame_range")
+        if not (isinstance(frame_range, list) and len(frame_range) == 2):
+            first = float(times.min()) if times.size else 0.0
+            last = float(times.max()) if times.size else 0.0
+            frame_range = [int(np.floor((first - shift) * fps + 1e-6)), int(np.ceil((last - shift) * fps - 1e-6))]
+            frame_range[1] = max(frame_range[1], frame_range[0] + 1)
+        doc = Document(fps=fps, frame_start=int(frame_range[0]), frame_end=int(frame_range[1]))
+        self.doc = doc
+        self.fps, self.shift = fps, shift
+        material_users: dict[int, list[str]] = {}
+        mesh_assets: dict[int, tuple[str | None, list[int], tuple[str, ...]]] = {}
+        self.taken: set[str] = set()
+        for index in order:
+            node, oid = nodes[index], ids[index]
+            loc, q, scale = _rest_trs(node)
+            props: dict[str, tuple] = {"location": loc, "rotation_quaternion": q, "scale": scale}
+            data: dict[str, Any] = {}
+            names: dict[str, tuple[str, ...]] = {}
+            kind = "empty"
+            if "mesh" in node:
+                kind = "mesh"
+                if node["mesh"] not in mesh_assets:
+                    mesh_assets[node["mesh"]] = self._mesh_asset(node["mesh"])
+                asset_id, materials, targets = mesh_assets[node["mesh"]]
+                if asset_id is not None and targets:
+                    kind = "morph_mesh"
+                    data["morph"] = {"base": {"asset": asset_id}, "normals": "blend",
+                                     "targets": [{"name": n, "mesh": {"asset": asset_id, "morph_target": n},
+                                                  "min": 0.0, "max": 1.0} for n in targets]}
+                    names["morph_weight"] = targets
+                    weights = node.get("weights", gltf["meshes"][node["mesh"]].get("weights", [0.0] * len(targets)))
+                    props["morph_weight"] = tuple(float(w) for w in list(weights)[:len(targets)])
+                elif asset_id is not None:
+                    data["mesh"] = {"asset": asset_id}
+                material = materials[0] if materials else -1
+                if material >= 0:
+                    material_users.setdefault(material, []).append(oid)
+                    self._material(material, props, data, kind)
+            elif "camera" in node:
+                kind = "camera"
+                data["camera"] = self._camera(node["camera"], oid)
+            if node.get("skin") is not None:
+                self.warnings.append(f"node {oid!r} is skinned; skins are not imported")
+            doc.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
+                                           parent=ids.get(parent.get(index)), rotation_mode="quaternion",
+                                           properties=props, component_names=names, data=data)
+        if animation is not None:
+            self._animation(animation, ids, material_users)
+        return doc
+
+    def _all_times(self, animation) -> np.ndarray:
+        if animation is None:
+            return np.zeros(0)
+        from animeditor.io.gltf.buffer import read_accessor
+
+        parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0] for s in animation.get("samplers", [])]
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    def _mesh_asset(self, mesh_index: int) -> tuple[str | None, list[int], tuple[str, ...]]:
+        mesh, materials, warnings, targets = gltf_mesh(self.gltf, self.buffers, mesh_index)
+        self.warnings += warnings
+        if mesh is None:
+            return None, materials, ()
+        path = self._asset_path(mesh.name or f"mesh{mesh_index}", ".glb", self.taken)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_mesh_glb(mesh, path, targets)
+        self.written.append(path)
+        asset_id = self.doc.new_id("assets", path.stem)
+        self.doc.assets[asset_id] = Asset("mesh", self._relative(path))
+        if len(set(materials)) > 1:
+            self.warnings.append(f"mesh {mesh.name!r} has primitives with {len(set(materials))} materials; "
+                                 f"the object takes the first one's colour")
+        return asset_id, materials, tuple(name for name, _ in targets)
+
+    def _material(self, index: int, props: dict, data: dict, kind: str) -> None:
+        got = import_material(self.gltf, self.buffers, index, self.path.parent, self.warnings)
+        props["color"] = got.color
+        if got.image is None:
+            return
+        if got.image_key not in self.doc.assets:
+            name, encoded, settings = got.image
+            suffix = ".jpg" if encoded[:3] == b"\xff\xd8\xff" else ".png"
+            path = self._asset_path(name, suffix, self.taken)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(encoded)
+            self.written.append(path)
+            self.doc.assets[got.image_key] = Asset("image", self._relative(path), settings or None)
+        if kind not in ("mesh",):
+            self.warnings.append(f"a {kind} cannot show a texture in the editor; its texture is left out")
+            return
+        data["texture"] = {"asset": got.image_key, **got.texture}
+        props.update(got.uv)
+
+    def _camera(self, index: int, oid: str) -> dict:
+        camera = self.gltf.get("cameras", [])[index]
+        if camera.get("type") != "perspective":
+            self.warnings.append(f"camera {oid!r} is {camera.get('type')!r}; imported as a perspective camera")
+            return dict(CAMERA_DEFAULTS)
+        p = camera["perspective"]
+        return {"fov_y_rad": float(p["yfov"]), "near": float(p["znear"]),
+                "far": float(p.get("zfar", CAMERA_DEFAULTS["far"]))}
+
+    def _animation(self, animation: dict, ids: dict[int, str], material_users: dict[int, list[str]]) -> None:
+        texture_channels: dict[str, dict] = {}
+        for c, channel in enumerate(animation.get("channels", [])):
+            where = f"animations[0].channels[{c}]"
+            target = channel.get("target", {})
+            path = target.get("path")
+            sampler = animation["samplers"][channel["sampler"]]
+            if path == "pointer":
+                pointer = target.get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer", "")
+                match = _COLOR_POINTER.match(pointer) or _TEXTURE_POINTER.match(pointer)
+                users = material_users.get(int(match.group(1)), []) if match else []
+                untextured = match is not None and match.re is _TEXTURE_POINTER and len(users) == 1 \
+                    and "texture" not in self.doc.objects[users[0]].data
+                if len(users) != 1 or untextured:
+                    self.warnings.append(f"{where}: animation of {pointer!r} is not imported")
+                    continue
+                keys = read_sampler(self.gltf, self.buffers, sampler, False, where)
+                if match.re is _COLOR_POINTER:
+                    self._vector(users[0], "color", 4, keys)
+                else:
+                    texture_channels.setdefault(users[0], {})[match.group(2)] = keys
+                continue
+            oid = ids.get(target.get("node"))
+            if oid is None:
+                self.warnings.append(f"{where}: targets a node outside the scene; left out")
+                continue
+            keys = read_sampler(self.gltf, self.buffers, sampler, path == "rotation", where)
+            if path in _PATHS:
+                self._vector(oid, *_PATHS[path], keys)
+            elif path == "rotation":
+                self._rotation(oid, keys)
+            elif path == "weights" and self.doc.objects[oid].kind == "morph_mesh":
+                self._weights(oid, keys)
+            else:
+                self.warnings.append(f"{where}: {path!r} animation is not imported")
+        for oid, channels in texture_channels.items():
+            self._texture_transform(oid, channels)
+
+    def _weights(self, oid: str, keys) -> None:
+        obj = self.doc.objects[oid]
+        names = obj.component_names.get("morph_weight", ())
+        self._vector(oid, "morph_weight", len(names), keys)
+        # The editor clamps weights to each target's range: make it wide enough for every key.
+        low = np.minimum(0.0, keys.values.min(axis=0))
+        high = np.maximum(1.0, keys.values.max(axis=0))
+        morph = dict(obj.data["morph"])
+        morph["targets"] = [{**t, "min": float(max(-10.0, low[i])), "max": float(min(10.0, high[i]))}
+                            for i, t in enumerate(morph["targets"])]
+        self.doc.objects[oid] = with_data(self.doc.objects[oid], morph=morph)
+
+    def _texture_transform(self, oid: str, channels: dict) -> None:
+        """KHR_texture_transform channels as uv curves; the offset maps exactly (affinely) while
+        rotation and scale hold still, else it is sampled from all three."""
+        obj = self.doc.objects[oid]
+        if "rotation" in channels:
+            self._vector(oid, "uv_rotation", 1, channels["rotation"])
+        if "scale" in channels:
+            self._vector(oid, "uv_scale", 2, channels["scale"])
+        offset = channels.get("offset")
+        if offset is None:
+            return
+        if "rotation" not in channels and "scale" not in channels:
+            k = offset_shift(obj.value("uv_rotation")[0], obj.value("uv_scale"))
+            flip = np.array([1.0, -1.0])
+            mapped = SamplerKeys(offset.interpolation, offset.times, offset.values * flip + k,
+                                 None if offset.in_tangents is None else offset.in_tangents * flip,
+                                 None if offset.out_tangents is None else offset.out_tangents * flip)
+            self._vector(oid, "uv_offset", 2, mapped)
+            return
+        times = np.unique(np.concatenate([c.times for c in channels.values()]))
+        fine = np.unique(np.concatenate([times, np.linspace(times[0], times[-1], 8 * times.size + 1)]))
+
+        def at(name, default):
+            return evaluate_keys(channels[name], fine) if name in channels else np.tile(default, (fine.size, 1))
+
+        rotation = at("rotation", obj.value("uv_rotation"))[:, 0]
+        scale = at("scale", obj.value("uv_scale"))
+        values = evaluate_keys(offset, fine) * np.array([1.0, -1.0])
+        values += np.array([offset_shift(r, sc) for r, sc in zip(rotation, scale)])
+        self._vector(oid, "uv_offset", 2, SamplerKeys("LINEAR", fine, values))
+        self.warnings.append(f"{oid}: its texture offset animates together with rotation or scale; sampled "
+                             f"at {fine.size} times")
+
+    def _times(self, keys) -> np.ndarray:
+        return snap_times(keys.times - self.shift, self.fps)
+
+    def _vector(self, oid: str, prop: str, size: int, keys) -> None:
+        doc = self.doc
+        times = self._times(keys)
+        obj = doc.objects[oid]
+        rest = list(obj.value(prop))
+        names = obj.component_names.get(prop, ())
+        for i in range(min(size, keys.values.shape[1])):
+            if is_constant(keys, i):
+                rest[i] = float(keys.values[0, i])
+                continue
+            component = names[i] if i < len(names) else i
+            target = f"{oid}/{prop}[{component}]"
+            doc.curves[doc.new_id("curves", f"{oid}_{prop}_{component}")] = scalar_curve(target, keys, i, times)
+        doc.objects[oid] = with_property(obj, prop, rest)
+
+    def _rotation(self, oid: str, keys) -> None:
+        doc = self.doc
+        times = self._times(keys)
+        target = f"{oid}/rotation_quaternion"
+        if keys.interpolation == CUBICSPLINE:
+            self._vector(oid, "rotation_quaternion", 4, keys)
+            return
+        doc.rotation_tracks[doc.new_id("rotation_tracks", f"{oid}_rotation")] = rotation_track(target, keys, times)
+
+
+def import_gltf(path: str | Path, project_path: str | Path | None = None) -> tuple[Document, ImportReport]:
+    """Read ``path`` into a new Document whose mesh and image assets are written beside
+    ``project_path`` (the project it will be saved as; None: beside the glTF file, absolute paths).
+
+    Raises GltfFormatError for a file that is not usable glTF 2.0.
+    """
+    path = Path(path)
+    importer = _Importer(path, Path(project_path).resolve() if project_path is not None else None)
+    doc = importer.run()
+    # Asset paths are relative to the project it is meant to become; say where that is.
+    doc.path = importer.project_path
+    curves: dict[str, Curve] = doc.curves
+    report = ImportReport(path, len(doc.objects), len(curves), len(doc.rotation_tracks), tuple(importer.written),
+                          tuple(importer.warnings))
+    return doc, report
+
+
+def import_gltf_project(path: str | Path, project_path: str | Path) -> ImportReport:
+    """Import ``path`` and save it as the project ``project_path`` (assets beside it)."""
+    from animeditor.io.project.save import save_project
+
+    doc, report = import_gltf(path, project_path)
+    save_project(doc, project_path)
+    return report
+
+
+__all__ = ["ImportReport", "import_gltf", "import_gltf_project"]

@@ -1,0 +1,217 @@
+"""An object's animation as glTF channels: translation, rotation and scale over the frame range.
+
+What each property becomes:
+- ``location``/``scale`` curves (or rest values): a vector channel, exact where glTF can be
+  (see :mod:`animeditor.io.gltf.channels`);
+- a quaternion rotation track: STEP (constant keys) / LINEAR = slerp (slerp keys, long arcs of
+  ``shortest_arc=False`` split in three so each part is a short arc); nlerp and squad are sampled;
+- ``rotation_quaternion`` component curves: glTF normalises a CUBICSPLINE rotation exactly as the
+  model normalises the components, so linear and cubic components are exact as CUBICSPLINE;
+- Euler curves: glTF has no Euler angles. Constant keys give STEP quaternions; anything else is
+  sampled into slerp keys on the frame grid, refined until the angle error is within tolerance;
+- objects placed by a pose modifier (``follow_path``): their location (and rotation when oriented
+  to the path) is the modifier's output, sampled the same way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import numpy as np
+
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.document import Document
+from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.quaternion_keys import QUAT_CONSTANT, QUAT_SLERP
+from animeditor.core.rotation.track import RotationTrack
+from animeditor.core.target import parse_target
+from animeditor.io.gltf.channels import (
+    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, SamplerKeys, build_sampler,
+)
+from animeditor.io.gltf.pieces import OTHER, Pieces, curve_pieces, one_sided, stack_pieces
+
+Truth = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ChannelPlan:
+    """One glTF channel: ``path`` is translation | rotation | scale | weights, or a JSON pointer for
+    KHR_animation_pointer; ``source`` says what it came from (for the report); ``unit`` its error unit."""
+
+    object_id: str
+    path: str
+    keys: SamplerKeys
+    fit: ChannelFit
+    source: str
+    unit: str
+    truth: Truth
+
+
+def curves_by_component(document: Document) -> dict[str, dict[str, dict[int, object]]]:
+    """``{object: {property: {component index: Curve}}}`` for every curve with a valid target."""
+    out: dict[str, dict[str, dict[int, object]]] = {}
+    for curve in document.curves.values():
+        try:
+            t = parse_target(curve.target)
+            obj = document.objects[t.object_id]
+            index = obj.component_index(t.property, t.component)
+        except (ValueError, KeyError):
+            continue
+        out.setdefault(t.object_id, {}).setdefault(t.property, {})[index] = curve
+    return out
+
+
+def track_of(document: Document, object_id: str) -> RotationTrack | None:
+    """The rotation track driving ``object_id`` in quaternion mode (the last one, as evaluate does)."""
+    found = None
+    for track in document.rotation_tracks.values():
+        if track.target == f"{object_id}/rotation_quaternion" and len(track):
+            found = track
+    return found
+
+
+def property_pieces(curves: dict[int, object], rest, t0: float, t1: float) -> Pieces:
+    """Pieces of a vector property: each component's curve, or its rest value."""
+    rest = tuple(rest)
+    return stack_pieces([curve_pieces(curves.get(i), rest[i], t0, t1) for i in range(len(rest))])
+
+
+def _min_gap(t1: float) -> float:
+    return max(4e-5, 64.0 * float(np.spacing(np.float32(max(abs(t1), 1.0)))))
+
+
+# ---------------------------------------------------------------------------- rotations
+def euler_rotation_pieces(curves: dict[int, object], rest, order: str, t0: float, t1: float) -> Pieces:
+    """Quaternion pieces of Euler curves: constant where every angle is constant, else sampled."""
+    e = property_pieces(curves, rest, t0, t1)
+
+    def truth(times):
+        return quat_from_euler(e.truth(np.asarray(times, dtype=np.float64)), order)
+
+    degree = np.where(e.degree == 0, 0, OTHER).astype(np.int8)
+    zero = np.zeros((e.count, 4))
+    return Pieces(e.breaks, degree, quat_from_euler(e.v0, order), quat_from_euler(e.v1, order), zero, zero.copy(),
+                  truth)
+
+
+def track_pieces(track: RotationTrack, t0: float, t1: float) -> Pieces:
+    """Quaternion pieces of a rotation track: constant keys 0, slerp 1 (glTF LINEAR), others sampled."""
+    times, keys = track.times, track.values
+    extra = []
+    for i in range(len(track) - 1):
+        if (track.interp[i] == QUAT_SLERP and not track.shortest_arc
+                and float(np.dot(keys[i], keys[i + 1])) < 0.0):
+            # The long arc as keyed: three parts of at most 60° (in quaternion space) are short arcs.
+            extra += [times[i] + (times[i + 1] - times[i]) / 3.0, times[i] + 2.0 * (times[i + 1] - times[i]) / 3.0]
+    breaks = np.unique(np.concatenate([[t0, t1], times, extra]))
+    breaks = breaks[(breaks >= t0) & (breaks <= t1)]
+    a, b = breaks[:-1], breaks[1:]
+    seg = np.searchsorted(times, 0.5 * (a + b), side="right") - 1
+    degree = np.full(a.shape[0], OTHER, dtype=np.int8)
+    outside = (seg < 0) | (seg >= len(track) - 1)
+    code = track.interp[np.clip(seg, 0, len(track) - 1)]
+    degree[(code == QUAT_SLERP) & ~outside] = 1
+    degree[(code == QUAT_CONSTANT) | outside] = 0
+    mid = track.sample(0.5 * (a + b))
+    v0, v1 = track.sample(a), track.sample(b)
+    v0[degree == 0] = mid[degree == 0]
+    v1[degree == 0] = mid[degree == 0]
+    # Within one slerp segment the track's own (aligned) signs are continuous; keep them.
+    v1 = np.where((np.sum(v0 * v1, axis=1) < 0.0)[:, None], -v1, v1)
+    zero = np.zeros((a.shape[0], 4))
+
+    def truth(t):
+        return track.sample(np.asarray(t, dtype=np.float64))
+
+    return Pieces(breaks, degree, v0, v1, zero, zero.copy(), truth)
+
+
+def quaternion_curve_pieces(curves: dict[int, object], rest, t0: float, t1: float) -> Pieces:
+    """Pieces of ``rotation_quaternion`` component curves; their truth is the normalised quaternion."""
+    p = property_pieces(curves, rest, t0, t1)
+    raw = p.truth
+
+    def truth(t):
+        return quat.normalize(raw(np.asarray(t, dtype=np.float64)))
+
+    return replace(p, truth=truth)
+
+
+# ---------------------------------------------------------------------------- baked (pose modifiers)
+def sampled_pieces(truth: Truth, t0: float, t1: float, fps: float, rotation: bool = False) -> Pieces:
+    """One piece per frame, all to be sampled (for values only a pose modifier knows)."""
+    frames = np.arange(np.ceil(t0 * fps - 1e-9), np.floor(t1 * fps + 1e-9) + 1) / fps
+    breaks = np.unique(np.concatenate([[t0, t1], frames]))
+    breaks = breaks[(breaks >= t0) & (breaks <= t1)]
+    if breaks.shape[0] > 2:
+        gap = _min_gap(t1)
+        keep = np.concatenate([[True], np.diff(breaks) >= gap])
+        keep[-1] = True
+        breaks = breaks[keep]
+    h = np.diff(breaks)
+    v0 = one_sided(truth, breaks[:-1], 1, h, rotation)
+    v1 = one_sided(truth, breaks[1:], -1, h, rotation)
+    k = breaks.shape[0] - 1
+    zero = np.zeros((k, v0.shape[1]))
+    return Pieces(breaks, np.full(k, OTHER, dtype=np.int8), v0, v1, zero, zero.copy(), truth)
+
+
+# ---------------------------------------------------------------------------- one object
+def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation: bool, source: str,
+          unit: str, tol: float) -> ChannelPlan | None:
+    keys, fit = build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol)
+    if rotation and keys.interpolation == CUBICSPLINE:
+        norms = np.linalg.norm(keys.values, axis=1)
+        if np.any(np.abs(norms - 1.0) > 1e-6):
+            # glTF wants unit rotation values; non-unit keyed components are sampled instead.
+            keys, fit = build_sampler(replace(pieces, degree=np.full(pieces.count, OTHER, dtype=np.int8)),
+                                      fps=fps, allowed=(), rotation=True, tol=tol)
+    if keys.count and np.all(keys.values == keys.values[0]):
+        return None  # it never moves: the node's static value says it
+    return ChannelPlan(oid, path, keys, fit, source, unit, pieces.truth)
+
+
+def object_channels(document: Document, oid: str, curves: dict[str, dict[int, object]], t0: float, t1: float,
+                    *, baked: dict[str, Truth] | None = None, tol: float = SAMPLE_TOLERANCE) -> list[ChannelPlan]:
+    """translation / rotation / scale channels of one object (those that change over [t0, t1]).
+
+    ``baked``: truth functions replacing the model's own for ``"location"``/``"rotation"`` (the
+    outputs of pose modifiers): (m,) times -> (m, 3) locations or (m, 4) quaternions (w, x, y, z).
+    """
+    obj = document.objects[oid]
+    fps = document.fps
+    baked = baked or {}
+    plans: list[ChannelPlan | None] = []
+    vec = (STEP, LINEAR, CUBICSPLINE)
+    if "location" in baked:
+        plans.append(_plan(oid, "translation", sampled_pieces(baked["location"], t0, t1, fps), fps, allowed=vec,
+                           rotation=False, source="location (pose modifier, sampled)", unit="m", tol=tol))
+    elif curves.get("location"):
+        plans.append(_plan(oid, "translation", property_pieces(curves["location"], obj.value("location"), t0, t1),
+                           fps, allowed=vec, rotation=False, source="location curves", unit="m", tol=tol))
+    if "rotation" in baked:
+        pieces = sampled_pieces(baked["rotation"], t0, t1, fps, rotation=True)
+        allowed, source = (), "rotation (pose modifier, sampled)"
+    elif obj.rotation_mode == "quaternion" and (track := track_of(document, oid)) is not None:
+        pieces, allowed, source = track_pieces(track, t0, t1), (STEP, LINEAR), "rotation track"
+    elif obj.rotation_mode == "quaternion" and curves.get("rotation_quaternion"):
+        pieces = quaternion_curve_pieces(curves["rotation_quaternion"], obj.value("rotation_quaternion"), t0, t1)
+        allowed, source = (STEP, CUBICSPLINE), "rotation_quaternion curves"
+    elif obj.rotation_mode != "quaternion" and curves.get("rotation_euler"):
+        pieces = euler_rotation_pieces(curves["rotation_euler"], obj.value("rotation_euler"), obj.rotation_mode,
+                                       t0, t1)
+        allowed, source = (STEP,), f"rotation_euler curves ({obj.rotation_mode})"
+    else:
+        pieces = None
+    if pieces is not None:
+        plans.append(_plan(oid, "rotation", pieces, fps, allowed=allowed, rotation=True, source=source,
+                           unit="rad", tol=tol))
+    if curves.get("scale"):
+        plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1), fps,
+                           allowed=vec, rotation=False, source="scale curves", unit="", tol=tol))
+    return [p for p in plans if p is not None]
+
+
+__all__ = ["ChannelPlan", "curves_by_component", "euler_rotation_pieces", "object_channels", "property_pieces",
+           "quaternion_curve_pieces", "sampled_pieces", "track_of", "track_pieces"]

@@ -1,0 +1,257 @@
+"""Reading texture images and packing flipbook atlases (the only Pillow imports, with io/image_export).
+
+- A still image (PNG, JPEG, BMP, TIFF, WebP, ...) is a texture, or a sprite sheet cut into
+  ``rows × cols`` frames by its asset settings (:class:`animeditor.core.texture.texture.ImageSettings`).
+- An animated GIF or APNG, or an image sequence (one file per frame, in order), is *packed*: its
+  frames are laid out left to right, top to bottom in a near-square grid, as one atlas image.
+  :func:`import_flipbook` writes that atlas as a PNG for the project to reference; an animated file
+  named directly as an asset is packed each time it is loaded.
+
+Frames must all have one size. An atlas larger than the GPU's maximum texture size (the caller
+passes it; :data:`DEFAULT_MAX_TEXTURE_SIZE_PX` otherwise) is not an error: its frames are shrunk
+until it fits and the result carries a warning saying so. Every problem is a :class:`TextureError`
+naming the file, what was expected and what was found.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from animeditor.core.texture.texture import AtlasGrid, ImageSettings, TextureImage, fit_scale
+from animeditor.io.atomic_write import write_atomic
+from animeditor.io.media.meshes import AssetError
+
+# What GL 3.3 guarantees is only 1024; every desktop driver of the last decade (and llvmpipe) does 8192+.
+DEFAULT_MAX_TEXTURE_SIZE_PX = 8192
+
+
+class TextureError(AssetError):
+    """An image file that cannot be used as a texture; the message names the file and the problem."""
+
+
+@dataclass(frozen=True, slots=True)
+class DecodedFrames:
+    """Frames read from a file or sequence: (h, w, 4) uint8 RGBA each, all the same size, and each
+    frame's display time in seconds where the file gives one (GIF, APNG), else None."""
+
+    frames: tuple[np.ndarray, ...]
+    durations_s: tuple[float | None, ...]
+    source: str
+
+    @property
+    def fps_hint(self) -> float | None:
+        """The frame rate the file was made for (from its mean frame duration), or None."""
+        known = [d for d in self.durations_s if d]
+        return len(known) / sum(known) if known else None
+
+
+@dataclass(frozen=True, slots=True)
+class FlipbookImport:
+    """What :func:`import_flipbook` made: the asset's path and settings, frame count and (width,
+    height) in pixels, fps hint, warnings."""
+
+    atlas_path: Path
+    settings: dict[str, Any]
+    frame_count: int
+    frame_size_px: tuple[int, int]
+    fps_hint: float | None
+    warnings: tuple[str, ...]
+
+
+def _open_checked(path: Path):
+    from PIL import Image, UnidentifiedImageError
+
+    if not path.exists():
+        raise TextureError(f"image file {str(path)!r} does not exist")
+    if not path.is_file():
+        raise TextureError(f"image file {str(path)!r} is not a regular file")
+    try:
+        return Image.open(path)
+    except UnidentifiedImageError:
+        raise TextureError(f"image file {str(path)!r} is not an image Pillow can read; expected PNG, APNG, "
+                           f"GIF, JPEG, BMP, TIFF or WebP") from None
+    except OSError as exc:
+        raise TextureError(f"image file {str(path)!r} cannot be read: {exc}") from None
+
+
+def _rgba(image) -> np.ndarray:
+    return np.array(image.convert("RGBA"), dtype=np.uint8)
+
+
+def read_image_frames(path: str | Path) -> DecodedFrames:
+    """Every frame of an image file (one for a still image), composited as a viewer shows them."""
+    path = Path(path)
+    with _open_checked(path) as image:
+        try:
+            count = int(getattr(image, "n_frames", 1))
+            # An APNG may carry a still "default image" for viewers without animation: not a frame.
+            first = 1 if count > 1 and image.info.get("default_image") else 0
+            frames, durations = [], []
+            for index in range(first, count):
+                image.seek(index)
+                frames.append(_rgba(image))
+                duration_ms = image.info.get("duration")
+                durations.append(float(duration_ms) / 1000.0 if count > 1 and duration_ms else None)
+        except (OSError, EOFError, ValueError) as exc:
+            raise TextureError(f"image file {str(path)!r} is damaged or truncated: {exc}") from None
+    return DecodedFrames(tuple(frames), tuple(durations), str(path))
+
+
+def image_frame_count(path: str | Path) -> int:
+    """How many animation frames an image file has (1 for a still image), without decoding them."""
+    path = Path(path)
+    with _open_checked(path) as image:
+        count = int(getattr(image, "n_frames", 1))
+        return count - 1 if count > 1 and image.info.get("default_image") else count
+
+
+def read_image_sequence(paths: Sequence[str | Path]) -> DecodedFrames:
+    """One frame per file, in the order given (the first frame of an animated file)."""
+    if not paths:
+        raise TextureError("image sequence: expected at least one image file; got none")
+    frames = []
+    for p in paths:
+        frames.append(read_image_frames(p).frames[0])
+    _check_same_size(frames, [str(p) for p in paths])
+    return DecodedFrames(tuple(frames), (None,) * len(frames), str(paths[0]))
+
+
+def _check_same_size(frames: Sequence[np.ndarray], names: Sequence[str]) -> None:
+    h0, w0 = frames[0].shape[:2]
+    for i, frame in enumerate(frames):
+        h, w = frame.shape[:2]
+        if (w, h) != (w0, h0):
+            raise TextureError(f"frame {i} ({names[i]!r}) is {w} × {h} px but frame 0 ({names[0]!r}) is "
+                               f"{w0} × {h0} px; expected every frame of a flipbook to have the same size")
+
+
+def _resize(pixels: np.ndarray, size_px: tuple[int, int]) -> np.ndarray:
+    from PIL import Image
+
+    # Resample with premultiplied alpha ("RGBa"), so transparent texels do not bleed their colour in.
+    image = Image.fromarray(pixels, "RGBA").convert("RGBa").resize(size_px, Image.Resampling.LANCZOS)
+    return np.array(image.convert("RGBA"), dtype=np.uint8)
+
+
+def pack_atlas(frames: Sequence[np.ndarray], *, name: str = "flipbook",
+               max_size_px: int = DEFAULT_MAX_TEXTURE_SIZE_PX) -> tuple[np.ndarray, AtlasGrid, tuple[str, ...]]:
+    """Lay (h, w, 4) uint8 frames out left to right, top to bottom in a near-square grid.
+
+    Returns the (H, W, 4) atlas (unused cells transparent), its grid and warnings (frames shrunk so
+    that the atlas fits within ``max_size_px`` on both sides).
+    """
+    if not frames:
+        raise TextureError(f"{name}: expected at least one frame to pack; got none")
+    _check_same_size(frames, [f"{name} frame {i}" for i in range(len(frames))])
+    n = len(frames)
+    h, w = frames[0].shape[:2]
+    # Columns for a square-ish atlas, whatever the frames' aspect.
+    cols = max(1, min(n, math.ceil(math.sqrt(n * h / w))))
+    rows = math.ceil(n / cols)
+    warnings = []
+    scale = fit_scale((cols * w, rows * h), max_size_px)
+    if scale < 1.0:
+        new_w, new_h = max(1, int(w * scale)), max(1, int(h * scale))
+        warnings.append(f"{name}: {n} frames of {w} × {h} px make a {cols * w} × {rows * h} px atlas, larger than "
+                        f"the GPU's {max_size_px} px limit; frames shrunk to {new_w} × {new_h} px")
+        frames = [_resize(f, (new_w, new_h)) for f in frames]
+        w, h = new_w, new_h
+    atlas = np.zeros((rows * h, cols * w, 4), dtype=np.uint8)
+    for i, frame in enumerate(frames):
+        r, c = divmod(i, cols)
+        atlas[r * h:(r + 1) * h, c * w:(c + 1) * w] = frame
+    return atlas, AtlasGrid(rows, cols, n), tuple(warnings)
+
+
+def _fit_sheet(pixels: np.ndarray, grid: AtlasGrid, name: str, max_size_px: int) -> tuple[np.ndarray, tuple[str, ...]]:
+    h, w = pixels.shape[:2]
+    scale = fit_scale((w, h), max_size_px)
+    if scale >= 1.0:
+        return pixels, ()
+    cell_w, cell_h = max(1, int(w // grid.cols * scale)), max(1, int(h // grid.rows * scale))
+    size = (cell_w * grid.cols, cell_h * grid.rows)
+    warning = (f"{name}: the {w} × {h} px sheet is larger than the GPU's {max_size_px} px limit; "
+               f"shrunk to {size[0]} × {size[1]} px")
+    return _resize(pixels, size), (warning,)
+
+
+def load_texture_image(path: str | Path, settings: Mapping[str, Any] | None = None, *,
+                       max_size_px: int = DEFAULT_MAX_TEXTURE_SIZE_PX) -> TextureImage:
+    """The texture of an image asset: ``settings`` are its ``Asset.settings`` (see core.texture.texture)."""
+    path = Path(path)
+    name = path.name
+    settings = dict(settings or {})
+    decoded = read_image_frames(path)
+    animated = len(decoded.frames) > 1
+    try:
+        # An animated file's grid comes from packing; only its frame count may be cut short.
+        parsed = ImageSettings.from_mapping({k: v for k, v in settings.items() if not animated or k in
+                                             ("filter", "premultiplied")}, f"image {name!r}")
+    except ValueError as exc:
+        raise TextureError(str(exc)) from None
+    if animated:
+        gridded = [k for k in ("rows", "cols") if k in settings]
+        if gridded:
+            raise TextureError(f"image file {str(path)!r} is animated ({len(decoded.frames)} frames), so its frames "
+                               f"are packed into a grid on load; expected no {gridded[0]!r} setting")
+        count = settings.get("frame_count", len(decoded.frames))
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= len(decoded.frames):
+            raise TextureError(f"image file {str(path)!r} has {len(decoded.frames)} frames; expected a frame_count "
+                               f"from 1 to {len(decoded.frames)}, got {count!r}")
+        pixels, grid, warnings = pack_atlas(decoded.frames[:count], name=name, max_size_px=max_size_px)
+    else:
+        grid = parsed.grid
+        pixels = decoded.frames[0]
+        h, w = pixels.shape[:2]
+        if w % grid.cols or h % grid.rows:
+            raise TextureError(f"image file {str(path)!r} is {w} × {h} px, which does not split into "
+                               f"{grid.cols} cols × {grid.rows} rows of whole pixels; expected a width divisible "
+                               f"by cols and a height divisible by rows")
+        pixels, warnings = _fit_sheet(pixels, grid, name, max_size_px)
+    return TextureImage(pixels, grid, parsed.filter, parsed.premultiplied, name, warnings)
+
+
+def png_bytes(pixels: np.ndarray) -> bytes:
+    """(h, w, 4) uint8 RGBA as PNG bytes; the same pixels always give the same bytes (no metadata)."""
+    from PIL import Image
+
+    pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+    if pixels.ndim != 3 or pixels.shape[2] != 4:
+        raise ValueError(f"expected (h, w, 4) RGBA pixels; got shape {pixels.shape}")
+    out = io.BytesIO()
+    Image.fromarray(pixels, "RGBA").save(out, format="PNG", optimize=False, compress_level=9)
+    return out.getvalue()
+
+
+def write_png(pixels: np.ndarray, path: str | Path) -> None:
+    """Write (h, w, 4) uint8 RGBA pixels as a PNG, atomically."""
+    write_atomic(path, png_bytes(pixels))
+
+
+def import_flipbook(paths: Sequence[str | Path], atlas_path: str | Path, *,
+                    max_size_px: int = DEFAULT_MAX_TEXTURE_SIZE_PX) -> FlipbookImport:
+    """Pack an animated GIF/APNG (one path) or an image sequence (several) into a PNG atlas at
+    ``atlas_path`` and return the settings of the image asset that shows it."""
+    paths = [Path(p) for p in paths]
+    decoded = read_image_frames(paths[0]) if len(paths) == 1 else read_image_sequence(paths)
+    pixels, grid, warnings = pack_atlas(decoded.frames, name=paths[0].name, max_size_px=max_size_px)
+    atlas_path = Path(atlas_path)
+    try:
+        write_png(pixels, atlas_path)
+    except OSError as exc:
+        raise TextureError(f"cannot write the atlas {str(atlas_path)!r}: {exc.strerror or exc}") from None
+    settings = ImageSettings(grid).to_mapping()
+    frame_size = (pixels.shape[1] // grid.cols, pixels.shape[0] // grid.rows)
+    return FlipbookImport(atlas_path, settings, grid.frame_count, frame_size, decoded.fps_hint, warnings)
+
+
+__all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "DecodedFrames", "FlipbookImport", "TextureError", "image_frame_count",
+           "import_flipbook",
+           "load_texture_image", "pack_atlas", "png_bytes", "read_image_frames", "read_image_sequence",
+           "write_png"]

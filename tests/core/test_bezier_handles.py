@@ -4,7 +4,6 @@ test_blender_fcurves.py)."""
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -119,8 +118,9 @@ def test_aligned_right_handle_follows_the_left_keeping_its_length_in_frames():
     given = np.subtract(hr[1], [1.0, 1.0])
     assert np.hypot(right[0] * fps, right[1]) == pytest.approx(np.hypot(given[0] * fps, given[1]))
     # Measured in seconds instead (fps = 1) the length, hence the handle, differs.
-    at_1fps = recalc_handles(replace(c, handle_left=np.array(hl, float), handle_right=np.array(hr, float)), fps=1.0)
-    right1 = at_1fps.handle_right[1] - [1.0, 1.0]
+    _, at_1fps_right = recalc_handles(c.times, c.values, np.array(hl, float), np.array(hr, float),
+                                      c.handle_left_type, c.handle_right_type, fps=1.0)
+    right1 = at_1fps_right[1] - [1.0, 1.0]
     assert np.hypot(*right1) == pytest.approx(np.hypot(*given))
     assert not np.allclose(right1, right)
 
@@ -244,4 +244,8 @@ def test_results_are_read_only_and_validated():
     c = curve_of([0.0, 1.0], [0.0, 1.0])
     assert not c.handle_left.flags.writeable and not c.handle_right.flags.writeable
     with pytest.raises(ValueError, match="missing_handles has 3 entries for 2 keys"):
-        recalc_handles(c, missing_handles=np.zeros(3, bool))
+        recalc_handles(c.times, c.values, c.handle_left, c.handle_right, c.handle_left_type,
+                       c.handle_right_type, missing_handles=np.zeros(3, bool))
+    with pytest.raises(ValueError, match="curve 'x': missing_handles has 3 entries for 2 keys"):
+        Curve.from_arrays("x", key_ids=["a", "b"], times=[0.0, 1.0], values=[0.0, 1.0],
+                          missing_handles=np.zeros(3, bool))

@@ -21,16 +21,10 @@ Our core has no per-key selection; Blender's ``aligned`` rule is taken with all 
 
 from __future__ import annotations
 
-import dataclasses
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.bezier_smoothing import smooth_auto_handles
-
-if TYPE_CHECKING:
-    from animeditor.core.curves.curve import Curve
 
 # Blender's empirical auto-handle length factor (``calchandleNurb_intern``).
 _AUTO_LENGTH = 2.5614
@@ -65,29 +59,35 @@ def end_extends_constant(extrapolation_before: str, extrapolation_after: str) ->
     return own(extrapolation_before, extrapolation_after), own(extrapolation_after, extrapolation_before)
 
 
-def recalc_handles(curve: "Curve", missing_handles: np.ndarray | None = None, *, fps: float = 24.0) -> "Curve":
-    """Return ``curve`` with its handles as Blender computes them (new read-only arrays).
+def recalc_handles(times, values, handle_left, handle_right, handle_left_type, handle_right_type,
+                   extrapolation_before: str = "constant", extrapolation_after: str = "constant",
+                   auto_smoothing: str = "none", *, missing_handles: np.ndarray | None = None,
+                   fps: float = 24.0) -> tuple[np.ndarray, np.ndarray]:
+    """The handles Blender computes for keys given as columns: returns new (n, 2) left and right.
 
+    The columns are a curve's (``times``/``values`` (n,), ``handle_left``/``handle_right`` (n, 2)
+    absolute points, handle type codes (n,)), with its extrapolation and auto-smoothing settings;
+    :meth:`animeditor.core.curves.curve.Curve.from_arrays` runs this on every curve it builds.
     ``missing_handles`` (n,) bool marks keys whose free/aligned handles were not given: they get the
     handles ``auto_clamped`` would give. ``fps`` only matters for ``aligned`` handles: Blender keeps
     the following handle's length measured in (frame, value) units, so the result depends on how
     many frames a second has.
     """
-    n = len(curve)
-    hl = np.array(curve.handle_left, dtype=np.float64).reshape(n, 2)
-    hr = np.array(curve.handle_right, dtype=np.float64).reshape(n, 2)
-    tl = np.asarray(curve.handle_left_type)
-    tr = np.asarray(curve.handle_right_type)
+    times = np.asarray(times, dtype=np.float64)
+    n = times.shape[0]
+    hl = np.array(handle_left, dtype=np.float64).reshape(n, 2)
+    hr = np.array(handle_right, dtype=np.float64).reshape(n, 2)
+    tl = np.asarray(handle_left_type)
+    tr = np.asarray(handle_right_type)
     if missing_handles is None:
         missing = np.zeros(n, dtype=bool)
     else:
         missing = np.asarray(missing_handles, dtype=bool).reshape(-1)
         if missing.shape[0] != n:
-            raise ValueError(f"curve {curve.target!r}: missing_handles has {missing.shape[0]} entries for {n} keys")
+            raise ValueError(f"missing_handles has {missing.shape[0]} entries for {n} keys")
     if n == 0:
-        return dataclasses.replace(curve, handle_left=hl, handle_right=hr)
-    times = np.asarray(curve.times, dtype=np.float64)
-    values = np.asarray(curve.values, dtype=np.float64)
+        return hl, hr
+    values = np.asarray(values, dtype=np.float64)
     _sort_time_handles(times, hl, hr)
     if n == 1:
         # Blender leaves a lone key's handles alone; derived ones start flat one frame away, as
@@ -98,9 +98,9 @@ def recalc_handles(curve: "Curve", missing_handles: np.ndarray | None = None, *,
             hl[0] = (times[0] - 1.0 / fps, values[0])
         if derived_r[0]:
             hr[0] = (times[0] + 1.0 / fps, values[0])
-        return dataclasses.replace(curve, handle_left=hl, handle_right=hr)
+        return hl, hr
 
-    settings = (curve.extrapolation_before, curve.extrapolation_after, curve.auto_smoothing, fps)
+    settings = (extrapolation_before, extrapolation_after, auto_smoothing, fps)
     given_l = (tl == V.H_FREE) | (tl == V.H_ALIGNED)
     given_r = (tr == V.H_FREE) | (tr == V.H_ALIGNED)
     seed_l, seed_r = missing & given_l, missing & given_r
@@ -110,8 +110,7 @@ def recalc_handles(curve: "Curve", missing_handles: np.ndarray | None = None, *,
         sl, sr = _compute(times, values, hl, hr, np.where(seeded, ac, tl), np.where(seeded, ac, tr), *settings)
         hl[seed_l] = sl[seed_l]
         hr[seed_r] = sr[seed_r]
-    hl, hr = _compute(times, values, hl, hr, tl, tr, *settings)
-    return dataclasses.replace(curve, handle_left=hl, handle_right=hr)
+    return _compute(times, values, hl, hr, tl, tr, *settings)
 
 
 def _sort_time_handles(times: np.ndarray, hl: np.ndarray, hr: np.ndarray) -> None:

@@ -6,6 +6,9 @@ so evaluation is vectorised and a project with a million keys loads without a mi
 points, as in Blender; handles of ``vector``/``auto``/``auto_clamped`` keys are derived from the
 neighbouring keys by :func:`animeditor.core.curves.bezier_handles.recalc_handles`, which every constructor
 here runs, so a Curve never holds stale derived handles.
+
+The kernels this module calls (``bezier_handles``, ``curve_eval``) take columns, not a Curve, and do
+not import this module: the dependency goes one way.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from animeditor.core import vocabulary as V
+from animeditor.core.curves.bezier_handles import recalc_handles
+from animeditor.core.curves.curve_eval import sample_curve
 
 
 def readonly(array: np.ndarray) -> np.ndarray:
@@ -153,15 +158,24 @@ class Curve:
             out = np.array(a, dtype=np.float64).reshape(n, 2)
             return out
 
-        curve = Curve(
+        if missing_handles is not None:
+            missing_handles = np.asarray(missing_handles, dtype=bool).reshape(-1)
+            if missing_handles.shape[0] != n:
+                raise ValueError(f"curve {target!r}: missing_handles has {missing_handles.shape[0]} entries for {n} keys")
+        handle_left_type = col(handle_left_type, V.H_AUTO_CLAMPED, np.int8)
+        handle_right_type = col(handle_right_type, V.H_AUTO_CLAMPED, np.int8)
+        handle_left, handle_right = recalc_handles(
+            times, values, handles(handle_left), handles(handle_right), handle_left_type, handle_right_type,
+            extrapolation_before, extrapolation_after, auto_smoothing, missing_handles=missing_handles)
+        return Curve(
             target=target,
             key_ids=tuple(key_ids),
             times=times,
             values=values,
-            handle_left=handles(handle_left),
-            handle_right=handles(handle_right),
-            handle_left_type=col(handle_left_type, V.H_AUTO_CLAMPED, np.int8),
-            handle_right_type=col(handle_right_type, V.H_AUTO_CLAMPED, np.int8),
+            handle_left=handle_left,
+            handle_right=handle_right,
+            handle_left_type=handle_left_type,
+            handle_right_type=handle_right_type,
             interp=col(interp, V.BEZIER, np.int8),
             easing=col(easing, V.EASE_AUTO, np.int8),
             back=col(back, V.DEFAULT_BACK, np.float64),
@@ -171,9 +185,6 @@ class Curve:
             extrapolation_after=extrapolation_after,
             auto_smoothing=auto_smoothing,
         )
-        from animeditor.core.curves.bezier_handles import recalc_handles
-
-        return recalc_handles(curve, missing_handles=missing_handles)
 
     def with_columns(self, **changes) -> "Curve":
         """A copy with some columns or settings replaced, handles recomputed, arrays read-only."""
@@ -231,8 +242,6 @@ class Curve:
 
     def sample(self, times_s) -> np.ndarray:
         """Evaluate at ``times_s`` (any shape, seconds). Returns float64 values of the same shape."""
-        from animeditor.core.curves.curve_eval import sample_curve
-
         t = np.asarray(times_s, dtype=np.float64)
         return sample_curve(self, t.reshape(-1)).reshape(t.shape)
 

@@ -8,11 +8,16 @@ REPEAT / REPEAT_OFFSET / MIRROR, infinite count) for each side independently.
 
 Blender evaluates in 32-bit floats and snaps times within 1e-4 frames of a key to the key; we
 evaluate the same formulas in float64 without the snap (values agree to float32 rounding).
+
+The functions take a curve's columns, not the :class:`~animeditor.core.curves.curve.Curve` class:
+any object with ``times``, ``values``, ``handle_left``, ``handle_right``, ``interp``, ``easing``,
+``back``, ``amplitude``, ``period_s``, ``extrapolation_before``/``extrapolation_after`` and a length
+(a Curve is one). This module does not import ``curve``; ``Curve.sample`` calls into it.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
@@ -22,8 +27,25 @@ from animeditor.core.curves.bezier_eval import (
 )
 from animeditor.core.curves.easing import ease
 
-if TYPE_CHECKING:
-    from animeditor.core.curves.curve import Curve
+
+
+class CurveColumns(Protocol):
+    """What these functions read of a curve (a :class:`~animeditor.core.curves.curve.Curve` is one)."""
+
+    times: np.ndarray
+    values: np.ndarray
+    handle_left: np.ndarray
+    handle_right: np.ndarray
+    interp: np.ndarray
+    easing: np.ndarray
+    back: np.ndarray
+    amplitude: np.ndarray
+    period_s: np.ndarray
+    extrapolation_before: str
+    extrapolation_after: str
+
+    def __len__(self) -> int: ...
+
 
 _CYCLE_MODES = ("cycle", "cycle_offset", "ping_pong")
 # Below this many samples per segment, building a Bezier table costs more than it saves; and a
@@ -37,7 +59,7 @@ _TABLES: dict[int, tuple[object, BezierTable]] = {}
 _TABLES_KEPT = 4
 
 
-def sample_curve(curve: "Curve", t: np.ndarray) -> np.ndarray:
+def sample_curve(curve: "CurveColumns", t: np.ndarray) -> np.ndarray:
     """Values of ``curve`` at (m,) times in seconds, in any order. Returns (m,) float64.
 
     An empty curve is 0 everywhere; a one-key curve is its value everywhere.
@@ -57,7 +79,7 @@ def sample_curve(curve: "Curve", t: np.ndarray) -> np.ndarray:
     return out
 
 
-def cycle_time(curve: "Curve", t: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+def cycle_time(curve: "CurveColumns", t: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """Blender's Cycles modifier time mapping. Returns (times inside the key range where a side
     cycles, (m,) value offsets for ``cycle_offset`` or None)."""
     modes = (curve.extrapolation_before, curve.extrapolation_after)
@@ -96,7 +118,7 @@ def cycle_time(curve: "Curve", t: np.ndarray) -> tuple[np.ndarray, np.ndarray | 
     return tau, offset
 
 
-def _evaluate_keys(curve: "Curve", tau: np.ndarray) -> np.ndarray:
+def _evaluate_keys(curve: "CurveColumns", tau: np.ndarray) -> np.ndarray:
     """Keyframe evaluation with constant/linear extrapolation (``fcurve_eval_keyframes``)."""
     times, values = curve.times, curve.values
     kinds = curve.interp[:-1]
@@ -115,7 +137,7 @@ def _evaluate_keys(curve: "Curve", tau: np.ndarray) -> np.ndarray:
     return out
 
 
-def _bezier_table(curve: "Curve", samples: int) -> BezierTable | None:
+def _bezier_table(curve: "CurveColumns", samples: int) -> BezierTable | None:
     """The curve's cached Bezier table, or a new one if worth it for this many samples, or None."""
     entry = _TABLES.get(id(curve))
     if entry is not None and entry[0] is curve:
@@ -137,7 +159,7 @@ def _bezier_table(curve: "Curve", samples: int) -> BezierTable | None:
     return table
 
 
-def extrapolation_slope(curve: "Curve", side: int) -> float:
+def extrapolation_slope(curve: "CurveColumns", side: int) -> float:
     """Slope (value per second) of Blender's linear extrapolation before (0) or after (1) the keys.
 
     A constant end key extrapolates flat, a linear one towards its neighbour key, any other
@@ -157,7 +179,7 @@ def extrapolation_slope(curve: "Curve", side: int) -> float:
     return 0.0 if dx == 0.0 else (y - float(hy)) / dx
 
 
-def _evaluate_segments(curve: "Curve", tau: np.ndarray) -> np.ndarray:
+def _evaluate_segments(curve: "CurveColumns", tau: np.ndarray) -> np.ndarray:
     """General path: any mix of interpolations, constant outside the key range."""
     times, values = curve.times, curve.values
     n = len(curve)

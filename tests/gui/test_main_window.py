@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QMenu
+from PySide6.QtWidgets import QApplication, QMenu
 
 from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
@@ -189,6 +189,57 @@ def test_copy_paste_keys_with_the_edit_shortcuts(make_window, qtbot):
     qtbot.keyClick(window, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
     curve = window.document.curves["x"]
     assert np.allclose(curve.times, [0.0, 0.25, 1.0, 1.25]) and np.allclose(curve.values, [0, 2, 0, 2])
+
+
+def _menu_action(window, menu_title, text):
+    """The QAction of the window's menu bar ``menu_title`` ▸ ``text``."""
+    for top in window.menuBar().actions():
+        if top.text() == menu_title:
+            return next(a for a in top.menu().actions() if a.text() == text)
+    raise LookupError(menu_title)
+
+
+def _focus_key_editor(qtbot, window, which):
+    editor = window.dope_sheet if which == "dope_sheet" else window.curve_editor
+    if which == "curve_editor":
+        window.curve_editor_dock.raise_()
+    qtbot.waitUntil(editor.isVisible, timeout=2000)
+    editor.setFocus()
+    qtbot.waitUntil(lambda: editor.focusProxy().hasFocus(), timeout=2000)
+    return QApplication.focusWidget()
+
+
+@pytest.mark.parametrize("which", ["dope_sheet", "curve_editor"])
+def test_keys_copied_in_a_key_editor_paste_from_the_edit_menu(make_window, qtbot, which):
+    doc = scene_document()
+    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    window = make_window(doc)
+    window.selection.select_keys([("x", "a"), ("x", "b")])
+    focused = _focus_key_editor(qtbot, window, which)
+    window.statusBar().clearMessage()
+    qtbot.keyClick(focused, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    assert window.statusBar().currentMessage() == ""  # the editor took Ctrl+C, not Edit ▸ Copy
+    window.document.set_frame(24)
+    _menu_action(window, "&Edit", "&Paste").trigger()
+    curve = window.document.curves["x"]
+    assert np.allclose(curve.times, [0.0, 0.25, 1.0, 1.25]) and np.allclose(curve.values, [0, 2, 0, 2])
+    assert window.undo_stack.count() == 1
+
+
+@pytest.mark.parametrize("which", ["dope_sheet", "curve_editor"])
+def test_keys_copied_from_the_edit_menu_paste_in_a_key_editor(make_window, qtbot, which):
+    doc = scene_document()
+    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    window = make_window(doc)
+    window.selection.select_keys([("x", "a"), ("x", "b")])
+    _menu_action(window, "&Edit", "&Copy").trigger()
+    assert window.statusBar().currentMessage() == "Copied 2 keys"
+    window.document.set_frame(48)
+    focused = _focus_key_editor(qtbot, window, which)
+    qtbot.keyClick(focused, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    curve = window.document.curves["x"]
+    assert np.allclose(curve.times, [0.0, 0.25, 2.0, 2.25]) and np.allclose(curve.values, [0, 2, 0, 2])
+    assert window.undo_stack.count() == 1
 
 
 def test_euler_filter_removes_a_full_turn_jump(make_window):

@@ -16,6 +16,7 @@ from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox
 from animeditor.core import vocabulary as V
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.commands import push_patch
+from animeditor.gui.keys.clipboard import last_copied
 from animeditor.gui.app.preferences import PreferencesDialog
 from animeditor.gui.app.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
 
@@ -40,7 +41,6 @@ class EditorActions:
 
     def __init__(self, window: "MainWindow") -> None:
         self.w = window
-        self.clipboard = None
         bar = window.menuBar()
         self._file_menu(bar.addMenu("&File"))
         self._edit_menu(bar.addMenu("&Edit"))
@@ -138,8 +138,7 @@ class EditorActions:
         self.preferences = self._add(menu, "Pre&ferences…", self.edit_preferences)
 
     def copy_keys(self) -> int:
-        self.clipboard = key_actions.copy_selected_keys(self.w.document, self.w.selection)
-        n = self.clipboard.key_count
+        n = key_actions.copy_selected_keys(self.w.document, self.w.selection).key_count
         self.w.statusBar().showMessage(f"Copied {n} key{'s' * (n != 1)}" if n else "Nothing copied: select keys",
                                        3000)
         return n
@@ -151,11 +150,12 @@ class EditorActions:
         return n
 
     def paste_keys(self) -> int:
-        if not self.clipboard:
+        clipboard = last_copied()  # the one clipboard the dope sheet and the curve editor use too
+        if not clipboard:
             self.w.statusBar().showMessage("Nothing to paste: copy keys first", 3000)
             return 0
         w = self.w
-        return key_actions.paste_keys(w.document, w.undo_stack, w.selection, self.clipboard, w.document.time_s)
+        return key_actions.paste_keys(w.document, w.undo_stack, w.selection, clipboard, w.document.time_s)
 
     def delete_selected(self) -> int:
         w = self.w

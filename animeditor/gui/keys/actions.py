@@ -1,6 +1,7 @@
 """Key editing actions shared by the dope sheet, the curve editor and the Key/Edit menus.
 
-Each action computes the new curves with the pure functions of ``core.curves.edits`` and pushes ONE undo
+Each action computes the new curves with the pure functions of ``core.curves.edits`` (moves and
+scales of keys: ``core.curves.retime``, shared with the editors' drags) and pushes ONE undo
 command through ``gui.commands.push_patch`` (nothing when there is nothing to do). The ``*_patch``
 functions compute the same patches without pushing them, so a drag can preview exactly what its
 release will commit.
@@ -12,11 +13,11 @@ from typing import Iterable, Mapping
 
 import numpy as np
 
-from animeditor.core.curves import edits
+from animeditor.core.curves import edits, retime
 from animeditor.core import vocabulary as V
-from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Document
 from animeditor.core.curves.edits import TIME_EPSILON_S
+from animeditor.core.curves.retime import land_on_frames, snap_time
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.keys.clipboard import (KeyClipboard, copy_selected_keys, merge_keys, paste_targets,
@@ -29,11 +30,6 @@ KeysByCurve = Mapping[str, Iterable[str]]
 
 
 # ----------------------------------------------------------------------------- helpers
-def snap_time(time_s: float, fps: float) -> float:
-    """``time_s`` rounded to the nearest whole frame."""
-    return round(time_s * fps) / fps
-
-
 def selected_keys_by_curve(document: Document, selection) -> dict[str, list[str]]:
     """The selected keys that exist, as ``{curve_id: [key_id, ...]}`` (key ids in time order)."""
     out: dict[str, set[str]] = {}
@@ -51,38 +47,9 @@ def curves_of_objects(document: Document, object_ids: Iterable[str]) -> list[str
 
 
 def move_patch(document: Document, keys: KeysByCurve, dt_s: float, dvalue: float = 0.0) -> dict:
-    """Patch moving ``keys`` by ``dt_s`` seconds and ``dvalue`` (in each curve's own units).
-
-    A move by whole frames leaves keys that were on frames exactly on frames (``t + dt`` alone can
-    miss ``(f + d) / fps`` by an ulp, and such drift would pile up over many drags)."""
-    if dt_s == 0.0 and dvalue == 0.0:
-        return {}
-    whole_frames = abs(dt_s * document.fps - round(dt_s * document.fps)) < 1e-9
-    patch = {}
-    for cid, ids in keys.items():
-        ids = list(ids)
-        if not ids:
-            continue
-        curve = edits.move_keys(document.curves[cid], ids, dt_s, dvalue)
-        if whole_frames and dt_s != 0.0:
-            curve = land_on_frames(curve, ids, document.fps)
-        patch[("curves", cid)] = curve
-    return patch
-
-
-def land_on_frames(curve: Curve, key_ids: Iterable[str], fps: float, tolerance_frames: float = 1e-6) -> Curve:
-    """``curve`` with those keys that lie within ``tolerance_frames`` of a whole frame put exactly on it."""
-    idx = np.array([curve.index_of(k) for k in key_ids if k in curve.key_ids], dtype=np.intp)
-    if not idx.size:
-        return curve
-    frames = np.asarray(curve.times)[idx] * fps
-    whole = np.round(frames)
-    near = np.abs(frames - whole) < tolerance_frames
-    times = np.array(curve.times)
-    times[idx[near]] = whole[near] / fps
-    if np.array_equal(times, curve.times):
-        return curve
-    return curve.with_columns(times=times)
+    """Patch moving ``keys`` by ``dt_s`` seconds and ``dvalue`` (in each curve's own units); a move by
+    whole frames leaves keys that were on frames exactly on frames (``core.curves.retime.Move``)."""
+    return retime_patch(document, keys, retime.Move(dt_s, dvalue, fps=document.fps))
 
 
 def scale_patch(document: Document, keys: KeysByCurve, pivot_s: float, factor: float,
@@ -91,35 +58,12 @@ def scale_patch(document: Document, keys: KeysByCurve, pivot_s: float, factor: f
     to its nearest whole frame (two keys landing on one frame merge, the later one wins)."""
     if factor == 1.0:
         return {}
-    patch = {}
-    for cid, ids in keys.items():
-        ids = list(ids)
-        if not ids:
-            continue
-        curve = edits.scale_keys(document.curves[cid], ids, pivot_s, factor)
-        if snap_fps is not None:
-            curve = _snap_keys(curve, ids, snap_fps)
-        patch[("curves", cid)] = curve
-    return patch
+    return retime_patch(document, keys, retime.Scale(pivot_s, factor, snap_fps=snap_fps))
 
 
-def _snap_keys(curve: Curve, key_ids: list[str], fps: float) -> Curve:
-    # Keys sharing a rounding offset move together, so a regular spacing costs one edit, not one per key.
-    # The offset is exact (t and its frame are within a factor 2, so frame - t is exact and t + offset
-    # lands on the frame's time exactly).
-    by_offset: dict[float, list[str]] = {}
-    for kid in key_ids:
-        if kid not in curve.key_ids:
-            continue  # overwritten by another scaled key
-        t = float(curve.times[curve.index_of(kid)])
-        dt = snap_time(t, fps) - t
-        if abs(dt) > TIME_EPSILON_S:
-            by_offset.setdefault(dt, []).append(kid)
-    for dt, ids in by_offset.items():
-        alive = [k for k in ids if k in curve.key_ids]
-        if alive:
-            curve = edits.move_keys(curve, alive, dt)
-    return curve
+def retime_patch(document: Document, keys: KeysByCurve, edit: retime.Retime) -> dict:
+    """Patch applying a ``core.curves.retime`` edit (a ``Move`` or a ``Scale``) to ``keys``."""
+    return {("curves", cid): c for cid, c in retime.retime(document.curves, keys, edit).items()}
 
 
 def _new_curve_id(document: Document, patch: Mapping, target: str) -> str:
@@ -285,6 +229,7 @@ def jump_to_key(document: Document, direction: int, *, selection=None) -> None:
 
 
 __all__ = ["KEYED_PROPERTIES", "copy_selected_keys", "curves_of_objects", "delete_selected_keys",
-           "insert_keys", "jump_to_key", "land_on_frames", "move_patch", "move_selected_keys", "paste_keys", "scale_patch",
+           "insert_keys", "jump_to_key", "land_on_frames", "move_patch", "move_selected_keys", "paste_keys",
+           "retime_patch", "scale_patch",
            "scale_selected_keys", "select_all_keys", "selected_keys_by_curve", "set_easing",
            "set_extrapolation", "set_handle_type", "set_interpolation", "snap_time"]

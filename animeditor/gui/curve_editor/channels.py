@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QAbstractItemView, QListWidget, QListWidgetItem, Q
 
 from animeditor.gui.keys import theme
 from animeditor.gui.curve_editor.display import unit_scale
-from animeditor.gui.dope_sheet.rows import build_rows
+from animeditor.gui.keys.channel_rows import build_rows
 
 
 class CurveChannelList(QListWidget):

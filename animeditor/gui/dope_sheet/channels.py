@@ -11,7 +11,7 @@ from PySide6.QtGui import QFont, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QWidget
 
 from animeditor.gui.keys import theme
-from animeditor.gui.dope_sheet.rows import DopeRow
+from animeditor.gui.keys.channel_rows import ChannelRow
 from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 
@@ -33,7 +33,7 @@ class ChannelList(QWidget):
         self._bold = QFont(self.font())
         self._bold.setBold(True)
 
-    def row_at(self, y: float) -> DopeRow | None:
+    def row_at(self, y: float) -> ChannelRow | None:
         i = self.view.index.row_at(y - RULER_HEIGHT_PX + self.view.scroll_px)
         return None if i is None else self.view.rows[i]
 

@@ -12,7 +12,8 @@ from typing import Callable
 import numpy as np
 
 from animeditor.core.document import Document
-from animeditor.gui.dope_sheet.rows import DopeRow, KeyCache, RowIndex, build_rows
+from animeditor.gui.dope_sheet.rows import KeyCache, RowIndex
+from animeditor.gui.keys.channel_rows import ChannelRow, build_rows
 from animeditor.gui.keys.time_ruler import TimeAxis
 
 
@@ -44,7 +45,7 @@ class DopeSheetView:
         self.cache.forget(self.document.curves)
 
     @property
-    def rows(self) -> list[DopeRow]:
+    def rows(self) -> list[ChannelRow]:
         return self.index.rows
 
     def clamp_scroll(self, visible_px: int) -> None:
@@ -76,7 +77,7 @@ class DopeSheetView:
     def has_selected(self, curve_id: str) -> bool:
         return bool(self._selected.get(curve_id))
 
-    def summary_split(self, row: DopeRow) -> tuple[np.ndarray, np.ndarray]:
+    def summary_split(self, row: ChannelRow) -> tuple[np.ndarray, np.ndarray]:
         """(unselected frames, selected frames) of an object row: sorted unique key frames of its
         channels, split by whether the key there is selected (a frame can be in both)."""
         doc = self.document
@@ -102,7 +103,7 @@ class DopeSheetView:
         return unselected, selected
 
     # ----------------------------------------------------------------- queries
-    def keys_in_frames(self, row: DopeRow, first_frame: float, last_frame: float) -> list[tuple[str, str]]:
+    def keys_in_frames(self, row: ChannelRow, first_frame: float, last_frame: float) -> list[tuple[str, str]]:
         """``(curve_id, key_id)`` of the keys of the row (all channels of an object row) within
         ``[first_frame, last_frame]``."""
         out = []

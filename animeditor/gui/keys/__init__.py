@@ -3,7 +3,8 @@
 ``actions`` (key actions: the pure core edits wrapped as undo commands), ``clipboard`` (the key
 copy buffer), ``menus`` (the Key menu's interpolation, easing, handle and extrapolation entries),
 ``diamonds`` / ``legend`` / ``theme`` (drawing keys, their colours), ``time_ruler`` (frames ↔ pixels),
-``euler_filter_command`` (Key ▸ Euler Filter).
+``euler_filter_command`` (Key ▸ Euler Filter), ``channel_rows`` (the object and channel rows both
+editors list).
 
 May import: ``gui``'s top-level modules (commands, selection), core. Imported by: ``gui.dope_sheet``,
 ``gui.curve_editor``, ``gui.app``.

@@ -22,19 +22,29 @@ def add_subparsers(sub) -> None:
     """Add the three subcommands to the ``animeditor`` parser's subparsers."""
     export = sub.add_parser("export", help="write the project as glTF 2.0 (.glb binary or .gltf JSON)")
     export.add_argument("project")
-    export.add_argument("-o", "--output", required=True, help="OUT.glb or OUT.gltf")
+    export.add_argument("-o", "--output", required=True, help="OUT.glb or OUT.gltf (in a folder that exists)")
     export.set_defaults(handler=cmd_export)
     imp = sub.add_parser("import", help="make a project from a glTF 2.0 file (meshes written beside it)")
     imp.add_argument("gltf", help="IN.glb or IN.gltf")
-    imp.add_argument("-o", "--output", required=True, help="PROJECT.animproj")
+    imp.add_argument("-o", "--output", required=True,
+                     help="PROJECT.animproj (in a folder that exists; meshes and images go beside it)")
     imp.set_defaults(handler=cmd_import)
     render = sub.add_parser("render", help="render frames to a folder of PNGs, a .gif or an .mp4")
     render.add_argument("project")
-    render.add_argument("-o", "--output", required=True, help="a folder (PNG frames), OUT.gif or OUT.mp4")
+    render.add_argument("-o", "--output", required=True,
+                        help="a folder of PNG frames (made if missing), OUT.gif or OUT.mp4; its parent folder must exist")
     render.add_argument("--frames", help="FIRST:LAST scene frames, LAST included (default: the frame range)")
     render.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT in pixels (default 1280x720)")
     render.add_argument("--camera", help="a camera object's id or name (default: the saved view)")
     render.set_defaults(handler=cmd_render)
+
+
+def check_output_folder(output: str, input_error) -> None:
+    """The rule of every ``-o``: the folder the output goes into must exist (nothing is made above it)."""
+    folder = Path(output).expanduser().absolute().parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise input_error(f"cannot write {output}: the folder {folder} {what}")
 
 
 def _errors():
@@ -51,6 +61,7 @@ def cmd_export(args) -> int:
     if Path(args.output).suffix.lower() not in SUFFIXES:
         raise usage_error(f"animeditor export: -o expects a .glb or .gltf file; got {args.output!r}")
     doc = _load(args.project)
+    check_output_folder(args.output, input_error)
     try:
         report = export_gltf(doc, args.output)
     except OSError as exc:
@@ -69,6 +80,7 @@ def cmd_import(args) -> int:
         raise usage_error(f"animeditor import: -o expects a .animproj project file; got {args.output!r}")
     if not Path(args.gltf).is_file():
         raise input_error(f"{args.gltf}: no such file")
+    check_output_folder(args.output, input_error)
     try:
         report = import_gltf_project(args.gltf, args.output)
     except (GltfFormatError, ValueError, KeyError, IndexError, TypeError) as exc:
@@ -112,6 +124,7 @@ def cmd_render(args) -> int:
     except ExportError as exc:
         raise usage_error(f"animeditor render: {exc}") from None
     doc = _load(args.project)
+    check_output_folder(args.output, input_error)
     from animeditor.render.offline import find_camera, frame_numbers, render_to_file
 
     try:

@@ -13,6 +13,7 @@ an unknown target), 2 for bad usage (unknown options, malformed --frames).
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -45,9 +46,32 @@ def _gui_main(argv: list[str]) -> int:
     return run_editor(args.project)
 
 
+# Options whose values may start with a minus sign (negative times and frames): argparse takes
+# "-0.5,0,1" for an option of its own, so such a value is joined to its option ("--times=-0.5,0,1").
+_SIGNED_VALUE_OPTIONS = ("--times", "--frames")
+_SIGNED_VALUE = re.compile(r"-[\d.]")
+
+
+def _join_signed_values(argv: list[str]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            out.extend(argv[i:])
+            break
+        if token in _SIGNED_VALUE_OPTIONS and i + 1 < len(argv) and _SIGNED_VALUE.match(argv[i + 1]):
+            out.append(f"{token}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(token)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code."""
-    argv = list(sys.argv[1:] if argv is None else argv)
+    argv = _join_signed_values(list(sys.argv[1:] if argv is None else argv))
     try:
         if argv and argv[0] in SUBCOMMANDS or argv in (["-h"], ["--help"]):
             args = _build_parser().parse_args(argv)

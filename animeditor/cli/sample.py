@@ -64,11 +64,14 @@ def add_subparsers(sub) -> None:
     check = sub.add_parser("check", help="validate a project and print every problem with its JSON path")
     check.add_argument("project")
     check.set_defaults(handler=cmd_check)
-    sample = sub.add_parser("sample", help="print evaluated channel values at given times or frames")
+    sample = sub.add_parser("sample", help="print evaluated channel values at given times or frames",
+                            epilog="examples: animeditor sample ball.animproj --times -0.5,0,1 --objects; "
+                                   "animeditor sample ball.animproj --frames -10:48:2 --format csv "
+                                   "(negative times and frames are before the scene's first frame)")
     sample.add_argument("project")
     when = sample.add_mutually_exclusive_group(required=True)
-    when.add_argument("--times", help="seconds, comma-separated: 0,0.5,1")
-    when.add_argument("--frames", help="START:END[:STEP] whole frames, END included: 0:48:2")
+    when.add_argument("--times", help="seconds, comma-separated: 0,0.5,1 or -0.5,0,1")
+    when.add_argument("--frames", help="START:END[:STEP] whole frames, END included: 0:48:2 or -10:10")
     sample.add_argument("--target", action="append", help="only this channel (repeatable), e.g. ball/location[0]")
     sample.add_argument("--objects", action="store_true",
                         help="also print each object's location, rotation_quaternion (w,x,y,z), scale and world_matrix")

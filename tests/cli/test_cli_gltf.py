@@ -49,6 +49,7 @@ def test_export_errors(capsys, tmp_path):
 
 def test_import_makes_a_project_that_checks_clean(capsys, tmp_path):
     run(capsys, "export", DEMO, "-o", tmp_path / "demo.glb")
+    (tmp_path / "p").mkdir()
     code, out, err = run(capsys, "import", tmp_path / "demo.glb", "-o", tmp_path / "p" / "demo.animproj")
     assert code == 0, err
     assert "objects" in out

@@ -81,7 +81,7 @@ def bench_bezier(rng, n_keys=1_000, n_samples=1_000_000) -> dict:
 
 def bench_smoothing(rng, n_keys=10_000) -> dict:
     base = _curve(n_keys, V.BEZIER, rng)
-    make = lambda: base.with_columns(auto_smoothing="continuous_acceleration")  # noqa: E731
+    make = lambda: base.replace(auto_smoothing="continuous_acceleration")  # noqa: E731
     ours = best_time_s(make, repeats=3)
     return dict(name=f"cont. accel. handles, {n_keys:,} keys", ours_s=ours, base_s=1.0,
                 baseline="1 second", target=0.5)

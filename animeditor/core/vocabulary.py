@@ -35,6 +35,8 @@ DERIVED_HANDLE_CODES = (H_VECTOR, H_AUTO, H_AUTO_CLAMPED)
 DEFAULT_BACK = 1.70158
 DEFAULT_AMPLITUDE = 0.8
 DEFAULT_PERIOD_FRAMES = 4.1
+# The default period in seconds every new key gets: Blender's 4.1 frames at its default 24 fps.
+DEFAULT_PERIOD_S = DEFAULT_PERIOD_FRAMES / 24.0
 
 
 def check_name(kind: str, name: str, allowed: tuple[str, ...]) -> str:

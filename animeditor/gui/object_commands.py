@@ -15,7 +15,6 @@ from typing import Iterable, Mapping, Sequence
 
 from PySide6.QtGui import QUndoStack
 
-from animeditor.core.curves.curve import with_settings
 from animeditor.core.document import Asset, Document, Patch, unique_name
 from animeditor.core.curves.edits import TIME_EPSILON_S, insert_value, set_values
 from animeditor.core.scene_object import SceneObject, with_property
@@ -150,7 +149,7 @@ def duplicate_objects(document: Document, stack: QUndoStack, object_ids: Iterabl
             t = parse_target(curve.target)
             target = format_target(new_id, t.property, t.component)
             patch[("curves", _fresh_id(document, patch, "curves", cid.replace(oid, new_id, 1)))] = \
-                with_settings(curve, target=target)
+                curve.replace(target=target)
         for tid, track in document.tracks_of(oid).items():
             t = parse_target(track.target)
             patch[("rotation_tracks", _fresh_id(document, patch, "rotation_tracks", tid.replace(oid, new_id, 1)))] = \

@@ -94,3 +94,15 @@ def test_edits_keep_ids_unique_and_keys_sorted(ops):
             assert set(c.key_ids) == before_ids  # ids survive settings edits
         if op == "move" and pick:
             assert pick[0] in c.key_ids  # the moved key survives (others it lands on give way)
+
+
+def test_replace_is_the_one_copy_constructor():
+    c = Curve.from_keys("a/location/0", [Key("k0", 0.0, 0.0), Key("k1", 1.0, 2.0)])
+    moved = c.replace(target="b/location/0", extrapolation_after="linear", values=[1.0, 3.0])
+    assert moved.target == "b/location/0" and moved.extrapolation_after == "linear"
+    assert moved.key_ids == c.key_ids and moved.values.tolist() == [1.0, 3.0]
+    assert not moved.values.flags.writeable
+    with pytest.raises(TypeError, match="unknown field"):
+        c.replace(tims=[0.0, 1.0])
+    with pytest.raises(ValueError, match="strictly increasing"):
+        c.replace(times=[1.0, 0.0])

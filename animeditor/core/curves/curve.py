@@ -13,7 +13,7 @@ not import this module: the dependency goes one way.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 import numpy as np
@@ -49,7 +49,7 @@ class Key:
     handle_right_type: str = "auto_clamped"
     back: float = V.DEFAULT_BACK
     amplitude: float = V.DEFAULT_AMPLITUDE
-    period_s: float = V.DEFAULT_PERIOD_FRAMES / 24.0
+    period_s: float = V.DEFAULT_PERIOD_S
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -62,6 +62,8 @@ class Curve:
       handle_left_type, handle_right_type, interp, easing (n,) int8 codes of ``vocabulary``;
       back, amplitude, period_s (n,) float64 easing parameters.
     ``key_ids`` is a tuple of n unique strings that survive every edit.
+    :data:`KEY_COLUMNS` names the per-key arrays and :data:`SETTINGS` the per-curve settings;
+    :meth:`replace` is the one way to make a changed copy.
     """
 
     target: str
@@ -180,20 +182,32 @@ class Curve:
             easing=col(easing, V.EASE_AUTO, np.int8),
             back=col(back, V.DEFAULT_BACK, np.float64),
             amplitude=col(amplitude, V.DEFAULT_AMPLITUDE, np.float64),
-            period_s=col(period_s, V.DEFAULT_PERIOD_FRAMES / 24.0, np.float64),
+            period_s=col(period_s, V.DEFAULT_PERIOD_S, np.float64),
             extrapolation_before=extrapolation_before,
             extrapolation_after=extrapolation_after,
             auto_smoothing=auto_smoothing,
         )
 
-    def with_columns(self, **changes) -> "Curve":
-        """A copy with some columns or settings replaced, handles recomputed, arrays read-only."""
-        fields = {name: getattr(self, name) for name in _COLUMN_FIELDS}
+    def replace(self, **changes) -> "Curve":
+        """A copy with some of ``target``, ``key_ids``, the :data:`KEY_COLUMNS` and the :data:`SETTINGS`
+        replaced, built by :meth:`from_arrays`: validated (times strictly increasing, ids unique,
+        names known), derived handles recomputed, arrays copied and read-only. The columns must be
+        in time order (edits that reorder keys select their rows first)."""
+        unknown = set(changes).difference(_REPLACEABLE)
+        if unknown:
+            raise TypeError(f"Curve.replace: unknown field(s) {', '.join(sorted(unknown))}")
+        fields = {name: getattr(self, name) for name in ("key_ids",) + KEY_COLUMNS + SETTINGS}
         fields.update(changes)
-        return Curve.from_arrays(self.target, **fields)
+        target = fields.pop("target", self.target)
+        return Curve.from_arrays(target, **fields)
+
+    def with_columns(self, **changes) -> "Curve":
+        """Deprecated: the old name of :meth:`replace` (the same call), kept while code still being
+        written against it moves over."""
+        return self.replace(**changes)
 
     def __post_init__(self) -> None:
-        for name in _ARRAY_FIELDS:
+        for name in KEY_COLUMNS:
             a = getattr(self, name)
             if a.flags.writeable:
                 a.setflags(write=False)
@@ -209,7 +223,7 @@ class Curve:
                 and self.extrapolation_before == other.extrapolation_before
                 and self.extrapolation_after == other.extrapolation_after
                 and self.auto_smoothing == other.auto_smoothing
-                and all(np.array_equal(getattr(self, n), getattr(other, n)) for n in _ARRAY_FIELDS))
+                and all(np.array_equal(getattr(self, n), getattr(other, n)) for n in KEY_COLUMNS))
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -252,17 +266,12 @@ class Curve:
         return (float(self.times[0]), float(self.times[-1]))
 
 
-_ARRAY_FIELDS = ("times", "values", "handle_left", "handle_right", "handle_left_type",
-                 "handle_right_type", "interp", "easing", "back", "amplitude", "period_s")
-_COLUMN_FIELDS = ("key_ids",) + _ARRAY_FIELDS + ("extrapolation_before", "extrapolation_after", "auto_smoothing")
+# The per-key columns of a Curve (each an (n,) or (n, 2) array), and its per-curve settings: listed
+# once here; edits, packing and evaluation take their column names from these.
+KEY_COLUMNS = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
+               "interp", "easing", "back", "amplitude", "period_s")
+SETTINGS = ("extrapolation_before", "extrapolation_after", "auto_smoothing")
+_REPLACEABLE = frozenset(("target", "key_ids") + KEY_COLUMNS + SETTINGS)
 
 
-def with_settings(curve: Curve, **settings) -> Curve:
-    """A copy with ``target``/extrapolation/auto_smoothing changed (handles recomputed)."""
-    target = settings.pop("target", curve.target)
-    fields = {name: getattr(curve, name) for name in _COLUMN_FIELDS}
-    fields.update(settings)
-    return Curve.from_arrays(target, **fields)
-
-
-__all__ = ["Curve", "Key", "readonly", "replace", "with_settings"]
+__all__ = ["KEY_COLUMNS", "SETTINGS", "Curve", "Key", "readonly"]

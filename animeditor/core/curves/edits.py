@@ -14,27 +14,23 @@ from typing import Iterable
 import numpy as np
 
 from animeditor.core import vocabulary as V
-from animeditor.core.curves.curve import Curve, Key, with_settings
+from animeditor.core.curves.curve import KEY_COLUMNS, Curve, Key
 
 # Keys closer in time than this are "at the same time" (a millionth of a frame at 1000 fps).
 TIME_EPSILON_S = 1e-9
 
-_PER_KEY = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
-            "interp", "easing", "back", "amplitude", "period_s")
 
 
 def _columns(curve: Curve) -> dict:
-    cols = {name: np.array(getattr(curve, name)) for name in _PER_KEY}
+    """Writable copies of the curve's key columns (and its ids), for an edit to change in place."""
+    cols = {name: np.array(getattr(curve, name)) for name in KEY_COLUMNS}
     cols["key_ids"] = list(curve.key_ids)
     return cols
 
 
-def _rebuild(curve: Curve, cols: dict, order=None) -> Curve:
-    if order is not None:
-        cols = {k: ([v[i] for i in order] if k == "key_ids" else v[order]) for k, v in cols.items()}
-    return Curve.from_arrays(curve.target, extrapolation_before=curve.extrapolation_before,
-                             extrapolation_after=curve.extrapolation_after,
-                             auto_smoothing=curve.auto_smoothing, **cols)
+def _rows(cols: dict, order) -> dict:
+    """The columns of the keys at positions ``order`` (in that order)."""
+    return {k: ([v[i] for i in order] if k == "key_ids" else v[order]) for k, v in cols.items()}
 
 
 def _mask(curve: Curve, key_ids: Iterable[str]) -> np.ndarray:
@@ -78,7 +74,7 @@ def insert_value(curve: Curve, time_s: float, value: float, *, key_id: str | Non
 def delete_keys(curve: Curve, key_ids: Iterable[str]) -> Curve:
     """Remove the keys with these ids."""
     keep = np.flatnonzero(~_mask(curve, key_ids))
-    return _rebuild(curve, _columns(curve), keep)
+    return curve.replace(**_rows(_columns(curve), keep))
 
 
 def move_keys(curve: Curve, key_ids: Iterable[str], dt_s: float = 0.0, dvalue: float = 0.0) -> Curve:
@@ -118,7 +114,7 @@ def _resolve_collisions(curve: Curve, cols: dict, moved: np.ndarray) -> Curve:
         keep = np.ones(len(order), dtype=bool)
         keep[:-1] = ~same_as_next
         order = order[keep]
-    return _rebuild(curve, cols, order)
+    return curve.replace(**_rows(cols, order))
 
 
 def set_key(curve: Curve, key_id: str, *, time_s: float | None = None, value: float | None = None) -> Curve:
@@ -134,7 +130,7 @@ def set_interpolation(curve: Curve, key_ids: Iterable[str], interp: str) -> Curv
     code = V.INTERP_CODE[V.check_name("interpolation", interp, V.INTERPOLATIONS)]
     cols = _columns(curve)
     cols["interp"][_mask(curve, key_ids)] = code
-    return _rebuild(curve, cols)
+    return curve.replace(**cols)
 
 
 def set_easing(curve: Curve, key_ids: Iterable[str], easing: str, *, back: float | None = None,
@@ -147,7 +143,7 @@ def set_easing(curve: Curve, key_ids: Iterable[str], easing: str, *, back: float
     for name, value in (("back", back), ("amplitude", amplitude), ("period_s", period_s)):
         if value is not None:
             cols[name][mask] = float(value)
-    return _rebuild(curve, cols)
+    return curve.replace(**cols)
 
 
 def set_handle_types(curve: Curve, key_ids: Iterable[str], handle_type: str, side: str = "both") -> Curve:
@@ -161,7 +157,7 @@ def set_handle_types(curve: Curve, key_ids: Iterable[str], handle_type: str, sid
         cols["handle_left_type"][mask] = code
     if side in ("right", "both"):
         cols["handle_right_type"][mask] = code
-    return _rebuild(curve, cols)
+    return curve.replace(**cols)
 
 
 def set_handles(curve: Curve, key_id: str, *, left: tuple[float, float] | None = None,
@@ -188,7 +184,7 @@ def set_handles(curve: Curve, key_id: str, *, left: tuple[float, float] | None =
             own[i] = V.H_FREE
         if own[i] == V.H_ALIGNED and partner[i] == V.H_ALIGNED:
             _align_partner(cols, i, side, other)
-    return _rebuild(curve, cols)
+    return curve.replace(**cols)
 
 
 def _align_partner(cols: dict, i: int, side: str, other: str) -> None:
@@ -208,12 +204,12 @@ def set_extrapolation(curve: Curve, before: str | None = None, after: str | None
         settings["extrapolation_before"] = V.check_name("extrapolation", before, V.EXTRAPOLATIONS)
     if after is not None:
         settings["extrapolation_after"] = V.check_name("extrapolation", after, V.EXTRAPOLATIONS)
-    return with_settings(curve, **settings)
+    return curve.replace(**settings)
 
 
 def set_auto_smoothing(curve: Curve, auto_smoothing: str) -> Curve:
     """Set the curve's auto-handle smoothing (``none`` or ``continuous_acceleration``)."""
-    return with_settings(curve, auto_smoothing=V.check_name("auto_smoothing", auto_smoothing, V.AUTO_SMOOTHINGS))
+    return curve.replace(auto_smoothing=V.check_name("auto_smoothing", auto_smoothing, V.AUTO_SMOOTHINGS))
 
 
 def set_values(curve: Curve, key_ids: Iterable[str], values: Iterable[float]) -> Curve:
@@ -225,7 +221,7 @@ def set_values(curve: Curve, key_ids: Iterable[str], values: Iterable[float]) ->
         cols["values"][i] += dv
         cols["handle_left"][i, 1] += dv
         cols["handle_right"][i, 1] += dv
-    return _rebuild(curve, cols)
+    return curve.replace(**cols)
 
 
 def empty_curve(target: str) -> Curve:

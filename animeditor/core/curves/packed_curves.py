@@ -33,9 +33,9 @@ import numpy as np
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.bezier_eval import horner, segment_polynomials, solve_s
 from animeditor.core.curves.bezier_inverse import NODES, BezierInverse, horner_u, newton
+from animeditor.core.curves.curve import KEY_COLUMNS
 from animeditor.core.curves.curve_eval import evaluate_segments
 
-_KEY_FIELDS = ("times", "values", "handle_left", "handle_right", "interp", "easing", "back", "amplitude", "period_s")
 _CODES = {"constant": 0, "linear": 1, "cycle": 2, "cycle_offset": 3, "ping_pong": 4}
 
 # float row fields: interval start, piece scale (pieces / width), x(s) = c0 + c1 s + c2 s^2 + c3 s^3
@@ -94,7 +94,7 @@ class _PieceStore:
 class _Keys:
     """Duck-typed Curve columns (what :func:`evaluate_segments` reads): all curves' keys in a row."""
 
-    __slots__ = _KEY_FIELDS
+    __slots__ = KEY_COLUMNS
 
 
 def _curve_rows(curves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -313,7 +313,7 @@ class PackedCurves:
     def _key_columns(self) -> _Keys:
         if self._keys is None:
             keys = _Keys()
-            for name in _KEY_FIELDS:
+            for name in KEY_COLUMNS:
                 parts = [getattr(c, name) for c in self._curves]
                 setattr(keys, name, np.concatenate(parts) if parts else np.zeros(0))
             self._keys = keys

@@ -55,8 +55,8 @@ def euler_filter_objects(document: Document, stack: QUndoStack, object_ids: Iter
         result = filter_euler(angles, obj.rotation_mode, left, right)
         for c, (cid, curve) in channels.items():
             idx = np.searchsorted(times, curve.times)
-            new = curve.with_columns(values=result.angles[idx, c], handle_left=result.handles_left[idx, c],
-                                     handle_right=result.handles_right[idx, c])
+            new = curve.replace(values=result.angles[idx, c], handle_left=result.handles_left[idx, c],
+                                handle_right=result.handles_right[idx, c])
             if new != curve:
                 patch[("curves", cid)] = new
     push_patch(stack, document, patch, "Euler Filter")

@@ -69,7 +69,7 @@ def _key_columns(keys: list) -> dict | None:
         easing = [V.EASING_CODE[k.get("easing", "auto")] for k in keys]
         back = [k.get("back", V.DEFAULT_BACK) for k in keys]
         amp = [k.get("amplitude", V.DEFAULT_AMPLITUDE) for k in keys]
-        per = [k.get("period", V.DEFAULT_PERIOD_FRAMES / 24.0) for k in keys]
+        per = [k.get("period", V.DEFAULT_PERIOD_S) for k in keys]
     except (KeyError, TypeError, AttributeError):
         return None
     if {type(i) for i in ids} - {str} or any(not i for i in ids):

@@ -2,9 +2,14 @@
 
 It holds scene objects, curves (scalar F-curves), rotation tracks (quaternion keys), assets, the
 frame rate, the frame range and the current time, and announces every change with past-tense
-signals. Widgets never assign into it: edits are *patches*, mappings from ``(collection, id)`` to
-the new value (``None`` removes the item), applied with :meth:`Document.apply_patch`, which returns
-the inverse patch, so an undo command is just ``(patch, inverse)``.
+signals. Nothing outside it assigns into it: the collections are read-only mappings, and edits are
+*patches*, mappings from ``(collection, id)`` to the new value (``None`` removes the item), applied
+with :meth:`Document.apply_patch`, which bumps the revision, emits the signals and returns the
+inverse patch, so an undo command is just ``(patch, inverse)``. Loaders build a whole document at
+once with :meth:`Document.from_parts` (revision 0, no signals: nobody listens to it yet).
+
+``view`` (the saved camera, the time the file was saved at) is view state, not the model: a plain
+dict, written with the project, never an undo step and not part of the revision.
 """
 
 from __future__ import annotations
@@ -12,9 +17,11 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
 from animeditor.core.curves.curve import Curve
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.signals import Signal
 from animeditor.core.target import parse_target
@@ -47,7 +54,7 @@ class Document:
     assets_changed = Signal()
     settings_changed = Signal()            # fps / frame range / preview range
     time_changed = Signal(float)           # seconds
-    changed = Signal()                     # after any undoable change (for the dirty flag)
+    changed = Signal()                     # after any patch (edits, and the asset rebase on save)
 
     def __init__(self, *, fps: float = 24.0, frame_start: int = 0, frame_end: int = 96) -> None:
         self.fps = float(fps)
@@ -55,15 +62,69 @@ class Document:
         self.frame_end = int(frame_end)
         self.preview_range: tuple[int, int] | None = None
         self.time_s = frame_start / self.fps
-        self.objects: dict[str, SceneObject] = {}
-        self.curves: dict[str, Curve] = {}
-        self.rotation_tracks: dict[str, Any] = {}
-        self.assets: dict[str, Asset] = {}
-        self.view: dict[str, Any] = {}
+        # The collections: only apply_patch (and from_parts) write the dicts; the rest of the
+        # program sees them through the read-only views the properties below return.
+        self._objects: dict[str, SceneObject] = {}
+        self._curves: dict[str, Curve] = {}
+        self._rotation_tracks: dict[str, RotationTrack] = {}
+        self._assets: dict[str, Asset] = {}
+        self._views = {name: MappingProxyType(getattr(self, "_" + name)) for name in COLLECTIONS}
+        self.view: dict[str, Any] = {}  # view state (see the module docstring)
         self.path: Path | None = None   # where the project was loaded from / saved to
         self._revision = 0              # bumped by every undoable change; caches key on it
 
+    @classmethod
+    def from_parts(cls, *, fps: float = 24.0, frame_range: tuple[int, int] = (0, 96),
+                   objects: Mapping[str, SceneObject] | None = None,
+                   curves: Mapping[str, Curve] | None = None,
+                   rotation_tracks: Mapping[str, RotationTrack] | None = None,
+                   assets: Mapping[str, Asset] | None = None,
+                   preview_range: tuple[int, int] | None = None,
+                   view: Mapping[str, Any] | None = None,
+                   time_s: float | None = None,
+                   path: str | os.PathLike | None = None) -> "Document":
+        """A document holding these items (in these orders), for loaders and importers.
+
+        Built in one go: revision 0 and no signals (a new document has no listeners). Nothing is
+        validated here beyond what ``Document()`` checks; a loader reports referential problems
+        with :meth:`problems`. ``time_s`` defaults to the first frame.
+        """
+        start, end = frame_range
+        doc = cls(fps=fps, frame_start=start, frame_end=end)
+        for name, items in (("objects", objects), ("curves", curves),
+                            ("rotation_tracks", rotation_tracks), ("assets", assets)):
+            doc._store(name).update(items or {})
+        doc.preview_range = None if preview_range is None else tuple(int(x) for x in preview_range)
+        doc.view = dict(view or {})
+        if time_s is not None:
+            doc.time_s = float(time_s)
+        doc.path = None if path is None else Path(path)
+        return doc
+
     # ------------------------------------------------------------------ reading
+    @property
+    def objects(self) -> Mapping[str, SceneObject]:
+        """Scene objects by id, in document order (read-only: change them with a patch)."""
+        return self._views["objects"]
+
+    @property
+    def curves(self) -> Mapping[str, Curve]:
+        """Curves by id, in document order (read-only: change them with a patch)."""
+        return self._views["curves"]
+
+    @property
+    def rotation_tracks(self) -> Mapping[str, RotationTrack]:
+        """Rotation tracks by id, in document order (read-only: change them with a patch)."""
+        return self._views["rotation_tracks"]
+
+    @property
+    def assets(self) -> Mapping[str, Asset]:
+        """Assets by id, in document order (read-only: change them with a patch)."""
+        return self._views["assets"]
+
+    def _store(self, collection: str) -> dict:
+        return getattr(self, "_" + collection)
+
     @property
     def revision(self) -> int:
         """A number that changes whenever objects, curves, tracks, assets or settings change."""
@@ -90,7 +151,7 @@ class Document:
                 return cid, c
         return None
 
-    def tracks_of(self, object_id: str) -> dict[str, Any]:
+    def tracks_of(self, object_id: str) -> dict[str, RotationTrack]:
         """The rotation tracks of ``object_id``, by track id."""
         prefix = object_id + "/"
         return {tid: t for tid, t in self.rotation_tracks.items() if t.target.startswith(prefix)}
@@ -172,7 +233,7 @@ class Document:
                         (None if value is None else tuple(value)) if key == "preview_range" else int(value))
                 emit.append((self.settings_changed, ()))
                 continue
-            store: dict = getattr(self, collection)
+            store = self._store(collection)
             existed = key in store
             if value is None:
                 store.pop(key, None)
@@ -190,7 +251,7 @@ class Document:
                 emit.append((self.assets_changed, ()))
         for (collection, key), value in patch.items():
             if collection == "order":
-                store = getattr(self, key)
+                store = self._store(key)
                 ranked = {oid: i for i, oid in enumerate(value)}
                 items = sorted(store.items(), key=lambda kv: ranked.get(kv[0], len(ranked)))
                 store.clear()
@@ -212,7 +273,7 @@ class Document:
     def set_curve(self, curve_id: str, curve: Curve | None) -> Patch:
         return self.apply_patch({("curves", curve_id): curve})
 
-    def set_rotation_track(self, track_id: str, track: Any | None) -> Patch:
+    def set_rotation_track(self, track_id: str, track: RotationTrack | None) -> Patch:
         return self.apply_patch({("rotation_tracks", track_id): track})
 
     def set_asset(self, asset_id: str, asset: Asset | None) -> Patch:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from animeditor.core.curves.curve import Curve, Key
-from animeditor.core.document import Document, objects_in_parent_order
+from animeditor.core.document import Asset, Document, objects_in_parent_order
 from animeditor.core.evaluate import evaluate
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
@@ -110,3 +110,39 @@ def test_a_curve_without_keys_leaves_the_rest_value():
     doc.apply_patch({("objects", "a"): SceneObject("A", properties={"location": (5, 6, 7)}),
                      ("curves", "c"): Curve.from_keys("a/location[1]", [])})
     np.testing.assert_array_equal(evaluate(doc, 0.3).objects["a"].location, [5, 6, 7])
+
+
+def test_the_collections_are_read_only():
+    doc = Document()
+    doc.set_curve("c", _linear("a/location[0]", (0, 0), (1, 1)))
+    revision = doc.revision
+    for name, value in (("objects", SceneObject("A")), ("curves", _linear("a/location[1]", (0, 0), (1, 1))),
+                        ("rotation_tracks", RotationTrack.from_keys("a/rotation_quaternion", [])),
+                        ("assets", Asset("mesh", "m.obj"))):
+        collection = getattr(doc, name)
+        with pytest.raises(TypeError):
+            collection["x"] = value
+        with pytest.raises(TypeError):
+            del collection["c"]
+        with pytest.raises(AttributeError):
+            setattr(doc, name, {})
+        assert not hasattr(collection, "pop") and not hasattr(collection, "clear")
+    assert list(doc.curves) == ["c"] and doc.revision == revision
+    # reading still works as with a dict, and the views follow the patches
+    doc.set_object("a", SceneObject("A"))
+    assert doc.objects == {"a": SceneObject("A")} and dict(doc.curves).keys() == {"c"}
+
+
+def test_from_parts_builds_a_document_in_one_go():
+    a, b = SceneObject("A"), SceneObject("B", parent="a")
+    curve = _linear("b/location[0]", (0, 0), (1, 2))
+    track = RotationTrack.from_keys("a/rotation_quaternion", [("k", 0.0, (1.0, 0.0, 0.0, 0.0), "slerp")])
+    doc = Document.from_parts(fps=30, frame_range=(10, 40), objects={"b": b, "a": a}, curves={"c": curve},
+                              rotation_tracks={"r": track}, assets={"m": Asset("mesh", "m.obj")},
+                              preview_range=(12, 20), view={"camera": {"distance": 3.0}}, time_s=0.5)
+    assert list(doc.objects) == ["b", "a"] and doc.curves["c"] is curve and doc.rotation_tracks["r"] is track
+    assert doc.assets["m"].path == "m.obj" and doc.view == {"camera": {"distance": 3.0}}
+    assert (doc.fps, doc.frame_start, doc.frame_end, doc.preview_range, doc.time_s) == (30.0, 10, 40, (12, 20), 0.5)
+    assert doc.revision == 0 and doc.problems() == []
+    assert Document.from_parts(fps=25, frame_range=(5, 9)).time_s == 5 / 25
+    np.testing.assert_allclose(evaluate(doc, 1.0).objects["b"].location, [2.0, 0.0, 0.0])

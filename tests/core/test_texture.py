@@ -49,11 +49,11 @@ def test_texture_image_frames_and_checks():
 
 def test_texture_problems_name_missing_assets_and_bad_settings():
     doc = Document()
-    doc.assets["mesh"] = Asset("mesh", "cube.obj")
-    doc.assets["sheet"] = Asset("image", "fire.png", {"rows": 2, "cols": 2, "frame_count": 5})
-    doc.objects["a"] = SceneObject("A", kind="billboard", data={"texture": {"asset": "nothing"}})
-    doc.objects["b"] = SceneObject("B", kind="mesh", data={"texture": {"asset": "mesh"}, "flipbook": {"fps": -1}})
-    doc.objects["c"] = SceneObject("C", kind="billboard")
+    doc.set_asset("mesh", Asset("mesh", "cube.obj"))
+    doc.set_asset("sheet", Asset("image", "fire.png", {"rows": 2, "cols": 2, "frame_count": 5}))
+    doc.set_object("a", SceneObject("A", kind="billboard", data={"texture": {"asset": "nothing"}}))
+    doc.set_object("b", SceneObject("B", kind="mesh", data={"texture": {"asset": "mesh"}, "flipbook": {"fps": -1}}))
+    doc.set_object("c", SceneObject("C", kind="billboard"))
     found = {(path, expected): got for path, expected, got in texture_problems(doc)}
     assert found[("objects.a.data.texture.asset", "the id of an image asset")] == "'nothing' (no such asset)"
     assert found[("objects.b.data.texture.asset", "the id of an image asset")] == "'mesh' (a mesh asset)"

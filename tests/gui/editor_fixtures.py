@@ -79,11 +79,11 @@ def _unexpected_prompt() -> str:
 def scene_document() -> Document:
     """Two mesh objects apart on X, and an empty."""
     doc = Document(fps=24.0, frame_start=0, frame_end=48)
-    doc.objects["ball"] = SceneObject(name="Ball", kind="mesh", data={"mesh": {"primitive": "uv_sphere"}},
-                                      properties={"location": (-2.0, 0.5, 0.0)})
-    doc.objects["box"] = SceneObject(name="Box", kind="mesh", data={"mesh": {"primitive": "cube"}},
-                                     properties={"location": (2.0, 0.5, 0.0), "scale": (1.0, 1.0, 1.0)})
-    doc.objects["pivot"] = SceneObject(name="Pivot", kind="empty", properties={"location": (0.0, 3.0, 0.0)})
+    doc.set_object("ball", SceneObject(name="Ball", kind="mesh", data={"mesh": {"primitive": "uv_sphere"}},
+                                       properties={"location": (-2.0, 0.5, 0.0)}))
+    doc.set_object("box", SceneObject(name="Box", kind="mesh", data={"mesh": {"primitive": "cube"}},
+                                      properties={"location": (2.0, 0.5, 0.0), "scale": (1.0, 1.0, 1.0)}))
+    doc.set_object("pivot", SceneObject(name="Pivot", kind="empty", properties={"location": (0.0, 3.0, 0.0)}))
     return doc
 
 

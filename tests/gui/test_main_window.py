@@ -72,7 +72,7 @@ def test_rest_values_show_in_degrees_and_edit_in_radians(make_window, qtbot):
     doc = scene_document()
     from dataclasses import replace
 
-    doc.objects["box"] = replace(doc.objects["box"], properties={"rotation_euler": (0.0, math.pi / 2, 0.0)})
+    doc.set_object("box", replace(doc.objects["box"], properties={"rotation_euler": (0.0, math.pi / 2, 0.0)}))
     window = make_window(doc)
     _click_outliner(qtbot, window, "box")
     spins = window.properties.euler_spins
@@ -89,8 +89,8 @@ def test_rest_values_show_in_degrees_and_edit_in_radians(make_window, qtbot):
 def test_key_properties_edit_every_selected_key(make_window, qtbot):
     doc = scene_document()
     keys = [Key("a", 0.0, 0.0), Key("b", 0.5, 2.0), Key("c", 1.0, 1.0)]
-    doc.curves["x"] = Curve.from_keys("ball/location[0]", keys)
-    doc.curves["y"] = Curve.from_keys("ball/location[1]", keys)
+    doc.set_curve("x", Curve.from_keys("ball/location[0]", keys))
+    doc.set_curve("y", Curve.from_keys("ball/location[1]", keys))
     window = make_window(doc)
     window.selection.select_keys([("x", "b"), ("y", "a")])
     panel = window.properties
@@ -122,7 +122,7 @@ def test_outliner_add_rename_duplicate_delete(make_window, qtbot):
     qtbot.keyClicks(editor, "Moon")
     qtbot.keyClick(editor, Qt.Key.Key_Return)
     qtbot.waitUntil(lambda: window.document.objects[oid].name == "Moon")
-    window.document.curves["c"] = Curve.from_keys(f"{oid}/location[1]", [Key("k", 0.0, 1.0)])
+    window.document.set_curve("c", Curve.from_keys(f"{oid}/location[1]", [Key("k", 0.0, 1.0)]))
     outliner.tree.setFocus()
     qtbot.keyClick(outliner.tree, Qt.Key.Key_D, Qt.KeyboardModifier.ShiftModifier)
     assert len(window.document.objects) == 2
@@ -180,7 +180,7 @@ def test_space_plays_and_pauses(make_window, qtbot):
 
 def test_copy_paste_keys_with_the_edit_shortcuts(make_window, qtbot):
     doc = scene_document()
-    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    doc.set_curve("x", Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)]))
     window = make_window(doc)
     window.selection.select_keys([("x", "a"), ("x", "b")])
     window.dope_sheet.setFocus()
@@ -212,7 +212,7 @@ def _focus_key_editor(qtbot, window, which):
 @pytest.mark.parametrize("which", ["dope_sheet", "curve_editor"])
 def test_keys_copied_in_a_key_editor_paste_from_the_edit_menu(make_window, qtbot, which):
     doc = scene_document()
-    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    doc.set_curve("x", Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)]))
     window = make_window(doc)
     window.selection.select_keys([("x", "a"), ("x", "b")])
     focused = _focus_key_editor(qtbot, window, which)
@@ -229,7 +229,7 @@ def test_keys_copied_in_a_key_editor_paste_from_the_edit_menu(make_window, qtbot
 @pytest.mark.parametrize("which", ["dope_sheet", "curve_editor"])
 def test_keys_copied_from_the_edit_menu_paste_in_a_key_editor(make_window, qtbot, which):
     doc = scene_document()
-    doc.curves["x"] = Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)])
+    doc.set_curve("x", Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)]))
     window = make_window(doc)
     window.selection.select_keys([("x", "a"), ("x", "b")])
     _menu_action(window, "&Edit", "&Copy").trigger()
@@ -244,8 +244,8 @@ def test_keys_copied_from_the_edit_menu_paste_in_a_key_editor(make_window, qtbot
 
 def test_euler_filter_removes_a_full_turn_jump(make_window):
     doc = scene_document()
-    doc.curves["rz"] = Curve.from_keys("box/rotation_euler[2]", [Key("a", 0.0, math.radians(10.0)),
-                                                                  Key("b", 1.0, math.radians(350.0))])
+    doc.set_curve("rz", Curve.from_keys("box/rotation_euler[2]", [Key("a", 0.0, math.radians(10.0)),
+                                                                   Key("b", 1.0, math.radians(350.0))]))
     window = make_window(doc)
     window.selection.select_objects(["box"])
     action = window.actions_.euler_filter

@@ -19,9 +19,9 @@ pytestmark = pytest.mark.gui
 
 def _doc():
     doc = Document(fps=24.0, frame_start=0, frame_end=48)
-    doc.objects["plane"] = SceneObject("Airplane", kind="mesh", rotation_mode="XYZ",
-                                       data={"mesh": {"primitive": "airplane"}},
-                                       properties={"rotation_euler": (0.2, math.pi / 2, -0.3)})
+    doc.set_object("plane", SceneObject("Airplane", kind="mesh", rotation_mode="XYZ",
+                                        data={"mesh": {"primitive": "airplane"}},
+                                        properties={"rotation_euler": (0.2, math.pi / 2, -0.3)}))
     return doc
 
 

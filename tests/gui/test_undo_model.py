@@ -31,8 +31,8 @@ class UndoMachine(RuleBasedStateMachine):
     @initialize()
     def start(self):
         self.doc = Document(fps=24.0, frame_start=0, frame_end=48)
-        self.doc.objects["ball"] = SceneObject(name="Ball", kind="mesh", data={"mesh": {"primitive": "uv_sphere"}},
-                                               properties={"location": (0.0, 1.0, 0.0)})
+        self.doc.set_object("ball", SceneObject(name="Ball", kind="mesh", data={"mesh": {"primitive": "uv_sphere"}},
+                                                properties={"location": (0.0, 1.0, 0.0)}))
         self.stack = QUndoStack()
         self.selection = Selection()
         self.snapshots = [dumps_project(self.doc)]  # snapshots[i]: the document at stack index i

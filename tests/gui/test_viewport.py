@@ -110,10 +110,10 @@ def test_click_selects_the_object_under_the_cursor(window, qtbot):
 
 def test_the_nearest_of_overlapping_objects_is_picked(make_window, qtbot):
     doc = Document()
-    doc.objects["far"] = SceneObject(name="Far", kind="mesh", data={"mesh": {"primitive": "cube"}},
-                                     properties={"location": (0.0, 0.0, -3.0), "scale": (3.0, 3.0, 3.0)})
-    doc.objects["near"] = SceneObject(name="Near", kind="mesh", data={"mesh": {"primitive": "cube"}},
-                                      properties={"location": (0.0, 0.0, 2.0)})
+    doc.set_object("far", SceneObject(name="Far", kind="mesh", data={"mesh": {"primitive": "cube"}},
+                                      properties={"location": (0.0, 0.0, -3.0), "scale": (3.0, 3.0, 3.0)}))
+    doc.set_object("near", SceneObject(name="Near", kind="mesh", data={"mesh": {"primitive": "cube"}},
+                                       properties={"location": (0.0, 0.0, 2.0)}))
     win = make_window(doc)
     vp = win.viewport
     vp.set_camera(Camera(target=(0.0, 0.0, 0.0), distance=12.0))  # eye on +Z looking down -Z

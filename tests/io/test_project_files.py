@@ -180,6 +180,26 @@ def test_save_as_elsewhere_rebases_relative_asset_paths(tmp_path):
     assert again.resolve_asset("m").resolve() == (tmp_path / "a" / "meshes" / "m.obj").resolve()
 
 
+def test_saving_elsewhere_rebases_the_assets_through_a_patch(tmp_path):
+    """The rebased paths reach the document as a change (revision, signal), not behind its back."""
+    (tmp_path / "a" / "meshes").mkdir(parents=True)
+    (tmp_path / "a" / "meshes" / "m.obj").write_text("v 0 0 0\n")
+    (tmp_path / "b").mkdir()
+    doc = _doc()
+    doc.apply_patch({("assets", "m"): Asset("mesh", "meshes/m.obj")})
+    save_project(doc, tmp_path / "a" / "p.animproj")
+    heard = []
+    doc.assets_changed.connect(lambda: heard.append(doc.resolve_asset("m").resolve()))
+    revision = doc.revision
+    save_project(doc, tmp_path / "a" / "p.animproj")  # the same folder: nothing to rebase
+    assert doc.revision == revision and heard == []
+    save_project(doc, tmp_path / "b" / "p.animproj")
+    assert doc.assets["m"].path == "../a/meshes/m.obj"
+    assert doc.revision != revision
+    # the listener saw the new path already resolved from the new folder: the same file
+    assert heard == [(tmp_path / "a" / "meshes" / "m.obj").resolve()]
+
+
 def test_saved_key_times_and_values_are_exact():
     doc = loads_project(dumps_project(_doc()))
     assert doc.curves["c1"].times[1] == 1 / 3

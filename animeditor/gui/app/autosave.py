@@ -128,10 +128,10 @@ class Autosave(QObject):
         if original is not None:
             for aid, path in absolute.items():
                 rel = Path(os.path.relpath(path, original.parent)).as_posix()
-                doc.assets[aid] = replace(doc.assets[aid], path=rel)
+                doc.set_asset(aid, replace(doc.assets[aid], path=rel))
         else:
             for aid, path in absolute.items():
-                doc.assets[aid] = replace(doc.assets[aid], path=path.as_posix())
+                doc.set_asset(aid, replace(doc.assets[aid], path=path.as_posix()))
         return doc
 
     def discard(self) -> None:

@@ -38,7 +38,7 @@ def new_document() -> Document:
     from animeditor.core.scene_object import SceneObject
 
     doc = Document(fps=24.0, frame_start=0, frame_end=96)
-    doc.objects["cube"] = SceneObject(name="Cube", kind="mesh", data={"mesh": {"primitive": "cube"}})
+    doc.set_object("cube", SceneObject(name="Cube", kind="mesh", data={"mesh": {"primitive": "cube"}}))
     return doc
 
 

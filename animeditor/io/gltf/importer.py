@@ -24,8 +24,9 @@ from typing import Any
 import numpy as np
 
 from animeditor.core.curves.curve import Curve
-from animeditor.core.document import Asset, Document
+from animeditor.core.document import Asset, Document, unique_name
 from animeditor.core.rotation.matrix import decompose_trs
+from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject, with_data, with_property
 from animeditor.io.gltf.buffer import GltfFormatError, read_gltf
 from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
@@ -119,7 +120,11 @@ class _Importer:
         self.asset_dir = (project_path.parent if project_path is not None else path.parent) / f"{stem}_meshes"
         self.warnings: list[str] = []
         self.written: list[Path] = []
-        self.doc: Document | None = None
+        # What the document will hold, gathered here and handed to Document.from_parts at the end.
+        self.objects: dict[str, SceneObject] = {}
+        self.curves: dict[str, Curve] = {}
+        self.tracks: dict[str, RotationTrack] = {}
+        self.assets: dict[str, Asset] = {}
 
     def _asset_path(self, name: str, suffix: str, taken: set[str]) -> Path:
         stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("._") or "asset"
@@ -156,8 +161,6 @@ class _Importer:
             last = float(times.max()) if times.size else 0.0
             frame_range = [int(np.floor((first - shift) * fps + 1e-6)), int(np.ceil((last - shift) * fps - 1e-6))]
             frame_range[1] = max(frame_range[1], frame_range[0] + 1)
-        doc = Document(fps=fps, frame_start=int(frame_range[0]), frame_end=int(frame_range[1]))
-        self.doc = doc
         self.fps, self.shift = fps, shift
         material_users: dict[int, list[str]] = {}
         mesh_assets: dict[int, tuple[str | None, list[int], tuple[str, ...]]] = {}
@@ -193,12 +196,14 @@ class _Importer:
                 data["camera"] = self._camera(node["camera"], oid)
             if node.get("skin") is not None:
                 self.warnings.append(f"node {oid!r} is skinned; skins are not imported")
-            doc.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
-                                           parent=ids.get(parent.get(index)), rotation_mode="quaternion",
-                                           properties=props, component_names=names, data=data)
+            self.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
+                                            parent=ids.get(parent.get(index)), rotation_mode="quaternion",
+                                            properties=props, component_names=names, data=data)
         if animation is not None:
             self._animation(animation, ids, material_users)
-        return doc
+        return Document.from_parts(fps=fps, frame_range=(int(frame_range[0]), int(frame_range[1])),
+                                   objects=self.objects, curves=self.curves, rotation_tracks=self.tracks,
+                                   assets=self.assets)
 
     def _all_times(self, animation) -> np.ndarray:
         if animation is None:
@@ -217,8 +222,8 @@ class _Importer:
         path.parent.mkdir(parents=True, exist_ok=True)
         write_mesh_glb(mesh, path, targets)
         self.written.append(path)
-        asset_id = self.doc.new_id("assets", path.stem)
-        self.doc.assets[asset_id] = Asset("mesh", self._relative(path))
+        asset_id = unique_name(path.stem, self.assets)
+        self.assets[asset_id] = Asset("mesh", self._relative(path))
         if len(set(materials)) > 1:
             self.warnings.append(f"mesh {mesh.name!r} has primitives with {len(set(materials))} materials; "
                                  f"the object takes the first one's colour")
@@ -229,14 +234,14 @@ class _Importer:
         props["color"] = got.color
         if got.image is None:
             return
-        if got.image_key not in self.doc.assets:
+        if got.image_key not in self.assets:
             name, encoded, settings = got.image
             suffix = ".jpg" if encoded[:3] == b"\xff\xd8\xff" else ".png"
             path = self._asset_path(name, suffix, self.taken)
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_bytes(encoded)
             self.written.append(path)
-            self.doc.assets[got.image_key] = Asset("image", self._relative(path), settings or None)
+            self.assets[got.image_key] = Asset("image", self._relative(path), settings or None)
         if kind not in ("mesh",):
             self.warnings.append(f"a {kind} cannot show a texture in the editor; its texture is left out")
             return
@@ -264,7 +269,7 @@ class _Importer:
                 match = _COLOR_POINTER.match(pointer) or _TEXTURE_POINTER.match(pointer)
                 users = material_users.get(int(match.group(1)), []) if match else []
                 untextured = match is not None and match.re is _TEXTURE_POINTER and len(users) == 1 \
-                    and "texture" not in self.doc.objects[users[0]].data
+                    and "texture" not in self.objects[users[0]].data
                 if len(users) != 1 or untextured:
                     self.warnings.append(f"{where}: animation of {pointer!r} is not imported")
                     continue
@@ -283,7 +288,7 @@ class _Importer:
                 self._vector(oid, *_PATHS[path], keys)
             elif path == "rotation":
                 self._rotation(oid, keys)
-            elif path == "weights" and self.doc.objects[oid].kind == "morph_mesh":
+            elif path == "weights" and self.objects[oid].kind == "morph_mesh":
                 self._weights(oid, keys)
             else:
                 self.warnings.append(f"{where}: {path!r} animation is not imported")
@@ -291,7 +296,7 @@ class _Importer:
             self._texture_transform(oid, channels)
 
     def _weights(self, oid: str, keys) -> None:
-        obj = self.doc.objects[oid]
+        obj = self.objects[oid]
         names = obj.component_names.get("morph_weight", ())
         self._vector(oid, "morph_weight", len(names), keys)
         # The editor clamps weights to each target's range: make it wide enough for every key.
@@ -300,12 +305,12 @@ class _Importer:
         morph = dict(obj.data["morph"])
         morph["targets"] = [{**t, "min": float(max(-10.0, low[i])), "max": float(min(10.0, high[i]))}
                             for i, t in enumerate(morph["targets"])]
-        self.doc.objects[oid] = with_data(self.doc.objects[oid], morph=morph)
+        self.objects[oid] = with_data(self.objects[oid], morph=morph)
 
     def _texture_transform(self, oid: str, channels: dict) -> None:
         """KHR_texture_transform channels as uv curves; the offset maps exactly (affinely) while
         rotation and scale hold still, else it is sampled from all three."""
-        obj = self.doc.objects[oid]
+        obj = self.objects[oid]
         if "rotation" in channels:
             self._vector(oid, "uv_rotation", 1, channels["rotation"])
         if "scale" in channels:
@@ -339,9 +344,8 @@ class _Importer:
         return snap_times(keys.times - self.shift, self.fps)
 
     def _vector(self, oid: str, prop: str, size: int, keys) -> None:
-        doc = self.doc
         times = self._times(keys)
-        obj = doc.objects[oid]
+        obj = self.objects[oid]
         rest = list(obj.value(prop))
         names = obj.component_names.get(prop, ())
         for i in range(min(size, keys.values.shape[1])):
@@ -350,17 +354,16 @@ class _Importer:
                 continue
             component = names[i] if i < len(names) else i
             target = f"{oid}/{prop}[{component}]"
-            doc.curves[doc.new_id("curves", f"{oid}_{prop}_{component}")] = scalar_curve(target, keys, i, times)
-        doc.objects[oid] = with_property(obj, prop, rest)
+            self.curves[unique_name(f"{oid}_{prop}_{component}", self.curves)] = scalar_curve(target, keys, i, times)
+        self.objects[oid] = with_property(obj, prop, rest)
 
     def _rotation(self, oid: str, keys) -> None:
-        doc = self.doc
         times = self._times(keys)
         target = f"{oid}/rotation_quaternion"
         if keys.interpolation == CUBICSPLINE:
             self._vector(oid, "rotation_quaternion", 4, keys)
             return
-        doc.rotation_tracks[doc.new_id("rotation_tracks", f"{oid}_rotation")] = rotation_track(target, keys, times)
+        self.tracks[unique_name(f"{oid}_rotation", self.tracks)] = rotation_track(target, keys, times)
 
 
 def import_gltf(path: str | Path, project_path: str | Path | None = None) -> tuple[Document, ImportReport]:
@@ -374,8 +377,7 @@ def import_gltf(path: str | Path, project_path: str | Path | None = None) -> tup
     doc = importer.run()
     # Asset paths are relative to the project it is meant to become; say where that is.
     doc.path = importer.project_path
-    curves: dict[str, Curve] = doc.curves
-    report = ImportReport(path, len(doc.objects), len(curves), len(doc.rotation_tracks), tuple(importer.written),
+    report = ImportReport(path, len(doc.objects), len(doc.curves), len(doc.rotation_tracks), tuple(importer.written),
                           tuple(importer.warnings))
     return doc, report
 

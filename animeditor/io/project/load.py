@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -167,33 +167,42 @@ class _Loader:
         start, end = raw["frame_range"]
         if end < start:
             self.problems.append(Problem("frame_range", "[start, end] with end ≥ start", str([start, end])))
-        doc = Document(fps=fps, frame_start=int(start), frame_end=int(end))
-        if raw.get("preview_range") is not None:
-            doc.preview_range = tuple(int(x) for x in raw["preview_range"])
+        assets: dict[str, Asset] = {}
         for aid, a in raw.get("assets", {}).items():
             asset = Asset(a["kind"], a["path"], a.get("settings"))
-            doc.assets[aid] = asset
+            assets[aid] = asset
             if self.base_dir is not None and not (self.base_dir / a["path"]).is_file() and not Path(a["path"]).is_file():
                 self.problems.append(Problem(f"assets.{aid}.path", "an existing file (relative to the project)",
                                              f"{a['path']!r} (missing)"))
+        objects: dict[str, SceneObject] = {}
         for oid, o in raw["objects"].items():
             try:
-                doc.objects[oid] = SceneObject(
+                objects[oid] = SceneObject(
                     name=o["name"], kind=o["kind"], parent=o.get("parent"),
                     rotation_mode=o.get("rotation_mode", "xyz"), properties=o.get("properties", {}),
                     component_names=o.get("component_names", {}), data=o.get("data", {}),
                     visible=o.get("visible", True))
             except (ValueError, KeyError) as exc:
                 self.problems.append(Problem(f"objects.{oid}", "a valid object", str(exc).strip("'\"")))
-            self._check_object_data(doc, oid, o)
+            self._check_object_data(assets, oid, o)
+        curves: dict[str, Curve] = {}
         for cid, c in raw["curves"].items():
             curve = self._build_curve(cid, c)
             if curve is not None:
-                doc.curves[cid] = curve
+                curves[cid] = curve
+        tracks: dict[str, RotationTrack] = {}
         for tid, t in raw.get("rotation_tracks", {}).items():
             track = self._build_track(tid, t)
             if track is not None:
-                doc.rotation_tracks[tid] = track
+                tracks[tid] = track
+        view = dict(raw.get("view", {}))
+        time_s = view.get("time_s")
+        if not (isinstance(time_s, (int, float)) and not isinstance(time_s, bool) and math.isfinite(time_s)):
+            time_s = None
+        preview = raw.get("preview_range")
+        doc = Document.from_parts(fps=fps, frame_range=(int(start), int(end)), objects=objects, curves=curves,
+                                  rotation_tracks=tracks, assets=assets, view=view, time_s=time_s,
+                                  preview_range=None if preview is None else tuple(int(x) for x in preview))
         from animeditor.core.paths.follow_path import follow_path_problems
 
         self.problems += [Problem(*p) for p in doc.problems() + follow_path_problems(doc)]
@@ -203,20 +212,15 @@ class _Loader:
         from animeditor.core.texture.texture import texture_problems
 
         self.problems += [Problem(*p) for p in texture_problems(doc)]
-        view = dict(raw.get("view", {}))
-        doc.view = view
-        time_s = view.get("time_s")
-        if isinstance(time_s, (int, float)) and not isinstance(time_s, bool) and math.isfinite(time_s):
-            doc.time_s = float(time_s)
         return doc
 
-    def _check_object_data(self, doc: Document, oid: str, o: dict) -> None:
+    def _check_object_data(self, assets: Mapping[str, Asset], oid: str, o: dict) -> None:
         mesh = o.get("data", {}).get("mesh")  # its shape was checked by the schema
         if mesh is None:
             return
         path = f"objects.{oid}.data.mesh"
         if "asset" in mesh:
-            if mesh["asset"] not in doc.assets:
+            if mesh["asset"] not in assets:
                 self.problems.append(Problem(f"{path}.asset", "the id of an asset", f"{mesh['asset']!r} (no such asset)"))
             return
         from animeditor.core.mesh.primitives import make_primitive, primitive_parameters

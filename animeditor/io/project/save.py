@@ -156,11 +156,19 @@ def dumps_project(document: Document, *, base_dir: Path | None = None) -> str:
 
 
 def save_project(document: Document, path: str | Path) -> None:
-    """Write ``document`` to ``path`` atomically (old file intact on failure); sets ``document.path``."""
+    """Write ``document`` to ``path`` atomically (old file intact on failure); sets ``document.path``.
+
+    The assets keep naming the same files, now from the new folder: the paths that change are
+    rebased with one :meth:`Document.apply_patch` (the revision moves on and the signals fire, so
+    caches and views see the new paths). Saving is not an edit: the patch is not an undo step (the
+    caller pushes nothing), so undo/redo and the undo stack's clean state are unaffected.
+    """
     path = Path(path).resolve()
     asset_paths = _asset_paths(document, path.parent)
     text = dumps_project(document, base_dir=path.parent)
     write_atomic(path, text.encode("utf-8"))
-    for aid, rel in asset_paths.items():  # the same files, named from the new folder
-        document.assets[aid] = replace(document.assets[aid], path=rel)
-    document.path = path
+    rebase = {("assets", aid): replace(document.assets[aid], path=rel)
+              for aid, rel in asset_paths.items() if document.assets[aid].path != rel}
+    document.path = path  # first, so a listener resolving the rebased paths resolves them from here
+    if rebase:
+        document.apply_patch(rebase)

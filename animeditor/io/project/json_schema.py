@@ -18,8 +18,9 @@ from pathlib import Path
 from typing import Any, Callable
 
 from animeditor.io.project.errors import Problem, describe
+from animeditor.resource_files import ResourceMissingError, resource_path
 
-SCHEMA_PATH = Path(__file__).resolve().parents[3] / "resources" / "schema" / "project.schema.json"
+SCHEMA_PARTS = ("schema", "project.schema.json")  # under the resource root (animeditor.resource_files)
 
 _TYPE_NAMES = {"object": "an object", "array": "an array", "string": "a string", "number": "a finite number",
                "integer": "an integer", "boolean": "a boolean", "null": "null"}
@@ -28,10 +29,11 @@ _TYPE_NAMES = {"object": "an object", "array": "an array", "string": "a string",
 @lru_cache(maxsize=1)
 def project_schema() -> dict:
     """The project file's JSON Schema (read once)."""
+    path = resource_path(*SCHEMA_PARTS)
     try:
-        return json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+        return json.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise RuntimeError(f"the project schema is missing from the installation: {SCHEMA_PATH}") from exc
+        raise ResourceMissingError(f"the project schema cannot be read from the installation: {path}") from exc
 
 
 def join_path(base: str, key: str | int) -> str:

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 from OpenGL import GL
 
-import animeditor
+from animeditor.resource_files import ResourceMissingError, resource_path
 
 _STAGES = {".vert": GL.GL_VERTEX_SHADER, ".geom": GL.GL_GEOMETRY_SHADER, ".frag": GL.GL_FRAGMENT_SHADER}
 
@@ -17,11 +17,11 @@ class ShaderError(RuntimeError):
 
 
 def shader_dir() -> Path:
-    """The ``resources/shaders`` folder next to the package (a source checkout or ``pip install -e .``)."""
-    folder = Path(animeditor.__file__).resolve().parent.parent / "resources" / "shaders"
-    if not folder.is_dir():
-        raise ShaderError(f"shader folder not found: expected {folder} (resources/ beside the animeditor package)")
-    return folder
+    """The shader folder: ``animeditor/resources/shaders`` in a wheel, ``resources/shaders`` in a checkout."""
+    try:
+        return resource_path("shaders")
+    except ResourceMissingError as exc:
+        raise ShaderError(str(exc)) from None
 
 
 def _compile(path: Path) -> int:

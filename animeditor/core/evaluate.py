@@ -1,8 +1,10 @@
 """Evaluation: the document's animated values at a time.
 
 ``evaluate(document, time_s) -> Pose``: every curve sampled, its value written into the property
-it targets, and each object's transform assembled from its evaluated properties (location,
-rotation in the object's rotation mode, scale) and its parent's world matrix. Curves are sampled
+it targets, the rotation tracks written, the pose modifiers run (``core.pose_modifiers``: the
+built-in follow-path one and any registered), and each object's transform assembled from its
+evaluated properties (location, rotation in the object's rotation mode, scale; see
+``scene_object.local_transform``) and its parent's world matrix. Curves are sampled
 through a packed, vectorised evaluator cached on the document's revision, so a frame with a
 thousand curves costs a handful of numpy calls, not a thousand.
 """
@@ -15,9 +17,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from animeditor.core.paths import follow_path as _follow_path  # noqa: F401  (registers path_progress and its pose modifier)
 from animeditor.core.document import Document, objects_in_parent_order
-from animeditor.core.scene_object import SceneObject
+from animeditor.core.pose_modifiers import apply_pose_modifiers  # the built-in ones (follow-path) included
+from animeditor.core.scene_object import local_transform
 from animeditor.core.target import parse_target
 
 
@@ -70,24 +72,6 @@ def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.n
         if targets is None or curve.target in targets:
             out[curve.target] = curve.sample(t)
     return out
-
-
-def local_transform(obj: SceneObject, values: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """An object's local rotation (4,) (w, x, y, z) and local matrix (4, 4) from its evaluated values.
-
-    The rotation is ``rotation_quaternion`` (normalised) in quaternion mode, else ``rotation_euler``
-    in the object's rotation mode.
-    """
-    from animeditor.core.rotation.euler import quat_from_euler
-    from animeditor.core.rotation.quaternion import normalize
-    from animeditor.core.rotation.matrix import compose_trs
-
-    if obj.rotation_mode == "quaternion":
-        q = normalize(values["rotation_quaternion"])
-    else:
-        q = quat_from_euler(values["rotation_euler"], obj.rotation_mode)
-    q = np.asarray(q, dtype=np.float64)
-    return q, compose_trs(values["location"], q, values["scale"])
 
 
 class _Layout:
@@ -199,7 +183,6 @@ def _layout_for(document: Document) -> _Layout:
 def evaluate(document: Document, time_s: float) -> Pose:
     """The document's state at ``time_s`` seconds."""
     from animeditor.core.rotation.euler import quat_from_euler
-    from animeditor.core.pose_modifiers import apply_pose_modifiers
     from animeditor.core.rotation.quaternion import normalize
     from animeditor.core.rotation.matrix import compose_trs
 

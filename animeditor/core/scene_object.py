@@ -1,4 +1,5 @@
-"""Scene objects: immutable values holding an object's rest (un-animated) properties and settings."""
+"""Scene objects: immutable values holding an object's rest (un-animated) properties and settings,
+and :func:`local_transform`, which assembles an object's local transform from evaluated values."""
 
 from __future__ import annotations
 
@@ -128,3 +129,24 @@ def with_data(obj: SceneObject, **changes: Any) -> SceneObject:
         else:
             data[k] = v
     return replace(obj, data=data)
+
+
+def local_transform(obj: SceneObject, values: Mapping[str, Any]) -> tuple[Any, Any]:
+    """An object's local rotation (4,) (w, x, y, z) and local matrix (4, 4) from its evaluated
+    values (numpy arrays by property, e.g. ``core.evaluate``'s).
+
+    The rotation is ``rotation_quaternion`` (normalised) in quaternion mode, else ``rotation_euler``
+    in the object's rotation mode.
+    """
+    import numpy as np
+
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.matrix import compose_trs
+    from animeditor.core.rotation.quaternion import normalize
+
+    if obj.rotation_mode == "quaternion":
+        q = normalize(values["rotation_quaternion"])
+    else:
+        q = quat_from_euler(values["rotation_euler"], obj.rotation_mode)
+    q = np.asarray(q, dtype=np.float64)
+    return q, compose_trs(values["location"], q, values["scale"])

@@ -350,13 +350,26 @@ def test_linear_location_keys_give_the_linear_path_formula():
         np.testing.assert_allclose(evaluate(doc, t).objects["ball"].world_matrix[:3, 3], expected, atol=1e-12)
 
 
-def test_importing_evaluate_registers_path_progress_and_the_modifier():
-    code = ("import animeditor.core.evaluate\n"
-            "from animeditor.core.pose_modifiers import _MODIFIERS\n"
-            "from animeditor.core.properties import property_spec\n"
+def test_evaluate_alone_gives_path_progress_and_follow_path_evaluation():
+    # A fresh interpreter that imports only the evaluator (and the model): the registry the
+    # evaluator runs lists the follow-path modifier, and a following object is placed on its path.
+    code = ("from animeditor.core.evaluate import evaluate\n"
+            "from animeditor.core.document import Document\n"
             "from animeditor.core.scene_object import SceneObject\n"
-            "assert 'apply_follow_paths' in [m.__name__ for m in _MODIFIERS], _MODIFIERS\n"
+            "from animeditor.core.properties import property_spec\n"
+            "import sys\n"
+            "assert 'animeditor.core.paths.follow_path' in sys.modules\n"
+            "from animeditor.core.pose_modifiers import BUILTIN_POSE_MODIFIERS, pose_modifiers\n"
+            "assert [m.__name__ for m in BUILTIN_POSE_MODIFIERS] == ['apply_follow_paths']\n"
+            "assert pose_modifiers()[:1] == BUILTIN_POSE_MODIFIERS\n"
             "assert property_spec('path_progress').default == (0.0,)\n"
-            "assert 'path_progress' in SceneObject('x', kind='camera').animatable()\n")
+            "assert 'path_progress' in SceneObject('x', kind='camera').animatable()\n"
+            "doc = Document()\n"
+            "doc.set_object('p', SceneObject('P', kind='path', data={'path': {'kind': 'polyline', "
+            "'points': [[0, 0, 0], [10, 0, 0]]}}))\n"
+            "doc.set_object('o', SceneObject('O', properties={'path_progress': (0.25,)}, "
+            "data={'follow_path': {'path': 'p'}}))\n"
+            "x = evaluate(doc, 0.0).objects['o'].world_matrix[:3, 3]\n"
+            "assert abs(x[0] - 2.5) < 1e-9 and abs(x[1]) < 1e-9 and abs(x[2]) < 1e-9, x\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr

@@ -35,8 +35,8 @@ import numpy as np
 
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.rotation.euler import quat_to_euler
-from animeditor.core.pose_modifiers import register_pose_modifier
 from animeditor.core.properties import property_spec
+from animeditor.core.scene_object import local_transform
 from animeditor.core.paths.spline_path import SplinePath, path_from_object
 
 PATH_PROGRESS = property_spec("path_progress")  # registered with the other properties
@@ -247,8 +247,6 @@ def place_on_path(path: SplinePath, path_world, progress, binding: FollowPath) -
 # ---------------------------------------------------------------------- the pose modifier
 def world_matrix_from_values(document, values: Mapping[str, Mapping[str, np.ndarray]], object_id: str) -> np.ndarray:
     """World matrix (4, 4) of ``object_id`` assembled from evaluated ``values`` and its parents'."""
-    from animeditor.core.evaluate import local_transform  # evaluate imports this module
-
     matrix = np.eye(4)
     seen: set[str] = set()
     oid: str | None = object_id
@@ -283,9 +281,9 @@ def _binding_of(document, object_id: str) -> tuple[FollowPath, SplinePath]:
     return binding, path_from_object(target)
 
 
-@register_pose_modifier
 def apply_follow_paths(document, time_s: float, values: dict[str, dict[str, np.ndarray]]) -> None:
-    """Place every object that has ``data["follow_path"]`` on its path (a pose modifier).
+    """Place every object that has ``data["follow_path"]`` on its path (a pose modifier, one of
+    ``core.pose_modifiers.BUILTIN_POSE_MODIFIERS``).
 
     Paths and parents that follow paths themselves are placed first. Invalid bindings are skipped
     here (evaluation never fails on them); :func:`follow_path_problems` reports them.

@@ -1,7 +1,8 @@
 """Rendering: pure-numpy draw lists (RenderFrame, camera, build_frame); OpenGL lives only in ``render.gl``.
 
 ``build`` (``build_frame(document, time_s, camera) -> RenderFrame``), ``frame`` (the draw-list
-values), ``camera`` (the orbit camera), ``morph_build`` / ``morph_draw`` and ``texture_build`` /
+values), ``camera`` (the orbit camera), ``mesh_cache`` (primitive and file meshes, cached for
+``build`` and ``morph_build``), ``morph_build`` / ``morph_draw`` and ``texture_build`` /
 ``texture_draw`` (morphs and textures in the draw list), ``gimbal_rig`` and ``ortho_view`` (the
 inspector's gimbal geometry, 2-D views), ``offline`` (frames to files through the headless context).
 

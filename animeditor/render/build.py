@@ -1,28 +1,26 @@
 """build_frame: a Document at a time, seen by a camera, as a RenderFrame (pure numpy, no GL).
 
-Meshes are cached so consecutive frames hand the renderer the *same* Mesh objects (and so the GPU
-uploads nothing): primitives by their parameters, mesh files by resolved path + modification time
-+ size, so a frame never reads a file unless it changed on disk. Motion paths are cached on the
-document's revision: they take one evaluation per frame of the range, far too slow to redo per paint.
+Meshes come from ``mesh_cache``, so consecutive frames hand the renderer the *same* Mesh objects
+(and so the GPU uploads nothing) and a frame never reads a file unless it changed on disk. Motion
+paths are cached on the document's revision: they take one evaluation per frame of the range, far
+too slow to redo per paint.
 """
 
 from __future__ import annotations
 
 import weakref
 from collections import OrderedDict
-from collections.abc import Collection, Iterable, Mapping
-from pathlib import Path
-from typing import Any
+from collections.abc import Collection, Iterable
 
 import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.evaluate import Pose, evaluate
 from animeditor.core.mesh.mesh import Mesh
-from animeditor.core.mesh.primitives import make_primitive
-from animeditor.io.media.meshes import AssetError, load_mesh
+from animeditor.io.media.meshes import AssetError
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
+from animeditor.render.mesh_cache import file_mesh, primitive_mesh, remember
 from animeditor.render.morph_build import MORPH_ERRORS, MORPH_KINDS, morph_mesh_draw
 from animeditor.render.texture_build import billboard_batches, with_texture
 
@@ -36,44 +34,8 @@ MOTION_KEY_COLOR = (1.0, 1.0, 1.0, 1.0)
 EMPTY_SIZE = 0.5
 PATH_SAMPLES_PER_SEGMENT = 24
 
-_PRIMITIVE_CACHE: OrderedDict[tuple, Mesh] = OrderedDict()
-_FILE_CACHE: OrderedDict[tuple, Mesh] = OrderedDict()
 # Per document (weakly, so a closed document's paths go with it), then by revision and range.
 _MOTION_CACHE: weakref.WeakKeyDictionary[Document, OrderedDict] = weakref.WeakKeyDictionary()
-_CACHE_LIMIT = 64
-
-
-def _remember(cache: OrderedDict, key: tuple, value: Any) -> Any:
-    cache[key] = value
-    cache.move_to_end(key)
-    while len(cache) > _CACHE_LIMIT:
-        cache.popitem(last=False)
-    return value
-
-
-def primitive_mesh(spec: Mapping[str, Any]) -> Mesh:
-    """The Mesh of a ``{"primitive": name, **params}`` reference, built once per distinct spec."""
-    name = spec["primitive"]
-    params = {k: v for k, v in spec.items() if k != "primitive"}
-    key = (name, tuple(sorted(params.items())))
-    mesh = _PRIMITIVE_CACHE.get(key)
-    if mesh is None:
-        mesh = _remember(_PRIMITIVE_CACHE, key, make_primitive(name, **params))
-    return mesh
-
-
-def file_mesh(path: Path) -> Mesh:
-    """The Mesh in ``path``, loaded again only when the file's mtime or size changed (AssetError if unusable)."""
-    path = Path(path).resolve()
-    try:
-        stat = path.stat()
-    except OSError:
-        raise AssetError(f"mesh file {str(path)!r} does not exist") from None
-    key = (str(path), stat.st_mtime_ns, stat.st_size)
-    mesh = _FILE_CACHE.get(key)
-    if mesh is None:
-        mesh = _remember(_FILE_CACHE, key, load_mesh(path))
-    return mesh
 
 
 def object_mesh(document: Document, object_id: str) -> Mesh | None:
@@ -123,7 +85,7 @@ def _motion_path_draws(document: Document, object_id: str) -> tuple[LineDraw, Po
     draws = (LineDraw(data.line_positions, data.line_colors, "line_strip", 1.5),
              PointDraw(data.tick_positions, data.tick_colors, data.tick_size_px),
              PointDraw(data.key_positions, data.key_colors, data.key_size_px, on_top=True))
-    return _remember(cache, key, draws)
+    return remember(cache, key, draws)
 
 
 def build_frame(

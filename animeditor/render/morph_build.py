@@ -27,6 +27,7 @@ from animeditor.io.gltf.morph_targets import GltfMorph, load_gltf_morph
 from animeditor.io.media.meshes import AssetError
 from animeditor.io.media.morph_import import morph_ref_mesh
 from animeditor.render.frame import MeshDraw
+from animeditor.render.mesh_cache import file_mesh, primitive_mesh, remember
 from animeditor.render.morph_draw import StateMorph, TargetMorph
 
 _CACHE_LIMIT = 32
@@ -36,11 +37,7 @@ _GLTF: OrderedDict[tuple, GltfMorph] = OrderedDict()
 
 
 def _remember(cache: OrderedDict, key: Any, value: Any) -> Any:
-    cache[key] = value
-    cache.move_to_end(key)
-    while len(cache) > _CACHE_LIMIT:
-        cache.popitem(last=False)
-    return value
+    return remember(cache, key, value, _CACHE_LIMIT)
 
 
 def _stamp(path: Path) -> tuple:
@@ -65,8 +62,6 @@ def _shape(ref: Mapping[str, Any]) -> Mesh:
 
 def resolve_ref(document: Document, ref: Mapping[str, Any]) -> Mesh:
     """The Mesh of one morph mesh reference (cached; AssetError/ValueError if unusable)."""
-    from animeditor.render.build import file_mesh, primitive_mesh
-
     if "shape" in ref:
         return _shape(ref)
     if "primitive" in ref:

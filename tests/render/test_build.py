@@ -12,6 +12,7 @@ from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
 from animeditor.render import build as build_module
 from animeditor.render.build import build_frame
+from animeditor.render import mesh_cache
 from animeditor.render.camera import Camera
 
 CAMERA = Camera((0, 0, 0), 8.0)
@@ -101,8 +102,8 @@ def _project_with_obj(tmp_path):
 def test_mesh_assets_load_once_and_reload_when_the_file_changes(tmp_path, monkeypatch):
     d = _project_with_obj(tmp_path)
     loads = []
-    real = build_module.load_mesh
-    monkeypatch.setattr(build_module, "load_mesh", lambda p: loads.append(p) or real(p))
+    real = mesh_cache.load_mesh
+    monkeypatch.setattr(mesh_cache, "load_mesh", lambda p: loads.append(p) or real(p))
     first = build_frame(d, 0.0, CAMERA).meshes[0].mesh
     second = build_frame(d, 0.5, CAMERA).meshes[0].mesh
     assert first is second and len(loads) == 1

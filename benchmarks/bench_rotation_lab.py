@@ -98,6 +98,7 @@ def bench_gui() -> None:
     from PySide6.QtGui import QUndoStack
     from PySide6.QtWidgets import QApplication
 
+    from animeditor.gui.context import EditorContext
     from animeditor.gui.inspector.interpolation_lab import InterpolationLab
     from animeditor.gui.inspector.rotation_inspector import RotationInspector
     from animeditor.gui.selection import Selection
@@ -107,7 +108,7 @@ def bench_gui() -> None:
     doc = load_project(ROOT / "examples" / "gimbal_lock.animproj")
     selection = Selection()
     selection.select_objects(["euler_plane"])
-    inspector = RotationInspector(doc, QUndoStack(), selection)
+    inspector = RotationInspector(EditorContext(doc, QUndoStack(), selection))
     inspector.resize(340, 760)
     inspector.show()
     app.processEvents()

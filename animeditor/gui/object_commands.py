@@ -1,7 +1,8 @@
 """Undoable object edits: add, delete, rename, duplicate, import, and property changes.
 
-Each function builds one patch (the after values, from the pure model) and pushes it as one undo
-step with :func:`animeditor.gui.commands.push_patch`. Object ids are stable keys chosen once
+Each function takes the :class:`gui.context.EditorContext` it edits, builds one patch (the after
+values, from the pure model) and pushes it as one undo step with
+:func:`animeditor.gui.commands.push_patch`. Object ids are stable keys chosen once
 (``cube``, ``cube.001``...); renaming changes only the display name, so curves, rotation tracks and
 selections keep pointing at the same object.
 """
@@ -13,13 +14,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from PySide6.QtGui import QUndoStack
 
 from animeditor.core.document import Asset, Document, Patch, unique_name
 from animeditor.core.curves.edits import TIME_EPSILON_S, insert_value, set_values
 from animeditor.core.scene_object import SceneObject, with_property
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
+from animeditor.gui.context import EditorContext
 
 # (menu label, primitive name in the project file); "empty" has no mesh.
 ADDABLE: tuple[tuple[str, str], ...] = (
@@ -37,9 +38,10 @@ def _unique_name(document: Document, name: str) -> str:
     return unique_name(name, {o.name for o in document.objects.values()})
 
 
-def add_object(document: Document, stack: QUndoStack, kind: str, *, name: str | None = None,
+def add_object(ctx: EditorContext, kind: str, *, name: str | None = None,
                location: Sequence[float] = (0.0, 0.0, 0.0)) -> str:
     """Add a primitive (``cube``, ``uv_sphere``... of ADDABLE) or an ``empty``; returns its id."""
+    document, stack = ctx.document, ctx.undo_stack
     labels = dict((p, label) for label, p in ADDABLE)
     if kind not in labels:
         raise ValueError(f"cannot add {kind!r}; expected one of {', '.join(labels)}")
@@ -58,11 +60,12 @@ def _asset_path_for(document: Document, path: Path) -> str:
     return document.asset_path_for(path)
 
 
-def add_mesh_object(document: Document, stack: QUndoStack, path: str | os.PathLike) -> str:
+def add_mesh_object(ctx: EditorContext, path: str | os.PathLike) -> str:
     """Register a mesh file as an asset and add an object showing it (one undo step); returns the id.
 
     The caller has checked that the file loads (``io.media.meshes.load_mesh``).
     """
+    document, stack = ctx.document, ctx.undo_stack
     path = Path(path)
     asset_id = document.new_id("assets", _id_stem(path.stem))
     display = _unique_name(document, path.stem)
@@ -73,8 +76,9 @@ def add_mesh_object(document: Document, stack: QUndoStack, path: str | os.PathLi
     return object_id
 
 
-def add_image_asset(document: Document, stack: QUndoStack, path: str | os.PathLike) -> str:
+def add_image_asset(ctx: EditorContext, path: str | os.PathLike) -> str:
     """Register an image file as an asset (for textures and flipbooks); returns the asset id."""
+    document, stack = ctx.document, ctx.undo_stack
     path = Path(path)
     asset_id = document.new_id("assets", _id_stem(path.stem))
     push_patch(stack, document, {("assets", asset_id): Asset("image", _asset_path_for(document, path))},
@@ -94,9 +98,10 @@ def _owned(document: Document, object_ids: set[str]) -> Patch:
     return patch
 
 
-def delete_objects(document: Document, stack: QUndoStack, object_ids: Iterable[str]) -> int:
+def delete_objects(ctx: EditorContext, object_ids: Iterable[str]) -> int:
     """Delete objects with their curves and rotation tracks; children move up to the deleted
     object's parent. Returns how many objects were deleted."""
+    document, stack = ctx.document, ctx.undo_stack
     doomed = {oid for oid in object_ids if oid in document.objects}
     if not doomed:
         return 0
@@ -114,8 +119,9 @@ def delete_objects(document: Document, stack: QUndoStack, object_ids: Iterable[s
     return len(doomed)
 
 
-def rename_object(document: Document, stack: QUndoStack, object_id: str, name: str) -> bool:
+def rename_object(ctx: EditorContext, object_id: str, name: str) -> bool:
     """Change an object's display name (its id stays); False for an empty or unchanged name."""
+    document, stack = ctx.document, ctx.undo_stack
     name = name.strip()
     obj = document.objects[object_id]
     if not name or name == obj.name:
@@ -124,8 +130,9 @@ def rename_object(document: Document, stack: QUndoStack, object_id: str, name: s
     return True
 
 
-def duplicate_objects(document: Document, stack: QUndoStack, object_ids: Iterable[str]) -> list[str]:
+def duplicate_objects(ctx: EditorContext, object_ids: Iterable[str]) -> list[str]:
     """Copy objects with their animation (curves and rotation tracks retargeted); returns the new ids."""
+    document, stack = ctx.document, ctx.undo_stack
     patch: Patch = {}
     new_ids: list[str] = []
     taken_names = {o.name for o in document.objects.values()}
@@ -163,15 +170,16 @@ def _fresh_id(document: Document, patch: Patch, collection: str, stem: str) -> s
     return document.new_id(collection, stem, {k for c, k in patch if c == collection})
 
 
-def set_rotation_mode(document: Document, stack: QUndoStack, object_id: str, mode: str) -> None:
+def set_rotation_mode(ctx: EditorContext, object_id: str, mode: str) -> None:
     """Change how an object's rotation is stored (Euler order or quaternion)."""
+    document, stack = ctx.document, ctx.undo_stack
     obj = document.objects[object_id]
     if obj.rotation_mode != mode:
         push_patch(stack, document, {("objects", object_id): replace(obj, rotation_mode=mode)},
                    f"Rotation mode of {obj.name}: {mode}")
 
 
-def set_property(document: Document, stack: QUndoStack, object_id: str, prop: str,
+def set_property(ctx: EditorContext, object_id: str, prop: str,
                  components: Mapping[int, float], *, time_s: float | None = None, merge_id: int = -1) -> None:
     """Set components of a property (``{0: 1.5}``) in one undo step, as typing into its fields does.
 
@@ -179,6 +187,7 @@ def set_property(document: Document, stack: QUndoStack, object_id: str, prop: st
     time) — its value is changed if a key is already there, so the key keeps its settings —
     otherwise the object's rest value changes.
     """
+    document, stack = ctx.document, ctx.undo_stack
     obj = document.objects[object_id]
     t = document.time_s if time_s is None else float(time_s)
     rest = list(obj.value(prop))

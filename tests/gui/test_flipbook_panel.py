@@ -14,6 +14,7 @@ from PySide6.QtWidgets import QApplication
 
 from animeditor.core.document import Asset, Document
 from animeditor.core.scene_object import SceneObject
+from animeditor.gui.context import EditorContext
 from animeditor.gui.panels.flipbook_import import sequence_groups
 from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
@@ -55,7 +56,7 @@ def panel(qtbot, tmp_path):
     doc = _doc(tmp_path)
     stack, selection = QUndoStack(), Selection()
     selection.select_objects(["fire"])
-    properties = PropertiesPanel(doc, stack, selection)
+    properties = PropertiesPanel(EditorContext(doc, stack, selection))
     properties.resize(380, 900)
     qtbot.addWidget(properties)
     properties.show()

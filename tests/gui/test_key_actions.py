@@ -13,6 +13,7 @@ from animeditor.core import vocabulary as V
 from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
+from animeditor.gui.context import EditorContext
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.selection import Selection
 from animeditor.io.project.save import dumps_project
@@ -44,10 +45,11 @@ def env(qapp):
 
 def test_insert_keys_uses_evaluated_values_and_rest_values(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     doc.set_time(0.25)
     before = dumps_project(doc)
     sel.select_objects(["ball", "spinner"])
-    n = key_actions.insert_keys(doc, stack, sel)
+    n = key_actions.insert_keys(ctx)
     # ball: location, rotation_euler, scale x 3 components; spinner (quaternion mode): location and scale
     assert n == 9 + 6
     assert stack.count() == 1
@@ -67,38 +69,42 @@ def test_insert_keys_uses_evaluated_values_and_rest_values(env):
 
 def test_insert_keys_at_an_existing_key_replaces_it(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     sel.select_objects(["ball"])
-    key_actions.insert_keys(doc, stack, sel, time_s=1.0)
+    key_actions.insert_keys(ctx, time_s=1.0)
     bx = doc.curves["bx"]
     assert len(bx) == 3 and bx.key_ids[1] == "k1" and bx.values[1] == pytest.approx(10.0)
 
 
 def test_insert_keys_without_selected_objects_does_nothing(env):
     doc, stack, sel = env
-    assert key_actions.insert_keys(doc, stack, sel) == 0
+    ctx = EditorContext(doc, stack, sel)
+    assert key_actions.insert_keys(ctx) == 0
     assert stack.count() == 0
 
 
 def test_delete_selected_keys(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = dumps_project(doc)
     sel.select_keys([("bx", "k1"), ("bz", "k0")])
-    assert key_actions.delete_selected_keys(doc, stack, sel) == 2
+    assert key_actions.delete_selected_keys(ctx) == 2
     assert stack.count() == 1
     assert doc.curves["bx"].key_ids == ("k0", "k2") and doc.curves["bz"].key_ids == ("k1",)
     assert sel.keys == frozenset()
     stack.undo()
     assert dumps_project(doc) == before
-    assert key_actions.delete_selected_keys(doc, stack, sel) == 0
+    assert key_actions.delete_selected_keys(ctx) == 0
     assert stack.count() == 1
 
 
 def test_deleting_every_key_of_a_curve_removes_the_curve(env):
     # An empty curve would still drive its property (to 0), so it goes, as Blender removes empty F-curves.
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = json.loads(dumps_project(doc))
     sel.select_keys([("bz", "k0"), ("bz", "k1")])
-    assert key_actions.delete_selected_keys(doc, stack, sel) == 2
+    assert key_actions.delete_selected_keys(ctx) == 2
     assert "bz" not in doc.curves
     stack.undo()
     # Document.apply_patch re-inserts a removed curve last, so compare content, not key order.
@@ -107,11 +113,12 @@ def test_deleting_every_key_of_a_curve_removes_the_curve(env):
 
 def test_set_interpolation_easing_and_handle_type_touch_only_selected_keys(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = dumps_project(doc)
     sel.select_keys([("bx", "k0"), ("cr", "b")])
-    key_actions.set_interpolation(doc, stack, sel, "bounce")
-    key_actions.set_easing(doc, stack, sel, "ease_in_out")
-    key_actions.set_handle_type(doc, stack, sel, "vector")
+    key_actions.set_interpolation(ctx, "bounce")
+    key_actions.set_easing(ctx, "ease_in_out")
+    key_actions.set_handle_type(ctx, "vector")
     assert stack.count() == 3
     bx, cr = doc.curves["bx"], doc.curves["cr"]
     assert [V.INTERPOLATIONS[c] for c in bx.interp] == ["bounce", "linear", "linear"]
@@ -124,14 +131,15 @@ def test_set_interpolation_easing_and_handle_type_touch_only_selected_keys(env):
         stack.undo()
     assert dumps_project(doc) == before
     with pytest.raises(ValueError, match="interpolation"):
-        key_actions.set_interpolation(doc, stack, sel, "smooth")
+        key_actions.set_interpolation(ctx, "smooth")
 
 
 def test_set_extrapolation_on_curves_of_keys_or_of_objects(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = dumps_project(doc)
     sel.select_keys([("bz", "k0")])
-    key_actions.set_extrapolation(doc, stack, sel, None, "linear")
+    key_actions.set_extrapolation(ctx, None, "linear")
     bz = doc.curves["bz"]
     assert (bz.extrapolation_before, bz.extrapolation_after) == ("constant", "linear")
     # linear extrapolation of a linear end key continues towards the neighbour: slope 2 per second
@@ -139,11 +147,11 @@ def test_set_extrapolation_on_curves_of_keys_or_of_objects(env):
     assert doc.curves["bx"].extrapolation_after == "constant"
     sel.select_keys([])
     sel.select_objects(["cube"])
-    key_actions.set_extrapolation(doc, stack, sel, "cycle", "cycle")
+    key_actions.set_extrapolation(ctx, "cycle", "cycle")
     assert doc.curves["cr"].extrapolation_before == "cycle"
     assert doc.curves["bx"].extrapolation_before == "constant"
     assert stack.count() == 2
-    key_actions.set_extrapolation(doc, stack, sel, "cycle", "cycle")  # no change: no command
+    key_actions.set_extrapolation(ctx, "cycle", "cycle")  # no change: no command
     assert stack.count() == 2
     stack.undo()
     stack.undo()
@@ -152,9 +160,10 @@ def test_set_extrapolation_on_curves_of_keys_or_of_objects(env):
 
 def test_select_all_keys(env):
     doc, stack, sel = env
-    key_actions.select_all_keys(doc, sel)
+    ctx = EditorContext(doc, stack, sel)
+    key_actions.select_all_keys(ctx)
     assert len(sel.keys) == 3 + 2 + 2
-    key_actions.select_all_keys(doc, sel, ["cube"])
+    key_actions.select_all_keys(ctx, ["cube"])
     assert sel.keys == {("cr", "a"), ("cr", "b")}
 
 
@@ -183,8 +192,9 @@ def test_moving_by_whole_frames_lands_exactly_on_frames(env):
 
 def test_scale_selected_keys_about_a_pivot(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = dumps_project(doc)
-    key_actions.select_all_keys(doc, sel, ["ball"])
+    key_actions.select_all_keys(ctx, ["ball"])
     key_actions.scale_selected_keys(doc, stack, sel, 0.5, 2.0)
     assert list(doc.curves["bx"].times) == [0.5 + (t - 0.5) * 2 for t in (0.0, 1.0, 2.0)]
     assert list(doc.curves["bz"].times) == [0.5, 2.5]
@@ -205,11 +215,12 @@ def test_scale_patch_snaps_each_key_to_a_frame(env):
 
 def test_copy_and_paste_onto_the_same_channels(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     before = dumps_project(doc)
     sel.select_keys([("bx", "k1"), ("bx", "k2"), ("bz", "k1")])
-    clip = key_actions.copy_selected_keys(doc, sel)
+    clip = key_actions.copy_selected_keys(ctx)
     assert clip.key_count == 3
-    n = key_actions.paste_keys(doc, stack, sel, clip, 3.0)
+    n = key_actions.paste_keys(ctx, 3.0)
     assert n == 3 and stack.count() == 1
     bx, bz = doc.curves["bx"], doc.curves["bz"]
     # the earliest copied key (bx k1 at 1.0 s) lands on 3.0 s, the others keep their offsets
@@ -222,10 +233,11 @@ def test_copy_and_paste_onto_the_same_channels(env):
 
 def test_paste_onto_the_selected_objects_same_properties(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     sel.select_keys([("bx", "k0"), ("bx", "k1")])
-    clip = key_actions.copy_selected_keys(doc, sel)
+    clip = key_actions.copy_selected_keys(ctx)
     sel.select_objects(["cube"])
-    assert key_actions.paste_keys(doc, stack, sel, clip, 0.5) == 2
+    assert key_actions.paste_keys(ctx, 0.5) == 2
     cid, curve = doc.curve_for("cube/location[0]")
     assert list(curve.times) == [0.5, 1.5] and list(curve.values) == [0.0, 10.0]
     assert len(doc.curves["bx"]) == 3
@@ -233,9 +245,10 @@ def test_paste_onto_the_selected_objects_same_properties(env):
 
 def test_paste_over_existing_keys_replaces_them(env):
     doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
     sel.select_keys([("bx", "k0")])
-    clip = key_actions.copy_selected_keys(doc, sel)
-    assert key_actions.paste_keys(doc, stack, sel, clip, 2.0) == 1
+    clip = key_actions.copy_selected_keys(ctx)
+    assert key_actions.paste_keys(ctx, 2.0) == 1
     bx = doc.curves["bx"]
     assert bx.key_ids == ("k0", "k1", "k2") and list(bx.values) == [0.0, 10.0, 0.0]
     assert sel.keys == {("bx", "k2")}

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionSlider
 from animeditor.core.document import Document
 from animeditor.core.mesh.morph_objects import TargetSpec, morph_mesh_object, morph_mesh_spec, morph_sequence_object, weight_curve
 from animeditor.core.scene_object import SceneObject
+from animeditor.gui.context import EditorContext
 from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
 
@@ -43,7 +44,7 @@ def panel(qtbot):
     def make(doc, active="face"):
         stack, selection = QUndoStack(), Selection()
         selection.select_objects([active])
-        properties = PropertiesPanel(doc, stack, selection)
+        properties = PropertiesPanel(EditorContext(doc, stack, selection))
         properties.setGeometry(0, 0, 380, 560)   # inside the 800 x 600 test screen
         qtbot.addWidget(properties)
         properties.show()

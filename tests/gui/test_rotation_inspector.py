@@ -15,6 +15,7 @@ from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.rotation.edits import orientation_at
 from animeditor.core.scene_object import SceneObject
+from animeditor.gui.context import EditorContext
 from animeditor.gui.inspector.rotation_inspector import RotationInspector
 from animeditor.gui.selection import Selection
 
@@ -42,7 +43,7 @@ def make(qtbot, qapp):
     def make(doc):
         stack, sel = QUndoStack(), Selection()
         sel.select_objects(["plane"])
-        inspector = RotationInspector(doc, stack, sel)
+        inspector = RotationInspector(EditorContext(doc, stack, sel))
         inspector.resize(360, 760)
         qtbot.addWidget(inspector)
         inspector.show()

@@ -18,6 +18,7 @@ from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
 from animeditor.gui import object_commands
+from animeditor.gui.context import EditorContext
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.selection import Selection
 from animeditor.io.project.save import dumps_project
@@ -35,6 +36,7 @@ class UndoMachine(RuleBasedStateMachine):
                                                 properties={"location": (0.0, 1.0, 0.0)}))
         self.stack = QUndoStack()
         self.selection = Selection()
+        self.ctx = EditorContext(self.doc, self.stack, self.selection)
         self.snapshots = [dumps_project(self.doc)]  # snapshots[i]: the document at stack index i
 
     def _record(self, before_index):
@@ -63,41 +65,41 @@ class UndoMachine(RuleBasedStateMachine):
     @rule(kind=st.sampled_from([k for _, k in object_commands.ADDABLE]),
           x=st.floats(-5, 5, allow_nan=False))
     def add_object(self, kind, x):
-        self._edit(object_commands.add_object, self.doc, self.stack, kind, location=(x, 0.0, 0.0))
+        self._edit(object_commands.add_object, self.ctx, kind, location=(x, 0.0, 0.0))
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data())
     def delete_object(self, data):
-        self._edit(object_commands.delete_objects, self.doc, self.stack, [self._pick_object(data)])
+        self._edit(object_commands.delete_objects, self.ctx, [self._pick_object(data)])
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data(), name=st.text(alphabet="abcXYZ .", min_size=0, max_size=6))
     def rename_object(self, data, name):
-        self._edit(object_commands.rename_object, self.doc, self.stack, self._pick_object(data), name)
+        self._edit(object_commands.rename_object, self.ctx, self._pick_object(data), name)
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data())
     def duplicate_object(self, data):
-        self._edit(object_commands.duplicate_objects, self.doc, self.stack, [self._pick_object(data)])
+        self._edit(object_commands.duplicate_objects, self.ctx, [self._pick_object(data)])
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data(), frame=frames)
     def insert_key(self, data, frame):
         self.selection.select_objects([self._pick_object(data)])
-        self._edit(key_actions.insert_keys, self.doc, self.stack, self.selection, frame / self.doc.fps)
+        self._edit(key_actions.insert_keys, self.ctx, frame / self.doc.fps)
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data(), prop=st.sampled_from(["location", "scale", "rotation_euler", "color"]),
           component=st.integers(0, 2), value=st.floats(-10, 10, allow_nan=False), frame=frames)
     def edit_property(self, data, prop, component, value, frame):
         oid = self._pick_object(data)
-        self._edit(object_commands.set_property, self.doc, self.stack, oid, prop, {component: value},
+        self._edit(object_commands.set_property, self.ctx, oid, prop, {component: value},
                    time_s=frame / 24.0)
 
     @precondition(lambda self: self.doc.objects)
     @rule(data=st.data(), mode=st.sampled_from(["xyz", "ZXY", "quaternion"]))
     def rotation_mode(self, data, mode):
-        self._edit(object_commands.set_rotation_mode, self.doc, self.stack, self._pick_object(data), mode)
+        self._edit(object_commands.set_rotation_mode, self.ctx, self._pick_object(data), mode)
 
     @precondition(lambda self: self.doc.curves)
     @rule(data=st.data(), dt=st.integers(-10, 10), dv=st.floats(-2, 2, allow_nan=False))
@@ -109,25 +111,25 @@ class UndoMachine(RuleBasedStateMachine):
     @rule(data=st.data())
     def delete_keys(self, data):
         self._select_some_keys(data)
-        self._edit(key_actions.delete_selected_keys, self.doc, self.stack, self.selection)
+        self._edit(key_actions.delete_selected_keys, self.ctx)
 
     @precondition(lambda self: self.doc.curves)
     @rule(data=st.data(), interp=st.sampled_from(V.INTERPOLATIONS))
     def set_interpolation(self, data, interp):
         self._select_some_keys(data)
-        self._edit(key_actions.set_interpolation, self.doc, self.stack, self.selection, interp)
+        self._edit(key_actions.set_interpolation, self.ctx, interp)
 
     @precondition(lambda self: self.doc.curves)
     @rule(data=st.data(), handle=st.sampled_from(V.HANDLE_TYPES))
     def set_handle_type(self, data, handle):
         self._select_some_keys(data)
-        self._edit(key_actions.set_handle_type, self.doc, self.stack, self.selection, handle)
+        self._edit(key_actions.set_handle_type, self.ctx, handle)
 
     @precondition(lambda self: self.doc.curves)
     @rule(data=st.data(), before=st.sampled_from(V.EXTRAPOLATIONS), after=st.sampled_from(V.EXTRAPOLATIONS))
     def set_extrapolation(self, data, before, after):
         self._select_some_keys(data)
-        self._edit(key_actions.set_extrapolation, self.doc, self.stack, self.selection, before, after)
+        self._edit(key_actions.set_extrapolation, self.ctx, before, after)
 
     # ------------------------------------------------------------------ undo / redo mid-sequence
     @precondition(lambda self: self.stack.canUndo())

@@ -221,7 +221,7 @@ class FileActions(QObject):
             self.show_error("Could not import mesh", str(exc))
             return None
         w = self.window
-        object_id = add_mesh_object(w.document, w.undo_stack, path)
+        object_id = add_mesh_object(w.editor_context, path)
         w.selection.select_objects([object_id])
         return object_id
 
@@ -239,7 +239,7 @@ class FileActions(QObject):
         if is_animated_image(path):   # an animated GIF/APNG becomes a flipbook billboard
             imported = import_flipbook_into(w, [path])
             return imported[0] if imported else None
-        return add_image_asset(w.document, w.undo_stack, path)
+        return add_image_asset(w.editor_context, path)
 
     def ask_import_sequence(self) -> list[str]:
         pattern = " ".join(f"*{s}" for s in IMAGE_SUFFIXES)

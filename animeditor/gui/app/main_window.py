@@ -1,8 +1,9 @@
 """The main window: viewport in the centre, panels in rearrangeable docks, menus, status bar.
 
-It owns the one Document being edited, the undo stack, the selection, playback, file actions and
-autosave. New/Open build a fresh Document and swap it into every view with ``set_document``; the
-window title shows the project name and ``*`` while the undo stack is not clean.
+It owns the :class:`gui.context.EditorContext` (the one Document being edited, the undo stack, the
+selection, the key clipboard) every view and action works on, and playback, file actions and
+autosave. New/Open build a fresh Document, swap it into the context and tell every view with
+``set_document``; the window title shows the project name and ``*`` while the undo stack is not clean.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QM
 
 from animeditor.core.document import Document
 from animeditor.gui.app.autosave import Autosave
+from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.app.file_actions import FileActions, new_document
 from animeditor.gui.app.menus import EditorActions
@@ -38,9 +40,8 @@ class MainWindow(QMainWindow):
         self.setObjectName("main_window")
         self.settings = settings if settings is not None else QSettings()
         self.prefs = Preferences.load(self.settings)
-        self.undo_stack = QUndoStack(self)
-        self.selection = Selection(self)
-        self.document = document if document is not None else new_document()
+        self.editor_context = EditorContext(document if document is not None else new_document(), QUndoStack(self),
+                                     Selection(self))
         self.file_actions = FileActions(self, self.settings)
         self.playback = Playback(self.document, self)
         self.playback.loop = self.prefs.loop_playback
@@ -71,25 +72,37 @@ class MainWindow(QMainWindow):
         if offer_recovery and self.autosave.recovery_available():
             self.recovered = self._offer_recovery()
 
+    @property
+    def document(self) -> Document:
+        return self.editor_context.document
+
+    @property
+    def undo_stack(self) -> QUndoStack:
+        return self.editor_context.undo_stack
+
+    @property
+    def selection(self) -> Selection:
+        return self.editor_context.selection
+
     # ------------------------------------------------------------------ building
     def _build_views(self) -> None:
         from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
         from animeditor.gui.viewport.viewport import Viewport
 
-        doc, stack, sel = self.document, self.undo_stack, self.selection
-        self.viewport = Viewport(doc, stack, sel)
+        ctx = self.editor_context
+        self.viewport = Viewport(ctx)
         self.setCentralWidget(self.viewport)
-        self.outliner = Outliner(doc, stack, sel)
+        self.outliner = Outliner(ctx)
         self.outliner.import_mesh_requested.connect(self.file_actions.import_mesh)
-        self.properties = PropertiesPanel(doc, stack, sel)
-        self.dope_sheet = DopeSheet(doc, stack, sel)
+        self.properties = PropertiesPanel(ctx)
+        self.dope_sheet = DopeSheet(ctx.document, ctx.undo_stack, ctx.selection)
         # Built when its tab is first shown: it starts hidden behind the dope sheet, and a hidden
         # editor would only cost start-up time and redraw work.
         self._curve_editor = None
-        self.undo_history = UndoHistory(stack)
+        self.undo_history = UndoHistory(ctx.undo_stack)
         from animeditor.gui.inspector.rotation_inspector import RotationInspector
 
-        self.rotation_inspector = RotationInspector(doc, stack, sel)
+        self.rotation_inspector = RotationInspector(ctx)
         self.rotation_inspector.status_message.connect(lambda text: self.statusBar().showMessage(text, 8000))
         # While the inspector is shown, the viewport draws the gimbal rig it shows.
         self.rotation_inspector.gimbal_changed.connect(
@@ -240,7 +253,7 @@ class MainWindow(QMainWindow):
         self.playback.pause()
         self._links.unlink()
         self.undo_stack.clear()
-        self.document = document
+        self.editor_context.set_document(document)
         self.selection.select_keys([])
         self.selection.select_objects([])
         for view in self._views():

@@ -16,7 +16,6 @@ from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox
 from animeditor.core import vocabulary as V
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.commands import push_patch
-from animeditor.gui.keys.clipboard import last_copied
 from animeditor.gui.app.preferences import PreferencesDialog
 from animeditor.gui.app.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
 
@@ -138,7 +137,7 @@ class EditorActions:
         self.preferences = self._add(menu, "Pre&ferences…", self.edit_preferences)
 
     def copy_keys(self) -> int:
-        n = key_actions.copy_selected_keys(self.w.document, self.w.selection).key_count
+        n = key_actions.copy_selected_keys(self.w.editor_context).key_count
         self.w.statusBar().showMessage(f"Copied {n} key{'s' * (n != 1)}" if n else "Nothing copied: select keys",
                                        3000)
         return n
@@ -146,21 +145,19 @@ class EditorActions:
     def cut_keys(self) -> int:
         n = self.copy_keys()
         if n:
-            key_actions.delete_selected_keys(self.w.document, self.w.undo_stack, self.w.selection)
+            key_actions.delete_selected_keys(self.w.editor_context)
         return n
 
     def paste_keys(self) -> int:
-        clipboard = last_copied()  # the one clipboard the dope sheet and the curve editor use too
-        if not clipboard:
+        if not self.w.editor_context.clipboard:  # the one the dope sheet and the curve editor use too
             self.w.statusBar().showMessage("Nothing to paste: copy keys first", 3000)
             return 0
-        w = self.w
-        return key_actions.paste_keys(w.document, w.undo_stack, w.selection, clipboard, w.document.time_s)
+        return key_actions.paste_keys(self.w.editor_context)
 
     def delete_selected(self) -> int:
         w = self.w
         if w.focus_area() != "objects" and w.selection.keys:
-            return key_actions.delete_selected_keys(w.document, w.undo_stack, w.selection)
+            return key_actions.delete_selected_keys(w.editor_context)
         return w.outliner.delete_selected()
 
     def select_all_items(self) -> None:
@@ -168,7 +165,7 @@ class EditorActions:
         if w.focus_area() == "objects":
             w.selection.select_objects(list(w.document.objects))
         else:
-            key_actions.select_all_keys(w.document, w.selection, w.selection.objects or None)
+            key_actions.select_all_keys(w.editor_context, w.selection.objects or None)
 
     def edit_preferences(self) -> None:
         dialog = PreferencesDialog(self.w.prefs, self.w)
@@ -220,16 +217,13 @@ class EditorActions:
         self.delete_key = self._add(menu, "&Delete Key", self.delete_keys, "Alt+I", "Delete the selected keys")
         menu.addSeparator()
         self.interpolation_menu = self._choices(menu, "I&nterpolation", V.INTERPOLATIONS,
-                                                lambda n: key_actions.set_interpolation(w.document, w.undo_stack,
-                                                                                        w.selection, n))
+                                                lambda n: key_actions.set_interpolation(w.editor_context, n))
         self.handle_menu = self._choices(menu, "&Handle Type", V.HANDLE_TYPES,
-                                         lambda n: key_actions.set_handle_type(w.document, w.undo_stack,
-                                                                               w.selection, n))
+                                         lambda n: key_actions.set_handle_type(w.editor_context, n))
         self.easing_menu = self._choices(menu, "&Easing", V.EASINGS,
-                                         lambda n: key_actions.set_easing(w.document, w.undo_stack, w.selection, n))
+                                         lambda n: key_actions.set_easing(w.editor_context, n))
         self.extrapolation_menu = self._choices(menu, "E&xtrapolation", V.EXTRAPOLATIONS,
-                                                lambda n: key_actions.set_extrapolation(w.document, w.undo_stack,
-                                                                                        w.selection, n, n))
+                                                lambda n: key_actions.set_extrapolation(w.editor_context, n, n))
         menu.addSeparator()
         self.euler_filter = self._add(menu, "Euler &Filter", self.run_euler_filter,
                                       tip="Remove ±360° jumps and gimbal flips from the selected objects' "
@@ -248,20 +242,19 @@ class EditorActions:
 
     def insert_keys(self) -> int:
         w = self.w
-        n = key_actions.insert_keys(w.document, w.undo_stack, w.selection)
+        n = key_actions.insert_keys(w.editor_context)
         if not n:
             w.statusBar().showMessage("Nothing keyed: select an object first", 3000)
         return n
 
     def delete_keys(self) -> int:
-        w = self.w
-        return key_actions.delete_selected_keys(w.document, w.undo_stack, w.selection)
+        return key_actions.delete_selected_keys(self.w.editor_context)
 
     def run_euler_filter(self) -> int:
         from animeditor.gui.keys.euler_filter_command import euler_filter_objects
 
         w = self.w
-        n = euler_filter_objects(w.document, w.undo_stack, w.selection.objects or list(w.document.objects))
+        n = euler_filter_objects(w.editor_context, w.selection.objects or list(w.document.objects))
         w.statusBar().showMessage(f"Euler filter changed {n} curve{'s' * (n != 1)}", 3000)
         return n
 

@@ -24,6 +24,7 @@ from animeditor.gui.keys import theme
 from animeditor.gui.keys import menus as key_menus
 from animeditor.gui.curve_editor.channels import CurveChannelList
 from animeditor.gui.curve_editor.display import DisplayMap, SampleCache, display_map
+from animeditor.gui.context import EditorContext
 from animeditor.gui.curve_editor.keys import claims_key, handle_key
 from animeditor.gui.curve_editor.layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
                                         handle_pen)
@@ -144,13 +145,13 @@ class CurveEditor(QWidget):
         bar.setStyleSheet(theme.HEADER_STYLE)
         row = QHBoxLayout(bar)
         row.setContentsMargins(6, 2, 6, 2)
-        doc, stack, sel = self.document, self.undo_stack, self.selection
+        ctx = EditorContext(self.document, self.undo_stack, self.selection)
         self._toolbar_menus = []
         for title, build in (("Interpolation", key_menus.interpolation_menu), ("Easing", key_menus.easing_menu),
                              ("Handle Type", key_menus.handle_type_menu),
                              ("Extrapolation", key_menus.extrapolation_menu)):
             button = QToolButton(bar, text=title + " ▾")
-            menu = build(button, doc, stack, sel)
+            menu = build(button, ctx)
             self._toolbar_menus.append(menu)
             button.setMenu(menu)
             button.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
@@ -392,5 +393,5 @@ class CurveEditor(QWidget):
             self.frame_all()
 
     def context_menu(self, screen_pos) -> None:
-        self._menu = key_menus.key_context_menu(self, self.document, self.undo_stack, self.selection)
+        self._menu = key_menus.key_context_menu(self, EditorContext(self.document, self.undo_stack, self.selection))
         self._menu.popup(screen_pos if screen_pos is not None else QCursor.pos())

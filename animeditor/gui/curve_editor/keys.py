@@ -14,7 +14,7 @@ from PySide6.QtGui import QCursor, QKeySequence
 from animeditor.gui.keys import actions as key_actions
 
 from animeditor.gui.keys import menus as key_menus
-from animeditor.gui.keys.clipboard import last_copied
+from animeditor.gui.context import EditorContext
 
 _PLAIN = {Qt.Key.Key_Escape, Qt.Key.Key_Home, Qt.Key.Key_F, Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace,
           Qt.Key.Key_A, Qt.Key.Key_I, Qt.Key.Key_T, Qt.Key.Key_V}
@@ -40,7 +40,8 @@ def claims_key(event) -> bool:
 
 def handle_key(editor, event) -> bool:
     """Act on a key press; True if it was ours."""
-    doc, stack, sel = editor.document, editor.undo_stack, editor.selection
+    ctx = EditorContext(editor.document, editor.undo_stack, editor.selection)
+    doc, sel = ctx.document, ctx.selection
     key, mods = event.key(), _mods(event)
     if key == Qt.Key.Key_Escape:
         editor.tool.cancel()
@@ -48,11 +49,11 @@ def handle_key(editor, event) -> bool:
     if editor.tool.active():
         return True  # no other action while a drag runs
     if event.matches(QKeySequence.StandardKey.Copy):
-        key_actions.copy_selected_keys(doc, sel)
+        key_actions.copy_selected_keys(ctx)
     elif event.matches(QKeySequence.StandardKey.Paste):
-        key_actions.paste_keys(doc, stack, sel, last_copied(), doc.time_s)
+        key_actions.paste_keys(ctx)
     elif (key, mods) in _MENUS:
-        editor._menu = _MENUS[(key, mods)](editor, doc, stack, sel)
+        editor._menu = _MENUS[(key, mods)](editor, ctx)
         editor._menu.popup(QCursor.pos())
     elif mods not in (Qt.KeyboardModifier.NoModifier, Qt.KeyboardModifier.AltModifier):
         return False
@@ -61,14 +62,14 @@ def handle_key(editor, event) -> bool:
     elif key == Qt.Key.Key_F:
         editor.frame_selected()
     elif key in (Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace):
-        key_actions.delete_selected_keys(doc, stack, sel)
+        key_actions.delete_selected_keys(ctx)
     elif key == Qt.Key.Key_A:
         if mods & Qt.KeyboardModifier.AltModifier:
             sel.select_keys([])
         else:
             sel.select_keys((cid, kid) for cid in editor.displayed_ids() for kid in doc.curves[cid].key_ids)
     elif key == Qt.Key.Key_I:
-        key_actions.insert_keys(doc, stack, sel)
+        key_actions.insert_keys(ctx)
     else:
         return False
     return True

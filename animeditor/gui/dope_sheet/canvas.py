@@ -19,7 +19,7 @@ from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet.view import DopeSheetView
-from animeditor.gui.keys.clipboard import last_copied
+from animeditor.gui.context import EditorContext
 from animeditor.gui.keys.menus import key_context_menu
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 
@@ -221,7 +221,7 @@ class DopeSheetCanvas(QWidget):
             self._mode, self._last_pan = "pan", pos
             return
         if button == Qt.MouseButton.RightButton:
-            self._menu = key_context_menu(self, self.document, self.stack, self.selection)
+            self._menu = key_context_menu(self, EditorContext(self.document, self.stack, self.selection))
             self._menu.popup(event.globalPosition().toPoint())
             return
         if button != Qt.MouseButton.LeftButton:
@@ -341,7 +341,8 @@ class DopeSheetCanvas(QWidget):
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 - Qt override
         key = event.key()
-        doc, stack, sel = self.document, self.stack, self.selection
+        ctx = EditorContext(self.document, self.stack, self.selection)
+        sel = ctx.selection
         alt = bool(event.modifiers() & Qt.KeyboardModifier.AltModifier)
         if key == Qt.Key.Key_Escape:
             if self._mode in ("drag", "grab", "scale"):
@@ -357,22 +358,22 @@ class DopeSheetCanvas(QWidget):
         elif self._mode is not None:
             return  # no other tool while one runs
         elif event.matches(QKeySequence.StandardKey.Copy):
-            key_actions.copy_selected_keys(doc, sel)
+            key_actions.copy_selected_keys(ctx)
         elif event.matches(QKeySequence.StandardKey.Paste):
-            key_actions.paste_keys(doc, stack, sel, last_copied(), doc.time_s)
+            key_actions.paste_keys(ctx)
         elif key == Qt.Key.Key_G:
             self.start_transform("grab")
         elif key == Qt.Key.Key_S:
             self.start_transform("scale")
         elif key in (Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace):
-            key_actions.delete_selected_keys(doc, stack, sel)
+            key_actions.delete_selected_keys(ctx)
         elif key == Qt.Key.Key_I:
-            key_actions.insert_keys(doc, stack, sel)
+            key_actions.insert_keys(ctx)
         elif key == Qt.Key.Key_A:
             if alt:
                 sel.select_keys([])
             else:
-                key_actions.select_all_keys(doc, sel, {r.object_id for r in self.view.rows})
+                key_actions.select_all_keys(ctx, {r.object_id for r in self.view.rows})
         elif key == Qt.Key.Key_Home:
             self.frame_all()
         else:

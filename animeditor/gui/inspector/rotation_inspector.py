@@ -39,6 +39,7 @@ from animeditor.core.rotation.edits import (
     set_quaternion_patch,
 )
 from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
+from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dock_presence import DockPresence
 from animeditor.gui.document_links import DocumentLinks
@@ -62,14 +63,20 @@ class RotationInspector(QWidget):
     status_message = Signal(str)
     gimbal_changed = Signal(str, str)   # (object id, display order) whose rig the viewport should draw; ("", "") none
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("rotation_inspector")
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
+        selection = context.selection
         self.state = RotationViewState(DEFAULT_DISPLAY_ORDER)
         self._gimbal_shown: tuple[str, str] = ("", "")
         self._stale = True
@@ -156,7 +163,7 @@ class RotationInspector(QWidget):
 
     # ------------------------------------------------------------------ document and selection
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
         self._forget_typed()
         self.refresh()

@@ -1,6 +1,7 @@
 """Key editing actions shared by the dope sheet, the curve editor and the Key/Edit menus.
 
-Each action computes the new curves with the pure functions of ``core.curves.edits`` (moves and
+Each action takes the :class:`gui.context.EditorContext` it edits (document, undo stack, selection,
+key clipboard), computes the new curves with the pure functions of ``core.curves.edits`` (moves and
 scales of keys: ``core.curves.retime``, shared with the editors' drags) and pushes ONE undo
 command through ``gui.commands.push_patch`` (nothing when there is nothing to do). The ``*_patch``
 functions compute the same patches without pushing them, so a drag can preview exactly what its
@@ -20,8 +21,9 @@ from animeditor.core.curves.edits import TIME_EPSILON_S
 from animeditor.core.curves.retime import land_on_frames, snap_time
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch
-from animeditor.gui.keys.clipboard import (KeyClipboard, copy_selected_keys, merge_keys, paste_targets,
-                                        shift_key)
+from animeditor.gui.context import EditorContext
+from animeditor.gui.keys import clipboard as key_clipboard
+from animeditor.gui.keys.clipboard import KeyClipboard, merge_keys, paste_targets, shift_key
 
 # What pressing I keys on an object (Blender's "Location, Rotation & Scale" keying set).
 KEYED_PROPERTIES: tuple[str, ...] = ("location", "rotation_euler", "scale")
@@ -77,12 +79,13 @@ def _new_curve_id(document: Document, patch: Mapping, target: str) -> str:
 
 
 # ----------------------------------------------------------------------------- actions
-def insert_keys(document: Document, stack, selection, time_s: float | None = None) -> int:
+def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     """Key the selected objects' location, rotation_euler and scale (all components) at ``time_s``
     (default: the playhead) with their values there (the rest value where not animated).
 
     Objects in quaternion rotation mode key location and scale: their rotation lives in a rotation
     track, not in ``rotation_euler``. Returns the number of keys inserted (or replaced)."""
+    document, selection = ctx.document, ctx.selection
     t = document.time_s if time_s is None else float(time_s)
     patch = {}
     for object_id in selection.objects:
@@ -101,13 +104,14 @@ def insert_keys(document: Document, stack, selection, time_s: float | None = Non
                     cid, curve = found
                     value = float(curve.sample(np.array([t]))[0]) if len(curve) else rest
                 patch[("curves", cid)] = edits.insert_value(curve, t, value)
-    push_patch(stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
+    push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
     return len(patch)
 
 
-def delete_selected_keys(document: Document, stack, selection) -> int:
+def delete_selected_keys(ctx: EditorContext) -> int:
     """Delete the selected keys; a curve left without keys is removed, as Blender removes empty
     F-curves. Returns the number of keys deleted."""
+    document, selection = ctx.document, ctx.selection
     keys = selected_keys_by_curve(document, selection)
     patch = {}
     count = 0
@@ -116,52 +120,55 @@ def delete_selected_keys(document: Document, stack, selection) -> int:
         count += len(ids)
         patch[("curves", cid)] = None if len(ids) == len(curve) else edits.delete_keys(curve, ids)
     if count:
-        push_patch(stack, document, patch, f"Delete {count} Key{'s' * (count != 1)}")
+        push_patch(ctx.undo_stack, document, patch, f"Delete {count} Key{'s' * (count != 1)}")
         selection.select_keys([])
     return count
 
 
-def _per_selected_curve(document, stack, selection, text, edit) -> None:
-    keys = selected_keys_by_curve(document, selection)
+def _per_selected_curve(ctx: EditorContext, text, edit) -> None:
+    document = ctx.document
+    keys = selected_keys_by_curve(document, ctx.selection)
     patch = {("curves", cid): edit(document.curves[cid], ids) for cid, ids in keys.items()}
-    push_patch(stack, document, patch, text)
+    push_patch(ctx.undo_stack, document, patch, text)
 
 
-def set_interpolation(document: Document, stack, selection, interp: str) -> None:
+def set_interpolation(ctx: EditorContext, interp: str) -> None:
     """Set the interpolation of the selected keys (``constant``, ``linear``, ``bezier``, an easing)."""
     V.check_name("interpolation", interp, V.INTERPOLATIONS)
-    _per_selected_curve(document, stack, selection, f"Interpolation: {interp}",
+    _per_selected_curve(ctx, f"Interpolation: {interp}",
                         lambda c, ids: edits.set_interpolation(c, ids, interp))
 
 
-def set_easing(document: Document, stack, selection, easing: str) -> None:
+def set_easing(ctx: EditorContext, easing: str) -> None:
     """Set the easing (``auto``, ``ease_in``, ``ease_out``, ``ease_in_out``) of the selected keys."""
     V.check_name("easing", easing, V.EASINGS)
-    _per_selected_curve(document, stack, selection, f"Easing: {easing}",
+    _per_selected_curve(ctx, f"Easing: {easing}",
                         lambda c, ids: edits.set_easing(c, ids, easing))
 
 
-def set_handle_type(document: Document, stack, selection, handle_type: str) -> None:
+def set_handle_type(ctx: EditorContext, handle_type: str) -> None:
     """Set both handle types of the selected keys."""
     V.check_name("handle type", handle_type, V.HANDLE_TYPES)
-    _per_selected_curve(document, stack, selection, f"Handle Type: {handle_type}",
+    _per_selected_curve(ctx, f"Handle Type: {handle_type}",
                         lambda c, ids: edits.set_handle_types(c, ids, handle_type))
 
 
-def set_extrapolation(document: Document, stack, selection, before: str | None, after: str | None) -> None:
+def set_extrapolation(ctx: EditorContext, before: str | None, after: str | None) -> None:
     """Set the extrapolation of the curves of the selected keys (or of the selected objects' curves
     when no keys are selected); ``None`` leaves that side alone."""
     for side in (before, after):
         if side is not None:
             V.check_name("extrapolation", side, V.EXTRAPOLATIONS)
+    document, selection = ctx.document, ctx.selection
     curve_ids = list(selected_keys_by_curve(document, selection)) or curves_of_objects(document, selection.objects)
     patch = {("curves", cid): edits.set_extrapolation(document.curves[cid], before, after) for cid in curve_ids}
     patch = {k: c for k, c in patch.items() if c != document.curves[k[1]]}
-    push_patch(stack, document, patch, "Extrapolation: " + " / ".join(s for s in (before, after) if s))
+    push_patch(ctx.undo_stack, document, patch, "Extrapolation: " + " / ".join(s for s in (before, after) if s))
 
 
-def select_all_keys(document: Document, selection, object_ids: Iterable[str] | None = None) -> None:
+def select_all_keys(ctx: EditorContext, object_ids: Iterable[str] | None = None) -> None:
     """Select every key (of the curves of ``object_ids`` when given)."""
+    document, selection = ctx.document, ctx.selection
     curve_ids = list(document.curves) if object_ids is None else curves_of_objects(document, object_ids)
     selection.select_keys((cid, kid) for cid in curve_ids for kid in document.curves[cid].key_ids)
 
@@ -180,10 +187,22 @@ def scale_selected_keys(document: Document, stack, selection, pivot_s: float, fa
     push_patch(stack, document, patch, "Scale Keys")
 
 
-def paste_keys(document: Document, stack, selection, clipboard: KeyClipboard, time_s: float) -> int:
-    """Paste ``clipboard`` with its first key at ``time_s``: onto the channels the keys came from, or
-    onto the same properties of the selected objects (see ``key_clipboard.paste_targets``); missing
-    curves are created. The pasted keys become the key selection. Returns the number of keys pasted."""
+def copy_selected_keys(ctx: EditorContext) -> KeyClipboard:
+    """Copy the selected keys into the context's (the process's one) key clipboard; returns it."""
+    ctx.clipboard = key_clipboard.copy_selected_keys(ctx.document, ctx.selection)
+    return ctx.clipboard
+
+
+def paste_keys(ctx: EditorContext, time_s: float | None = None) -> int:
+    """Paste the context's key clipboard (nothing when it is empty) with its first key at ``time_s`` (default: the playhead):
+    onto the channels the keys came from, or onto the same properties of the selected objects (see
+    ``clipboard.paste_targets``); missing curves are created. The pasted keys become the key
+    selection. Returns the number of keys pasted."""
+    document, selection = ctx.document, ctx.selection
+    time_s = document.time_s if time_s is None else float(time_s)
+    clipboard = ctx.clipboard
+    if not clipboard:
+        return 0
     placements = paste_targets(document, clipboard, selection.objects)
     incoming: dict[str, list] = {}
     for target, channel in placements:
@@ -202,7 +221,7 @@ def paste_keys(document: Document, stack, selection, clipboard: KeyClipboard, ti
         pasted += [(cid, kid) for kid in ids]
     if not pasted:
         return 0
-    push_patch(stack, document, patch, f"Paste {len(pasted)} Key{'s' * (len(pasted) != 1)}")
+    push_patch(ctx.undo_stack, document, patch, f"Paste {len(pasted)} Key{'s' * (len(pasted) != 1)}")
     selection.select_keys(pasted)
     return len(pasted)
 

@@ -1,9 +1,11 @@
 """The key clipboard: copied keys, their channels, and pasting them at another time.
 
-Like Blender's keyframe copy buffer, the clipboard is one per process (the dope sheet, the curve
-editor and the Edit menu share it): :func:`copy_selected_keys` returns a :class:`KeyClipboard` and
-also remembers it as :func:`last_copied`. Copied key times are stored relative to the earliest
-copied key, so pasting at the playhead puts that key on the playhead and keeps the spacing.
+Like Blender's keyframe copy buffer, the clipboard is one per process: ``gui.context.EditorContext
+.clipboard`` keeps it, and the dope sheet, the curve editor and the Edit menu all copy into and
+paste from it (``gui.keys.actions.copy_selected_keys`` / ``paste_keys``). This module holds what
+is in it: :func:`copy_selected_keys` makes a :class:`KeyClipboard` of the selected keys. Copied
+key times are stored relative to the earliest copied key, so pasting at the playhead puts that key
+on the playhead and keeps the spacing.
 """
 
 from __future__ import annotations
@@ -45,14 +47,6 @@ class KeyClipboard:
         return {parse_target(c.target).object_id for c in self.channels}
 
 
-_last: KeyClipboard = KeyClipboard()
-
-
-def last_copied() -> KeyClipboard:
-    """The clipboard of the most recent :func:`copy_selected_keys` in this process."""
-    return _last
-
-
 def shift_key(key: Key, dt_s: float) -> Key:
     """``key`` with its time and handle times moved by ``dt_s``."""
     hl = None if key.handle_left is None else (key.handle_left[0] + dt_s, key.handle_left[1])
@@ -62,15 +56,13 @@ def shift_key(key: Key, dt_s: float) -> Key:
 
 def copy_selected_keys(document: Document, selection) -> KeyClipboard:
     """Copy the selected keys (``selection.keys`` pairs of existing curves) into a new clipboard."""
-    global _last
     by_curve: dict[str, list[int]] = {}
     for curve_id, key_id in selection.keys:
         curve = document.curves.get(curve_id)
         if curve is not None and key_id in curve.key_ids:
             by_curve.setdefault(curve_id, []).append(curve.index_of(key_id))
     if not by_curve:
-        _last = KeyClipboard()
-        return _last
+        return KeyClipboard()
     t0 = min(float(document.curves[cid].times[i]) for cid, idx in by_curve.items() for i in idx)
     channels = []
     for curve_id in document.curves:  # document order keeps the paste deterministic
@@ -79,8 +71,7 @@ def copy_selected_keys(document: Document, selection) -> KeyClipboard:
         curve = document.curves[curve_id]
         keys = tuple(shift_key(curve.key(i), -t0) for i in sorted(by_curve[curve_id]))
         channels.append(ClipboardChannel(curve_id, curve.target, keys))
-    _last = KeyClipboard(tuple(channels))
-    return _last
+    return KeyClipboard(tuple(channels))
 
 
 def paste_targets(document: Document, clipboard: KeyClipboard, selected_objects) -> list[tuple[str, ClipboardChannel]]:
@@ -147,5 +138,5 @@ def _index_at(times: np.ndarray, time_s: float) -> int | None:
     return None
 
 
-__all__ = ["ClipboardChannel", "KeyClipboard", "copy_selected_keys", "last_copied", "merge_keys",
-           "paste_targets", "shift_key"]
+__all__ = ["ClipboardChannel", "KeyClipboard", "copy_selected_keys", "merge_keys", "paste_targets",
+           "shift_key"]

@@ -11,16 +11,17 @@ from __future__ import annotations
 from typing import Iterable
 
 import numpy as np
-from PySide6.QtGui import QUndoStack
 
 from animeditor.core.document import Document
 from animeditor.core.rotation.euler_filter import filter_euler
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch
+from animeditor.gui.context import EditorContext
 
 
-def euler_filter_objects(document: Document, stack: QUndoStack, object_ids: Iterable[str]) -> int:
+def euler_filter_objects(ctx: EditorContext, object_ids: Iterable[str]) -> int:
     """Filter the Euler rotation curves of these objects; returns how many curves changed."""
+    document, stack = ctx.document, ctx.undo_stack
     patch = {}
     for oid in object_ids:
         obj = document.objects.get(oid)

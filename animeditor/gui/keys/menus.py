@@ -6,8 +6,8 @@ from __future__ import annotations
 from PySide6.QtWidgets import QMenu, QWidget
 
 from animeditor.core import vocabulary as V
+from animeditor.gui.context import EditorContext
 from animeditor.gui.keys import actions as key_actions
-from animeditor.gui.keys.clipboard import last_copied
 
 INTERPOLATION_TITLES = {
     "constant": "Constant", "linear": "Linear", "bezier": "Bezier", "sine": "Sinusoidal",
@@ -21,64 +21,64 @@ EXTRAPOLATION_TITLES = {"constant": "Constant", "linear": "Linear", "cycle": "Cy
                         "cycle_offset": "Cycle with Offset", "ping_pong": "Ping Pong"}
 
 
-def interpolation_menu(parent: QWidget, document, stack, selection) -> QMenu:
+def interpolation_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     menu = QMenu("Interpolation", parent)
     for name in ("constant", "linear", "bezier"):
         menu.addAction(INTERPOLATION_TITLES[name],
-                       lambda n=name: key_actions.set_interpolation(document, stack, selection, n))
+                       lambda n=name: key_actions.set_interpolation(ctx, n))
     menu.addSection("Easing")
     for name in V.EASING_INTERPOLATIONS:
         menu.addAction(INTERPOLATION_TITLES[name],
-                       lambda n=name: key_actions.set_interpolation(document, stack, selection, n))
+                       lambda n=name: key_actions.set_interpolation(ctx, n))
     return menu
 
 
-def easing_menu(parent: QWidget, document, stack, selection) -> QMenu:
+def easing_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     menu = QMenu("Easing", parent)
     for name in V.EASINGS:
-        menu.addAction(EASING_TITLES[name], lambda n=name: key_actions.set_easing(document, stack, selection, n))
+        menu.addAction(EASING_TITLES[name], lambda n=name: key_actions.set_easing(ctx, n))
     return menu
 
 
-def handle_type_menu(parent: QWidget, document, stack, selection) -> QMenu:
+def handle_type_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     menu = QMenu("Handle Type", parent)
     for name in ("free", "aligned", "vector", "auto", "auto_clamped"):
         menu.addAction(HANDLE_TITLES[name],
-                       lambda n=name: key_actions.set_handle_type(document, stack, selection, n))
+                       lambda n=name: key_actions.set_handle_type(ctx, n))
     return menu
 
 
-def extrapolation_menu(parent: QWidget, document, stack, selection) -> QMenu:
+def extrapolation_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     menu = QMenu("Extrapolation", parent)
     for name in V.EXTRAPOLATIONS:
         menu.addAction(EXTRAPOLATION_TITLES[name],
-                       lambda n=name: key_actions.set_extrapolation(document, stack, selection, n, n))
+                       lambda n=name: key_actions.set_extrapolation(ctx, n, n))
     for side, title in (("before", "Before First Key"), ("after", "After Last Key")):
         sub = menu.addMenu(title)
         for name in V.EXTRAPOLATIONS:
             before, after = (name, None) if side == "before" else (None, name)
             sub.addAction(EXTRAPOLATION_TITLES[name],
-                          lambda b=before, a=after: key_actions.set_extrapolation(document, stack, selection, b, a))
+                          lambda b=before, a=after: key_actions.set_extrapolation(ctx, b, a))
     return menu
 
 
-def key_context_menu(parent: QWidget, document, stack, selection) -> QMenu:
+def key_context_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     """The right-click menu of a key editor: settings of the selected keys, clipboard, delete."""
     menu = QMenu(parent)
-    has_keys = bool(key_actions.selected_keys_by_curve(document, selection))
+    has_keys = bool(key_actions.selected_keys_by_curve(ctx.document, ctx.selection))
     for build in (interpolation_menu, easing_menu, handle_type_menu):
-        sub = build(menu, document, stack, selection)
+        sub = build(menu, ctx)
         sub.setEnabled(has_keys)
         menu.addMenu(sub)
-    menu.addMenu(extrapolation_menu(menu, document, stack, selection))
+    menu.addMenu(extrapolation_menu(menu, ctx))
     menu.addSeparator()
-    copy = menu.addAction("Copy Keys", lambda: key_actions.copy_selected_keys(document, selection))
+    copy = menu.addAction("Copy Keys", lambda: key_actions.copy_selected_keys(ctx))
     copy.setEnabled(has_keys)
     paste = menu.addAction("Paste Keys at Playhead",
-                           lambda: key_actions.paste_keys(document, stack, selection, last_copied(), document.time_s))
-    paste.setEnabled(bool(last_copied()))
-    delete = menu.addAction("Delete Keys", lambda: key_actions.delete_selected_keys(document, stack, selection))
+                           lambda: key_actions.paste_keys(ctx))
+    paste.setEnabled(bool(ctx.clipboard))
+    delete = menu.addAction("Delete Keys", lambda: key_actions.delete_selected_keys(ctx))
     delete.setEnabled(has_keys)
     menu.addSeparator()
-    menu.addAction("Select All Keys", lambda: key_actions.select_all_keys(document, selection))
+    menu.addAction("Select All Keys", lambda: key_actions.select_all_keys(ctx))
     return menu

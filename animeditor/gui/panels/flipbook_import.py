@@ -21,6 +21,7 @@ from animeditor.core.document import Asset, Document
 from animeditor.core.texture.flipbook import Flipbook
 from animeditor.core.scene_object import SceneObject
 from animeditor.gui.commands import push_patch
+from animeditor.gui.context import EditorContext
 from animeditor.gui.object_commands import add_image_asset
 from animeditor.io.media.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, TextureError, image_frame_count, import_flipbook
 
@@ -69,13 +70,14 @@ def _relative(document: Document, path: Path) -> str:
     return document.asset_path_for(path)
 
 
-def import_flipbook_files(document: Document, stack: QUndoStack, paths: Sequence[str | os.PathLike], *,
+def import_flipbook_files(ctx: EditorContext, paths: Sequence[str | os.PathLike], *,
                           max_size_px: int = DEFAULT_MAX_TEXTURE_SIZE_PX) -> tuple[str, str, tuple[str, ...]]:
     """Pack ``paths`` (one animated file, or a sequence in order) into an atlas and add an image asset
     and a billboard playing it, as one undo step. Returns (asset id, object id, warnings).
 
     Raises TextureError for files that cannot be read or frames of different sizes.
     """
+    document, stack = ctx.document, ctx.undo_stack
     paths = [Path(p) for p in paths]
     atlas = _atlas_path(document, paths[0])
     atlas.parent.mkdir(parents=True, exist_ok=True)
@@ -97,7 +99,7 @@ def import_flipbook_files(document: Document, stack: QUndoStack, paths: Sequence
     return asset_id, object_id, result.warnings
 
 
-def import_images(document: Document, stack: QUndoStack, paths: Sequence[str | os.PathLike],
+def import_images(ctx: EditorContext, paths: Sequence[str | os.PathLike],
                   show_error: Callable[[str, str], None], *,
                   max_size_px: int = DEFAULT_MAX_TEXTURE_SIZE_PX) -> list[str]:
     """Import image files: sequences and animated files as flipbook billboards, still images as
@@ -106,10 +108,10 @@ def import_images(document: Document, stack: QUndoStack, paths: Sequence[str | o
     made = []
     for group in sequence_groups(paths):
         if len(group) == 1 and not is_animated_image(group[0]):
-            made.append(add_image_asset(document, stack, group[0]))
+            made.append(add_image_asset(ctx, group[0]))
             continue
         try:
-            _asset, object_id, warnings = import_flipbook_files(document, stack, group, max_size_px=max_size_px)
+            _asset, object_id, warnings = import_flipbook_files(ctx, group, max_size_px=max_size_px)
         except TextureError as exc:
             show_error("Could not import flipbook", f"{exc}. Nothing was added.")
             continue
@@ -125,7 +127,7 @@ def import_flipbook_into(window, paths: Sequence[str | os.PathLike]) -> tuple[st
     Returns (asset id, object id), or None when nothing was imported."""
     show_error = window.file_actions.show_error
     try:
-        asset_id, object_id, warnings = import_flipbook_files(window.document, window.undo_stack, paths)
+        asset_id, object_id, warnings = import_flipbook_files(window.editor_context, paths)
     except TextureError as exc:
         show_error("Could not import flipbook", f"{exc}. Nothing was added.")
         return None

@@ -29,6 +29,7 @@ from animeditor.core.texture.flipbook import LOOP_MODES, TIMINGS, Flipbook, flip
 from animeditor.core.scene_object import with_data
 from animeditor.core.target import format_target
 from animeditor.core.texture.texture import BLEND_MODES, FILTERS, WRAP_MODES, AtlasGrid, ImageSettings, TextureSettings
+from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.panels.flipbook_import import is_animated_image
@@ -73,13 +74,19 @@ def _animated(path: str, _mtime_ns: int) -> bool:
 class FlipbookPanel(QGroupBox):
     """Texture and flipbook settings of the active textured object; hidden for other objects."""
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__("Texture", parent)
         self.setObjectName("flipbook_panel")
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
+        selection = context.selection
         self._merge = {}
         form = QFormLayout(self)
         self.asset_label = QLabel()
@@ -177,7 +184,7 @@ class FlipbookPanel(QGroupBox):
         return spin
 
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
         self.refresh()
 

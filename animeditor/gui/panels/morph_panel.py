@@ -23,6 +23,7 @@ from animeditor.core.document import Document
 from animeditor.core.mesh.morph import NORMAL_MODES
 from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_sequence_spec
 from animeditor.core.target import format_target
+from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import set_property
@@ -100,13 +101,19 @@ class _HoverKeyFilter(QObject):
 class MorphPanel(QGroupBox):
     """Sliders for the active object's morph weights (or state); hidden for other objects."""
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__("Morph", parent)
         self.setObjectName("morph_panel")
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
+        selection = context.selection
         self.rows: list[WeightRow] = []
         self._shown: tuple | None = None   # (object id, kind, names, ranges) the rows were built for
         layout = QVBoxLayout(self)
@@ -134,7 +141,7 @@ class MorphPanel(QGroupBox):
         self.refresh()
 
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         self._shown = None
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
         self.refresh()
@@ -256,7 +263,7 @@ class MorphPanel(QGroupBox):
             push_patch(self.undo_stack, self.document, {("curves", curve_id): new},
                        f"Set {row.name} of {self.document.objects[oid].name}", merge_id)
             return
-        set_property(self.document, self.undo_stack, oid, row.prop, {row.component: value}, merge_id=merge_id)
+        set_property(self.editor_context, oid, row.prop, {row.component: value}, merge_id=merge_id)
 
     def key_row(self, row: WeightRow) -> None:
         """Key the row's weight (or state) at the playhead with the value it shows (one undo step)."""

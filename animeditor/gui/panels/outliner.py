@@ -13,6 +13,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, 
                                QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
+from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
 from animeditor.gui.selection import Selection
@@ -26,12 +27,17 @@ class Outliner(QWidget):
 
     import_mesh_requested = Signal()
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
         self._syncing = False
 
         self.tree = QTreeWidget()
@@ -102,7 +108,7 @@ class Outliner(QWidget):
 
     # ------------------------------------------------------------------ document
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         self._links.link(document, [("objects_changed", self.rebuild)])
         self.rebuild()
 
@@ -187,15 +193,15 @@ class Outliner(QWidget):
 
     # ------------------------------------------------------------------ edits
     def add(self, kind: str) -> str:
-        object_id = add_object(self.document, self.undo_stack, kind)
+        object_id = add_object(self.editor_context, kind)
         self.selection.select_objects([object_id])
         return object_id
 
     def delete_selected(self) -> int:
-        return delete_objects(self.document, self.undo_stack, self.selection.objects)
+        return delete_objects(self.editor_context, self.selection.objects)
 
     def duplicate_selected(self) -> list[str]:
-        new_ids = duplicate_objects(self.document, self.undo_stack, self.selection.objects)
+        new_ids = duplicate_objects(self.editor_context, self.selection.objects)
         if new_ids:
             self.selection.select_objects(new_ids)
         return new_ids
@@ -216,6 +222,5 @@ class Outliner(QWidget):
         QTimer.singleShot(0, lambda: self._rename(oid, name))
 
     def _rename(self, object_id: str, name: str) -> None:
-        if object_id in self.document.objects and not rename_object(self.document, self.undo_stack,
-                                                                    object_id, name):
+        if object_id in self.document.objects and not rename_object(self.editor_context, object_id, name):
             self.rebuild()  # an empty or unchanged name: show the old one again

@@ -21,6 +21,7 @@ from animeditor.core.curves import edits
 from animeditor.core.document import Document
 from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.target import format_target, parse_target
+from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.panels.morph_panel import MORPH_KINDS, MorphPanel
@@ -95,12 +96,18 @@ def linear_from_srgb(c: float) -> float:
 class PropertiesPanel(QScrollArea):
     """Object and key properties of the current selection."""
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
+        selection = context.selection
         self.setWidgetResizable(True)
         self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         body = QWidget()
@@ -161,7 +168,7 @@ class PropertiesPanel(QScrollArea):
         """Sliders of the active morph object (built on first need), just below the object box."""
         if self._morph_panel is None:
             # Parented before its first refresh, so showing itself never opens a top-level window.
-            self._morph_panel = MorphPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._morph_panel = MorphPanel(self.editor_context, self._body)
             self._insert_after(self._morph_panel, self._object_box)
             self._morph_panel.refresh()
         return self._morph_panel
@@ -172,7 +179,7 @@ class PropertiesPanel(QScrollArea):
         if self._flipbook_panel is None:
             from animeditor.gui.panels.flipbook_panel import FlipbookPanel
 
-            self._flipbook_panel = FlipbookPanel(self.document, self.undo_stack, self.selection, self._body)
+            self._flipbook_panel = FlipbookPanel(self.editor_context, self._body)
             self._insert_after(self._flipbook_panel, self._morph_panel, self._object_box)
             self._flipbook_panel.refresh()
         return self._flipbook_panel
@@ -275,7 +282,7 @@ class PropertiesPanel(QScrollArea):
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
 
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         for panel in (self._morph_panel, self._flipbook_panel):
             if panel is not None:
                 panel.set_document(document)
@@ -378,7 +385,7 @@ class PropertiesPanel(QScrollArea):
     # ------------------------------------------------------------------ editing
     def _on_name_edited(self) -> None:
         oid = self.active_object()
-        if oid is not None and not rename_object(self.document, self.undo_stack, oid, self.name_edit.text()):
+        if oid is not None and not rename_object(self.editor_context, oid, self.name_edit.text()):
             self.name_edit.setText(self.document.objects[oid].name)
 
     def _on_component_edited(self, prop: str, component: int, shown: float, spin: FieldSpin) -> None:
@@ -386,13 +393,13 @@ class PropertiesPanel(QScrollArea):
         if oid is None:
             return
         value = math.radians(shown) if prop == "rotation_euler" else shown
-        set_property(self.document, self.undo_stack, oid, prop, {component: value}, merge_id=spin.merge_id)
+        set_property(self.editor_context, oid, prop, {component: value}, merge_id=spin.merge_id)
 
     def _on_rotation_mode_chosen(self, _index: int) -> None:
         oid = self.active_object()
         mode = self.rotation_mode.currentData()
         if oid is not None and mode:
-            set_rotation_mode(self.document, self.undo_stack, oid, mode)
+            set_rotation_mode(self.editor_context, oid, mode)
 
     def ask_color(self, initial: QColor) -> QColor | None:
         """The colour chosen in a dialog (None if cancelled); tests replace this method."""
@@ -408,7 +415,7 @@ class PropertiesPanel(QScrollArea):
         if chosen is None:
             return
         rgb = (linear_from_srgb(chosen.redF()), linear_from_srgb(chosen.greenF()), linear_from_srgb(chosen.blueF()))
-        set_property(self.document, self.undo_stack, oid, "color", dict(enumerate(rgb)))
+        set_property(self.editor_context, oid, "color", dict(enumerate(rgb)))
 
     def _on_key_time_edited(self, frame: float) -> None:
         keys = self.selected_keys()

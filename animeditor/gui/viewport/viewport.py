@@ -19,6 +19,7 @@ from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QWidget
 
 from animeditor.core.document import Document
+from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.viewport.picking import PickTarget, pick, world_bounds
 from animeditor.gui.selection import Selection
@@ -50,16 +51,22 @@ class Viewport(QOpenGLWidget):
     frame_drawn = Signal()
     camera_changed = Signal()
 
-    def __init__(self, document: Document, undo_stack: QUndoStack, selection: Selection,
-                 parent: QWidget | None = None) -> None:
+    @property
+    def document(self) -> Document:
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("viewport")
         self.setFormat(surface_format())
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setMinimumSize(200, 150)
-        self.document = document
-        self.undo_stack = undo_stack
-        self.selection = selection
+        self.editor_context = context
+        self.undo_stack = context.undo_stack
+        self.selection = context.selection
+        document = context.document
+        selection = context.selection
         self.camera = DEFAULT_CAMERA
         self.show_motion_path = False
         self.gimbal: tuple[str, str | None] | None = None  # (object, Euler order) whose rig is drawn
@@ -82,7 +89,7 @@ class Viewport(QOpenGLWidget):
                                     ("time_changed", self._on_time_changed)])
 
     def set_document(self, document: Document) -> None:
-        self.document = document
+        self.editor_context.set_document(document)  # a no-op when the window already swapped it
         self._connect(document)
         self._last_frame = None
         self.restore_camera()

@@ -1,0 +1,54 @@
+"""EditorContext: what an editing action works on, as one typed object.
+
+The document being edited, its undo stack, the selection and the key clipboard travel together
+through every action (``gui.keys.actions``, ``gui.object_commands``, the Euler filter, the key
+menus) and into every view. The main window owns one and swaps its document on New/Open/recovery;
+a view built on its own (a test, a benchmark) makes its own. The key clipboard (what
+``gui.keys.clipboard.copy_selected_keys`` made) is one per process, like Blender's keyframe copy
+buffer: every context reads and replaces the same one.
+``key_bindings`` is the home for per-editor key-binding tables (editor name -> table); none is
+registered yet.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from PySide6.QtGui import QUndoStack
+
+    from animeditor.core.document import Document
+    from animeditor.gui.keys.clipboard import KeyClipboard
+    from animeditor.gui.selection import Selection
+
+
+class EditorContext:
+    """``EditorContext(document, undo_stack, selection)``; ``set_document`` swaps the document."""
+
+    __slots__ = ("document", "undo_stack", "selection", "key_bindings")
+    _clipboard: "KeyClipboard | None" = None  # the process's (see the module docstring)
+
+    def __init__(self, document: "Document", undo_stack: "QUndoStack", selection: "Selection") -> None:
+        self.document = document
+        self.undo_stack = undo_stack
+        self.selection = selection
+        self.key_bindings: dict[str, Any] = {}
+
+    @property
+    def clipboard(self) -> "KeyClipboard | None":
+        """The keys last copied in this process (None before the first copy)."""
+        return EditorContext._clipboard
+
+    @clipboard.setter
+    def clipboard(self, contents: "KeyClipboard | None") -> None:
+        EditorContext._clipboard = contents
+
+    def set_document(self, document: "Document") -> None:
+        """Work on ``document`` from now on (the caller clears the undo stack and the selection)."""
+        self.document = document
+
+    def __repr__(self) -> str:
+        return f"EditorContext({self.document!r}, {self.undo_stack!r}, {self.selection!r})"
+
+
+__all__ = ["EditorContext"]

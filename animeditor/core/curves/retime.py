@@ -30,7 +30,8 @@ from animeditor.core.curves.edits import TIME_EPSILON_S
 PerCurve = Union[float, Mapping[str, float]]
 
 
-def _for(amount: PerCurve, curve_id: str) -> float:
+def per_curve(amount: PerCurve, curve_id: str) -> float:
+    """The amount for ``curve_id`` (0 for a curve a mapping leaves out)."""
     return float(amount.get(curve_id, 0.0)) if isinstance(amount, Mapping) else float(amount)
 
 
@@ -113,7 +114,7 @@ class Move:
         return np.asarray(times_s) + self.dt_s
 
     def apply(self, curve: Curve, key_ids: list[str], curve_id: str = "") -> Curve:
-        moved = edits.move_keys(curve, key_ids, self.dt_s, _for(self.dvalue, curve_id))
+        moved = edits.move_keys(curve, key_ids, self.dt_s, per_curve(self.dvalue, curve_id))
         if self.fps is not None and self.dt_s != 0.0 and is_whole_frames(self.dt_s, self.fps):
             moved = land_on_frames(moved, key_ids, self.fps)
         return moved
@@ -147,7 +148,7 @@ class Scale:
     def apply(self, curve: Curve, key_ids: list[str], curve_id: str = "") -> Curve:
         out = curve
         if self.value_factor != 1.0:
-            out = scale_values(out, key_ids, _for(self.value_pivot, curve_id), self.value_factor)
+            out = scale_values(out, key_ids, per_curve(self.value_pivot, curve_id), self.value_factor)
         if self.factor != 1.0:
             out = edits.scale_keys(out, key_ids, self.pivot_s, self.factor)
             if self.snap_fps is not None:
@@ -171,5 +172,5 @@ def retime(curves: Mapping[str, Curve], keys: Mapping[str, Iterable[str]], edit:
     return out
 
 
-__all__ = ["Move", "PerCurve", "Retime", "Scale", "is_whole_frames", "land_on_frames", "retime",
+__all__ = ["Move", "PerCurve", "Retime", "Scale", "is_whole_frames", "land_on_frames", "per_curve", "retime",
            "scale_values", "snap_keys_to_frames", "snap_time"]

@@ -3,7 +3,8 @@
 Shows the channels of the selected objects (all curves when none is selected; pick some in the
 channel list to narrow it down), each evaluated densely from the model in its own colour with the
 extrapolation dashed, keys as diamonds and the Bezier handles of the selected keys. Keys and
-handles drag (:mod:`curve_tool`), the toolbar and the right-click menu set interpolation, easing,
+handles drag and G / S grab and scale the selected keys (:mod:`tool`, through the editors' shared
+``gui.keys.transform``), the toolbar and the right-click menu set interpolation, easing,
 handle type and extrapolation of the selected keys (:mod:`key_actions`), "Normalize" scales each
 curve to -1...1 for display only, and the playhead line and the frame axis scrub.
 """
@@ -35,6 +36,7 @@ from animeditor.gui.model_connections import connect_model
 
 MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on empty space (with or without Ctrl): box select\n"
               "Drag a key: move in time and value (whole frames; Alt: free; Shift: lock to one axis)\n"
+              "G: grab · S: scale (time about the playhead, value about the keys' middle) · click or Enter confirms\n"
               "Drag a handle of a selected key: shape the curve (auto handles become aligned, vector free)\n"
               "Esc or right button while dragging: cancel · right click: key menu · wheel: zoom · middle drag: pan\n"
               "Home: frame all · F: frame selected · Delete/X · Ctrl+C/Ctrl+V · T/V/Shift+E/Ctrl+E: key menus\n"
@@ -68,6 +70,7 @@ class CurveEditor(QWidget):
         self.plot = CurvePlotWidget(self.view_box, ScrubAxis(self._scrub_to_frame), self)
         self.plot.key_handler = partial(handle_key, self)
         self.plot.claims_key = claims_key
+        self.plot.tool = self.tool
         self._style_plot()
         # Qt keeps the layers' device pixmaps in QPixmapCache; its default 10 MB holds two full-size
         # layers, and evicting one another they would be redrawn on every repaint.
@@ -391,6 +394,15 @@ class CurveEditor(QWidget):
         """Fit the selected keys and their handles (F); everything when no key is selected."""
         if not frame_curves(self, [c for c in self._displayed if self._selected.get(c)], selected_only=True):
             self.frame_all()
+
+    def start_modal_transform(self, kind: str) -> bool:
+        """G (``"move"``) or S (``"scale"``): the selected keys follow the mouse from where it is
+        (where it last moved over the plot, else the cursor)."""
+        viewport = self.plot.viewport()
+        scene_pos = self.plot.last_scene_pos
+        if scene_pos is None or not viewport.rect().contains(self.plot.mapFromScene(scene_pos)):
+            scene_pos = self.plot.mapToScene(viewport.mapFromGlobal(QCursor.pos()))
+        return self.tool.start_transform(kind, QPointF(scene_pos))
 
     def context_menu(self, screen_pos) -> None:
         self._menu = key_menus.key_context_menu(self, EditorContext(self.document, self.undo_stack, self.selection))

@@ -1,6 +1,7 @@
 """Keyboard of the curve editor (Blender Graph Editor keys) while its plot has focus.
 
-Esc cancels a drag; Home frames all, F frames the selection; Delete/X deletes keys; Ctrl+C/Ctrl+V
+G grabs and S scales the selected keys (the mouse moves them; a click or Enter confirms); Esc
+cancels a drag, G or S; Home frames all, F frames the selection; Delete/X deletes keys; Ctrl+C/Ctrl+V
 copy and paste at the playhead; A/Alt+A select all/none of the shown curves; I inserts keys for the
 selected objects; T, V, Shift+E and Ctrl+E open the interpolation, handle type, extrapolation and
 easing menus at the mouse.
@@ -14,10 +15,12 @@ from PySide6.QtGui import QCursor, QKeySequence
 from animeditor.gui.keys import actions as key_actions
 
 from animeditor.gui.keys import menus as key_menus
+from animeditor.gui.keys.transform import MOVE, SCALE
 from animeditor.gui.context import EditorContext
 
 _PLAIN = {Qt.Key.Key_Escape, Qt.Key.Key_Home, Qt.Key.Key_F, Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace,
-          Qt.Key.Key_A, Qt.Key.Key_I, Qt.Key.Key_T, Qt.Key.Key_V}
+          Qt.Key.Key_A, Qt.Key.Key_I, Qt.Key.Key_T, Qt.Key.Key_V, Qt.Key.Key_G, Qt.Key.Key_S, Qt.Key.Key_Return,
+          Qt.Key.Key_Enter}
 _MENUS = {(Qt.Key.Key_T, Qt.KeyboardModifier.NoModifier): key_menus.interpolation_menu,
           (Qt.Key.Key_V, Qt.KeyboardModifier.NoModifier): key_menus.handle_type_menu,
           (Qt.Key.Key_E, Qt.KeyboardModifier.ShiftModifier): key_menus.extrapolation_menu,
@@ -46,6 +49,8 @@ def handle_key(editor, event) -> bool:
     if key == Qt.Key.Key_Escape:
         editor.tool.cancel()
         return True
+    if key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
+        return editor.tool.confirm()
     if editor.tool.active():
         return True  # no other action while a drag runs
     if event.matches(QKeySequence.StandardKey.Copy):
@@ -57,6 +62,8 @@ def handle_key(editor, event) -> bool:
         editor._menu.popup(QCursor.pos())
     elif mods not in (Qt.KeyboardModifier.NoModifier, Qt.KeyboardModifier.AltModifier):
         return False
+    elif key in (Qt.Key.Key_G, Qt.Key.Key_S) and mods == Qt.KeyboardModifier.NoModifier:
+        editor.start_modal_transform(MOVE if key == Qt.Key.Key_G else SCALE)
     elif key == Qt.Key.Key_Home:
         editor.frame_all()
     elif key == Qt.Key.Key_F:

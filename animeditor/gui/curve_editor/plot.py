@@ -2,8 +2,9 @@
 
 :class:`CurveViewBox` turns left clicks and drags into the tool's select / drag / box-select calls
 (middle drag still pans and right drag zooms, as pyqtgraph does); :class:`ScrubAxis` makes clicking
-or dragging along the frame axis scrub; :class:`CurvePlotWidget` hands keys to the editor and
-claims them before window shortcuts while it has focus.
+or dragging along the frame axis scrub; :class:`CurvePlotWidget` hands keys to the editor, claims
+them before window shortcuts while it has focus, and while the tool runs a G or S hands it the
+mouse: moves with no button held, and the click that confirms (left) or cancels (other buttons).
 """
 
 from __future__ import annotations
@@ -80,6 +81,9 @@ class CurvePlotWidget(pg.PlotWidget):
         super().__init__(parent, viewBox=view_box, axisItems={"bottom": bottom_axis}, enableMenu=False)
         self.key_handler = None
         self.claims_key = None
+        self.tool = None                 # the CurveTool, for G and S
+        self.last_scene_pos = None       # where the mouse last was (scene coordinates): G/S start there
+        self._swallow_release = False
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
 
     def event(self, event) -> bool:  # noqa: A003 - Qt override
@@ -88,6 +92,28 @@ class CurvePlotWidget(pg.PlotWidget):
             event.accept()
             return True
         return super().event(event)
+
+    def mouseMoveEvent(self, event) -> None:  # noqa: N802 - Qt override
+        self.last_scene_pos = self.mapToScene(event.position().toPoint())
+        if self.tool is not None and self.tool.modal():
+            self.tool.follow(self.mapToScene(event.position().toPoint()), event.modifiers())
+            event.accept()
+            return
+        super().mouseMoveEvent(event)
+
+    def mousePressEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if self.tool is not None and self.tool.modal_button(event.button()):
+            self._swallow_release = True  # the click ended the G/S: the scene never sees it
+            event.accept()
+            return
+        super().mousePressEvent(event)
+
+    def mouseReleaseEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if self._swallow_release:
+            self._swallow_release = False
+            event.accept()
+            return
+        super().mouseReleaseEvent(event)
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 - Qt override
         if self.key_handler is not None and self.key_handler(event):

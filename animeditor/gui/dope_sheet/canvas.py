@@ -5,28 +5,63 @@ extends, Ctrl toggles; dragging on empty space box-selects; dragging a key moves
 in time, snapped to whole frames unless Alt is held; ``G`` grabs and ``S`` scales the selected keys
 about the playhead (click or Enter confirms, Esc or right-click cancels); the ruler scrubs; the wheel
 zooms time about the cursor, Shift+wheel scrolls the rows, Ctrl+wheel and middle drag pan.
-A drag only changes ``view.preview`` (what is drawn) and pushes one undo command when it ends.
+Drags, G and S run the editors' shared ``gui.keys.transform.KeyTransform``; :class:`DopeSheetConversion`
+turns mouse x into the edit (whole frames unless Alt) and previews it as ``view.preview`` (where the
+selected diamonds are drawn); the release, click or Enter pushes one undo command.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from PySide6.QtCore import QEvent, QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QCursor, QKeySequence, QPainter
 from PySide6.QtWidgets import QWidget
 
+from animeditor.core.curves import retime
 from animeditor.gui.keys import actions as key_actions
-from animeditor.gui.commands import push_patch
 from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.gui.context import EditorContext
 from animeditor.gui.keys.menus import key_context_menu
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
+from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform
 
 _DRAG_START_PX = 3
 _HIT_PX = KEY_RADIUS_PX + 2.5
 _OWN_KEYS = {Qt.Key.Key_G, Qt.Key.Key_S, Qt.Key.Key_I, Qt.Key.Key_X, Qt.Key.Key_Delete, Qt.Key.Key_Backspace,
              Qt.Key.Key_Home, Qt.Key.Key_Escape, Qt.Key.Key_A, Qt.Key.Key_Return, Qt.Key.Key_Enter}
+
+
+class DopeSheetConversion:
+    """The dope sheet's step of a :class:`KeyTransform`: mouse x to a move by whole frames (Alt:
+    free) or to a time scale about the playhead (the factor: how much farther from the playhead the
+    mouse is than where it started; scaled keys snap to frames unless Alt); the preview is where
+    the selected diamonds are drawn (``view.preview``; a plain shift for a move, which the key
+    layers draw by blitting the selected layer further along)."""
+
+    def __init__(self, canvas: "DopeSheetCanvas") -> None:
+        self.canvas = canvas
+
+    def edit_for(self, transform: KeyTransform, pos: QPointF, modifiers) -> retime.Retime:
+        canvas = self.canvas
+        doc = canvas.document
+        snap = not modifiers & Qt.KeyboardModifier.AltModifier
+        if transform.kind == MOVE:
+            dframes = (pos.x() - transform.start_pos.x()) / canvas.view.axis.px_per_frame
+            if snap:
+                dframes = float(round(dframes))
+            return retime.Move(dframes / doc.fps, fps=doc.fps)
+        x_pivot = canvas.frame_to_x(doc.frame)
+        reference = transform.start_pos.x() - x_pivot
+        if abs(reference) < 8:  # started on the playhead: measure from 100 px away instead
+            reference = 100.0
+        factor = max((pos.x() - x_pivot) / reference, 0.01)
+        return retime.Scale(doc.time_s, factor, snap_fps=doc.fps if snap else None)
+
+    def show(self, transform: KeyTransform) -> None:
+        view = self.canvas.view
+        view.preview = transform.map_frames if transform.running else None
+        view.preview_shift_frames = transform.shift_frames if transform.running else None
+        self.canvas.update()
 
 
 class DopeSheetCanvas(QWidget):
@@ -44,15 +79,13 @@ class DopeSheetCanvas(QWidget):
         self.setMouseTracking(True)  # G/S follow the mouse without a button held
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent, True)
         self.setMinimumSize(200, RULER_HEIGHT_PX + 40)
-        self._mode: str | None = None   # scrub | pan | press_key | drag | box | grab | scale | cancelled
+        self._mode: str | None = None   # scrub | pan | press_key | box | cancelled (while no transform runs)
+        self.transform: KeyTransform | None = None  # a running drag, G or S
         self._press = QPointF()
         self._last_pan = QPointF()
         self._last_mouse: QPointF | None = None
         self._press_pairs: list[tuple[str, str]] = []
         self._box: QRectF | None = None
-        self._keys: dict[str, list[str]] = {}
-        self._originals: dict = {}
-        self._commit: tuple | None = None
         self._menu = None
         self._layers = KeyLayers()
 
@@ -120,102 +153,59 @@ class DopeSheetCanvas(QWidget):
         painter.end()
 
     def _hint(self) -> str | None:
-        if self._commit is None or self._mode not in ("drag", "grab", "scale"):
-            return None
-        kind, value = self._commit[0], self._commit[1]
-        if kind == "move":
-            return f"Move: {value:+.2f} frames" if value != round(value) else f"Move: {value:+.0f} frames"
-        return f"Scale: ×{value:.3f} about frame {self.document.frame:g}"
+        t = self.transform
+        return t.describe() if t is not None and t.running else None
 
     # ----------------------------------------------------------------- transforms (drag, G, S)
-    def start_transform(self, kind: str) -> bool:
-        """Begin moving (``"grab"``) or scaling (``"scale"``) the selected keys with the mouse."""
+    def start_transform(self, kind: str, pos: QPointF | None = None, modal: bool = True) -> bool:
+        """Begin moving (``"move"``) or scaling (``"scale"``) the selected keys with the mouse, from
+        ``pos`` (default: where the mouse is); ``modal`` (G, S) until a click or Enter, else (a drag)
+        until the button is released."""
         keys = key_actions.selected_keys_by_curve(self.document, self.selection)
-        if not keys or self._mode in ("drag", "grab", "scale"):
+        if not keys or self.transform is not None:
             return False
-        self._keys = keys
-        self._originals = {cid: self.document.curves[cid] for cid in keys}
-        start = self._last_mouse
-        if start is None or not self.rect().contains(start.toPoint()):
-            start = QPointF(self.mapFromGlobal(QCursor.pos()))
-        self._press = start
-        self._mode = kind
-        self._update_transform(start, Qt.KeyboardModifier.NoModifier)
+        if pos is None:
+            pos = self._last_mouse
+            if pos is None or not self.rect().contains(pos.toPoint()):
+                pos = QPointF(self.mapFromGlobal(QCursor.pos()))
+        self.transform = KeyTransform(self.document, self.stack, keys, kind, DopeSheetConversion(self), pos,
+                                      modal=modal)
+        self.transform.follow(pos)
         return True
-
-    def _update_transform(self, pos: QPointF, modifiers) -> None:
-        snap = not modifiers & Qt.KeyboardModifier.AltModifier
-        if self._mode in ("drag", "grab"):
-            dframes = (pos.x() - self._press.x()) / self.view.axis.px_per_frame
-            if snap:
-                dframes = float(round(dframes))
-            self._commit = ("move", dframes, snap)
-            self.view.preview = lambda f, d=dframes: f + d
-            self.view.preview_shift_frames = dframes
-        else:
-            pivot = self.document.frame
-            x_pivot = self.frame_to_x(pivot)
-            reference = self._press.x() - x_pivot
-            if abs(reference) < 8:  # started on the playhead: measure from 100 px away instead
-                reference = 100.0
-            factor = max((pos.x() - x_pivot) / reference, 0.01)
-            self._commit = ("scale", factor, snap)
-            self.view.preview_shift_frames = None
-            if snap:
-                self.view.preview = lambda f, s=factor: np.round(pivot + (f - pivot) * s)
-            else:
-                self.view.preview = lambda f, s=factor: pivot + (f - pivot) * s
-        self.update()
 
     def commit_transform(self) -> None:
         """End the drag/G/S: push ONE undo command with the previewed change."""
-        if self._commit is not None:
-            kind, value, snap = self._commit
-            fps = self.document.fps
-            if kind == "move":
-                patch = key_actions.move_patch(self.document, self._keys, value / fps)
-                text = "Move Keys"
-            else:
-                patch = key_actions.scale_patch(self.document, self._keys, self.document.time_s, value,
-                                                snap_fps=fps if snap else None)
-                text = "Scale Keys"
-            push_patch(self.stack, self.document, patch, text)
-        self._end_transform()
+        transform, self.transform = self.transform, None
+        if transform is not None:
+            transform.commit()
 
     def cancel_transform(self) -> None:
         """End the drag/G/S leaving the document as it was."""
-        self._end_transform()
+        if self.transform is not None:
+            self.transform.cancel()
+            self._forget_ended(self.transform)
 
     def abandon_stale_transform(self) -> None:
         """Cancel a running drag/G/S whose curves changed under it (an undo, a script): what it
         previews no longer matches the document."""
-        if self._mode in ("drag", "grab", "scale") and any(
-                self.document.curves.get(cid) is not curve for cid, curve in self._originals.items()):
-            dragging = self._mode == "drag"
-            self.cancel_transform()
-            if dragging:
-                self._mode = "cancelled"
+        if self.transform is not None and self.transform.abandon_if_stale():
+            self._forget_ended(self.transform)
 
-    def _end_transform(self) -> None:
-        self.view.preview = None
-        self.view.preview_shift_frames = None
-        self._commit = None
-        self._keys = {}
-        self._originals = {}
-        self._mode = None
-        self.update()
+    def _forget_ended(self, transform: KeyTransform) -> None:
+        # A transform that ended other than by a release: a modal one confirmed or cancelled, a
+        # drag cancelled (the rest of that drag is ignored).
+        if self.transform is transform and not transform.running:
+            self.transform = None
+            if not transform.modal:
+                self._mode = "cancelled"
 
     # ----------------------------------------------------------------- mouse
     def mousePressEvent(self, event) -> None:  # noqa: N802 - Qt override
         pos = event.position()
         button = event.button()
         self.setFocus(Qt.FocusReason.MouseFocusReason)
-        if self._mode in ("grab", "scale"):
-            self.commit_transform() if button == Qt.MouseButton.LeftButton else self.cancel_transform()
-            return
-        if self._mode == "drag" and button == Qt.MouseButton.RightButton:
-            self.cancel_transform()
-            self._mode = "cancelled"
+        if self.transform is not None:
+            self._transform_button(button)
             return
         if button == Qt.MouseButton.MiddleButton:
             self._mode, self._last_pan = "pan", pos
@@ -259,22 +249,20 @@ class DopeSheetCanvas(QWidget):
             self.update()
         elif mode == "scrub":
             self._scrub(pos.x())
+        elif self.transform is not None:
+            self.transform.follow(pos, event.modifiers())
         elif mode == "press_key":
             if (pos - self._press).manhattanLength() >= _DRAG_START_PX:
-                self._keys = key_actions.selected_keys_by_curve(self.document, self.selection)
-                self._originals = {cid: self.document.curves[cid] for cid in self._keys}
-                self._mode = "drag" if self._keys else None
-                if self._keys:
-                    self._update_transform(pos, event.modifiers())
-        elif mode in ("drag", "grab", "scale"):
-            self._update_transform(pos, event.modifiers())
+                self._mode = None
+                if self.start_transform(MOVE, self._press, modal=False):
+                    self.transform.follow(pos, event.modifiers())
         elif mode == "box":
             self._box = QRectF(self._press, pos)
             self.update()
 
     def mouseReleaseEvent(self, event) -> None:  # noqa: N802 - Qt override
         mode = self._mode
-        if mode in ("grab", "scale"):
+        if self.transform is not None and self.transform.modal:
             return
         if event.button() == Qt.MouseButton.MiddleButton and mode == "pan":
             self._mode = None
@@ -282,14 +270,24 @@ class DopeSheetCanvas(QWidget):
         if event.button() != Qt.MouseButton.LeftButton:
             return
         mods = event.modifiers()
-        if mode == "drag":
-            self._update_transform(event.position(), mods)
+        if self.transform is not None:
+            self.transform.follow(event.position(), mods)
             self.commit_transform()
         elif mode == "press_key" and not mods & (Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.ControlModifier):
             self.selection.select_keys(self._press_pairs)
         elif mode == "box":
             self._finish_box(QRectF(self._press, event.position()), mods)
         self._mode = None
+
+    def _transform_button(self, button) -> None:
+        transform = self.transform
+        transform.button_press(button)
+        self._forget_ended(transform)
+
+    def _transform_key(self, key) -> None:
+        transform = self.transform
+        transform.key_press(key)
+        self._forget_ended(transform)
 
     def _finish_box(self, rect: QRectF, mods) -> None:
         self._box = None
@@ -344,17 +342,12 @@ class DopeSheetCanvas(QWidget):
         ctx = EditorContext(self.document, self.stack, self.selection)
         sel = ctx.selection
         alt = bool(event.modifiers() & Qt.KeyboardModifier.AltModifier)
-        if key == Qt.Key.Key_Escape:
-            if self._mode in ("drag", "grab", "scale"):
-                dragging = self._mode == "drag"
-                self.cancel_transform()
-                if dragging:
-                    self._mode = "cancelled"  # ignore the rest of this drag
-            elif self._mode == "box":
+        if self.transform is not None:
+            self._transform_key(key)
+        elif key == Qt.Key.Key_Escape:
+            if self._mode == "box":
                 self._box, self._mode = None, "cancelled"
                 self.update()
-        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter) and self._mode in ("grab", "scale"):
-            self.commit_transform()
         elif self._mode is not None:
             return  # no other tool while one runs
         elif event.matches(QKeySequence.StandardKey.Copy):
@@ -362,9 +355,9 @@ class DopeSheetCanvas(QWidget):
         elif event.matches(QKeySequence.StandardKey.Paste):
             key_actions.paste_keys(ctx)
         elif key == Qt.Key.Key_G:
-            self.start_transform("grab")
+            self.start_transform(MOVE)
         elif key == Qt.Key.Key_S:
-            self.start_transform("scale")
+            self.start_transform(SCALE)
         elif key in (Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace):
             key_actions.delete_selected_keys(ctx)
         elif key == Qt.Key.Key_I:

@@ -1,8 +1,9 @@
 """View state of the dope sheet shared by its channel list and key canvas (never saved in the document).
 
 Holds the time axis, the vertical scroll, collapsed groups, the row layout, the key caches, the
-selection split per curve, and the transform previewed during a drag (``preview``: a function from
-the selected keys' frames to where they would go), so both widgets paint from one source.
+selection split per curve, and the transform previewed during a drag, G or S (``preview``: the running
+``KeyTransform``'s map from the selected keys' frames to where they would go), so both widgets paint
+from one source.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ from animeditor.core.curves.curve import Curve
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.signals import Signal
-from animeditor.core.target import parse_target
+from animeditor.core.target import parse_target, target_object_id
 
 COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets")
 SETTINGS: tuple[str, ...] = ("fps", "frame_start", "frame_end", "preview_range")
@@ -141,8 +141,7 @@ class Document:
 
     def curves_of(self, object_id: str) -> dict[str, Curve]:
         """The curves whose target is a property of ``object_id``, by curve id."""
-        prefix = object_id + "/"
-        return {cid: c for cid, c in self.curves.items() if c.target.startswith(prefix)}
+        return {cid: c for cid, c in self.curves.items() if target_object_id(c.target) == object_id}
 
     def curve_for(self, target: str) -> tuple[str, Curve] | None:
         """(id, curve) of the curve driving ``target``, or None."""
@@ -153,8 +152,7 @@ class Document:
 
     def tracks_of(self, object_id: str) -> dict[str, RotationTrack]:
         """The rotation tracks of ``object_id``, by track id."""
-        prefix = object_id + "/"
-        return {tid: t for tid, t in self.rotation_tracks.items() if t.target.startswith(prefix)}
+        return {tid: t for tid, t in self.rotation_tracks.items() if target_object_id(t.target) == object_id}
 
     def new_id(self, collection: str, stem: str, also_taken=()) -> str:
         """An id not used in ``collection`` (nor in ``also_taken``): ``stem``, else ``stem.001``, ..."""

@@ -4,12 +4,17 @@ A target path is ``"<object_id>/<property>"`` with an optional component in brac
 ``"ball/location[0]"``, ``"face/morph_weight[smile]"``, ``"fire/flipbook_frame"``. Components are
 either an integer index or a name (morph targets are addressed by name). Properties, not
 transformations: an object assembles its transform from its evaluated properties.
+
+This module is the only one that knows the syntax: code that needs a part of a target path asks
+:func:`parse_target` (cached: the same few thousand paths are parsed again and again) or
+:func:`target_object_id`, never splits the string itself.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 _TARGET_RE = re.compile(r"^(?P<object>[^/\[\]]+)/(?P<property>[A-Za-z_][A-Za-z0-9_]*)(?:\[(?P<component>[^\[\]]+)\])?$")
 
@@ -30,7 +35,15 @@ class Target:
 
 def parse_target(path: str) -> Target:
     """Parse ``"obj/prop[i]"``; raise ValueError saying what a target path looks like."""
-    m = _TARGET_RE.match(path) if isinstance(path, str) else None
+    if not isinstance(path, str):
+        raise ValueError(f"target path {path!r} is not of the form 'object/property' or "
+                         f"'object/property[component]'")
+    return _parse(path)
+
+
+@lru_cache(maxsize=65536)
+def _parse(path: str) -> Target:
+    m = _TARGET_RE.match(path)
     if m is None:
         raise ValueError(f"target path {path!r} is not of the form 'object/property' or "
                          f"'object/property[component]'")
@@ -43,6 +56,23 @@ def parse_target(path: str) -> Target:
     else:
         component = comp
     return Target(m.group("object"), m.group("property"), component)
+
+
+def target_object_id(path: object) -> str | None:
+    """The id of the object a target path names, or None when it names none.
+
+    For a well-formed path this is ``parse_target(path).object_id``. For a malformed one (a file
+    being checked) it is the text before the first ``/``, what the path meant to name, so a checker
+    can report a missing object beside the malformed property; None for a non-string or a path
+    without ``/``.
+    """
+    if not isinstance(path, str):
+        return None
+    try:
+        return parse_target(path).object_id
+    except ValueError:
+        head, slash, _ = path.partition("/")
+        return head if slash else None
 
 
 def format_target(object_id: str, prop: str, component: int | str | None = None) -> str:

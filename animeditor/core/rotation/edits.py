@@ -26,7 +26,7 @@ from animeditor.core.rotation.euler_filter import filter_euler
 from animeditor.core.rotation.conversion import orientations
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 from animeditor.core.scene_object import with_property
-from animeditor.core.target import format_target
+from animeditor.core.target import format_target, parse_target
 
 
 def _component_value(document: Document, object_id: str, prop: str, component: int, time_s: float) -> float:
@@ -205,7 +205,7 @@ def rotation_key_times(document: Document, object_id: str) -> np.ndarray:
     """
     obj = document.objects[object_id]
     prop = "rotation_quaternion" if obj.rotation_mode == "quaternion" else "rotation_euler"
-    times = [c.times for c in document.curves_of(object_id).values() if c.target.split("/", 1)[1].startswith(prop)]
+    times = [c.times for c in document.curves_of(object_id).values() if parse_target(c.target).property == prop]
     if prop == "rotation_quaternion":
         found = rotation_track_of(document, object_id)
         if found is not None:

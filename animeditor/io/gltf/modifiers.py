@@ -19,6 +19,7 @@ from animeditor.core.evaluate import evaluate
 from animeditor.core.paths.follow_path import FollowPath, place_on_path
 from animeditor.core.rotation.matrix import decompose_trs
 from animeditor.core.paths.spline_path import path_from_object
+from animeditor.core.target import target_object_id
 
 Truth = Callable[[np.ndarray], np.ndarray]
 
@@ -103,8 +104,8 @@ def _follow_path_truths(document: Document, oid: str, animated: set[str], t0: fl
 
 def modifier_truths(document: Document, t0: float) -> dict[str, dict[str, Truth]]:
     """``{object: {"location"|"rotation": truth}}`` for the objects pose modifiers place."""
-    animated = {c.target.split("/", 1)[0] for c in document.curves.values()}
-    animated |= {t.target.split("/", 1)[0] for t in document.rotation_tracks.values()}
+    animated = {target_object_id(c.target) for c in document.curves.values()}
+    animated |= {target_object_id(t.target) for t in document.rotation_tracks.values()}
     out: dict[str, dict[str, Truth]] = {}
     for oid, obj in document.objects.items():
         if "follow_path" not in obj.data:

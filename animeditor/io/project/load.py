@@ -21,6 +21,7 @@ from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Asset, Document
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 from animeditor.core.scene_object import SceneObject
+from animeditor.core.target import target_object_id
 from animeditor.io.project.json_schema import Validator, join_path, project_schema
 from animeditor.io.project.errors import Problem, ProjectError, describe
 from animeditor.io.project.migrations import FORMAT, FORMAT_VERSION, migrate
@@ -110,9 +111,8 @@ def _raw_reference_problems(raw: dict) -> list[Problem]:
         if not isinstance(items, dict):
             continue
         for cid, c in items.items():
-            target = c.get("target") if isinstance(c, dict) else None
-            if isinstance(target, str) and "/" in target:
-                object_id = target.split("/", 1)[0]
+            object_id = target_object_id(c.get("target")) if isinstance(c, dict) else None
+            if object_id is not None:
                 if object_id not in objects:
                     out.append(Problem(f"{collection}.{cid}.target", "the id of an object",
                                        f"{object_id!r} (no such object)"))

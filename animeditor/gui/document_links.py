@@ -1,8 +1,9 @@
-"""A widget's connections to its document's signals (``core.signals``), undone on a document swap or when Qt
-destroys the widget (a signal reaching a deleted C++ widget would raise RuntimeError).
+"""A view's connections to its document's signals (``core.signals``): the one way every view listens.
 
-Slots are remembered weakly (the signals hold bound methods weakly too), so the links never keep a
-widget alive.
+The links are undone when the view switches documents (``link`` again, in its ``set_document``) and
+when Qt destroys the widget: the signals hold bound methods weakly, but a widget's C++ half can be
+deleted (its parent closed) while the Python wrapper lives on, and a signal arriving then would
+call into a deleted object. Slots are remembered weakly, so the links never keep a widget alive.
 """
 
 from __future__ import annotations

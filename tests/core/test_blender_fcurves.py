@@ -3,7 +3,8 @@
 One Blender process builds every generated curve (random and hand-picked: all handle types,
 interpolations and easings, back/amplitude/period, both auto-smoothing modes, all extrapolations
 including Cycles modifiers, handles reaching past their neighbours), runs ``fcurve.update()`` and
-reports the handles and ``fcurve.evaluate(frame)``; we compare ``recalc_handles`` and ``sample_curve``.
+reports the handles and ``fcurve.evaluate(frame)``; we compare ``recalc_handles`` and ``sample_curve``
+(and the plain reference evaluator, ``core.curves.reference``).
 
 The same answers are committed in ``data/blender_fcurves.json`` and checked without Blender.
 Regenerate the fixture with Blender installed::
@@ -29,6 +30,7 @@ import numpy as np
 import pytest
 
 from animeditor.core import vocabulary as V
+from animeditor.core.curves import reference
 from animeditor.core.curves.curve import Curve, Key
 
 FPS = 24.0
@@ -328,6 +330,26 @@ def test_matches_blender_fixture():
         "the case generator changed; regenerate the fixture (see module docstring)"
     summary = check_all(specs, _exact(data["answers"]))
     assert summary["samples"] > 3000 and summary["coordinates"] > 1000
+
+
+def test_reference_evaluator_matches_blender_fixture():
+    """The plain reference evaluator (``core.curves.reference``) agrees with Blender's answers as
+    closely as the fast paths do (same measure as ``compare``)."""
+    specs = all_cases()
+    answers = _exact(json.loads(FIXTURE.read_text())["answers"])
+    worst = 0.0
+    for spec, answer in zip(specs, answers):
+        curve = to_curve(spec)
+        t_s = np.array(spec["frames"]) / FPS
+        ours = np.array(reference.sample_many(curve, t_s))
+        blender = np.array(answer["values"])
+        handles = np.concatenate([curve.handle_left, curve.handle_right])
+        y_scale = max(1.0, np.abs(curve.values).max(), np.abs(handles[:, 1]).max())
+        allowed = np.maximum(y_scale, np.abs(blender)) + _float32_slope_drift(curve, t_s)
+        scaled = float((np.abs(ours - blender) / allowed).max())
+        assert scaled <= TOLERANCE, (spec["name"], scaled)
+        worst = max(worst, scaled)
+    assert worst > 0.0  # (Blender's float32 answers are never all exact)
 
 
 def test_cases_cover_the_vocabulary():

@@ -80,19 +80,16 @@ def test_each_kind_of_segment_takes_its_path_and_agrees():
     easy, flat, stationary = _bezier(0.3, 0.7), _bezier(0.99, 0.0), _bezier(1.0, 0.0)
     eased = Curve.from_arrays("o/location[1]", key_ids=["a", "b"], times=[0.0, 1.0], values=[2.0, 5.0],
                               interp=[V.INTERP_CODE["bounce"], 0])
-    from animeditor.core.curves import packed_curves as P
     packed = PackedCurves([easy, flat, stationary, eased])
     for t in np.linspace(0.0, 1.0, 41):
         got = packed.sample_at(float(t))
         expect = np.array([c.sample(np.array([t]))[0] for c in (easy, flat, stationary, eased)])
         np.testing.assert_allclose(got, expect, rtol=0, atol=1e-12)
         assert got[2] == expect[2] and got[3] == expect[3]  # the solver's own code: the same bits
-    states = packed._states[packed._first_row + 1]
-    assert states.tolist() == [P.READY, P.SEARCHED, P.SOLVED, P.EASED]
+    assert packed.segment_states() == [("ready",), ("searched",), ("solved",), ("eased",)]
 
 
 def test_rows_of_unchanged_curves_survive_an_edit():
-    from animeditor.core.curves import packed_curves as P
     from animeditor.core.document import Document
     from animeditor.core.curves.packed_curves import packed_curves_for
     from animeditor.core.scene_object import SceneObject
@@ -102,11 +99,11 @@ def test_rows_of_unchanged_curves_survive_an_edit():
                      ("curves", "b"): _bezier(0.99, 0.0, "o/location[1]")})
     first = packed_curves_for(doc)
     first.sample_at(0.5)  # tabulates both segments
-    assert first._states[first._first_row + 1].tolist() == [P.READY, P.SEARCHED]
+    assert first.segment_states() == [("ready",), ("searched",)]
     doc.apply_patch({("curves", "a"): _bezier(0.2, 0.6)})
     second = packed_curves_for(doc)
     assert second is not first
-    assert second._states[second._first_row + 1].tolist() == [P.UNTABULATED, P.SEARCHED]
+    assert second.segment_states() == [("untabulated",), ("searched",)]
     for t in (0.25, 0.5, 0.9):
         expect = [c.sample(np.array([t]))[0] for c in doc.curves.values()]
         np.testing.assert_allclose(second.sample_at(t), expect, rtol=0, atol=1e-12)
@@ -120,12 +117,14 @@ def test_many_keys_and_a_compacted_store():
                              values=rng.normal(size=n), interp=rng.integers(0, 3, n))
     short = _bezier(0.3, 0.7, "o/location[1]")
     first = PackedCurves([long, short])
-    first._store.append(np.zeros((9, 70_000)), np.zeros(70_000), np.zeros(70_000))  # garbage of past edits
+    # garbage of past edits (pieces of curves no pack uses any more), put straight into the store
+    first._store.append(np.zeros((9, 70_000)), np.zeros(70_000), np.zeros(70_000))
+    assert first.stats()["stored_pieces"] >= 70_000
     probe = np.concatenate([rng.uniform(-0.5, times[-1] + 0.5, 300), times[::37]])
     for t in probe[:100]:
         first.sample_at(float(t))
     second = PackedCurves([long, short], previous=first)
-    assert second._store is not first._store and second._store.size < 70_000
+    assert second.stats()["stored_pieces"] < 70_000 <= first.stats()["stored_pieces"]  # compacted, not shared
     for t in probe:
         expect = [long.sample(np.array([t]))[0], short.sample(np.array([t]))[0]]
         np.testing.assert_allclose(second.sample_at(float(t)), expect, rtol=0, atol=1e-12)

@@ -4,7 +4,8 @@
 Blender 3.4's semantics), ``bezier_eval`` / ``bezier_inverse`` (segments, x(s) = t solved and
 tabulated), ``bezier_handles`` / ``bezier_smoothing`` (Blender's derived handles), ``easing``
 (Penner's equations as Blender evaluates them), ``packed_curves`` (many curves at one time: the
-per-frame path of ``core.evaluate``), ``edits`` (pure edits: new curves from old, ids kept).
+per-frame path of ``core.evaluate``), ``edits`` (pure edits: new curves from old, ids kept),
+``reference`` (a plain scalar evaluator, the semantics to read; the fast paths are tested against it).
 
 May import: numpy and the core's top-level modules (``vocabulary``, ``target``, ``signals``).
 Imported by: the rest of ``core`` (document, evaluation, rotation, mesh) and every layer above.

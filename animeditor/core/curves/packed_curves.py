@@ -47,6 +47,7 @@ BASE, LAST_PIECE = range(2)  # int row fields: first piece row in the store, pie
 # pieces made on first use), EASED (an easing preset: evaluate_segments), SOLVED (Bezier the pieces
 # cannot cover: solve_s), SEARCHED (the uniform pass, its piece found by search)
 READY, UNTABULATED, EASED, SOLVED, SEARCHED = 0, 1, 2, 3, 4
+STATE_NAMES = ("ready", "untabulated", "eased", "solved", "searched")  # by state code
 _ZERO_PIECE, _LINEAR_PIECE = 0, 1  # store rows: s = 0 and s = (u + 1) / 2
 _GRID_CELLS_PER_KEY = 4
 _TABULATE_LOCK = threading.Lock()
@@ -214,6 +215,21 @@ class PackedCurves:
         self._with_keys, self._before, self._after = with_keys, before, after
         self._before_until = float(self._first_time[before].max()) if before.any() else -math.inf
         self._after_from = float(self._last_time[after].min()) if after.any() else math.inf
+
+    # ------------------------------------------------------------------ inspection
+    def segment_states(self) -> list[tuple[str, ...]]:
+        """For each curve (pack order), the state (a :data:`STATE_NAMES` name) of each interval
+        between its keys, as of now (Bezier intervals leave ``untabulated`` on first use)."""
+        return [tuple(STATE_NAMES[s] for s in self._states[first + 1:first + n].tolist())
+                for first, n in zip(self._first_row.tolist(), self.key_counts.tolist())]
+
+    def stats(self) -> dict[str, int]:
+        """Counts: ``rows`` (all, the constants outside the keys included), rows in each state (by
+        :data:`STATE_NAMES`), and ``stored_pieces``: pieces of s(x) in the piece store this pack
+        uses (shared with the packs it took rows from, until it is compacted)."""
+        counts = np.bincount(self._states, minlength=len(STATE_NAMES))
+        return {"rows": int(self._states.shape[0]), **{name: int(c) for name, c in zip(STATE_NAMES, counts)},
+                "stored_pieces": int(self._store.size)}
 
     # ------------------------------------------------------------------ building
     def _compact_store(self) -> None:

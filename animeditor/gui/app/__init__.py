@@ -1,7 +1,8 @@
 """The editor's application: main window, menus, file actions, autosave, preferences, playback.
 
-``launch`` (the QApplication, its GL format and theme), ``main_window`` (docks, the one Document,
-the undo stack), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
+``launch`` (the QApplication, its GL format and theme), ``main_window`` (docks, the editor context:
+the one Document, the undo stack, the selection), ``rebuilt_view`` (a docked view built anew on a
+document swap), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
 Save, Import, the unsaved-changes prompt), ``autosave`` (recovery files), ``preferences``,
 ``playback`` (wall-clock playback), ``export_dialog`` / ``gltf_actions`` / ``background_task``
 (exports on a worker thread), ``shortcuts_help``, ``undo_history``.

@@ -23,6 +23,7 @@ from animeditor.gui.app.menus import EditorActions
 from animeditor.gui.panels.outliner import Outliner
 from animeditor.gui.app.playback import Playback
 from animeditor.gui.app.preferences import Preferences
+from animeditor.gui.app.rebuilt_view import RebuiltView
 from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
 from animeditor.gui.app.undo_history import UndoHistory
@@ -86,7 +87,6 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ building
     def _build_views(self) -> None:
-        from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
         from animeditor.gui.viewport.viewport import Viewport
 
         ctx = self.editor_context
@@ -95,10 +95,6 @@ class MainWindow(QMainWindow):
         self.outliner = Outliner(ctx)
         self.outliner.import_mesh_requested.connect(self.file_actions.import_mesh)
         self.properties = PropertiesPanel(ctx)
-        self.dope_sheet = DopeSheet(ctx.document, ctx.undo_stack, ctx.selection)
-        # Built when its tab is first shown: it starts hidden behind the dope sheet, and a hidden
-        # editor would only cost start-up time and redraw work.
-        self._curve_editor = None
         self.undo_history = UndoHistory(ctx.undo_stack)
         from animeditor.gui.inspector.rotation_inspector import RotationInspector
 
@@ -121,9 +117,11 @@ class MainWindow(QMainWindow):
         self.outliner_dock = self._dock("Outliner", "outliner_dock", self.outliner)
         self.properties_dock = self._dock("Properties", "properties_dock", self.properties)
         self.rotation_dock = self._dock("Rotation Inspector", "rotation_inspector_dock", self.rotation_inspector)
-        self.dope_sheet_dock = self._dock("Dope Sheet", "dope_sheet_dock", self.dope_sheet)
+        self.dope_sheet_dock = self._dock("Dope Sheet", "dope_sheet_dock", QWidget())
+        self._dope_sheet = RebuiltView(self.dope_sheet_dock, self._new_dope_sheet)
         self.curve_editor_dock = self._dock("Curve Editor", "curve_editor_dock", QWidget())
-        self.curve_editor_dock.visibilityChanged.connect(self._on_curve_editor_visibility_changed)
+        # Built when its tab is first in front: it starts behind the dope sheet.
+        self._curve_editor_view = RebuiltView(self.curve_editor_dock, self._new_curve_editor, lazy=True)
         self.undo_dock = self._dock("Undo History", "undo_history_dock", self.undo_history)
         self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
         self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
@@ -131,19 +129,31 @@ class MainWindow(QMainWindow):
                             | QMainWindow.DockOption.AllowNestedDocks)
         self._place_docks()
 
+    def _new_dope_sheet(self) -> QWidget:
+        from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
+
+        ctx = self.editor_context
+        return DopeSheet(ctx.document, ctx.undo_stack, ctx.selection)
+
+    def _new_curve_editor(self) -> QWidget:
+        from animeditor.gui.curve_editor.curve_editor import CurveEditor
+
+        ctx = self.editor_context
+        return CurveEditor(ctx.document, ctx.undo_stack, ctx.selection)
+
+    @property
+    def dope_sheet(self):
+        return self._dope_sheet.widget
+
     @property
     def curve_editor(self):
         """The curve editor (built on first use)."""
-        if self._curve_editor is None:
-            from animeditor.gui.curve_editor.curve_editor import CurveEditor
+        return self._curve_editor_view.get()
 
-            self._curve_editor = CurveEditor(self.document, self.undo_stack, self.selection)
-            self.curve_editor_dock.setWidget(self._curve_editor)
-        return self._curve_editor
-
-    def _on_curve_editor_visibility_changed(self, visible: bool) -> None:
-        if visible and self._curve_editor is None and not self.curve_editor_dock.visibleRegion().isEmpty():
-            self.curve_editor  # noqa: B018 - builds it
+    @property
+    def _curve_editor(self):
+        """The curve editor if it was built, else None."""
+        return self._curve_editor_view.widget
 
     def docks(self) -> list[QDockWidget]:
         return [self.outliner_dock, self.properties_dock, self.rotation_dock, self.dope_sheet_dock,
@@ -231,8 +241,9 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ the document
     def _views(self) -> list:
-        views = [self.viewport, self.outliner, self.properties, self.dope_sheet, self.rotation_inspector]
-        return views if self._curve_editor is None else views + [self._curve_editor]
+        """Everything that shows the document; each has ``set_document(document)``."""
+        return [self.viewport, self.outliner, self.properties, self._dope_sheet, self.rotation_inspector,
+                self._curve_editor_view, self.playback]
 
     def _connect_document(self, document: Document) -> None:
         self._links.link(document, [("time_changed", self._update_time_status),
@@ -257,32 +268,12 @@ class MainWindow(QMainWindow):
         self.selection.select_keys([])
         self.selection.select_objects([])
         for view in self._views():
-            if hasattr(view, "set_document"):
-                view.set_document(document)
-            else:
-                self._rebuild_view(view)
-        self.playback.set_document(document)
+            view.set_document(document)
         self._connect_document(document)
         self.autosave.mark_saved()
         self.update_title()
         self._update_time_status()
         self._update_selection_status()
-
-    def _rebuild_view(self, view: QWidget) -> None:
-        """A view that cannot switch documents is replaced by a new one built on the new document."""
-        if view is self._curve_editor:
-            self._curve_editor = None  # rebuilt on the document when next shown
-            self.curve_editor_dock.setWidget(QWidget())
-            if not self.curve_editor_dock.visibleRegion().isEmpty():
-                self.curve_editor  # noqa: B018 - builds it
-        elif view is self.dope_sheet:
-            from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
-
-            self.dope_sheet = DopeSheet(self.document, self.undo_stack, self.selection)
-            self.dope_sheet_dock.setWidget(self.dope_sheet)
-        else:
-            raise TypeError(f"{type(view).__name__} has no set_document(document)")
-        view.deleteLater()
 
     def is_dirty(self) -> bool:
         return not self.undo_stack.isClean()

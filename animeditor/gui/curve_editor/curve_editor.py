@@ -26,13 +26,13 @@ from animeditor.gui.keys import menus as key_menus
 from animeditor.gui.curve_editor.channels import CurveChannelList
 from animeditor.gui.curve_editor.display import DisplayMap, SampleCache, display_map
 from animeditor.gui.context import EditorContext
+from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.curve_editor.keys import claims_key, handle_key
 from animeditor.gui.curve_editor.layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
                                         handle_pen)
 from animeditor.gui.curve_editor.framing import frame_curves
 from animeditor.gui.curve_editor.plot import CurvePlotWidget, CurveViewBox, ScrubAxis
 from animeditor.gui.curve_editor.tool import CurveTool
-from animeditor.gui.model_connections import connect_model
 
 MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on empty space (with or without Ctrl): box select\n"
               "Drag a key: move in time and value (whole frames; Alt: free; Shift: lock to one axis)\n"
@@ -115,12 +115,13 @@ class CurveEditor(QWidget):
         self.view_box.sigXRangeChanged.connect(self._on_range_changed)
         self.view_box.sigResized.connect(self._on_range_changed)
         selection.changed.connect(self._on_selection_changed)
-        connect_model(self, [
-            (document.curves_changed, self._rebuild_channels),
-            (document.objects_changed, self._rebuild_channels),
-            (document.curve_changed, self._on_curve_changed),
-            (document.time_changed, self._on_time_changed),
-            (document.settings_changed, self._on_settings_changed),
+        self._document_links = DocumentLinks(self)  # undone when Qt destroys the widget
+        self._document_links.link(document, [
+            ("curves_changed", self._rebuild_channels),
+            ("objects_changed", self._rebuild_channels),
+            ("curve_changed", self._on_curve_changed),
+            ("time_changed", self._on_time_changed),
+            ("settings_changed", self._on_settings_changed),
         ])
         self._on_selection_changed()
         self._on_time_changed(document.time_s)

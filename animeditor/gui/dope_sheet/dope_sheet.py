@@ -13,12 +13,12 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QHBoxLayout, QScrollBar, QSplitter, QToolButton, QVBoxLayout, QWidget
 
 from animeditor.core.document import Document
+from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.keys import theme
 from animeditor.gui.dope_sheet.canvas import DopeSheetCanvas
 from animeditor.gui.dope_sheet.channels import ChannelList
 from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.gui.keys.legend import KeyLegend
-from animeditor.gui.model_connections import connect_model
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 
 TOOLS_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag empty space: box select\n"
@@ -83,12 +83,13 @@ class DopeSheet(QWidget):
         self.channels.view_changed.connect(self._on_view_changed)
         self.channels.layout_changed.connect(self._on_layout_changed)
         selection.changed.connect(self._on_selection_changed)
-        connect_model(self, [
-            (document.curves_changed, self._on_layout_changed),
-            (document.objects_changed, self._on_layout_changed),
-            (document.curve_changed, self._on_curve_changed),
-            (document.time_changed, self._on_time_changed),
-            (document.settings_changed, self._on_settings_changed),
+        self._document_links = DocumentLinks(self)  # undone when Qt destroys the widget
+        self._document_links.link(document, [
+            ("curves_changed", self._on_layout_changed),
+            ("objects_changed", self._on_layout_changed),
+            ("curve_changed", self._on_curve_changed),
+            ("time_changed", self._on_time_changed),
+            ("settings_changed", self._on_settings_changed),
         ])
         self._framed = False
         self.view.rebuild()

@@ -48,6 +48,7 @@ class CurveConversion:
     def __init__(self, editor, value_pivot: float = 0.0) -> None:
         self.editor = editor
         self.value_pivot = value_pivot
+        self._start_data: QPointF | None = None  # the start position in plot coordinates (the view holds still)
 
     def edit_for(self, transform: KeyTransform, scene_pos: QPointF, modifiers) -> retime.Retime:
         editor = self.editor
@@ -55,7 +56,9 @@ class CurveConversion:
         fps = doc.fps
         snap = not modifiers & Qt.KeyboardModifier.AltModifier
         if transform.kind == MOVE:
-            data, down = editor.scene_to_data(scene_pos), editor.scene_to_data(transform.start_pos)
+            if self._start_data is None:
+                self._start_data = editor.scene_to_data(transform.start_pos)
+            data, down = editor.scene_to_data(scene_pos), self._start_data
             dx_frames, dy_display = data.x() - down.x(), data.y() - down.y()
             if modifiers & Qt.KeyboardModifier.ShiftModifier:  # lock to the axis the mouse moved most along
                 delta = scene_pos - transform.start_pos

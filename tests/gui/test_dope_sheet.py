@@ -216,6 +216,24 @@ def test_g_grabs_selected_keys_and_esc_cancels(sheet, qtbot):
     assert frames_of(doc, "bx")[0] == 13 and stack.count() == 1
 
 
+def test_an_undo_during_g_cancels_it(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    canvas = widget.canvas
+    sel.select_keys([("bx", "k2")])
+    qtbot.keyClick(canvas, Qt.Key.Key_Delete)
+    sel.select_keys([("bx", "k0")])
+    start = QPoint(300, 150)
+    qtbot.mouseMove(canvas, start)
+    qtbot.keyClick(canvas, Qt.Key.Key_G)
+    qtbot.mouseMove(canvas, start + QPoint(40, 0))
+    assert canvas.transform is not None and widget.view.preview is not None
+    stack.undo()                                    # brings k2 back: the grab's curves are stale
+    assert canvas.transform is None and widget.view.preview is None
+    qtbot.mouseClick(canvas, Left, NoMod, start + QPoint(40, 0))   # a click, not a confirmation
+    assert frames_of(doc, "bx") == [10, 20, 30]
+    assert stack.count() == 1 and stack.index() == 0
+
+
 def test_s_scales_selected_keys_about_the_playhead(sheet, qtbot):
     widget, doc, stack, sel = sheet
     canvas = widget.canvas

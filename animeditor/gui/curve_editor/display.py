@@ -9,7 +9,6 @@ the curve object, its mapping, the range or the resolution changed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,10 +16,8 @@ from pyqtgraph.functions import arrayToQPath
 from PySide6.QtGui import QPainterPath
 
 from animeditor.core.curves.curve import Curve
-from animeditor.core.target import parse_target
 from animeditor.gui.curve_editor.concat import concatenate, window
-
-DEG_PER_RAD = 180.0 / math.pi
+from animeditor.gui.keys.units import target_display_scale as unit_scale  # degrees for Euler rotations
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,14 +32,6 @@ class DisplayMap:
 
     def to_value(self, display):
         return (display - self.offset) / self.scale
-
-
-def unit_scale(target: str) -> float:
-    """Display units per model unit: degrees per radian for Euler rotations, else 1."""
-    try:
-        return DEG_PER_RAD if parse_target(target).property == "rotation_euler" else 1.0
-    except ValueError:
-        return 1.0
 
 
 def display_map(curve: Curve, normalize: bool) -> DisplayMap:

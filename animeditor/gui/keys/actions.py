@@ -146,11 +146,12 @@ def set_easing(ctx: EditorContext, easing: str) -> None:
                         lambda c, ids: edits.set_easing(c, ids, easing))
 
 
-def set_handle_type(ctx: EditorContext, handle_type: str) -> None:
-    """Set both handle types of the selected keys."""
+def set_handle_type(ctx: EditorContext, handle_type: str, side: str = "both") -> None:
+    """Set the handle types of the selected keys on ``side`` (``left``, ``right`` or ``both``)."""
     V.check_name("handle type", handle_type, V.HANDLE_TYPES)
-    _per_selected_curve(ctx, f"Handle Type: {handle_type}",
-                        lambda c, ids: edits.set_handle_types(c, ids, handle_type))
+    which = "" if side == "both" else f" ({side})"
+    _per_selected_curve(ctx, f"Handle Type{which}: {handle_type}",
+                        lambda c, ids: edits.set_handle_types(c, ids, handle_type, side))
 
 
 def set_extrapolation(ctx: EditorContext, before: str | None, after: str | None) -> None:

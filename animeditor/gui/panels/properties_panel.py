@@ -1,6 +1,7 @@
 """The properties panel: the active object's properties and the selected keys, edited numerically.
 
-Fields show values at the current time (degrees for rotations, frames for key times). Each edit is
+Fields show values at the current time (degrees for Euler rotations, as ``gui.keys.units`` decides
+for the curve editor too; frames for key times). Each edit is
 one undo step; typing into one spin box merges into one step until editing finishes (Enter or
 focus out), so undo does not replay every keystroke. A field driven by a curve is tinted (green:
 animated, yellow: keyed on this frame) and typing into it keys the current frame.
@@ -9,10 +10,9 @@ animated, yellow: keyed on this frame) and typing into it keys the current frame
 from __future__ import annotations
 
 import itertools
-import math
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor, QUndoStack
+from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (QAbstractSpinBox, QColorDialog, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
                                QHBoxLayout, QLabel, QLineEdit, QPushButton, QScrollArea, QVBoxLayout, QWidget)
 
@@ -20,23 +20,18 @@ from animeditor.core import vocabulary as V
 from animeditor.core.curves import edits
 from animeditor.core.document import Document
 from animeditor.core.properties import ROTATION_MODES
-from animeditor.core.target import format_target, parse_target
+from animeditor.core.target import format_target
 from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.keys.units import DEG_PER_RAD, display_scale, target_display_scale
 from animeditor.gui.panels.morph_panel import MORPH_KINDS, MorphPanel
 from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
-from animeditor.gui.selection import Selection
 
 _merge_ids = itertools.count(20_000)  # one id per editing session of one field
 _TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": ""}
 _STYLE = "".join(f'QDoubleSpinBox[anim="{k}"] {{ background-color: {c}; }}' for k, c in _TINT.items() if c)
-
-
-# The widgets each lazily built box makes (see PropertiesPanel.__getattr__).
-_BOX_OF = dict.fromkeys(("name_edit", "location_spins", "euler_row", "euler_spins", "quat_row", "quat_spins",
-                         "rotation_mode", "scale_spins", "color_button", "alpha_spin", "_form"), "object_box") | \
-    dict.fromkeys(("key_label", "key_time", "key_value", "interp", "easing", "handle_left", "handle_right"), "key_box")
 
 
 class FieldSpin(QDoubleSpinBox):
@@ -119,14 +114,15 @@ class PropertiesPanel(QScrollArea):
         self.empty_label.setEnabled(False)
         layout.addWidget(self.empty_label)
         layout.addStretch(1)
-        # The object box, the morph and texture panels and the key box are built when first needed
-        # (or asked for), in that order below the hint: most scenes start with nothing selected, and
-        # each costs start-up time (the morph panel also installs an app-wide event filter).
+        # The object box, the morph and texture panels and the key box are built when refresh first
+        # needs them (the _ensure_* methods), in that order below the hint; None until then: most
+        # scenes start with nothing selected, and each costs start-up time (the morph panel also
+        # installs an app-wide event filter). Their fields exist once their box does.
         self._body, self._layout = body, layout
-        self._object_box: QGroupBox | None = None
-        self._morph_panel: MorphPanel | None = None         # morph objects only
-        self._flipbook_panel = None                          # textured objects only
-        self._key_box: QGroupBox | None = None
+        self.object_box: QGroupBox | None = None
+        self.morph_panel: MorphPanel | None = None          # morph objects only
+        self.flipbook_panel = None                           # textured objects only
+        self.key_box: QGroupBox | None = None
         self.setWidget(body)
         selection.changed.connect(self.refresh)
         self._links = DocumentLinks(self)
@@ -134,64 +130,53 @@ class PropertiesPanel(QScrollArea):
         self.refresh()
 
     # ------------------------------------------------------------------ building
-    def __getattr__(self, name: str):
-        # Only reached for attributes not set yet: the widgets of a box before it is built.
-        box = _BOX_OF.get(name)
-        if box is not None and self.__dict__.get(f"_{box}", 0) is None:
-            getattr(self, box)   # builds it
-            self.refresh()       # and shows it as refresh decides
-            return self.__dict__[name]
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
     def _insert_after(self, widget: QWidget, *before: QWidget | None) -> None:
         """Put ``widget`` after the first of ``before`` already built (the hint label always is)."""
         anchor = next(w for w in (*before, self.empty_label) if w is not None)
         widget.hide()   # until refresh decides (an added widget would show itself on the next event loop turn)
         self._layout.insertWidget(self._layout.indexOf(anchor) + 1, widget)
 
-    @property
-    def object_box(self) -> QGroupBox:
-        if self._object_box is None:
-            self._object_box = self._build_object_box()
-            self._insert_after(self._object_box)
-        return self._object_box
+    def _ensure_object_box(self) -> QGroupBox:
+        """The object box (name, transform, colour fields), built now if it was not yet."""
+        if self.object_box is None:
+            self.object_box = self._build_object_box()
+            self._insert_after(self.object_box)
+        return self.object_box
 
-    @property
-    def key_box(self) -> QGroupBox:
-        if self._key_box is None:
-            self._key_box = self._build_key_box()
-            self._insert_after(self._key_box, self._flipbook_panel, self._morph_panel, self._object_box)
-        return self._key_box
+    def _ensure_key_box(self) -> QGroupBox:
+        """The key box (frame, value, interpolation...), built now if it was not yet."""
+        if self.key_box is None:
+            self.key_box = self._build_key_box()
+            self._insert_after(self.key_box, self.flipbook_panel, self.morph_panel, self.object_box)
+        return self.key_box
 
-    @property
-    def morph_panel(self) -> MorphPanel:
-        """Sliders of the active morph object (built on first need), just below the object box."""
-        if self._morph_panel is None:
+    def _ensure_morph_panel(self) -> MorphPanel:
+        """Sliders of the active morph object, just below the object box; built now if it was not yet."""
+        if self.morph_panel is None:
             # Parented before its first refresh, so showing itself never opens a top-level window.
-            self._morph_panel = MorphPanel(self.editor_context, self._body)
-            self._insert_after(self._morph_panel, self._object_box)
-            self._morph_panel.refresh()
-        return self._morph_panel
+            self.morph_panel = MorphPanel(self.editor_context, self._body)
+            self._insert_after(self.morph_panel, self.object_box)
+            self.morph_panel.refresh()
+        return self.morph_panel
 
-    @property
-    def flipbook_panel(self):
-        """Texture and flipbook settings of the active textured object (built on first need)."""
-        if self._flipbook_panel is None:
+    def _ensure_flipbook_panel(self):
+        """Texture and flipbook settings of the active textured object; built now if it was not yet."""
+        if self.flipbook_panel is None:
             from animeditor.gui.panels.flipbook_panel import FlipbookPanel
 
-            self._flipbook_panel = FlipbookPanel(self.editor_context, self._body)
-            self._insert_after(self._flipbook_panel, self._morph_panel, self._object_box)
-            self._flipbook_panel.refresh()
-        return self._flipbook_panel
+            self.flipbook_panel = FlipbookPanel(self.editor_context, self._body)
+            self._insert_after(self.flipbook_panel, self.morph_panel, self.object_box)
+            self.flipbook_panel.refresh()
+        return self.flipbook_panel
 
     def _build_needed_panels(self, oid: str | None) -> None:
         if oid is None:
             return
         obj = self.document.objects[oid]
         if obj.kind in MORPH_KINDS:
-            self.morph_panel  # noqa: B018 - builds it; it shows itself for morph objects
+            self._ensure_morph_panel()  # it shows itself for morph objects
         if "texture" in obj.data:
-            self.flipbook_panel  # noqa: B018 - builds it; it shows itself for textured objects
+            self._ensure_flipbook_panel()  # it shows itself for textured objects
 
     def _vector(self, prop: str, labels: str, decimals: int, step: float, suffix: str = "") -> tuple[QWidget, list[FieldSpin]]:
         row = QWidget()
@@ -283,7 +268,7 @@ class PropertiesPanel(QScrollArea):
 
     def set_document(self, document: Document) -> None:
         self.editor_context.set_document(document)  # a no-op when the window already swapped it
-        for panel in (self._morph_panel, self._flipbook_panel):
+        for panel in (self.morph_panel, self.flipbook_panel):
             if panel is not None:
                 panel.set_document(document)
         self._connect(document)
@@ -306,13 +291,13 @@ class PropertiesPanel(QScrollArea):
     def refresh(self) -> None:
         oid = self.active_object()
         self._build_needed_panels(oid)
-        if oid is not None or self._object_box is not None:
-            self.object_box.setVisible(oid is not None)
+        if oid is not None or self.object_box is not None:
+            self._ensure_object_box().setVisible(oid is not None)
         if oid is not None:
             self._show_object(oid)
         keys = self.selected_keys()
-        if keys or self._key_box is not None:
-            self.key_box.setVisible(bool(keys))
+        if keys or self.key_box is not None:
+            self._ensure_key_box().setVisible(bool(keys))
         if keys:
             self._show_keys(keys)
         self.empty_label.setVisible(oid is None and not keys)
@@ -330,9 +315,9 @@ class PropertiesPanel(QScrollArea):
         obj = self.document.objects[oid]
         if not self.name_edit.hasFocus():
             self.name_edit.setText(obj.name)
-        for prop, spins, scale in (("location", self.location_spins, 1.0), ("scale", self.scale_spins, 1.0),
-                                   ("rotation_euler", self.euler_spins, 180.0 / math.pi)):
-            rest = obj.value(prop)
+        for prop, spins in (("location", self.location_spins), ("scale", self.scale_spins),
+                            ("rotation_euler", self.euler_spins)):
+            rest, scale = obj.value(prop), display_scale(prop)
             for c, spin in enumerate(spins):
                 value, anim = self._channel(oid, prop, c, rest[c])
                 spin.show_value(value * scale, anim)
@@ -362,25 +347,16 @@ class PropertiesPanel(QScrollArea):
         more = f" (+{len(keys) - 1} more selected: settings apply to all)" if len(keys) > 1 else ""
         self.key_label.setText(f"<b>{curve.target}</b>{more}")
         self.key_time.show_value(key.time_s * self.document.fps)
-        suffix = "°" if self._is_angle(curve.target) else ""
+        scale = target_display_scale(curve.target)
+        suffix = "°" if scale == DEG_PER_RAD else ""
         if self.key_value.suffix() != suffix:  # setSuffix rewrites the text, even the one being typed
             self.key_value.setSuffix(suffix)
-        self.key_value.show_value(key.value * self._value_scale(curve.target))
+        self.key_value.show_value(key.value * scale)
         _set_combo(self.interp, key.interp)
         _set_combo(self.easing, key.easing)
         self.easing.setEnabled(key.interp in V.EASING_INTERPOLATIONS)
         _set_combo(self.handle_left, key.handle_left_type)
         _set_combo(self.handle_right, key.handle_right_type)
-
-    @staticmethod
-    def _is_angle(target: str) -> bool:
-        try:
-            return parse_target(target).property == "rotation_euler"
-        except ValueError:
-            return False
-
-    def _value_scale(self, target: str) -> float:
-        return 180.0 / math.pi if self._is_angle(target) else 1.0
 
     # ------------------------------------------------------------------ editing
     def _on_name_edited(self) -> None:
@@ -392,7 +368,7 @@ class PropertiesPanel(QScrollArea):
         oid = self.active_object()
         if oid is None:
             return
-        value = math.radians(shown) if prop == "rotation_euler" else shown
+        value = shown / display_scale(prop)
         set_property(self.editor_context, oid, prop, {component: value}, merge_id=spin.merge_id)
 
     def _on_rotation_mode_chosen(self, _index: int) -> None:
@@ -435,27 +411,17 @@ class PropertiesPanel(QScrollArea):
             return
         curve_id, key_id = keys[0]
         curve = self.document.curves[curve_id]
-        new = edits.set_values(curve, [key_id], [shown / self._value_scale(curve.target)])
+        new = edits.set_values(curve, [key_id], [shown / target_display_scale(curve.target)])
         push_patch(self.undo_stack, self.document, {("curves", curve_id): new}, "Set key value",
                    self.key_value.merge_id)
 
     def _on_key_setting(self, which: str) -> None:
-        """Interpolation / easing / handle type for every selected key: one step."""
-        by_curve: dict[str, list[str]] = {}
-        for c, k in self.selected_keys():
-            by_curve.setdefault(c, []).append(k)
-        patch = {}
-        for curve_id, key_ids in by_curve.items():
-            curve = self.document.curves[curve_id]
-            if which == "interp":
-                new = edits.set_interpolation(curve, key_ids, self.interp.currentData())
-            elif which == "easing":
-                new = edits.set_easing(curve, key_ids, self.easing.currentData())
-            elif which == "left":
-                new = edits.set_handle_types(curve, key_ids, self.handle_left.currentData(), "left")
-            else:
-                new = edits.set_handle_types(curve, key_ids, self.handle_right.currentData(), "right")
-            patch[("curves", curve_id)] = new
-        text = {"interp": "Set interpolation", "easing": "Set easing", "left": "Set left handle type",
-                "right": "Set right handle type"}[which]
-        push_patch(self.undo_stack, self.document, patch, text)
+        """Interpolation / easing / handle type for every selected key: one step, by the Key menu's actions."""
+        ctx = self.editor_context
+        if which == "interp":
+            key_actions.set_interpolation(ctx, self.interp.currentData())
+        elif which == "easing":
+            key_actions.set_easing(ctx, self.easing.currentData())
+        else:
+            combo = self.handle_left if which == "left" else self.handle_right
+            key_actions.set_handle_type(ctx, combo.currentData(), side=which)

@@ -2,7 +2,8 @@
 
 ``launch`` (the QApplication, its GL format and theme), ``main_window`` (docks, the editor context:
 the one Document, the undo stack, the selection), ``rebuilt_view`` (a docked view built anew on a
-document swap), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
+document swap), ``window`` (EditorWindow: what the helpers below use of the main window, so they
+need not import it), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
 Save, Import, the unsaved-changes prompt), ``autosave`` (recovery files), ``preferences``,
 ``playback`` (wall-clock playback), ``export_dialog`` / ``gltf_actions`` / ``background_task``
 (exports on a worker thread), ``shortcuts_help``, ``undo_history``.

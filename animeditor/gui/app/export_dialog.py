@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog
 from animeditor.gui.app.background_task import run_with_progress
 
 if TYPE_CHECKING:
-    from animeditor.gui.app.main_window import MainWindow
+    from animeditor.gui.app.window import EditorWindow
 
 FORMATS: tuple[tuple[str, str], ...] = (("PNG frames (a folder)", ""), ("GIF animation", ".gif"),
                                         ("MP4 video (H.264)", ".mp4"), ("glTF 2.0 binary (.glb)", ".glb"),
@@ -40,7 +40,7 @@ class ExportSettings:
 class ExportDialog(QDialog):
     """Output, size and frame range of an export."""
 
-    def __init__(self, window: "MainWindow") -> None:
+    def __init__(self, window: "EditorWindow") -> None:
         super().__init__(window)
         self.setWindowTitle("Export animation")
         doc = window.document
@@ -98,12 +98,12 @@ class ExportDialog(QDialog):
                               self.first.value(), self.last.value())
 
 
-def ask_export_settings(window: "MainWindow") -> ExportSettings | None:
+def ask_export_settings(window: "EditorWindow") -> ExportSettings | None:
     dialog = ExportDialog(window)
     return dialog.settings() if dialog.exec() else None
 
 
-def run_export(window: "MainWindow", settings: ExportSettings) -> int | None:
+def run_export(window: "EditorWindow", settings: ExportSettings) -> int | None:
     """Render with a progress dialog; returns the number of frames written (None after an error).
 
     A ``.glb``/``.gltf`` output is a glTF export instead (:mod:`animeditor.gui.app.gltf_actions`, with its

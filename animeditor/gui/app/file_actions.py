@@ -24,7 +24,7 @@ from animeditor.gui.panels.flipbook_import import import_flipbook_into, is_anima
 from animeditor.gui.object_commands import add_image_asset, add_mesh_object
 
 if TYPE_CHECKING:
-    from animeditor.gui.app.main_window import MainWindow
+    from animeditor.gui.app.window import EditorWindow
 
 PROJECT_SUFFIX = ".animproj"
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")  # what io.media.meshes reads
@@ -96,7 +96,7 @@ class FileActions(QObject):
 
     recent_changed = Signal()
 
-    def __init__(self, window: "MainWindow", settings: QSettings) -> None:
+    def __init__(self, window: "EditorWindow", settings: QSettings) -> None:
         super().__init__(window)
         self.window = window
         self.settings = settings

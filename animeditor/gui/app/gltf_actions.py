@@ -18,13 +18,13 @@ from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox, QProgressD
 from animeditor.gui.app.background_task import run_with_progress
 
 if TYPE_CHECKING:
-    from animeditor.gui.app.main_window import MainWindow
+    from animeditor.gui.app.window import EditorWindow
     from animeditor.io.gltf.report import ExportReport
 
 GLTF_SUFFIXES = (".glb", ".gltf")
 
 
-def export_gltf_with_progress(window: "MainWindow", path: str, show_report: bool = True) -> "ExportReport | None":
+def export_gltf_with_progress(window: "EditorWindow", path: str, show_report: bool = True) -> "ExportReport | None":
     """Export the window's document to ``path`` with a cancellable progress dialog; the report, or
     None when it was cancelled or failed (an error dialog then says why; nothing is written)."""
     from animeditor.io.gltf.export import ExportCancelled, GltfExportError, export_gltf
@@ -67,7 +67,7 @@ def export_gltf_with_progress(window: "MainWindow", path: str, show_report: bool
     return report
 
 
-def import_gltf_dialog(window: "MainWindow", source: str | None = None, project: str | None = None) -> bool:
+def import_gltf_dialog(window: "EditorWindow", source: str | None = None, project: str | None = None) -> bool:
     """Make a project of a glTF file and open it; False when nothing was imported."""
     from animeditor.io.gltf.buffer import GltfFormatError
     from animeditor.io.gltf.importer import import_gltf_project

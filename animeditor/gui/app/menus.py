@@ -20,7 +20,7 @@ from animeditor.gui.app.preferences import PreferencesDialog
 from animeditor.gui.app.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
 
 if TYPE_CHECKING:
-    from animeditor.gui.app.main_window import MainWindow
+    from animeditor.gui.app.window import EditorWindow
 
 FPS_CHOICES: tuple[float, ...] = (12.0, 23.976, 24.0, 25.0, 30.0, 48.0, 50.0, 60.0)
 
@@ -38,7 +38,7 @@ def _label(name: str) -> str:
 class EditorActions:
     """Builds the menu bar of ``window`` and keeps every action as an attribute."""
 
-    def __init__(self, window: "MainWindow") -> None:
+    def __init__(self, window: "EditorWindow") -> None:
         self.w = window
         bar = window.menuBar()
         self._file_menu(bar.addMenu("&File"))

@@ -13,6 +13,15 @@ Two vectorised evaluators:
   on the node times finds the interval and the local coordinate in one pass, and evaluation is one
   Horner scheme (the cost of evaluating a piecewise polynomial). Segments where x'(s) nearly
   vanishes (handles of zero time length, or both handles clipped) keep :func:`solve_s`.
+
+Two tables solve the Bezier inverse, each where it pays: :class:`BezierTable` here for dense
+sampling of one curve (``curve_eval``), :class:`animeditor.core.curves.bezier_inverse.BezierInverse`
+for one time over many curves (``packed_curves``). Measured (``benchmarks/bench_curves.py``'s Bezier
+row, 1,000 keys x 1,000,000 sorted times, 2 shared cores): the table 11 ms warm, 16 ms built cold;
+:func:`solve_s` per sample instead 329 ms; ``BezierInverse.solve`` per sample 203 ms warm (+16 ms to
+build). A third table (a 17-point x(s) table for ``solve_s``'s initial guesses while fitting
+``BezierInverse``) was removed: the chord guess fits the bench document's 3,047 segments in 81-91 ms
+against 103-119 ms with it, and 3,000 free-handle segments in 149 ms against 195 ms.
 """
 
 from __future__ import annotations
@@ -70,12 +79,11 @@ def horner(c: np.ndarray, s: np.ndarray) -> np.ndarray:
     return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]
 
 
-def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_iter: int = 100,
-            guess: np.ndarray | None = None) -> np.ndarray:
+def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_iter: int = 100) -> np.ndarray:
     """Parameters s in [0, 1] with x(s) = t, for (4, m) x-coefficients of monotone cubics.
 
-    Needs x(0) <= t <= x(1). ``guess`` (m,) in [0, 1] replaces the chord's initial guess (see
-    :func:`x_table` / :func:`table_guess` for a close one). Converges to |error| < ~1e-12 wherever x' does not vanish at the root.
+    Needs x(0) <= t <= x(1). Starts from the chord's guess; converges to |error| < ~1e-12 wherever
+    x' does not vanish at the root.
     Where it vanishes at s = 1 (a zero-length handle on the segment's end key), s is a square or cube
     root of x(1) - t; given the exact end times ``x_end`` (m,), such roots are solved again in the
     reflected variable r = 1 - s, whose constant term x_end - t is exact, so they keep full precision
@@ -84,9 +92,8 @@ def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_
     fixes s to about (2^-52 / 4)^(1/3).
     """
     width = cx[1] + cx[2] + cx[3]  # x(1) - x(0)
-    if guess is None:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
     s = _monotone_root(cx[0] - t, cx[1], cx[2], cx[3], guess, max_iter)
     if x_end is not None:
         end_slope = cx[1] + 2.0 * cx[2] + 3.0 * cx[3]
@@ -103,29 +110,6 @@ def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_
     s[cx[0] >= t] = 0.0
     s[np.isnan(t)] = np.nan
     return s
-
-
-X_TABLE_INTERVALS = 16
-
-
-def x_table(cx: np.ndarray) -> np.ndarray:
-    """x(s) at s = 0, 1/16, ..., 1 for (4, k) segments. Returns (k, 17): the table behind
-    :func:`table_guess` (initial guesses for :func:`solve_s` at many times of the same segments)."""
-    s = np.linspace(0.0, 1.0, X_TABLE_INTERVALS + 1)
-    return np.ascontiguousarray(horner(cx[:, :, None], s[None, :]))
-
-
-def table_guess(table_rows: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """An initial s for x(s) = t by linear interpolation in (m, 17) rows of :func:`x_table`.
-    Close enough (~1e-3) that two or three Newton steps reach 1e-12."""
-    k = X_TABLE_INTERVALS
-    j = np.clip(np.count_nonzero(table_rows <= t[:, None], axis=1) - 1, 0, k - 1)
-    rows = np.arange(t.shape[0])
-    x0 = table_rows[rows, j]
-    dx = table_rows[rows, j + 1] - x0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        frac = np.where(dx > 0, (t - x0) / dx, 0.5)
-    return np.clip((j + np.clip(frac, 0.0, 1.0)) / k, 0.0, 1.0)
 
 
 def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:

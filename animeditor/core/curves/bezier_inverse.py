@@ -18,14 +18,19 @@ into pieces equal in s instead (P = 16, ..., 512), whose piece for a time is fou
 over their start times. What neither covers is left to :func:`animeditor.core.curves.bezier_eval.solve_s`.
 
 The pieces are stored in the power basis of the local coordinate u in [-1, 1] (Chebyshev
-interpolation at the nodes, converted once), so evaluation is one Horner scheme.
+interpolation at the nodes, converted once), so evaluation is one Horner scheme. The fit's exact
+values come from :func:`~animeditor.core.curves.bezier_eval.solve_s` started from the chord.
+
+It pays for itself: one frame of ``benchmarks/bench_document.py``'s 1,000 curves takes 0.09 ms
+with it and 0.60-0.72 ms with every Bezier row left to ``solve_s``; for dense sampling of one curve
+:class:`~animeditor.core.curves.bezier_eval.BezierTable` is ~18x faster (see ``bezier_eval``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from animeditor.core.curves.bezier_eval import horner, solve_s, table_guess, x_table
+from animeditor.core.curves.bezier_eval import horner, solve_s
 
 DEGREE = 8
 NODES = DEGREE + 1
@@ -74,9 +79,8 @@ def newton(c0t: np.ndarray, c1, c2, c3, d1, d2, s: np.ndarray) -> np.ndarray:
     return s
 
 
-def _fit(cx: np.ndarray, table: np.ndarray, pieces: int, by_parameter: bool):
-    """Pieces of s(x) for (4, r) segments (``table``: their ``x_table`` rows, for initial guesses):
-    power-basis coefficients (r, P, D+1), each piece's start time (r, P) and 2 / its duration
+def _fit(cx: np.ndarray, pieces: int, by_parameter: bool):
+    """Pieces of s(x) for (4, r) segments: power-basis coefficients (r, P, D+1), each piece's start time (r, P) and 2 / its duration
     (r, P), and whether all of a segment's pieces are close enough for the Newton steps (r,) bool.
 
     The pieces are equal in time, or (``by_parameter``) equal in s: near a point where x'(s) is
@@ -97,9 +101,7 @@ def _fit(cx: np.ndarray, table: np.ndarray, pieces: int, by_parameter: bool):
     def exact(u):  # solve_s at the times of points u of every piece: (r, P, len(u))
         times = start[:, :, None] + duration[:, :, None] * 0.5 * (u[None, None, :] + 1.0)
         times = np.clip(times, x0[:, None, None], (x0 + width)[:, None, None]).reshape(-1)
-        repeat = pieces * u.shape[0]
-        guess = table_guess(np.repeat(table, repeat, axis=0), times)
-        return solve_s(np.repeat(cx, repeat, axis=1), times, guess=guess).reshape(-1, pieces, u.shape[0])
+        return solve_s(np.repeat(cx, pieces * u.shape[0], axis=1), times).reshape(-1, pieces, u.shape[0])
 
     coeffs = exact(_U) @ _NODES_TO_POWER
     check = exact(_CHECK_U)                                  # includes both piece ends
@@ -142,7 +144,6 @@ class BezierInverse:
         self.by_parameter = np.zeros(k, dtype=bool)
         blocks, starts, scales = [], [], []
         columns = 0
-        table = x_table(cx)  # once: every level's fit starts its solves from it
         pending = np.flatnonzero(candidate & steep)
         for by_parameter, first, last in ((False, _FIRST_PIECES, _MAX_PIECES),
                                           (True, _FIRST_PIECES_BY_PARAMETER, _MAX_PIECES_BY_PARAMETER)):
@@ -151,7 +152,7 @@ class BezierInverse:
             pieces = first
             while pending.size and pieces <= last:
                 with np.errstate(all="ignore"):
-                    coeffs, start, scale, ok = _fit(cx[:, pending], table[pending], pieces, by_parameter)
+                    coeffs, start, scale, ok = _fit(cx[:, pending], pieces, by_parameter)
                 done = pending[ok]
                 self.pieces[done] = pieces
                 self.base[done] = columns + pieces * np.arange(done.size)

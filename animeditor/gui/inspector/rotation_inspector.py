@@ -26,7 +26,6 @@ import math
 
 import numpy as np
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QUndoStack
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
 
 from animeditor.core.rotation import quaternion as quat
@@ -46,7 +45,6 @@ from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.local_key import LocalKey
 from animeditor.gui.inspector.rotation_fields import order_combo, order_label, set_combo_data
 from animeditor.gui.inspector.rotation_view_state import RotationViewState
-from animeditor.gui.selection import Selection
 
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"

@@ -12,7 +12,6 @@ from typing import Iterable
 
 import numpy as np
 
-from animeditor.core.document import Document
 from animeditor.core.rotation.euler_filter import filter_euler
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch

@@ -15,7 +15,6 @@ import re
 from pathlib import Path
 from typing import Callable, Sequence
 
-from PySide6.QtGui import QUndoStack
 
 from animeditor.core.document import Asset, Document
 from animeditor.core.texture.flipbook import Flipbook

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QImage, QPixmap, QUndoStack
+from PySide6.QtGui import QImage, QPixmap
 from PySide6.QtWidgets import (QAbstractSpinBox, QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
                                QHBoxLayout, QLabel, QSpinBox, QWidget)
 
@@ -33,7 +33,6 @@ from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.panels.flipbook_import import is_animated_image
-from animeditor.gui.selection import Selection
 from animeditor.io.media.meshes import AssetError
 from animeditor.render.texture_build import asset_texture
 

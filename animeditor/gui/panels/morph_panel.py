@@ -14,7 +14,7 @@ import itertools
 from dataclasses import replace
 
 from PySide6.QtCore import QEvent, QObject, Qt
-from PySide6.QtGui import QKeyEvent, QUndoStack
+from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import (QApplication, QComboBox, QGridLayout, QGroupBox, QLabel, QSlider, QVBoxLayout,
                                QWidget)
 
@@ -27,7 +27,6 @@ from animeditor.gui.context import EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import set_property
-from animeditor.gui.selection import Selection
 
 STEPS = 1000                         # slider positions across a target's range
 _merge_ids = itertools.count(40_000)  # one per drag

@@ -8,7 +8,7 @@ context menu add primitives, an empty or a mesh file, duplicate and delete (the 
 from __future__ import annotations
 
 from PySide6.QtCore import QItemSelectionModel, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QKeySequence, QUndoStack
+from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, QToolButton, QTreeWidget, QTreeWidgetItem,
                                QVBoxLayout, QWidget)
 
@@ -16,7 +16,6 @@ from animeditor.core.document import Document
 from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
-from animeditor.gui.selection import Selection
 
 _ID_ROLE = Qt.ItemDataRole.UserRole
 _KIND_LABEL = {"morph_mesh": "morph", "morph_sequence": "morph states"}  # others show their kind

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
-from PySide6.QtGui import QColor, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QUndoStack, QWheelEvent
+from PySide6.QtGui import QColor, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QWheelEvent
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QWidget
 
@@ -22,7 +22,6 @@ from animeditor.core.document import Document
 from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.viewport.picking import PickTarget, pick, world_bounds
-from animeditor.gui.selection import Selection
 from animeditor.render.camera import Camera
 
 ORBIT_RAD_PER_PX = 0.008

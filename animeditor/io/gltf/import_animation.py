@@ -23,8 +23,10 @@ from animeditor.io.gltf.channels import CUBICSPLINE, LINEAR, STEP, SamplerKeys
 COMMON_FPS = (24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 120.0, 23.976, 29.97, 59.94)
 
 
-def read_sampler(gltf: dict, buffers: list[bytes], sampler: dict, rotation: bool, where: str) -> SamplerKeys:
-    """A glTF sampler's keys (rotations in (w, x, y, z)); GltfFormatError saying what is wrong."""
+def read_sampler(gltf: dict, buffers: list[bytes], sampler: dict, rotation: bool, where: str,
+                 values_per_key: int | None = None) -> SamplerKeys:
+    """A glTF sampler's keys (rotations in (w, x, y, z)); ``values_per_key``: how many values each key
+    must have (a rotation's 4 whatever is asked). GltfFormatError saying what is wrong."""
     interpolation = sampler.get("interpolation", LINEAR)
     if interpolation not in (STEP, LINEAR, CUBICSPLINE):
         raise GltfFormatError(f"{where}: interpolation {interpolation!r} is not STEP, LINEAR or CUBICSPLINE")
@@ -41,6 +43,9 @@ def read_sampler(gltf: dict, buffers: list[bytes], sampler: dict, rotation: bool
     width = values.shape[0] // (k * per_key)
     if width > 1:  # weights: one row per key with all targets (glTF lays them out flat)
         values = values.reshape(-1, width * values.shape[1])
+    wanted = 4 if rotation else values_per_key
+    if wanted is not None and values.shape[1] != wanted:
+        raise GltfFormatError(f"{where}: expected {wanted} values per key; found {values.shape[1]}")
     order = [3, 0, 1, 2] if rotation else slice(None)
     if interpolation == CUBICSPLINE:
         v = values.reshape(k, 3, -1)

@@ -1,7 +1,7 @@
 """glTF materials as object settings: base colour, base-colour texture, texture transform.
 
 The base colour factor becomes the object's ``color``; a base-colour texture an ``image`` asset
-(its bytes written beside the project) shown through ``data["texture"]`` (the sampler's wrap mode;
+(decoded and encoded again by :func:`image_file`, then written beside the project) shown through ``data["texture"]`` (the sampler's wrap mode;
 NEAREST filtering as the asset's ``"nearest"`` filter; KHR_materials_unlit as ``lit: false``), and
 KHR_texture_transform the object's ``uv_offset`` / ``uv_scale`` / ``uv_rotation`` (the inverse of
 the export's mapping, see :mod:`animeditor.io.gltf.texture_export`).
@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from animeditor.io.gltf.buffer import GltfFormatError, read_image_bytes
+from animeditor.io.gltf.buffer import GltfFormatError, GltfMissingFileError, read_image_bytes
+from animeditor.io.media.textures import TextureError, reencode_image
 
 _WRAP = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
 PIVOT = np.array([0.5, 0.5])
@@ -26,8 +27,9 @@ class MaterialImport:
 
     color: tuple[float, ...]
     texture: dict[str, Any] | None = None        # data["texture"]
-    image: tuple[str, bytes, dict] | None = None  # (name, encoded bytes, asset settings) to write
+    image: tuple[str, bytes, dict] | None = None  # (name, encoded bytes as in the file, asset settings) to write
     image_key: str | None = None
+    image_index: int | None = None
     uv: dict[str, tuple[float, ...]] = field(default_factory=dict)  # uv_offset / uv_scale / uv_rotation
 
 
@@ -63,11 +65,14 @@ def import_material(gltf: dict, buffers: list[bytes], index: int, base_dir, warn
     info = pbr.get("baseColorTexture")
     if info is None:
         return out
+    texture = gltf["textures"][info["index"]]
+    if "source" not in texture:
+        warnings.append(f"material {material.get('name', index)!r}: its texture has no PNG or JPEG source; left out")
+        return out
+    image_index = texture["source"]
     try:
-        texture = gltf["textures"][info["index"]]
-        image_index = texture["source"]
         data = read_image_bytes(gltf, buffers, image_index, base_dir)
-    except (KeyError, IndexError, OSError, GltfFormatError) as exc:
+    except GltfMissingFileError as exc:   # any other problem (a uri leading outside the folder...) is an error
         warnings.append(f"material {material.get('name', index)!r}: its texture cannot be read ({exc})")
         return out
     sampler = gltf.get("samplers", [])[texture["sampler"]] if "sampler" in texture else {}
@@ -75,7 +80,7 @@ def import_material(gltf: dict, buffers: list[bytes], index: int, base_dir, warn
     if sampler.get("wrapT", 10497) != sampler.get("wrapS", 10497):
         warnings.append(f"material {material.get('name', index)!r}: different wrap modes in u and v; used u's")
     settings = {"filter": "nearest"} if sampler.get("magFilter") == 9728 else {}
-    out.image_key = f"image{image_index}"
+    out.image_key, out.image_index = f"image{image_index}", image_index
     out.image = (gltf["images"][image_index].get("name") or out.image_key, data, settings)
     out.texture = {"wrap": wrap}
     if "KHR_materials_unlit" in material.get("extensions", {}):
@@ -86,4 +91,15 @@ def import_material(gltf: dict, buffers: list[bytes], index: int, base_dir, warn
     return out
 
 
-__all__ = ["MaterialImport", "import_material", "offset_shift", "rotation_matrix_gltf", "uv_properties"]
+def image_file(gltf: dict, image_index: int, data: bytes) -> tuple[bytes, str]:
+    """An image's bytes decoded and encoded again as what they are (PNG or JPEG), and the file suffix
+    (``.png``/``.jpg``) to write them with; GltfFormatError naming the image for anything else."""
+    image = gltf["images"][image_index]
+    where = f"/images/{image_index}" + ("/bufferView" if "bufferView" in image else "/uri")
+    try:
+        return reencode_image(data, str(image.get("name") or f"image{image_index}"))
+    except TextureError as exc:
+        raise GltfFormatError(f"{where}: {exc}") from None
+
+
+__all__ = ["MaterialImport", "image_file", "import_material", "offset_shift", "rotation_matrix_gltf", "uv_properties"]

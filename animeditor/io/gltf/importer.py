@@ -33,7 +33,7 @@ from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
 from animeditor.io.gltf.import_animation import (
     guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
 )
-from animeditor.io.gltf.import_material import import_material, offset_shift
+from animeditor.io.gltf.import_material import image_file, import_material, offset_shift
 from animeditor.io.gltf.mesh_assets import gltf_mesh, write_mesh_glb
 from animeditor.io.gltf.scene import CAMERA_DEFAULTS
 
@@ -236,7 +236,7 @@ class _Importer:
             return
         if got.image_key not in self.assets:
             name, encoded, settings = got.image
-            suffix = ".jpg" if encoded[:3] == b"\xff\xd8\xff" else ".png"
+            encoded, suffix = image_file(self.gltf, got.image_index, encoded)   # only decoded images are written
             path = self._asset_path(name, suffix, self.taken)
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_bytes(encoded)
@@ -260,7 +260,7 @@ class _Importer:
     def _animation(self, animation: dict, ids: dict[int, str], material_users: dict[int, list[str]]) -> None:
         texture_channels: dict[str, dict] = {}
         for c, channel in enumerate(animation.get("channels", [])):
-            where = f"animations[0].channels[{c}]"
+            where = f"/animations/0/channels/{c}"
             target = channel.get("target", {})
             path = target.get("path")
             sampler = animation["samplers"][channel["sampler"]]
@@ -273,7 +273,8 @@ class _Importer:
                 if len(users) != 1 or untextured:
                     self.warnings.append(f"{where}: animation of {pointer!r} is not imported")
                     continue
-                keys = read_sampler(self.gltf, self.buffers, sampler, False, where)
+                per_key = 4 if match.re is _COLOR_POINTER else {"offset": 2, "rotation": 1, "scale": 2}[match.group(2)]
+                keys = read_sampler(self.gltf, self.buffers, sampler, False, where, per_key)
                 if match.re is _COLOR_POINTER:
                     self._vector(users[0], "color", 4, keys)
                 else:
@@ -283,7 +284,10 @@ class _Importer:
             if oid is None:
                 self.warnings.append(f"{where}: targets a node outside the scene; left out")
                 continue
-            keys = read_sampler(self.gltf, self.buffers, sampler, path == "rotation", where)
+            morph = path == "weights" and self.objects[oid].kind == "morph_mesh"
+            per_key = (_PATHS[path][1] if path in _PATHS else
+                       len(self.objects[oid].component_names.get("morph_weight", ())) if morph else None)
+            keys = read_sampler(self.gltf, self.buffers, sampler, path == "rotation", where, per_key)
             if path in _PATHS:
                 self._vector(oid, *_PATHS[path], keys)
             elif path == "rotation":

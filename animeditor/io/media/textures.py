@@ -6,6 +6,8 @@
   frames are laid out left to right, top to bottom in a near-square grid, as one atlas image.
   :func:`import_flipbook` writes that atlas as a PNG for the project to reference; an animated file
   named directly as an asset is packed each time it is loaded.
+- Image bytes from an untrusted file (a glTF's textures) are decoded and encoded again before they
+  are written (:func:`reencode_image`), with Pillow's decompression-bomb limit on.
 
 Frames must all have one size. An atlas larger than the GPU's maximum texture size (the caller
 passes it; :data:`DEFAULT_MAX_TEXTURE_SIZE_PX` otherwise) is not an error: its frames are shrunk
@@ -229,6 +231,54 @@ def png_bytes(pixels: np.ndarray) -> bytes:
     return out.getvalue()
 
 
+_REENCODE_SUFFIX = {"PNG": ".png", "JPEG": ".jpg"}
+_FALLBACK_MAX_PIXELS = 89_478_485   # Pillow's default Image.MAX_IMAGE_PIXELS, should a caller have turned it off
+
+
+def reencode_image(data: bytes, name: str) -> tuple[bytes, str]:
+    """Decode untrusted PNG or JPEG bytes with Pillow and encode the pixels again as the same format,
+    so that only an image is ever written: (bytes, ``".png"`` or ``".jpg"``). A JPEG keeps its
+    quantisation tables and subsampling ("keep"), a PNG its pixels exactly; metadata other than the
+    colour profile is dropped. TextureError naming ``name`` for bytes that are not a PNG or JPEG,
+    are damaged, or would decode to more than ``Image.MAX_IMAGE_PIXELS`` pixels (a decompression bomb)."""
+    import struct
+    import warnings
+
+    from PIL import Image, UnidentifiedImageError
+
+    limit = Image.MAX_IMAGE_PIXELS or _FALLBACK_MAX_PIXELS
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(io.BytesIO(data), formats=tuple(_REENCODE_SUFFIX)) as image:
+                w, h = image.size
+                if w * h > limit:
+                    raise Image.DecompressionBombError(f" ({w} × {h} px)")
+                image.load()
+                out = io.BytesIO()
+                icc = image.info.get("icc_profile")
+                extra = {"icc_profile": icc} if icc else {}
+                if image.format == "JPEG":
+                    try:
+                        image.save(out, format="JPEG", quality="keep", **extra)
+                    except (ValueError, OSError):
+                        out = io.BytesIO()
+                        image.save(out, format="JPEG", quality=95, **extra)
+                else:
+                    keep = image.mode in ("1", "L", "LA", "P", "RGB", "RGBA", "I;16")
+                    (image if keep else image.convert("RGBA")).save(out, format="PNG", **extra)
+                suffix = _REENCODE_SUFFIX[image.format]
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+        size = str(exc) if str(exc).startswith(" (") else ""
+        raise TextureError(f"image {name!r} would decode to more than {limit} pixels{size}; refused as a "
+                           f"possible decompression bomb") from None
+    except UnidentifiedImageError:
+        raise TextureError(f"image {name!r} is not a PNG or JPEG image") from None
+    except (OSError, EOFError, ValueError, SyntaxError, TypeError, struct.error) as exc:
+        raise TextureError(f"image {name!r} is a damaged PNG or JPEG image ({exc})") from None
+    return out.getvalue(), suffix
+
+
 def write_png(pixels: np.ndarray, path: str | Path) -> None:
     """Write (h, w, 4) uint8 RGBA pixels as a PNG, atomically."""
     write_atomic(path, png_bytes(pixels))
@@ -254,4 +304,4 @@ def import_flipbook(paths: Sequence[str | Path], atlas_path: str | Path, *,
 __all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "DecodedFrames", "FlipbookImport", "TextureError", "image_frame_count",
            "import_flipbook",
            "load_texture_image", "pack_atlas", "png_bytes", "read_image_frames", "read_image_sequence",
-           "write_png"]
+           "reencode_image", "write_png"]

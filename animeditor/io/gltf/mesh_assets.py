@@ -22,6 +22,16 @@ from animeditor.io.gltf.buffer import (
 TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 4, 5, 6
 
 
+def _attribute(gltf: dict, buffers: list[bytes], index: int, width: int, count: int | None, where: str) -> np.ndarray:
+    """An accessor that must hold ``count`` (any number: None) elements of ``width`` values."""
+    values = read_accessor(gltf, buffers, index)
+    if values.shape[1] != width or (count is not None and values.shape[0] != count):
+        wanted = f"{count} elements" if count is not None else "elements"
+        raise GltfFormatError(f"{where}: expected {wanted} of {width} values; accessor {index} has "
+                              f"{values.shape[0]} of {values.shape[1]}")
+    return values
+
+
 def _triangles(mode: int, indices: np.ndarray) -> np.ndarray | None:
     """(m, 3) triangles of a primitive's index list in ``mode`` (None for points and lines)."""
     if mode == TRIANGLES:
@@ -37,39 +47,44 @@ def _triangles(mode: int, indices: np.ndarray) -> np.ndarray | None:
     return None
 
 
-def primitive_mesh(gltf: dict, buffers: list[bytes], primitive: dict, name: str) -> Mesh | None:
+def primitive_mesh(gltf: dict, buffers: list[bytes], primitive: dict, name: str, where: str = "") -> Mesh | None:
     """One glTF primitive as a Mesh (v of the texture coordinates flipped back to OpenGL's bottom-left
-    origin), or None when it has no triangles."""
+    origin), or None when it has no triangles. ``where``: the primitive's JSON pointer, for messages."""
+    where = where or f"mesh {name!r}"
     attributes = primitive.get("attributes", {})
     if "POSITION" not in attributes:
         return None
-    positions = read_accessor(gltf, buffers, attributes["POSITION"])
+    positions = _attribute(gltf, buffers, attributes["POSITION"], 3, None, f"{where}/attributes/POSITION")
     count = positions.shape[0]
-    indices = (read_accessor(gltf, buffers, primitive["indices"])[:, 0].astype(np.int64) if "indices" in primitive
-               else np.arange(count, dtype=np.int64))
+    indices = (_attribute(gltf, buffers, primitive["indices"], 1, None, f"{where}/indices")[:, 0].astype(np.int64)
+               if "indices" in primitive else np.arange(count, dtype=np.int64))
     faces = _triangles(int(primitive.get("mode", TRIANGLES)), indices)
     if faces is None or faces.shape[0] == 0:
         return None
     if faces.max() >= count:
-        raise GltfFormatError(f"mesh {name!r}: an index reaches vertex {int(faces.max())} of {count}")
+        raise GltfFormatError(f"{where}/indices: an index reaches vertex {int(faces.max())} of {count}")
     uvs = None
     if "TEXCOORD_0" in attributes:
-        uvs = read_accessor(gltf, buffers, attributes["TEXCOORD_0"])[:, :2].copy()
+        uvs = _attribute(gltf, buffers, attributes["TEXCOORD_0"], 2, count, f"{where}/attributes/TEXCOORD_0").copy()
         uvs[:, 1] = 1.0 - uvs[:, 1]
     if "NORMAL" in attributes:
-        normals = read_accessor(gltf, buffers, attributes["NORMAL"])
+        normals = _attribute(gltf, buffers, attributes["NORMAL"], 3, count, f"{where}/attributes/NORMAL")
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.divide(normals, length, out=np.tile([0.0, 1.0, 0.0], (count, 1)), where=length > 0)
         return Mesh(positions, normals, uvs, faces, name)
     return Mesh.from_triangles(positions, faces, uvs=uvs, name=name)
 
 
-def _primitive_targets(gltf: dict, buffers: list[bytes], primitive: dict, base: Mesh) -> list[Mesh]:
+def _primitive_targets(gltf: dict, buffers: list[bytes], primitive: dict, base: Mesh, where: str) -> list[Mesh]:
     """A primitive's morph targets as full meshes (base + displacement; normals renormalised)."""
     out = []
-    for target in primitive.get("targets", []):
-        positions = base.positions + (read_accessor(gltf, buffers, target["POSITION"]) if "POSITION" in target else 0.0)
-        normals = base.normals + (read_accessor(gltf, buffers, target["NORMAL"]) if "NORMAL" in target else 0.0)
+    n = base.vertex_count
+    for t, target in enumerate(primitive.get("targets", [])):
+        tw = f"{where}/targets/{t}"
+        positions = base.positions + (_attribute(gltf, buffers, target["POSITION"], 3, n, f"{tw}/POSITION")
+                                      if "POSITION" in target else 0.0)
+        normals = base.normals + (_attribute(gltf, buffers, target["NORMAL"], 3, n, f"{tw}/NORMAL")
+                                  if "NORMAL" in target else 0.0)
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.divide(normals, length, out=np.tile([0.0, 1.0, 0.0], (base.vertex_count, 1)), where=length > 0)
         out.append(Mesh(positions, normals, base.uvs, base.faces, base.name))
@@ -80,6 +95,7 @@ def target_names(spec: dict, count: int) -> tuple[str, ...]:
     """A mesh's morph target names (``extras.targetNames``, as Blender and three.js write them), made
     valid and unique (no '/', '[' or ']'); ``target0``, ``target1``... where there are none."""
     given = spec.get("extras", {}).get("targetNames", []) if isinstance(spec.get("extras"), dict) else []
+    given = given if isinstance(given, list) else []
     names: list[str] = []
     for i in range(count):
         name = given[i] if i < len(given) and isinstance(given[i], str) and given[i] else f"target{i}"
@@ -100,12 +116,13 @@ def gltf_mesh(gltf: dict, buffers: list[bytes], mesh_index: int
     name = spec.get("name") or f"mesh{mesh_index}"
     parts, targets, materials, warnings = [], [], [], []
     for p, primitive in enumerate(spec.get("primitives", [])):
-        mesh = primitive_mesh(gltf, buffers, primitive, name)
+        where = f"/meshes/{mesh_index}/primitives/{p}"
+        mesh = primitive_mesh(gltf, buffers, primitive, name, where)
         if mesh is None:
             warnings.append(f"mesh {name!r} primitive {p}: no triangles (mode {primitive.get('mode', 4)}); left out")
             continue
         parts.append(mesh)
-        targets.append(_primitive_targets(gltf, buffers, primitive, mesh))
+        targets.append(_primitive_targets(gltf, buffers, primitive, mesh, where))
         materials.append(primitive.get("material", -1))
     if not parts:
         return None, materials, warnings, []

@@ -201,11 +201,6 @@ class Curve:
         target = fields.pop("target", self.target)
         return Curve.from_arrays(target, **fields)
 
-    def with_columns(self, **changes) -> "Curve":
-        """Deprecated: the old name of :meth:`replace` (the same call), kept while code still being
-        written against it moves over."""
-        return self.replace(**changes)
-
     def __post_init__(self) -> None:
         for name in KEY_COLUMNS:
             a = getattr(self, name)

@@ -57,7 +57,7 @@ def land_on_frames(curve: Curve, key_ids: Iterable[str], fps: float, tolerance_f
     times[idx[near]] = whole[near] / fps
     if np.array_equal(times, curve.times):
         return curve
-    return curve.with_columns(times=times)
+    return curve.replace(times=times)
 
 
 def snap_keys_to_frames(curve: Curve, key_ids: Iterable[str], fps: float) -> Curve:
@@ -92,7 +92,7 @@ def scale_values(curve: Curve, key_ids: Iterable[str], pivot: float, factor: flo
     left, right = np.array(curve.handle_left), np.array(curve.handle_right)
     for column in (values, left[:, 1], right[:, 1]):
         column[idx] = pivot + (column[idx] - pivot) * factor
-    return curve.with_columns(values=values, handle_left=left, handle_right=right)
+    return curve.replace(values=values, handle_left=left, handle_right=right)
 
 
 @dataclass(frozen=True)

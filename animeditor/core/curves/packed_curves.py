@@ -164,6 +164,7 @@ class PackedCurves:
     ``targets`` (c,) target paths in pack order and ``key_counts`` (c,) their keys;
     ``sample_at(t)`` returns (c,) float64 values equal to ``curve.sample([t])`` of each curve.
     ``previous``, an earlier pack of the same document, lends the rows of curves it also holds.
+    :meth:`segment_states` and :meth:`stats` show which path each row takes (for tests and tuning).
     """
 
     def __init__(self, curves, previous: "PackedCurves | None" = None) -> None:

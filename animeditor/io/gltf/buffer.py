@@ -297,31 +297,32 @@ def _relative_parts(uri: Any, pointer: str) -> list[str]:
 
 def _read_regular(path: Path, limit: int, what: str, *, nofollow: bool, exact: int | None = None) -> bytes:
     """A regular file's bytes (``exact``: only its first ``exact`` bytes, which it must have), refusing
-    devices, fifos, directories and files over ``limit`` bytes before reading anything."""
+    devices, fifos, directories and files over ``limit`` bytes before reading anything. ``what``
+    begins each message ("x.gltf:", "/buffers/0/uri: 'a.bin'")."""
     flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
     if nofollow:
         flags |= getattr(os, "O_NOFOLLOW", 0)
     try:
         fd = os.open(path, flags)
     except FileNotFoundError:
-        raise GltfMissingFileError(f"{what}: there is no such file") from None
+        raise GltfMissingFileError(f"{what} there is no such file") from None
     except OSError as exc:
-        raise GltfFormatError(f"{what}: cannot read ({exc.strerror or exc})") from None
+        raise GltfFormatError(f"{what} cannot read ({exc.strerror or exc})") from None
     with os.fdopen(fd, "rb") as f:
         size = os.fstat(fd).st_size
         if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise GltfFormatError(f"{what}: is not a regular file")
+            raise GltfFormatError(f"{what} is not a regular file")
         wanted = size if exact is None else exact
         if wanted > limit:
-            raise GltfFormatError(f"{what}: is {wanted} bytes; at most {limit} are read")
+            raise GltfFormatError(f"{what} is {wanted} bytes; at most {limit} are read")
         if size < wanted:
-            raise GltfFormatError(f"{what}: holds {size} bytes; its byteLength says {wanted}")
+            raise GltfFormatError(f"{what} holds {size} bytes; its byteLength says {wanted}")
         try:
             data = f.read(wanted + (exact is None))
         except OSError as exc:
-            raise GltfFormatError(f"{what}: cannot read ({exc.strerror or exc})") from None
+            raise GltfFormatError(f"{what} cannot read ({exc.strerror or exc})") from None
     if len(data) > wanted:
-        raise GltfFormatError(f"{what}: grew while it was read")
+        raise GltfFormatError(f"{what} grew while it was read")
     return data
 
 
@@ -335,11 +336,13 @@ def read_uri_file(base_dir: str | Path, uri: str, pointer: str, limit: int, exac
     try:
         real = base.joinpath(*parts).resolve(strict=True)
     except FileNotFoundError:
-        raise GltfMissingFileError(f"{where}: there is no such file in {base}") from None
+        raise GltfMissingFileError(f"{where}: no such file in {base}") from None
     except (OSError, RuntimeError) as exc:
-        raise GltfFormatError(f"{where}: cannot be read ({getattr(exc, 'strerror', None) or exc})") from None
+        raise GltfFormatError(f"{where} cannot be read ({getattr(exc, 'strerror', None) or exc})") from None
     if not real.is_relative_to(base):
-        raise GltfFormatError(f"{where}: is a link leading outside the glTF file's folder; only files in it are read")
+        raise GltfFormatError(f"{where} is a link leading outside the glTF file's folder; only files in it are read")
+    if not real.is_file():   # not even opened: a device, fifo or folder (checked again once open)
+        raise GltfFormatError(f"{where} is not a regular file")
     return _read_regular(real, limit, where, nofollow=True, exact=exact)
 
 
@@ -605,7 +608,7 @@ def read_gltf(path: str | Path) -> tuple[dict, list[bytes]]:
     """The JSON (validated: :func:`validate_gltf`) and the bytes of every buffer of a ``.glb`` or
     ``.gltf`` file; external buffers are read from inside the file's folder only."""
     path = Path(path)
-    data = _read_regular(path, MAX_FILE_BYTES, str(path), nofollow=False)
+    data = _read_regular(path, MAX_FILE_BYTES, f"{path}:", nofollow=False)
     if data[:4] == b"glTF":
         gltf, bin_chunk = _parse_glb(path, data)
     else:

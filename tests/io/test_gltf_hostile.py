@@ -332,6 +332,13 @@ def _set(pointer: str, value):
     return edit
 
 
+def _weights(weights):
+    def edit(doc, place):
+        doc["meshes"][0]["primitives"][0]["targets"] = [{"POSITION": 0}]
+        doc["meshes"][0]["weights"] = weights
+    return edit
+
+
 def _cycle(doc, place):
     doc["nodes"][1]["children"] = [0]
 
@@ -416,6 +423,11 @@ INDEX_CASES = {
     "fps": (_set("/asset/extras", {"animeditor": {"fps": 0}}), ["/asset/extras/animeditor/fps"]),
     "primitives": (_set("/meshes/0/primitives", 3), ["/meshes/0/primitives: expected an array"]),
     "image without source": (_set("/images/0", {"name": "x"}), ["/images/0: has neither a uri nor a bufferView"]),
+    "mesh name": (_set("/meshes/0/name", 5), ["/meshes/0/name: expected a string"]),
+    "componentType list": (_set("/accessors/0/componentType", [5126]), ["/accessors/0/componentType"]),
+    "huge number": (_set("/nodes/0/translation", [1e308, 0, 0]), ["/nodes/0/translation", "float32"]),
+    "mesh weights": (_weights([0.5, 0.5]),
+                     ["/meshes/0/weights: 2 weights for primitives with 1 morph targets"]),
 }
 
 
@@ -445,7 +457,10 @@ def test_the_validation_pass_alone_finds_them_before_anything_is_read(case):
     (_set("/accessors/4", {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC2"}),
      "/animations/0/channels/0: expected 3 values per key"),
     (_set("/animations/0/channels/0/target/path", "rotation"), "/animations/0/channels/0: expected 4 values per key"),
-], ids=["position-vec2", "index-past-vertices", "uv-count", "translation-vec2", "rotation-vec3"])
+    (_set("/accessors/4/count", 0), "/animations/0/channels/0: 0 output values for 2 LINEAR keys"),
+    (_set("/nodes/1/matrix", [0] * 16), "/nodes/1/matrix: cannot decompose"),
+], ids=["position-vec2", "index-past-vertices", "uv-count", "translation-vec2", "rotation-vec3", "no-outputs",
+        "zero-matrix"])
 def test_accessors_of_the_wrong_shape_are_refused(capsys, place, edit, needle):
     doc = base_doc()
     edit(doc, place)
@@ -548,6 +563,38 @@ def test_morph_target_files_are_read_as_safely(place):
         load_gltf_morph(write(place, doc))
     doc["nodes"][1]["children"] = []
     assert load_gltf_morph(write(place, doc)).names == ("target0",)
+
+
+def _paths(node, prefix=()):
+    if prefix:
+        yield prefix
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for key, value in items:
+        if key != "uri":
+            yield from _paths(value, prefix + (key,))
+
+
+def test_any_field_set_to_nonsense_is_a_format_error_or_imports(place):
+    """Every field of the valid file in turn removed or set to -1, 2^40, 1.5, "x", null or []:
+    import_gltf either works or raises GltfFormatError (never another exception)."""
+    source = place / "model" / "f.gltf"
+    for path in list(_paths(base_doc())):
+        for value in ("DELETE", -1, 2 ** 40, 1.5, "x", None, []):
+            doc = base_doc()
+            target = doc
+            for key in path[:-1]:
+                target = target[key]
+            if value == "DELETE":
+                del target[path[-1]]
+            else:
+                target[path[-1]] = value
+            source.write_text(json.dumps(doc))
+            try:
+                import_gltf(source, place / "out" / "p.animproj")
+            except GltfFormatError:
+                pass
+            except Exception as exc:   # noqa: BLE001 - the point of the test
+                pytest.fail(f"{'/'.join(map(str, path))} = {value!r}: {type(exc).__name__}: {exc}")
 
 
 def test_each_case_leaves_the_base_file_valid():

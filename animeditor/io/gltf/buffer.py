@@ -128,6 +128,7 @@ _COMPONENTS = {**_DTYPES, 5120: np.dtype("i1"), 5122: np.dtype("<i2")}
 _ACCESSOR_WIDTH = {**_WIDTH, "MAT2": 4, "MAT3": 9}
 _ARRAYS = ("accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials", "meshes",
            "nodes", "samplers", "scenes", "skins", "textures")
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
 _SCHEME = re.compile(r"[A-Za-z][A-Za-z0-9+.\-]*:")
 _TEXTURE_INFOS = ("baseColorTexture", "metallicRoughnessTexture")
 _MATERIAL_TEXTURES = ("normalTexture", "occlusionTexture", "emissiveTexture")
@@ -152,6 +153,11 @@ def _escape(key: Any) -> str:
 
 def _is_int(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _finite(x: Any) -> bool:
+    """A JSON number a float32 can hold (glTF's numbers are float32; larger ones overflow the math)."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and abs(x) <= _FLOAT32_MAX
 
 
 def _whole(value: Any, pointer: str, minimum: int = 0, maximum: int | None = None) -> int:
@@ -213,10 +219,10 @@ def _accessor_layout(gltf: dict, index: Any) -> dict:
     acc, where = accessors[index], f"/accessors/{index}"
     if not isinstance(acc, dict):
         raise GltfFormatError(f"{where}: expected an object; found {_show(acc)}")
-    if acc.get("componentType") not in _COMPONENTS or isinstance(acc.get("componentType"), bool):
+    if not _is_int(acc.get("componentType")) or acc["componentType"] not in _COMPONENTS:
         raise GltfFormatError(f"{where}/componentType: expected one of {', '.join(map(str, sorted(_COMPONENTS)))}; "
                               f"found {_show(acc.get('componentType'))}")
-    if acc.get("type") not in _ACCESSOR_WIDTH:
+    if not isinstance(acc.get("type"), str) or acc["type"] not in _ACCESSOR_WIDTH:
         raise GltfFormatError(f"{where}/type: expected one of {', '.join(_ACCESSOR_WIDTH)}; found {_show(acc.get('type'))}")
     dtype, width = _COMPONENTS[acc["componentType"]], _ACCESSOR_WIDTH[acc["type"]]
     count = _whole(acc.get("count"), f"{where}/count")
@@ -247,8 +253,8 @@ def _accessor_layout(gltf: dict, index: Any) -> dict:
             if not isinstance(part, dict):
                 raise GltfFormatError(f"{sw}/{key}: expected an object; found {_show(part)}")
             if key == "indices":
-                if part.get("componentType") not in (UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT) \
-                        or isinstance(part.get("componentType"), bool):
+                if not _is_int(part.get("componentType")) \
+                        or part["componentType"] not in (UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT):
                     raise GltfFormatError(f"{sw}/indices/componentType: expected 5121, 5123 or 5125; "
                                           f"found {_show(part.get('componentType'))}")
                 part_dtype, part_width = _DTYPES[part["componentType"]], 1
@@ -371,6 +377,8 @@ class _Validator:
             for i, item in enumerate(value):
                 if not isinstance(item, dict):
                     raise GltfFormatError(f"/{name}/{i}: expected an object; found {_show(item)}")
+                if not isinstance(item.get("name", ""), str):
+                    raise GltfFormatError(f"/{name}/{i}/name: expected a string; found {_show(item['name'])}")
         self.n = {name: len(gltf.get(name, [])) for name in _ARRAYS}
 
     def index(self, value: Any, pointer: str, of: str) -> int:
@@ -399,18 +407,18 @@ class _Validator:
         if key not in parent:
             return
         value, where = parent[key], f"{pointer}/{_escape(key)}"
-        if not isinstance(value, list) or (n is not None and len(value) != n) or not all(
-                (isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x)) for x in value):
+        if not isinstance(value, list) or (n is not None and len(value) != n) or not all(map(_finite, value)):
             size = f"{n} " if n is not None else ""
-            raise GltfFormatError(f"{where}: expected an array of {size}finite numbers; found {_show(value)}")
+            raise GltfFormatError(f"{where}: expected an array of {size}numbers within float32's range; "
+                                  f"found {_show(value)}")
 
     @staticmethod
     def number(parent: dict, key: str, pointer: str, positive: bool = False) -> None:
         if key not in parent:
             return
         x = parent[key]
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not np.isfinite(x) or (positive and x <= 0):
-            kind = "a positive finite number" if positive else "a finite number"
+        if not _finite(x) or (positive and x <= 0):
+            kind = "a positive number" if positive else "a number"
             raise GltfFormatError(f"{pointer}/{_escape(key)}: expected {kind}; found {_show(x)}")
 
     def run(self) -> None:
@@ -504,6 +512,16 @@ class _Validator:
                     for key, accessor in target.items():
                         self.index(accessor, f"{pw}/targets/{t}/{_escape(key)}", "accessors")
             self.numbers(mesh, "weights", where)
+            self.weights(mesh, where, mesh)
+
+    def weights(self, owner: dict, where: str, mesh: dict) -> None:
+        """A mesh's or node's default weights: one per morph target of the mesh's primitives."""
+        if "weights" not in owner:
+            return
+        counts = {len(p.get("targets", [])) for p in mesh.get("primitives", []) if p.get("targets")}
+        if counts and counts != {len(owner["weights"])}:
+            raise GltfFormatError(f"{where}/weights: {len(owner['weights'])} weights for primitives with "
+                                  f"{' or '.join(map(str, sorted(counts)))} morph targets")
 
     def nodes(self) -> None:
         nodes = self.gltf.get("nodes", [])
@@ -515,6 +533,8 @@ class _Validator:
             for key, n in (("matrix", 16), ("translation", 3), ("rotation", 4), ("scale", 3)):
                 self.numbers(node, key, where, n)
             self.numbers(node, "weights", where)
+            if "mesh" in node:
+                self.weights(node, where, self.gltf["meshes"][node["mesh"]])
             if isinstance(node.get("extras"), dict) and "animeditor" in node["extras"]:
                 self.obj(node["extras"], "animeditor", f"{where}/extras")
             for k, child in enumerate(self.array(node, "children", where)):

@@ -38,7 +38,7 @@ def read_sampler(gltf: dict, buffers: list[bytes], sampler: dict, rotation: bool
     if not np.all(np.diff(times) > 0):
         raise GltfFormatError(f"{where}: key times must be strictly increasing")
     per_key = 3 if interpolation == CUBICSPLINE else 1
-    if values.shape[0] % (k * per_key):
+    if values.shape[0] == 0 or values.shape[0] % (k * per_key):
         raise GltfFormatError(f"{where}: {values.shape[0]} output values for {k} {interpolation} keys")
     width = values.shape[0] // (k * per_key)
     if width > 1:  # weights: one row per key with all targets (glTF lays them out flat)

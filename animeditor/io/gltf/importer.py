@@ -102,10 +102,13 @@ def _scene_nodes(gltf: dict) -> tuple[list[int], dict[int, int]]:
     return order, parent
 
 
-def _rest_trs(node: dict) -> tuple[tuple, tuple, tuple]:
+def _rest_trs(node: dict, where: str = "a node") -> tuple[tuple, tuple, tuple]:
     if "matrix" in node:
         m = np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T   # glTF stores column-major
-        loc, q, scale = decompose_trs(m)
+        try:
+            loc, q, scale = decompose_trs(m)
+        except ValueError as exc:
+            raise GltfFormatError(f"{where}/matrix: {exc}") from None
         return tuple(loc), tuple(q), tuple(scale)
     x, y, z, w = node.get("rotation", [0.0, 0.0, 0.0, 1.0])
     return tuple(node.get("translation", [0.0, 0.0, 0.0])), (w, x, y, z), tuple(node.get("scale", [1.0, 1.0, 1.0]))
@@ -167,7 +170,7 @@ class _Importer:
         self.taken: set[str] = set()
         for index in order:
             node, oid = nodes[index], ids[index]
-            loc, q, scale = _rest_trs(node)
+            loc, q, scale = _rest_trs(node, f"/nodes/{index}")
             props: dict[str, tuple] = {"location": loc, "rotation_quaternion": q, "scale": scale}
             data: dict[str, Any] = {}
             names: dict[str, tuple[str, ...]] = {}

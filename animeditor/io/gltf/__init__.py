@@ -6,7 +6,9 @@ it, sampled where not), ``modifiers`` (pose modifiers as functions of time), ``m
 ``texture_export`` (KHR_texture_transform), ``report`` (approximations and their errors).
 Import: ``importer`` (a file as a project), ``import_animation``, ``import_material``,
 ``mesh_assets`` (meshes as single-mesh ``.glb`` assets), ``morph_targets`` (meshes with their
-targets). Shared: ``buffer`` (buffers, accessors, the GLB container).
+targets). Shared: ``buffer`` (buffers, accessors, the GLB container; reading checks the whole JSON
+first (``validate_gltf``: indices, counts, node trees, uris) and reads files only from inside the
+glTF file's folder).
 
 May import: ``core``, ``io.project``, ``io.media`` and ``io``'s top-level modules. Imported by:
 ``io.media.morph_import``, render (morph meshes from ``.glb``), the gui and the cli.

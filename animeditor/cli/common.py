@@ -7,6 +7,7 @@ a broken project, an unknown target), :class:`UsageError` exit code 2 (bad usage
 from __future__ import annotations
 
 import argparse
+import sys
 
 
 class UsageError(Exception):
@@ -26,11 +27,15 @@ def load_or_fail(path: str):
     from animeditor.io.project.errors import ProjectError
     from animeditor.io.project.load import load_project
 
+    warnings: list = []
     try:
-        return load_project(path)
+        document = load_project(path, warnings=warnings)
     except ProjectError as exc:
         first = exc.problems[0]
         more = f" (and {len(exc.problems) - 1} more problems; run 'animeditor check')" if len(exc.problems) > 1 else ""
         raise InputError(f"{path}: {first}{more}") from None
+    for w in warnings:
+        print(f"animeditor: warning: {path}: {w}", file=sys.stderr)
+    return document
 
 

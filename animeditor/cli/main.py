@@ -89,6 +89,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("animeditor: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # noqa: BLE001 - never a traceback for the user; the message says it is ours
+        print(f"animeditor: error: unexpected {type(exc).__name__}: {exc} (a bug in animeditor: please report it "
+              "with the file that caused it)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

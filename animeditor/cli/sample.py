@@ -104,11 +104,13 @@ def _parse_frames(text: str) -> np.ndarray:
 
 
 def cmd_check(args) -> int:
-    from animeditor.io.project.load import check_project
+    from animeditor.io.project.load import check_project_report
 
-    problems = check_project(args.project)
+    problems, warnings = check_project_report(args.project)
     for p in problems:
         print(f"{args.project}: {p}")
+    for w in warnings:
+        print(f"{args.project}: warning: {w}")
     if problems:
         print(f"{len(problems)} problem{'s' if len(problems) != 1 else ''}", file=sys.stderr)
         return 1

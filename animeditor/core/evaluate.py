@@ -183,7 +183,7 @@ def _layout_for(document: Document) -> _Layout:
 def evaluate(document: Document, time_s: float) -> Pose:
     """The document's state at ``time_s`` seconds."""
     from animeditor.core.rotation.euler import quat_from_euler
-    from animeditor.core.rotation.quaternion import normalize
+    from animeditor.core.rotation.quaternion import normalize_or_identity
     from animeditor.core.rotation.matrix import compose_trs
 
     layout = _layout_for(document)
@@ -194,12 +194,15 @@ def evaluate(document: Document, time_s: float) -> Pose:
     for track, slot in layout.tracks:
         flat[slot] = track.sample(np.array([time_s]))[0]
     apply_pose_modifiers(document, time_s, _Values(layout, flat))
+    finite = np.isfinite(flat)  # a curve driven past what float64 holds: the property keeps its rest value
+    if not finite.all():
+        flat[~finite] = layout.rest[~finite]
 
     n = len(layout.order)
     q = np.empty((n, 4))
     for mode, rows, euler_idx in layout.rotation_groups:
         if mode == "quaternion":
-            q[rows] = normalize(flat[layout.quat_idx[rows]])
+            q[rows] = normalize_or_identity(flat[layout.quat_idx[rows]])
         else:
             q[rows] = quat_from_euler(flat[euler_idx], mode)
     flat[layout.quat_idx] = q

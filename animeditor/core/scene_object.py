@@ -142,10 +142,10 @@ def local_transform(obj: SceneObject, values: Mapping[str, Any]) -> tuple[Any, A
 
     from animeditor.core.rotation.euler import quat_from_euler
     from animeditor.core.rotation.matrix import compose_trs
-    from animeditor.core.rotation.quaternion import normalize
+    from animeditor.core.rotation.quaternion import normalize_or_identity
 
     if obj.rotation_mode == "quaternion":
-        q = normalize(values["rotation_quaternion"])
+        q = normalize_or_identity(values["rotation_quaternion"])
     else:
         q = quat_from_euler(values["rotation_euler"], obj.rotation_mode)
     q = np.asarray(q, dtype=np.float64)

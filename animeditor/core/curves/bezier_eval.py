@@ -54,7 +54,7 @@ def segment_polynomials(times, values, hl, hr, seg=None) -> tuple[np.ndarray, np
     length = x3 - x0
     len1 = np.abs(x0 - x1)
     len2 = np.abs(x3 - x2)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         fac1 = np.where(len1 > length, length / len1, 1.0)
         fac2 = np.where(len2 > length, length / len2, 1.0)
     fix1 = len1 > length
@@ -92,7 +92,7 @@ def solve_s(cx: np.ndarray, t: np.ndarray, x_end: np.ndarray | None = None, max_
     fixes s to about (2^-52 / 4)^(1/3).
     """
     width = cx[1] + cx[2] + cx[3]  # x(1) - x(0)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         guess = np.clip(np.where(width > 0, (t - cx[0]) / width, 0.5), 0.0, 1.0)
     s = _monotone_root(cx[0] - t, cx[1], cx[2], cx[3], guess, max_iter)
     if x_end is not None:
@@ -130,7 +130,7 @@ def _monotone_root(c0, c1, c2, c3, s, max_iter: int) -> np.ndarray:
         l = np.where(f <= 0.0, ss, lo[todo])
         h = np.where(f >= 0.0, ss, hi[todo])
         fp = (3.0 * a3 * ss + 2.0 * a2) * ss + a1
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             step = f / fp
         new = ss - step
         # A converged step is taken even when rounding puts it a hair outside the bracket (kept

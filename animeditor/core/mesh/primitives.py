@@ -16,10 +16,20 @@ import numpy as np
 from animeditor.core.mesh.mesh import Mesh, concatenate
 
 
+MIN_SIZE, MAX_SIZE = 1e-6, 1e9  # lengths a primitive may have: smaller divide to nothing, larger overflow
+
+
 def _positive(name: str, value: float) -> float:
-    value = float(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{name} must be a number; got {value!r}")
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be at most {MAX_SIZE:g}; got an integer of {len(str(abs(value)))} digits") from None
     if not (value > 0 and math.isfinite(value)):
         raise ValueError(f"{name} must be a positive finite number; got {value!r}")
+    if not (MIN_SIZE <= value <= MAX_SIZE):
+        raise ValueError(f"{name} must be from {MIN_SIZE:g} to {MAX_SIZE:g}; got {value!r}")
     return value
 
 

@@ -70,7 +70,7 @@ class FollowPath:
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name!r} must be true or false; got {getattr(self, name)!r}")
         for name in ("forward_axis", "up_axis"):
-            if getattr(self, name) not in AXES:
+            if not isinstance(getattr(self, name), str) or getattr(self, name) not in AXES:
                 raise ValueError(f"{name!r} must be one of {', '.join(AXES)}; got {getattr(self, name)!r}")
         if self.forward_axis.strip("-") == self.up_axis.strip("-"):
             raise ValueError(f"'up_axis' must be perpendicular to 'forward_axis'; got {self.up_axis!r} "
@@ -80,7 +80,7 @@ class FollowPath:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"{name!r} must be a finite number (radians); got {value!r}")
             object.__setattr__(self, name, float(value))
-        if self.up_mode not in UP_MODES:
+        if not isinstance(self.up_mode, str) or self.up_mode not in UP_MODES:
             raise ValueError(f"'up_mode' must be one of {', '.join(UP_MODES)}; got {self.up_mode!r}")
 
     @staticmethod
@@ -336,12 +336,23 @@ def _place_object(document, values, oid: str, binding: FollowPath, path: SplineP
 def follow_path_problems(document) -> list[tuple[str, str, str]]:
     """Invalid follow-path bindings as ``(json_path, expected, found)``, like ``Document.problems``."""
     out = []
+    broken_paths = set()
+    for oid, obj in document.objects.items():  # each path object's own data, at its own JSON path
+        if obj.kind == "path":
+            try:
+                path_from_object(obj)
+            except ValueError as exc:
+                broken_paths.add(oid)
+                out.append((f"objects.{oid}.data.path", "a valid path", str(exc)))
     for oid, obj in document.objects.items():
         if "follow_path" not in obj.data:
             continue
         try:
-            _binding_of(document, oid)
+            binding, _ = _binding_of(document, oid)
         except ValueError as exc:
+            target = obj.data["follow_path"].get("path") if isinstance(obj.data["follow_path"], Mapping) else None
+            if isinstance(target, str) and target in broken_paths:
+                exc = ValueError(f"'path' {target!r} is not a valid path (see objects.{target}.data.path)")
             out.append((f"objects.{oid}.data.follow_path", "a valid follow-path binding", str(exc)))
     return out
 

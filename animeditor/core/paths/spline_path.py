@@ -19,6 +19,8 @@ length; :class:`ArcLengthTable` maps distance along the path to u for constant-s
 
 from __future__ import annotations
 
+import math
+
 import functools
 from dataclasses import dataclass, field
 from typing import Any, Mapping
@@ -382,16 +384,27 @@ def _path_key(obj: Any) -> tuple:
                          f"'kind': ..., 'closed': ...}}; got {spec!r}")
     kind = spec.get("kind", "catmull_rom")
     if kind not in PATH_KINDS:
-        raise ValueError(f"path object {name!r}: kind must be one of {', '.join(PATH_KINDS)}; got {kind!r}")
+        raise ValueError(f"path object {name!r}: kind must be one of {', '.join(PATH_KINDS)}; got {_short(kind)}")
     closed = spec.get("closed", False)
     if not isinstance(closed, bool):
-        raise ValueError(f"path object {name!r}: 'closed' must be true or false; got {closed!r}")
+        raise ValueError(f"path object {name!r}: 'closed' must be true or false; got {_short(closed)}")
     try:
         points = tuple(tuple(float(c) for c in p) for p in spec.get("points", ()))
     except (TypeError, ValueError):
         raise ValueError(f"path object {name!r}: 'points' must be a list of [x, y, z] numbers; "
-                         f"got {spec.get('points')!r}") from None
+                         f"got {_short(spec.get('points'))}") from None
+    if not all(math.isfinite(c) and abs(c) <= MAX_COORDINATE for p in points for c in p):
+        raise ValueError(f"path object {name!r}: every coordinate must be a finite number of magnitude at most "
+                         f"{MAX_COORDINATE:g}")
     return points, kind, closed
+
+
+MAX_COORDINATE = 1e12  # beyond it arc lengths lose all precision (and squares overflow)
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 @functools.lru_cache(maxsize=256)

@@ -111,6 +111,23 @@ def normalize(q) -> np.ndarray:
     return q / np.sqrt(squared)[..., None]
 
 
+def normalize_or_identity(q) -> np.ndarray:
+    """Return q / |q|, and the identity (1, 0, 0, 0) where q is zero or not finite; (..., 4) -> (..., 4).
+
+    For animated quaternion components, as Blender's ``normalize_qt`` does: four curves that all pass
+    through 0 at some time give no rotation there, not an error.
+    """
+    q = as_quaternions(q)
+    squared = np.sum(q * q, axis=-1)
+    good = np.isfinite(squared) & (squared > 0)
+    if np.all(good):
+        return q / np.sqrt(squared)[..., None]
+    out = np.zeros_like(q)
+    out[..., 0] = 1.0
+    out[good] = q[good] / np.sqrt(squared[good])[..., None]
+    return out
+
+
 def inverse(q) -> np.ndarray:
     """Return q⁻¹ = q* / |q|² (the conjugate only for unit q); (..., 4) -> (..., 4)."""
     q = as_quaternions(q)

@@ -34,6 +34,8 @@ class ProjectError(ValueError):
 
 def describe(value: object) -> str:
     """A short description of a JSON value for 'found ...' (type and, when short, the value)."""
+    if isinstance(value, float) and type(value) is not float:  # an oversized integer literal: says so itself
+        return repr(value)
     kinds = {dict: "an object", list: "an array", str: "a string", bool: "a boolean",
              int: "a number", float: "a number", type(None): "null"}
     kind = kinds.get(type(value), type(value).__name__)

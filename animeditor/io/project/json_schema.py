@@ -22,6 +22,12 @@ from animeditor.resource_files import ResourceMissingError, resource_path
 
 SCHEMA_PARTS = ("schema", "project.schema.json")  # under the resource root (animeditor.resource_files)
 
+# Every number of a project, wherever the schema has no tighter bound: beyond it animation math loses
+# all precision (and squares overflow), so such a value is a problem at its path, not a crash later.
+NUMBER_BOUND = 1e12
+# Every string (names, ids, paths), wherever the schema has no tighter bound: nothing a project names needs more.
+STRING_BOUND = 4096
+
 _TYPE_NAMES = {"object": "an object", "array": "an array", "string": "a string", "number": "a finite number",
                "integer": "an integer", "boolean": "a boolean", "null": "null"}
 
@@ -110,12 +116,18 @@ class Validator:
         elif isinstance(value, list):
             self._check_array(value, schema, path, out)
         elif isinstance(value, str):
-            if len(value) < schema.get("minLength", 0):
+            if len(value) > schema.get("maxLength", STRING_BOUND):
+                limit = schema.get("maxLength", STRING_BOUND)
+                out.append(Problem(path, f"a string of at most {limit} characters", f"a string of {len(value)}"))
+            elif len(value) < schema.get("minLength", 0):
                 out.append(Problem(path, f"a string of at least {schema['minLength']} characters", describe(value)))
             elif "pattern" in schema and not _pattern(schema["pattern"]).search(value):
                 out.append(Problem(path, schema.get("description") or f"a string matching {schema['pattern']}",
                                    describe(value)))
         elif kind in ("number", "integer"):
+            if abs(value) > NUMBER_BOUND:
+                out.append(Problem(path, f"a number of magnitude at most {NUMBER_BOUND:g}", describe(value)))
+                return
             if "minimum" in schema and value < schema["minimum"]:
                 out.append(Problem(path, f"a number ≥ {schema['minimum']}", describe(value)))
             if "maximum" in schema and value > schema["maximum"]:
@@ -163,6 +175,8 @@ class Validator:
 
 
 def _describe_bad(value: Any) -> str:
+    if isinstance(value, float) and type(value) is not float:  # an oversized integer literal (load.OversizedNumber)
+        return repr(value)
     if isinstance(value, float) and not math.isfinite(value):
         return f"{value!r} (NaN and infinities are not allowed)"
     return describe(value)

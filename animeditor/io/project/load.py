@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import stat
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -18,6 +20,7 @@ import numpy as np
 
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.curve import Curve
+from animeditor.core.curves.edits import TIME_EPSILON_S
 from animeditor.core.document import Asset, Document
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 from animeditor.core.scene_object import SceneObject
@@ -29,6 +32,7 @@ from animeditor.io.project.migrations import FORMAT, FORMAT_VERSION, migrate
 _KEY_FIELDS = frozenset(("id", "t", "value", "interp", "easing", "handle_left", "handle_right",
                          "handle_left_type", "handle_right_type", "back", "amplitude", "period"))
 _NUMBER_TYPES = frozenset((int, float))
+MIN_PERIOD_S = 1e-6  # an elastic period shorter than this is not a motion but noise (and overflows)
 MAX_MAGNITUDE = 1e12  # the schema's bound on numbers of keys (resources/schema: $defs/number)
 
 
@@ -37,19 +41,94 @@ def _reject_constant(name: str) -> float:
     return float(name.replace("Infinity", "inf"))
 
 
+class OversizedNumber(float):
+    """An integer literal too long for any number the model holds: infinite, so validation names its path.
+
+    Python refuses to convert integer text of more than 4,300 digits (a ``ValueError`` from
+    ``json.loads``), and a float cannot hold one of more than 308; no field of a project needs one
+    of more than :data:`MAX_INTEGER_DIGITS`.
+    """
+
+    digits: int
+
+    def __new__(cls, text: str) -> "OversizedNumber":
+        value = super().__new__(cls, "-inf" if text.startswith("-") else "inf")
+        value.digits = len(text.lstrip("-"))
+        return value
+
+    def __repr__(self) -> str:
+        return f"an integer of {self.digits} digits"
+
+
+MAX_INTEGER_DIGITS = 19  # any integer a project may hold (frames, versions, counts) has fewer digits
+
+
+def _parse_int(text: str) -> int | float:
+    if len(text) > MAX_INTEGER_DIGITS:
+        return OversizedNumber(text)
+    return int(text)
+
+
+MAX_NESTING = 200  # no project value nests deeper than ~10 levels; Python's parser gives up near 1,000
+_SHOWN_LEVELS = 12  # of the path to a too-deep value, enough to see where it starts
+
+
+def nesting_path(text: str, limit: int = MAX_NESTING) -> str | None:
+    """The JSON path where ``text`` first nests deeper than ``limit`` (``objects.a.name[0][0]…``), or None."""
+    stack: list[list] = []  # per open container: [kind, key or index]
+    i, n = 0, len(text)
+    expecting_key = False
+    while i < n:
+        ch = text[i]
+        if ch == '"':
+            j = i + 1
+            while j < n and text[j] != '"':
+                j += 2 if text[j] == "\\" else 1
+            if expecting_key and stack and stack[-1][0] == "{":
+                try:
+                    stack[-1][1] = json.loads(text[i:j + 1])
+                except ValueError:
+                    return None
+                expecting_key = False
+            i = j + 1
+            continue
+        if ch in "[{":
+            stack.append([ch, 0 if ch == "[" else None])
+            expecting_key = ch == "{"
+            if len(stack) > limit:
+                path = ""
+                for kind, part in stack[:_SHOWN_LEVELS]:
+                    path = join_path(path, part if kind == "[" else str(part))
+                return path + "…"
+        elif ch in "]}":
+            if stack:
+                stack.pop()
+            expecting_key = False
+        elif ch == ",":
+            if stack and stack[-1][0] == "[":
+                stack[-1][1] += 1
+            expecting_key = bool(stack) and stack[-1][0] == "{"
+        i += 1
+    return None
+
+
 def parse_json(data: bytes | str, problems: list[Problem]) -> Any:
-    """Parse JSON text; a syntax error becomes a problem with line and column."""
+    """Parse JSON text; a syntax error becomes a problem with line and column, too deep a nesting or too
+    long an integer a problem at its JSON path."""
     try:
         text = data.decode("utf-8") if isinstance(data, bytes) else data
     except UnicodeDecodeError as exc:
         problems.append(Problem("", "UTF-8 text", f"undecodable bytes at offset {exc.start}"))
         return None
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except json.JSONDecodeError as exc:
         problems.append(Problem("", "JSON", f"{exc.msg} at line {exc.lineno} column {exc.colno}"))
-    except RecursionError:
-        problems.append(Problem("", "JSON nested at most a few hundred levels", "deeper nesting"))
+    except RecursionError:  # only then scan for the place (the scan is slow Python; real files never get here)
+        problems.append(Problem(nesting_path(text) or "", f"a value nested at most {MAX_NESTING} levels deep",
+                                "deeper nesting"))
+    except ValueError as exc:  # anything else the parser refuses
+        problems.append(Problem("", "JSON", str(exc)))
     return None
 
 
@@ -99,6 +178,31 @@ def _key_columns(keys: list) -> dict | None:
     return cols
 
 
+def _asset_users(raw: dict) -> dict[str, tuple[str, ...]]:
+    """For each asset id, the objects whose data names it (anywhere in ``data``), for messages."""
+    found: dict[str, list[str]] = {}
+
+    def visit(value: Any, oid: str) -> None:
+        if isinstance(value, dict):
+            ref = value.get("asset")
+            if isinstance(ref, str):
+                found.setdefault(ref, [])
+                if oid not in found[ref]:
+                    found[ref].append(oid)
+            for v in value.values():
+                visit(v, oid)
+        elif isinstance(value, list):
+            for v in value:
+                visit(v, oid)
+
+    objects = raw.get("objects")
+    if isinstance(objects, dict):
+        for oid, o in objects.items():
+            if isinstance(o, dict):
+                visit(o.get("data"), f"objects.{oid}")
+    return {k: tuple(v) for k, v in found.items()}
+
+
 def _raw_reference_problems(raw: dict) -> list[Problem]:
     """Targets naming missing objects, found on the raw JSON: reported with the schema's problems
     (when the schema already failed, the document is never built, but ``check`` lists everything)."""
@@ -123,6 +227,7 @@ class _Loader:
     def __init__(self, base_dir: Path | None) -> None:
         self.base_dir = base_dir
         self.problems: list[Problem] = []
+        self.warnings: list[Problem] = []  # things the user may mean (an asset outside the project's folder)
         self.columns: dict[int, dict] = {}
 
     def _keys_hook(self, keys: list, path: str) -> bool:
@@ -168,12 +273,12 @@ class _Loader:
         if end < start:
             self.problems.append(Problem("frame_range", "[start, end] with end ≥ start", str([start, end])))
         assets: dict[str, Asset] = {}
+        users = _asset_users(raw)
         for aid, a in raw.get("assets", {}).items():
             asset = Asset(a["kind"], a["path"], a.get("settings"))
             assets[aid] = asset
-            if self.base_dir is not None and not (self.base_dir / a["path"]).is_file() and not Path(a["path"]).is_file():
-                self.problems.append(Problem(f"assets.{aid}.path", "an existing file (relative to the project)",
-                                             f"{a['path']!r} (missing)"))
+            if self.base_dir is not None:
+                self._check_asset_file(aid, a["path"], users.get(aid, ()))
         objects: dict[str, SceneObject] = {}
         for oid, o in raw["objects"].items():
             try:
@@ -214,6 +319,44 @@ class _Loader:
         self.problems += [Problem(*p) for p in texture_problems(doc)]
         return doc
 
+    def _check_asset_file(self, aid: str, path_text: str, users: tuple[str, ...]) -> None:
+        """Where an asset's file is: a problem if it cannot be used, a warning if it is outside the project's folder."""
+        where = f"assets.{aid}.path"
+        used = f"; used by {', '.join(users)}" if users else ""
+        shown = path_text if len(path_text) <= 120 else path_text[:117] + "..."
+        try:
+            given = Path(path_text)
+            resolved = given if given.is_absolute() else self.base_dir / given
+            info = resolved.stat()
+        except FileNotFoundError:
+            self.problems.append(Problem(where, "an existing file (relative to the project)", f"{shown!r} (missing{used})"))
+            return
+        except (OSError, ValueError) as exc:  # a name too long, a NUL byte, no permission to look
+            reason = getattr(exc, "strerror", None) or str(exc)
+            self.problems.append(Problem(where, "a readable file (relative to the project)", f"{shown!r} ({reason}{used})"))
+            return
+        if stat.S_ISDIR(info.st_mode):
+            self.problems.append(Problem(where, "a file", f"{shown!r} (a folder{used})"))
+            return
+        if not stat.S_ISREG(info.st_mode):
+            kind = "a fifo" if stat.S_ISFIFO(info.st_mode) else "a device or socket"
+            self.problems.append(Problem(where, "a regular file", f"{shown!r} ({kind}{used})"))
+            return
+        if not os.access(resolved, os.R_OK):
+            self.problems.append(Problem(where, "a readable file", f"{shown!r} (permission denied{used})"))
+            return
+        folder = self.base_dir.resolve()
+        real = resolved.resolve()
+        if given.is_absolute():
+            why = "an absolute path"
+        elif not real.is_relative_to(folder):
+            why = "a link to a file" if Path(os.path.normpath(resolved)).is_relative_to(folder) else "a path"
+            why += " outside the project's folder"
+        else:
+            return
+        self.warnings.append(Problem(where, "a file inside the project's folder",
+                                     f"{shown!r} ({why}: {real}{used}); it is read because the project names it"))
+
     def _check_object_data(self, assets: Mapping[str, Asset], oid: str, o: dict) -> None:
         mesh = o.get("data", {}).get("mesh")  # its shape was checked by the schema
         if mesh is None:
@@ -249,15 +392,24 @@ class _Loader:
         if len(times) > 1:
             order = np.argsort(times, kind="stable")
             sorted_t = times[order]
-            equal = np.flatnonzero(np.diff(sorted_t) == 0)
+            equal = np.flatnonzero(np.diff(sorted_t) <= TIME_EPSILON_S)
             for j in equal[:20]:
                 a, b = int(order[j]), int(order[j + 1])
-                self.problems.append(Problem(f"{path}.keys[{b}].t", f"a time different from keys[{a}].t",
-                                             f"{times[b]!r} again"))
+                if times[b] == times[a]:
+                    self.problems.append(Problem(f"{path}.keys[{b}].t", f"a time different from keys[{a}].t",
+                                                 f"{float(times[b])!r} again"))
+                else:
+                    self.problems.append(Problem(f"{path}.keys[{b}].t", f"a time at least {TIME_EPSILON_S:g} s from "
+                                                 f"keys[{a}].t ({times[a]!r}; closer keys are one key to the editor)",
+                                                 repr(float(times[b]))))
             if len(equal):
                 return None
             if not np.all(np.diff(times) > 0):
                 cols = {k: ([v[i] for i in order] if k == "key_ids" else v[order]) for k, v in cols.items()}
+        period = cols["period_s"]
+        for j in np.flatnonzero((period != 0) & (np.abs(period) < MIN_PERIOD_S))[:20]:
+            self.problems.append(Problem(f"{path}.keys[{int(j)}].period", f"0 (the default) or a period of at least "
+                                         f"{MIN_PERIOD_S:g} s", repr(float(period[j]))))
         ids = cols["key_ids"]
         if len(set(ids)) != len(ids):
             seen: set[str] = set()
@@ -282,11 +434,17 @@ class _Loader:
             if math.fsum(x * x for x in k["value"]) < 1e-24:
                 self.problems.append(Problem(f"{path}.keys[{i}].value", "a non-zero quaternion (w, x, y, z)",
                                              str(k["value"])))
-        times = [k["t"] for k in keys]
-        for i in range(1, len(keys)):
-            if times[i] in times[:i]:
-                self.problems.append(Problem(f"{path}.keys[{i}].t", "a time no other key of the track has",
-                                             f"{times[i]!r} again"))
+        times = np.array([float(k["t"]) for k in keys])
+        order = np.argsort(times, kind="stable")
+        for j in np.flatnonzero(np.diff(times[order]) <= TIME_EPSILON_S)[:20]:
+            a, b = int(order[j]), int(order[j + 1])
+            if times[a] == times[b]:
+                self.problems.append(Problem(f"{path}.keys[{b}].t", "a time no other key of the track has",
+                                             f"{float(times[b])!r} again"))
+            else:
+                self.problems.append(Problem(f"{path}.keys[{b}].t", f"a time at least {TIME_EPSILON_S:g} s from "
+                                             f"keys[{a}].t ({times[a]!r}; closer keys are one key to the editor)",
+                                             repr(float(times[b]))))
         ids = [k["id"] for k in keys]
         if len(set(ids)) != len(ids):
             self.problems.append(Problem(f"{path}.keys", "ids unique in the track", "a repeated id"))
@@ -296,33 +454,50 @@ class _Loader:
                                        shortest_arc=t.get("shortest_arc", True))
 
 
-def loads_project(data: bytes | str, *, base_dir: str | Path | None = None, path: Path | None = None) -> Document:
-    """Load a project from its text; asset paths are checked relative to ``base_dir``."""
+def loads_project(data: bytes | str, *, base_dir: str | Path | None = None, path: Path | None = None,
+                  warnings: list[Problem] | None = None) -> Document:
+    """Load a project from its text; asset paths are checked relative to ``base_dir``.
+
+    Problems raise :class:`ProjectError`; warnings (an asset outside the project's folder: read, since
+    the project names it, but worth a word) are appended to ``warnings`` when a list is given.
+    """
     loader = _Loader(Path(base_dir) if base_dir is not None else None)
     raw = parse_json(data, loader.problems)
     try:
         doc = loader.load(raw)
     except ProjectError as exc:
         raise ProjectError(exc.problems, source=str(path) if path else None) from None
+    if warnings is not None:
+        warnings.extend(loader.warnings)
     doc.path = path
     return doc
 
 
-def load_project(path: str | Path) -> Document:
+def load_project(path: str | Path, *, warnings: list[Problem] | None = None) -> Document:
     """Load ``path``; raise :class:`ProjectError` listing every problem (nothing half-loaded)."""
     path = Path(path)
     try:
+        if not path.is_file():
+            raise IsADirectoryError(21, "not a file (a folder or a device)") if path.exists() else \
+                FileNotFoundError(2, "No such file or directory")
         data = path.read_bytes()
-    except OSError as exc:
-        raise ProjectError([Problem("", "a readable project file", f"{exc.strerror or exc} ({path})")],
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ProjectError([Problem("", "a readable project file", f"{reason} ({path})")],
                            source=str(path)) from None
-    return loads_project(data, base_dir=path.parent, path=path.resolve())
+    return loads_project(data, base_dir=path.parent, path=path.resolve(), warnings=warnings)
+
+
+def check_project_report(path: str | Path) -> tuple[list[Problem], list[Problem]]:
+    """``(problems, warnings)`` of the project at ``path`` (no problems when it loads)."""
+    warnings: list[Problem] = []
+    try:
+        load_project(path, warnings=warnings)
+    except ProjectError as exc:
+        return exc.problems, []
+    return [], warnings
 
 
 def check_project(path: str | Path) -> list[Problem]:
     """Every problem of the project at ``path`` (empty when it loads)."""
-    try:
-        load_project(path)
-    except ProjectError as exc:
-        return exc.problems
-    return []
+    return check_project_report(path)[0]

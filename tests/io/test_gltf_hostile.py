@@ -424,6 +424,8 @@ INDEX_CASES = {
     "primitives": (_set("/meshes/0/primitives", 3), ["/meshes/0/primitives: expected an array"]),
     "image without source": (_set("/images/0", {"name": "x"}), ["/images/0: has neither a uri nor a bufferView"]),
     "mesh name": (_set("/meshes/0/name", 5), ["/meshes/0/name: expected a string"]),
+    "newline in a key": (_set("/meshes/0/primitives/0/attributes", {"A\nB": 9}),
+                         ["/meshes/0/primitives/0/attributes/A\\x0aB: 9"]),
     "componentType list": (_set("/accessors/0/componentType", [5126]), ["/accessors/0/componentType"]),
     "huge number": (_set("/nodes/0/translation", [1e308, 0, 0]), ["/nodes/0/translation", "float32"]),
     "mesh weights": (_weights([0.5, 0.5]),

@@ -148,7 +148,9 @@ def _show(value: Any) -> str:
 
 
 def _escape(key: Any) -> str:
-    return str(key).replace("~", "~0").replace("/", "~1")
+    """A JSON pointer's reference token (control characters shown as escapes: a message is one line)."""
+    token = str(key).replace("~", "~0").replace("/", "~1")
+    return re.sub(r"[\x00-\x1f\x7f]", lambda m: f"\\x{ord(m.group()):02x}", token)
 
 
 def _is_int(value: Any) -> bool:

@@ -21,6 +21,15 @@ def test_import_contracts_hold():
     assert "broken" in result.stdout and " 0 broken" in result.stdout, result.stdout
 
 
+def test_the_opengl_contract_names_every_module_of_render_but_render_gl():
+    import tomllib
+
+    contracts = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["importlinter"]["contracts"]
+    (opengl,) = [c for c in contracts if c["name"] == "only render.gl imports OpenGL"]
+    render = {f"animeditor.render.{p.stem}" for p in (PACKAGE / "render").glob("*.py") if p.stem != "__init__"}
+    assert render <= set(opengl["source_modules"]), sorted(render - set(opengl["source_modules"]))
+
+
 def import_cycles(graph) -> list[list[str]]:
     """Every strongly connected set of two or more modules (function-local imports count too)."""
     modules = sorted(graph.modules)

@@ -368,7 +368,7 @@ class CurveEditor(QWidget):
         self._scrub_to_frame(line.value())
 
     def _scrub_to_frame(self, frame: float) -> None:
-        self.document.set_time(round(frame) / self.document.fps)
+        self.document.set_frame(round(frame))
         self._on_time_changed(self.document.time_s)  # snap the line even if the time did not change
 
     def set_normalize(self, on: bool) -> None:

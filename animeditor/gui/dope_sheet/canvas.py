@@ -305,8 +305,7 @@ class DopeSheetCanvas(QWidget):
             self.selection.select_keys(pairs, extend=shift)
 
     def _scrub(self, x: float) -> None:
-        frame = round(self.x_to_frame(x))
-        self.document.set_time(frame / self.document.fps)
+        self.document.set_frame(round(self.x_to_frame(x)))
 
     def wheelEvent(self, event) -> None:  # noqa: N802 - Qt override
         delta = event.angleDelta()

@@ -19,7 +19,7 @@ from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
 from animeditor.core.curves.edits import TIME_EPSILON_S
 from animeditor.core.curves.retime import land_on_frames, snap_time
-from animeditor.core.target import format_target
+from animeditor.core.target import format_target, target_object_id
 from animeditor.gui.commands import push_patch
 from animeditor.gui.context import EditorContext
 from animeditor.gui.keys import clipboard as key_clipboard
@@ -44,8 +44,8 @@ def selected_keys_by_curve(document: Document, selection) -> dict[str, list[str]
 
 def curves_of_objects(document: Document, object_ids: Iterable[str]) -> list[str]:
     """Ids of the curves animating these objects, in document order."""
-    wanted = {o + "/" for o in object_ids}
-    return [cid for cid, c in document.curves.items() if c.target[: c.target.find("/") + 1] in wanted]
+    wanted = set(object_ids)
+    return [cid for cid, c in document.curves.items() if target_object_id(c.target) in wanted]
 
 
 def move_patch(document: Document, keys: KeysByCurve, dt_s: float, dvalue: float = 0.0) -> dict:
@@ -207,7 +207,7 @@ def paste_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     placements = paste_targets(document, clipboard, selection.objects)
     incoming: dict[str, list] = {}
     for target, channel in placements:
-        if target.split("/", 1)[0] not in document.objects:
+        if target_object_id(target) not in document.objects:
             continue
         incoming.setdefault(target, []).extend(shift_key(k, time_s) for k in channel.keys)
     patch = {}

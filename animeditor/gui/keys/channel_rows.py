@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from animeditor.core.document import Document
 from animeditor.core.properties import all_properties, property_spec
-from animeditor.core.target import parse_target
+from animeditor.core.target import parse_target, target_object_id
 
 CHANNEL_ROW_PX = 20
 GROUP_ROW_PX = 24
@@ -79,7 +79,7 @@ def build_rows(document: Document, collapsed: set[str], only_objects: set[str] |
     order = {spec.name: i for i, spec in enumerate(all_properties())}
     by_object: dict[str, list[str]] = {}
     for cid, curve in document.curves.items():
-        by_object.setdefault(curve.target.split("/", 1)[0], []).append(cid)
+        by_object.setdefault(target_object_id(curve.target), []).append(cid)
     object_ids = [o for o in document.objects if o in by_object] + [o for o in by_object if o not in document.objects]
     rows: list[ChannelRow] = []
     top = 0

@@ -72,7 +72,7 @@ def cmd_export(args) -> int:
 
 
 def cmd_import(args) -> int:
-    from animeditor.io.gltf.buffer import GltfFormatError
+    from animeditor.io.gltf.read import GltfFormatError
     from animeditor.io.gltf.importer import import_gltf_project
 
     input_error, usage_error = _errors()

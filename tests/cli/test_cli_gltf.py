@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from animeditor.cli import main
-from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.gltf.read import read_gltf
 from animeditor.io.project.load import load_project
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

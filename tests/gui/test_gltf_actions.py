@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QMessageBox, QProgressDialog, QPushButton
 from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.gltf.read import read_gltf
 from animeditor.io.project.load import load_project
 
 from .editor_fixtures import editor_env, make_window, scene_document  # noqa: F401

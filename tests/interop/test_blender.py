@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from animeditor.core.evaluate import evaluate
-from animeditor.io.gltf.buffer import read_gltf
+from animeditor.io.gltf.read import read_gltf
 from animeditor.io.project.load import load_project
 from tests.interop.conftest import HERE
 

@@ -15,7 +15,7 @@ from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate
 from animeditor.core.scene_object import SceneObject
-from animeditor.io.gltf.buffer import read_accessor, read_gltf
+from animeditor.io.gltf.read import read_accessor, read_gltf
 from animeditor.io.gltf.channels import evaluate_keys
 from animeditor.io.gltf.export import ExportCancelled, GltfExportError, build_gltf, export_gltf
 from animeditor.io.gltf.import_animation import read_sampler

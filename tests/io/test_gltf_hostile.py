@@ -21,7 +21,7 @@ import pytest
 from PIL import Image
 
 from animeditor.cli import main
-from animeditor.io.gltf.buffer import GltfFormatError, read_gltf, validate_gltf
+from animeditor.io.gltf.read import GltfFormatError, read_gltf, validate_gltf
 from animeditor.io.gltf.importer import import_gltf
 from animeditor.io.gltf.morph_targets import load_gltf_morph
 from animeditor.io.media.meshes import AssetError

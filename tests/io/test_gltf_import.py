@@ -14,7 +14,7 @@ import pytest
 
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.evaluate import evaluate
-from animeditor.io.gltf.buffer import GltfFormatError, read_gltf
+from animeditor.io.gltf.read import GltfFormatError, read_gltf
 from animeditor.io.gltf.channels import evaluate_keys
 from animeditor.io.gltf.export import export_gltf
 from animeditor.io.gltf.importer import import_gltf, import_gltf_project

@@ -19,7 +19,7 @@ from animeditor.gui.app.background_task import run_with_progress
 
 if TYPE_CHECKING:
     from animeditor.gui.app.window import EditorWindow
-    from animeditor.io.gltf.report import ExportReport
+    from animeditor.io.gltf.export import ExportReport
 
 GLTF_SUFFIXES = (".glb", ".gltf")
 
@@ -69,7 +69,7 @@ def export_gltf_with_progress(window: "EditorWindow", path: str, show_report: bo
 
 def import_gltf_dialog(window: "EditorWindow", source: str | None = None, project: str | None = None) -> bool:
     """Make a project of a glTF file and open it; False when nothing was imported."""
-    from animeditor.io.gltf.buffer import GltfFormatError
+    from animeditor.io.gltf.read import GltfFormatError
     from animeditor.io.gltf.importer import import_gltf_project
 
     if not window.file_actions.maybe_save():

@@ -17,7 +17,7 @@ import numpy as np
 from animeditor.core.curves.curve import Curve
 from animeditor.core import vocabulary as V
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
-from animeditor.io.gltf.buffer import GltfFormatError, read_accessor
+from animeditor.io.gltf.read import GltfFormatError, read_accessor
 from animeditor.io.gltf.channels import CUBICSPLINE, LINEAR, STEP, SamplerKeys
 
 COMMON_FPS = (24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 120.0, 23.976, 29.97, 59.94)

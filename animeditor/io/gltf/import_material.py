@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from animeditor.io.gltf.buffer import GltfFormatError, GltfMissingFileError, read_image_bytes
+from animeditor.io.gltf.read import GltfFormatError, GltfMissingFileError, read_image_bytes
 from animeditor.io.media.textures import TextureError, reencode_image
 
 _WRAP = {10497: "repeat", 33071: "clamp", 33648: "mirror"}

@@ -28,7 +28,7 @@ from animeditor.core.document import Asset, Document, unique_name
 from animeditor.core.rotation.matrix import decompose_trs
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject, with_data, with_property
-from animeditor.io.gltf.buffer import GltfFormatError, read_gltf
+from animeditor.io.gltf.read import GltfFormatError, read_gltf
 from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
 from animeditor.io.gltf.import_animation import (
     guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
@@ -211,7 +211,7 @@ class _Importer:
     def _all_times(self, animation) -> np.ndarray:
         if animation is None:
             return np.zeros(0)
-        from animeditor.io.gltf.buffer import read_accessor
+        from animeditor.io.gltf.read import read_accessor
 
         parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0] for s in animation.get("samplers", [])]
         return np.concatenate(parts) if parts else np.zeros(0)

@@ -14,10 +14,9 @@ import numpy as np
 
 from animeditor.core.mesh.mesh import Mesh, concatenate
 from animeditor.io.atomic_write import write_atomic
-from animeditor.io.gltf.buffer import (
-    ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT, BufferBuilder, GltfFormatError, glb_bytes,
-    read_accessor,
-)
+from animeditor.io.gltf.buffer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT,
+                                       BufferBuilder, glb_bytes)
+from animeditor.io.gltf.read import GltfFormatError, read_accessor
 
 TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 4, 5, 6
 

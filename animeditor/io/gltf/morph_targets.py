@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from animeditor.core.mesh.mesh import Mesh
-from animeditor.io.gltf.buffer import GltfFormatError, read_accessor, read_gltf
+from animeditor.io.gltf.read import GltfFormatError, read_accessor, read_gltf
 from animeditor.io.gltf.mesh_assets import target_names
 from animeditor.io.media.meshes import AssetError
 

@@ -28,9 +28,8 @@ from animeditor.core.document import Document
 from animeditor.core.mesh.mesh import Mesh
 from animeditor.core.mesh.primitives import make_primitive
 from animeditor.core.texture.texture import AtlasGrid, TextureSettings
-from animeditor.io.gltf.buffer import (
-    ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT, BufferBuilder,
-)
+from animeditor.io.gltf.buffer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT,
+                                       BufferBuilder)
 from animeditor.io.gltf.morph_export import MORPH_KINDS, morph_geometry, morph_target_accessors
 from animeditor.io.media.meshes import AssetError, load_mesh
 

@@ -4,7 +4,9 @@
 the one Document, the undo stack, the selection), ``rebuilt_view`` (a docked view built anew on a
 document swap), ``window`` (EditorWindow: what the helpers below use of the main window, so they
 need not import it), ``menus`` (File, Edit, View, Key, Playback, Help), ``file_actions`` (New, Open,
-Save, Import, the unsaved-changes prompt), ``autosave`` (recovery files), ``preferences``,
+Save, Import, the unsaved-changes prompt), ``autosave`` (recovery files), ``crash_guard`` (the
+exception hooks the launch installs: an error in a slot writes the recovery file and is shown, the
+editor keeps running), ``preferences``,
 ``playback`` (wall-clock playback), ``export_dialog`` / ``gltf_actions`` / ``background_task``
 (exports on a worker thread), ``shortcuts_help``, ``undo_history``.
 

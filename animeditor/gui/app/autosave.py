@@ -3,7 +3,8 @@
 Every ``interval_s`` (2 minutes unless Preferences say otherwise) a document with changes not yet
 autosaved is written atomically to ``<AppDataLocation>/recovery.animproj``, with a small sidecar
 naming the project it came from. A clean close deletes both; if they are still there at the next
-start, the editor crashed (or was killed) and offers to recover.
+start, the editor crashed (or was killed) and offers to recover. After an unexpected error the
+crash guard (``gui.app.crash_guard``) writes it at once with :meth:`Autosave.rescue`.
 """
 
 from __future__ import annotations
@@ -74,9 +75,6 @@ class Autosave(QObject):
     def save_now(self, *, force: bool = False) -> bool:
         """Write the recovery file if the document changed since the last autosave and has unsaved
         changes (or ``force``); a document with nothing unsaved removes the recovery file instead."""
-        from animeditor.io.atomic_write import write_atomic
-        from animeditor.io.project.save import dumps_project
-
         doc = self._get_document()
         stamp = (id(doc), doc.revision)
         if not force and self._is_dirty is not None and not self._is_dirty():
@@ -86,18 +84,36 @@ class Autosave(QObject):
         if not force and stamp == self._saved_revision:
             return False
         try:
-            self.recovery_dir.mkdir(parents=True, exist_ok=True)
-            # Asset paths are rebased to the recovery folder so the recovery file names the same files.
-            text = dumps_project(doc, base_dir=self.recovery_dir)
-            write_atomic(self.recovery_path, text.encode("utf-8"))
-            info = {"project_path": str(doc.path) if doc.path else None}
-            write_atomic(self.info_path, json.dumps(info).encode("utf-8"))
+            self._write(doc)
         except (OSError, ValueError) as exc:
             self.failed.emit(f"autosave to {self.recovery_path} failed: {exc}")
             return False
         self._saved_revision = stamp
         self.saved.emit(str(self.recovery_path))
         return True
+
+    def _write(self, doc: Document) -> None:
+        from animeditor.io.atomic_write import write_atomic
+        from animeditor.io.project.save import dumps_project
+
+        self.recovery_dir.mkdir(parents=True, exist_ok=True)
+        # Asset paths are rebased to the recovery folder so the recovery file names the same files.
+        text = dumps_project(doc, base_dir=self.recovery_dir)
+        write_atomic(self.recovery_path, text.encode("utf-8"))
+        info = {"project_path": str(doc.path) if doc.path else None}
+        write_atomic(self.info_path, json.dumps(info).encode("utf-8"))
+
+    def rescue(self) -> Path | None:
+        """After an unexpected error: write the recovery file now, whatever the timer and the last
+        autosave say, if the document has unsaved changes; its path, or None when nothing is unsaved
+        (nothing can be lost). Raises whatever writing raised (the caller reports it); emits no signal,
+        so no slot runs while the caller handles an error."""
+        if self._is_dirty is not None and not self._is_dirty():
+            return None
+        doc = self._get_document()
+        self._write(doc)
+        self._saved_revision = (id(doc), doc.revision)
+        return self.recovery_path
 
     def mark_saved(self) -> None:
         """The document as it is now needs no autosave (just loaded, or saved by the user)."""

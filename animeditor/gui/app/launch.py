@@ -1,4 +1,6 @@
-"""Starting the editor: the QApplication, its OpenGL format and dark theme, the main window.
+"""Starting the editor: the QApplication, its OpenGL format and dark theme, the main window, and
+the crash guard (``crash_guard``: an exception in a slot writes the recovery file and is shown; the
+editor keeps running), installed here and nowhere else.
 
 The default QSurfaceFormat (OpenGL 3.3 core) must be set before the QApplication exists: Qt
 creates its shared GL context from it, and a QOpenGLWidget's context must be compatible with that.
@@ -90,6 +92,7 @@ def run_editor(project_path: str | None) -> int:
     app.setApplicationDisplayName("animeditor")
     apply_dark_theme(app)
 
+    from animeditor.gui.app.crash_guard import install_crash_guard
     from animeditor.gui.app.file_actions import LoadProblemsDialog, load_or_report
     from animeditor.gui.app.main_window import MainWindow
 
@@ -100,5 +103,9 @@ def run_editor(project_path: str | None) -> int:
     window = MainWindow(document)
     if document is not None and not window.recovered:
         window.file_actions.remember(project_path)
+    guard = install_crash_guard(window)  # from here on, an exception in a slot saves the work and says so
     window.show()
-    return app.exec()
+    try:
+        return app.exec()
+    finally:
+        guard.uninstall()

@@ -8,6 +8,8 @@ typing in a spin box) merge into one undo step.
 
 from __future__ import annotations
 
+from dataclasses import replace
+from pathlib import Path
 from typing import Any, Mapping
 
 from PySide6.QtGui import QUndoCommand, QUndoStack
@@ -25,13 +27,31 @@ class PatchCommand(QUndoCommand):
         self.after: Patch = dict(patch)
         self.before: Patch = {k: _current(document, k) for k in self.after}
         self._merge_id = merge_id
+        self._folder = _folder(document)
 
     def redo(self) -> None:
         # The inverse the document returns also restores the order of added/removed items.
-        self.before = self.document.apply_patch(self.after)
+        self.before = self.document.apply_patch(self._rebased(self.after))
 
     def undo(self) -> None:
-        self.document.apply_patch(self.before)
+        self.document.apply_patch(self._rebased(self.before))
+
+    def _rebased(self, patch: Patch) -> Patch:
+        """``patch`` with its relative asset paths made relative to the project's folder of now.
+
+        Save As into another folder rebases the document's asset paths (``io.project.save``); the
+        assets this command holds were relative to the folder of when it was made, and must name the
+        same files after an undo or redo."""
+        folder = _folder(self.document)
+        if folder == self._folder or self._folder is None:
+            self._folder = folder
+            return patch
+        old, self._folder = self._folder, folder
+        for side in (self.after, self.before):
+            for key, value in side.items():
+                if key[0] == "assets" and value is not None and not Path(value.path).is_absolute():
+                    side[key] = replace(value, path=self.document.asset_path_for(old / value.path))
+        return self.after if patch is self.after else self.before
 
     def id(self) -> int:  # noqa: A003 - Qt override
         return self._merge_id
@@ -43,6 +63,10 @@ class PatchCommand(QUndoCommand):
             return False
         self.after = dict(other.after)
         return True
+
+
+def _folder(document: Document) -> Path | None:
+    return document.path.parent if document.path is not None else None
 
 
 def _current(document: Document, key: tuple[str, str]) -> Any:

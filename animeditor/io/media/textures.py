@@ -11,14 +11,21 @@
 
 Frames must all have one size. An atlas larger than the GPU's maximum texture size (the caller
 passes it; :data:`DEFAULT_MAX_TEXTURE_SIZE_PX` otherwise) is not an error: its frames are shrunk
-until it fits and the result carries a warning saying so. Every problem is a :class:`TextureError`
-naming the file, what was expected and what was found.
+until it fits and the result carries a warning saying so. The renderer passes
+:func:`texture_size_cap_px`: 8192 px on the long side, or the environment variable
+``ANIMEDITOR_MAX_TEXTURE_PX`` (a whole number from 16 to 65536). Every problem is a
+:class:`TextureError` naming the file, what was expected and what was found: a file that is
+truncated or cannot be decoded, and one that would decode to more than Pillow's
+``Image.MAX_IMAGE_PIXELS`` (89,478,485 by default, about 9459 × 9459; all frames of an animated
+file together) — a possible decompression bomb, refused from its header before any pixel is decoded
+(Pillow's ``DecompressionBombWarning`` is an error here too).
 """
 
 from __future__ import annotations
 
 import io
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -31,6 +38,8 @@ from animeditor.io.media.meshes import AssetError
 
 # What GL 3.3 guarantees is only 1024; every desktop driver of the last decade (and llvmpipe) does 8192+.
 DEFAULT_MAX_TEXTURE_SIZE_PX = 8192
+MAX_TEXTURE_ENV = "ANIMEDITOR_MAX_TEXTURE_PX"
+_CAP_RANGE = (16, 65536)
 
 
 class TextureError(AssetError):
@@ -66,20 +75,72 @@ class FlipbookImport:
     warnings: tuple[str, ...]
 
 
+def texture_size_cap_px() -> int:
+    """The longest side, in pixels, a texture is loaded at: ``ANIMEDITOR_MAX_TEXTURE_PX`` when set
+    (16 to 65536), else :data:`DEFAULT_MAX_TEXTURE_SIZE_PX`. Larger images are shrunk once, on load,
+    with a warning. TextureError for a setting that is not such a number."""
+    import os
+
+    text = os.environ.get(MAX_TEXTURE_ENV, "").strip()
+    if not text:
+        return DEFAULT_MAX_TEXTURE_SIZE_PX
+    low, high = _CAP_RANGE
+    if not text.isdigit() or not low <= int(text) <= high:
+        shown = text if len(text) <= 20 else text[:17] + "..."
+        raise TextureError(f"{MAX_TEXTURE_ENV} must be a whole number of pixels from {low} to {high}; "
+                           f"got {shown!r}")
+    return int(text)
+
+
+def _bomb(path: Path, limit: int, size: str) -> TextureError:
+    reason = f"would decode to more than {limit} pixels{size}; refused as a possible decompression bomb"
+    return _image_error(path, reason)
+
+
+def _image_error(path: Path, reason: str) -> TextureError:
+    return TextureError(f"image file {str(path)!r} {reason}", reason=reason)
+
+
+def _pixel_limit() -> int:
+    from PIL import Image
+
+    return Image.MAX_IMAGE_PIXELS or _FALLBACK_MAX_PIXELS
+
+
 def _open_checked(path: Path):
+    import struct
+    import warnings
+
     from PIL import Image, UnidentifiedImageError
 
-    if not path.exists():
-        raise TextureError(f"image file {str(path)!r} does not exist")
-    if not path.is_file():
-        raise TextureError(f"image file {str(path)!r} is not a regular file")
     try:
-        return Image.open(path)
+        exists, regular = path.exists(), path.is_file()
+    except (OSError, ValueError) as exc:   # no permission to look, a name too long, a NUL byte
+        raise _image_error(path, f"cannot be read: {getattr(exc, 'strerror', None) or exc}") from None
+    if not exists:
+        raise _image_error(path, "does not exist")
+    if not regular:
+        raise _image_error(path, "is not a regular file")
+    limit = _pixel_limit()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            image = Image.open(path)
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+        found = re.search(r"\((\d+) pixels\)", str(exc))
+        raise _bomb(path, limit, f" ({found.group(1)} px)" if found else "") from None
     except UnidentifiedImageError:
-        raise TextureError(f"image file {str(path)!r} is not an image Pillow can read; expected PNG, APNG, "
-                           f"GIF, JPEG, BMP, TIFF or WebP") from None
+        raise _image_error(path, "is not an image Pillow can read; expected PNG, APNG, GIF, JPEG, BMP, TIFF "
+                                 "or WebP") from None
     except OSError as exc:
-        raise TextureError(f"image file {str(path)!r} cannot be read: {exc}") from None
+        raise _image_error(path, f"cannot be read: {exc}") from None
+    except (ValueError, SyntaxError, TypeError, EOFError, struct.error) as exc:   # a header Pillow chokes on
+        raise _image_error(path, f"is damaged: {type(exc).__name__}: {exc}") from None
+    w, h = image.size
+    if w * h > limit:
+        image.close()
+        raise _bomb(path, limit, f" ({w} × {h} px)")
+    return image
 
 
 def _rgba(image) -> np.ndarray:
@@ -88,20 +149,37 @@ def _rgba(image) -> np.ndarray:
 
 def read_image_frames(path: str | Path) -> DecodedFrames:
     """Every frame of an image file (one for a still image), composited as a viewer shows them."""
+    import warnings
+
+    from PIL import Image
+
     path = Path(path)
+    limit = _pixel_limit()
     with _open_checked(path) as image:
         try:
-            count = int(getattr(image, "n_frames", 1))
-            # An APNG may carry a still "default image" for viewers without animation: not a frame.
-            first = 1 if count > 1 and image.info.get("default_image") else 0
-            frames, durations = [], []
-            for index in range(first, count):
-                image.seek(index)
-                frames.append(_rgba(image))
-                duration_ms = image.info.get("duration")
-                durations.append(float(duration_ms) / 1000.0 if count > 1 and duration_ms else None)
-        except (OSError, EOFError, ValueError) as exc:
-            raise TextureError(f"image file {str(path)!r} is damaged or truncated: {exc}") from None
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", Image.DecompressionBombWarning)
+                count = int(getattr(image, "n_frames", 1))
+                # An APNG may carry a still "default image" for viewers without animation: not a frame.
+                first = 1 if count > 1 and image.info.get("default_image") else 0
+                w, h = image.size
+                if (count - first) * w * h > limit:
+                    raise _bomb(path, limit, f" ({count - first} frames of {w} × {h} px)")
+                frames, durations = [], []
+                for index in range(first, count):
+                    image.seek(index)
+                    frames.append(_rgba(image))
+                    duration_ms = image.info.get("duration")
+                    durations.append(float(duration_ms) / 1000.0 if count > 1 and duration_ms else None)
+        except TextureError:
+            raise
+        except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+            raise _bomb(path, limit, "") from None
+        except MemoryError:
+            raise _image_error(path, "is too large to decode in the memory available") from None
+        except Exception as exc:  # noqa: BLE001 - Pillow's decoders raise OSError, SyntaxError, struct.error...
+            detail = " ".join(str(exc).split()) or type(exc).__name__
+            raise _image_error(path, f"is damaged or truncated: {detail}") from None
     return DecodedFrames(tuple(frames), tuple(durations), str(path))
 
 
@@ -301,7 +379,7 @@ def import_flipbook(paths: Sequence[str | Path], atlas_path: str | Path, *,
     return FlipbookImport(atlas_path, settings, grid.frame_count, frame_size, decoded.fps_hint, warnings)
 
 
-__all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "DecodedFrames", "FlipbookImport", "TextureError", "image_frame_count",
+__all__ = ["DEFAULT_MAX_TEXTURE_SIZE_PX", "MAX_TEXTURE_ENV", "DecodedFrames", "FlipbookImport", "TextureError", "image_frame_count",
            "import_flipbook",
            "load_texture_image", "pack_atlas", "png_bytes", "read_image_frames", "read_image_sequence",
-           "reencode_image", "write_png"]
+           "reencode_image", "texture_size_cap_px", "write_png"]

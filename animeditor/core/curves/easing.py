@@ -140,6 +140,9 @@ def _bounce(easing, t, b, c):
                     _bounce_out(2.0 * t - 1.0, 0.0, c) * 0.5 + c * 0.5 + b)
 
 
+_FLOAT32_TINIEST = 2.0 ** -149
+
+
 def _elastic(easing, t, b, c, amplitude, period):
     """``BLI_easing_elastic_*`` with duration 1 (``USE_ELASTIC_BLEND`` on, as Blender builds it)."""
     if easing == V.EASE_IN_OUT:
@@ -150,7 +153,9 @@ def _elastic(easing, t, b, c, amplitude, period):
         u = t - 1.0 if easing == V.EASE_IN else -t
         end = t == 1.0
         default_period = 0.3
-    p = np.where(period == 0.0, default_period, period)
+    # Blender keeps the period in float32: one below its smallest subnormal is 0 there (the default);
+    # kept in float64 it would overflow (x - s) * 2 pi / p and give NaN.
+    p = np.where(np.abs(period) < _FLOAT32_TINIEST, default_period, period)
     abs_c = np.abs(c)
     weak = (amplitude == 0.0) | (amplitude < abs_c)
     # Weak amplitude: quarter-period phase, amplitude = change, blended near the crossing point.

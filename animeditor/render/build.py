@@ -4,25 +4,45 @@ Meshes come from ``mesh_cache``, so consecutive frames hand the renderer the *sa
 (and so the GPU uploads nothing) and a frame never reads a file unless it changed on disk. Motion
 paths are cached on the document's revision: they take one evaluation per frame of the range, far
 too slow to redo per paint.
+
+``check_assets(document) -> (problems, warnings)`` reads every mesh and image file the document's
+objects use through those same loaders and caches (``mesh_cache.file_mesh``, ``morph_build.resolve_ref``,
+``texture_build.asset_texture``), so the check costs the renderer nothing later: its first frame
+finds every file decoded. A file that cannot be used is an :class:`AssetProblem` at the JSON path of
+the reference naming it, with the asset and its file::
+
+    objects.ball.data.mesh.asset: mesh asset 'ball' (meshes/ball.obj): vertex 3 (line 3) has a NaN coordinate
+    objects.blob.data.morph_sequence.states[1].mesh.asset: morph state 'quad' (mesh asset 'quad',
+        quad.obj) has 4 vertices; the first state 'tri' (mesh asset 'tri', tri.obj) has 3
+
+and a texture shrunk to the texture size cap is a warning. ``animeditor check`` prints both;
+``render`` and ``export`` refuse a project with problems. ``build_frame`` never raises for them:
+it draws a placeholder and lists the same errors in ``RenderFrame.problems``. (It lives in render,
+not io.media, because the caches it fills are the renderer's.)
 """
 
 from __future__ import annotations
 
 import weakref
 from collections import OrderedDict
-from collections.abc import Collection, Iterable
+from collections.abc import Collection, Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.evaluate import Pose, evaluate
 from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.mesh.morph import MorphTopologyError
+from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_sequence_spec
 from animeditor.io.media.meshes import AssetError
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 from animeditor.render.mesh_cache import file_mesh, primitive_mesh, remember
-from animeditor.render.morph_build import MORPH_ERRORS, MORPH_KINDS, morph_mesh_draw
-from animeditor.render.texture_build import billboard_batches, with_texture
+from animeditor.render.morph_build import (
+    MORPH_ERRORS, MORPH_KINDS, check_topologies, morph_mesh_draw, morph_states_of, morph_targets_of, resolve_ref)
+from animeditor.render.texture_build import asset_texture, billboard_batches, with_texture
 
 # A mesh whose file is missing or broken is drawn as this, so the object stays visible and pickable.
 PLACEHOLDER_COLOR = (1.0, 0.0, 1.0, 1.0)
@@ -184,4 +204,141 @@ def build_frame(
                        show_grid=show_grid, show_axes=show_axes, problems=tuple(problems), billboards=billboards)
 
 
-__all__ = ["build_frame", "file_mesh", "object_mesh", "primitive_mesh"]
+# ------------------------------------------------------------------------------- asset checks
+@dataclass(frozen=True, slots=True)
+class AssetProblem:
+    """One unusable asset (or, as a warning, one asset used with a change): ``path`` is where the
+    project names it (``objects.ball.data.mesh.asset``), ``message`` what is wrong, naming the
+    asset and its file. One line: control characters and line breaks are shown as spaces."""
+
+    path: str
+    message: str
+
+    def __str__(self) -> str:
+        return " ".join(f"{self.path}: {self.message}".split())
+
+
+def _describe(document: Document, kind: str, asset_id: str) -> str:
+    asset = document.assets.get(asset_id)
+    return f"{kind} asset {asset_id!r} ({asset.path})" if asset is not None else f"{kind} asset {asset_id!r}"
+
+
+def _reason(error: Exception) -> str:
+    reason = getattr(error, "reason", None)
+    return reason if reason else str(error)
+
+
+class _Checker:
+    def __init__(self, document: Document) -> None:
+        self.document = document
+        self.problems: list[AssetProblem] = []
+        self.warnings: list[AssetProblem] = []
+
+    def _asset(self, path: str, kind: str, asset_id: Any) -> bool:
+        """Whether ``asset_id`` is an asset of ``kind`` (a problem at ``path`` if not)."""
+        asset = self.document.assets.get(asset_id) if isinstance(asset_id, str) else None
+        if asset is None:
+            self.problems.append(AssetProblem(path, f"{asset_id!r} is not an asset of the project"))
+            return False
+        if asset.kind != kind:
+            self.problems.append(AssetProblem(path, f"{_describe(self.document, asset.kind, asset_id)} is not a "
+                                                    f"{kind} asset"))
+            return False
+        return True
+
+    def mesh(self, path: str, asset_id: Any) -> None:
+        if not self._asset(path, "mesh", asset_id):
+            return
+        try:
+            file_mesh(self.document.resolve_asset(asset_id))
+        except (AssetError, ValueError, OSError) as error:
+            self.problems.append(AssetProblem(path, f"{_describe(self.document, 'mesh', asset_id)}: {_reason(error)}"))
+
+    def texture(self, path: str, asset_id: Any) -> None:
+        if not self._asset(path, "image", asset_id):
+            return
+        where = _describe(self.document, "image", asset_id)
+        try:
+            image = asset_texture(self.document, asset_id)
+        except (AssetError, ValueError, OSError) as error:
+            self.problems.append(AssetProblem(path, f"{where}: {_reason(error)}"))
+            return
+        for warning in image.warnings:
+            self.warnings.append(AssetProblem(path, f"{where}: {warning}"))
+
+    def _ref(self, path: str, ref: Mapping[str, Any]) -> Any:
+        """The mesh of a morph reference, or None (a problem at ``path``) when it cannot be used."""
+        if "asset" in ref and not self._asset(f"{path}.asset", "mesh", ref["asset"]):
+            return None
+        try:
+            return resolve_ref(self.document, ref)
+        except MORPH_ERRORS as error:
+            where = f"{path}.asset" if "asset" in ref else path
+            what = _describe(self.document, "mesh", ref["asset"]) if "asset" in ref else "mesh"
+            self.problems.append(AssetProblem(where, f"{what}: {_reason(error)}"))
+            return None
+
+    def _pairs(self, what: str, role: str, first: tuple, rest: list[tuple]) -> None:
+        """Each of ``rest`` ((path, name, ref, mesh)) against ``first``, where one of them is a file."""
+        f_path, f_name, f_ref, f_mesh = first
+        for path, name, ref, mesh in rest:
+            if "asset" not in ref and "asset" not in f_ref:
+                continue   # procedural against procedural: the project loader checked those
+            try:
+                check_topologies(self.document, what, [(name, ref, mesh)], (f_name, f_ref, f_mesh), role)
+            except MorphTopologyError as error:
+                self.problems.append(AssetProblem(f"{path}.asset" if "asset" in ref else path, str(error)))
+
+    def morph(self, oid: str, obj) -> None:
+        where = f"objects.{oid}.data"
+        try:
+            if obj.kind == "morph_mesh":
+                spec = morph_mesh_spec(obj)
+                base = self._ref(f"{where}.morph.base", spec.base)
+                targets = [(f"{where}.morph.targets[{i}].mesh", t.name, t.mesh,
+                            self._ref(f"{where}.morph.targets[{i}].mesh", t.mesh)) for i, t in enumerate(spec.targets)]
+                if base is None or any(m is None for *_, m in targets):
+                    return
+                self._pairs("morph target", "base mesh", (f"{where}.morph.base", base.name or "base", spec.base, base),
+                            targets)
+            else:
+                spec_s = morph_sequence_spec(obj)
+                states = [(f"{where}.morph_sequence.states[{i}].mesh", name, ref,
+                           self._ref(f"{where}.morph_sequence.states[{i}].mesh", ref))
+                          for i, (name, ref) in enumerate(spec_s.states)]
+                if any(m is None for *_, m in states):
+                    return
+                self._pairs("morph state", "the first state", states[0], states[1:])
+        except (ValueError, KeyError, TypeError) as error:   # settings the project loader reports
+            self.problems.append(AssetProblem(f"{where}", str(error)))
+            return
+        if any(p.path.startswith(f"{where}.") for p in self.problems):
+            return
+        try:   # what the renderer builds from them, so that its first frame finds it cached
+            (morph_targets_of if obj.kind == "morph_mesh" else morph_states_of)(self.document, oid)
+        except MORPH_ERRORS as error:
+            self.problems.append(AssetProblem(where, _reason(error)))
+
+
+def check_assets(document: Document) -> tuple[list[AssetProblem], list[AssetProblem]]:
+    """``(problems, warnings)`` of every mesh and image file the document's objects use, in object order.
+
+    Problems: a file that cannot be read, decoded or used (a mesh with NaN vertices or faces naming
+    no vertex, an image that is truncated or a decompression bomb, morph states or targets whose
+    vertex counts or faces differ). Warnings: textures shrunk to the texture size cap.
+    """
+    checker = _Checker(document)
+    for oid, obj in document.objects.items():
+        data = obj.data if isinstance(obj.data, Mapping) else {}
+        mesh = data.get("mesh")
+        if obj.kind == "mesh" and isinstance(mesh, Mapping) and "asset" in mesh:
+            checker.mesh(f"objects.{oid}.data.mesh.asset", mesh["asset"])
+        if obj.kind in ("morph_mesh", "morph_sequence"):
+            checker.morph(oid, obj)
+        texture = data.get("texture")
+        if isinstance(texture, Mapping) and "asset" in texture:
+            checker.texture(f"objects.{oid}.data.texture.asset", texture["asset"])
+    return checker.problems, checker.warnings
+
+
+__all__ = ["AssetProblem", "build_frame", "check_assets", "file_mesh", "object_mesh", "primitive_mesh"]

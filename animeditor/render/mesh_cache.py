@@ -2,7 +2,8 @@
 path + modification time + size.
 
 Consecutive frames so hand the renderer the *same* Mesh objects (the GPU uploads nothing) and never
-read a file unless it changed on disk. Used by ``build`` (mesh objects) and ``morph_build`` (the
+read a file unless it changed on disk; a file that cannot be used is remembered as its AssetError,
+so it is not read again every frame either. Used by ``build`` (mesh objects) and ``morph_build`` (the
 meshes morph references name).
 """
 
@@ -41,18 +42,42 @@ def primitive_mesh(spec: Mapping[str, Any]) -> Mesh:
     return mesh
 
 
-def file_mesh(path: Path) -> Mesh:
-    """The Mesh in ``path``, loaded again only when the file's mtime or size changed (AssetError if unusable)."""
-    path = Path(path).resolve()
+def file_stamp(path: Path, what: str = "mesh file") -> tuple[str, int, int]:
+    """(real path, mtime in ns, size) of a file, the key of its cache entries; AssetError if it
+    cannot be looked at."""
     try:
-        stat = path.stat()
-    except OSError:
-        raise AssetError(f"mesh file {str(path)!r} does not exist") from None
-    key = (str(path), stat.st_mtime_ns, stat.st_size)
-    mesh = _FILE_CACHE.get(key)
-    if mesh is None:
-        mesh = remember(_FILE_CACHE, key, load_mesh(path))
-    return mesh
+        real = Path(path).resolve()
+        stat = real.stat()
+    except FileNotFoundError:
+        raise AssetError(f"{what} {str(path)!r} does not exist", reason="does not exist") from None
+    except (OSError, RuntimeError, ValueError) as error:   # a link loop, no permission, a NUL byte
+        reason = f"cannot be read ({getattr(error, 'strerror', None) or error})"
+        raise AssetError(f"{what} {str(path)!r}: {reason}", reason=reason) from None
+    return (str(real), stat.st_mtime_ns, stat.st_size)
 
 
-__all__ = ["CACHE_LIMIT", "file_mesh", "primitive_mesh", "remember"]
+def cached_or_raise(cache: OrderedDict, key: Any, load, limit: int = CACHE_LIMIT) -> Any:
+    """``cache[key]``, else ``load()`` remembered. An AssetError is remembered too and raised again
+    on every later call, so a broken file is read once per version, not once per frame."""
+    got = cache.get(key)
+    if got is None:
+        try:
+            got = load()
+        except AssetError as error:
+            got = error
+        remember(cache, key, got, limit)
+    else:
+        cache.move_to_end(key)
+    if isinstance(got, AssetError):
+        raise got.with_traceback(None)
+    return got
+
+
+def file_mesh(path: Path) -> Mesh:
+    """The Mesh in ``path``, loaded again only when the file's mtime or size changed (AssetError if
+    unusable, remembered like a mesh: a broken file is not read again until it changes)."""
+    key = file_stamp(path)
+    return cached_or_raise(_FILE_CACHE, key, lambda: load_mesh(Path(key[0])))
+
+
+__all__ = ["CACHE_LIMIT", "cached_or_raise", "file_mesh", "file_stamp", "primitive_mesh", "remember"]

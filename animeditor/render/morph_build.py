@@ -19,7 +19,7 @@ import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.mesh.mesh import Mesh
-from animeditor.core.mesh.morph import MorphTargets, MorphTopologyError, build_morph_targets
+from animeditor.core.mesh.morph import MorphTargets, MorphTopologyError, build_morph_targets, check_same_topology
 from animeditor.core.mesh.morph_objects import clamped_weights, morph_mesh_spec, morph_sequence_spec
 from animeditor.core.mesh.morph_sequence import MorphStates, build_morph_states, state_blend
 from animeditor.core.mesh.morph_shapes import shape_mesh
@@ -27,7 +27,7 @@ from animeditor.io.gltf.morph_targets import GltfMorph, load_gltf_morph
 from animeditor.io.media.meshes import AssetError
 from animeditor.io.media.morph_import import morph_ref_mesh
 from animeditor.render.frame import MeshDraw
-from animeditor.render.mesh_cache import file_mesh, primitive_mesh, remember
+from animeditor.render.mesh_cache import cached_or_raise, file_mesh, file_stamp, primitive_mesh, remember
 from animeditor.render.morph_draw import StateMorph, TargetMorph
 
 _CACHE_LIMIT = 32
@@ -41,17 +41,12 @@ def _remember(cache: OrderedDict, key: Any, value: Any) -> Any:
 
 
 def _stamp(path: Path) -> tuple:
-    try:
-        stat = path.stat()
-    except OSError:
-        raise AssetError(f"mesh file {str(path)!r} does not exist") from None
-    return (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    return file_stamp(path)
 
 
 def _gltf(path: Path) -> GltfMorph:
     key = _stamp(path)
-    got = _GLTF.get(key)
-    return got if got is not None else _remember(_GLTF, key, load_gltf_morph(path))
+    return cached_or_raise(_GLTF, key, lambda: load_gltf_morph(path), _CACHE_LIMIT)
 
 
 def _shape(ref: Mapping[str, Any]) -> Mesh:
@@ -84,6 +79,33 @@ def _key(document: Document, kind: str, refs: list[Mapping[str, Any]], names: tu
     return json.dumps([kind, [dict(r) for r in refs], list(names), stamps], sort_keys=True, default=str)
 
 
+def ref_label(document: Document, ref: Mapping[str, Any]) -> str:
+    """Where a mesh reference's mesh comes from, for messages: ``" (mesh asset 'quad', meshes/quad.obj)"``,
+    ``" (glTF target 'smile' of asset 'face', face.glb)"``, ``" (shape 'star')"``, ``" (primitive 'cube')"``."""
+    if "asset" in ref:
+        aid = ref["asset"]
+        asset = document.assets.get(aid)
+        where = f", {asset.path}" if asset is not None else ", not in the project"
+        if "morph_target" in ref:
+            return f" (glTF target {ref['morph_target']!r} of asset {aid!r}{where})"
+        return f" (mesh asset {aid!r}{where})"
+    if "shape" in ref:
+        return f" (shape {ref['shape']!r})"
+    if "primitive" in ref:
+        return f" (primitive {ref['primitive']!r})"
+    return ""
+
+
+def check_topologies(document: Document, what: str, pairs: list[tuple[str, Mapping[str, Any], Mesh]],
+                     reference: tuple[str, Mapping[str, Any], Mesh], reference_role: str) -> None:
+    """MorphTopologyError naming both meshes, where they come from (assets and their files) and both
+    counts, for the first of ``pairs`` ((name, ref, mesh)) whose topology differs from ``reference``'s."""
+    ref_name, ref_ref, ref_mesh = reference
+    for name, ref, mesh in pairs:
+        check_same_topology(what, name, mesh, f"{reference_role} {ref_name!r}{ref_label(document, ref_ref)}",
+                            ref_mesh, source=ref_label(document, ref))
+
+
 def morph_targets_of(document: Document, object_id: str) -> MorphTargets:
     """The cached MorphTargets of a ``morph_mesh`` object (MorphTopologyError/AssetError if unusable)."""
     spec = morph_mesh_spec(document.objects[object_id])
@@ -93,6 +115,8 @@ def morph_targets_of(document: Document, object_id: str) -> MorphTargets:
     if got is None:
         base = resolve_ref(document, spec.base)
         targets = [(t.name, resolve_ref(document, t.mesh)) for t in spec.targets]
+        check_topologies(document, "morph target", [(t.name, t.mesh, m) for t, (_, m) in zip(spec.targets, targets)],
+                         (base.name or "base", spec.base, base), "base mesh")
         got = _remember(_MORPHS, key, build_morph_targets(base, targets, base_name=base.name or "base"))
     return got
 
@@ -104,7 +128,9 @@ def morph_states_of(document: Document, object_id: str) -> MorphStates:
     key = _key(document, "states", refs, spec.names)
     got = _MORPHS.get(key)
     if got is None:
-        got = _remember(_MORPHS, key, build_morph_states([(n, resolve_ref(document, r)) for n, r in spec.states]))
+        meshes = [(n, r, resolve_ref(document, r)) for n, r in spec.states]
+        check_topologies(document, "morph state", meshes[1:], meshes[0], "the first state")
+        got = _remember(_MORPHS, key, build_morph_states([(n, m) for n, _, m in meshes]))
     return got
 
 
@@ -147,5 +173,5 @@ def evaluated_morph_mesh(document: Document, object_id: str, time_s: float) -> M
 MORPH_KINDS = ("morph_mesh", "morph_sequence")
 MORPH_ERRORS = (AssetError, MorphTopologyError, ValueError, KeyError)
 
-__all__ = ["MORPH_ERRORS", "MORPH_KINDS", "evaluated_morph_mesh", "morph_mesh_draw", "morph_states_of",
-           "morph_targets_of", "resolve_ref"]
+__all__ = ["MORPH_ERRORS", "MORPH_KINDS", "check_topologies", "evaluated_morph_mesh", "morph_mesh_draw",
+           "morph_states_of", "morph_targets_of", "ref_label", "resolve_ref"]

@@ -1,6 +1,7 @@
 """Textures into the draw list: textured meshes and billboard batches from a document and its pose.
 
-Images are cached like mesh files (resolved path + modification time + size + settings), so a
+Images are cached like mesh files (resolved path + modification time + size + settings + the texture
+size cap, :func:`io.media.textures.texture_size_cap_px`), broken ones as their error, so a
 frame reads no file unless it changed. Billboards are gathered *per batch*, not per object: which
 objects form which batch, their rest values and which curve drives which of their properties are
 worked out once per document revision; each frame then fills whole arrays — world matrices
@@ -31,8 +32,9 @@ from animeditor.core.target import parse_target
 from animeditor.core.texture.texture import TextureImage, TextureSettings
 from animeditor.core.texture.uv_transform import uv_matrices
 from animeditor.io.media.meshes import AssetError
-from animeditor.io.media.textures import DEFAULT_MAX_TEXTURE_SIZE_PX, load_texture_image
+from animeditor.io.media.textures import load_texture_image, texture_size_cap_px
 from animeditor.render.frame import MeshDraw
+from animeditor.render.mesh_cache import cached_or_raise
 from animeditor.render.texture_draw import (
     CENTER, COLOR, INSTANCE_FLOATS, PLACEHOLDER_TEXTURE, SELECTED, SIZE, UV, BillboardBatch, TextureBinding)
 
@@ -65,19 +67,19 @@ def _image_source(document: Document, asset_id: str) -> tuple[Path, dict, tuple]
 
 
 def _cached_image(path: Path, settings: dict, settings_key: tuple) -> TextureImage:
+    """The image, decoded (and shrunk to the texture size cap) once per file version, settings and
+    cap; an unusable file is remembered as its AssetError and raised again without being read."""
     try:
         stat = os.stat(path)
-    except OSError:
-        raise AssetError(f"image file {str(path)!r} does not exist") from None
-    key = (path, stat.st_mtime_ns, stat.st_size, settings_key)
-    image = _IMAGE_CACHE.get(key)
-    if image is None:
-        image = load_texture_image(path, settings, max_size_px=DEFAULT_MAX_TEXTURE_SIZE_PX)
-        _IMAGE_CACHE[key] = image
-        while len(_IMAGE_CACHE) > _IMAGE_CACHE_LIMIT:
-            _IMAGE_CACHE.popitem(last=False)
-    _IMAGE_CACHE.move_to_end(key)
-    return image
+    except FileNotFoundError:
+        raise AssetError(f"image file {str(path)!r} does not exist", reason="does not exist") from None
+    except (OSError, ValueError) as error:
+        reason = f"cannot be read ({getattr(error, 'strerror', None) or error})"
+        raise AssetError(f"image file {str(path)!r}: {reason}", reason=reason) from None
+    cap = texture_size_cap_px()
+    key = (path, stat.st_mtime_ns, stat.st_size, settings_key, cap)
+    return cached_or_raise(_IMAGE_CACHE, key, lambda: load_texture_image(path, settings, max_size_px=cap),
+                           _IMAGE_CACHE_LIMIT)
 
 
 def asset_texture(document: Document, asset_id: str) -> TextureImage:

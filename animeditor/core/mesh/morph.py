@@ -38,20 +38,22 @@ class MorphTopologyError(ValueError):
     """Two meshes that should morph into each other do not have the same vertices and faces."""
 
 
-def check_same_topology(what: str, name: str, mesh: Mesh, reference: str, first: Mesh) -> None:
+def check_same_topology(what: str, name: str, mesh: Mesh, reference: str, first: Mesh, *, source: str = "") -> None:
     """Raise MorphTopologyError unless ``mesh`` has ``first``'s vertex count and face list.
 
     ``what`` names the mesh's role (``"morph target"``, ``"morph state"``); ``reference`` the
-    first one's (``"base mesh 'face'"``, ``"the first state 'sphere'"``).
+    first one's (``"base mesh 'face'"``, ``"the first state 'sphere'"``); ``source``, if given, follows
+    the name (``" (mesh asset 'quad', meshes/quad.obj)"``).
     """
     n, m = mesh.vertex_count, first.vertex_count
+    label = f"{what} {name!r}{source}"
     if n != m:
-        raise MorphTopologyError(f"{what} {name!r} has {n} vertices; {reference} has {m}")
+        raise MorphTopologyError(f"{label} has {n} vertices; {reference} has {m}")
     if mesh.face_count != first.face_count:
-        raise MorphTopologyError(f"{what} {name!r} has {mesh.face_count} faces; {reference} has {first.face_count}")
+        raise MorphTopologyError(f"{label} has {mesh.face_count} faces; {reference} has {first.face_count}")
     if mesh.faces is not first.faces and not np.array_equal(mesh.faces, first.faces):
         differ = int(np.count_nonzero(np.any(mesh.faces != first.faces, axis=1)))
-        raise MorphTopologyError(f"{what} {name!r} lists other vertices than {reference} in {differ} of its "
+        raise MorphTopologyError(f"{label} lists other vertices than {reference} in {differ} of its "
                                  f"{mesh.face_count} faces; the face lists must be the same")
 
 

@@ -7,7 +7,8 @@
 ``render``'s OUT is a folder of PNGs (``frame_0001.png`` ... by scene frame), a ``.gif`` or an
 ``.mp4``; a progress bar goes to stderr and Ctrl-C stops it, keeping the frames written so far.
 Reports (approximations, warnings) go to stdout; errors are one line on stderr (exit 1 bad input,
-2 bad usage), as for every subcommand.
+2 bad usage), as for every subcommand. ``export`` and ``render`` first read every mesh and image the
+project uses (``render.build.check_assets``) and refuse a project with an unusable one, naming the first.
 """
 
 from __future__ import annotations
@@ -53,6 +54,20 @@ def _errors():
     return InputError, UsageError
 
 
+def refuse_asset_problems(doc, project: str, input_error) -> None:
+    """Read every mesh and image the project uses (render.build.check_assets, into the renderer's caches):
+    an unusable one is one error line naming the first problem; warnings (textures shrunk to the
+    size cap) are printed on stderr, once."""
+    from animeditor.render.build import check_assets
+
+    problems, warnings = check_assets(doc)
+    for w in warnings:
+        print(f"animeditor: warning: {project}: {w}", file=sys.stderr)
+    if problems:
+        more = f" (and {len(problems) - 1} more; run 'animeditor check')" if len(problems) > 1 else ""
+        raise input_error(f"{project}: {problems[0]}{more}")
+
+
 def cmd_export(args) -> int:
     from animeditor.cli.common import load_or_fail as _load
     from animeditor.io.gltf.export import SUFFIXES, export_gltf
@@ -62,6 +77,7 @@ def cmd_export(args) -> int:
         raise usage_error(f"animeditor export: -o expects a .glb or .gltf file; got {args.output!r}")
     doc = _load(args.project)
     check_output_folder(args.output, input_error)
+    refuse_asset_problems(doc, args.project, input_error)
     try:
         report = export_gltf(doc, args.output)
     except OSError as exc:
@@ -125,6 +141,7 @@ def cmd_render(args) -> int:
         raise usage_error(f"animeditor render: {exc}") from None
     doc = _load(args.project)
     check_output_folder(args.output, input_error)
+    refuse_asset_problems(doc, args.project, input_error)
     from animeditor.render.offline import find_camera, frame_numbers, render_to_file
 
     try:
@@ -164,4 +181,4 @@ def cmd_render(args) -> int:
     return 0
 
 
-__all__ = ["add_subparsers", "cmd_export", "cmd_import", "cmd_render"]
+__all__ = ["add_subparsers", "cmd_export", "cmd_import", "cmd_render", "refuse_asset_problems"]

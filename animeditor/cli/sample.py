@@ -104,9 +104,19 @@ def _parse_frames(text: str) -> np.ndarray:
 
 
 def cmd_check(args) -> int:
-    from animeditor.io.project.load import check_project_report
+    from animeditor.io.project.errors import ProjectError
+    from animeditor.io.project.load import load_project
+    from animeditor.render.build import check_assets
 
-    problems, warnings = check_project_report(args.project)
+    warnings: list = []
+    try:
+        doc = load_project(args.project, warnings=warnings)
+    except ProjectError as exc:   # what check_project_report gives: the problems, no warnings
+        problems, warnings = list(exc.problems), []
+    else:
+        # Every mesh and image the project uses, read as the renderer reads them.
+        problems, asset_warnings = (list(x) for x in check_assets(doc))
+        warnings = list(warnings) + asset_warnings
     for p in problems:
         print(f"{args.project}: {p}")
     for w in warnings:

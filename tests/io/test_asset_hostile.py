@@ -352,3 +352,37 @@ def test_a_broken_file_is_read_once_not_every_frame(tmp_path, monkeypatch):
     for frame in range(4):
         assert "NaN" in build_frame(doc, frame / doc.fps, camera).problems[0]
     assert len(loads) == 1
+
+
+def test_a_gltf_mesh_whose_buffer_lies_outside_its_folder_is_refused_before_trimesh_opens_it(tmp_path, monkeypatch):
+    import json
+
+    import trimesh
+
+    (tmp_path / "secret.bin").write_bytes(np.zeros(36, dtype=np.float32).tobytes())
+    (tmp_path / "sub").mkdir()
+    gltf = {"asset": {"version": "2.0"}, "buffers": [{"uri": "../secret.bin", "byteLength": 36}],
+            "bufferViews": [{"buffer": 0, "byteLength": 36}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [0, 0, 0], "max": [0, 0, 0]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}],
+            "scenes": [{"nodes": [0]}], "scene": 0}
+    path = tmp_path / "sub" / "leak.gltf"
+    path.write_text(json.dumps(gltf))
+    called = []
+    monkeypatch.setattr(trimesh, "load_scene", lambda *a, **k: called.append(a))
+    with pytest.raises(AssetError, match=r"leak\.gltf' could not be read as \.gltf \(.*/buffers/0/uri"):
+        load_mesh(path)
+    assert called == []
+
+
+def test_render_prints_a_shrunk_texture_warning_once(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv(textures.MAX_TEXTURE_ENV, "64")
+    project = _big_texture_project(tmp_path)
+    code, out, err = run(capsys, "render", project, "-o", tmp_path / "frames", "--frames", "0:2", "--size", "32x24")
+    if code == 1 and "cannot render" in err:
+        pytest.skip(f"no headless OpenGL: {err.strip()}")
+    assert code == 0, err
+    warnings = [line for line in err.splitlines() if "warning" in line]
+    assert len(warnings) == 1 and "objects.card.data.texture.asset" in warnings[0] and "64 px" in warnings[0]
+    assert len(list((tmp_path / "frames").glob("*.png"))) == 3

@@ -127,8 +127,13 @@ def frame_numbers(document: Document, frames: tuple[int, int] | None) -> list[in
 
 
 def render_frames(document: Document, frames: list[int], width: int, height: int, camera_id: str | None = None,
-                  cancel: Callable[[], bool] | None = None) -> Iterator[np.ndarray]:
-    """(height, width, 4) uint8 RGBA images of ``frames``, one at a time (GLUnavailableError if no GL)."""
+                  cancel: Callable[[], bool] | None = None,
+                  on_problem: Callable[[str], None] | None = None) -> Iterator[np.ndarray]:
+    """(height, width, 4) uint8 RGBA images of ``frames``, one at a time (GLUnavailableError if no GL).
+
+    ``on_problem`` receives each distinct problem of the drawn frames once (an unusable asset drawn
+    as a placeholder, a texture shrunk to the size cap), not once per frame."""
+    seen: set[str] = set()
     from animeditor.render.gl.context import HeadlessContext
     from animeditor.render.gl.renderer import Renderer
 
@@ -143,6 +148,11 @@ def render_frames(document: Document, frames: list[int], width: int, height: int
                 time_s = frame / document.fps
                 camera = scene_camera(document, camera_id, time_s) if camera_id is not None else fixed
                 picture = build_frame(document, time_s, camera, show_grid=False, show_axes=False)
+                if on_problem is not None:
+                    for problem in picture.problems:
+                        if problem not in seen:
+                            seen.add(problem)
+                            on_problem(problem)
                 # Empties' axes and path lines are editing aids, not part of the picture.
                 picture = replace(picture, lines=(), points=())
                 renderer.draw(picture, width, height, context.framebuffer)
@@ -154,11 +164,12 @@ def render_frames(document: Document, frames: list[int], width: int, height: int
 
 def render_to_file(document: Document, out_path: str | Path, frames: list[int], width: int, height: int,
                    camera_id: str | None = None, on_frame: Callable[[int], None] | None = None,
-                   cancel: Callable[[], bool] | None = None) -> int:
+                   cancel: Callable[[], bool] | None = None, on_problem: Callable[[str], None] | None = None) -> int:
     """Render ``frames`` into a PNG folder (``frame_0001.png`` numbered by scene frame), a ``.gif`` or an
-    ``.mp4``; returns how many frames were written (fewer when cancelled)."""
+    ``.mp4``; returns how many frames were written (fewer when cancelled). ``on_problem``: as for
+    :func:`render_frames` (the CLI reports assets before it renders, with ``check_assets``)."""
     output_kind(out_path)  # the ExportError for a bad suffix before any GL work
-    images = render_frames(document, frames, width, height, camera_id, cancel)
+    images = render_frames(document, frames, width, height, camera_id, cancel, on_problem)
     try:
         return write_frames(images, out_path, document.fps, first_frame=frames[0] if frames else 1,
                             on_frame=on_frame)

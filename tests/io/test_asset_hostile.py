@@ -386,3 +386,18 @@ def test_render_prints_a_shrunk_texture_warning_once(tmp_path, monkeypatch, caps
     warnings = [line for line in err.splitlines() if "warning" in line]
     assert len(warnings) == 1 and "objects.card.data.texture.asset" in warnings[0] and "64 px" in warnings[0]
     assert len(list((tmp_path / "frames").glob("*.png"))) == 3
+
+
+def test_render_frames_reports_each_problem_once(tmp_path, monkeypatch):
+    from animeditor.render.gl.context import GLUnavailableError
+    from animeditor.render.offline import render_frames
+
+    monkeypatch.setenv(textures.MAX_TEXTURE_ENV, "64")
+    doc = load_project(_big_texture_project(tmp_path))
+    problems = []
+    try:
+        images = list(render_frames(doc, [0, 1, 2], 32, 24, on_problem=problems.append))
+    except GLUnavailableError as error:
+        pytest.skip(f"no headless OpenGL: {error}")
+    assert len(images) == 3
+    assert len(problems) == 1 and "shrunk to 64 × 32 px" in problems[0]

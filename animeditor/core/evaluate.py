@@ -65,12 +65,13 @@ class Pose:
 
 
 def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.ndarray]:
-    """Each curve's values at ``times_s`` ((m,) seconds), by target path. Returns (m,) arrays."""
+    """Each curve's values at ``times_s`` ((m,) seconds), by target path, at the document's fps
+    (Blender's 1e-4-frame key snap). Returns (m,) arrays."""
     t = np.asarray(times_s, dtype=np.float64).reshape(-1)
     out = {}
     for curve in document.curves.values():
         if targets is None or curve.target in targets:
-            out[curve.target] = curve.sample(t)
+            out[curve.target] = curve.sample(t, document.fps)
     return out
 
 

@@ -47,8 +47,16 @@ def test_linear_is_lerp_in_any_order_and_constant_outside():
 
 def test_constant_holds_the_left_key_and_keys_are_exact():
     c = curve([0.0, 1.0, 2.0], [3.0, -1.0, 7.0], "constant")
-    t = np.array([-1.0, 0.0, 0.5, np.nextafter(1.0, 0.0), 1.0, 1.5, 2.0, 9.0])
+    just_outside = 1.0 - 1.5e-4 / 24  # 1.5e-4 frames before the key at 24 fps: still the left key's
+    t = np.array([-1.0, 0.0, 0.5, just_outside, 1.0, 1.5, 2.0, 9.0])
     assert c.sample(t).tolist() == [3.0, 3.0, 3.0, 3.0, -1.0, -1.0, 7.0, 7.0]
+    # Within 1e-4 frames of a key (Blender's snap) it is the key's value, on either side.
+    near = np.array([np.nextafter(1.0, 0.0), 1.0 - 0.9e-4 / 24, 1.0 + 0.9e-4 / 24, 2.0 - 0.9e-4 / 24])
+    assert c.sample(near).tolist() == [-1.0, -1.0, -1.0, 7.0]
+    # The band is in frames: 1.5e-4 / 24 s is 1.5e-4 frames at 24 fps (outside), 0.75e-4 at 12 (inside).
+    assert c.sample([just_outside], fps=24.0).tolist() == [3.0]
+    assert c.sample([just_outside], fps=12.0).tolist() == [-1.0]
+    assert c.sample([1.0 - 1.5e-4 / 12, 1.0 + 0.9e-4 / 12], fps=12.0).tolist() == [3.0, -1.0]
 
 
 def test_bezier_with_handles_at_thirds_of_a_straight_line_is_linear():

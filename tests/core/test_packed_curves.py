@@ -36,7 +36,12 @@ def test_constant_keys_switch_exactly_at_their_time():
     b = Curve.from_arrays("o/location[1]", key_ids=["a", "b"], times=[1 / 3, 0.5], values=[5.0, 6.0], interp=[0, 0])
     packed = PackedCurves([a, b])
     assert packed.sample_at(1 / 3).tolist() == [2.0, 5.0]
-    assert packed.sample_at(np.nextafter(1 / 3, 0)).tolist() == [1.0, 5.0]
+    # Blender: a time inside the keys within 1e-4 frames of a key is on it (a's last key), one
+    # before the first key is extrapolated (b's); 1.5e-4 frames before, a holds its left key.
+    assert packed.sample_at(np.nextafter(1 / 3, 0)).tolist() == [2.0, 5.0]
+    assert packed.sample_at(1 / 3 - 0.9e-4 / 24).tolist() == [2.0, 5.0]
+    assert packed.sample_at(1 / 3 - 1.5e-4 / 24).tolist() == [1.0, 5.0]
+    assert PackedCurves([a, b], fps=12.0).sample_at(1 / 3 - 1.5e-4 / 24).tolist() == [2.0, 5.0]  # 0.75e-4 frames
 
 
 @st.composite

@@ -7,6 +7,10 @@ points, as in Blender; handles of ``vector``/``auto``/``auto_clamped`` keys are 
 neighbouring keys by :func:`animeditor.core.curves.bezier_handles.recalc_handles`, which every constructor
 here runs, so a Curve never holds stale derived handles.
 
+Evaluation (:meth:`Curve.sample`) follows Blender 3.4 at the edges too: exact cycle seams land on the
+key Blender lands on, and a time within 1e-4 frames of a key gives the key's value (so it takes the
+document's ``fps``; :mod:`animeditor.core.curves.curve_eval` states the rule).
+
 The kernels this module calls (``bezier_handles``, ``curve_eval``) take columns, not a Curve, and do
 not import this module: the dependency goes one way.
 """
@@ -20,7 +24,7 @@ import numpy as np
 
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.bezier_handles import recalc_handles
-from animeditor.core.curves.curve_eval import sample_curve
+from animeditor.core.curves.curve_eval import DEFAULT_FPS, sample_curve
 
 
 def readonly(array: np.ndarray) -> np.ndarray:
@@ -249,10 +253,14 @@ class Curve:
         """All keys as rows, in time order."""
         return [self.key(i) for i in range(len(self))]
 
-    def sample(self, times_s) -> np.ndarray:
-        """Evaluate at ``times_s`` (any shape, seconds). Returns float64 values of the same shape."""
+    def sample(self, times_s, fps: float = DEFAULT_FPS) -> np.ndarray:
+        """Evaluate at ``times_s`` (any shape, seconds). Returns float64 values of the same shape.
+
+        ``fps`` is the document's: a time within 1e-4 frames of a key (inside the key range, after
+        the cycle mapping) gives the key's value, as in Blender (see ``curve_eval``); without it,
+        ``DEFAULT_FPS`` (24)."""
         t = np.asarray(times_s, dtype=np.float64)
-        return sample_curve(self, t.reshape(-1)).reshape(t.shape)
+        return sample_curve(self, t.reshape(-1), fps).reshape(t.shape)
 
     def time_range(self) -> tuple[float, float]:
         """(first, last) key time in seconds; (0, 0) for an empty curve."""

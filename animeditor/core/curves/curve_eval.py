@@ -6,8 +6,24 @@ Outside the keys, ``constant``/``linear`` extrapolation follow ``fcurve_eval_key
 and ``cycle``/``cycle_offset``/``ping_pong`` follow the Cycles modifier (``fcm_cycles_time``, modes
 REPEAT / REPEAT_OFFSET / MIRROR, infinite count) for each side independently.
 
-Blender evaluates in 32-bit floats and snaps times within 1e-4 frames of a key to the key; we
-evaluate the same formulas in float64 without the snap (values agree to float32 rounding).
+Times at the edges follow Blender exactly (values elsewhere agree to float32 rounding: Blender
+evaluates in 32-bit floats, we evaluate the same formulas in float64):
+
+* **Cycle seams.** A time a whole number of periods from the cycling end (within float64's rounding
+  of seconds: :data:`BOUNDARY_ULPS` units in the last place of the magnitudes involved, far below a
+  millionth of a frame) is *on the seam*: it maps onto the end key Blender's ``fcm_cycles_time``
+  takes for ``cyct == 0`` (the cycling end, or for ``ping_pong`` after an odd number of periods the
+  other end), with ``cycle_offset``'s whole number of rises; ``fmod`` and the division are not
+  trusted there (in seconds they leave +-1 ulp and pick the neighbouring cycle).
+* **Key snap.** A time strictly inside the key range and within :data:`KEY_SNAP_FRAMES` (1e-4)
+  frames of a key gives that key's value, as ``fcurve_eval_keyframes_interpolate`` does
+  (``BKE_fcurve_bezt_binarysearch_index_ex(..., 0.0001, &exact)``), also after the cycle mapping.
+  Outside the key range the extrapolation decides (a linear side is not snapped). Keys closer than
+  2e-4 frames: the nearer key (Blender's binary search takes the first it meets).
+
+The snap is in frames, so evaluation takes the document's ``fps`` (``sample_curve(..., fps=)``,
+``Curve.sample(..., fps=)``); where no fps is given it is :data:`DEFAULT_FPS` (24, Blender's and
+``Document``'s default).
 
 The functions take a curve's columns, not the :class:`~animeditor.core.curves.curve.Curve` class:
 any object with ``times``, ``values``, ``handle_left``, ``handle_right``, ``interp``, ``easing``,
@@ -48,6 +64,10 @@ class CurveColumns(Protocol):
 
 
 _CYCLE_MODES = ("cycle", "cycle_offset", "ping_pong")
+DEFAULT_FPS = 24.0      # frames per second where the caller gives none (Blender's and Document's default)
+KEY_SNAP_FRAMES = 1e-4  # Blender: a time this close to a key (in frames) is on the key
+BOUNDARY_ULPS = 8.0     # a cycle seam: this many ulps (of the magnitudes involved) from whole periods
+_ULP = 2.0 ** -52
 # Below this many samples per segment, building a Bezier table costs more than it saves; and a
 # table is never allowed more nodes than a quarter of the samples it is built for.
 _TABLE_SAMPLES_PER_SEGMENT = 64
@@ -59,9 +79,10 @@ _TABLES: dict[int, tuple[object, BezierTable]] = {}
 _TABLES_KEPT = 4
 
 
-def sample_curve(curve: "CurveColumns", t: np.ndarray) -> np.ndarray:
+def sample_curve(curve: "CurveColumns", t: np.ndarray, fps: float = DEFAULT_FPS) -> np.ndarray:
     """Values of ``curve`` at (m,) times in seconds, in any order. Returns (m,) float64.
 
+    ``fps`` (the document's) converts the key snap's 1e-4 frames to seconds.
     An empty curve is 0 everywhere; a one-key curve is its value everywhere.
     """
     t = np.asarray(t, dtype=np.float64)
@@ -74,6 +95,7 @@ def sample_curve(curve: "CurveColumns", t: np.ndarray) -> np.ndarray:
         return np.where(np.isnan(t), np.nan, float(curve.values[0]))
     tau, offset = cycle_time(curve, t)
     out = _evaluate_keys(curve, tau)
+    snap_to_keys(curve.times, curve.values, tau, out, snap_seconds(fps))
     if offset is not None:
         out += offset
     return out
@@ -81,7 +103,12 @@ def sample_curve(curve: "CurveColumns", t: np.ndarray) -> np.ndarray:
 
 def cycle_time(curve: "CurveColumns", t: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """Blender's Cycles modifier time mapping. Returns (times inside the key range where a side
-    cycles, (m,) value offsets for ``cycle_offset`` or None)."""
+    cycles, (m,) value offsets for ``cycle_offset`` or None).
+
+    A time on a cycle seam (within :func:`seam_tolerance` of whole periods from the cycling end,
+    zero periods included) takes the seam's exact mapping: the cycle count is that whole number and
+    the time into the cycle 0, as Blender's ``cyct == 0.0f`` branch; elsewhere ``fmod`` and the
+    division, which cannot then disagree about the cycle."""
     modes = (curve.extrapolation_before, curve.extrapolation_after)
     if modes[0] not in _CYCLE_MODES and modes[1] not in _CYCLE_MODES:
         return t, None
@@ -97,10 +124,12 @@ def cycle_time(curve: "CurveColumns", t: np.ndarray) -> tuple[np.ndarray, np.nda
         if idx.size == 0:
             continue
         d = t[idx] - (x0 if side < 0 else x1)
-        cycle = side * d / period
-        cyct = np.fmod(d, period)  # C fmod: sign of the dividend
+        whole = np.rint(d / period)
+        seam = np.abs(d - whole * period) <= seam_tolerance(t[idx], x0, x1, whole)
+        cycle = np.where(seam, side * whole, side * d / period)
+        cyct = np.where(seam, 0.0, np.fmod(d, period))  # C fmod: sign of the dividend
         if mode == "cycle_offset":
-            k = np.floor(d / period) if side < 0 else np.ceil(d / period)
+            k = np.where(seam, whole, np.floor(d / period) if side < 0 else np.ceil(d / period))
             if offset is None:
                 offset = np.zeros(t.shape[0])
             offset[idx] = k * rise
@@ -116,6 +145,59 @@ def cycle_time(curve: "CurveColumns", t: np.ndarray) -> tuple[np.ndarray, np.nda
         new = np.where(cyct == 0.0, at_end, new)
         tau[idx] = np.where(new < x0, new + period, new)
     return tau, offset
+
+
+def seam_tolerance(t, first, last, whole):
+    """How far (seconds) a time may be from ``whole`` periods past an end and still be on the seam:
+    :data:`BOUNDARY_ULPS` ulps of the magnitudes the seconds carry (the time, both end keys, once
+    per period counted). Scale-free, so the same in frames or seconds."""
+    return BOUNDARY_ULPS * _ULP * (np.abs(t) + (np.abs(whole) + 2.0) * (abs(first) + abs(last)))
+
+
+def snap_seconds(fps: float) -> float:
+    """:data:`KEY_SNAP_FRAMES` in seconds at ``fps``."""
+    fps = float(fps)
+    if not fps > 0.0:
+        raise ValueError(f"fps must be positive; got {fps!r}")
+    return KEY_SNAP_FRAMES / fps
+
+
+def snap_to_keys(times: np.ndarray, values: np.ndarray, tau: np.ndarray, out: np.ndarray, eps: float) -> None:
+    """Blender's key snap, in place: where ``tau`` is strictly inside the key range and within
+    ``eps`` seconds of a key, ``out`` becomes that key's value (the nearer key if two are).
+
+    Sorted times (dense sampling) cost two searches per key; others one search per time."""
+    n = times.shape[0]
+    m = tau.shape[0]
+    if n < 2 or m == 0:
+        return
+    first, last = times[0], times[-1]
+    if m > 4 * n and np.greater_equal(tau[1:], tau[:-1]).all():
+        # each key's band [key - eps, key + eps], cut to the key range and halfway to its neighbours
+        mid = 0.5 * (times[1:] + times[:-1])
+        lo_t = np.maximum(times - eps, np.concatenate(([first], mid)))
+        hi_t = np.minimum(times + eps, np.concatenate((mid, [last])))
+        lo = np.searchsorted(tau, lo_t, side="left")
+        hi = np.searchsorted(tau, hi_t, side="right")
+        lo[1:] = np.maximum(lo[1:], hi[:-1])  # (a time exactly halfway: the earlier key)
+        counts = np.maximum(hi - lo, 0)
+        total = int(counts.sum())
+        if total:
+            starts = np.cumsum(counts) - counts
+            idx = np.repeat(lo - starts, counts) + np.arange(total)
+            inside = (tau[idx] > first) & (tau[idx] < last)
+            out[idx[inside]] = np.repeat(values, counts)[inside]
+        return
+    inside = np.flatnonzero((tau > first) & (tau < last))
+    if not inside.size:
+        return
+    x = tau[inside]
+    j = np.searchsorted(times, x, side="left")  # first key at or after x: 1..n-1
+    before, after = x - times[j - 1], times[j] - x
+    near = np.minimum(before, after) <= eps
+    if near.any():
+        k = np.where(before <= after, j - 1, j)
+        out[inside[near]] = values[k[near]]
 
 
 def _evaluate_keys(curve: "CurveColumns", tau: np.ndarray) -> np.ndarray:
@@ -246,4 +328,5 @@ def _ease_segments(columns, kind, i, t01, begin, change, duration):
     return result
 
 
-__all__ = ["cycle_time", "evaluate_segments", "extrapolation_slope", "sample_curve"]
+__all__ = ["BOUNDARY_ULPS", "DEFAULT_FPS", "KEY_SNAP_FRAMES", "cycle_time", "evaluate_segments", "extrapolation_slope",
+           "sample_curve", "seam_tolerance", "snap_seconds", "snap_to_keys"]

@@ -20,6 +20,10 @@ are the same to the bit: Bezier segments whose x'(s) nearly vanishes (``solve_s`
 (:func:`animeditor.core.curves.curve_eval.evaluate_segments`), and curves beyond their ends with cyclic or
 linear extrapolation (``Curve.sample``). The pack is cached per document revision, and a new pack
 takes over the rows (and tabulated inverses) of every curve the edit left unchanged.
+
+Edges as in Blender (and ``curve_eval``): a time inside a curve's key range within 1e-4 frames of
+one of its keys gives that key's value (the pack's ``fps``, the document's, converts; the nearer of
+the row's two keys), and cycling curves map seams exactly (through ``Curve.sample``).
 """
 
 from __future__ import annotations
@@ -34,7 +38,7 @@ from animeditor.core import vocabulary as V
 from animeditor.core.curves.bezier_eval import horner, segment_polynomials, solve_s
 from animeditor.core.curves.bezier_inverse import NODES, BezierInverse, horner_u, newton
 from animeditor.core.curves.curve import KEY_COLUMNS
-from animeditor.core.curves.curve_eval import evaluate_segments
+from animeditor.core.curves.curve_eval import DEFAULT_FPS, evaluate_segments, snap_seconds
 
 _CODES = {"constant": 0, "linear": 1, "cycle": 2, "cycle_offset": 3, "ping_pong": 4}
 
@@ -164,11 +168,15 @@ class PackedCurves:
     ``targets`` (c,) target paths in pack order and ``key_counts`` (c,) their keys;
     ``sample_at(t)`` returns (c,) float64 values equal to ``curve.sample([t])`` of each curve.
     ``previous``, an earlier pack of the same document, lends the rows of curves it also holds.
+    ``fps`` (the document's; :data:`~animeditor.core.curves.curve_eval.DEFAULT_FPS` if not given)
+    sets Blender's 1e-4-frame key snap.
     :meth:`segment_states` and :meth:`stats` show which path each row takes (for tests and tuning).
     """
 
-    def __init__(self, curves, previous: "PackedCurves | None" = None) -> None:
+    def __init__(self, curves, previous: "PackedCurves | None" = None, fps: float = DEFAULT_FPS) -> None:
         curves = list(curves)
+        self.fps = float(fps)
+        self._snap = snap_seconds(self.fps)
         self.targets = tuple(c.target for c in curves)
         self._curves = curves
         sizes = np.array([len(c) for c in curves], dtype=np.intp)
@@ -207,6 +215,7 @@ class PackedCurves:
         key_start = _starts(sizes)
         self._key_of_row = np.repeat(key_start - self._first_row - 1, rows_per) + np.arange(n_rows)
         self._grid(curves, sizes)
+        self._snap_rows(sizes, rows_per)
         # curves that extrapolate other than by holding their end values, and where that starts
         with_keys = np.flatnonzero(sizes > 0)
         self._first_time = np.array([curves[i].times[0] for i in with_keys])
@@ -249,6 +258,23 @@ class PackedCurves:
             first = store.append(self._store.array[:, gather], self._store.start[gather], self._store.scale[gather])
             self._ints[BASE, tabulated] = first + starts
         self._store = store
+
+    def _snap_rows(self, sizes, rows_per) -> None:
+        """Per row, the times of the keys that start and end its interval (-inf / +inf for the rows
+        outside the keys: no snap there) and the end key's value: Blender's key snap in one pass."""
+        n_rows = self._states.shape[0]
+        start = np.full(n_rows, -np.inf)
+        end = np.full(n_rows, np.inf)
+        end_value = np.zeros(n_rows)
+        inner = np.ones(n_rows, dtype=bool)
+        inner[self._first_row] = False
+        inner[self._first_row + rows_per - 1] = False
+        rows = np.flatnonzero(inner)
+        start[rows] = self._floats[X0, rows]
+        end[rows] = self._floats[X0, rows + 1]  # the next row starts at the next key
+        end_value[rows] = self._floats[Y0, rows + 1]
+        self._row_start, self._row_end, self._row_end_value = start, end, end_value
+        self._has_inner_rows = bool(rows.size)
 
     def _grid(self, curves, sizes) -> None:
         """The row-finding table: for grid line g and curve c, ``_rows_at[g, c]`` is c's row for a
@@ -342,7 +368,7 @@ class PackedCurves:
         if not self._n_curves:
             return np.zeros(0)
         if not math.isfinite(t):
-            return np.array([c.sample(np.array([t]))[0] if len(c) else 0.0 for c in self._curves])
+            return np.array([c.sample(np.array([t]), self.fps)[0] if len(c) else 0.0 for c in self._curves])
         row = self._locate(t)
         states = self._states.take(row)
         if states.any():
@@ -364,6 +390,8 @@ class PackedCurves:
         values = np.where(f[X0] == t, f[Y0], values)  # exactly the key's value on a key
         if self._has_solver_rows:
             self._solve(t, row, states, f, values)
+        if self._has_inner_rows:
+            self._snap_to_keys(t, row, values)
         if t < self._before_until or t > self._after_from:
             self._extrapolate(t, values)
         return values
@@ -399,22 +427,33 @@ class PackedCurves:
         if eased.size:
             values[eased] = evaluate_segments(self._key_columns(), np.full(eased.size, t), self._key_of_row[row[eased]])
 
+    def _snap_to_keys(self, t: float, row, values) -> None:
+        # Blender's key snap: within 1e-4 frames of the interval's start or end key, that key's value.
+        since = t - self._row_start.take(row)
+        until = self._row_end.take(row) - t
+        near = np.minimum(since, until) <= self._snap
+        if near.any():
+            at = np.flatnonzero(near)
+            r = row[at]
+            values[at] = np.where(since[at] <= until[at], self._floats[Y0].take(r), self._row_end_value.take(r))
+
     def _extrapolate(self, t: float, values: np.ndarray) -> None:
         # The few curves that cycle or extrapolate linearly beyond their keys, one by one.
         special = ((self._before & (t < self._first_time)) | (self._after & (t > self._last_time)))
         for i in self._with_keys[special]:
-            values[i] = self._curves[i].sample(np.array([t]))[0]
+            values[i] = self._curves[i].sample(np.array([t]), self.fps)[0]
 
 
 _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def packed_curves_for(document) -> PackedCurves:
-    """The document's curves packed for evaluation, rebuilt only when the document changed (and
-    then reusing the rows of the curves that did not)."""
+    """The document's curves packed for evaluation at its ``fps``, rebuilt only when the document
+    (or its fps) changed, and then reusing the rows of the curves that did not."""
     entry = _CACHE.get(document)
-    if entry is not None and entry[0] == document.revision:
+    fps = float(getattr(document, "fps", DEFAULT_FPS))
+    if entry is not None and entry[0] == (document.revision, fps):
         return entry[1]
-    packed = PackedCurves(document.curves.values(), previous=entry[1] if entry is not None else None)
-    _CACHE[document] = (document.revision, packed)
+    packed = PackedCurves(document.curves.values(), previous=entry[1] if entry is not None else None, fps=fps)
+    _CACHE[document] = ((document.revision, fps), packed)
     return packed

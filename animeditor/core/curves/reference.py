@@ -5,8 +5,13 @@ one time at a time, on Python floats:
 
 1. outside the keys, a cycling side maps the time into the key range (the Cycles modifier's
    ``fcm_cycles_time``: ``cycle`` repeats, ``cycle_offset`` repeats and adds the rise of one
-   period per cycle, ``ping_pong`` mirrors every other cycle);
-2. one interval search: the last key at or before the time;
+   period per cycle, ``ping_pong`` mirrors every other cycle). A time a whole number of periods
+   from the cycling end is on the seam (Blender's ``cyct == 0.0f``): exactly, up to float64's
+   rounding of seconds (``curve_eval.seam_tolerance``), so the cycle count is that whole number
+   and the time lands on the end key Blender lands on;
+2. one interval search, Blender's ``BKE_fcurve_bezt_binarysearch_index_ex`` with a threshold of
+   1e-4 frames (``fps`` converts): a time inside the key range within 1e-4 frames of a key is that
+   key's value; otherwise the last key before the time starts the interval;
 3. before the first key or after the last: ``constant`` holds the end value, ``linear`` extends
    along the end key (``fcurve_eval_keyframes_extrapolate``);
 4. inside, one ``interpolate`` per mode of the interval's first key: constant, linear, Bezier
@@ -23,25 +28,27 @@ from __future__ import annotations
 import math
 
 from animeditor.core import vocabulary as V
+from animeditor.core.curves.curve_eval import DEFAULT_FPS, KEY_SNAP_FRAMES, seam_tolerance
 from animeditor.core.curves.easing import ease
 
 _FLT_EPSILON = 1.1920928955078125e-07  # Blender compares handle heights in float32
 _CYCLE_MODES = ("cycle", "cycle_offset", "ping_pong")
 
 
-def sample(curve, t: float) -> float:
-    """The value of ``curve`` (a Curve, or anything with its columns and settings) at time ``t``."""
-    return _evaluate(curve, float(t), 0.0)[0]
+def sample(curve, t: float, fps: float = DEFAULT_FPS) -> float:
+    """The value of ``curve`` (a Curve, or anything with its columns and settings) at time ``t``
+    (seconds) in a document of ``fps`` frames per second (Blender's 1e-4-frame key snap)."""
+    return _evaluate(curve, float(t), 0.0, fps)[0]
 
 
-def sample_range(curve, t: float, time_error: float) -> tuple[float, float]:
+def sample_range(curve, t: float, time_error: float, fps: float = DEFAULT_FPS) -> tuple[float, float]:
     """(lowest, highest) value at ``t`` when a Bezier interval's x(s) = t is only solvable to within
     ``time_error`` seconds (float64's limit where x'(s) nearly vanishes: there any s whose x(s) rounds
     to t is as right as any other). Other intervals and the extrapolation give (value, value)."""
-    return _evaluate(curve, float(t), float(time_error))[1]
+    return _evaluate(curve, float(t), float(time_error), fps)[1]
 
 
-def _evaluate(curve, t: float, time_error: float) -> tuple[float, tuple[float, float]]:
+def _evaluate(curve, t: float, time_error: float, fps: float) -> tuple[float, tuple[float, float]]:
     n = len(curve)
     if n == 0:
         return 0.0, (0.0, 0.0)
@@ -49,7 +56,7 @@ def _evaluate(curve, t: float, time_error: float) -> tuple[float, tuple[float, f
         value = math.nan if math.isnan(t) else float(curve.values[0])
         return value, (value, value)
     t, offset = cycle_time(curve, t)
-    value, low, high = _keyframes(curve, t, time_error)
+    value, low, high = _keyframes(curve, t, time_error, float(fps))
     return value + offset, (low + offset, high + offset)
 
 
@@ -65,12 +72,18 @@ def cycle_time(curve, t: float) -> tuple[float, float]:
         return t, 0.0
     period = last - first
     d = t - home                          # how far past the end, signed
-    cycle = side * d / period             # how many periods past it (>= 0)
-    cyct = math.fmod(d, period)           # the time into the current cycle (sign of d, as C's fmod)
+    whole = round(d / period)             # the nearest whole number of periods
+    if abs(d - whole * period) <= float(seam_tolerance(t, first, last, float(whole))):
+        cycle = float(side * whole)       # on the seam: exactly that many periods
+        cyct = 0.0
+        rises = float(whole)
+    else:
+        cycle = side * d / period         # how many periods past it (>= 0)
+        cyct = math.fmod(d, period)       # the time into the current cycle (sign of d, as C's fmod)
+        rises = float(math.floor(d / period) if side < 0 else math.ceil(d / period))
     offset = 0.0
     if mode == "cycle_offset":
-        whole = math.floor(d / period) if side < 0 else math.ceil(d / period)
-        offset = whole * (float(values[-1]) - float(values[0]))
+        offset = rises * (float(values[-1]) - float(values[0]))
     if mode == "ping_pong":
         backwards = math.fmod(math.trunc(cycle + 1.0), 2.0) == 1.0
         mapped = home - cyct if backwards else first + cyct
@@ -85,7 +98,7 @@ def cycle_time(curve, t: float) -> tuple[float, float]:
     return mapped, offset
 
 
-def _keyframes(curve, t: float, time_error: float) -> tuple[float, float, float]:
+def _keyframes(curve, t: float, time_error: float, fps: float) -> tuple[float, float, float]:
     """``fcurve_eval_keyframes`` on a time after the cycle mapping: (value, lowest, highest)."""
     times, values = curve.times, curve.values
     n = len(curve)
@@ -96,10 +109,44 @@ def _keyframes(curve, t: float, time_error: float) -> tuple[float, float, float]
         mode = curve.extrapolation_before if before else curve.extrapolation_after
         value = extrapolate(curve, t, 0 if before else n - 1, 1 if before else -1, mode == "linear")
         return value, value, value
-    i = 0                                 # the interval search: last key at or before t
-    while float(times[i + 1]) <= t:
-        i += 1
-    return interpolate_range(curve, i, t, time_error)
+    i, exact = key_search(times, t, fps)
+    if exact:                             # within 1e-4 frames of key i: its value
+        value = float(values[i])
+        return value, value, value
+    return interpolate_range(curve, i - 1, t, time_error)
+
+
+def key_search(times, t: float, fps: float) -> tuple[int, bool]:
+    """``BKE_fcurve_bezt_binarysearch_index_ex(bezts, frame, n, 0.0001, &exact)`` in frames: (index,
+    exact). Exact: key ``index`` is within 1e-4 frames of t. Otherwise ``index`` is the first key
+    after t. (Blender compares in float32; here float64, |a - b| <= 1e-4 as its ``IS_EQT``.)"""
+    frame = t * fps
+
+    def near(i: int) -> bool:
+        return abs(frame - float(times[i]) * fps) <= KEY_SNAP_FRAMES
+
+    n = len(times)
+    if near(0):
+        return 0, True
+    if frame < float(times[0]) * fps:
+        return 0, False
+    if near(n - 1):
+        return n - 1, True
+    if frame > float(times[-1]) * fps:
+        return n, False
+    start, end = 0, n
+    for _ in range(2 * n):               # Blender's loop breaker
+        if start > end:
+            break
+        mid = start + (end - start) // 2
+        if near(mid):
+            return mid, True
+        midfra = float(times[mid]) * fps
+        if frame > midfra:
+            start = mid + 1
+        elif frame < midfra:
+            end = mid - 1
+    return start, False
 
 
 def interpolate_range(curve, i: int, t: float, time_error: float) -> tuple[float, float, float]:
@@ -222,10 +269,11 @@ def solve_x(x0: float, x1: float, x2: float, x3: float, t: float) -> float:
     return lo if abs(x_minus_t(lo)) <= abs(x_minus_t(hi)) else hi
 
 
-def sample_many(curve, times) -> list[float]:
+def sample_many(curve, times, fps: float = DEFAULT_FPS) -> list[float]:
     """:func:`sample` at each of ``times``."""
-    return [sample(curve, float(t)) for t in times]
+    return [sample(curve, float(t), fps) for t in times]
 
 
-__all__ = ["bezier", "bezier_points", "cycle_time", "extrapolate", "interpolate", "interpolate_range", "sample", "sample_many",
+__all__ = ["bezier", "bezier_points", "cycle_time", "extrapolate", "interpolate", "interpolate_range", "key_search",
+           "sample", "sample_many",
            "sample_range", "solve_x"]

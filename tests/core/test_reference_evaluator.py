@@ -41,15 +41,15 @@ def scale_of(curve: Curve) -> float:
     return max(1.0, float(np.abs(heights).max()))
 
 
-def assert_matches_reference(curve: Curve, times, got, what: str = "") -> None:
-    """``got`` (values at ``times``) equals the reference evaluator to TOLERANCE of the curve's scale."""
+def assert_matches_reference(curve: Curve, times, got, what: str = "", fps: float = 24.0) -> None:
+    """``got`` (values at ``times``) equals the reference evaluator (at ``fps``) to TOLERANCE of the curve's scale."""
     times = np.asarray(times, dtype=np.float64).reshape(-1)
     got = np.asarray(got, dtype=np.float64).reshape(-1)
     tol = TOLERANCE * scale_of(curve)
     for t, value in zip(times.tolist(), got.tolist()):
-        low, high = R.sample_range(curve, t, TIME_ERROR * (1.0 + abs(t)))
+        low, high = R.sample_range(curve, t, TIME_ERROR * (1.0 + abs(t)), fps)
         ok = low - tol <= value <= high + tol
-        assert ok, (f"{what}: at t={t!r} got {value!r}, reference {R.sample(curve, t)!r} "
+        assert ok, (f"{what}: at t={t!r} got {value!r}, reference {R.sample(curve, t, fps)!r} "
                     f"(range {low!r}..{high!r}, tolerance {tol:g}); curve {curve!r}")
 
 
@@ -215,6 +215,57 @@ def test_hand_picked_curves_on_every_path():
         assert_matches_reference(curve, dense, curve.sample(dense), curve.target + " dense")
         for ti in t[::16].tolist():
             assert_matches_reference(curve, [ti], curve.sample(ti), curve.target + " single")
+
+
+# ----------------------------------------------------------------------------- edges
+FPS_CHOICES = st.sampled_from([12.0, 23.976, 24.0, 30.0, 60.0])
+
+
+def edge_times(curve: Curve, fps: float, cycles) -> np.ndarray:
+    """Every key's image ``cycles`` periods away, and 0.5e-4 / 1.5e-4 / 2^-17 frames either side."""
+    period = float(curve.times[-1] - curve.times[0])
+    images = np.concatenate([curve.times + k * period for k in cycles])
+    offsets = np.array([0.0, 0.5e-4, -0.5e-4, 1.5e-4, -1.5e-4, 2.0 ** -17, -(2.0 ** -17)]) / fps
+    return np.sort((images[:, None] + offsets[None, :]).reshape(-1))
+
+
+@settings(max_examples=80, deadline=None)
+@given(curves(min_keys=2), FPS_CHOICES, st.lists(st.integers(-4, 4), min_size=1, max_size=3, unique=True))
+def test_key_bands_and_cycle_seams_on_every_path(curve, fps, cycles):
+    """Times on cycle seams, within 1e-4 frames of keys (and of their images in other cycles) and
+    just outside: one time, sorted and shuffled batches, dense batches and the packed frame equal
+    the reference at the same fps."""
+    t = edge_times(curve, fps, cycles)
+    for ti in t.tolist():
+        assert_matches_reference(curve, [ti], curve.sample(ti, fps=fps), "single time", fps)
+    assert_matches_reference(curve, t, curve.sample(t, fps=fps), "sorted batch", fps)
+    assert_matches_reference(curve, t[::-1], curve.sample(t[::-1], fps=fps), "reversed batch", fps)
+    reps = 256 * len(curve) // len(t) + 1
+    assert_matches_reference(curve, t, curve.sample(np.repeat(t, reps), fps=fps)[::reps], "dense", fps)
+    packed = PackedCurves([curve], fps=fps)
+    assert_matches_reference(curve, t, [packed.sample_at(x)[0] for x in t.tolist()], "packed", fps)
+
+
+@settings(max_examples=80, deadline=None)
+@given(curves(min_keys=2), FPS_CHOICES, st.integers(-6, 6))
+def test_reference_seams_land_on_the_end_keys(curve, fps, k):
+    """A whole number of periods from a cycling end (computed from frames, as a caller would) maps
+    exactly onto the key Blender's fcm_cycles_time takes, with cycle_offset's whole rises."""
+    first, last = float(curve.times[0]), float(curve.times[-1])
+    period = last - first
+    rise = float(curve.values[-1] - curve.values[0])
+    for side, home, away, mode in ((1, last, first, curve.extrapolation_after),
+                                   (-1, first, last, curve.extrapolation_before)):
+        if mode not in ("cycle", "cycle_offset", "ping_pong") or k == 0:
+            continue
+        n = abs(k)
+        t = (home * fps + side * n * period * fps) / fps
+        mapped, offset = R.cycle_time(curve, t)
+        expect = away if mode == "ping_pong" and n % 2 else home
+        assert mapped == expect, (mode, side, n, t, mapped, expect)
+        assert offset == (side * n * rise if mode == "cycle_offset" else 0.0)
+        tau, fast_offset = cycle_time(curve, np.array([t]))
+        assert tau[0] == mapped and (0.0 if fast_offset is None else fast_offset[0]) == offset
 
 
 # ----------------------------------------------------------------------------- packed

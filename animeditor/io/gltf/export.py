@@ -173,7 +173,7 @@ def _baked_plans(document: Document, oid: str, t0: float, t1: float) -> list[Cha
 def _color_plan(document: Document, oid: str, curves: dict, material: int, t0: float, t1: float) -> ChannelPlan | None:
     if not curves.get("color"):
         return None
-    pieces = property_pieces(curves["color"], document.objects[oid].value("color"), t0, t1)
+    pieces = property_pieces(curves["color"], document.objects[oid].value("color"), t0, t1, document.fps)
     keys, fit = build_sampler(pieces, fps=document.fps)
     if np.all(keys.values == keys.values[0]):
         return None

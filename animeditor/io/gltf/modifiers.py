@@ -87,7 +87,7 @@ def _follow_path_truths(document: Document, oid: str, animated: set[str], t0: fl
 
     def place(times):
         times = np.asarray(times, dtype=np.float64).reshape(-1)
-        progress = progress_curve[1].sample(times) if progress_curve else np.full(times.shape, rest_progress)
+        progress = progress_curve[1].sample(times, document.fps) if progress_curve else np.full(times.shape, rest_progress)
         position, q = place_on_path(path, path_world, progress, binding)
         position = np.asarray(position).reshape(-1, 3)
         q = np.asarray(q).reshape(-1, 4)

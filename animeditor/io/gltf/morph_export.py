@@ -89,12 +89,12 @@ def weight_values(document: Document, object_id: str, curves: dict[str, dict[int
         ranges = morph_mesh_spec(obj).ranges()
         rest = obj.value("morph_weight")
         own = curves.get("morph_weight", {})
-        raw = np.stack([own[i].sample(times) if i in own else np.full(times.shape, rest[i])
+        raw = np.stack([own[i].sample(times, document.fps) if i in own else np.full(times.shape, rest[i])
                         for i in range(len(rest))], axis=1).reshape(times.shape[0], len(rest))
         return np.clip(raw, ranges[:, 0], ranges[:, 1])
     count = len(morph_sequence_spec(obj).states)
     state = curves.get("morph_state", {}).get(0)
-    x = state.sample(times) if state is not None else np.full(times.shape, obj.value("morph_state")[0])
+    x = state.sample(times, document.fps) if state is not None else np.full(times.shape, obj.value("morph_state")[0])
     return _hat_weights(x, count)
 
 
@@ -107,7 +107,7 @@ def weights_plan(document: Document, object_id: str, curves: dict[str, dict[int,
         if not spec.targets:
             return None
         ranges = spec.ranges()
-        raw = property_pieces(curves.get("morph_weight", {}), obj.value("morph_weight"), t0, t1)
+        raw = property_pieces(curves.get("morph_weight", {}), obj.value("morph_weight"), t0, t1, document.fps)
 
         def truth(t):
             return np.clip(raw.truth(np.asarray(t, dtype=np.float64)), ranges[:, 0], ranges[:, 1])
@@ -118,7 +118,7 @@ def weights_plan(document: Document, object_id: str, curves: dict[str, dict[int,
         count = len(morph_sequence_spec(obj).states)
         if count < 2:
             return None
-        x = curve_pieces(curves.get("morph_state", {}).get(0), obj.value("morph_state")[0], t0, t1)
+        x = curve_pieces(curves.get("morph_state", {}).get(0), obj.value("morph_state")[0], t0, t1, document.fps)
         crossings = level_crossings(x.truth, x.breaks, np.arange(count, dtype=np.float64))
         near = np.min(np.abs(crossings[:, None] - x.breaks[None, :]), axis=1) > 1e-9 if crossings.size else []
         x = split_at(x, np.unique(np.concatenate([x.breaks, crossings[near] if crossings.size else crossings])))

@@ -20,6 +20,7 @@ from typing import Callable
 
 import numpy as np
 
+from animeditor.core.curves.curve_eval import DEFAULT_FPS
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
 from animeditor.core.rotation.euler import quat_from_euler
@@ -71,10 +72,10 @@ def track_of(document: Document, object_id: str) -> RotationTrack | None:
     return found
 
 
-def property_pieces(curves: dict[int, object], rest, t0: float, t1: float) -> Pieces:
-    """Pieces of a vector property: each component's curve, or its rest value."""
+def property_pieces(curves: dict[int, object], rest, t0: float, t1: float, fps: float = DEFAULT_FPS) -> Pieces:
+    """Pieces of a vector property: each component's curve (sampled at ``fps``, the document's), or its rest value."""
     rest = tuple(rest)
-    return stack_pieces([curve_pieces(curves.get(i), rest[i], t0, t1) for i in range(len(rest))])
+    return stack_pieces([curve_pieces(curves.get(i), rest[i], t0, t1, fps) for i in range(len(rest))])
 
 
 def _min_gap(t1: float) -> float:
@@ -82,9 +83,10 @@ def _min_gap(t1: float) -> float:
 
 
 # ---------------------------------------------------------------------------- rotations
-def euler_rotation_pieces(curves: dict[int, object], rest, order: str, t0: float, t1: float) -> Pieces:
+def euler_rotation_pieces(curves: dict[int, object], rest, order: str, t0: float, t1: float,
+                          fps: float = DEFAULT_FPS) -> Pieces:
     """Quaternion pieces of Euler curves: constant where every angle is constant, else sampled."""
-    e = property_pieces(curves, rest, t0, t1)
+    e = property_pieces(curves, rest, t0, t1, fps)
 
     def truth(times):
         return quat_from_euler(e.truth(np.asarray(times, dtype=np.float64)), order)
@@ -127,9 +129,9 @@ def track_pieces(track: RotationTrack, t0: float, t1: float) -> Pieces:
     return Pieces(breaks, degree, v0, v1, zero, zero.copy(), truth)
 
 
-def quaternion_curve_pieces(curves: dict[int, object], rest, t0: float, t1: float) -> Pieces:
+def quaternion_curve_pieces(curves: dict[int, object], rest, t0: float, t1: float, fps: float = DEFAULT_FPS) -> Pieces:
     """Pieces of ``rotation_quaternion`` component curves; their truth is the normalised quaternion."""
-    p = property_pieces(curves, rest, t0, t1)
+    p = property_pieces(curves, rest, t0, t1, fps)
     raw = p.truth
 
     def truth(t):
@@ -188,7 +190,7 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
         plans.append(_plan(oid, "translation", sampled_pieces(baked["location"], t0, t1, fps), fps, allowed=vec,
                            rotation=False, source="location (pose modifier, sampled)", unit="m", tol=tol))
     elif curves.get("location"):
-        plans.append(_plan(oid, "translation", property_pieces(curves["location"], obj.value("location"), t0, t1),
+        plans.append(_plan(oid, "translation", property_pieces(curves["location"], obj.value("location"), t0, t1, fps),
                            fps, allowed=vec, rotation=False, source="location curves", unit="m", tol=tol))
     if "rotation" in baked:
         pieces = sampled_pieces(baked["rotation"], t0, t1, fps, rotation=True)
@@ -196,11 +198,11 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
     elif obj.rotation_mode == "quaternion" and (track := track_of(document, oid)) is not None:
         pieces, allowed, source = track_pieces(track, t0, t1), (STEP, LINEAR), "rotation track"
     elif obj.rotation_mode == "quaternion" and curves.get("rotation_quaternion"):
-        pieces = quaternion_curve_pieces(curves["rotation_quaternion"], obj.value("rotation_quaternion"), t0, t1)
+        pieces = quaternion_curve_pieces(curves["rotation_quaternion"], obj.value("rotation_quaternion"), t0, t1, fps)
         allowed, source = (STEP, CUBICSPLINE), "rotation_quaternion curves"
     elif obj.rotation_mode != "quaternion" and curves.get("rotation_euler"):
         pieces = euler_rotation_pieces(curves["rotation_euler"], obj.value("rotation_euler"), obj.rotation_mode,
-                                       t0, t1)
+                                       t0, t1, fps)
         allowed, source = (STEP,), f"rotation_euler curves ({obj.rotation_mode})"
     else:
         pieces = None
@@ -208,7 +210,7 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
         plans.append(_plan(oid, "rotation", pieces, fps, allowed=allowed, rotation=True, source=source,
                            unit="rad", tol=tol))
     if curves.get("scale"):
-        plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1), fps,
+        plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1, fps), fps,
                            allowed=vec, rotation=False, source="scale curves", unit="", tol=tol))
     return [p for p in plans if p is not None]
 

@@ -67,7 +67,8 @@ class TextureMotion:
         obj = document.objects[object_id]
         self.grid = grid
         self.flipbook = Flipbook.from_mapping(obj.data.get("flipbook"))
-        self.uv = [property_pieces(curves.get(prop, {}), obj.value(prop), t0, t1) for prop, _ in _UV_PROPS]
+        self.fps = document.fps  # the curves are sampled at the document's fps (Blender's key snap)
+        self.uv = [property_pieces(curves.get(prop, {}), obj.value(prop), t0, t1, self.fps) for prop, _ in _UV_PROPS]
         self.frame_curve = curves.get("flipbook_frame", {}).get(0)
         self.frame_rest = float(obj.value("flipbook_frame")[0])
         self.animated_uv = any(curves.get(prop) for prop, _ in _UV_PROPS)
@@ -77,7 +78,7 @@ class TextureMotion:
         """(frame a, blend) at ``times``."""
         if self.grid.frame_count == 1:
             return np.zeros(times.shape, dtype=np.int64), np.zeros(times.shape)
-        position = self.frame_curve.sample(times) if self.frame_curve is not None else self.frame_rest
+        position = self.frame_curve.sample(times, self.fps) if self.frame_curve is not None else self.frame_rest
         pairs = flipbook_frame_pairs(self.flipbook, self.grid.frame_count, times, position)
         return pairs.frame_a, pairs.blend
 
@@ -106,7 +107,7 @@ class TextureMotion:
                 return np.zeros(0)
             from animeditor.io.gltf.pieces import curve_pieces
 
-            p = curve_pieces(self.frame_curve, self.frame_rest, self.t0, self.t1)
+            p = curve_pieces(self.frame_curve, self.frame_rest, self.t0, self.t1, self.fps)
             seen = p.truth(np.linspace(self.t0, self.t1, 1025))
             levels = np.arange(np.floor(seen.min()), np.ceil(seen.max()) + 1)
             times = np.concatenate([p.breaks, level_crossings(p.truth, p.breaks, levels)])

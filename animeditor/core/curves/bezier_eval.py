@@ -14,6 +14,10 @@ Two vectorised evaluators:
   Horner scheme (the cost of evaluating a piecewise polynomial). Segments where x'(s) nearly
   vanishes (handles of zero time length, or both handles clipped) keep :func:`solve_s`.
 
+These kernels evaluate the segment at the time given; Blender's edges (a time within 1e-4 frames of
+a key is the key's value; exact cycle seams) are applied around them by ``curve_eval`` and
+``packed_curves``, so every path, these tables included, gives the same values there.
+
 Two tables solve the Bezier inverse, each where it pays: :class:`BezierTable` here for dense
 sampling of one curve (``curve_eval``), :class:`animeditor.core.curves.bezier_inverse.BezierInverse`
 for one time over many curves (``packed_curves``). Measured (``benchmarks/bench_curves.py``'s Bezier

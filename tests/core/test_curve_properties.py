@@ -75,8 +75,12 @@ def test_continuous_at_keys(c):
 def test_elastic_jump_is_bounded_by_blenders_envelope():
     c = Curve.from_keys("c", [Key("a", 0, 0, interp="elastic", easing="ease_out", amplitude=2.0),
                               Key("b", 1, 1, interp="elastic", easing="ease_in", amplitude=2.0), Key("c", 2, 0)])
-    near = c.sample([1 - 1e-12, 1 + 1e-12])
+    # 1.5e-4 frames either side (24 fps): just outside Blender's 1e-4-frame key snap, where the jump
+    # shows; within the band Blender 3.4.1 gives the key's value (checked: 1.0 at 24 -+ 2^-17 frames).
+    d = 1.5e-4 / 24
+    near = c.sample([1 - d, 1 + d])
     assert 0 < abs(near[0] - 1.0) <= 2.0 * 2 ** -10 and 0 < abs(near[1] - 1.0) <= 2.0 * 2 ** -10
+    assert c.sample([1 - 1e-12, 1 + 1e-12]).tolist() == [1.0, 1.0]
 
 
 @SETTINGS

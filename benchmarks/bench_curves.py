@@ -11,7 +11,8 @@ prints the ratio ours / baseline next to its target:
 - continuous-acceleration handles of 10,000 keys (absolute time; target well under a second).
 
 Before timing, results are checked: the linear curve against ``numpy.interp``, the Bezier curve's
-table evaluation against the iterative solver on a subset.
+table evaluation against the iterative solver on a subset (both references with Blender's 1e-4-frame
+key snap applied, as ``Curve.sample`` does).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from animeditor.core import vocabulary as V  # noqa: E402
 from animeditor.core.curves.curve import Curve  # noqa: E402
-from animeditor.core.curves.curve_eval import evaluate_segments  # noqa: E402
+from animeditor.core.curves.curve_eval import DEFAULT_FPS, evaluate_segments, snap_seconds, snap_to_keys  # noqa: E402
 
 
 def best_time_s(fn, repeats: int = 7) -> float:
@@ -57,7 +58,9 @@ def _curve(n_keys: int, interp: int, rng: np.random.Generator, **settings) -> Cu
 def bench_linear(rng, n_keys=1_000, n_samples=1_000_000) -> dict:
     curve = _curve(n_keys, V.LINEAR, rng)
     t = np.sort(rng.uniform(curve.times[0] - 1, curve.times[-1] + 1, n_samples))
-    assert np.allclose(curve.sample(t), np.interp(t, curve.times, curve.values), rtol=0, atol=1e-12)
+    expect = np.interp(t, curve.times, curve.values)
+    snap_to_keys(curve.times, curve.values, t, expect, snap_seconds(DEFAULT_FPS))  # Blender's 1e-4-frame key snap
+    assert np.allclose(curve.sample(t), expect, rtol=0, atol=1e-12)
     ours, base = best_times_s([lambda: curve.sample(t), lambda: np.interp(t, curve.times, curve.values)])
     return dict(name=f"linear {n_keys} keys x {n_samples:,} samples", ours_s=ours, base_s=base,
                 baseline="numpy.interp", target=1.5)
@@ -69,7 +72,9 @@ def bench_bezier(rng, n_keys=1_000, n_samples=1_000_000) -> dict:
     # Check the fast (table) path against the iterative solver on a subset.
     sub = t[:: n_samples // 20_000]
     seg = np.clip(np.searchsorted(curve.times, sub, side="right") - 1, 0, n_keys - 2)
-    error = np.abs(curve.sample(t)[:: n_samples // 20_000] - evaluate_segments(curve, sub, seg)).max()
+    expect = evaluate_segments(curve, sub, seg)
+    snap_to_keys(curve.times, curve.values, sub, expect, snap_seconds(DEFAULT_FPS))
+    error = np.abs(curve.sample(t)[:: n_samples // 20_000] - expect).max()
     assert error < 1e-9, f"table path differs from the iterative solver by {error}"
     coefficients = rng.normal(size=(4, n_keys - 1))
     pieces = PPoly(coefficients, curve.times)

@@ -64,13 +64,13 @@ def orientations(document: Document, object_id: str, times_s: np.ndarray) -> np.
         for c in document.curves_of(object_id).values():
             t = parse_target(c.target)
             if t.property == "rotation_quaternion":
-                q[:, obj.component_index(t.property, t.component)] = c.sample(times_s)
+                q[:, obj.component_index(t.property, t.component)] = c.sample(times_s, fps=document.fps)
         return quat.normalize(q)
     angles = np.tile(np.array(obj.value("rotation_euler"), dtype=np.float64), (len(times_s), 1))
     for c in document.curves_of(object_id).values():
         t = parse_target(c.target)
         if t.property == "rotation_euler":
-            angles[:, obj.component_index(t.property, t.component)] = c.sample(times_s)
+            angles[:, obj.component_index(t.property, t.component)] = c.sample(times_s, fps=document.fps)
     return quat_from_euler(angles, obj.rotation_mode)
 
 

@@ -32,7 +32,7 @@ from animeditor.core.target import format_target, parse_target
 def _component_value(document: Document, object_id: str, prop: str, component: int, time_s: float) -> float:
     found = document.curve_for(format_target(object_id, prop, component))
     if found is not None and len(found[1]):
-        return float(found[1].sample(np.array([time_s]))[0])
+        return float(found[1].sample(np.array([time_s]), fps=document.fps)[0])
     return float(document.objects[object_id].value(prop)[component])
 
 

@@ -215,11 +215,11 @@ class SampleCache:
         if pending:
             windows = [window(items[i][1], plan.first, plan.last) for i, plan in pending]
             if len(windows) == 1:
-                values = [windows[0].sample(pending[0][1].middle / fps)]
+                values = [windows[0].sample(pending[0][1].middle / fps, fps=fps)]
             else:  # one evaluation for all (see curve_concat)
                 joined = concatenate(windows)
                 t = np.concatenate([plan.middle / fps + shift for (_, plan), shift in zip(pending, joined.shifts)])
-                values = np.split(joined.curve.sample(t), np.cumsum([len(plan.middle) for _, plan in pending])[:-1])
+                values = np.split(joined.curve.sample(t, fps=fps), np.cumsum([len(plan.middle) for _, plan in pending])[:-1])
             for (i, plan), y in zip(pending, values):
                 cid, curve, mapping = items[i]
                 out[i] = _apply_splice(self._entries[cid][2], plan, mapping.to_display(y))

@@ -102,7 +102,7 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                     cid, curve, value = _new_curve_id(document, patch, target), edits.empty_curve(target), rest
                 else:
                     cid, curve = found
-                    value = float(curve.sample(np.array([t]))[0]) if len(curve) else rest
+                    value = float(curve.sample(np.array([t]), fps=document.fps)[0]) if len(curve) else rest
                 patch[("curves", cid)] = edits.insert_value(curve, t, value)
     push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
     return len(patch)

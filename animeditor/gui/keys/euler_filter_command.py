@@ -42,7 +42,7 @@ def euler_filter_objects(ctx: EditorContext, object_ids: Iterable[str]) -> int:
         for c in range(3):
             if c in channels:
                 curve = channels[c][1]
-                angles[:, c] = curve.sample(times)
+                angles[:, c] = curve.sample(times, fps=document.fps)
             else:
                 angles[:, c] = rest[c]
             # Placeholders where a channel has no key: their results are not written back.

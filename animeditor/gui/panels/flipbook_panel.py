@@ -263,7 +263,7 @@ class FlipbookPanel(QGroupBox):
     def _flipbook_frame(self, oid: str) -> float:
         found = self.document.curve_for(format_target(oid, "flipbook_frame"))
         if found is not None and len(found[1]):
-            return float(found[1].sample([self.document.time_s])[0])
+            return float(found[1].sample([self.document.time_s], fps=self.document.fps)[0])
         return self.document.objects[oid].value("flipbook_frame")[0]
 
     def _show_preview(self, oid: str, texture: TextureSettings, flipbook: Flipbook) -> None:

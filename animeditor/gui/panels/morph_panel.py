@@ -238,7 +238,7 @@ class MorphPanel(QGroupBox):
         curve = found[1]
         t = self.document.time_s
         keyed = float(min(abs(curve.times - t))) <= edits.TIME_EPSILON_S
-        return float(curve.sample([t])[0]), "keyed" if keyed else "animated"
+        return float(curve.sample([t], fps=self.document.fps)[0]), "keyed" if keyed else "animated"
 
     def _component(self, oid: str, row: WeightRow) -> int | str | None:
         # Weights are addressed by name ("face/morph_weight[smile]"); the state has one component.

@@ -309,7 +309,7 @@ class PropertiesPanel(QScrollArea):
         curve = found[1]
         t = self.document.time_s
         keyed = bool(len(curve)) and float(min(abs(curve.times - t))) <= edits.TIME_EPSILON_S
-        return float(curve.sample([t])[0]), "keyed" if keyed else "animated"
+        return float(curve.sample([t], fps=self.document.fps)[0]), "keyed" if keyed else "animated"
 
     def _show_object(self, oid: str) -> None:
         obj = self.document.objects[oid]

@@ -3,6 +3,8 @@ recent files and drag & drop — driven through the window's own keys, menus and
 
 import errno
 import json
+import os
+from pathlib import Path
 
 import pytest
 from PySide6.QtCore import QMimeData, QPointF, QStandardPaths, Qt, QUrl
@@ -256,3 +258,286 @@ def test_saving_removes_the_recovery_file(make_window, tmp_path):
     assert window.file_actions.save()
     assert not window.autosave.recovery_available()
     assert not window.autosave.save_now()  # clean: nothing to autosave
+
+
+# ---------------------------------------------------------------------- every failure of opening is said, nothing changes
+def _state(window):
+    """What must not change when opening fails: the document object, its revision and contents, the undo stack."""
+    doc, stack = window.document, window.undo_stack
+    return doc, doc.revision, dumps_project(doc), stack.count(), stack.index(), stack.isClean()
+
+
+def _pick_in_open_dialog(monkeypatch, path):
+    from PySide6.QtWidgets import QFileDialog
+
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: (str(path), "")))
+
+
+def _dirty_window(make_window):
+    window = make_window(scene_document())
+    _edit(window)
+    window.file_actions.ask_unsaved = lambda: "discard"
+    return window
+
+
+def _record_errors(window):
+    shown = []
+    window.file_actions.show_error = lambda title, text, details=None: shown.append((title, text, details))
+    return shown
+
+
+def test_file_open_of_a_broken_project_shows_its_problems(make_window, monkeypatch, qtbot, tmp_path):
+    window = _dirty_window(make_window)
+    before = _state(window)
+    broken = tmp_path / "broken.animproj"
+    broken.write_text('{"format": "animeditor", "fps": ')
+    _pick_in_open_dialog(monkeypatch, broken)
+    seen = answer_modal(qtbot, lambda dialog: dialog.accept())
+    window.actions_.open.trigger()  # File ▸ Open…
+    assert seen["dialog"].objectName() == "load_problems_dialog"
+    assert _state(window) == before
+
+
+def test_file_open_of_a_folder_is_a_problem_not_a_crash(make_window, monkeypatch, qtbot, tmp_path):
+    window = _dirty_window(make_window)
+    before = _state(window)
+    folder = tmp_path / "looks_like.animproj"
+    folder.mkdir()
+    _pick_in_open_dialog(monkeypatch, folder)
+    rows = {}
+
+    def read(dialog):
+        rows["rows"] = dialog.problem_rows()
+        dialog.accept()
+
+    seen = answer_modal(qtbot, read)
+    window.actions_.open.trigger()
+    assert seen["dialog"].objectName() == "load_problems_dialog"
+    assert rows["rows"][0][0] == "(file)" and "not a file" in rows["rows"][0][2]
+    assert _state(window) == before
+
+
+def test_an_unexpected_loader_error_is_an_error_dialog_with_the_traceback(make_window, monkeypatch, qtbot, qapp,
+                                                                          tmp_path):
+    from PySide6.QtWidgets import QMessageBox, QTextEdit
+
+    from animeditor.gui.app.launch import apply_dark_theme
+
+    apply_dark_theme(qapp)
+    window = _dirty_window(make_window)
+    before = _state(window)
+    path = _saved(tmp_path, "fine.animproj")
+
+    def surprise(path, **kwargs):
+        raise TypeError("'NoneType' object is not subscriptable")
+
+    monkeypatch.setattr("animeditor.io.project.load.load_project", surprise)
+    _pick_in_open_dialog(monkeypatch, path)
+    seen = {}
+
+    def read(box):
+        seen["text"], seen["details"] = box.text(), box.detailedText()
+        details = [b for b in box.buttons() if box.buttonRole(b) == QMessageBox.ButtonRole.ActionRole]
+        details[0].click()
+        qtbot.waitUntil(lambda: box.findChild(QTextEdit).isVisible(), timeout=2000)
+        seen["shot"] = box.grab()
+        box.done(0)
+
+    modal = answer_modal(qtbot, read)
+    window.actions_.open.trigger()
+    assert modal["dialog"].objectName() == "error_dialog"
+    assert seen["text"].startswith(f"Could not open {path}: unexpected TypeError: 'NoneType' object is not subscriptable.")
+    assert "the document you had open is still open" in seen["text"]
+    assert seen["details"].startswith("Traceback") and "in surprise" in seen["details"]
+    folder = os.environ.get("ANIMEDITOR_SHOT_DIR")
+    assert seen["shot"].save(str(Path(folder) / "open_error_dialog.png" if folder else tmp_path / "open_error.png"))
+    assert seen["shot"].width() >= 500
+    assert _state(window) == before
+    assert window.file_actions.recent_files() == []  # a file that did not open is not a recent file
+
+
+def test_open_recent_and_drop_of_broken_files_keep_the_document(make_window, monkeypatch, qtbot, tmp_path):
+    good = _saved(tmp_path, "recent.animproj")
+    window = _dirty_window(make_window)
+    window.file_actions.remember(str(good))
+    good.unlink()  # gone since it was opened
+    before = _state(window)
+    shown = []
+    window.file_actions.show_load_problems = lambda path, problems, note="": shown.append((path, problems))
+    entry = [a for a in window.actions_.recent_menu.actions() if str(good.resolve()) in a.text()][0]
+    entry.trigger()  # File ▸ Open Recent ▸ recent.animproj
+    assert shown and "No such file" in shown[0][1][0].found
+    assert _state(window) == before
+
+    monkeypatch.setattr("animeditor.io.project.load.load_project",
+                        lambda path, **kw: (_ for _ in ()).throw(RecursionError("maximum recursion depth exceeded")))
+    errors = _record_errors(window)
+    dropped = _saved(tmp_path, "dropped.animproj")
+    assert _drop(window, [dropped])
+    qtbot.waitUntil(lambda: bool(errors), timeout=3000)
+    title, text, details = errors[0]
+    assert title == "Could not open project" and str(dropped) in text and "unexpected RecursionError" in text
+    assert "Traceback" in details
+    assert _state(window) == before
+
+
+def test_dropped_files_that_fail_to_import_are_said_and_the_others_still_go_in(make_window, monkeypatch, qtbot,
+                                                                               tmp_path):
+    window = _dirty_window(make_window)
+    errors = _record_errors(window)
+    bad = tmp_path / "bad.obj"
+    bad.write_text("v 0 0 0\nf 1 2 3\n")
+    good = tmp_path / "tri.obj"
+    good.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    before = _state(window)
+    assert _drop(window, [bad])
+    qtbot.waitUntil(lambda: bool(errors), timeout=5000)
+    assert errors[0][0] == "Could not import mesh" and "bad.obj" in errors[0][1] and errors[0][2] is None
+    assert _state(window) == before
+
+    import animeditor.gui.app.file_actions as file_actions
+
+    real = file_actions.add_mesh_object
+    calls = []
+
+    def first_call_breaks(ctx, path):
+        calls.append(path)
+        if len(calls) == 1:
+            raise RuntimeError("the outliner was busy")
+        return real(ctx, path)
+
+    monkeypatch.setattr(file_actions, "add_mesh_object", first_call_breaks)
+    second = tmp_path / "tri_b.obj"
+    second.write_text(good.read_text())
+    assert _drop(window, [good, second])
+    qtbot.waitUntil(lambda: len(errors) == 2 and "tri_b" in window.document.objects, timeout=5000)
+    assert "unexpected RuntimeError: the outliner was busy" in errors[1][1] and "Traceback" in errors[1][2]
+    assert "tri" not in window.document.objects and window.undo_stack.count() == before[3] + 1
+
+
+def test_imports_that_raise_leave_the_document_as_it_was(make_window, monkeypatch, tmp_path):
+    from PySide6.QtWidgets import QFileDialog
+
+    window = _dirty_window(make_window)
+    errors = _record_errors(window)
+    before = _state(window)
+    mesh = tmp_path / "m.obj"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+
+    monkeypatch.setattr("animeditor.io.media.morph_import.morph_import_patch",
+                        lambda doc, paths: (_ for _ in ()).throw(IndexError("index 3 is out of bounds")))
+    monkeypatch.setattr(QFileDialog, "getOpenFileNames", staticmethod(lambda *a, **k: ([str(mesh)], "")))
+    window.actions_.import_morph.trigger()  # File ▸ Import Morph…
+    assert errors[-1][0] == "Could not import morph" and "unexpected IndexError" in errors[-1][1]
+    assert "Nothing was added." in errors[-1][1] and errors[-1][2].startswith("Traceback")
+
+    def no_permission(window, paths):
+        raise PermissionError(13, "Permission denied", "/somewhere/.atlas.tmp")
+
+    monkeypatch.setattr("animeditor.gui.app.file_actions.import_flipbook_into", no_permission)
+    assert window.file_actions.import_image_sequence([str(tmp_path / "fire_001.png")]) is None
+    assert errors[-1][1].startswith(f"Cannot import {tmp_path / 'fire_001.png'}: Permission denied.")
+    assert ".tmp" not in errors[-1][1] and errors[-1][2] is None  # the user's file, not a temporary one
+
+    from animeditor.gui.app.gltf_actions import import_gltf_dialog
+
+    monkeypatch.setattr("animeditor.io.gltf.importer.import_gltf_project",
+                        lambda source, project: (_ for _ in ()).throw(AttributeError("no 'nodes'")))
+    assert not import_gltf_dialog(window, str(tmp_path / "a.glb"), str(tmp_path / "a.animproj"))
+    assert errors[-1][0] == "glTF import failed" and "unexpected AttributeError: no 'nodes'" in errors[-1][1]
+    assert _state(window) == before
+
+
+def test_a_view_that_cannot_take_the_opened_project_keeps_the_old_one(make_window, monkeypatch, tmp_path):
+    window = _dirty_window(make_window)
+    errors = _record_errors(window)
+    old = window.document
+    path = _saved(tmp_path, "other.animproj")
+    real = window.outliner.set_document
+
+    def picky(document):
+        if document is not old:
+            raise ValueError("cannot show this one")
+        real(document)
+
+    monkeypatch.setattr(window.outliner, "set_document", picky)
+    assert window.file_actions.open(str(path)) is False
+    assert window.document is old and window.is_dirty() and "*" in window.windowTitle()
+    assert "unexpected ValueError: cannot show this one" in errors[0][1]
+
+
+def test_a_recovery_file_that_cannot_be_opened_is_said_and_kept(make_window, monkeypatch, tmp_path):
+    crashed = make_window(scene_document())
+    _edit(crashed)
+    assert crashed.autosave.save_now()
+    autosaved = crashed.autosave.recovery_path.read_text()
+    crashed.autosave.stop()
+
+    from animeditor.gui.app.autosave import Autosave
+    from animeditor.gui.app.file_actions import FileActions
+    from animeditor.gui.app.main_window import MainWindow
+
+    monkeypatch.setattr(MainWindow, "ask_recover", lambda self, original: True)
+    monkeypatch.setattr(Autosave, "load_recovery", lambda self: (_ for _ in ()).throw(KeyError("objects")))
+    errors = []
+    monkeypatch.setattr(FileActions, "show_error",
+                        lambda self, title, text, details=None: errors.append((title, text, details)))
+    window = make_window()
+    assert not window.recovered and list(window.document.objects) == ["cube"]
+    title, text, details = errors[0]
+    assert title == "Could not recover" and "unexpected KeyError" in text and "Traceback" in details
+    kept = window.autosave.recovery_dir / "recovery-unopened-1.animproj"
+    assert f"kept as {kept}" in text and kept.read_text() == autosaved
+    window.close()  # a clean close deletes recovery.animproj, not the copy set aside
+    assert kept.read_text() == autosaved
+
+
+def _project_with_an_outside_image(tmp_path):
+    from PySide6.QtGui import QColor, QImage
+
+    (tmp_path / "outside").mkdir()
+    image = QImage(4, 4, QImage.Format.Format_RGB32)
+    image.fill(QColor("teal"))
+    assert image.save(str(tmp_path / "outside" / "sky.png"))
+    (tmp_path / "proj").mkdir()
+    path = _saved(tmp_path / "proj", "scene.animproj")
+    raw = json.loads(path.read_text())
+    raw["assets"]["sky"] = {"kind": "image", "path": "../outside/sky.png"}
+    path.write_text(json.dumps(raw))
+    return path
+
+
+def test_a_project_with_an_outside_asset_opens_and_says_so_once(make_window, monkeypatch, qtbot, qapp, tmp_path):
+    from animeditor.gui.app.launch import apply_dark_theme
+
+    apply_dark_theme(qapp)
+    path = _project_with_an_outside_image(tmp_path)
+    window = make_window()
+    _pick_in_open_dialog(monkeypatch, path)
+    window.actions_.open.trigger()
+    assert window.document.path == path.resolve() and "sky" in window.document.assets
+    assert QApplication.activeModalWidget() is None  # no "could not open" dialog, nothing to click away
+    button = window.file_actions.warnings_button
+    assert button is not None and button.isVisible() and button.text() == "1 warning"
+    message = window.statusBar().currentMessage()
+    assert message == "Opened scene.animproj with 1 warning: assets.sky.path is not a file inside the project's folder"
+
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    dialog = window.file_actions.warnings_dialog
+    qtbot.waitUntil(dialog.isVisible, timeout=2000)
+    assert dialog.objectName() == "load_warnings_dialog" and not dialog.isModal()
+    from PySide6.QtWidgets import QLabel
+
+    words = " ".join([label.text() for label in dialog.findChildren(QLabel)] + [dialog.text.toPlainText()])
+    assert "could not" not in words.lower() and "is open" in words
+    lines = dialog.warning_lines()
+    assert len(lines) == 1 and lines[0].startswith("assets.sky.path: '../outside/sky.png'")
+    assert "outside the project's folder" in dialog.text.toPlainText()
+    qtbot.wait(50)
+    folder = Path(os.environ.get("ANIMEDITOR_SHOT_DIR") or tmp_path)
+    assert dialog.grab().save(str(folder / "load_warnings_dialog.png"))
+    assert window.grab().save(str(folder / "window_with_load_warnings.png"))
+    dialog.close()
+
+    window.file_actions.open(str(_saved(tmp_path, "clean.animproj")))  # a project without warnings
+    assert not button.isVisible()

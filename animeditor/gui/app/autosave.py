@@ -4,7 +4,9 @@ Every ``interval_s`` (2 minutes unless Preferences say otherwise) a document wit
 autosaved is written atomically to ``<AppDataLocation>/recovery.animproj``, with a small sidecar
 naming the project it came from. A clean close deletes both; if they are still there at the next
 start, the editor crashed (or was killed) and offers to recover. After an unexpected error the
-crash guard (``gui.app.crash_guard``) writes it at once with :meth:`Autosave.rescue`.
+crash guard (``gui.app.crash_guard``) writes it at once with :meth:`Autosave.rescue`; a recovery file
+that cannot be opened is renamed aside (:meth:`Autosave.set_aside`), so the next clean close does
+not delete it.
 """
 
 from __future__ import annotations
@@ -114,6 +116,24 @@ class Autosave(QObject):
         self._write(doc)
         self._saved_revision = (id(doc), doc.revision)
         return self.recovery_path
+
+    def set_aside(self) -> Path | None:
+        """Keep a recovery file that could not be opened out of the way of the next clean close (which
+        deletes ``recovery.animproj``): renamed to ``recovery-unopened-<n>.animproj`` beside it; the
+        new path, or None if it could not be renamed."""
+        for n in range(1, 1000):
+            target = self.recovery_dir / f"recovery-unopened-{n}.animproj"
+            if not target.exists():
+                break
+        try:
+            os.replace(self.recovery_path, target)
+        except OSError:
+            return None
+        try:
+            self.info_path.unlink()
+        except OSError:
+            pass
+        return target
 
     def mark_saved(self) -> None:
         """The document as it is now needs no autosave (just loaded, or saved by the user)."""

@@ -181,7 +181,7 @@ class CrashGuard(QObject):
         self._dialog_key, self._dialog_others, self._dialog_rescue = key, 0, rescue
         box.setInformativeText(self._informative())
         box.setDetailedText(details)
-        _make_roomy(box)
+        make_roomy(box)
         box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         box.finished.connect(self._on_dialog_finished)
         self.dialog = box
@@ -201,7 +201,7 @@ class CrashGuard(QObject):
         self._dialog_key = None
 
 
-def _make_roomy(box: QMessageBox) -> None:
+def make_roomy(box: QMessageBox) -> None:
     """Wide enough for a path on one line; the traceback in a fixed font, unwrapped, a dozen lines tall."""
     for name in ("qt_msgbox_label", "qt_msgbox_informativelabel"):  # QMessageBox sizes itself narrow
         label = box.findChild(QLabel, name)
@@ -219,4 +219,4 @@ def install_crash_guard(window: "EditorWindow") -> CrashGuard:
     return CrashGuard(window).install()
 
 
-__all__ = ["CrashGuard", "install_crash_guard", "summary_of"]
+__all__ = ["CrashGuard", "install_crash_guard", "make_roomy", "summary_of"]

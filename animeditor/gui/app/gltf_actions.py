@@ -4,7 +4,8 @@ Export runs :func:`animeditor.io.gltf.export.export_gltf` on a worker thread beh
 QProgressDialog (the document is only read there, while the window-modal dialog keeps the user
 from editing it); the report (every approximation with its measured error, warnings, notes) is
 shown afterwards. Import asks for the glTF file and for the project to make of it (its meshes and
-images are written beside that project), imports, saves and opens it.
+images are written beside that project), imports, saves and opens it; any failure is an error
+dialog (an unexpected one with its traceback under Details) and the open document stays.
 """
 
 from __future__ import annotations
@@ -90,16 +91,20 @@ def import_gltf_dialog(window: "EditorWindow", source: str | None = None, projec
     QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
     try:
         report = import_gltf_project(source, project)
-    except (GltfFormatError, ValueError, KeyError, IndexError, TypeError, OSError) as exc:
+    except (GltfFormatError, ValueError, KeyError, IndexError, TypeError) as exc:
         QApplication.restoreOverrideCursor()
         window.file_actions.show_error("glTF import failed", f"{source}: {exc}\n\nNothing was imported.")
         return False
-    QApplication.restoreOverrideCursor()
-    document = window.file_actions.load(project)
-    if document is None:
+    except Exception as exc:  # noqa: BLE001 - an OSError (a sentence), or a surprise (with its traceback)
+        QApplication.restoreOverrideCursor()
+        window.file_actions.show_failure("glTF import failed", source, exc, "import", "Nothing was imported.")
         return False
-    window.set_document(document)   # (the unsaved-changes question was asked above)
-    window.file_actions.remember(project)
+    QApplication.restoreOverrideCursor()
+    warnings: list = []
+    document = window.file_actions.load(project, warnings)
+    # (the unsaved-changes question was asked above)
+    if document is None or not window.file_actions.adopt(document, project, warnings):
+        return False
     if report.warnings:
         window.statusBar().showMessage(f"Imported {source} with {len(report.warnings)} warnings: "
                                        + "; ".join(report.warnings[:2]), 12000)

@@ -93,16 +93,23 @@ def run_editor(project_path: str | None) -> int:
     apply_dark_theme(app)
 
     from animeditor.gui.app.crash_guard import install_crash_guard
-    from animeditor.gui.app.file_actions import LoadProblemsDialog, load_or_report
+    from animeditor.gui.app.file_actions import LoadProblemsDialog, describe_failure, error_dialog, load_or_report
     from animeditor.gui.app.main_window import MainWindow
+
+    def unexpected(path: str, exc: BaseException) -> None:
+        text, details = describe_failure(exc, path)
+        error_dialog(None, "Could not open project", text + "\n\nThe editor starts with a new project.", details)
 
     # Load before building the window, so the views are built once, on the project.
     document = None
+    warnings: list = []
     if project_path:
-        document = load_or_report(project_path, lambda path, problems: LoadProblemsDialog(path, problems).exec())
+        document = load_or_report(project_path, lambda path, problems: LoadProblemsDialog(path, problems).exec(),
+                                  warnings=warnings, unexpected=unexpected)
     window = MainWindow(document)
     if document is not None and not window.recovered:
         window.file_actions.remember(project_path)
+        window.file_actions.show_load_warnings(project_path, warnings)
     guard = install_crash_guard(window)  # from here on, an exception in a slot saves the work and says so
     window.show()
     try:

@@ -320,12 +320,20 @@ class MainWindow(QMainWindow):
 
         if not self.ask_recover(self.autosave.recovered_project_path()):
             return False
+        path = str(self.autosave.recovery_path)
         try:
             document = self.autosave.load_recovery()
-        except ProjectError as exc:
-            self.file_actions.show_load_problems(str(self.autosave.recovery_path), exc.problems)
+        except Exception as exc:  # noqa: BLE001 - a problem of the file or a surprise: said, file kept
+            kept = self.autosave.set_aside()
+            note = (f"The autosaved copy was kept as {kept}." if kept is not None
+                    else f"The autosaved copy is still at {path}; move it aside before closing the editor.")
+            if isinstance(exc, ProjectError):
+                self.file_actions.show_load_problems(path, exc.problems, note)
+            else:
+                self.file_actions.show_failure("Could not recover", path, exc, after=note)
             return False
-        self.set_document(document)
+        if not self.file_actions.switch_to(document, path):
+            return False
         self.undo_stack.resetClean()  # recovered work is unsaved until the user saves it
         self.update_title()
         return True

@@ -108,7 +108,7 @@ def test_failed_save_shows_error_and_keeps_dirty(make_window, monkeypatch, tmp_p
     window = make_window(load_project(path))
     _edit(window)
 
-    def full_disk(target, data):
+    def full_disk(target, data, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device", str(target))
 
     monkeypatch.setattr("animeditor.io.project.save.write_atomic", full_disk)
@@ -541,3 +541,43 @@ def test_a_project_with_an_outside_asset_opens_and_says_so_once(make_window, mon
 
     window.file_actions.open(str(_saved(tmp_path, "clean.animproj")))  # a project without warnings
     assert not button.isVisible()
+
+
+def test_save_as_into_a_missing_folder_says_so_in_a_sentence(make_window, monkeypatch, qtbot, qapp, tmp_path):
+    import shutil
+
+    from PySide6.QtWidgets import QFileDialog
+
+    from animeditor.gui.app.launch import apply_dark_theme
+
+    apply_dark_theme(qapp)
+    (tmp_path / "work").mkdir()
+    path = _saved(tmp_path / "work")
+    window = make_window(load_project(path))
+    _edit(window)
+    missing = tmp_path / "gone"
+    target = missing / "copy.animproj"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(target), "")))
+    seen = {}
+
+    def read(box):
+        seen["title"], seen["text"] = box.windowTitle(), box.text()
+        seen["shot"] = box.grab()
+        box.done(0)
+
+    answer_modal(qtbot, read)
+    window.actions_.save_as.trigger()  # File ▸ Save As…
+    assert seen["title"] == "Could not save"
+    assert seen["text"] == (f"Cannot save {target}: the folder {missing} does not exist.\n\n"
+                            "Nothing was written; your changes are still open and unsaved.")
+    folder = Path(os.environ.get("ANIMEDITOR_SHOT_DIR") or tmp_path)
+    assert seen["shot"].save(str(folder / "save_error_dialog.png"))
+    assert window.is_dirty() and "*" in window.windowTitle()
+    assert window.document.path == path.resolve() and not missing.exists()
+
+    shutil.rmtree(tmp_path / "work")  # the project's own folder went away: Ctrl+S says so the same way
+    errors = _record_errors(window)
+    qtbot.keyClick(window, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
+    assert errors == [("Could not save", f"Cannot save {path.resolve()}: the folder {path.parent.resolve()} does not "
+                       "exist.\n\nNothing was written; your changes are still open and unsaved.", None)]
+    assert window.is_dirty() and window.document.path == path.resolve()

@@ -8,7 +8,9 @@ an error dialog naming the file and the reason, anything else one saying "unexpe
 traceback under Details; the open document, its revision and its undo stack stay as they were. A
 project that opens with warnings (an asset outside the project's folder) says so in the status bar,
 with a button there listing them (:class:`LoadWarningsDialog`), never in the "could not open" dialog.
-Saving goes through the atomic saver; a failed save says why and keeps the document dirty.
+Saving goes through the atomic saver; a failed save says why in one sentence ("Cannot save
+/x/y.animproj: the folder /x does not exist.", never a temporary file's name) and keeps the
+document dirty.
 
 Every question to the user goes through one small method (``ask_unsaved``, ``ask_open_path``,
 ``show_error``...), so tests replace a method instead of clicking a modal dialog.
@@ -393,12 +395,15 @@ class FileActions(QObject):
 
         # The viewport camera is view state: saved with the project, never an undo step.
         self.window.document.view["camera"] = self.window.viewport.camera_view_state()
+        after = "Nothing was written; your changes are still open and unsaved."
         try:
             save_project(self.window.document, path)
-        except (OSError, ValueError) as exc:
-            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-            self.show_error("Could not save", f"The project could not be saved to\n{path}\n\n{reason}.\n\n"
-                            "Nothing was written there; your changes are still open and unsaved.")
+        except ValueError as exc:  # something the project file cannot hold, in the saver's words
+            self.show_error("Could not save", f"{_sentence(f'cannot save {path}: {exc}')}\n\n{after}")
+            return False
+        except Exception as exc:  # noqa: BLE001 - a WriteError's sentence ("cannot save X: the folder
+            # ... does not exist"), another OSError's reason, or a surprise with its traceback
+            self.show_failure("Could not save", path, exc, "save", after)
             return False
         self.window.undo_stack.setClean()
         self.window.autosave.save_now()  # clean now: drops a recovery file that is no longer needed

@@ -166,7 +166,7 @@ def save_project(document: Document, path: str | Path) -> None:
     path = Path(path).resolve()
     asset_paths = _asset_paths(document, path.parent)
     text = dumps_project(document, base_dir=path.parent)
-    write_atomic(path, text.encode("utf-8"))
+    write_atomic(path, text.encode("utf-8"), verb="save")
     rebase = {("assets", aid): replace(document.assets[aid], path=rel)
               for aid, rel in asset_paths.items() if document.assets[aid].path != rel}
     document.path = path  # first, so a listener resolving the rebased paths resolves them from here

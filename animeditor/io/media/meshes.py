@@ -210,10 +210,8 @@ def check_obj_text(path: Path, data: bytes) -> None:
 def _check_gltf_files(path: Path) -> None:
     """A glTF's JSON, buffers and image uris checked by io.gltf's reader (inside its folder, regular
     files, sizes capped) before trimesh, which would follow any uri, opens it."""
-    try:
-        from animeditor.io.gltf.read import read_gltf
-    except ImportError:   # older layout: the reader lived in io.gltf.buffer
-        from animeditor.io.gltf.buffer import read_gltf
+    from animeditor.io.gltf.read import read_gltf
+
     try:
         read_gltf(path)
     except (ValueError, OSError) as error:   # GltfFormatError is a ValueError

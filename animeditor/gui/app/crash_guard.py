@@ -93,7 +93,7 @@ class CrashGuard(QObject):
             return
         if threading.current_thread() is not threading.main_thread():  # (Qt's GUI thread is the main one)
             self._print(exc_type, exc, tb)
-            self._from_thread.emit((exc_type, exc, tb, threading.current_thread().name))
+            self._hand_over((exc_type, exc, tb, threading.current_thread().name))
             return
         self.handle(exc_type, exc, tb)
 
@@ -103,7 +103,14 @@ class CrashGuard(QObject):
             return
         name = args.thread.name if args.thread is not None else "a worker thread"
         self._print(args.exc_type, args.exc_value, args.exc_traceback)
-        self._from_thread.emit((args.exc_type, args.exc_value, args.exc_traceback, name))
+        self._hand_over((args.exc_type, args.exc_value, args.exc_traceback, name))
+
+    def _hand_over(self, info: tuple) -> None:
+        """To the GUI thread (printed already); nothing more if the window is gone."""
+        try:
+            self._from_thread.emit(info)
+        except RuntimeError:  # the guard's C++ object was deleted with its window
+            pass
 
     def _on_thread_exception(self, info: tuple) -> None:
         exc_type, exc, tb, name = info

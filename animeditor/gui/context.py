@@ -51,4 +51,28 @@ class EditorContext:
         return f"EditorContext({self.document!r}, {self.undo_stack!r}, {self.selection!r})"
 
 
-__all__ = ["EditorContext"]
+class ContextView:
+    """A view that works on an :class:`EditorContext`: ``document``, ``undo_stack`` and ``selection``
+    are read through ``editor_context``, so a document swapped on New/Open is the one the view sees.
+
+    Mixed in before the Qt base class (``class Outliner(ContextView, QWidget)``); the view sets
+    ``self.editor_context`` first thing in ``__init__``.
+    """
+
+    editor_context: EditorContext
+
+    @property
+    def document(self) -> "Document":
+        """The context's document (the window swaps it on New/Open)."""
+        return self.editor_context.document
+
+    @property
+    def undo_stack(self) -> "QUndoStack":
+        return self.editor_context.undo_stack
+
+    @property
+    def selection(self) -> "Selection":
+        return self.editor_context.selection
+
+
+__all__ = ["ContextView", "EditorContext"]

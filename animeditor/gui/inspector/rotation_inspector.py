@@ -38,7 +38,7 @@ from animeditor.core.rotation.edits import (
     set_quaternion_patch,
 )
 from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dock_presence import DockPresence
 from animeditor.gui.document_links import DocumentLinks
@@ -55,24 +55,17 @@ _CONTENT = frozenset({"object_label", "key_button", "mode", "gimbal", "tabs", "e
 HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
 
 
-class RotationInspector(QWidget):
+class RotationInspector(ContextView, QWidget):
     """Euler / matrix / quaternion views of the active object's orientation, with its gimbal."""
 
     status_message = Signal(str)
     gimbal_changed = Signal(str, str)   # (object id, display order) whose rig the viewport should draw; ("", "") none
-
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("rotation_inspector")
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         selection = context.selection
         self.state = RotationViewState(DEFAULT_DISPLAY_ORDER)

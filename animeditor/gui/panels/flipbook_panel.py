@@ -29,7 +29,7 @@ from animeditor.core.texture.flipbook import LOOP_MODES, TIMINGS, Flipbook, flip
 from animeditor.core.scene_object import with_data
 from animeditor.core.target import format_target
 from animeditor.core.texture.texture import BLEND_MODES, FILTERS, WRAP_MODES, AtlasGrid, ImageSettings, TextureSettings
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.panels.flipbook_import import is_animated_image
@@ -70,20 +70,13 @@ def _animated(path: str, _mtime_ns: int) -> bool:
     return is_animated_image(path)
 
 
-class FlipbookPanel(QGroupBox):
+class FlipbookPanel(ContextView, QGroupBox):
     """Texture and flipbook settings of the active textured object; hidden for other objects."""
-
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__("Texture", parent)
         self.setObjectName("flipbook_panel")
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         selection = context.selection
         self._merge = {}

@@ -23,7 +23,7 @@ from animeditor.core.document import Document
 from animeditor.core.mesh.morph import NORMAL_MODES
 from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_sequence_spec
 from animeditor.core.target import format_target
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import set_property
@@ -97,20 +97,13 @@ class _HoverKeyFilter(QObject):
         return False
 
 
-class MorphPanel(QGroupBox):
+class MorphPanel(ContextView, QGroupBox):
     """Sliders for the active object's morph weights (or state); hidden for other objects."""
-
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__("Morph", parent)
         self.setObjectName("morph_panel")
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         selection = context.selection
         self.rows: list[WeightRow] = []

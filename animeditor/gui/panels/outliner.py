@@ -13,7 +13,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, 
                                QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
 
@@ -21,21 +21,14 @@ _ID_ROLE = Qt.ItemDataRole.UserRole
 _KIND_LABEL = {"morph_mesh": "morph", "morph_sequence": "morph states"}  # others show their kind
 
 
-class Outliner(QWidget):
+class Outliner(ContextView, QWidget):
     """Object list with add / import / duplicate / rename / delete."""
 
     import_mesh_requested = Signal()
 
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
-
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         self._syncing = False
 

@@ -21,7 +21,7 @@ from animeditor.core.curves import edits
 from animeditor.core.document import Document
 from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.target import format_target
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.keys import actions as key_actions
@@ -88,19 +88,12 @@ def linear_from_srgb(c: float) -> float:
     return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
 
 
-class PropertiesPanel(QScrollArea):
+class PropertiesPanel(ContextView, QScrollArea):
     """Object and key properties of the current selection."""
-
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         selection = context.selection
         self.setWidgetResizable(True)

@@ -19,7 +19,7 @@ from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QWidget
 
 from animeditor.core.document import Document
-from animeditor.gui.context import EditorContext
+from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.viewport.picking import PickTarget, pick, world_bounds
 from animeditor.render.camera import Camera
@@ -44,16 +44,11 @@ def surface_format() -> QSurfaceFormat:
     return fmt
 
 
-class Viewport(QOpenGLWidget):
+class Viewport(ContextView, QOpenGLWidget):
     """Draws the document at its current time; ``frame_drawn`` after every paint."""
 
     frame_drawn = Signal()
     camera_changed = Signal()
-
-    @property
-    def document(self) -> Document:
-        """The context's document (the window swaps it on New/Open)."""
-        return self.editor_context.document
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -62,8 +57,6 @@ class Viewport(QOpenGLWidget):
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setMinimumSize(200, 150)
         self.editor_context = context
-        self.undo_stack = context.undo_stack
-        self.selection = context.selection
         document = context.document
         selection = context.selection
         self.camera = DEFAULT_CAMERA

@@ -143,9 +143,9 @@ CASES = {
         lambda d: image_project(d, lambda p: p.write_bytes(png_bytes(20000, 20000))),
         "objects.card.data.texture.asset", "skin.png", "(400000000 px); refused as a possible decompression bomb"),
     "decompression bomb": (
-        # 10000 x 10000 is over MAX_IMAGE_PIXELS but under twice it: Pillow only warns; a warning is an error here
-        lambda d: image_project(d, lambda p: p.write_bytes(bomb_png(10000, 10000))),
-        "objects.card.data.texture.asset", "skin.png", "(100000000 px); refused as a possible decompression bomb"),
+        # 15000 x 15000 is over twice MAX_IMAGE_PIXELS, where Pillow itself refuses (a few kB on disk)
+        lambda d: image_project(d, lambda p: p.write_bytes(bomb_png(15000, 15000))),
+        "objects.card.data.texture.asset", "skin.png", "(225000000 px); refused as a possible decompression bomb"),
 }
 
 
@@ -294,7 +294,7 @@ def test_an_animated_file_counts_all_its_frames_against_the_pixel_limit(tmp_path
     frames = [Image.new("RGBA", (10, 10), (i * 40, 0, 0, 255)) for i in range(5)]
     path = tmp_path / "anim.gif"
     frames[0].save(path, save_all=True, append_images=frames[1:], duration=100)
-    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 300)   # one frame (100 px) fits, five (500 px) do not
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 200)   # refused past 400 px: one frame (100 px) fits, five do not
     with pytest.raises(TextureError, match=r"\(5 frames of 10 × 10 px\); refused as a possible decompression bomb"):
         load_texture_image(path)
 
@@ -401,3 +401,20 @@ def test_render_frames_reports_each_problem_once(tmp_path, monkeypatch):
         pytest.skip(f"no headless OpenGL: {error}")
     assert len(images) == 3
     assert len(problems) == 1 and "shrunk to 64 × 32 px" in problems[0]
+
+
+def test_a_big_texture_between_once_and_twice_pillows_limit_is_shrunk_with_a_warning(tmp_path, monkeypatch):
+    # The same rule as a 12000 x 12000 texture under Pillow's default limit, at a size a test can afford:
+    # Pillow warns (not refuses) between MAX_IMAGE_PIXELS and twice it; the texture loads, shrunk to the cap.
+    from PIL import Image
+
+    path = tmp_path / "big.png"
+    pixels = np.random.default_rng(5).integers(0, 256, (120, 120, 4), dtype=np.uint8)
+    Image.fromarray(pixels, "RGBA").save(path)
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 10_000)   # 14,400 px: over the limit, under twice it
+    texture = load_texture_image(path, max_size_px=64)
+    assert max(texture.pixels.shape[:2]) <= 64
+    assert texture.warnings and "64" in " ".join(texture.warnings)
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 7_000)    # over twice the limit: refused
+    with pytest.raises(TextureError, match="refused as a possible decompression bomb"):
+        load_texture_image(path, max_size_px=64)

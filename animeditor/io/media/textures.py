@@ -15,10 +15,12 @@ until it fits and the result carries a warning saying so. The renderer passes
 :func:`texture_size_cap_px`: 8192 px on the long side, or the environment variable
 ``ANIMEDITOR_MAX_TEXTURE_PX`` (a whole number from 16 to 65536). Every problem is a
 :class:`TextureError` naming the file, what was expected and what was found: a file that is
-truncated or cannot be decoded, and one that would decode to more than Pillow's
-``Image.MAX_IMAGE_PIXELS`` (89,478,485 by default, about 9459 × 9459; all frames of an animated
-file together) — a possible decompression bomb, refused from its header before any pixel is decoded
-(Pillow's ``DecompressionBombWarning`` is an error here too).
+truncated or cannot be decoded, and one that would decode to more than twice Pillow's
+``Image.MAX_IMAGE_PIXELS`` (2 × 89,478,485 by default, about 13377 × 13377; all frames of an animated
+file together) — where Pillow itself refuses a file as a decompression bomb — refused from its header
+before any pixel is decoded. Between once and twice the limit (Pillow only warns) an image is a big
+texture, not a bomb: it is decoded once and shrunk to the cap with a warning, like any texture
+over the cap.
 """
 
 from __future__ import annotations
@@ -102,9 +104,10 @@ def _image_error(path: Path, reason: str) -> TextureError:
 
 
 def _pixel_limit() -> int:
+    """Pillow's own refusal threshold (``DecompressionBombError``): twice ``Image.MAX_IMAGE_PIXELS``."""
     from PIL import Image
 
-    return Image.MAX_IMAGE_PIXELS or _FALLBACK_MAX_PIXELS
+    return 2 * (Image.MAX_IMAGE_PIXELS or _FALLBACK_MAX_PIXELS)
 
 
 def _open_checked(path: Path):
@@ -124,9 +127,9 @@ def _open_checked(path: Path):
     limit = _pixel_limit()
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)  # sizes are checked here
             image = Image.open(path)
-    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+    except Image.DecompressionBombError as exc:
         found = re.search(r"\((\d+) pixels\)", str(exc))
         raise _bomb(path, limit, f" ({found.group(1)} px)" if found else "") from None
     except UnidentifiedImageError:
@@ -158,7 +161,7 @@ def read_image_frames(path: str | Path) -> DecodedFrames:
     with _open_checked(path) as image:
         try:
             with warnings.catch_warnings():
-                warnings.simplefilter("error", Image.DecompressionBombWarning)
+                warnings.simplefilter("ignore", Image.DecompressionBombWarning)  # sizes are checked here
                 count = int(getattr(image, "n_frames", 1))
                 # An APNG may carry a still "default image" for viewers without animation: not a frame.
                 first = 1 if count > 1 and image.info.get("default_image") else 0
@@ -173,7 +176,7 @@ def read_image_frames(path: str | Path) -> DecodedFrames:
                     durations.append(float(duration_ms) / 1000.0 if count > 1 and duration_ms else None)
         except TextureError:
             raise
-        except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+        except Image.DecompressionBombError:
             raise _bomb(path, limit, "") from None
         except MemoryError:
             raise _image_error(path, "is too large to decode in the memory available") from None

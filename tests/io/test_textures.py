@@ -125,7 +125,8 @@ def test_a_sheet_over_the_size_limit_keeps_whole_cells(tmp_path):
     solid(COLORS[0], (300, 100)).save(tmp_path / "wide.png")
     image = load_texture_image(tmp_path / "wide.png", {"rows": 1, "cols": 3}, max_size_px=128)
     assert image.size_px == (126, 42) and image.frame_size_px == (42, 42)
-    assert "larger than the GPU's 128 px limit; shrunk to 126 × 42 px" in image.warnings[0]
+    assert "larger than the 128 px texture size limit (set by ANIMEDITOR_MAX_TEXTURE_PX, 8192 px by default); " \
+           "shrunk to 126 × 42 px" in image.warnings[0]
 
 
 def test_the_schema_names_the_same_texture_settings_as_the_core():

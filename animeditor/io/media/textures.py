@@ -242,7 +242,7 @@ def pack_atlas(frames: Sequence[np.ndarray], *, name: str = "flipbook",
     if scale < 1.0:
         new_w, new_h = max(1, int(w * scale)), max(1, int(h * scale))
         warnings.append(f"{name}: {n} frames of {w} × {h} px make a {cols * w} × {rows * h} px atlas, larger than "
-                        f"the GPU's {max_size_px} px limit; frames shrunk to {new_w} × {new_h} px")
+                        f"the {max_size_px} px texture size limit{_LIMIT_SOURCE}; frames shrunk to {new_w} × {new_h} px")
         frames = [_resize(f, (new_w, new_h)) for f in frames]
         w, h = new_w, new_h
     atlas = np.zeros((rows * h, cols * w, 4), dtype=np.uint8)
@@ -252,6 +252,9 @@ def pack_atlas(frames: Sequence[np.ndarray], *, name: str = "flipbook",
     return atlas, AtlasGrid(rows, cols, n), tuple(warnings)
 
 
+_LIMIT_SOURCE = " (set by ANIMEDITOR_MAX_TEXTURE_PX, 8192 px by default)"
+
+
 def _fit_sheet(pixels: np.ndarray, grid: AtlasGrid, name: str, max_size_px: int) -> tuple[np.ndarray, tuple[str, ...]]:
     h, w = pixels.shape[:2]
     scale = fit_scale((w, h), max_size_px)
@@ -259,8 +262,8 @@ def _fit_sheet(pixels: np.ndarray, grid: AtlasGrid, name: str, max_size_px: int)
         return pixels, ()
     cell_w, cell_h = max(1, int(w // grid.cols * scale)), max(1, int(h // grid.rows * scale))
     size = (cell_w * grid.cols, cell_h * grid.rows)
-    warning = (f"{name}: the {w} × {h} px sheet is larger than the GPU's {max_size_px} px limit; "
-               f"shrunk to {size[0]} × {size[1]} px")
+    warning = (f"{name}: the {w} × {h} px sheet is larger than the {max_size_px} px texture size limit"
+               f"{_LIMIT_SOURCE}; shrunk to {size[0]} × {size[1]} px")
     return _resize(pixels, size), (warning,)
 
 

@@ -187,3 +187,26 @@ def test_broken_files_are_refused_with_the_reason(tmp_path):
     text.write_text("not json")
     with pytest.raises(GltfFormatError, match="expected a GLB container or glTF JSON"):
         import_gltf(text)
+
+
+def test_an_import_that_fails_late_leaves_nothing_behind(tmp_path, monkeypatch):
+    # The meshes are written before the images: an image that turns out unusable must take them back.
+    from animeditor.io.gltf import importer as importer_module
+
+    source = tmp_path / "in" / "demo.glb"
+    source.parent.mkdir()
+    export_gltf(load_project(EXAMPLES / "gltf_demo.animproj"), source)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("the user's own file")
+
+    def unusable(*args, **kwargs):
+        raise GltfFormatError("/images/0: not an image (made to fail by the test)")
+
+    monkeypatch.setattr(importer_module, "image_file", unusable)
+    with pytest.raises(GltfFormatError, match="made to fail"):
+        import_gltf_project(source, out / "demo.animproj")
+    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]
+    monkeypatch.undo()
+    report = import_gltf_project(source, out / "demo.animproj")  # and a good import still writes them all
+    assert report.files_written and all(p.is_file() for p in report.files_written)

@@ -123,6 +123,7 @@ class _Importer:
         self.asset_dir = (project_path.parent if project_path is not None else path.parent) / f"{stem}_meshes"
         self.warnings: list[str] = []
         self.written: list[Path] = []
+        self.made: list[Path] = []  # files and folders that did not exist before this import
         # What the document will hold, gathered here and handed to Document.from_parts at the end.
         self.objects: dict[str, SceneObject] = {}
         self.curves: dict[str, Curve] = {}
@@ -216,15 +217,34 @@ class _Importer:
         parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0] for s in animation.get("samplers", [])]
         return np.concatenate(parts) if parts else np.zeros(0)
 
+    def _write(self, path: Path, write) -> None:
+        """Write one asset file, remembering what this import made so a failed import can take it back."""
+        for folder in reversed(path.parents):
+            if not folder.exists():
+                folder.mkdir()
+                self.made.append(folder)
+        existed = path.exists()
+        write()
+        self.written.append(path)
+        if not existed:
+            self.made.append(path)
+
+    def discard(self) -> None:
+        """Remove the files and folders this import made (a failed import leaves nothing behind)."""
+        for made in reversed(self.made):
+            try:
+                made.rmdir() if made.is_dir() else made.unlink()
+            except OSError:
+                pass
+        self.made.clear()
+
     def _mesh_asset(self, mesh_index: int) -> tuple[str | None, list[int], tuple[str, ...]]:
         mesh, materials, warnings, targets = gltf_mesh(self.gltf, self.buffers, mesh_index)
         self.warnings += warnings
         if mesh is None:
             return None, materials, ()
         path = self._asset_path(mesh.name or f"mesh{mesh_index}", ".glb", self.taken)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_mesh_glb(mesh, path, targets)
-        self.written.append(path)
+        self._write(path, lambda: write_mesh_glb(mesh, path, targets))
         asset_id = unique_name(path.stem, self.assets)
         self.assets[asset_id] = Asset("mesh", self._relative(path))
         if len(set(materials)) > 1:
@@ -241,9 +261,7 @@ class _Importer:
             name, encoded, settings = got.image
             encoded, suffix = image_file(self.gltf, got.image_index, encoded)   # only decoded images are written
             path = self._asset_path(name, suffix, self.taken)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_bytes(encoded)
-            self.written.append(path)
+            self._write(path, lambda: path.write_bytes(encoded))
             self.assets[got.image_key] = Asset("image", self._relative(path), settings or None)
         if kind not in ("mesh",):
             self.warnings.append(f"a {kind} cannot show a texture in the editor; its texture is left out")
@@ -377,24 +395,38 @@ def import_gltf(path: str | Path, project_path: str | Path | None = None) -> tup
     """Read ``path`` into a new Document whose mesh and image assets are written beside
     ``project_path`` (the project it will be saved as; None: beside the glTF file, absolute paths).
 
-    Raises GltfFormatError for a file that is not usable glTF 2.0.
+    Raises GltfFormatError for a file that is not usable glTF 2.0; then the files it had written are
+    removed again (all or nothing).
     """
+    _, doc, report = _import(path, project_path)
+    return doc, report
+
+
+def _import(path: str | Path, project_path: str | Path | None) -> tuple[_Importer, Document, ImportReport]:
     path = Path(path)
     importer = _Importer(path, Path(project_path).resolve() if project_path is not None else None)
-    doc = importer.run()
+    try:
+        doc = importer.run()
+    except BaseException:
+        importer.discard()  # the mesh and image files written before the error go too
+        raise
     # Asset paths are relative to the project it is meant to become; say where that is.
     doc.path = importer.project_path
     report = ImportReport(path, len(doc.objects), len(doc.curves), len(doc.rotation_tracks), tuple(importer.written),
                           tuple(importer.warnings))
-    return doc, report
+    return importer, doc, report
 
 
 def import_gltf_project(path: str | Path, project_path: str | Path) -> ImportReport:
-    """Import ``path`` and save it as the project ``project_path`` (assets beside it)."""
+    """Import ``path`` and save it as the project ``project_path`` (assets beside it); all or nothing."""
     from animeditor.io.project.save import save_project
 
-    doc, report = import_gltf(path, project_path)
-    save_project(doc, project_path)
+    importer, doc, report = _import(path, project_path)
+    try:
+        save_project(doc, project_path)
+    except BaseException:
+        importer.discard()
+        raise
     return report
 
 

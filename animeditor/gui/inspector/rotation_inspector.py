@@ -49,9 +49,6 @@ from animeditor.gui.inspector.rotation_view_state import RotationViewState
 ROTATION_TOLERANCE = 1e-9     # an edited matrix this close to orthonormal (det > 0) is a rotation
 DEFAULT_DISPLAY_ORDER = "XYZ"
 NO_OBJECT_HINT = "Select an object to inspect its rotation."
-# The widgets _build makes, built on first access (see RotationInspector.__getattr__).
-_CONTENT = frozenset({"object_label", "key_button", "mode", "gimbal", "tabs", "euler_page", "matrix_page",
-                      "quat_page", "status"})
 HINT = "Type angles, turn a dial, drag a ring, or edit the matrix or quaternion; I keys the rotation."
 
 
@@ -81,14 +78,11 @@ class RotationInspector(ContextView, QWidget):
         self.refresh()
 
     # ------------------------------------------------------------------ building
-    def __getattr__(self, name: str):
-        # Only reached for attributes not set yet: the content's widgets before it is built.
-        if name in _CONTENT and not self.__dict__.get("_built", True):
-            self._ensure_built()
-            return getattr(self, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+    def ensure_built(self) -> None:
+        """Build the content (pages, gimbal, fields) now; it is built on first show otherwise.
 
-    def _ensure_built(self) -> None:
+        Its widgets (``euler_page``, ``matrix_page``, ``quat_page``, ``gimbal``, ``tabs``, ``mode``,
+        ``key_button``, ``object_label``, ``status``) exist only after this."""
         if self._built:
             return
         self._built = True
@@ -100,7 +94,7 @@ class RotationInspector(ContextView, QWidget):
                 child.show()
 
     def _build(self) -> None:
-        # the content's modules load with it, on first show (see _ensure_built)
+        # the content's modules load with it, on first show (see ensure_built)
         from animeditor.gui.inspector.gimbal_view import GimbalView
         from animeditor.gui.inspector.rotation_pages import DIM_STYLE, EulerPage, MatrixPage, QuaternionPage
 
@@ -221,7 +215,7 @@ class RotationInspector(ContextView, QWidget):
         from animeditor.render.gimbal_rig import gimbal_rig
 
         self._stale = False
-        self._ensure_built()
+        self.ensure_built()
         oid = self.active_object()
         for w in (self.tabs, self.mode, self.key_button):
             w.setEnabled(oid is not None)

@@ -16,19 +16,10 @@ from animeditor.core.mesh.mesh import Mesh, concatenate
 from animeditor.io.atomic_write import write_atomic
 from animeditor.io.gltf.buffer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT,
                                        BufferBuilder, glb_bytes)
-from animeditor.io.gltf.read import GltfFormatError, read_accessor
+from animeditor.io.gltf.read import GltfFormatError, read_attribute
 
 TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 4, 5, 6
 
-
-def _attribute(gltf: dict, buffers: list[bytes], index: int, width: int, count: int | None, where: str) -> np.ndarray:
-    """An accessor that must hold ``count`` (any number: None) elements of ``width`` values."""
-    values = read_accessor(gltf, buffers, index)
-    if values.shape[1] != width or (count is not None and values.shape[0] != count):
-        wanted = f"{count} elements" if count is not None else "elements"
-        raise GltfFormatError(f"{where}: expected {wanted} of {width} values; accessor {index} has "
-                              f"{values.shape[0]} of {values.shape[1]}")
-    return values
 
 
 def _triangles(mode: int, indices: np.ndarray) -> np.ndarray | None:
@@ -53,9 +44,9 @@ def primitive_mesh(gltf: dict, buffers: list[bytes], primitive: dict, name: str,
     attributes = primitive.get("attributes", {})
     if "POSITION" not in attributes:
         return None
-    positions = _attribute(gltf, buffers, attributes["POSITION"], 3, None, f"{where}/attributes/POSITION")
+    positions = read_attribute(gltf, buffers, attributes["POSITION"], 3, None, f"{where}/attributes/POSITION")
     count = positions.shape[0]
-    indices = (_attribute(gltf, buffers, primitive["indices"], 1, None, f"{where}/indices")[:, 0].astype(np.int64)
+    indices = (read_attribute(gltf, buffers, primitive["indices"], 1, None, f"{where}/indices")[:, 0].astype(np.int64)
                if "indices" in primitive else np.arange(count, dtype=np.int64))
     faces = _triangles(int(primitive.get("mode", TRIANGLES)), indices)
     if faces is None or faces.shape[0] == 0:
@@ -64,10 +55,10 @@ def primitive_mesh(gltf: dict, buffers: list[bytes], primitive: dict, name: str,
         raise GltfFormatError(f"{where}/indices: an index reaches vertex {int(faces.max())} of {count}")
     uvs = None
     if "TEXCOORD_0" in attributes:
-        uvs = _attribute(gltf, buffers, attributes["TEXCOORD_0"], 2, count, f"{where}/attributes/TEXCOORD_0").copy()
+        uvs = read_attribute(gltf, buffers, attributes["TEXCOORD_0"], 2, count, f"{where}/attributes/TEXCOORD_0").copy()
         uvs[:, 1] = 1.0 - uvs[:, 1]
     if "NORMAL" in attributes:
-        normals = _attribute(gltf, buffers, attributes["NORMAL"], 3, count, f"{where}/attributes/NORMAL")
+        normals = read_attribute(gltf, buffers, attributes["NORMAL"], 3, count, f"{where}/attributes/NORMAL")
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.divide(normals, length, out=np.tile([0.0, 1.0, 0.0], (count, 1)), where=length > 0)
         return Mesh(positions, normals, uvs, faces, name)
@@ -80,9 +71,9 @@ def _primitive_targets(gltf: dict, buffers: list[bytes], primitive: dict, base: 
     n = base.vertex_count
     for t, target in enumerate(primitive.get("targets", [])):
         tw = f"{where}/targets/{t}"
-        positions = base.positions + (_attribute(gltf, buffers, target["POSITION"], 3, n, f"{tw}/POSITION")
+        positions = base.positions + (read_attribute(gltf, buffers, target["POSITION"], 3, n, f"{tw}/POSITION")
                                       if "POSITION" in target else 0.0)
-        normals = base.normals + (_attribute(gltf, buffers, target["NORMAL"], 3, n, f"{tw}/NORMAL")
+        normals = base.normals + (read_attribute(gltf, buffers, target["NORMAL"], 3, n, f"{tw}/NORMAL")
                                   if "NORMAL" in target else 0.0)
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.divide(normals, length, out=np.tile([0.0, 1.0, 0.0], (base.vertex_count, 1)), where=length > 0)

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from animeditor.core.mesh.mesh import Mesh
-from animeditor.io.gltf.read import GltfFormatError, read_accessor, read_gltf
+from animeditor.io.gltf.read import GltfFormatError, read_attribute, read_gltf
 from animeditor.io.gltf.mesh_assets import target_names
 from animeditor.io.media.meshes import AssetError
 
@@ -79,14 +79,6 @@ def _mesh_nodes(doc: dict) -> list[tuple[int, np.ndarray]]:
     return out
 
 
-def _accessor(doc: dict, buffers: list[bytes], index: int, width: int, count: int | None, where: str) -> np.ndarray:
-    values = read_accessor(doc, buffers, index)
-    if values.shape[1] != width or (count is not None and values.shape[0] != count):
-        wanted = f"{count} elements" if count is not None else "elements"
-        raise GltfFormatError(f"{where}: expected {wanted} of {width} values; accessor {index} has "
-                              f"{values.shape[0]} of {values.shape[1]}")
-    return values
-
 
 def _read(path: Path) -> GltfMorph:
     doc, buffers = read_gltf(path)
@@ -110,25 +102,25 @@ def _read(path: Path) -> GltfMorph:
         attrs = p.get("attributes", {})
         if "POSITION" not in attrs:
             raise GltfFormatError(f"{where}/attributes: has no POSITION")
-        pos = _accessor(doc, buffers, attrs["POSITION"], 3, None, f"{where}/attributes/POSITION")
+        pos = read_attribute(doc, buffers, attrs["POSITION"], 3, None, f"{where}/attributes/POSITION")
         n = len(pos)
-        index_list = (_accessor(doc, buffers, p["indices"], 1, None, f"{where}/indices")[:, 0].astype(np.int64)
+        index_list = (read_attribute(doc, buffers, p["indices"], 1, None, f"{where}/indices")[:, 0].astype(np.int64)
                       if "indices" in p else np.arange(n))
         if index_list.size % 3 or (index_list.size and int(index_list.max()) >= n):
             raise GltfFormatError(f"{where}/indices: expected whole triangles of the {n} vertices")
         tri = index_list.reshape(-1, 3)
-        nor = (_accessor(doc, buffers, attrs["NORMAL"], 3, n, f"{where}/attributes/NORMAL") if "NORMAL" in attrs
+        nor = (read_attribute(doc, buffers, attrs["NORMAL"], 3, n, f"{where}/attributes/NORMAL") if "NORMAL" in attrs
                else Mesh.from_triangles(pos, tri).normals)
         positions.append(pos)
         normals.append(nor)
-        uvs.append(_accessor(doc, buffers, attrs["TEXCOORD_0"], 2, n, f"{where}/attributes/TEXCOORD_0")
+        uvs.append(read_attribute(doc, buffers, attrs["TEXCOORD_0"], 2, n, f"{where}/attributes/TEXCOORD_0")
                    if "TEXCOORD_0" in attrs else None)
         faces.append(tri + offset)
         for j, target in enumerate(p["targets"]):
             tw = f"{where}/targets/{j}"
-            deltas[j].append(_accessor(doc, buffers, target["POSITION"], 3, n, f"{tw}/POSITION")
+            deltas[j].append(read_attribute(doc, buffers, target["POSITION"], 3, n, f"{tw}/POSITION")
                              if "POSITION" in target else np.zeros((n, 3)))
-            ndeltas[j].append(_accessor(doc, buffers, target["NORMAL"], 3, n, f"{tw}/NORMAL")
+            ndeltas[j].append(read_attribute(doc, buffers, target["NORMAL"], 3, n, f"{tw}/NORMAL")
                               if "NORMAL" in target else np.zeros((n, 3)))
         offset += n
     name = spec.get("name") or path.stem

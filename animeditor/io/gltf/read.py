@@ -647,6 +647,18 @@ def read_accessor(gltf: dict, buffers: list[bytes], index: int) -> np.ndarray:
     return out
 
 
+def read_attribute(gltf: dict, buffers: list[bytes], index: int, width: int, count: int | None,
+                   where: str) -> np.ndarray:
+    """An accessor that must hold ``count`` (any number: None) elements of ``width`` values each;
+    a :class:`GltfFormatError` naming ``where`` (a JSON pointer) otherwise."""
+    values = read_accessor(gltf, buffers, index)
+    if values.shape[1] != width or (count is not None and values.shape[0] != count):
+        wanted = f"{count} elements" if count is not None else "elements"
+        raise GltfFormatError(f"{where}: expected {wanted} of {width} values; accessor {index} has "
+                              f"{values.shape[0]} of {values.shape[1]}")
+    return values
+
+
 def read_image_bytes(gltf: dict, buffers: list[bytes], image_index: int, base_dir: Path | None) -> bytes:
     """The encoded bytes of image ``image_index`` (still to be decoded): from its bufferView, its
     ``data:`` URI or the file its uri names inside ``base_dir``. GltfMissingFileError for no such file."""
@@ -669,4 +681,4 @@ def read_image_bytes(gltf: dict, buffers: list[bytes], image_index: int, base_di
 
 
 __all__ = ["MAX_ACCESSOR_VALUES", "MAX_FILE_BYTES", "MAX_IMAGE_FILE_BYTES", "GltfFormatError", "GltfMissingFileError",
-           "data_uri_bytes", "read_accessor", "read_gltf", "read_image_bytes", "read_uri_file", "validate_gltf"]
+           "data_uri_bytes", "read_accessor", "read_attribute", "read_gltf", "read_image_bytes", "read_uri_file", "validate_gltf"]

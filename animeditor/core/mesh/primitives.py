@@ -258,9 +258,45 @@ def airplane(span: float = 2.0) -> Mesh:
     return Mesh(mesh.positions, mesh.normals, None, mesh.faces, "airplane")
 
 
+def cylinder(radius: float = 0.5, depth: float = 2.0, sides: int = 32, rings: int = 16) -> Mesh:
+    """A capped cylinder along Y, centred on the origin (y from -depth/2 to depth/2), that can bend.
+
+    The side is cut into ``rings`` bands along its length: rings + 1 loops of sides + 1 vertices (the
+    seam duplicated so u runs 0..1 around, east = counter-clockwise seen from +Y as on the uv sphere;
+    v runs 0..1 from -Y to +Y) at y = -depth/2 + i * depth/rings, with radial normals. Each cap is a
+    fan of its own sides + 1 vertices (centre first, flat ±Y normals, UVs a disc in 0..1), so the rims
+    stay sharp. 2 * rings * sides + 2 * sides triangles.
+    """
+    r = _positive("cylinder radius", radius)
+    depth = _positive("cylinder depth", depth)
+    sides = _count("cylinder sides", sides, 3, 4096)
+    rings = _count("cylinder rings", rings, 1, 4096)
+    phi = np.linspace(0.0, 2.0 * math.pi, sides + 1)
+    radial = np.stack([np.cos(phi), 0.0 * phi, -np.sin(phi)], axis=-1)            # (sides + 1, 3)
+    t = np.linspace(0.0, 1.0, rings + 1)
+    side_positions = (radial[None, :, :] * r + np.array([0.0, 1.0, 0.0]) * ((t - 0.5) * depth)[:, None, None]).reshape(-1, 3)
+    side_normals = np.tile(radial, (rings + 1, 1))
+    side_uvs = np.stack(np.broadcast_arrays(phi[None, :] / (2 * math.pi), t[:, None]), axis=-1).reshape(-1, 2)
+    i, j = np.meshgrid(np.arange(rings), np.arange(sides), indexing="ij")
+    a = i * (sides + 1) + j
+    b, c, d = a + 1, a + sides + 2, a + sides + 1
+    side_faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    pieces = [Mesh(side_positions, side_normals, side_uvs, _orient_to_normals(side_positions, side_normals, side_faces))]
+    disc = np.stack([0.5 + 0.5 * np.cos(phi[:-1]), 0.5 + 0.5 * np.sin(phi[:-1])], axis=-1)
+    for sign in (-1.0, 1.0):
+        positions = np.concatenate([[(0.0, sign * depth / 2, 0.0)], radial[:-1] * r + (0.0, sign * depth / 2, 0.0)])
+        normals = np.tile((0.0, sign, 0.0), (sides + 1, 1))
+        k = np.arange(sides)
+        faces = np.stack([np.zeros(sides, dtype=int), 1 + k, 1 + (k + 1) % sides], axis=-1)
+        uvs = np.concatenate([[(0.5, 0.5)], disc])
+        pieces.append(Mesh(positions, normals, uvs, _orient_to_normals(positions, normals, faces)))
+    mesh = concatenate(pieces)
+    return Mesh(mesh.positions, mesh.normals, mesh.uvs, mesh.faces, "cylinder")
+
+
 PRIMITIVES: dict[str, Callable[..., Mesh]] = {
     "cube": cube, "uv_sphere": uv_sphere, "icosphere": icosphere,
-    "plane": plane, "arrow": arrow, "airplane": airplane,
+    "plane": plane, "arrow": arrow, "airplane": airplane, "cylinder": cylinder,
 }
 
 

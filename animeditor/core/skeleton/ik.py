@@ -115,9 +115,17 @@ def two_bone_ik(root, mid, end, target, *, pole=None, pole_angle: float = 0.0, b
         new_mid = root + l1 * u
         return new_mid, new_mid + l2 * u
     reach = min(max(dist, abs(l1 - l2)), l1 + l2)
-    cos_a = 0.0 if reach == 0.0 else (l1 * l1 + reach * reach - l2 * l2) / (2.0 * l1 * reach)
-    cos_a = min(1.0, max(-1.0, cos_a))
-    sin_a = np.sqrt(max(0.0, 1.0 - cos_a * cos_a))
+    if reach == l1 + l2:  # straight
+        cos_a, sin_a = 1.0, 0.0
+    elif reach == 0.0:  # l1 == l2 folded onto the root: the middle joint straight out along v
+        cos_a, sin_a = 0.0, 1.0
+    elif reach == abs(l1 - l2):  # folded as far as it goes
+        cos_a, sin_a = float(np.sign(l1 - l2)), 0.0
+    else:  # the angle at the root; its sine from the triangle's area (Kahan's stable Heron formula)
+        a, b, c = sorted((l1, l2, reach), reverse=True)
+        area = 0.25 * np.sqrt(max(0.0, (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c))))
+        cos_a = min(1.0, max(-1.0, (l1 * l1 + reach * reach - l2 * l2) / (2.0 * l1 * reach)))
+        sin_a = min(1.0, 2.0 * area / (reach * l1))
     new_mid = root + l1 * (cos_a * u + sin_a * v)
     goal = target if dist == reach else root + reach * u
     to_goal = _unit(goal - new_mid, scale)
@@ -127,7 +135,7 @@ def two_bone_ik(root, mid, end, target, *, pole=None, pole_angle: float = 0.0, b
 
 def _clamp_cone(d: np.ndarray, axis: np.ndarray, max_angle: float) -> np.ndarray:
     """The unit direction d moved into the cone of half-angle max_angle about the unit axis."""
-    if np.dot(d, axis) >= np.cos(max_angle):
+    if np.arctan2(np.linalg.norm(np.cross(d, axis)), np.dot(d, axis)) <= max_angle:
         return d
     side = _perpendicular_part(d, axis)
     if side is None:  # d opposite the axis: leave the cone on a fixed side

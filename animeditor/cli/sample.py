@@ -3,7 +3,11 @@
 JSON: ``{"fps": 24, "times": [...], "channels": {"<target>": [v0, v1, ...]}}`` and, with
 ``--objects``, ``"objects": {"<id>": {"location": [[x, y, z], ...], "rotation_quaternion":
 [[w, x, y, z], ...], "scale": [...], "world_matrix": [4x4 row-major lists, column-vector convention]}}``,
-one entry per time.
+one entry per time; an armature's entry also has ``"bones": {"<bone name>": {"location": [...],
+"rotation_quaternion": [...], "scale": [...], "world_matrix": [...]}}``, where location, rotation and
+scale are the bone's local transform relative to its parent (rest ∘ pose: a glTF joint node's TRS) and
+world_matrix its scene-space matrix. With ``--vertices OBJ_ID`` (repeatable): ``"vertices": {"<id>":
+[per time: [[x, y, z], ...]]}``, the object's vertex positions in scene space after morphing and skinning.
 """
 
 from __future__ import annotations
@@ -20,7 +24,19 @@ from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate, sample_channels
 
 
-def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: bool = False) -> dict:
+def _bones_entry(doc: Document) -> dict[str, dict[str, dict[str, list]]]:
+    from animeditor.core.skeleton.armature import armature_of
+
+    out = {}
+    for oid, obj in doc.objects.items():
+        if obj.kind == "armature":
+            out[oid] = {b.name: {"location": [], "rotation_quaternion": [], "scale": [], "world_matrix": []}
+                        for b in armature_of(obj).bones}
+    return out
+
+
+def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: bool = False,
+                  vertices: tuple[str, ...] = ()) -> dict:
     """The report as a JSON-ready dict."""
     channels = sample_channels(doc, times_s, targets=set(targets) if targets else None)
     report: dict = {"fps": doc.fps, "times": [float(t) for t in times_s],
@@ -28,15 +44,38 @@ def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: 
     if objects:
         per_object: dict[str, dict[str, list]] = {
             oid: {"location": [], "rotation_quaternion": [], "scale": [], "world_matrix": []} for oid in doc.objects}
+        bones = _bones_entry(doc)
+        for oid, entry in bones.items():
+            per_object[oid]["bones"] = entry
+    per_vertices: dict[str, list] = {oid: [] for oid in vertices}
+    if objects or vertices:
+        from animeditor.render.skin_build import evaluated_vertices
+
         for t in times_s:
             pose = evaluate(doc, float(t))
-            for oid, op in pose.objects.items():
-                entry = per_object[oid]
-                entry["location"].append(op.location.tolist())
-                entry["rotation_quaternion"].append(op.rotation_quaternion.tolist())
-                entry["scale"].append(op.scale.tolist())
-                entry["world_matrix"].append(op.world_matrix.tolist())
+            if objects:
+                for oid, op in pose.objects.items():
+                    entry = per_object[oid]
+                    entry["location"].append(op.location.tolist())
+                    entry["rotation_quaternion"].append(op.rotation_quaternion.tolist())
+                    entry["scale"].append(op.scale.tolist())
+                    entry["world_matrix"].append(op.world_matrix.tolist())
+                for oid, ap in pose.armatures.items():
+                    entry = per_object[oid]["bones"]
+                    loc, rot, scale, world = (ap.local_location.tolist(), ap.local_rotation.tolist(),
+                                              ap.local_scale.tolist(), ap.world_matrix.tolist())
+                    for i, name in enumerate(ap.names):
+                        b = entry[name]
+                        b["location"].append(loc[i])
+                        b["rotation_quaternion"].append(rot[i])
+                        b["scale"].append(scale[i])
+                        b["world_matrix"].append(world[i])
+            for oid in vertices:
+                per_vertices[oid].append(evaluated_vertices(doc, pose, oid).tolist())
+    if objects:
         report["objects"] = per_object
+    if vertices:
+        report["vertices"] = per_vertices
     return report
 
 
@@ -49,10 +88,16 @@ def write_csv(report: dict, out: IO[str]) -> None:
     """One row per time: ``time_s``, each channel, then (with objects) ``<id>.location[0]`` ... columns."""
     columns: list[tuple[str, list]] = [(name, values) for name, values in report["channels"].items()]
     for oid, entry in report.get("objects", {}).items():
-        for field in ("location", "rotation_quaternion", "scale"):
-            rows = entry[field]
-            for i in range(len(rows[0]) if rows else 0):
-                columns.append((f"{oid}.{field}[{i}]", [r[i] for r in rows]))
+        owners = [(oid, entry)] + [(f"{oid}/bones[{name}]", b) for name, b in entry.get("bones", {}).items()]
+        for owner, values in owners:
+            for field in ("location", "rotation_quaternion", "scale"):
+                rows = values[field]
+                for i in range(len(rows[0]) if rows else 0):
+                    columns.append((f"{owner}.{field}[{i}]", [r[i] for r in rows]))
+    for oid, per_time in report.get("vertices", {}).items():
+        for v in range(len(per_time[0]) if per_time else 0):
+            for i, axis in enumerate("xyz"):
+                columns.append((f"{oid}.vertices[{v}].{axis}", [frame[v][i] for frame in per_time]))
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(["time_s"] + [name for name, _ in columns])
     for j, t in enumerate(report["times"]):
@@ -75,6 +120,9 @@ def add_subparsers(sub) -> None:
     sample.add_argument("--target", action="append", help="only this channel (repeatable), e.g. ball/location[0]")
     sample.add_argument("--objects", action="store_true",
                         help="also print each object's location, rotation_quaternion (w,x,y,z), scale and world_matrix")
+    sample.add_argument("--vertices", action="append", metavar="OBJ_ID",
+                        help="also print this mesh object's vertex positions in scene space after morphing and "
+                             "skinning (repeatable)")
     sample.add_argument("--format", choices=("json", "csv"), default="json")
     sample.set_defaults(handler=cmd_sample)
 
@@ -138,9 +186,13 @@ def cmd_sample(args) -> int:
     for t in args.target or ():
         if t not in known:
             raise InputError(f"no curve targets {t!r}; the project animates: {', '.join(sorted(known)) or 'nothing'}")
+    vertices = tuple(dict.fromkeys(args.vertices or ()))
+    for oid in vertices:
+        if oid not in doc.objects:
+            raise InputError(f"--vertices {oid!r}: no such object; the project has: {', '.join(sorted(doc.objects)) or 'none'}")
     try:
-        report = sample_report(doc, times, targets=args.target, objects=args.objects)
-    except ValueError as exc:
+        report = sample_report(doc, times, targets=args.target, objects=args.objects, vertices=vertices)
+    except (ValueError, KeyError) as exc:  # AssetError and MorphTopologyError are ValueErrors
         raise InputError(str(exc)) from None
     if args.format == "csv":
         write_csv(report, sys.stdout)

@@ -24,6 +24,7 @@ from animeditor.core.curves.curve import Curve
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject
 from animeditor.core.signals import Signal
+from animeditor.core.skeleton.armature import armature_of
 from animeditor.core.target import parse_target, target_object_id
 
 COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets")
@@ -304,8 +305,11 @@ class Document:
             where = f"rotation_tracks.{tid}.target"
             if t.object_id not in self.objects:
                 out.append((where, "the id of an object", f"{t.object_id!r} (no such object)"))
+            elif t.bone is not None:
+                out.extend((where,) + p for p in _bone_problems(self.objects[t.object_id], t.bone))
             if t.property != "rotation_quaternion" or t.component is not None:
-                out.append((where, "'<object>/rotation_quaternion'", repr(track.target)))
+                out.append((where, "'<object>/rotation_quaternion' or '<armature>/bones[<bone>]/rotation_quaternion'",
+                            repr(track.target)))
             if track.target in seen_tracks:
                 out.append((where, "one rotation track per object",
                             f"{track.target!r}, also driven by track {seen_tracks[track.target]!r}"))
@@ -331,6 +335,18 @@ def unique_name(stem: str, is_taken) -> str:
     return f"{stem}.{i:03d}"
 
 
+def _bone_problems(obj, bone: str) -> list[tuple[str, str]]:
+    if obj.kind != "armature":
+        return [("an armature (only armatures have bones)", f"{obj.name!r}, a {obj.kind}")]
+    try:
+        names = armature_of(obj).names
+    except (ValueError, KeyError, TypeError):
+        return []  # bones that do not parse are reported by core.skeleton.skin.skeleton_problems
+    if bone not in names:
+        return [(f"one of the bones {', '.join(names) or '(none)'}", f"{bone!r} (no such bone)")]
+    return []
+
+
 def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:
     try:
         t = parse_target(path)
@@ -339,6 +355,11 @@ def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:
     obj = doc.objects.get(t.object_id)
     if obj is None:
         return [("the id of an object", f"{t.object_id!r} (no such object)")]
+    if t.bone is not None:
+        problems = _bone_problems(obj, t.bone)
+        if problems:
+            return problems
+        obj = armature_of(obj).bone(t.bone)
     if t.property not in obj.animatable():
         return [(f"one of the properties {', '.join(obj.animatable())}", f"{t.property!r}")]
     try:

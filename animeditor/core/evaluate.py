@@ -11,16 +11,19 @@ thousand curves costs a handful of numpy calls, not a thousand.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import weakref
 from collections.abc import Mapping
+from types import MappingProxyType
 
 import numpy as np
 
 from animeditor.core.document import Document, objects_in_parent_order
 from animeditor.core.pose_modifiers import apply_pose_modifiers  # the built-in ones (follow-path) included
 from animeditor.core.scene_object import local_transform
-from animeditor.core.target import parse_target
+from animeditor.core.skeleton.armature import armature_of
+from animeditor.core.skeleton.pose import ArmatureLayout, ArmaturePose, pose_armature
+from animeditor.core.target import bone_owner, parse_target
 
 
 @dataclass(frozen=True, slots=True)
@@ -57,11 +60,13 @@ class ObjectPose:
 
 @dataclass(frozen=True, slots=True)
 class Pose:
-    """Everything evaluated at ``time_s``: channel values by target path and object poses by id."""
+    """Everything evaluated at ``time_s``: channel values by target path, object poses by id and,
+    for each armature object, its bones (``core.skeleton.pose.ArmaturePose``)."""
 
     time_s: float
     channels: Mapping[str, float]
     objects: Mapping[str, ObjectPose]
+    armatures: Mapping[str, ArmaturePose] = field(default_factory=lambda: MappingProxyType({}))
 
 
 def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.ndarray]:
@@ -95,6 +100,23 @@ class _Layout:
                 slots[prop] = slice(len(rest), len(rest) + len(value))
                 rest.extend(value)
             self.slots[oid] = slots
+        # Bones: their pose properties live in the same flat array, under "<armature>/bones[<bone>]".
+        self.armatures: list[tuple[str, ArmatureLayout]] = []
+        for oid in self.order:
+            obj = document.objects[oid]
+            if obj.kind != "armature":
+                continue
+            armature = armature_of(obj)
+            bone_slots = {}
+            for bone in armature.bones:
+                slots = {}
+                for prop in bone.animatable():
+                    value = bone.value(prop)
+                    slots[prop] = slice(len(rest), len(rest) + len(value))
+                    rest.extend(value)
+                self.slots[bone_owner(oid, bone.name)] = slots
+                bone_slots[bone.name] = slots
+            self.armatures.append((oid, ArmatureLayout(oid, armature, bone_slots)))
         self.rest = np.array(rest, dtype=np.float64)
         curve_slots = []
         for target in self.packed.targets:
@@ -105,7 +127,7 @@ class _Layout:
         self.tracks = []
         for track in document.rotation_tracks.values():
             t = parse_target(track.target)
-            slots = self.slots.get(t.object_id)
+            slots = self.slots.get(t.owner)
             if slots and t.property == "rotation_quaternion" and t.component is None:
                 self.tracks.append((track, slots["rotation_quaternion"]))
         n = len(self.order)
@@ -135,12 +157,13 @@ class _Layout:
     def _flat_index(self, document: Document, target: str) -> int:
         t = parse_target(target)
         obj = document.objects.get(t.object_id)
-        slots = self.slots.get(t.object_id)
+        slots = self.slots.get(t.owner)
         if obj is None or slots is None or t.property not in slots:
             return -1  # a dangling target is reported by Document.problems(), never fatal here
         try:
-            return slots[t.property].start + obj.component_index(t.property, t.component)
-        except ValueError:
+            entity = obj if t.bone is None else armature_of(obj).bone(t.bone)
+            return slots[t.property].start + entity.component_index(t.property, t.component)
+        except (ValueError, KeyError):
             return -1
 
 
@@ -211,9 +234,17 @@ def evaluate(document: Document, time_s: float) -> Pose:
     world = local.copy()
     for rows, parents in layout.levels:
         world[rows] = world[parents] @ local[rows]
+    armatures = {}
+    if layout.armatures:
+        def object_world(oid: str):
+            i = layout.index.get(oid)
+            return None if i is None else world[i]
+
+        for oid, arm_layout in layout.armatures:
+            armatures[oid] = pose_armature(arm_layout, flat, world[layout.index[oid]], object_world)
     for a in (flat, q, local, world):
         a.setflags(write=False)
     objects = {oid: ObjectPose(oid, flat, layout.slots[oid], q[i], local[i], world[i])
                for i, oid in enumerate(layout.order)}
     channels = dict(zip(layout.packed.targets, curve_values.tolist()))
-    return Pose(float(time_s), channels, objects)
+    return Pose(float(time_s), channels, objects, MappingProxyType(armatures))

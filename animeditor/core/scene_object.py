@@ -9,7 +9,8 @@ from typing import Any, Mapping
 
 from animeditor.core.properties import ROTATION_MODES, all_properties, property_spec
 
-OBJECT_KINDS: tuple[str, ...] = ("empty", "mesh", "camera", "path", "morph_mesh", "morph_sequence", "billboard")
+OBJECT_KINDS: tuple[str, ...] = ("empty", "mesh", "camera", "path", "morph_mesh", "morph_sequence", "billboard",
+                                 "armature")
 
 
 def _freeze(mapping: Mapping) -> Mapping:

@@ -39,7 +39,7 @@ from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_sequence_s
 from animeditor.io.media.meshes import AssetError
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
-from animeditor.render.mesh_cache import file_mesh, primitive_mesh, remember
+from animeditor.render.mesh_cache import file_mesh, object_mesh, primitive_mesh, remember
 from animeditor.render.morph_build import (
     MORPH_ERRORS, MORPH_KINDS, check_topologies, morph_mesh_draw, morph_states_of, morph_targets_of, resolve_ref)
 from animeditor.render.texture_build import asset_texture, billboard_batches, with_texture
@@ -56,19 +56,6 @@ PATH_SAMPLES_PER_SEGMENT = 24
 
 # Per document (weakly, so a closed document's paths go with it), then by revision and range.
 _MOTION_CACHE: weakref.WeakKeyDictionary[Document, OrderedDict] = weakref.WeakKeyDictionary()
-
-
-def object_mesh(document: Document, object_id: str) -> Mesh | None:
-    """The mesh a ``"mesh"`` object draws (None when it names none); raises AssetError/ValueError if unusable."""
-    ref = document.objects[object_id].data.get("mesh")
-    if ref is None:
-        return None
-    if "primitive" in ref:
-        return primitive_mesh(ref)
-    asset_id = ref.get("asset")
-    if asset_id not in document.assets:
-        raise AssetError(f"object {object_id!r} uses mesh asset {asset_id!r}, which the project does not have")
-    return file_mesh(document.resolve_asset(asset_id))
 
 
 def _transform(points: np.ndarray, world: np.ndarray) -> np.ndarray:

@@ -3,8 +3,8 @@ path + modification time + size.
 
 Consecutive frames so hand the renderer the *same* Mesh objects (the GPU uploads nothing) and never
 read a file unless it changed on disk; a file that cannot be used is remembered as its AssetError,
-so it is not read again every frame either. Used by ``build`` (mesh objects) and ``morph_build`` (the
-meshes morph references name).
+so it is not read again every frame either. Used by ``build`` (mesh objects: :func:`object_mesh`), ``morph_build`` (the
+meshes morph references name) and ``skin_build``.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from collections import OrderedDict
 from pathlib import Path
 from typing import Any, Mapping
 
+from animeditor.core.document import Document
 from animeditor.core.mesh.mesh import Mesh
 from animeditor.core.mesh.primitives import make_primitive
 from animeditor.io.media.meshes import AssetError, load_mesh
@@ -80,4 +81,19 @@ def file_mesh(path: Path) -> Mesh:
     return cached_or_raise(_FILE_CACHE, key, lambda: load_mesh(Path(key[0])))
 
 
-__all__ = ["CACHE_LIMIT", "cached_or_raise", "file_mesh", "file_stamp", "primitive_mesh", "remember"]
+
+
+def object_mesh(document: Document, object_id: str) -> Mesh | None:
+    """The mesh a ``"mesh"`` object draws (None when it names none); raises AssetError/ValueError if unusable."""
+    ref = document.objects[object_id].data.get("mesh")
+    if ref is None:
+        return None
+    if "primitive" in ref:
+        return primitive_mesh(ref)
+    asset_id = ref.get("asset")
+    if asset_id not in document.assets:
+        raise AssetError(f"object {object_id!r} uses mesh asset {asset_id!r}, which the project does not have")
+    return file_mesh(document.resolve_asset(asset_id))
+
+
+__all__ = ["CACHE_LIMIT", "cached_or_raise", "file_mesh", "file_stamp", "object_mesh", "primitive_mesh", "remember"]

@@ -178,6 +178,25 @@ def _key_columns(keys: list) -> dict | None:
     return cols
 
 
+def _flat_numbers(values: list, integer: bool) -> np.ndarray | None:
+    """A long list of plain numbers as an array, or None when some item is not one (bools, strings,
+    nested lists...: the validator then reports each)."""
+    kinds = int if integer else (int, float)
+    if not all(type(v) in (kinds if isinstance(kinds, tuple) else (kinds,)) for v in values):
+        return None
+    return np.asarray(values, dtype=np.float64)
+
+
+def _joint_index_hook(values: list, path: str) -> bool:
+    a = _flat_numbers(values, True)
+    return a is not None and (a.size == 0 or (a.min() >= 0 and a.max() <= 4095))
+
+
+def _weight_hook(values: list, path: str) -> bool:
+    a = _flat_numbers(values, False)
+    return a is not None and (a.size == 0 or (bool(np.isfinite(a).all()) and a.min() >= 0 and a.max() <= 1e12))
+
+
 def _asset_users(raw: dict) -> dict[str, tuple[str, ...]]:
     """For each asset id, the objects whose data names it (anywhere in ``data``), for messages."""
     found: dict[str, list[str]] = {}
@@ -241,7 +260,9 @@ class _Loader:
         if self.problems:
             raise ProjectError(self.problems)
         raw = self._check_format(raw)
-        validator = Validator(project_schema(), array_hooks={"#/$defs/key": self._keys_hook})
+        validator = Validator(project_schema(), array_hooks={"#/$defs/key": self._keys_hook,
+                                                             "#/$defs/joint_index": _joint_index_hook,
+                                                             "#/$defs/weight": _weight_hook})
         self.problems += validator.validate(raw)
         if self.problems:
             self.problems += _raw_reference_problems(raw)
@@ -308,6 +329,19 @@ class _Loader:
         doc = Document.from_parts(fps=fps, frame_range=(int(start), int(end)), objects=objects, curves=curves,
                                   rotation_tracks=tracks, assets=assets, view=view, time_s=time_s,
                                   preview_range=None if preview is None else tuple(int(x) for x in preview))
+        from animeditor.core.skeleton.skin import skeleton_problems
+
+        self.problems += [Problem(*p) for p in skeleton_problems(doc)]
+        if self.problems:
+            return doc
+        from animeditor.core.skeleton.skin import skin_of
+
+        for oid, obj in objects.items():
+            skin = skin_of(obj)
+            if skin is not None and skin.weights_were_normalised:
+                self.warnings.append(Problem(f"objects.{oid}.data.skin.vertex_weights",
+                                             "weights summing to 1 per vertex",
+                                             "weights that did not; they were normalised on load"))
         from animeditor.core.paths.follow_path import follow_path_problems
 
         self.problems += [Problem(*p) for p in doc.problems() + follow_path_problems(doc)]

@@ -1,0 +1,161 @@
+"""Posed armatures: every bone's local and world matrix at a time, vectorised over the bones.
+
+A bone's local transform is its rest composed with its pose (the animated ``location``, rotation in
+the bone's ``rotation_mode`` and ``scale``), component by component::
+
+    local_location = rest_location + rest_rotation · (rest_scale ∘ pose_location)
+    local_rotation = rest_rotation · pose_rotation
+    local_scale    = rest_scale ∘ pose_scale
+
+which equals ``rest_matrix @ pose_matrix`` whenever the rest scale is uniform (every Blender rest)
+and is always a translation/rotation/scale, so it is exactly what a glTF joint node holds (the glTF
+import inverts it exactly). World matrices follow the parent chain, one batched matmul per depth:
+``world = armature_object_world @ parent_armature_space @ local``. IK modifiers (``core.skeleton.ik``)
+then turn their chains towards their targets, blended with the FK rotation by ``ik_influence``.
+
+:class:`ArmatureLayout` (built once per document revision by ``core.evaluate``) holds the index
+arrays; :func:`pose_armature` runs per frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+import numpy as np
+
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.matrix import compose_trs, orthonormalize
+from animeditor.core.skeleton.armature import Armature
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ArmaturePose:
+    """One armature's bones at a time, in the armature's bone order (``names``).
+
+    ``local_location`` (n, 3), ``local_rotation`` (n, 4) (w, x, y, z), ``local_scale`` (n, 3): each
+    bone's rest ∘ pose relative to its parent bone (or the armature object), what a glTF joint node's
+    TRS is; ``local_matrix`` (n, 4, 4) composes them; ``world_matrix`` (n, 4, 4) is scene space;
+    ``rest_world_matrix`` (n, 4, 4) the rest pose in scene space (the armature object posed, the
+    bones at rest). ``pose_rotation`` (n, 4) is the pose part of the rotation (after IK).
+    """
+
+    armature_id: str
+    names: tuple[str, ...]
+    index: Mapping[str, int]
+    local_location: np.ndarray
+    local_rotation: np.ndarray
+    local_scale: np.ndarray
+    local_matrix: np.ndarray
+    world_matrix: np.ndarray
+    rest_world_matrix: np.ndarray
+    pose_rotation: np.ndarray
+    lengths: np.ndarray
+
+    def heads(self, rest: bool = False) -> np.ndarray:
+        """(n, 3) scene-space head of every bone."""
+        m = self.rest_world_matrix if rest else self.world_matrix
+        return m[:, :3, 3].copy()
+
+    def tails(self, rest: bool = False) -> np.ndarray:
+        """(n, 3) scene-space tail of every bone (``length`` along its local +Y)."""
+        m = self.rest_world_matrix if rest else self.world_matrix
+        return m[:, :3, 3] + m[:, :3, 1] * self.lengths[:, None]
+
+
+class ArmatureLayout:
+    """Where an armature's bone properties live in the evaluator's flat value array.
+
+    ``slots[name][prop]`` is a slice of the flat array (as for objects); parents come before
+    children in the arrays (the armature's ``order``)."""
+
+    def __init__(self, armature_id: str, armature: Armature, slots: Mapping[str, Mapping[str, slice]]) -> None:
+        self.armature_id = armature_id
+        self.armature = armature
+        bones = [armature.bones[i] for i in armature.order]
+        self.names = tuple(b.name for b in bones)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        n = len(bones)
+
+        def gather(prop: str, width: int) -> np.ndarray:
+            if not n:
+                return np.zeros((0, width), np.intp)
+            return np.array([np.arange(slots[b.name][prop].start, slots[b.name][prop].stop) for b in bones],
+                            dtype=np.intp).reshape(n, width)
+
+        self.loc_idx = gather("location", 3)
+        self.scale_idx = gather("scale", 3)
+        self.quat_idx = gather("rotation_quaternion", 4)
+        self.influence_idx = gather("ik_influence", 1)[:, 0]
+        euler_idx = gather("rotation_euler", 3)
+        modes: dict[str, list[int]] = {}
+        for i, b in enumerate(bones):
+            modes.setdefault(b.rotation_mode, []).append(i)
+        self.rotation_groups = [(mode, np.array(rows, np.intp), euler_idx[rows]) for mode, rows in modes.items()]
+        self.rest_loc = np.array([b.rest_location for b in bones], np.float64).reshape(n, 3)
+        self.rest_rot = np.array([b.rest_rotation for b in bones], np.float64).reshape(n, 4)
+        self.rest_scale = np.array([b.rest_scale for b in bones], np.float64).reshape(n, 3)
+        self.lengths = np.array([b.length for b in bones], np.float64).reshape(n)
+        self.parent = np.array([self.index[b.parent] if b.parent is not None else -1 for b in bones], np.intp)
+        depth = np.zeros(n, np.intp)
+        for i in range(n):
+            if self.parent[i] >= 0:
+                depth[i] = depth[self.parent[i]] + 1
+        self.levels = [(np.flatnonzero(depth == d), self.parent[depth == d])
+                       for d in range(1, int(depth.max(initial=0)) + 1)]
+        self.iks = [(self.index[b.name], b.ik, np.array([self.index[c] for c in armature.chain(b.name, b.ik.chain_length)],
+                                                        np.intp))
+                    for b in bones if b.ik is not None]
+        rest_local = compose_trs(self.rest_loc, self.rest_rot, self.rest_scale) if n else np.zeros((0, 4, 4))
+        self.rest_armature_space = self._chain(rest_local)
+
+    def _chain(self, local: np.ndarray) -> np.ndarray:
+        out = local.copy()
+        for rows, parents in self.levels:
+            out[rows] = out[parents] @ local[rows]
+        return out
+
+    def _local(self, pose_loc, pose_rot, pose_scale):
+        loc = self.rest_loc + quat.rotate_vectors(self.rest_rot, self.rest_scale * pose_loc)
+        rot = quat.multiply(self.rest_rot, pose_rot)
+        scale = self.rest_scale * pose_scale
+        return loc, rot, scale, compose_trs(loc, rot, scale)
+
+
+def _rotation_of(matrix: np.ndarray) -> np.ndarray:
+    """The rotation part of (..., 4, 4) matrices as quaternions (polar decomposition)."""
+    return quat.from_matrix(orthonormalize(matrix[..., :3, :3]))
+
+
+def pose_armature(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.ndarray,
+                  object_world: Callable[[str], np.ndarray | None]) -> ArmaturePose:
+    """The armature's pose from the evaluated flat values; ``object_world(id)`` gives an object's
+    world matrix (IK and pole targets), or None when there is no such object."""
+    n = len(layout.names)
+    pose_rot = np.empty((n, 4))
+    for mode, rows, euler_idx in layout.rotation_groups:
+        if mode == "quaternion":
+            pose_rot[rows] = quat.normalize_or_identity(flat[layout.quat_idx[rows]])
+        else:
+            pose_rot[rows] = quat_from_euler(flat[euler_idx], mode)
+    pose_loc = flat[layout.loc_idx]
+    pose_scale = flat[layout.scale_idx]
+    loc, rot, scale, local = layout._local(pose_loc, pose_rot, pose_scale) if n else (
+        np.zeros((0, 3)), np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 4, 4)))
+    space = layout._chain(local)
+    if layout.iks:
+        from animeditor.core.skeleton.ik_pose import apply_ik
+
+        pose_rot = apply_ik(layout, flat, armature_world, object_world, pose_loc, pose_rot, pose_scale, space)
+        loc, rot, scale, local = layout._local(pose_loc, pose_rot, pose_scale)
+        space = layout._chain(local)
+    world = armature_world @ space
+    rest_world = armature_world @ layout.rest_armature_space
+    for a in (loc, rot, scale, local, world, rest_world, pose_rot):
+        a.setflags(write=False)
+    return ArmaturePose(layout.armature_id, layout.names, layout.index, loc, rot, scale, local, world,
+                        rest_world, pose_rot, layout.lengths)
+
+
+__all__ = ["ArmatureLayout", "ArmaturePose", "pose_armature", "_rotation_of"]

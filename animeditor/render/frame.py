@@ -15,6 +15,7 @@ import numpy as np
 from animeditor.core.mesh.mesh import Mesh
 from animeditor.render.camera import Camera
 from animeditor.render.morph_draw import StateMorph, TargetMorph
+from animeditor.render.skin_draw import SkinBinding
 from animeditor.render.texture_draw import BillboardBatch, TextureBinding
 
 GRID_COLOR = (0.38, 0.38, 0.38, 1.0)
@@ -56,6 +57,11 @@ class MeshDraw:
     then the undeformed shape, for bounds and picking (render.morph_draw).
 
     ``texture``: an image seen through the mesh's uvs (flipbook frame, UV transform; render.texture_draw).
+
+    ``skin``: joint transforms and per-vertex joints/weights applied on the GPU (render.skin_draw); the
+    mesh is then the unskinned one (after any morph) and ``world_matrix`` the identity (scene space).
+
+    ``vertex_colors``: (n, 4) float32 RGBA per vertex replacing ``color`` (the weight view, bones).
     """
 
     object_id: str
@@ -68,6 +74,8 @@ class MeshDraw:
     mesh_key: str | None = None
     morph: TargetMorph | StateMorph | None = None
     texture: TextureBinding | None = None
+    skin: SkinBinding | None = None
+    vertex_colors: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.texture is not None and not isinstance(self.texture, TextureBinding):
@@ -80,6 +88,18 @@ class MeshDraw:
             raise TypeError(f"MeshDraw {self.object_id!r}: mesh must be a Mesh; got {type(self.mesh).__name__}")
         object.__setattr__(self, "world_matrix", _frozen(
             f"MeshDraw {self.object_id!r} world_matrix", self.world_matrix, np.float64, shape=(4, 4)))
+        n = self.mesh.positions.shape[0]
+        if self.skin is not None:
+            if not isinstance(self.skin, SkinBinding):
+                raise TypeError(f"MeshDraw {self.object_id!r}: skin must be a SkinBinding; "
+                                f"got {type(self.skin).__name__}")
+            if self.skin.vertex_count != n:
+                raise ValueError(f"MeshDraw {self.object_id!r}: skin has {self.skin.vertex_count} vertices; "
+                                 f"its mesh has {n}")
+        if self.vertex_colors is not None:
+            colors = _frozen(f"MeshDraw {self.object_id!r} vertex_colors", self.vertex_colors, np.float32,
+                             shape=(n, 4))
+            object.__setattr__(self, "vertex_colors", colors)
         object.__setattr__(self, "color", _rgba(f"MeshDraw {self.object_id!r} color", self.color))
 
     @property

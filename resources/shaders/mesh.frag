@@ -10,6 +10,10 @@ uniform bool u_lit;
 uniform bool u_flat;       // face normals from screen-space derivatives: no per-face vertex copies needed
 uniform bool u_selected;
 uniform bool u_ortho;      // orthographic views look along -Z everywhere
+#ifdef VERTEX_COLOR
+in vec4 v_color;           // per-vertex RGBA (skinned_mesh.vert): the weight view, bones
+uniform bool u_vertex_color;
+#endif
 
 out vec4 frag_color;
 
@@ -35,6 +39,9 @@ void main() {
         if (!gl_FrontFacing) n = -n;
     }
     vec3 rgb = u_color.rgb;
+#ifdef VERTEX_COLOR
+    if (u_vertex_color) rgb = v_color.rgb;
+#endif
     if (u_lit) {
         float key = max(dot(n, KEY_DIR), 0.0);
         float fill = max(dot(n, FILL_DIR), 0.0);

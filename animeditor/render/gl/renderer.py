@@ -17,6 +17,7 @@ from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame, 
 from animeditor.render.gl.buffers import MeshBuffers, PointBuffers, UploadStats
 from animeditor.render.gl.morph_renderer import MorphRenderer
 from animeditor.render.gl.programs import Program
+from animeditor.render.gl.skin_renderer import SkinRenderer
 from animeditor.render.gl.texture_pass import TexturePass
 
 # A mesh not drawn for this many frames loses its GPU buffers; long enough that hiding and showing
@@ -50,6 +51,8 @@ class Renderer:
         self._axes: tuple[float, LineDraw] | None = None
         self.morphs = MorphRenderer(stats=self.stats)  # blend shapes, keyed states; .path: GPU or CPU blend
         self.texture_pass = TexturePass(self.stats)  # textured meshes, billboards; .draw_calls, .textures
+        # skinned meshes (GPU skinning) and meshes with per-vertex colours (weight view, bones)
+        self.skins = SkinRenderer(self.stats, self.morphs._capture)
 
     @property
     def is_initialized(self) -> bool:
@@ -75,6 +78,7 @@ class Renderer:
         for buffers in [*self._meshes.values(), *self._overlays]:
             buffers.release()
         self.morphs.release()
+        self.skins.release()
         self.texture_pass.release()
         for program in self._programs.values():
             program.release()
@@ -132,6 +136,7 @@ class Renderer:
         GL.glEnable(GL.GL_DEPTH_TEST)
         self._evict_unused()
         self.morphs.end_frame()
+        self.skins.end_frame()
         self.texture_pass.end_frame()
 
     def _helper_lines(self, frame: RenderFrame) -> tuple[LineDraw, ...]:
@@ -158,6 +163,12 @@ class Renderer:
         model_view = view @ np.stack([d.world_matrix for d in draws])         # (k, 4, 4), in float64
         normal_matrices = _normal_matrices(model_view[:, :3, :3])
         for draw, mv, nm in zip(draws, model_view, normal_matrices):
+            if draw.skin is not None and draw.texture is not None:
+                draw = _cpu_skinned(draw)   # the texture pass does not skin: skin on the CPU
+            if draw.skin is not None or draw.vertex_colors is not None:
+                self.skins.draw(draw, mv, nm, projection, ortho)
+                program.use()
+                continue
             if draw.morph is not None:
                 self.morphs.draw(draw, mv, nm, projection, ortho)
                 program.use()
@@ -216,6 +227,21 @@ class Renderer:
                 stale.append(key)
         for key in stale:
             self._meshes.pop(key).release()
+
+
+def _cpu_skinned(draw: MeshDraw) -> MeshDraw:
+    """A skinned, textured draw with its mesh skinned on the CPU (morph first), drawn unskinned."""
+    from dataclasses import replace
+
+    from animeditor.core.mesh.mesh import Mesh
+
+    mesh = draw.mesh
+    positions, normals = mesh.positions, mesh.normals
+    if draw.morph is not None:
+        positions, normals = draw.morph.cpu_blend()
+    positions, normals = draw.skin.cpu_skin(positions, normals)
+    skinned = Mesh(positions, normals, mesh.uvs, mesh.faces, mesh.name)
+    return replace(draw, mesh=skinned, skin=None, morph=None, mesh_key=draw.cache_key)
 
 
 def _normal_matrices(linear: np.ndarray) -> np.ndarray:

@@ -1,0 +1,226 @@
+"""Drawing skinned meshes (and meshes with per-vertex colours): skinning in the vertex shader.
+
+Per object (by the draw's ``cache_key``), on top of the mesh's own buffers (``MeshBuffers``:
+positions, normals, uvs, faces, each re-uploaded only when its array changes)::
+
+    VBO joints   int32   (n, 4) or (n, 8)  -> attributes 3 (ivec4) and 5 (ivec4, 8 influences only)
+    VBO weights  float32 (n, 4) or (n, 8)  -> attributes 4 (vec4) and 6
+    VBO colors   float32 (n, 4)            -> attribute 7 (disabled without vertex colours)
+    TBO joint data  RGBA32F, 3 texels per joint (linear) or 5 (dual quaternion), ``SkinBinding.joint_texels``
+
+Joints, weights and colours are uploaded when their arrays change (the skin's arrays are the same
+objects every frame, so once per mesh); the joint data every frame (j x 48 or 80 bytes). A texture
+buffer holds any number of joints (GL 3.3 guarantees 65,536 texels, 13,107 joints of 5 texels),
+where a uniform block's 16 KiB minimum would stop at 256 joints of 4 x 4.
+
+A MeshDraw with a morph and a skin has its morph blended on the CPU first, then skinned on the GPU.
+
+:meth:`SkinRenderer.feedback` returns the skinned vertices by transform feedback, so tests compare
+them with the numpy reference (``core.skeleton.skinning.skin_vertices``).
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+from OpenGL import GL
+from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
+from OpenGL.raw.GL.VERSION.GL_3_0 import glVertexAttribIPointer as _raw_vertex_attrib_i_pointer
+
+from animeditor.core.mesh.mesh import Mesh
+from animeditor.render.frame import MeshDraw
+from animeditor.render.gl.buffers import MeshBuffers, UploadStats
+from animeditor.render.gl.morph_buffers import GLBuffer, attribute
+from animeditor.render.gl.morph_programs import FEEDBACK_VARYINGS, MorphProgram, _compile
+from animeditor.render.gl.programs import Program
+
+EVICT_AFTER_FRAMES = 120   # as the renderer's own meshes
+UNIT = 12                  # the joint texture buffer's unit: above the morph path's (8..11)
+METHOD_CODES = {None: 0, "linear": 1, "dual_quaternion": 2}
+
+
+class SkinProgram(MorphProgram):
+    """``skinned_mesh.vert`` + ``mesh.frag`` (with per-vertex colours), transform feedback of the
+    skinned scene-space position and normal."""
+
+    def __init__(self) -> None:   # replaces MorphProgram.__init__: the fragment stage has a define
+        shaders = [_compile(GL.GL_VERTEX_SHADER, "skinned_mesh.vert", ()),
+                   _compile(GL.GL_FRAGMENT_SHADER, "mesh.frag", ("VERTEX_COLOR",))]
+        varyings = FEEDBACK_VARYINGS
+        self.varyings = varyings
+
+        def feedback_varyings(handle: int) -> None:
+            names = (ctypes.c_char_p * len(varyings))(*(v.encode() for v in varyings))
+            pointers = ctypes.cast(names, ctypes.POINTER(ctypes.POINTER(GL.GLchar)))
+            GL.glTransformFeedbackVaryings(handle, len(varyings), pointers, GL.GL_SEPARATE_ATTRIBS)
+
+        Program._linked(self, "skinned_mesh", shaders, feedback_varyings)
+
+
+def _int_attribute(location: int, buffer: GLBuffer, stride_bytes: int, offset_bytes: int) -> None:
+    GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buffer.handle)
+    GL.glEnableVertexAttribArray(location)
+    _raw_vertex_attrib_i_pointer(location, 4, GL.GL_INT, stride_bytes, ctypes.c_void_p(offset_bytes))
+
+
+def _float_attribute(location: int, buffer: GLBuffer, stride_bytes: int, offset_bytes: int) -> None:
+    GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buffer.handle)
+    GL.glEnableVertexAttribArray(location)
+    _raw_vertex_attrib_pointer(location, 4, GL.GL_FLOAT, GL.GL_FALSE, stride_bytes, ctypes.c_void_p(offset_bytes))
+
+
+def padded_influences(joints: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 4) or (n, 8) int32 joints and float32 weights: k columns padded with joint 0 at weight 0."""
+    n, k = joints.shape
+    width = 4 if k <= 4 else 8
+    j = np.zeros((n, width), np.int32)
+    w = np.zeros((n, width), np.float32)
+    j[:, :k], w[:, :k] = joints, weights
+    return j, w
+
+
+class SkinBuffers:
+    """The GL objects of one skinned (or vertex-coloured) mesh."""
+
+    def __init__(self) -> None:
+        self.mesh = MeshBuffers()
+        self.joints, self.weights, self.colors, self.joint_data = GLBuffer(), GLBuffer(), GLBuffer(), GLBuffer()
+        self.joints_source: object = None
+        self.weights_source: object = None
+        self.colors_source: object = None
+        self.width = 4
+        self.unused_frames = 0
+
+    def update(self, draw: MeshDraw, mesh: Mesh, stats: UploadStats) -> None:
+        """Upload what changed; binds (and leaves bound) the VAO."""
+        self.mesh.update(mesh, stats)
+        skin = draw.skin
+        if skin is not None and (skin.vertex_joints is not self.joints_source
+                                 or skin.vertex_weights is not self.weights_source):
+            j, w = padded_influences(skin.vertex_joints, skin.vertex_weights)
+            self.width = j.shape[1]
+            stride = 4 * self.width
+            self.joints.upload(j, stats)
+            self.weights.upload(w, stats)
+            _int_attribute(3, self.joints, stride, 0)
+            _float_attribute(4, self.weights, stride, 0)
+            if self.width == 8:
+                _int_attribute(5, self.joints, stride, 16)
+                _float_attribute(6, self.weights, stride, 16)
+            else:
+                GL.glDisableVertexAttribArray(5)
+                GL.glDisableVertexAttribArray(6)
+            self.joints_source, self.weights_source = skin.vertex_joints, skin.vertex_weights
+        colors = draw.vertex_colors
+        if colors is not self.colors_source:
+            if colors is None:
+                GL.glDisableVertexAttribArray(7)
+            else:
+                self.colors.upload(colors, stats)
+                attribute(7, self.colors, 4)
+            self.colors_source = colors
+
+    def release(self) -> None:
+        self.mesh.release()
+        for buffer in (self.joints, self.weights, self.colors, self.joint_data):
+            buffer.release()
+
+
+class SkinRenderer:
+    """The skinning program and per-object buffers of one GL context (made lazily at the first draw).
+
+    ``capture(outputs, count)`` runs the bound program over ``count`` points with transform feedback
+    (the morph renderer's, which also binds a complete framebuffer when the current one is not).
+    """
+
+    def __init__(self, stats: UploadStats, capture) -> None:
+        self.stats = stats
+        self._capture = capture
+        self._program: SkinProgram | None = None
+        self._objects: dict[object, SkinBuffers] = {}
+        self._scratch: list[GLBuffer] = []
+        self.draw_calls = 0
+
+    def program(self) -> SkinProgram:
+        if self._program is None:
+            self._program = SkinProgram()
+            self._program.use()
+            self._program.set_int("u_joints", UNIT)
+        return self._program
+
+    def _prepare(self, draw: MeshDraw) -> tuple[SkinProgram, SkinBuffers]:
+        mesh = draw.mesh
+        if draw.morph is not None:   # morph first (on the CPU), then skin
+            positions, normals = draw.morph.cpu_blend()
+            mesh = Mesh(np.asarray(positions, np.float64), np.asarray(normals, np.float64), mesh.uvs, mesh.faces,
+                        mesh.name)
+        buffers = self._objects.get(draw.cache_key)
+        if buffers is None:
+            buffers = self._objects[draw.cache_key] = SkinBuffers()
+        buffers.unused_frames = -1
+        buffers.update(draw, mesh, self.stats)
+        program = self.program()
+        program.use()
+        skin = draw.skin
+        program.set_int("u_method", METHOD_CODES[None if skin is None else skin.method])
+        program.set_bool("u_vertex_color", draw.vertex_colors is not None)
+        if skin is not None:
+            buffers.joint_data.upload(skin.joint_texels(), self.stats, dynamic=True)
+            GL.glActiveTexture(GL.GL_TEXTURE0 + UNIT)
+            GL.glBindTexture(GL.GL_TEXTURE_BUFFER, buffers.joint_data.as_texture(GL.GL_RGBA32F))
+            GL.glActiveTexture(GL.GL_TEXTURE0)
+            program.set_int("u_influences", buffers.width)
+            program.set_bool("u_scaled", skin.scale_matrices is not None)
+        return program, buffers
+
+    def draw(self, draw: MeshDraw, model_view: np.ndarray, normal_matrix: np.ndarray,
+             projection: np.ndarray, ortho: bool) -> None:
+        """Draw one MeshDraw with ``skin`` or ``vertex_colors`` set, lit as any mesh."""
+        program, buffers = self._prepare(draw)
+        GL.glBindVertexArray(buffers.mesh.vao)
+        program.set_mat4("u_projection", projection)
+        program.set_bool("u_ortho", ortho)
+        program.set_mesh_draw(draw, model_view, normal_matrix)
+        buffers.mesh.draw()
+        self.draw_calls += 1
+
+    def feedback(self, draw: MeshDraw) -> tuple[np.ndarray, np.ndarray]:
+        """((n, 3), (n, 3)) float32 scene-space skinned positions and unit normals, read back from the GPU."""
+        program, buffers = self._prepare(draw)
+        GL.glBindVertexArray(buffers.mesh.vao)
+        n = draw.mesh.positions.shape[0]
+        while len(self._scratch) < 2:
+            self._scratch.append(GLBuffer())
+        for buffer in self._scratch:
+            buffer.allocate(n * 12)
+        program.use()
+        self._capture(self._scratch, n)
+        GL.glBindVertexArray(0)
+        positions, normals = (buffer.read(np.float32, n * 3).reshape(n, 3) for buffer in self._scratch)
+        return positions, normals
+
+    def end_frame(self) -> None:
+        stale = []
+        for key, buffers in self._objects.items():
+            buffers.unused_frames += 1
+            if buffers.unused_frames > EVICT_AFTER_FRAMES:
+                stale.append(key)
+        for key in stale:
+            self._objects.pop(key).release()
+
+    @property
+    def cached_object_count(self) -> int:
+        return len(self._objects)
+
+    def release(self) -> None:
+        for buffers in self._objects.values():
+            buffers.release()
+        for buffer in self._scratch:
+            buffer.release()
+        if self._program is not None:
+            self._program.release()
+        self._objects, self._scratch, self._program = {}, [], None
+
+
+__all__ = ["SkinBuffers", "SkinProgram", "SkinRenderer", "padded_influences"]

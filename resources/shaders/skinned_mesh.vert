@@ -1,0 +1,118 @@
+#version 330 core
+// Skinned meshes (and meshes with per-vertex colours): the joint data of this frame in a texture
+// buffer (RGBA32F, any number of joints), the joints and weights of each vertex as two ivec4/vec4
+// pairs (up to 8 influences). Equal to core.skeleton.skinning.skin_vertices to float32 precision.
+//   u_method 0: no skinning (a_position is already where it is drawn; u_model_view moves it)
+//   u_method 1: linear blending, 3 texels per joint (rows of bone_world @ inverse_bind's 3x4)
+//   u_method 2: dual quaternions, 5 texels per joint (real, dual, 3 rows of the scale part)
+// The skinned vertex is in scene space; u_model_view is then the view matrix alone.
+
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in ivec4 a_joints0;
+layout(location = 4) in vec4 a_weights0;
+layout(location = 5) in ivec4 a_joints1;
+layout(location = 6) in vec4 a_weights1;
+layout(location = 7) in vec4 a_color;
+
+uniform samplerBuffer u_joints;
+uniform int u_method;
+uniform int u_influences;     // 4 or 8: whether the second pair is read
+uniform bool u_scaled;        // dual quaternions: some joint has scale or shear (apply the scale parts first)
+
+uniform mat4 u_model_view;
+uniform mat3 u_normal_matrix;
+uniform mat4 u_projection;
+
+out vec3 v_position_view;
+out vec3 v_normal_view;
+out vec2 v_uv;
+out vec4 v_color;
+out vec3 f_object_position;   // the skinned vertex (scene space), for transform feedback
+out vec3 f_object_normal;
+
+vec3 unit_or_zero(vec3 v) {
+    float len = length(v);
+    return len > 0.0 ? v / len : vec3(0.0);
+}
+
+// Apply blended 3x4 rows to p; the normal by the cofactor matrix times the sign of the determinant.
+void apply_affine(vec4 r0, vec4 r1, vec4 r2, inout vec3 p, inout vec3 n) {
+    vec4 h = vec4(p, 1.0);
+    p = vec3(dot(r0, h), dot(r1, h), dot(r2, h));
+    vec3 c0 = vec3(r0.x, r1.x, r2.x), c1 = vec3(r0.y, r1.y, r2.y), c2 = vec3(r0.z, r1.z, r2.z);
+    vec3 x12 = cross(c1, c2), x20 = cross(c2, c0), x01 = cross(c0, c1);
+    float s = dot(c0, x12) < 0.0 ? -1.0 : 1.0;
+    n = unit_or_zero((x12 * n.x + x20 * n.y + x01 * n.z) * s);
+}
+
+void blend_rows(int joint, float w, int first, int stride, inout vec4 r0, inout vec4 r1, inout vec4 r2) {
+    int t = joint * stride + first;
+    r0 += w * texelFetch(u_joints, t);
+    r1 += w * texelFetch(u_joints, t + 1);
+    r2 += w * texelFetch(u_joints, t + 2);
+}
+
+void linear(inout vec3 p, inout vec3 n) {
+    vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
+    for (int i = 0; i < 4; ++i) blend_rows(a_joints0[i], a_weights0[i], 0, 3, r0, r1, r2);
+    if (u_influences > 4)
+        for (int i = 0; i < 4; ++i) blend_rows(a_joints1[i], a_weights1[i], 0, 3, r0, r1, r2);
+    apply_affine(r0, r1, r2, p, n);
+}
+
+void dq_add(int joint, float w, vec4 pivot, inout vec4 qr, inout vec4 qd) {
+    vec4 real = texelFetch(u_joints, joint * 5);
+    float sw = dot(real, pivot) < 0.0 ? -w : w;   // q and -q are one rotation: align with the pivot's
+    qr += sw * real;
+    qd += sw * texelFetch(u_joints, joint * 5 + 1);
+}
+
+void dual_quaternion(inout vec3 p, inout vec3 n) {
+    if (u_scaled) {
+        vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
+        float total = 0.0;
+        for (int i = 0; i < 4; ++i) { blend_rows(a_joints0[i], a_weights0[i], 2, 5, r0, r1, r2); total += a_weights0[i]; }
+        if (u_influences > 4)
+            for (int i = 0; i < 4; ++i) { blend_rows(a_joints1[i], a_weights1[i], 2, 5, r0, r1, r2); total += a_weights1[i]; }
+        float inv = total != 0.0 ? 1.0 / total : 1.0;
+        apply_affine(r0 * inv, r1 * inv, r2 * inv, p, n);
+    }
+    // The pivot: the heaviest influence, the first of equals.
+    int pivot_joint = a_joints0[0];
+    float heaviest = a_weights0[0];
+    for (int i = 1; i < 4; ++i)
+        if (a_weights0[i] > heaviest) { heaviest = a_weights0[i]; pivot_joint = a_joints0[i]; }
+    if (u_influences > 4)
+        for (int i = 0; i < 4; ++i)
+            if (a_weights1[i] > heaviest) { heaviest = a_weights1[i]; pivot_joint = a_joints1[i]; }
+    vec4 pivot = texelFetch(u_joints, pivot_joint * 5);
+    vec4 qr = vec4(0.0), qd = vec4(0.0);
+    for (int i = 0; i < 4; ++i) dq_add(a_joints0[i], a_weights0[i], pivot, qr, qd);
+    if (u_influences > 4)
+        for (int i = 0; i < 4; ++i) dq_add(a_joints1[i], a_weights1[i], pivot, qr, qd);
+    float w0 = qr.x, we = qd.x;
+    vec3 u = qr.yzw, ue = qd.yzw;
+    float s = dot(qr, qr);
+    s = s > 0.0 ? 2.0 / s : 0.0;   // all weights zero: no movement
+    vec3 uxp = cross(u, p);
+    p += s * (cross(u, uxp + ue) + uxp * w0 + ue * w0 - u * we);
+    vec3 uxn = cross(u, n);
+    n = unit_or_zero(n + s * (cross(u, uxn) + uxn * w0));
+}
+
+void main() {
+    vec3 p = a_position;
+    vec3 n = a_normal;
+    if (u_method == 1) linear(p, n);
+    else if (u_method == 2) dual_quaternion(p, n);
+    f_object_position = p;
+    f_object_normal = n;
+    vec4 position_view = u_model_view * vec4(p, 1.0);
+    v_position_view = position_view.xyz;
+    v_normal_view = u_normal_matrix * n;
+    v_uv = a_uv;
+    v_color = a_color;
+    gl_Position = u_projection * position_view;
+}

@@ -14,6 +14,10 @@ Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds
   orbit the camera to see that it is flat;
 - ``gimbal_euler`` / ``gimbal_quaternion``: the same three orientation keys through a 90° pitch as
   XYZ Euler curves and as a slerp quaternion track: the Euler one makes the gimbal-lock detour;
+- ``skin_arm_linear`` / ``skin_arm_dq`` and ``skin_leg`` (left of the stage): a cylinder arm on a
+  three-bone armature whose forearm bends and twists 180°, linear-blend skinned (the "candy wrapper"
+  collapse at the elbow) beside dual-quaternion skinned (keeps its volume), and a two-bone IK leg
+  whose foot follows an animated target (``make_skinning_demo.py``);
 - ``ground``: a plane to stand on.
 Copy this script to make your own projects: it uses only the public model API.
 """
@@ -33,6 +37,7 @@ from animeditor.io.project.save import save_project
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling example scripts
 from make_gimbal_lock import add_gimbal_to_showcase  # noqa: E402
+from make_skinning_demo import add_skinning_to_showcase  # noqa: E402
 from make_texture_demo import add_texture_to_showcase  # noqa: E402
 
 FPS = 24.0
@@ -112,6 +117,7 @@ def build_showcase(project_dir: Path) -> Document:
     add_morph_to_showcase(doc)
     add_texture_to_showcase(doc, project_dir / "textures")
     add_gimbal_to_showcase(doc)
+    add_skinning_to_showcase(doc)
     doc.view = {"camera": {"target": [0.0, 1.2, -0.5], "distance": 10.0, "yaw_deg": 28.0, "pitch_deg": 20.0}}
     return doc
 

@@ -33,6 +33,7 @@ from animeditor.io.gltf.motion import (
 )
 from animeditor.io.gltf.morph_export import MORPH_KINDS, weight_values, weights_plan
 from animeditor.io.gltf.scene import SceneParts, add_nodes
+from animeditor.io.gltf.skins import add_joint_nodes, add_skins, bone_plans
 from animeditor.io.gltf.texture_export import TEXTURE_TRANSFORM, static_transform, texture_plans
 
 
@@ -266,9 +267,12 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
         return static_transform(document, oid, grid, curves.get(oid, {}), t0)
 
     roots = add_nodes(parts, document, trs0, colors, weights0, texture_transform)
+    add_joint_nodes(parts, document, pose0)
+    add_skins(parts, document, roots)
     step(0.1)
 
     plans: dict[str, list[ChannelPlan]] = {}
+    bones: dict[str, list[ChannelPlan]] = {}
     pointer_plans: list[ChannelPlan] = []
     if animate:
         warnings += _extrapolation_warnings(document, t0, t1)
@@ -276,7 +280,11 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
         count = max(1, len(document.objects))
         for i, oid in enumerate(document.objects):
             own = curves.get(oid, {})
-            plans[oid] = object_channels(document, oid, own, t0, t1, baked=baked.get(oid))
+            plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
+                          object_channels(document, oid, own, t0, t1, baked=baked.get(oid)))
+            if document.objects[oid].kind == "armature":
+                bones[oid] = bone_plans(document, oid, curves, t0, t1,
+                                        lambda times: [evaluate(document, float(t)) for t in times])
             if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
                 weights = weights_plan(document, oid, own, t0, t1)
                 if weights is not None:
@@ -291,12 +299,12 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
                 pointer_plans += texture
                 notes += texture_notes
             step(0.1 + 0.7 * (i + 1) / count)
-        for oid in _check_objects(document, plans, trs0, t0, t1):
+        for oid in [o for o in _check_objects(document, plans, trs0, t0, t1) if o not in parts.skinned]:
             warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
                             f"baked from the evaluated model instead")
             plans[oid] = _baked_plans(document, oid, t0, t1)
         step(0.9)
-    all_plans = [p for oid in document.objects for p in plans.get(oid, [])] + pointer_plans
+    all_plans = [p for oid in document.objects for p in plans.get(oid, []) + bones.get(oid, [])] + pointer_plans
     if any(p.path.endswith("baseColorFactor") for p in pointer_plans):
         notes.append("material colour animation uses KHR_animation_pointer; viewers without it show the "
                      "first frame's colour")
@@ -334,7 +342,7 @@ def _assemble(document: Document, parts: SceneParts, roots: list[int], builder: 
     gltf["scenes"] = [{"name": "Scene", "nodes": roots}] if roots else [{"name": "Scene"}]
     for name, items in (("nodes", parts.nodes), ("meshes", parts.meshes), ("materials", parts.materials),
                         ("textures", parts.textures), ("images", parts.images), ("samplers", parts.samplers),
-                        ("cameras", parts.cameras)):
+                        ("cameras", parts.cameras), ("skins", parts.skins)):
         if items:
             gltf[name] = items
     if animation is not None:

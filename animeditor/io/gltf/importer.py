@@ -6,6 +6,8 @@
 - meshes are written beside the project as mesh assets, one single-mesh ``.glb`` per glTF mesh in
   ``<project stem>_meshes/`` (read back through :mod:`animeditor.io.media.meshes`); a primitive's
   material gives the object its colour, and a base-colour texture becomes an image asset there too;
+- skins become armature objects with bones, their joints' animation bone channels, and skinned
+  meshes get ``data["skin"]`` (:mod:`animeditor.io.gltf.skins`);
 - perspective cameras become ``"camera"`` objects (``data["camera"]``: fov_y_rad, near, far);
 - the first animation becomes curves and rotation tracks (:mod:`animeditor.io.gltf.import_animation`):
   translation/scale as location/scale curves, rotations as quaternion tracks with the matching
@@ -33,15 +35,16 @@ from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
 from animeditor.io.gltf.import_animation import (
     guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
 )
-from animeditor.io.gltf.import_material import image_file, import_material, offset_shift
-from animeditor.io.gltf.mesh_assets import gltf_mesh, write_mesh_glb
+from animeditor.io.gltf.mesh_assets import gltf_mesh, gltf_mesh_skin, image_file, import_material, offset_shift, write_mesh_glb
 from animeditor.io.gltf.scene import CAMERA_DEFAULTS
+from animeditor.io.gltf.skins import SkinImport
 
 _ID_BAD = re.compile(r"[/\[\]]")
 _COLOR_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorFactor$")
 _TEXTURE_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorTexture/extensions/"
                               r"KHR_texture_transform/(offset|rotation|scale)$")
 _PATHS = {"translation": ("location", 3), "scale": ("scale", 3)}
+_BONE_PATHS = ("translation", "rotation", "scale")
 
 
 @dataclass(frozen=True, slots=True)
@@ -169,8 +172,15 @@ class _Importer:
         material_users: dict[int, list[str]] = {}
         mesh_assets: dict[int, tuple[str | None, list[int], tuple[str, ...]]] = {}
         self.taken: set[str] = set()
+        self.skins = skins = SkinImport(gltf, self.buffers, order, parent, ids,
+                                        lambda i: _rest_trs(nodes[i], f"/nodes/{i}"), self.warnings)
         for index in order:
             node, oid = nodes[index], ids[index]
+            if index in skins.bone_of:   # a joint: a bone of its armature (the object comes with the first)
+                arm = skins.bone_of[index]
+                if arm.own_node is None and arm.armature_id not in self.objects:
+                    self.objects[arm.armature_id] = skins.armature_object(arm)
+                continue
             loc, q, scale = _rest_trs(node, f"/nodes/{index}")
             props: dict[str, tuple] = {"location": loc, "rotation_quaternion": q, "scale": scale}
             data: dict[str, Any] = {}
@@ -198,13 +208,17 @@ class _Importer:
             elif "camera" in node:
                 kind = "camera"
                 data["camera"] = self._camera(node["camera"], oid)
-            if node.get("skin") is not None:
-                self.warnings.append(f"node {oid!r} is skinned; skins are not imported")
+            if node.get("skin") is not None and kind in ("mesh", "morph_mesh"):
+                skin = skins.skin_data(node["skin"], oid, gltf_mesh_skin(gltf, self.buffers, node["mesh"]))
+                if skin is not None:
+                    data["skin"] = skin
             self.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
-                                            parent=ids.get(parent.get(index)), rotation_mode="quaternion",
+                                            parent=skins.object_parent(index, ids.get(parent.get(index))),
+                                            rotation_mode="quaternion",
                                             properties=props, component_names=names, data=data)
         if animation is not None:
             self._animation(animation, ids, material_users)
+        skins.finish(self.objects)
         return Document.from_parts(fps=fps, frame_range=(int(frame_range[0]), int(frame_range[1])),
                                    objects=self.objects, curves=self.curves, rotation_tracks=self.tracks,
                                    assets=self.assets)
@@ -301,8 +315,13 @@ class _Importer:
                 else:
                     texture_channels.setdefault(users[0], {})[match.group(2)] = keys
                 continue
+            if target.get("node") in self.skins.bone_of and path in _BONE_PATHS:
+                keys = read_sampler(self.gltf, self.buffers, sampler, path == "rotation", where,
+                                    3 if path in _PATHS else None)
+                self.skins.add_channel(target["node"], path, keys, self._times(keys), self.curves, self.tracks)
+                continue
             oid = ids.get(target.get("node"))
-            if oid is None:
+            if oid is None or target.get("node") in self.skins.bone_of:
                 self.warnings.append(f"{where}: targets a node outside the scene; left out")
                 continue
             morph = path == "weights" and self.objects[oid].kind == "morph_mesh"

@@ -2,11 +2,20 @@
 
 An imported glTF mesh (all its triangle primitives merged) is written beside the project as a
 small ``.glb`` of one node and one mesh, which :func:`animeditor.io.media.meshes.load_mesh` reads back
-like any other mesh file: positions, normals and texture coordinates survive as float32.
+like any other mesh file: positions, normals and texture coordinates survive as float32. A skinned
+primitive's ``JOINTS_n``/``WEIGHTS_n`` are read in the same vertex order (:func:`gltf_mesh_skin`).
+
+Materials (:func:`import_material`): the base colour factor becomes the object's ``color``; a
+base-colour texture an ``image`` asset (decoded and encoded again by :func:`image_file`, then written
+beside the project) shown through ``data["texture"]`` (the sampler's wrap mode; NEAREST filtering as
+the asset's ``"nearest"`` filter; KHR_materials_unlit as ``lit: false``), and KHR_texture_transform
+the object's ``uv_offset`` / ``uv_scale`` / ``uv_rotation`` (the inverse of the export's mapping, see
+:mod:`animeditor.io.gltf.texture_export`).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -16,11 +25,12 @@ from animeditor.core.mesh.mesh import Mesh, concatenate
 from animeditor.io.atomic_write import write_atomic
 from animeditor.io.gltf.buffer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, UNSIGNED_INT, UNSIGNED_SHORT,
                                        BufferBuilder, glb_bytes)
-from animeditor.io.gltf.read import GltfFormatError, read_attribute
+from animeditor.io.gltf.read import GltfFormatError, GltfMissingFileError, read_attribute, read_image_bytes
+from animeditor.io.media.textures import TextureError, reencode_image
 
 TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 4, 5, 6
-
-
+_WRAP = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
+PIVOT = np.array([0.5, 0.5])
 
 def _triangles(mode: int, indices: np.ndarray) -> np.ndarray | None:
     """(m, 3) triangles of a primitive's index list in ``mode`` (None for points and lines)."""
@@ -129,6 +139,42 @@ def gltf_mesh(gltf: dict, buffers: list[bytes], mesh_index: int
     return merged, materials, warnings, merged_targets
 
 
+def gltf_mesh_skin(gltf: dict, buffers: list[bytes], mesh_index: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(n, k) joint indices and weights (as stored, not normalised) of mesh ``mesh_index``, in the vertex
+    order of :func:`gltf_mesh` (the same primitives, merged in the same order; k = 4 per ``JOINTS_n``
+    set used by any primitive, missing sets padded with weight 0); None when no primitive has any."""
+    spec = gltf["meshes"][mesh_index]
+    name = spec.get("name") or f"mesh{mesh_index}"
+    parts = []
+    for p, primitive in enumerate(spec.get("primitives", [])):
+        where = f"/meshes/{mesh_index}/primitives/{p}"
+        mesh = primitive_mesh(gltf, buffers, primitive, name, where)
+        if mesh is None:
+            continue
+        attributes = primitive.get("attributes", {})
+        sets = []
+        for i in range(2):
+            if f"JOINTS_{i}" not in attributes or f"WEIGHTS_{i}" not in attributes:
+                break
+            joints = read_attribute(gltf, buffers, attributes[f"JOINTS_{i}"], 4, mesh.vertex_count,
+                                    f"{where}/attributes/JOINTS_{i}")
+            weights = read_attribute(gltf, buffers, attributes[f"WEIGHTS_{i}"], 4, mesh.vertex_count,
+                                     f"{where}/attributes/WEIGHTS_{i}")
+            sets.append((joints.astype(np.int64), weights))
+        parts.append((mesh.vertex_count, sets))
+    k = 4 * max((len(sets) for _, sets in parts), default=0)
+    if k == 0:
+        return None
+    out_j, out_w = [], []
+    for n, sets in parts:
+        j, w = np.zeros((n, k), np.int64), np.zeros((n, k))
+        for i, (joints, weights) in enumerate(sets):
+            j[:, 4 * i:4 * i + 4], w[:, 4 * i:4 * i + 4] = joints, weights
+        out_j.append(j)
+        out_w.append(w)
+    return np.concatenate(out_j), np.concatenate(out_w)
+
+
 def mesh_glb_bytes(mesh: Mesh, targets: list[tuple[str, Mesh]] | tuple = ()) -> bytes:
     """A minimal GLB holding ``mesh`` alone (one scene, one node, one mesh, a plain material), with
     its morph ``targets`` (name, full mesh) as displacements named in ``extras.targetNames``."""
@@ -168,5 +214,87 @@ def write_mesh_glb(mesh: Mesh, path: str | Path, targets: list[tuple[str, Mesh]]
     """Write ``mesh`` (and its morph ``targets``) as a single-mesh ``.glb`` (atomically)."""
     write_atomic(Path(path), mesh_glb_bytes(mesh, targets))
 
+# ---------------------------------------------------------------------------- materials
 
-__all__ = ["gltf_mesh", "mesh_glb_bytes", "primitive_mesh", "target_names", "write_mesh_glb"]
+@dataclass(slots=True)
+class MaterialImport:
+    """What an object takes from its material."""
+
+    color: tuple[float, ...]
+    texture: dict[str, Any] | None = None        # data["texture"]
+    image: tuple[str, bytes, dict] | None = None  # (name, encoded bytes as in the file, asset settings) to write
+    image_key: str | None = None
+    image_index: int | None = None
+    uv: dict[str, tuple[float, ...]] = field(default_factory=dict)  # uv_offset / uv_scale / uv_rotation
+
+
+def rotation_matrix_gltf(rotation: float) -> np.ndarray:
+    """glTF's texture rotation R(r) = [[cos r, sin r], [−sin r, cos r]] (in its v-down uv space)."""
+    c, s = np.cos(rotation), np.sin(rotation)
+    return np.array([[c, s], [-s, c]])
+
+
+def offset_shift(rotation: float, scale) -> np.ndarray:
+    """k with uv_offset = (o_u, −o_v) + k for a glTF offset o, given glTF's rotation and scale:
+    the export wrote o = c − R(r)·S·c + (u, −v) of our offset, c the image centre."""
+    linear = rotation_matrix_gltf(rotation) @ np.diag(np.asarray(scale, dtype=np.float64))
+    k = -PIVOT + linear @ PIVOT
+    return np.array([k[0], -k[1]])
+
+
+def uv_properties(transform: dict) -> dict[str, tuple[float, ...]]:
+    """``uv_offset`` / ``uv_scale`` / ``uv_rotation`` of a static KHR_texture_transform."""
+    offset = np.asarray(transform.get("offset", [0.0, 0.0]), dtype=np.float64)
+    rotation = float(transform.get("rotation", 0.0))
+    scale = np.asarray(transform.get("scale", [1.0, 1.0]), dtype=np.float64)
+    ours = np.array([offset[0], -offset[1]]) + offset_shift(rotation, scale)
+    return {"uv_offset": (float(ours[0]), float(ours[1])), "uv_scale": (float(scale[0]), float(scale[1])),
+            "uv_rotation": (rotation,)}
+
+
+def import_material(gltf: dict, buffers: list[bytes], index: int, base_dir, warnings: list[str]) -> MaterialImport:
+    """The settings material ``index`` gives an object (its image still to be written)."""
+    material = gltf.get("materials", [])[index]
+    pbr = material.get("pbrMetallicRoughness", {})
+    out = MaterialImport(tuple(float(c) for c in pbr.get("baseColorFactor", [1.0, 1.0, 1.0, 1.0])))
+    info = pbr.get("baseColorTexture")
+    if info is None:
+        return out
+    texture = gltf["textures"][info["index"]]
+    if "source" not in texture:
+        warnings.append(f"material {material.get('name', index)!r}: its texture has no PNG or JPEG source; left out")
+        return out
+    image_index = texture["source"]
+    try:
+        data = read_image_bytes(gltf, buffers, image_index, base_dir)
+    except GltfMissingFileError as exc:   # any other problem (a uri leading outside the folder...) is an error
+        warnings.append(f"material {material.get('name', index)!r}: its texture cannot be read ({exc})")
+        return out
+    sampler = gltf.get("samplers", [])[texture["sampler"]] if "sampler" in texture else {}
+    wrap = _WRAP.get(sampler.get("wrapS", 10497), "repeat")
+    if sampler.get("wrapT", 10497) != sampler.get("wrapS", 10497):
+        warnings.append(f"material {material.get('name', index)!r}: different wrap modes in u and v; used u's")
+    settings = {"filter": "nearest"} if sampler.get("magFilter") == 9728 else {}
+    out.image_key, out.image_index = f"image{image_index}", image_index
+    out.image = (gltf["images"][image_index].get("name") or out.image_key, data, settings)
+    out.texture = {"wrap": wrap}
+    if "KHR_materials_unlit" in material.get("extensions", {}):
+        out.texture["lit"] = False
+    transform = info.get("extensions", {}).get("KHR_texture_transform")
+    if transform:
+        out.uv = uv_properties(transform)
+    return out
+
+
+def image_file(gltf: dict, image_index: int, data: bytes) -> tuple[bytes, str]:
+    """An image's bytes decoded and encoded again as what they are (PNG or JPEG), and the file suffix
+    (``.png``/``.jpg``) to write them with; GltfFormatError naming the image for anything else."""
+    image = gltf["images"][image_index]
+    where = f"/images/{image_index}" + ("/bufferView" if "bufferView" in image else "/uri")
+    try:
+        return reencode_image(data, str(image.get("name") or f"image{image_index}"))
+    except TextureError as exc:
+        raise GltfFormatError(f"{where}: {exc}") from None
+
+
+__all__ = ["MaterialImport", "gltf_mesh", "gltf_mesh_skin", "image_file", "import_material", "mesh_glb_bytes", "offset_shift", "primitive_mesh", "rotation_matrix_gltf", "target_names", "uv_properties", "write_mesh_glb"]

@@ -49,22 +49,34 @@ class ChannelPlan:
     truth: Truth
 
 
+def channel_owner(document: Document, owner: str):
+    """What owns channels: the object ``owner``, or the bone of ``"<armature>/bones[<bone>]"`` (a
+    ``core.skeleton.armature.Bone``, which reads its values and components as an object does)."""
+    if owner in document.objects:
+        return document.objects[owner]
+    from animeditor.core.skeleton.armature import armature_of
+
+    t = parse_target(f"{owner}/location")
+    return armature_of(document.objects[t.object_id]).bone(t.bone)
+
+
 def curves_by_component(document: Document) -> dict[str, dict[str, dict[int, object]]]:
-    """``{object: {property: {component index: Curve}}}`` for every curve with a valid target."""
+    """``{owner: {property: {component index: Curve}}}`` for every curve with a valid target; the
+    owner is an object id, or ``"<armature>/bones[<bone>]"`` for a bone's curves."""
     out: dict[str, dict[str, dict[int, object]]] = {}
     for curve in document.curves.values():
         try:
             t = parse_target(curve.target)
-            obj = document.objects[t.object_id]
-            index = obj.component_index(t.property, t.component)
+            index = channel_owner(document, t.owner).component_index(t.property, t.component)
         except (ValueError, KeyError):
             continue
-        out.setdefault(t.object_id, {}).setdefault(t.property, {})[index] = curve
+        out.setdefault(t.owner, {}).setdefault(t.property, {})[index] = curve
     return out
 
 
 def track_of(document: Document, object_id: str) -> RotationTrack | None:
-    """The rotation track driving ``object_id`` in quaternion mode (the last one, as evaluate does)."""
+    """The rotation track driving ``object_id`` (an object or a bone owner) in quaternion mode (the
+    last one, as evaluate does)."""
     found = None
     for track in document.rotation_tracks.values():
         if track.target == f"{object_id}/rotation_quaternion" and len(track):
@@ -180,8 +192,9 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
 
     ``baked``: truth functions replacing the model's own for ``"location"``/``"rotation"`` (the
     outputs of pose modifiers): (m,) times -> (m, 3) locations or (m, 4) quaternions (w, x, y, z).
+    ``oid`` may name a bone (``"<armature>/bones[<bone>]"``): its pose channels, planned alike.
     """
-    obj = document.objects[oid]
+    obj = channel_owner(document, oid)
     fps = document.fps
     baked = baked or {}
     plans: list[ChannelPlan | None] = []
@@ -215,5 +228,5 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
     return [p for p in plans if p is not None]
 
 
-__all__ = ["ChannelPlan", "curves_by_component", "euler_rotation_pieces", "object_channels", "property_pieces",
+__all__ = ["ChannelPlan", "channel_owner", "curves_by_component", "euler_rotation_pieces", "object_channels", "property_pieces",
            "quaternion_curve_pieces", "sampled_pieces", "track_of", "track_pieces"]

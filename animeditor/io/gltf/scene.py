@@ -12,6 +12,8 @@
   image becomes an embedded PNG base-colour texture (its wrap and filter in the sampler; unlit
   objects use KHR_materials_unlit), a flipbook's first frame or the UV transform of the first frame
   in KHR_texture_transform;
+- an ``"armature"`` object is a node whose children are its bones' joint nodes, and a skinned mesh
+  has JOINTS/WEIGHTS and a skin (:mod:`animeditor.io.gltf.skins`);
 - a ``"camera"`` object's ``data["camera"]`` (``fov_y_rad``, ``near``, ``far``) a perspective camera,
   looking down its −Z axis like ours.
 """
@@ -58,6 +60,8 @@ class SceneParts:
     geometry: dict[Any, dict[str, int]] = field(default_factory=dict)
     image_of: dict[str, tuple[int, AtlasGrid, bool]] = field(default_factory=dict)
     extensions: set[str] = field(default_factory=set)
+    skins: list[dict[str, Any]] = field(default_factory=list)
+    skinned: set[str] = field(default_factory=set)                  # objects exported with a skin
     warnings: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 

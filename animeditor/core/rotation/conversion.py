@@ -6,6 +6,8 @@ angles made continuous by the Euler filter, quaternions hemisphere-aligned so co
 on the shorter arc), and keyed at every frame (linear Euler keys / slerp quaternion keys), so the
 orientation at each frame is kept (to ~1e-15 rad; the report gives the largest error measured).
 Between frames the new mode interpolates in its own way: that is the point of converting.
+
+``object_id`` may also name a bone, ``"<armature>/bones[<bone>]"`` (an owner, see ``core.skeleton.edits``).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.euler_filter import filter_euler
 from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
+from animeditor.core.skeleton.edits import owner_curves, owner_tracks, owner_value, with_owner_value
 from animeditor.core.target import parse_target
 from animeditor.core import vocabulary as V
 
@@ -46,28 +49,28 @@ class ConversionReport:
 def rotation_curves(document: Document, object_id: str) -> dict[str, object]:
     """The curves and tracks animating ``object_id``'s rotation, by id."""
     out: dict[str, object] = {}
-    for cid, c in document.curves_of(object_id).items():
+    for cid, c in owner_curves(document, object_id).items():
         if parse_target(c.target).property in _ROTATION_PROPERTIES:
             out[cid] = c
-    out.update(document.tracks_of(object_id))
+    out.update(owner_tracks(document, object_id))
     return out
 
 
 def orientations(document: Document, object_id: str, times_s: np.ndarray) -> np.ndarray:
     """The object's local rotation at ``times_s`` ((m,) seconds). Returns (m, 4) unit quaternions."""
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     if obj.rotation_mode == "quaternion":
-        tracks = list(document.tracks_of(object_id).values())
+        tracks = list(owner_tracks(document, object_id).values())
         if tracks:
             return tracks[0].sample(times_s)
         q = np.tile(np.array(obj.value("rotation_quaternion"), dtype=np.float64), (len(times_s), 1))
-        for c in document.curves_of(object_id).values():
+        for c in owner_curves(document, object_id).values():
             t = parse_target(c.target)
             if t.property == "rotation_quaternion":
                 q[:, obj.component_index(t.property, t.component)] = c.sample(times_s, fps=document.fps)
         return quat.normalize(q)
     angles = np.tile(np.array(obj.value("rotation_euler"), dtype=np.float64), (len(times_s), 1))
-    for c in document.curves_of(object_id).values():
+    for c in owner_curves(document, object_id).values():
         t = parse_target(c.target)
         if t.property == "rotation_euler":
             angles[:, obj.component_index(t.property, t.component)] = c.sample(times_s, fps=document.fps)
@@ -91,14 +94,14 @@ def convert_rotation_mode(document: Document, object_id: str, to_mode: str) -> t
     """
     if to_mode not in ROTATION_MODES:
         raise ValueError(f"rotation mode must be one of {', '.join(ROTATION_MODES)}; got {to_mode!r}")
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     from_mode = obj.rotation_mode
     animation = rotation_curves(document, object_id)
     rest_q = orientations(document, object_id, np.array([document.time_s]))[0] if not animation else None
     patch: Patch = {("curves" if isinstance(v, Curve) else "rotation_tracks", k): None for k, v in animation.items()}
     if not animation:
         new_obj = _with_rest_rotation(replace(obj, rotation_mode=to_mode), to_mode, rest_q)
-        patch[("objects", object_id)] = new_obj
+        with_owner_value(document, object_id, new_obj, patch)
         return patch, ConversionReport(object_id, from_mode, to_mode, 0, _rest_error(obj, new_obj))
     frames = _frames(document, animation)
     times = frames / document.fps
@@ -120,7 +123,7 @@ def convert_rotation_mode(document: Document, object_id: str, to_mode: str) -> t
                 f"{object_id}/rotation_euler[{axis}]", key_ids=ids, times=times, values=angles[:, axis],
                 interp=np.full(len(times), V.LINEAR, dtype=np.int8))
         back = quat_from_euler(angles, to_mode)
-    patch[("objects", object_id)] = new_obj
+    with_owner_value(document, object_id, new_obj, patch)
     error = float(np.max(quat.angle_between(back, q))) if len(q) else 0.0
     return patch, ConversionReport(object_id, from_mode, to_mode, len(frames), error)
 

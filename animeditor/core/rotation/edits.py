@@ -11,6 +11,9 @@ object's own rotation mode, as typing into a property field would:
 - ``"quaternion"``: the rotation track's key at t (inserted if none is there), else the
   ``rotation_quaternion`` rest value (or its component curves); the sign is chosen on the current
   orientation's hemisphere (q and −q are the same rotation).
+
+``object_id`` may also name a bone, ``"<armature>/bones[<bone>]"`` (an *owner*, see
+``core.skeleton.edits``): a bone's rotation is read and keyed the same way.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from animeditor.core.rotation.euler_filter import filter_euler
 from animeditor.core.rotation.conversion import orientations
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 from animeditor.core.scene_object import with_property
+from animeditor.core.skeleton.edits import owner_curves, owner_patch_value, owner_tracks, owner_value, with_owner_value
 from animeditor.core.target import format_target, parse_target
 
 
@@ -33,7 +37,7 @@ def _component_value(document: Document, object_id: str, prop: str, component: i
     found = document.curve_for(format_target(object_id, prop, component))
     if found is not None and len(found[1]):
         return float(found[1].sample(np.array([time_s]), fps=document.fps)[0])
-    return float(document.objects[object_id].value(prop)[component])
+    return float(owner_value(document, object_id).value(prop)[component])
 
 
 def euler_angles_at(document: Document, object_id: str, time_s: float) -> np.ndarray:
@@ -52,7 +56,7 @@ def orientation_at(document: Document, object_id: str, time_s: float) -> np.ndar
 def rotation_track_of(document: Document, object_id: str) -> tuple[str, RotationTrack] | None:
     """(id, track) of the rotation track driving the object's quaternion, or None."""
     target = format_target(object_id, "rotation_quaternion")
-    for tid, track in document.tracks_of(object_id).items():
+    for tid, track in owner_tracks(document, object_id).items():
         if track.target == target:
             return tid, track
     return None
@@ -74,7 +78,7 @@ def nearest_euler(angles, reference, order: str) -> np.ndarray:
 
 def _key_component(document: Document, object_id: str, prop: str, values: dict[int, float],
                    time_s: float, patch: Patch) -> None:
-    obj = patch.get(("objects", object_id), document.objects[object_id])
+    obj = owner_patch_value(document, object_id, patch)
     rest = list(obj.value(prop))
     for component, value in values.items():
         found = document.curve_for(format_target(object_id, prop, component))
@@ -84,7 +88,7 @@ def _key_component(document: Document, object_id: str, prop: str, values: dict[i
         curve_id, curve = found
         patch[("curves", curve_id)] = _key_curve(curve, time_s, float(value))
     if tuple(rest) != tuple(obj.value(prop)):
-        patch[("objects", object_id)] = with_property(obj, prop, rest)
+        with_owner_value(document, object_id, with_property(obj, prop, rest), patch)
 
 
 def _key_curve(curve: Curve, time_s: float, value: float) -> Curve:
@@ -96,7 +100,7 @@ def _key_curve(curve: Curve, time_s: float, value: float) -> Curve:
 
 def set_euler_patch(document: Document, object_id: str, angles, time_s: float) -> Patch:
     """Patch setting the Euler angles (3,) radians, in the object's (Euler) rotation mode, at ``time_s``."""
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     if obj.rotation_mode == "quaternion":
         raise ValueError(f"object {object_id!r} is in quaternion mode; expected an Euler rotation mode "
                          "(use set_orientation_patch)")
@@ -132,7 +136,7 @@ def set_quaternion_patch(document: Document, object_id: str, q, time_s: float) -
     it normalised); without one the components are written as given, any norm, as the property
     fields do (evaluation normalises).
     """
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     if obj.rotation_mode != "quaternion":
         raise ValueError(f"object {object_id!r} is in rotation mode {obj.rotation_mode!r}; expected 'quaternion' "
                          "(use set_orientation_patch)")
@@ -153,7 +157,7 @@ def set_orientation_patch(document: Document, object_id: str, q, time_s: float) 
 
     Euler modes get the equivalent triple nearest their current angles; quaternion mode the unit q.
     """
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     q = quat.normalize(quat.as_quaternions(q).reshape(4))
     if obj.rotation_mode == "quaternion":
         return set_quaternion_patch(document, object_id, q, time_s)
@@ -172,7 +176,7 @@ def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float
     targets as the editor's Insert Key does); quaternion mode keys the rotation track (creating one,
     with slerp keys, if the object has none).
     """
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     t = float(time_s)
     patch: Patch = {}
     if obj.rotation_mode == "quaternion":
@@ -203,9 +207,9 @@ def rotation_key_times(document: Document, object_id: str) -> np.ndarray:
     Euler modes: the union of the ``rotation_euler`` curves' key times; quaternion mode: the rotation
     track's key times (or the ``rotation_quaternion`` curves').
     """
-    obj = document.objects[object_id]
+    obj = owner_value(document, object_id)
     prop = "rotation_quaternion" if obj.rotation_mode == "quaternion" else "rotation_euler"
-    times = [c.times for c in document.curves_of(object_id).values() if parse_target(c.target).property == prop]
+    times = [c.times for c in owner_curves(document, object_id).values() if parse_target(c.target).property == prop]
     if prop == "rotation_quaternion":
         found = rotation_track_of(document, object_id)
         if found is not None:

@@ -339,5 +339,74 @@ def unbind(document: Document, mesh_object_id: str) -> Patch:
     return {("objects", mesh_object_id): with_data(obj, skin=None)}
 
 
+
+
+# ---------------------------------------------------------------- owners: an object or a bone
+# An *owner* is what a channel's properties belong to: an object id (``"ball"``) or a bone of an
+# armature (``"rig/bones[forearm]"``, ``core.target.Target.owner``). Code that edits an object's
+# channels (rotation-mode conversion, orientation edits, the Euler filter) works on owners through
+# these helpers, so the same code edits a bone's channels.
+def split_owner(owner: str) -> tuple[str, str | None]:
+    """(object id, bone name or None) of an owner string."""
+    t = parse_target(f"{owner}/location")
+    return t.object_id, t.bone
+
+
+def owner_value(document: Document, owner: str):
+    """The ``SceneObject`` or ``Bone`` an owner names (both have ``value``, ``animatable``,
+    ``component_index``, ``rotation_mode``); KeyError when there is none."""
+    object_id, bone = split_owner(owner)
+    obj = document.objects[object_id]
+    return obj if bone is None else armature_of(obj).bone(bone)
+
+
+def owner_exists(document: Document, owner: str) -> bool:
+    try:
+        owner_value(document, owner)
+    except (KeyError, ValueError):
+        return False
+    return True
+
+
+def owner_curves(document: Document, owner: str) -> dict:
+    """The curves whose target belongs to ``owner`` (an object's own: not its bones'), by id."""
+    return {cid: c for cid, c in document.curves.items() if _owner_of(c.target) == owner}
+
+
+def owner_tracks(document: Document, owner: str) -> dict:
+    """The rotation tracks of ``owner``, by id."""
+    return {tid: t for tid, t in document.rotation_tracks.items() if _owner_of(t.target) == owner}
+
+
+def _owner_of(target: str) -> str | None:
+    try:
+        return parse_target(target).owner
+    except ValueError:
+        return None
+
+
+def with_owner_value(document: Document, owner: str, value, patch: Patch) -> Patch:
+    """Put a changed ``SceneObject`` or ``Bone`` of ``owner`` into ``patch`` (a bone goes into its
+    armature object, on top of what ``patch`` already holds for it); returns ``patch``."""
+    object_id, bone = split_owner(owner)
+    if bone is None:
+        patch[("objects", object_id)] = value
+        return patch
+    obj = patch.get(("objects", object_id)) or document.objects[object_id]
+    armature = armature_of(obj)
+    bones = [value if b.name == bone else b for b in armature.bones]
+    patch[("objects", object_id)] = with_armature(obj, _replace_bones(armature, bones))
+    return patch
+
+
+def owner_patch_value(document: Document, owner: str, patch: Patch):
+    """The owner's value as ``patch`` would leave it (the document's when the patch does not touch it)."""
+    object_id, bone = split_owner(owner)
+    obj = patch.get(("objects", object_id)) or document.objects[object_id]
+    return obj if bone is None else armature_of(obj).bone(bone)
+
+
 __all__ = ["add_armature", "add_bone", "set_bone_parent", "set_bone", "set_bone_property",
-           "set_armature_settings", "rename_bone", "delete_bone", "bind_with_automatic_weights", "unbind"]
+           "set_armature_settings", "rename_bone", "delete_bone", "bind_with_automatic_weights", "unbind",
+           "split_owner", "owner_value", "owner_exists", "owner_curves", "owner_tracks", "with_owner_value",
+           "owner_patch_value"]

@@ -228,6 +228,8 @@ class MainWindow(QMainWindow):
             text = names[0]
         else:
             text = f"{len(names)} objects (active: {names[-1]})"
+        if sel.active_bone is not None and names:
+            text += f" ▸ {sel.active_bone[1]}" + (f" (+{len(sel.bones) - 1} bones)" if len(sel.bones) > 1 else "")
         n = len(sel.keys)
         if n:
             text += f" · {n} key{'s' * (n != 1)}"
@@ -254,7 +256,7 @@ class MainWindow(QMainWindow):
     def _on_document_items_changed(self) -> None:
         sel, doc = self.selection, self.document
         gone = any(o not in doc.objects for o in sel.objects) or any(
-            c not in doc.curves or k not in doc.curves[c].key_ids for c, k in sel.keys)
+            c not in doc.curves or k not in doc.curves[c].key_ids for c, k in sel.keys) or sel.missing_bones(doc)
         if gone:  # undo or delete took away something selected
             sel.prune(doc)
         self._update_selection_status()

@@ -200,3 +200,30 @@ def test_settings_edits():
         edits.set_bone(doc, "rig", "upper", name="x")
     with pytest.raises(ValueError):
         edits.add_bone(doc, "goal")
+
+
+def test_rotation_edits_and_mode_conversion_work_on_a_bone_owner():
+    from animeditor.core.rotation.conversion import convert_rotation_mode, orientations
+    from animeditor.core.rotation.edits import insert_rotation_keys_patch, orientation_at, set_orientation_patch
+    from animeditor.core.rotation import quaternion as quat
+
+    doc = rig()
+    owner = "rig/bones[lower]"
+    times = np.linspace(0.0, 1.0, 5)
+    before = orientations(doc, owner, times)
+    patch, report = convert_rotation_mode(doc, owner, "quaternion")
+    doc.apply_patch(patch)
+    assert armature_of(doc.objects["rig"]).bone("lower").rotation_mode == "quaternion"
+    assert "c1" not in doc.curves
+    (track,) = edits.owner_tracks(doc, owner).values()
+    assert track.target == "rig/bones[lower]/rotation_quaternion"
+    assert np.max(quat.angle_between(orientations(doc, owner, times), before)) < 1e-9
+    assert report.max_error_rad < 1e-9
+    # the pose evaluated from the new track equals the old one
+    q = quat.from_axis_angle([0, 0, 1], 0.3)
+    doc.apply_patch(set_orientation_patch(doc, "rig/bones[hand]", q, 0.0))
+    assert float(quat.angle_between(orientation_at(doc, "rig/bones[hand]", 0.0), q)) < 1e-12
+    assert armature_of(doc.objects["rig"]).bone("hand").value("rotation_quaternion") != (1.0, 0.0, 0.0, 0.0)
+    doc.apply_patch(insert_rotation_keys_patch(doc, "rig/bones[hand]", 0.5))
+    assert "rig/bones[hand]/rotation_quaternion" in {t.target for t in doc.rotation_tracks.values()}
+    assert doc.problems() == []

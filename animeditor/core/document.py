@@ -337,7 +337,8 @@ def unique_name(stem: str, is_taken) -> str:
 
 def _bone_problems(obj, bone: str) -> list[tuple[str, str]]:
     if obj.kind != "armature":
-        return [("an armature (only armatures have bones)", f"{obj.name!r}, a {obj.kind}")]
+        article = "an" if obj.kind[:1] in "aeiou" else "a"
+        return [("an armature (only armatures have bones)", f"{obj.name!r}, {article} {obj.kind}")]
     try:
         names = armature_of(obj).names
     except (ValueError, KeyError, TypeError):

@@ -121,6 +121,15 @@ def joint_matrices(skin: Skin, armature_pose, rest: bool = False) -> np.ndarray:
     return m @ skin.inverse_bind
 
 
+def _reason(exc: Exception) -> str:
+    # a KeyError's text is the repr of its argument
+    return str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+
+
+def _a(kind: str) -> str:
+    return ("an " if kind[:1] in "aeiou" else "a ") + kind
+
+
 def skeleton_problems(document) -> list[tuple[str, str, str]]:
     """Problems of armatures, skins and IK modifiers as ``(json_path, expected, found)``: bones that
     do not parse, skins naming a missing armature or bone, IK targets that are not objects."""
@@ -132,7 +141,7 @@ def skeleton_problems(document) -> list[tuple[str, str, str]]:
             try:
                 armature = armature_of(obj)
             except (ValueError, KeyError, TypeError) as exc:
-                out.append((where, "valid bones", str(exc).strip("'\"")))
+                out.append((where, "valid bones", _reason(exc)))
                 continue
             for i, bone in enumerate(armature.bones):
                 if bone.ik is None:
@@ -151,11 +160,11 @@ def skeleton_problems(document) -> list[tuple[str, str, str]]:
             try:
                 skin = skin_of(obj)
             except (ValueError, KeyError, TypeError) as exc:
-                out.append((where, "a consistent skin", str(exc).strip("'\"")))
+                out.append((where, "a consistent skin", _reason(exc)))
                 continue
             arm = objects.get(skin.armature)
             if arm is None or arm.kind != "armature":
-                found = "no such object" if arm is None else f"a {arm.kind}"
+                found = "no such object" if arm is None else _a(arm.kind)
                 out.append((f"{where}.armature", "the id of an armature object", f"{skin.armature!r} ({found})"))
                 continue
             try:

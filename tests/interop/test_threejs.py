@@ -105,3 +105,82 @@ def test_the_comparison_can_fail(exported):
     three = _three(node, glb, times)["objects"]
     worst = max(float(np.max(np.abs(np.array(three[o]["position"]) - np.array(ours[o]["location"])))) for o in ours)
     assert worst > 1e-2
+
+
+# ---------------------------------------------------------------------------- skins
+# glTF (and the editor) ignore a skinned mesh node's transform: world = Σ w (joint world · IBM) v.
+# three.js's GLTFLoader binds every skinned mesh with an identity bind matrix, and a SkinnedMesh in
+# its default "attached" bind mode sets bindMatrixInverse = matrixWorld⁻¹ on every matrix update, so
+# matrixWorld · applyBoneTransform(v) = Σ w (bone.matrixWorld · boneInverse) v: three.js ignores the
+# node's transform too, also for files whose skinned mesh node is not at identity (RiggedSimple's
+# sits under a node rotated by −90° about X). animeditor's exports put skinned mesh nodes at the
+# root at identity anyway (glTF's validator warns otherwise).
+SKIN_SAMPLES = ("SimpleSkin", "RiggedSimple", "RiggedFigure", "CesiumMan", "Fox", "BrainStem")
+
+
+def _bone_names(gltf: dict) -> dict[int, str]:
+    """glTF node index -> bone name as the importer names it (an animeditor export's extras, else the
+    node's name made valid, else node<i>)."""
+    import re
+
+    out = {}
+    for i, node in enumerate(gltf["nodes"]):
+        mine = (node.get("extras") or {}).get("animeditor") or {}
+        out[i] = mine.get("bone") or (re.sub(r"[/\[\]]", "_", node.get("name") or "") or f"node{i}")
+    return out
+
+
+def _three_skin(node: str, path, times) -> dict:
+    text = ",".join(repr(float(t)) for t in times)
+    result = subprocess.run([node, str(HERE / "three_skin.mjs"), str(path), text], capture_output=True, text=True,
+                            timeout=600, cwd=HERE)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def _compare_skins(node: str, gltf_path, project, times, *, identity_mesh_nodes: bool) -> None:
+    from animeditor.io.gltf.read import read_gltf
+
+    gltf, _ = read_gltf(gltf_path)
+    doc = load_project(project)
+    skinned = [oid for oid, o in doc.objects.items() if "skin" in o.data]
+    args = [sys.executable, "-m", "animeditor", "sample", str(project), "--times",
+            ",".join(repr(float(t)) for t in times), "--objects"] + [a for oid in skinned for a in ("--vertices", oid)]
+    result = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    ours = json.loads(result.stdout)
+    three = _three_skin(node, gltf_path, times)
+    names = _bone_names(gltf)
+    joints = {j for s in gltf["skins"] for j in s["joints"]}
+    bones = {name: b for entry in ours["objects"].values() for name, b in entry.get("bones", {}).items()}
+    for j in joints:
+        world = np.array(three["nodes"][str(j)]["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)
+        np.testing.assert_allclose(world, np.array(bones[names[j]]["world_matrix"]), atol=TOL, err_msg=names[j])
+    mesh_nodes = [i for i, n in enumerate(gltf["nodes"]) if "skin" in n and "mesh" in n]
+    assert len(mesh_nodes) == len(skinned)
+    for index, oid in zip(mesh_nodes, sorted(skinned, key=lambda o: list(doc.objects).index(o))):
+        want = np.array(ours["vertices"][oid])
+        pre = np.array(three["meshes"][str(index)]["skinned"])
+        mesh_world = np.array(three["meshes"][str(index)]["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)
+        got = np.einsum("tij,tvj->tvi", mesh_world[:, :3, :3], pre) + mesh_world[:, None, :3, 3]
+        size = float(np.ptp(want.reshape(-1, 3), axis=0).max())
+        np.testing.assert_allclose(got, want, atol=TOL * max(size, 1.0), err_msg=oid)
+        if identity_mesh_nodes:
+            world = np.array(three["meshes"][str(index)]["matrixWorld"]).reshape(-1, 4, 4)
+            np.testing.assert_allclose(world, np.broadcast_to(np.eye(4), world.shape), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", SKIN_SAMPLES)
+def test_threejs_skins_imported_and_exported_characters_like_the_editor(name, tmp_path):
+    from animeditor.io.gltf.importer import import_gltf_project
+    from tests.io.test_gltf_skins import sample_file
+
+    node = node_or_skip()
+    path = sample_file(name)
+    import_gltf_project(path, tmp_path / "a.animproj")
+    times = _times(tmp_path / "a.animproj")
+    _compare_skins(node, path, tmp_path / "a.animproj", times, identity_mesh_nodes=False)
+    from animeditor.io.gltf.export import export_gltf
+
+    export_gltf(load_project(tmp_path / "a.animproj"), tmp_path / "a.glb")
+    _compare_skins(node, tmp_path / "a.glb", tmp_path / "a.animproj", times, identity_mesh_nodes=True)

@@ -4,7 +4,8 @@
 //  "meshes": {"<glTF node index of a skinned mesh>": {"skinned": [[[x, y, z], ...] per time],
 //                                                     "matrixWorld": [[16], ...]}}}
 // "skinned" is SkinnedMesh.getVertexPosition (morphs, then applyBoneTransform) before the mesh's own
-// matrixWorld, every primitive of the mesh in order (the importer's vertex order).
+// matrixWorld, every primitive of the mesh in order (the importer's vertex order). Rotations are
+// normalised after the mixer sets them (see below).
 // Usage: node three_skin.mjs FILE TIMES   (TIMES: seconds separated by commas)
 import { readFile } from "node:fs/promises";
 import path from "node:path";
@@ -47,6 +48,9 @@ for (const [index, o] of byNode) {
 const v = new THREE.Vector3();
 for (const t of times) {
   mixer.setTime(t);
+  // glTF rotations are unit quaternions; hand-typed keys (SimpleSkin's 0.383, 0.924: norm 1 + 4e-5)
+  // slerp to slightly non-unit ones, which three.js composes as they are. The editor normalises them.
+  scene.traverse((o) => o.quaternion.normalize());
   scene.updateMatrixWorld(true);
   for (const [index, o] of byNode) nodes[index].matrixWorld.push(Array.from(o.matrixWorld.elements));
   for (const entry of Object.values(meshes)) {

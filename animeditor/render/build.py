@@ -37,11 +37,13 @@ from animeditor.core.mesh.mesh import Mesh
 from animeditor.core.mesh.morph import MorphTopologyError
 from animeditor.core.mesh.morph_objects import morph_mesh_spec, morph_sequence_spec
 from animeditor.io.media.meshes import AssetError
+from animeditor.render.bone_draw import bone_draws
 from animeditor.render.camera import Camera
 from animeditor.render.frame import LineDraw, MeshDraw, PointDraw, RenderFrame
 from animeditor.render.mesh_cache import file_mesh, object_mesh, primitive_mesh, remember
 from animeditor.render.morph_build import (
     MORPH_ERRORS, MORPH_KINDS, check_topologies, morph_mesh_draw, morph_states_of, morph_targets_of, resolve_ref)
+from animeditor.render.skin_build import checked_skin, skinned_mesh_draw
 from animeditor.render.texture_build import asset_texture, billboard_batches, with_texture
 
 # A mesh whose file is missing or broken is drawn as this, so the object stays visible and pickable.
@@ -107,6 +109,9 @@ def build_frame(
     pose: Pose | None = None,
     gimbal_for: str | None = None,
     gimbal_order: str | None = None,
+    bone_selection: Iterable[tuple[str, str]] = (),
+    weight_view: tuple[str, str] | None = None,
+    show_bones: bool = True,
 ) -> RenderFrame:
     """What the viewport shows of ``document`` at ``time_s``.
 
@@ -116,6 +121,14 @@ def build_frame(
     - ``"morph_mesh"`` / ``"morph_sequence"`` objects draw their blend shapes / keyed states at the
       evaluated ``morph_weight`` / ``morph_state`` (render.morph_build; blended on the GPU or the CPU);
     - a mesh with ``data["texture"]`` shows its image (flipbook frame, UV animation; render.texture_build);
+    - a mesh (any mesh kind) with ``data["skin"]`` whose armature is in the pose is skinned on the GPU
+      (render.skin_build: morph first, on the CPU, then skin), drawn in scene space (identity world);
+      a skin whose vertex count differs from its mesh's is a problem and the mesh is drawn unskinned;
+    - ``"armature"`` objects draw their bones (render.bone_draw; octahedral or stick, the rest pose when
+      their ``show_rest`` is on) unless ``show_bones`` is False (final renders); ``bone_selection``:
+      ``(armature_id, bone_name)`` pairs drawn highlighted;
+    - ``weight_view``: ``(armature_id, bone_name)``: skinned meshes of that armature whose skin lists
+      that bone are coloured by its weight (Blender's blue-green-red ramp);
     - ``"billboard"`` objects become camera-facing quads, one instanced batch per atlas;
     - ``"empty"`` objects draw small axes, ``"path"`` objects their spline, in world space;
     - objects in ``selection`` are highlighted; invisible objects are skipped;
@@ -151,14 +164,24 @@ def build_frame(
                                        lit=False, selected=is_selected))
                 continue
             if mesh is not None:
-                draw = MeshDraw(object_id, mesh, world, rgba, selected=is_selected)
+                draw = _skinned(document, pose, object_id, mesh, rgba, is_selected, weight_view, problems)
+                if draw is None:
+                    draw = MeshDraw(object_id, mesh, world, rgba, selected=is_selected)
                 if "texture" in obj.data:
                     draw = with_texture(draw, document, obj, object_pose, pose.time_s, problems)
                 meshes.append(draw)
         elif obj.kind in MORPH_KINDS:
             rgba = tuple(min(max(c, 0.0), 1.0) for c in object_pose.value("color").tolist())
             try:
-                meshes.append(morph_mesh_draw(document, object_id, object_pose, world, rgba, is_selected))
+                draw = morph_mesh_draw(document, object_id, object_pose, world, rgba, is_selected)
+                if "skin" in obj.data:   # morph first (blended on the CPU), then skin on the GPU
+                    positions, normals = draw.morph.cpu_blend()
+                    base = draw.mesh
+                    blended = Mesh(np.asarray(positions, np.float64), np.asarray(normals, np.float64), base.uvs,
+                                   base.faces, base.name)
+                    draw = _skinned(document, pose, object_id, blended, rgba, is_selected, weight_view,
+                                    problems) or draw
+                meshes.append(draw)
             except MORPH_ERRORS as error:
                 problems.append(f"object {object_id!r}: {error}")
                 meshes.append(MeshDraw(object_id, primitive_mesh({"primitive": "cube"}), world, PLACEHOLDER_COLOR,
@@ -173,6 +196,11 @@ def build_frame(
                 continue
             if line is not None:
                 lines.append(line)
+    if show_bones and pose.armatures:
+        bone_meshes, bone_lines, bone_points = bone_draws(document, pose, selected, bone_selection)
+        meshes += bone_meshes
+        lines += bone_lines
+        points += bone_points
     billboards = billboard_batches(document, pose, selected, problems)
     for object_id in motion_paths:
         if object_id in document.objects:
@@ -189,6 +217,19 @@ def build_frame(
             points += rig_points
     return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points),
                        show_grid=show_grid, show_axes=show_axes, problems=tuple(problems), billboards=billboards)
+
+
+def _skinned(document: Document, pose: Pose, object_id: str, mesh: Mesh, rgba: tuple, is_selected: bool,
+             weight_view: tuple[str, str] | None, problems: list[str]) -> MeshDraw | None:
+    """The skinned draw of a mesh with ``data["skin"]``, or None (no skin, its armature not in the pose,
+    or a skin that cannot deform the mesh: a problem, and the caller draws the mesh unskinned)."""
+    if "skin" not in document.objects[object_id].data:
+        return None
+    try:
+        return skinned_mesh_draw(document, pose, object_id, mesh, rgba, is_selected, weight_view)
+    except (ValueError, KeyError, TypeError) as error:
+        problems.append(str(error) if str(error).startswith("object ") else f"object {object_id!r}: {error}")
+        return None
 
 
 # ------------------------------------------------------------------------------- asset checks
@@ -276,6 +317,27 @@ class _Checker:
             except MorphTopologyError as error:
                 self.problems.append(AssetProblem(f"{path}.asset" if "asset" in ref else path, str(error)))
 
+    def skin(self, oid: str, obj) -> None:
+        """A skin whose vertex count differs from its mesh's (a problem at ``objects.<id>.data.skin``)."""
+        where = f"objects.{oid}.data"
+        if any(p.path.startswith(f"{where}.") or p.path == where for p in self.problems):
+            return   # the mesh itself cannot be used: said already
+        try:
+            if obj.kind == "mesh":
+                mesh = object_mesh(self.document, oid)
+            elif obj.kind == "morph_mesh":
+                mesh = morph_targets_of(self.document, oid).base
+            else:
+                mesh = morph_states_of(self.document, oid).first
+        except (AssetError, MorphTopologyError, ValueError, KeyError, OSError):
+            return
+        if mesh is None:
+            return
+        try:
+            checked_skin(self.document, oid, mesh)
+        except (ValueError, KeyError, TypeError) as error:
+            self.problems.append(AssetProblem(f"{where}.skin", str(error)))
+
     def morph(self, oid: str, obj) -> None:
         where = f"objects.{oid}.data"
         try:
@@ -312,7 +374,7 @@ def check_assets(document: Document) -> tuple[list[AssetProblem], list[AssetProb
 
     Problems: a file that cannot be read, decoded or used (a mesh with NaN vertices or faces naming
     no vertex, an image that is truncated or a decompression bomb, morph states or targets whose
-    vertex counts or faces differ). Warnings: textures shrunk to the texture size cap.
+    vertex counts or faces differ, a skin whose vertex count differs from its mesh's). Warnings: textures shrunk to the texture size cap.
     """
     checker = _Checker(document)
     for oid, obj in document.objects.items():
@@ -325,6 +387,8 @@ def check_assets(document: Document) -> tuple[list[AssetProblem], list[AssetProb
         texture = data.get("texture")
         if isinstance(texture, Mapping) and "asset" in texture:
             checker.texture(f"objects.{oid}.data.texture.asset", texture["asset"])
+        if "skin" in data and obj.kind in ("mesh", "morph_mesh", "morph_sequence"):
+            checker.skin(oid, obj)
     return checker.problems, checker.warnings
 
 

@@ -147,7 +147,7 @@ def render_frames(document: Document, frames: list[int], width: int, height: int
                     return
                 time_s = frame / document.fps
                 camera = scene_camera(document, camera_id, time_s) if camera_id is not None else fixed
-                picture = build_frame(document, time_s, camera, show_grid=False, show_axes=False)
+                picture = build_frame(document, time_s, camera, show_grid=False, show_axes=False, show_bones=False)
                 if on_problem is not None:
                     for problem in picture.problems:
                         if problem not in seen:

@@ -7,6 +7,11 @@ state), then, for a skinned mesh (``data["skin"]``, ``core.skeleton.skin``), lin
 dual-quaternion skinning by its armature's bones at that pose in scene space; an unskinned mesh is
 moved by its object's world matrix. A skin whose vertex count differs from its mesh's is a
 ValueError naming both.
+
+``skinned_mesh_draw`` is what ``build_frame`` draws for a skinned mesh: the unskinned mesh (after
+any morph) with a ``SkinBinding`` of this frame's joint matrices (the rest pose's when the armature's
+``show_rest`` is on), skinned on the GPU, at the identity world matrix; in the weight view, coloured
+by one bone's weights.
 """
 
 from __future__ import annotations
@@ -16,10 +21,13 @@ import numpy as np
 from animeditor.core.document import Document
 from animeditor.core.evaluate import Pose
 from animeditor.core.mesh.mesh import Mesh
+from animeditor.core.skeleton.armature import armature_of
 from animeditor.core.skeleton.skin import Skin, joint_matrices, skin_of
 from animeditor.core.skeleton.skinning import skin_vertices
+from animeditor.render.frame import MeshDraw
 from animeditor.render.mesh_cache import object_mesh
 from animeditor.render.morph_build import MORPH_KINDS, morph_mesh_draw
+from animeditor.render.skin_draw import SkinBinding, weight_colors
 
 MESH_KINDS = ("mesh", "morph_mesh", "morph_sequence")
 
@@ -63,6 +71,35 @@ def skinned(document: Document, pose: Pose, object_id: str, mesh: Mesh, *, rest:
     matrices = joint_matrices(skin, armature_pose, rest=rest)
     return skin_vertices(mesh.positions, matrices, skin.vertex_joints, skin.vertex_weights, method=skin.method,
                          normals=mesh.normals if with_normals else None)
+
+
+def shows_rest(document: Document, armature_id: str) -> bool:
+    """Whether the armature's ``show_rest`` toggle is on (the viewport then shows its rest pose)."""
+    obj = document.objects.get(armature_id)
+    try:
+        return obj is not None and bool(armature_of(obj).show_rest)
+    except (ValueError, KeyError, TypeError):
+        return False
+
+
+def skinned_mesh_draw(document: Document, pose: Pose, object_id: str, mesh: Mesh,
+                      color: tuple[float, float, float, float], selected: bool,
+                      weight_view: tuple[str, str] | None = None) -> MeshDraw | None:
+    """The object's skinned MeshDraw at the pose, or None when it has no skin or its armature is not
+    in the pose; ValueError when the skin cannot deform ``mesh`` (its vertex count differs)."""
+    skin = checked_skin(document, object_id, mesh)
+    if skin is None:
+        return None
+    armature_pose = pose.armatures.get(skin.armature)
+    if armature_pose is None:
+        return None
+    matrices = joint_matrices(skin, armature_pose, rest=shows_rest(document, skin.armature))
+    binding = SkinBinding(matrices, skin.vertex_joints, skin.vertex_weights, skin.method)
+    colors = None
+    if weight_view is not None and weight_view[0] == skin.armature:
+        colors = weight_colors(skin, weight_view[1])
+    return MeshDraw(object_id, mesh, np.eye(4), color, selected=selected, mesh_key=f"skin:{object_id}",
+                    skin=binding, vertex_colors=colors)
 
 
 def evaluated_vertices(document: Document, pose: Pose, object_id: str) -> np.ndarray:

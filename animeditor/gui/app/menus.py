@@ -1,4 +1,4 @@
-"""The main window's menus, actions and shortcuts (File, Edit, View, Key, Playback, Help).
+"""The main window's menus, actions and shortcuts (File, Edit, View, Key, Armature, Playback, Help).
 
 Actions live on the window (``Qt.WindowShortcut``), so their keys work wherever focus is, except
 in text fields, which take their own keys first. Edit ▸ Delete / Select All act on objects when
@@ -45,6 +45,7 @@ class EditorActions:
         self._edit_menu(bar.addMenu("&Edit"))
         self._view_menu(bar.addMenu("&View"))
         self._key_menu(bar.addMenu("&Key"))
+        self._armature_menu(bar.addMenu("&Armature"))
         self._playback_menu(bar.addMenu("&Playback"))
         self._help_menu(bar.addMenu("&Help"))
         for menu in bar.findChildren(QMenu):
@@ -251,12 +252,66 @@ class EditorActions:
         return key_actions.delete_selected_keys(self.w.editor_context)
 
     def run_euler_filter(self) -> int:
-        from animeditor.gui.keys.euler_filter_command import euler_filter_objects
+        from animeditor.gui.keys.euler_filter_command import euler_filter_objects, selection_owners
 
         w = self.w
-        n = euler_filter_objects(w.editor_context, w.selection.objects or list(w.document.objects))
+        n = euler_filter_objects(w.editor_context, selection_owners(w.editor_context))
         w.statusBar().showMessage(f"Euler filter changed {n} curve{'s' * (n != 1)}", 3000)
         return n
+
+    # ------------------------------------------------------------------ Armature
+    def _armature_menu(self, menu: QMenu) -> None:
+        self.add_armature = self._add(menu, "Add &Armature", self.add_armature_object,
+                                      tip="Add an armature object with one bone at the origin")
+        self.add_bone = self._add(menu, "Add &Bone", self.add_bone_to_armature, "Shift+E",
+                                  "Add a bone to the selected armature, starting at the active bone's tail")
+        self.delete_bone = self._add(menu, "&Delete Bone", self.delete_selected_bones,
+                                     tip="Delete the selected bones with their channels; children keep their place")
+        menu.addSeparator()
+        self.bind_mesh = self._add(menu, "B&ind Mesh to Armature (Automatic Weights)", self.bind_selected_meshes,
+                                   "Ctrl+P", "Skin the selected mesh objects to every bone of the armature, "
+                                             "weighted by distance to the bones")
+        menu.addSeparator()
+        self.weight_view = self._add(menu, "&Weight View", self.set_weight_view, "Alt+W",
+                                     "Colour the skinned meshes by the active bone's weights", checkable=True)
+
+    def add_armature_object(self) -> str:
+        from animeditor.gui.bone_commands import add_armature
+
+        return add_armature(self.w.editor_context)
+
+    def add_bone_to_armature(self) -> str | None:
+        from animeditor.gui.bone_commands import add_bone
+
+        name = add_bone(self.w.editor_context)
+        if name is None:
+            self.w.statusBar().showMessage("No bone added: select an armature or one of its bones", 3000)
+        return name
+
+    def delete_selected_bones(self) -> int:
+        from animeditor.gui.bone_commands import delete_bones
+
+        n = delete_bones(self.w.editor_context)
+        if not n:
+            self.w.statusBar().showMessage("Nothing deleted: select bones", 3000)
+        return n
+
+    def bind_selected_meshes(self) -> int:
+        from animeditor.gui.bone_commands import bind_selected
+
+        n, armature_id = bind_selected(self.w.editor_context)
+        doc = self.w.document
+        if n:
+            self.w.statusBar().showMessage(f"Bound {n} mesh{'es' * (n != 1)} to {doc.objects[armature_id].name} "
+                                           "with automatic weights", 5000)
+        else:
+            self.w.statusBar().showMessage("Nothing bound: select mesh objects and an armature (or a bone of it)",
+                                           5000)
+        return n
+
+    def set_weight_view(self, on: bool) -> None:
+        self.weight_view.setChecked(on)
+        self.w.viewport.set_weight_view(on)
 
     # ------------------------------------------------------------------ Playback
     def _playback_menu(self, menu: QMenu) -> None:

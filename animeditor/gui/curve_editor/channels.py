@@ -35,7 +35,7 @@ class CurveChannelList(QListWidget):
         """List the channels of ``object_ids`` (all when empty), keeping the picked ones picked."""
         objects = set(object_ids)
         rows = build_rows(document, set(), objects if objects else None)
-        names = {r.object_id: r.label for r in rows if r.kind == "object"}
+        names = {r.group: r.label for r in rows if r.kind == "object"}
         keep = set(self.picked())
         self.blockSignals(True)
         self.clear()
@@ -44,7 +44,7 @@ class CurveChannelList(QListWidget):
             if r.kind != "channel":
                 continue
             unit = " (°)" if unit_scale(document.curves[r.curve_id].target) != 1.0 else ""
-            item = QListWidgetItem(f"{names.get(r.object_id, r.object_id)} · {r.label}{unit}")
+            item = QListWidgetItem(f"{names.get(r.group, r.group)} · {r.label}{unit}")
             item.setData(Qt.ItemDataRole.UserRole, r.curve_id)
             swatch = QPixmap(10, 10)
             swatch.fill(theme.curve_color(document, r.curve_id))

@@ -43,7 +43,7 @@ class ChannelList(QWidget):
         view = self.view
         doc = view.document
         p.fillRect(0, 0, w, h, theme.CHANNEL_PANEL)
-        active = set(view.selection.objects)
+        active = set(view.selection.bones and [view.selection.active_owner] or view.selection.objects)
         p.save()
         p.setClipRect(0, RULER_HEIGHT_PX, w, h - RULER_HEIGHT_PX)
         for i in view.index.visible(view.scroll_px, view.scroll_px + h - RULER_HEIGHT_PX):
@@ -51,8 +51,8 @@ class ChannelList(QWidget):
             y = RULER_HEIGHT_PX + row.top_px - view.scroll_px
             rect = QRectF(0, y, w, row.height_px)
             if row.kind == "object":
-                p.fillRect(rect, theme.GROUP_ROW_ACTIVE if row.object_id in active else theme.GROUP_ROW)
-                self._triangle(p, y + row.height_px / 2, row.object_id in view.collapsed)
+                p.fillRect(rect, theme.GROUP_ROW_ACTIVE if row.group in active else theme.GROUP_ROW)
+                self._triangle(p, y + row.height_px / 2, row.group in view.collapsed)
                 p.setFont(self._bold)
                 p.setPen(QPen(theme.TEXT, 1))
                 p.drawText(rect.adjusted(_TRIANGLE_PX, 0, -4, 0),
@@ -94,7 +94,9 @@ class ChannelList(QWidget):
         sel = self.view.selection
         if row.kind == "object":
             if event.position().x() < _TRIANGLE_PX:
-                self.toggle_collapsed(row.object_id)
+                self.toggle_collapsed(row.group)
+            elif row.bone is not None and row.object_id in self.view.document.objects:
+                sel.select_bones([(row.object_id, row.bone)], extend=bool(mods & Qt.KeyboardModifier.ShiftModifier))
             elif row.object_id in self.view.document.objects:
                 sel.select_objects([row.object_id], extend=bool(mods & Qt.KeyboardModifier.ShiftModifier))
             return
@@ -110,10 +112,11 @@ class ChannelList(QWidget):
     def mouseDoubleClickEvent(self, event) -> None:  # noqa: N802 - Qt override
         row = self.row_at(event.position().y())
         if row is not None and row.kind == "object" and event.position().x() >= _TRIANGLE_PX:
-            self.toggle_collapsed(row.object_id)
+            self.toggle_collapsed(row.group)
 
-    def toggle_collapsed(self, object_id: str) -> None:
-        self.view.collapsed ^= {object_id}
+    def toggle_collapsed(self, group: str) -> None:
+        """Collapse or expand a group: an object's id or a bone's owner path."""
+        self.view.collapsed ^= {group}
         self.layout_changed.emit()
 
     def wheelEvent(self, event) -> None:  # noqa: N802 - Qt override

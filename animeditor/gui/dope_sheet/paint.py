@@ -57,12 +57,12 @@ def _paint_background(painter: QPainter, view: DopeSheetView, visible: range, wi
     top = RULER_HEIGHT_PX
     painter.fillRect(0, 0, width, height, theme.BACKGROUND)
     rows = view.rows
-    active = set(view.selection.objects)
+    active = set(view.selection.bones and [view.selection.active_owner] or view.selection.objects)
     for i in visible:
         row = rows[i]
         y = top + row.top_px - view.scroll_px
         if row.kind == "object":
-            color = theme.GROUP_ROW_ACTIVE if row.object_id in active else theme.GROUP_ROW
+            color = theme.GROUP_ROW_ACTIVE if row.group in active else theme.GROUP_ROW
         else:
             color = theme.ROW_EVEN if i % 2 == 0 else theme.ROW_ODD
         painter.fillRect(QRectF(0, y, width, row.height_px), color)

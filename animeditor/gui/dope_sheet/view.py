@@ -84,11 +84,11 @@ class DopeSheetView:
         doc = self.document
         curves = tuple(doc.curves.get(c) for c in row.curve_ids)
         token = (doc.fps,) + curves
-        hit = self._summaries.get(row.object_id)
+        hit = self._summaries.get(row.group)
         if hit is not None and len(hit[0]) == len(token) and all(a is b for a, b in zip(hit[0], token)):
             return hit[1], hit[2]
         if not any(self.has_selected(c) for c in row.curve_ids):
-            unselected, selected = self.cache.summary(row.object_id, doc, row.curve_ids), np.empty(0)
+            unselected, selected = self.cache.summary(row.group, doc, row.curve_ids), np.empty(0)
         else:
             un, se = [], []
             for cid, curve in zip(row.curve_ids, curves):
@@ -100,7 +100,7 @@ class DopeSheetView:
                 se.append(frames[mask])
             unselected = np.unique(np.concatenate(un)) if un else np.empty(0)
             selected = np.unique(np.concatenate(se)) if se else np.empty(0)
-        self._summaries[row.object_id] = (token, unselected, selected)
+        self._summaries[row.group] = (token, unselected, selected)
         return unselected, selected
 
     # ----------------------------------------------------------------- queries

@@ -25,6 +25,7 @@ from animeditor.core.document import Document
 from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.interpolation_compare import PRESETS, SCHEMES, InterpolationComparison, compare_interpolations
 from animeditor.core.rotation.edits import keys_around
+from animeditor.core.skeleton.edits import owner_exists, owner_value
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.inspector.quaternion_calculator import QuaternionCalculator
 from animeditor.gui.inspector.rotation_comparison import RotationComparison
@@ -192,22 +193,22 @@ class InterpolationTab(QWidget):
             self._on_typed(switch=False)
 
     def _compare_keys(self) -> None:
-        oid = self.selection.active_object
-        if oid not in self.document.objects:
+        oid = self.selection.active_owner
+        if oid is None or not owner_exists(self.document, oid):
             self.info.setText("Select an object with rotation keys to compare the interpolation between them.")
             return
         found = keys_around(self.document, oid, self.document.time_s)
         if found is None:
-            self.info.setText(f"{self.document.objects[oid].name} has fewer than two rotation keys.")
+            self.info.setText(f"{owner_value(self.document, oid).name} has fewer than two rotation keys.")
             return
         t0, t1, q0, q1, before, after = found
-        mode = self.document.objects[oid].rotation_mode
+        mode = owner_value(self.document, oid).rotation_mode
         if mode != "quaternion":
             set_combo_data(self.order, mode)
         order = self.order.currentData()
         self._show_angles(quat_to_euler(q0, order), quat_to_euler(q1, order))
         fps = self.document.fps
-        self._compare(q0, q1, (before, after), f"{self.document.objects[oid].name}: keys at frames {t0 * fps:g} and "
+        self._compare(q0, q1, (before, after), f"{owner_value(self.document, oid).name}: keys at frames {t0 * fps:g} and "
                                                f"{t1 * fps:g} (squad uses the keys either side).")
 
     def _show_angles(self, start_rad, end_rad) -> None:

@@ -38,6 +38,7 @@ from animeditor.core.rotation.edits import (
     set_quaternion_patch,
 )
 from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
+from animeditor.core.skeleton.edits import owner_exists, owner_value, split_owner
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dock_presence import DockPresence
@@ -185,14 +186,17 @@ class RotationInspector(ContextView, QWidget):
     def _announce_gimbal(self) -> None:
         """Tell the viewport which rig to draw: the active object's in the display order, while shown."""
         oid = self.active_object()
+        if oid is not None and oid not in self.document.objects:
+            oid = None  # a bone: the viewport's rig is drawn for objects only
         wanted = (oid, self.display_order) if oid is not None and self._presence.shown else ("", "")
         if wanted != self._gimbal_shown:
             self._gimbal_shown = wanted
             self.gimbal_changed.emit(*wanted)
 
     def active_object(self) -> str | None:
-        oid = self.selection.active_object
-        return oid if oid in self.document.objects else None
+        """The active bone (as its owner path ``"<armature>/bones[<bone>]"``), else the active object."""
+        oid = self.selection.active_owner
+        return oid if oid is not None and owner_exists(self.document, oid) else None
 
     # ------------------------------------------------------------------ what is shown
     def shown_angles(self) -> np.ndarray | None:
@@ -227,8 +231,9 @@ class RotationInspector(ContextView, QWidget):
         if self.status.text() in ("", NO_OBJECT_HINT):
             self.status.setText(HINT)
         doc = self.document
-        obj = doc.objects[oid]
-        self.object_label.setText(f"{obj.name}  ·  frame {doc.frame:g}")
+        obj = owner_value(doc, oid)
+        owner_name = obj.name if oid in doc.objects else f"{doc.objects[split_owner(oid)[0]].name} ▸ {obj.name}"
+        self.object_label.setText(f"{owner_name}  ·  frame {doc.frame:g}")
         set_combo_data(self.mode, obj.rotation_mode)
         angles = self.shown_angles()
         q = self.shown_quaternion()
@@ -259,11 +264,11 @@ class RotationInspector(ContextView, QWidget):
         doc, t, order = self.document, self.document.time_s, self.display_order
         q = quat_from_euler(angles, order)
         self.state.remember(oid, angles, q)
-        if doc.objects[oid].rotation_mode == order:
+        if owner_value(doc, oid).rotation_mode == order:
             patch = set_euler_patch(doc, oid, angles, t)
         else:
             patch = set_orientation_patch(doc, oid, q, t)
-        self._push(patch, f"{text} of {doc.objects[oid].name}", merge_id)
+        self._push(patch, f"{text} of {owner_value(doc, oid).name}", merge_id)
         self.refresh()
 
     def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:
@@ -290,7 +295,7 @@ class RotationInspector(ContextView, QWidget):
         if float(orthonormality_error(matrix)) <= ROTATION_TOLERANCE and np.linalg.det(matrix) > 0:
             self.state.pending_matrix = None
             self._push(set_orientation_patch(self.document, oid, quat.from_matrix(matrix), self.document.time_s),
-                       f"Set rotation matrix of {self.document.objects[oid].name}", merge_id)
+                       f"Set rotation matrix of {owner_value(self.document, oid).name}", merge_id)
         else:
             self.state.pending_matrix = (matrix, q_now)
         self.refresh()
@@ -307,7 +312,7 @@ class RotationInspector(ContextView, QWidget):
         nearest = orthonormalize(matrix)
         self.state.pending_matrix = None
         self._push(set_orientation_patch(self.document, oid, quat.from_matrix(nearest), self.document.time_s),
-                   f"Orthonormalise rotation of {self.document.objects[oid].name}")
+                   f"Orthonormalise rotation of {owner_value(self.document, oid).name}")
         self.refresh()
 
     def _on_matrix_revert(self) -> None:
@@ -319,7 +324,7 @@ class RotationInspector(ContextView, QWidget):
         if oid is None:
             return
         doc, t = self.document, self.document.time_s
-        obj = doc.objects[oid]
+        obj = owner_value(doc, oid)
         q = np.array([field.value() for field in self.quat_page.fields])
         q[k] = value
         if float(quat.norm(q)) < 1e-12:
@@ -341,23 +346,23 @@ class RotationInspector(ContextView, QWidget):
         q = np.array([f.value() for f in self.quat_page.fields])
         if float(quat.norm(q)) < 1e-12:
             return
-        if doc.objects[oid].rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
+        if owner_value(doc, oid).rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
             self._push(set_quaternion_patch(doc, oid, quat.normalize(q), t), f"Normalise quaternion of "
-                       f"{doc.objects[oid].name}")
+                       f"{owner_value(doc, oid).name}")
         self.state.pending_quat = None  # elsewhere the object already stores this rotation as a unit value
         self.refresh()
 
     def _on_mode_chosen(self, _index: int) -> None:
         oid = self.active_object()
         mode = self.mode.currentData()
-        if oid is None or not mode or mode == self.document.objects[oid].rotation_mode:
+        if oid is None or not mode or mode == owner_value(self.document, oid).rotation_mode:
             return
-        old = self.document.objects[oid].rotation_mode
+        old = owner_value(self.document, oid).rotation_mode
         patch, report = convert_rotation_mode(self.document, oid, mode)
-        self._push(patch, f"Convert rotation of {self.document.objects[oid].name} to {order_label(mode)}")
+        self._push(patch, f"Convert rotation of {owner_value(self.document, oid).name} to {order_label(mode)}")
         if mode != "quaternion" and self.display_order == old:
             self.state.display_order = mode
-        message = (f"Converted {self.document.objects[oid].name}: {order_label(old)} → {order_label(mode)}, "
+        message = (f"Converted {owner_value(self.document, oid).name}: {order_label(old)} → {order_label(mode)}, "
                    f"{report.frames} frame{'s' * (report.frames != 1)} keyed; largest orientation error "
                    f"{report.max_error_rad:.2e} rad ({math.degrees(report.max_error_rad):.2e}°)")
         self.status.setText(message)
@@ -371,7 +376,7 @@ class RotationInspector(ContextView, QWidget):
         if oid is None:
             self.status_message.emit("Nothing keyed: select an object first")
             return
-        obj = self.document.objects[oid]
+        obj = owner_value(self.document, oid)
         self._push(insert_rotation_keys_patch(self.document, oid, self.document.time_s),
                    f"Key rotation of {obj.name}")
         message = (f"Keyed the rotation of {obj.name} ({order_label(obj.rotation_mode)}) "

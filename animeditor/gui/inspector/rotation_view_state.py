@@ -17,6 +17,7 @@ from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
 from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.edits import euler_angles_at, nearest_euler, orientation_at, quaternion_at
+from animeditor.core.skeleton.edits import owner_value
 
 SAME_ROTATION_RAD = 1e-9      # typed values still describe the object's rotation within this
 
@@ -41,7 +42,7 @@ class RotationViewState:
         if self.preview is not None:
             return self.preview[1].copy()
         t, order = doc.time_s, self.display_order
-        if order == doc.objects[oid].rotation_mode:
+        if order == owner_value(doc, oid).rotation_mode:
             return euler_angles_at(doc, oid, t)
         q = orientation_at(doc, oid, t)
         shown = self.shown
@@ -79,7 +80,7 @@ class RotationViewState:
                 float(quat.angle_between(quat.normalize(typed), q)) < SAME_ROTATION_RAD:
             return typed
         self.pending_quat = None
-        if doc.objects[oid].rotation_mode == "quaternion":
+        if owner_value(doc, oid).rotation_mode == "quaternion":
             return quat.normalize(quaternion_at(doc, oid, doc.time_s))
         return quat.canonical(q)
 

@@ -81,16 +81,18 @@ def _new_curve_id(document: Document, patch: Mapping, target: str) -> str:
 # ----------------------------------------------------------------------------- actions
 def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     """Key the selected objects' location, rotation_euler and scale (all components) at ``time_s``
-    (default: the playhead) with their values there (the rest value where not animated).
+    (default: the playhead) with their values there (the rest value where not animated), and the
+    selected bones' location, rotation (in each bone's rotation mode) and scale.
 
     Objects in quaternion rotation mode key location and scale: their rotation lives in a rotation
     track, not in ``rotation_euler``. Returns the number of keys inserted (or replaced)."""
     document, selection = ctx.document, ctx.selection
     t = document.time_s if time_s is None else float(time_s)
     patch = {}
+    posed = {armature_id for armature_id, _ in selection.bones}  # pose mode: the bones are keyed, not the armature
     for object_id in selection.objects:
         obj = document.objects.get(object_id)
-        if obj is None:
+        if obj is None or object_id in posed:
             continue
         for prop in KEYED_PROPERTIES:
             if prop not in obj.animatable() or (prop == "rotation_euler" and obj.rotation_mode == "quaternion"):
@@ -104,8 +106,40 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                     cid, curve = found
                     value = float(curve.sample(np.array([t]), fps=document.fps)[0]) if len(curve) else rest
                 patch[("curves", cid)] = edits.insert_value(curve, t, value)
+    for armature_id, bone in selection.bones:
+        _bone_key_patch(document, armature_id, bone, t, patch)
     push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
     return len(patch)
+
+
+def _bone_key_patch(document: Document, armature_id: str, bone_name: str, t: float, patch: dict) -> None:
+    """Key a bone's location, rotation (in its rotation mode: three ``rotation_euler`` curves, or its
+    rotation track in quaternion mode) and scale at ``t`` with their values there."""
+    from animeditor.core.rotation.edits import insert_rotation_keys_patch
+    from animeditor.core.skeleton.armature import armature_of
+
+    obj = document.objects.get(armature_id)
+    try:
+        bone = armature_of(obj).bone(bone_name) if obj is not None else None
+    except KeyError:
+        bone = None
+    if bone is None:
+        return
+    for prop in ("location", "scale"):
+        for i, rest in enumerate(bone.value(prop)):
+            target = format_target(armature_id, prop, i, bone_name)
+            found = document.curve_for(target)
+            if found is None:
+                cid, curve, value = _new_curve_id(document, patch, target), edits.empty_curve(target), rest
+            else:
+                cid, curve = found
+                value = float(curve.sample(np.array([t]), fps=document.fps)[0]) if len(curve) else rest
+            patch[("curves", cid)] = edits.insert_value(curve, t, value)
+    owner = f"{armature_id}/bones[{bone_name}]"
+    for key, value in insert_rotation_keys_patch(document, owner, t).items():
+        if key[0] == "curves" and key in patch:  # a clash of new ids: take the next free one
+            key = ("curves", _new_curve_id(document, patch, value.target))
+        patch[key] = value
 
 
 def delete_selected_keys(ctx: EditorContext) -> int:

@@ -4,6 +4,9 @@
 curves of an object need not share key times, so the triples are taken at the union of their key
 times (a channel without a key there contributes its evaluated value) and each channel's own keys
 get the filtered values back; a channel that is not animated contributes its rest value.
+
+A bone is filtered like an object: pass its owner path, ``"<armature>/bones[<bone>]"``
+(``selection_owners`` gives the selected bones', else the selected objects').
 """
 
 from __future__ import annotations
@@ -13,17 +16,34 @@ from typing import Iterable
 import numpy as np
 
 from animeditor.core.rotation.euler_filter import filter_euler
+from animeditor.core.skeleton.edits import owner_exists, owner_value
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.context import EditorContext
 
 
+def selection_owners(ctx: EditorContext) -> list[str]:
+    """What the Euler filter works on: the selected bones, else the selected objects, else every
+    object and every animated bone."""
+    sel, document = ctx.selection, ctx.document
+    if sel.bones:
+        return [f"{a}/bones[{b}]" for a, b in sel.bones]
+    if sel.objects:
+        return list(sel.objects)
+    from animeditor.core.target import parse_target
+
+    bones = dict.fromkeys(parse_target(c.target).owner for c in document.curves.values()
+                          if parse_target(c.target).bone is not None)
+    return list(document.objects) + list(bones)
+
+
 def euler_filter_objects(ctx: EditorContext, object_ids: Iterable[str]) -> int:
-    """Filter the Euler rotation curves of these objects; returns how many curves changed."""
+    """Filter the Euler rotation curves of these objects (or bones, by owner path); returns how many
+    curves changed."""
     document, stack = ctx.document, ctx.undo_stack
     patch = {}
     for oid in object_ids:
-        obj = document.objects.get(oid)
+        obj = owner_value(document, oid) if owner_exists(document, oid) else None
         if obj is None or obj.rotation_mode == "quaternion":
             continue
         channels = {}

@@ -1,4 +1,6 @@
-"""The outliner: the scene's objects as a tree (children under their parents).
+"""The outliner: the scene's objects as a tree (children under their parents), an armature's bones
+as a tree under it (a bone's children under it; clicking a bone selects it, F2 renames it, Delete
+deletes it with its channels).
 
 Clicking selects (Ctrl/Shift extend), double-click or F2 renames in place; the tool bar and the
 context menu add primitives, an empty or a mesh file, duplicate and delete (the menu renames too). Every change goes through
@@ -15,9 +17,12 @@ from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, 
 from animeditor.core.document import Document
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.core.skeleton.armature import armature_of
+from animeditor.gui.bone_commands import add_armature, delete_bones, rename_bone
 from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
 
 _ID_ROLE = Qt.ItemDataRole.UserRole
+_BONE_ROLE = Qt.ItemDataRole.UserRole + 1   # the bone's name on a bone's item (its _ID_ROLE is the armature)
 _KIND_LABEL = {"morph_mesh": "morph", "morph_sequence": "morph states"}  # others show their kind
 
 
@@ -59,6 +64,7 @@ class Outliner(ContextView, QWidget):
         for label, kind in ADDABLE:
             action = self.add_menu.addAction(label)
             action.triggered.connect(lambda _checked=False, k=kind: self.add(k))
+        self.add_menu.addAction("Armature", self.add_armature)
         self.add_menu.addSeparator()
         self.import_action = self.add_menu.addAction("Mesh from File…", self.import_mesh_requested.emit)
         self.import_action.setToolTip("Import a mesh file (.obj .ply .stl .off .glb .gltf)")
@@ -85,6 +91,7 @@ class Outliner(ContextView, QWidget):
         layout.addWidget(self.tree)
 
         self.selection.objects_changed.connect(self._on_selection_objects_changed)
+        self.selection.bones_changed.connect(self._on_selection_objects_changed)
         self._links = DocumentLinks(self)
         self._links.link(document, [("objects_changed", self.rebuild)])
         self.rebuild()
@@ -109,6 +116,7 @@ class Outliner(ContextView, QWidget):
         self._syncing = True
         try:
             self.tree.clear()
+            self._bone_items: dict[str, dict[str, QTreeWidgetItem]] = {}
             items: dict[str, QTreeWidgetItem] = {}
             objects = self.document.objects
             pending = list(objects)
@@ -128,6 +136,8 @@ class Outliner(ContextView, QWidget):
                     else:
                         host.addChild(item)
                     items[oid] = item
+                    if objects[oid].kind == "armature":
+                        self._add_bones(oid, item)
                     pending.remove(oid)
                     progressed = True
                 if not progressed:  # a parent cycle (the loader reports it): show the rest flat
@@ -143,15 +153,42 @@ class Outliner(ContextView, QWidget):
             self._syncing = False
         self._on_selection_objects_changed()
 
+    def _add_bones(self, armature_id: str, host: QTreeWidgetItem) -> None:
+        try:
+            armature = armature_of(self.document.objects[armature_id])
+        except (ValueError, KeyError, TypeError):
+            return
+        made: dict[str, QTreeWidgetItem] = {}
+        for i in armature.order:  # parents first
+            bone = armature.bones[i]
+            item = QTreeWidgetItem([bone.name, "bone"])
+            item.setData(0, _ID_ROLE, armature_id)
+            item.setData(0, _BONE_ROLE, bone.name)
+            item.setToolTip(0, f"bone of {armature_id}")
+            item.setFlags(item.flags() | Qt.ItemFlag.ItemIsEditable)
+            (made.get(bone.parent) or host).addChild(item)
+            made[bone.name] = item
+        self._bone_items[armature_id] = made
+
     def item_for(self, object_id: str) -> QTreeWidgetItem | None:
         return self._items.get(object_id)
+
+    def bone_item(self, armature_id: str, bone: str) -> QTreeWidgetItem | None:
+        """The tree item of a bone (under its armature), or None."""
+        return self._bone_items.get(armature_id, {}).get(bone)
 
     # ------------------------------------------------------------------ selection sync
     def _on_tree_selection_changed(self) -> None:
         if self._syncing:
             return
-        ids = [item.data(0, _ID_ROLE) for item in self.tree.selectedItems()]
         current = self.tree.currentItem()
+        if current is not None and current.data(0, _BONE_ROLE) is not None and current.isSelected():
+            bones = [(item.data(0, _ID_ROLE), item.data(0, _BONE_ROLE)) for item in self.tree.selectedItems()
+                     if item.data(0, _BONE_ROLE) is not None]
+            active_bone = (current.data(0, _ID_ROLE), current.data(0, _BONE_ROLE))
+            self.selection.select_bones([b for b in bones if b != active_bone] + [active_bone])
+            return
+        ids = [item.data(0, _ID_ROLE) for item in self.tree.selectedItems() if item.data(0, _BONE_ROLE) is None]
         active = current.data(0, _ID_ROLE) if current is not None else None
         if active in ids:  # the clicked (current) item becomes the active object
             ids = [i for i in ids if i != active] + [active]
@@ -162,13 +199,16 @@ class Outliner(ContextView, QWidget):
         try:
             model = self.tree.selectionModel()
             model.clearSelection()
-            for oid in self.selection.objects:
-                item = self._items.get(oid)
+            bones = self.selection.bones
+            wanted = [self.bone_item(a, b) for a, b in bones] if bones else \
+                [self._items.get(oid) for oid in self.selection.objects]
+            for item in wanted:
                 if item is not None:
                     index = self.tree.indexFromItem(item)
                     model.select(index, QItemSelectionModel.SelectionFlag.Select
                                  | QItemSelectionModel.SelectionFlag.Rows)
-            active = self._items.get(self.selection.active_object or "")
+            active = self.bone_item(*self.selection.active_bone) if bones else \
+                self._items.get(self.selection.active_object or "")
             if active is not None:
                 self.tree.setCurrentItem(active, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
         finally:
@@ -189,7 +229,13 @@ class Outliner(ContextView, QWidget):
         self.selection.select_objects([object_id])
         return object_id
 
+    def add_armature(self) -> str:
+        return add_armature(self.editor_context)
+
     def delete_selected(self) -> int:
+        """Delete the selected bones (when bones are selected), else the selected objects."""
+        if self.selection.bones:
+            return delete_bones(self.editor_context)
         return delete_objects(self.editor_context, self.selection.objects)
 
     def duplicate_selected(self) -> list[str]:
@@ -199,7 +245,8 @@ class Outliner(ContextView, QWidget):
         return new_ids
 
     def rename_active(self) -> None:
-        item = self._items.get(self.selection.active_object or "")
+        bone = self.selection.active_bone
+        item = self.bone_item(*bone) if bone is not None else self._items.get(self.selection.active_object or "")
         if item is not None:
             self.tree.editItem(item, 0)
 
@@ -211,7 +258,15 @@ class Outliner(ContextView, QWidget):
             return
         # Later, not inside the tree's own signal: the rename rebuilds the tree, deleting this item.
         name = item.text(0)
+        bone = item.data(0, _BONE_ROLE)
+        if bone is not None:
+            QTimer.singleShot(0, lambda: self._rename_bone(oid, bone, name))
+            return
         QTimer.singleShot(0, lambda: self._rename(oid, name))
+
+    def _rename_bone(self, armature_id: str, bone: str, name: str) -> None:
+        if armature_id in self.document.objects and rename_bone(self.editor_context, armature_id, bone, name) is None:
+            self.rebuild()  # an empty or unchanged name: show the old one again
 
     def _rename(self, object_id: str, name: str) -> None:
         if object_id in self.document.objects and not rename_object(self.editor_context, object_id, name):

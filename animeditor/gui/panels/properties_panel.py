@@ -1,4 +1,6 @@
-"""The properties panel: the active object's properties and the selected keys, edited numerically.
+"""The properties panel: the active object's (or bone's) properties and the selected keys, edited
+numerically. An active bone shows ``panels.bone_panel`` in place of the object box; an armature
+object shows its armature settings below its object box.
 
 Fields show values at the current time (degrees for Euler rotations, as ``gui.keys.units`` decides
 for the curve editor too; frames for key times). Each edit is
@@ -116,6 +118,7 @@ class PropertiesPanel(ContextView, QScrollArea):
         self.morph_panel: MorphPanel | None = None          # morph objects only
         self.flipbook_panel = None                           # textured objects only
         self.key_box: QGroupBox | None = None
+        self.bone_panel = None                               # armatures and bones only
         self.setWidget(body)
         selection.changed.connect(self.refresh)
         self._links = DocumentLinks(self)
@@ -162,10 +165,21 @@ class PropertiesPanel(ContextView, QScrollArea):
             self.flipbook_panel.refresh()
         return self.flipbook_panel
 
+    def _ensure_bone_panel(self):
+        """The bone and armature boxes, just below the object box; built now if they were not yet."""
+        if self.bone_panel is None:
+            from animeditor.gui.panels.bone_panel import BonePanel
+
+            self.bone_panel = BonePanel(self.editor_context, FieldSpin, self._body)
+            self._insert_after(self.bone_panel, self.object_box)
+        return self.bone_panel
+
     def _build_needed_panels(self, oid: str | None) -> None:
         if oid is None:
             return
         obj = self.document.objects[oid]
+        if obj.kind == "armature":
+            self._ensure_bone_panel()
         if obj.kind in MORPH_KINDS:
             self._ensure_morph_panel()  # it shows itself for morph objects
         if "texture" in obj.data:
@@ -284,9 +298,11 @@ class PropertiesPanel(ContextView, QScrollArea):
     def refresh(self) -> None:
         oid = self.active_object()
         self._build_needed_panels(oid)
+        bone_active = self.bone_panel is not None and self.bone_panel.refresh() and \
+            self.bone_panel.active()[1] is not None
         if oid is not None or self.object_box is not None:
-            self._ensure_object_box().setVisible(oid is not None)
-        if oid is not None:
+            self._ensure_object_box().setVisible(oid is not None and not bone_active)
+        if oid is not None and not bone_active:
             self._show_object(oid)
         keys = self.selected_keys()
         if keys or self.key_box is not None:

@@ -1,4 +1,5 @@
-"""Click-to-select: which object's bounds a viewport ray hits first.
+"""Click-to-select: which object's bounds a viewport ray hits first, and which bone's segment a
+click lands near on the screen (:func:`pick_segment`).
 
 Each candidate is an object's local axis-aligned bounding box with its (4, 4) world matrix, so the
 box is oriented (and scaled) as the object is. The ray comes from ``Camera.ray_from_pixel`` in
@@ -73,3 +74,31 @@ def world_bounds(targets: Iterable[PickTarget]) -> tuple[np.ndarray, np.ndarray]
         return None
     points = np.concatenate(corners)
     return points.min(axis=0), points.max(axis=0)
+
+
+def project_points(points, view_projection: np.ndarray, w_px: float, h_px: float) -> tuple[np.ndarray, np.ndarray]:
+    """Widget pixels (n, 2) (from the top-left) and clip-space w (n,) of world points (n, 3)."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    clip = np.c_[p, np.ones(len(p))] @ view_projection.T
+    w = clip[:, 3]
+    safe = np.where(np.abs(w) > 1e-12, w, 1e-12)
+    ndc = clip[:, :2] / safe[:, None]
+    return np.stack([(ndc[:, 0] + 1.0) / 2.0 * w_px, (1.0 - ndc[:, 1]) / 2.0 * h_px], axis=1), w
+
+
+def pick_segment(x_px: float, y_px: float, heads_px: np.ndarray, tails_px: np.ndarray, depth: np.ndarray,
+                 radius_px: float) -> int | None:
+    """Index of the screen segment head..tail nearest (x, y) within ``radius_px`` (the nearer to the
+    camera, by ``depth``, among segments equally near), or None. Segments behind the camera
+    (``depth`` ≤ 0) are skipped."""
+    if len(heads_px) == 0:
+        return None
+    p = np.array([x_px, y_px], dtype=np.float64)
+    a, b = np.asarray(heads_px, float), np.asarray(tails_px, float)
+    ab = b - a
+    len2 = np.sum(ab * ab, axis=1)
+    t = np.clip(np.divide(np.sum((p - a) * ab, axis=1), len2, out=np.zeros_like(len2), where=len2 > 0), 0.0, 1.0)
+    d = np.linalg.norm(a + t[:, None] * ab - p, axis=1)
+    d = np.where(np.asarray(depth) > 0, d, np.inf)
+    best = int(np.lexsort((np.asarray(depth), np.round(d, 1)))[0])
+    return best if d[best] <= radius_px else None

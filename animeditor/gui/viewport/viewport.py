@@ -3,8 +3,10 @@
 ``paintGL`` draws the RenderFrame that ``render.build.build_frame`` made for the current time and
 camera; the widget holds no drawing or camera math (``render/camera.py`` has it). Navigation:
 orbit with a left drag (or Alt+left), pan with a middle drag (or Shift+left), zoom with the wheel;
-a left click without dragging selects the object under the cursor (Ctrl/Shift+click extends),
-clicking empty space clears the selection. Escape during a drag puts the camera back.
+a left click without dragging selects the bone whose segment is under the cursor (within
+``BONE_PICK_PX`` on the screen), else the object under it (Ctrl/Shift+click extends); clicking empty
+space clears the selection. The weight view (``set_weight_view``) colours the skinned meshes by the
+active bone's weights. Escape during a drag puts the camera back.
 """
 
 from __future__ import annotations
@@ -21,13 +23,14 @@ from PySide6.QtWidgets import QWidget
 from animeditor.core.document import Document
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
-from animeditor.gui.viewport.picking import PickTarget, pick, world_bounds
+from animeditor.gui.viewport.picking import PickTarget, pick, pick_segment, project_points, world_bounds
 from animeditor.render.camera import Camera
 
 ORBIT_RAD_PER_PX = 0.008
 WHEEL_DOLLY_PER_NOTCH = 0.88      # one wheel notch moves 12 % closer
 CLICK_SLOP_PX = 4                 # a press that moves less than this is a click, not a drag
 EMPTY_PICK_HALF_SIZE = 0.25       # empties have no mesh: click within this box around their origin
+BONE_PICK_PX = 8                  # a click this close to a bone's segment on the screen selects the bone
 DEFAULT_CAMERA = Camera(target=(0.0, 0.5, 0.0), distance=9.0, yaw_rad=math.radians(35.0),
                         pitch_rad=math.radians(24.0))
 
@@ -62,6 +65,7 @@ class Viewport(ContextView, QOpenGLWidget):
         self.camera = DEFAULT_CAMERA
         self.show_motion_path = False
         self.gimbal: tuple[str, str | None] | None = None  # (object, Euler order) whose rig is drawn
+        self.weight_view = False          # colour skinned meshes by the active bone's weights
         self.renderer = None
         self.paint_count = 0
         self.gl_error: str | None = None
@@ -98,6 +102,11 @@ class Viewport(ContextView, QOpenGLWidget):
         if gimbal != self.gimbal:
             self.gimbal = gimbal
             self.update()
+
+    def set_weight_view(self, on: bool) -> None:
+        """Colour the skinned meshes by the active bone's weights (view state, not undoable)."""
+        self.weight_view = bool(on)
+        self.update()
 
     def set_show_motion_path(self, on: bool) -> None:
         self.show_motion_path = bool(on)
@@ -139,7 +148,9 @@ class Viewport(ContextView, QOpenGLWidget):
         active = self.selection.active_object
         paths = (active,) if self.show_motion_path and active in self.document.objects else ()
         doc = self.document
-        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal)
+        bones = self.selection.bones
+        weights = self.selection.active_bone if self.weight_view else None
+        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal, bones, weights)
         if self._last_frame is not None and self._last_key == key:
             if self._last_frame.camera != self.camera:
                 self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
@@ -149,7 +160,8 @@ class Viewport(ContextView, QOpenGLWidget):
         pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
         gimbal_for, gimbal_order = self.gimbal or (None, None)
         frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
-                            gimbal_for=gimbal_for, gimbal_order=gimbal_order)
+                            gimbal_for=gimbal_for, gimbal_order=gimbal_order, bone_selection=bones,
+                            weight_view=weights)
         self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 
@@ -211,6 +223,25 @@ class Viewport(ContextView, QOpenGLWidget):
                     targets.append(PickTarget(oid, -half, half, world))
         return targets
 
+    def bone_segments(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
+        """(armature id, bone name, head, tail) of every drawn bone, scene space, as last drawn."""
+        from animeditor.render.bone_draw import bone_segments
+
+        self.build()
+        return bone_segments(self.document, self._last_pose)
+
+    def bone_at(self, x_px: float, y_px: float) -> tuple[str, str] | None:
+        """The bone whose segment passes within BONE_PICK_PX of widget position (x, y), or None."""
+        segments = self.bone_segments()
+        if not segments:
+            return None
+        w, h = max(1, self.width()), max(1, self.height())
+        vp = self.camera.projection_matrix(w / h) @ self.camera.view_matrix()
+        heads, depth = project_points([s[2] for s in segments], vp, w, h)
+        tails, depth_t = project_points([s[3] for s in segments], vp, w, h)
+        hit = pick_segment(x_px, y_px, heads, tails, np.minimum(depth, depth_t), BONE_PICK_PX)
+        return None if hit is None else (segments[hit][0], segments[hit][1])
+
     def object_at(self, x_px: float, y_px: float) -> str | None:
         """The object under widget position (x, y) (logical pixels from the top-left), or None."""
         w, h = max(1, self.width()), max(1, self.height())
@@ -221,8 +252,9 @@ class Viewport(ContextView, QOpenGLWidget):
         return max(1, self.width()) / max(1, self.height())
 
     def frame_all(self) -> None:
-        """Fit every object into view (keeping the view direction)."""
-        self._frame_targets(self.pick_targets())
+        """Fit every object (and every bone) into view (keeping the view direction)."""
+        bones = [PickTarget(a, p, p, np.eye(4)) for a, _b, head, tail in self.bone_segments() for p in (head, tail)]
+        self._frame_targets(self.pick_targets() + bones)
 
     def frame_selected(self) -> None:
         """Fit the selected objects into view; everything when nothing is selected."""
@@ -279,8 +311,12 @@ class Viewport(ContextView, QOpenGLWidget):
         event.accept()
 
     def _select_at(self, pos: QPointF, mods) -> None:
-        hit = self.object_at(pos.x(), pos.y())
         extend = bool(mods & (Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier))
+        bone = self.bone_at(pos.x(), pos.y())
+        if bone is not None:
+            self.selection.select_bones([bone], extend=extend)
+            return
+        hit = self.object_at(pos.x(), pos.y())
         if hit is None:
             if not extend:
                 self.selection.select_objects([])

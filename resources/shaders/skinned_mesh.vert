@@ -2,10 +2,16 @@
 // Skinned meshes (and meshes with per-vertex colours): the joint data of this frame in a texture
 // buffer (RGBA32F, any number of joints), the joints and weights of each vertex as two ivec4/vec4
 // pairs (up to 8 influences). Equal to core.skeleton.skinning.skin_vertices to float32 precision.
-//   u_method 0: no skinning (a_position is already where it is drawn; u_model_view moves it)
-//   u_method 1: linear blending, 3 texels per joint (rows of bone_world @ inverse_bind's 3x4)
-//   u_method 2: dual quaternions, 5 texels per joint (real, dual, 3 rows of the scale part)
+//   neither LINEAR nor DUAL_QUATERNION: no skinning (a_position is drawn where it is; u_model_view moves it)
+//   LINEAR: linear blending, 3 texels per joint (rows of bone_world @ inverse_bind's 3x4)
+//   DUAL_QUATERNION: dual quaternions, 5 texels per joint (real, dual, 3 rows of the scale part);
+//     with SCALED (some joint has scale or shear) the blended scale parts are applied first
+//   INFLUENCES_8: the second joints/weights pair is read (5..8 influences)
 // The skinned vertex is in scene space; u_model_view is then the view matrix alone.
+// The host inserts these defines, and "#define VERTEX_COLOR" (per-vertex colours, attribute 7) and
+// "#define FEEDBACK" (the transform-feedback outputs), after the version line: one program per variant,
+// because a software rasteriser (llvmpipe) runs both sides of a branch under a mask and pays for every
+// vertex output, so a program holds only the code and outputs it uses.
 
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -17,9 +23,6 @@ layout(location = 6) in vec4 a_weights1;
 layout(location = 7) in vec4 a_color;
 
 uniform samplerBuffer u_joints;
-uniform int u_method;
-uniform int u_influences;     // 4 or 8: whether the second pair is read
-uniform bool u_scaled;        // dual quaternions: some joint has scale or shear (apply the scale parts first)
 
 uniform mat4 u_model_view;
 uniform mat3 u_normal_matrix;
@@ -28,9 +31,13 @@ uniform mat4 u_projection;
 out vec3 v_position_view;
 out vec3 v_normal_view;
 out vec2 v_uv;
+#ifdef VERTEX_COLOR
 out vec4 v_color;
+#endif
+#ifdef FEEDBACK
 out vec3 f_object_position;   // the skinned vertex (scene space), for transform feedback
 out vec3 f_object_normal;
+#endif
 
 vec3 unit_or_zero(vec3 v) {
     float len = length(v);
@@ -54,14 +61,18 @@ void blend_rows(int joint, float w, int first, int stride, inout vec4 r0, inout 
     r2 += w * texelFetch(u_joints, t + 2);
 }
 
+#ifdef LINEAR
 void linear(inout vec3 p, inout vec3 n) {
     vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
     for (int i = 0; i < 4; ++i) blend_rows(a_joints0[i], a_weights0[i], 0, 3, r0, r1, r2);
-    if (u_influences > 4)
-        for (int i = 0; i < 4; ++i) blend_rows(a_joints1[i], a_weights1[i], 0, 3, r0, r1, r2);
+#ifdef INFLUENCES_8
+    for (int i = 0; i < 4; ++i) blend_rows(a_joints1[i], a_weights1[i], 0, 3, r0, r1, r2);
+#endif
     apply_affine(r0, r1, r2, p, n);
 }
+#endif
 
+#ifdef DUAL_QUATERNION
 void dq_add(int joint, float w, vec4 pivot, inout vec4 qr, inout vec4 qd) {
     vec4 real = texelFetch(u_joints, joint * 5);
     float sw = dot(real, pivot) < 0.0 ? -w : w;   // q and -q are one rotation: align with the pivot's
@@ -70,28 +81,33 @@ void dq_add(int joint, float w, vec4 pivot, inout vec4 qr, inout vec4 qd) {
 }
 
 void dual_quaternion(inout vec3 p, inout vec3 n) {
-    if (u_scaled) {
+#ifdef SCALED
+    {
         vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
         float total = 0.0;
         for (int i = 0; i < 4; ++i) { blend_rows(a_joints0[i], a_weights0[i], 2, 5, r0, r1, r2); total += a_weights0[i]; }
-        if (u_influences > 4)
-            for (int i = 0; i < 4; ++i) { blend_rows(a_joints1[i], a_weights1[i], 2, 5, r0, r1, r2); total += a_weights1[i]; }
+#ifdef INFLUENCES_8
+        for (int i = 0; i < 4; ++i) { blend_rows(a_joints1[i], a_weights1[i], 2, 5, r0, r1, r2); total += a_weights1[i]; }
+#endif
         float inv = total != 0.0 ? 1.0 / total : 1.0;
         apply_affine(r0 * inv, r1 * inv, r2 * inv, p, n);
     }
+#endif
     // The pivot: the heaviest influence, the first of equals.
     int pivot_joint = a_joints0[0];
     float heaviest = a_weights0[0];
     for (int i = 1; i < 4; ++i)
         if (a_weights0[i] > heaviest) { heaviest = a_weights0[i]; pivot_joint = a_joints0[i]; }
-    if (u_influences > 4)
-        for (int i = 0; i < 4; ++i)
-            if (a_weights1[i] > heaviest) { heaviest = a_weights1[i]; pivot_joint = a_joints1[i]; }
+#ifdef INFLUENCES_8
+    for (int i = 0; i < 4; ++i)
+        if (a_weights1[i] > heaviest) { heaviest = a_weights1[i]; pivot_joint = a_joints1[i]; }
+#endif
     vec4 pivot = texelFetch(u_joints, pivot_joint * 5);
     vec4 qr = vec4(0.0), qd = vec4(0.0);
     for (int i = 0; i < 4; ++i) dq_add(a_joints0[i], a_weights0[i], pivot, qr, qd);
-    if (u_influences > 4)
-        for (int i = 0; i < 4; ++i) dq_add(a_joints1[i], a_weights1[i], pivot, qr, qd);
+#ifdef INFLUENCES_8
+    for (int i = 0; i < 4; ++i) dq_add(a_joints1[i], a_weights1[i], pivot, qr, qd);
+#endif
     float w0 = qr.x, we = qd.x;
     vec3 u = qr.yzw, ue = qd.yzw;
     float s = dot(qr, qr);
@@ -101,18 +117,26 @@ void dual_quaternion(inout vec3 p, inout vec3 n) {
     vec3 uxn = cross(u, n);
     n = unit_or_zero(n + s * (cross(u, uxn) + uxn * w0));
 }
+#endif
 
 void main() {
     vec3 p = a_position;
     vec3 n = a_normal;
-    if (u_method == 1) linear(p, n);
-    else if (u_method == 2) dual_quaternion(p, n);
+#if defined(LINEAR)
+    linear(p, n);
+#elif defined(DUAL_QUATERNION)
+    dual_quaternion(p, n);
+#endif
+#ifdef FEEDBACK
     f_object_position = p;
     f_object_normal = n;
+#endif
     vec4 position_view = u_model_view * vec4(p, 1.0);
     v_position_view = position_view.xyz;
     v_normal_view = u_normal_matrix * n;
     v_uv = a_uv;
+#ifdef VERTEX_COLOR
     v_color = a_color;
+#endif
     gl_Position = u_projection * position_view;
 }

@@ -37,25 +37,43 @@ from animeditor.render.gl.programs import Program
 
 EVICT_AFTER_FRAMES = 120   # as the renderer's own meshes
 UNIT = 12                  # the joint texture buffer's unit: above the morph path's (8..11)
-METHOD_CODES = {None: 0, "linear": 1, "dual_quaternion": 2}
+METHOD_DEFINES = {"linear": "LINEAR", "dual_quaternion": "DUAL_QUATERNION"}
+
+
+def variant_of(skin, width: int) -> tuple[str, ...]:
+    """The skinning defines of a SkinBinding (or None) with joints/weights ``width`` (4 or 8) wide."""
+    if skin is None:
+        return ()
+    out = [METHOD_DEFINES[skin.method]]
+    if skin.method == "dual_quaternion" and skin.scale_matrices is not None:
+        out.append("SCALED")
+    if width > 4:
+        out.append("INFLUENCES_8")
+    return tuple(out)
 
 
 class SkinProgram(MorphProgram):
-    """``skinned_mesh.vert`` + ``mesh.frag`` (with per-vertex colours), transform feedback of the
-    skinned scene-space position and normal."""
+    """``skinned_mesh.vert`` + ``mesh.frag`` of one variant: ``variant`` the skinning defines
+    (``LINEAR`` or ``DUAL_QUATERNION``, ``SCALED``, ``INFLUENCES_8``; none: no skinning), per-vertex
+    colours when ``vertex_color``, the transform feedback of the skinned scene-space position and
+    normal when ``feedback``. Variants, not uniforms, because llvmpipe runs both sides of a branch."""
 
-    def __init__(self) -> None:   # replaces MorphProgram.__init__: the fragment stage has a define
-        shaders = [_compile(GL.GL_VERTEX_SHADER, "skinned_mesh.vert", ()),
-                   _compile(GL.GL_FRAGMENT_SHADER, "mesh.frag", ("VERTEX_COLOR",))]
-        varyings = FEEDBACK_VARYINGS
+    def __init__(self, variant: tuple[str, ...] = (), vertex_color: bool = False,
+                 feedback: bool = False) -> None:   # replaces MorphProgram's: the stages have defines
+        color = ("VERTEX_COLOR",) if vertex_color else ()
+        vertex_defines = tuple(variant) + color + (("FEEDBACK",) if feedback else ())
+        shaders = [_compile(GL.GL_VERTEX_SHADER, "skinned_mesh.vert", vertex_defines),
+                   _compile(GL.GL_FRAGMENT_SHADER, "mesh.frag", color)]
+        varyings = FEEDBACK_VARYINGS if feedback else ()
         self.varyings = varyings
+        self.vertex_color = vertex_color
 
         def feedback_varyings(handle: int) -> None:
             names = (ctypes.c_char_p * len(varyings))(*(v.encode() for v in varyings))
             pointers = ctypes.cast(names, ctypes.POINTER(ctypes.POINTER(GL.GLchar)))
             GL.glTransformFeedbackVaryings(handle, len(varyings), pointers, GL.GL_SEPARATE_ATTRIBS)
 
-        Program._linked(self, "skinned_mesh", shaders, feedback_varyings)
+        Program._linked(self, "skinned_mesh", shaders, feedback_varyings if varyings else None)
 
 
 def _int_attribute(location: int, buffer: GLBuffer, stride_bytes: int, offset_bytes: int) -> None:
@@ -137,19 +155,21 @@ class SkinRenderer:
     def __init__(self, stats: UploadStats, capture) -> None:
         self.stats = stats
         self._capture = capture
-        self._program: SkinProgram | None = None
+        self._programs: dict[tuple, SkinProgram] = {}
         self._objects: dict[object, SkinBuffers] = {}
         self._scratch: list[GLBuffer] = []
         self.draw_calls = 0
 
-    def program(self) -> SkinProgram:
-        if self._program is None:
-            self._program = SkinProgram()
-            self._program.use()
-            self._program.set_int("u_joints", UNIT)
-        return self._program
+    def program(self, variant: tuple[str, ...] = (), vertex_color: bool = False, feedback: bool = False) -> SkinProgram:
+        key = (variant, vertex_color, feedback)
+        got = self._programs.get(key)
+        if got is None:
+            got = self._programs[key] = SkinProgram(variant, vertex_color, feedback)
+            got.use()
+            got.set_int("u_joints", UNIT)
+        return got
 
-    def _prepare(self, draw: MeshDraw) -> tuple[SkinProgram, SkinBuffers]:
+    def _prepare(self, draw: MeshDraw, feedback: bool = False) -> tuple[SkinProgram, SkinBuffers]:
         mesh = draw.mesh
         if draw.morph is not None:   # morph first (on the CPU), then skin
             positions, normals = draw.morph.cpu_blend()
@@ -160,18 +180,15 @@ class SkinRenderer:
             buffers = self._objects[draw.cache_key] = SkinBuffers()
         buffers.unused_frames = -1
         buffers.update(draw, mesh, self.stats)
-        program = self.program()
-        program.use()
         skin = draw.skin
-        program.set_int("u_method", METHOD_CODES[None if skin is None else skin.method])
+        program = self.program(variant_of(skin, buffers.width), draw.vertex_colors is not None, feedback)
+        program.use()
         program.set_bool("u_vertex_color", draw.vertex_colors is not None)
         if skin is not None:
             buffers.joint_data.upload(skin.joint_texels(), self.stats, dynamic=True)
             GL.glActiveTexture(GL.GL_TEXTURE0 + UNIT)
             GL.glBindTexture(GL.GL_TEXTURE_BUFFER, buffers.joint_data.as_texture(GL.GL_RGBA32F))
             GL.glActiveTexture(GL.GL_TEXTURE0)
-            program.set_int("u_influences", buffers.width)
-            program.set_bool("u_scaled", skin.scale_matrices is not None)
         return program, buffers
 
     def draw(self, draw: MeshDraw, model_view: np.ndarray, normal_matrix: np.ndarray,
@@ -187,7 +204,7 @@ class SkinRenderer:
 
     def feedback(self, draw: MeshDraw) -> tuple[np.ndarray, np.ndarray]:
         """((n, 3), (n, 3)) float32 scene-space skinned positions and unit normals, read back from the GPU."""
-        program, buffers = self._prepare(draw)
+        program, buffers = self._prepare(draw, feedback=True)
         GL.glBindVertexArray(buffers.mesh.vao)
         n = draw.mesh.positions.shape[0]
         while len(self._scratch) < 2:
@@ -218,9 +235,9 @@ class SkinRenderer:
             buffers.release()
         for buffer in self._scratch:
             buffer.release()
-        if self._program is not None:
-            self._program.release()
-        self._objects, self._scratch, self._program = {}, [], None
+        for program in self._programs.values():
+            program.release()
+        self._objects, self._scratch, self._programs = {}, [], {}
 
 
-__all__ = ["SkinBuffers", "SkinProgram", "SkinRenderer", "padded_influences"]
+__all__ = ["SkinBuffers", "SkinProgram", "SkinRenderer", "padded_influences", "variant_of"]

@@ -22,7 +22,15 @@ layout(location = 5) in ivec4 a_joints1;
 layout(location = 6) in vec4 a_weights1;
 layout(location = 7) in vec4 a_color;
 
+// The joint data: a uniform block when it fits (JOINT_BLOCK rows; uniform reads are far cheaper than
+// buffer-texture fetches on llvmpipe), else a texture buffer (any number of joints).
+#ifdef JOINT_BLOCK
+layout(std140) uniform JointBlock { vec4 u_joint_rows[JOINT_BLOCK]; };
+#define JOINT(t) u_joint_rows[t]
+#else
 uniform samplerBuffer u_joints;
+#define JOINT(t) texelFetch(u_joints, t)
+#endif
 
 uniform mat4 u_model_view;
 uniform mat3 u_normal_matrix;
@@ -56,9 +64,9 @@ void apply_affine(vec4 r0, vec4 r1, vec4 r2, inout vec3 p, inout vec3 n) {
 
 void blend_rows(int joint, float w, int first, int stride, inout vec4 r0, inout vec4 r1, inout vec4 r2) {
     int t = joint * stride + first;
-    r0 += w * texelFetch(u_joints, t);
-    r1 += w * texelFetch(u_joints, t + 1);
-    r2 += w * texelFetch(u_joints, t + 2);
+    r0 += w * JOINT(t);
+    r1 += w * JOINT(t + 1);
+    r2 += w * JOINT(t + 2);
 }
 
 #ifdef LINEAR
@@ -74,10 +82,10 @@ void linear(inout vec3 p, inout vec3 n) {
 
 #ifdef DUAL_QUATERNION
 void dq_add(int joint, float w, vec4 pivot, inout vec4 qr, inout vec4 qd) {
-    vec4 real = texelFetch(u_joints, joint * 5);
+    vec4 real = JOINT(joint * 5);
     float sw = dot(real, pivot) < 0.0 ? -w : w;   // q and -q are one rotation: align with the pivot's
     qr += sw * real;
-    qd += sw * texelFetch(u_joints, joint * 5 + 1);
+    qd += sw * JOINT(joint * 5 + 1);
 }
 
 void dual_quaternion(inout vec3 p, inout vec3 n) {
@@ -102,7 +110,7 @@ void dual_quaternion(inout vec3 p, inout vec3 n) {
     for (int i = 0; i < 4; ++i)
         if (a_weights1[i] > heaviest) { heaviest = a_weights1[i]; pivot_joint = a_joints1[i]; }
 #endif
-    vec4 pivot = texelFetch(u_joints, pivot_joint * 5);
+    vec4 pivot = JOINT(pivot_joint * 5);
     vec4 qr = vec4(0.0), qd = vec4(0.0);
     for (int i = 0; i < 4; ++i) dq_add(a_joints0[i], a_weights0[i], pivot, qr, qd);
 #ifdef INFLUENCES_8

@@ -43,7 +43,9 @@ def skins(renderer):
 @pytest.mark.parametrize("method", ["linear", "dual_quaternion"])
 @pytest.mark.parametrize("k", [1, 2, 4, 8])
 @pytest.mark.parametrize("scaled", [False, True])
-def test_gpu_skinning_read_back_by_transform_feedback_equals_the_cpu(skins, method, k, scaled):
+@pytest.mark.parametrize("blocks", [True, False], ids=["uniform_block", "texture_buffer"])
+def test_gpu_skinning_read_back_by_transform_feedback_equals_the_cpu(skins, method, k, scaled, blocks):
+    skins.use_blocks = blocks
     mesh, matrices, vj, vw = _case(400, 24, k, seed=k + 10 * scaled, scaled=scaled)
     binding = SkinBinding(matrices, vj, vw, method)
     gpu_p, gpu_n = skins.feedback(MeshDraw("skinned", mesh, skin=binding))
@@ -53,14 +55,15 @@ def test_gpu_skinning_read_back_by_transform_feedback_equals_the_cpu(skins, meth
 
 
 @pytest.mark.parametrize("method", ["linear", "dual_quaternion"])
-def test_more_than_256_joints_on_the_gpu_equal_the_cpu(skins, method):
-    mesh, matrices, vj, vw = _case(2000, 300, 4, seed=3)
+@pytest.mark.parametrize("joints", [300, 2000])   # 2000 x 5 texels: more than any uniform block, a texture buffer
+def test_more_than_256_joints_on_the_gpu_equal_the_cpu(skins, method, joints):
+    mesh, matrices, vj, vw = _case(2000, joints, 4, seed=3)
     vj = vj.copy()
-    vj[:, 0] = np.arange(len(vj)) % 300   # every joint is used, up to index 299
+    vj[:, 0] = np.arange(len(vj)) % joints   # every joint is used, up to the last
     binding = SkinBinding(matrices, vj, vw, method)
     gpu_p, gpu_n = skins.feedback(MeshDraw("many", mesh, skin=binding))
     cpu_p, cpu_n = skin_vertices(mesh.positions, matrices, vj, vw, method=method, normals=mesh.normals)
-    assert vj.max() == 299
+    assert vj.max() == joints - 1
     assert np.abs(gpu_p - cpu_p).max() <= TOL
     assert np.abs(gpu_n - cpu_n).max() <= TOL
 
@@ -79,3 +82,15 @@ def test_joints_and_weights_upload_once_and_the_joint_data_every_frame(renderer,
                                                np.ones(3))), gl_context.width, gl_context.height, gl_context.framebuffer)
     assert first >= 6      # positions, normals, uvs, faces, joints, weights (+ joint data)
     assert renderer.stats.frame == 1   # only the joint data
+
+
+def test_the_joint_block_sizes_are_powers_of_two_and_fall_back_to_the_texture_buffer():
+    from animeditor.render.gl.skin_renderer import block_rows, variant_of
+
+    assert block_rows(6, 1024) == 64 and block_rows(65, 1024) == 128 and block_rows(1024, 1024) == 1024
+    assert block_rows(1025, 1024) is None
+    m = np.eye(4)[None].repeat(3, 0)
+    binding = SkinBinding(m, np.zeros((1, 2), int), np.ones((1, 2)) / 2, "dual_quaternion")
+    assert variant_of(binding, 4, 64) == ("DUAL_QUATERNION", "JOINT_BLOCK 64")
+    assert variant_of(binding, 8) == ("DUAL_QUATERNION", "INFLUENCES_8")
+    assert variant_of(None, 4) == ()

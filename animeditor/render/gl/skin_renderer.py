@@ -6,12 +6,15 @@ positions, normals, uvs, faces, each re-uploaded only when its array changes)::
     VBO joints   int32   (n, 4) or (n, 8)  -> attributes 3 (ivec4) and 5 (ivec4, 8 influences only)
     VBO weights  float32 (n, 4) or (n, 8)  -> attributes 4 (vec4) and 6
     VBO colors   float32 (n, 4)            -> attribute 7 (disabled without vertex colours)
-    TBO joint data  RGBA32F, 3 texels per joint (linear) or 5 (dual quaternion), ``SkinBinding.joint_texels``
+    UBO or TBO joint data  vec4 rows / RGBA32F texels, 3 per joint (linear) or 5 (dual quaternion),
+                           ``SkinBinding.joint_texels``
 
 Joints, weights and colours are uploaded when their arrays change (the skin's arrays are the same
-objects every frame, so once per mesh); the joint data every frame (j x 48 or 80 bytes). A texture
-buffer holds any number of joints (GL 3.3 guarantees 65,536 texels, 13,107 joints of 5 texels),
-where a uniform block's 16 KiB minimum would stop at 256 joints of 4 x 4.
+objects every frame, so once per mesh); the joint data every frame (j x 48 or 80 bytes). The joint
+data goes into a uniform block when it fits (``GL_MAX_UNIFORM_BLOCK_SIZE``: at least 16 KiB, 341
+linear joints; llvmpipe's 64 KiB holds 1,365), since llvmpipe reads uniforms far faster than it
+fetches buffer texels (``benchmarks/bench_skinning_gpu.py``), and otherwise into a texture buffer,
+which holds any number of joints (GL 3.3 guarantees 65,536 texels, 13,107 joints of 5 texels).
 
 A MeshDraw with a morph and a skin has its morph blended on the CPU first, then skinned on the GPU.
 
@@ -37,14 +40,30 @@ from animeditor.render.gl.programs import Program
 
 EVICT_AFTER_FRAMES = 120   # as the renderer's own meshes
 UNIT = 12                  # the joint texture buffer's unit: above the morph path's (8..11)
+BLOCK_BINDING = 1          # the joint uniform block's binding point
 METHOD_DEFINES = {"linear": "LINEAR", "dual_quaternion": "DUAL_QUATERNION"}
 
 
-def variant_of(skin, width: int) -> tuple[str, ...]:
-    """The skinning defines of a SkinBinding (or None) with joints/weights ``width`` (4 or 8) wide."""
+MIN_BLOCK_ROWS = 64
+
+
+def block_rows(rows: int, capacity: int) -> int | None:
+    """The uniform block size (vec4 rows, a power of two >= 64, so few program variants) holding
+    ``rows``, or None when more than ``capacity`` rows would be needed (then a texture buffer)."""
+    size = MIN_BLOCK_ROWS
+    while size < rows:
+        size *= 2
+    return size if size <= capacity else None
+
+
+def variant_of(skin, width: int, block: int | None = None) -> tuple[str, ...]:
+    """The skinning defines of a SkinBinding (or None) with joints/weights ``width`` (4 or 8) wide,
+    its joint data in a uniform block of ``block`` rows (None: a texture buffer)."""
     if skin is None:
         return ()
     out = [METHOD_DEFINES[skin.method]]
+    if block is not None:
+        out.append(f"JOINT_BLOCK {block}")
     if skin.method == "dual_quaternion" and skin.scale_matrices is not None:
         out.append("SCALED")
     if width > 4:
@@ -159,6 +178,8 @@ class SkinRenderer:
         self._objects: dict[object, SkinBuffers] = {}
         self._scratch: list[GLBuffer] = []
         self.draw_calls = 0
+        self.block_capacity: int | None = None   # vec4 rows a uniform block may hold (from the context)
+        self.use_blocks = True                   # False: always the texture buffer (tests set it)
 
     def program(self, variant: tuple[str, ...] = (), vertex_color: bool = False, feedback: bool = False) -> SkinProgram:
         key = (variant, vertex_color, feedback)
@@ -167,7 +188,17 @@ class SkinRenderer:
             got = self._programs[key] = SkinProgram(variant, vertex_color, feedback)
             got.use()
             got.set_int("u_joints", UNIT)
+            index = GL.glGetUniformBlockIndex(got.handle, "JointBlock")
+            if index != GL.GL_INVALID_INDEX:
+                GL.glUniformBlockBinding(got.handle, index, BLOCK_BINDING)
         return got
+
+    def _block_for(self, skin) -> int | None:
+        if self.block_capacity is None:
+            self.block_capacity = int(GL.glGetIntegerv(GL.GL_MAX_UNIFORM_BLOCK_SIZE)) // 16
+        if not self.use_blocks:
+            return None
+        return block_rows(skin.joint_count * skin.texels_per_joint, self.block_capacity)
 
     def _prepare(self, draw: MeshDraw, feedback: bool = False) -> tuple[SkinProgram, SkinBuffers]:
         mesh = draw.mesh
@@ -181,14 +212,22 @@ class SkinRenderer:
         buffers.unused_frames = -1
         buffers.update(draw, mesh, self.stats)
         skin = draw.skin
-        program = self.program(variant_of(skin, buffers.width), draw.vertex_colors is not None, feedback)
+        block = None if skin is None else self._block_for(skin)
+        program = self.program(variant_of(skin, buffers.width, block), draw.vertex_colors is not None, feedback)
         program.use()
         program.set_bool("u_vertex_color", draw.vertex_colors is not None)
         if skin is not None:
-            buffers.joint_data.upload(skin.joint_texels(), self.stats, dynamic=True)
-            GL.glActiveTexture(GL.GL_TEXTURE0 + UNIT)
-            GL.glBindTexture(GL.GL_TEXTURE_BUFFER, buffers.joint_data.as_texture(GL.GL_RGBA32F))
-            GL.glActiveTexture(GL.GL_TEXTURE0)
+            texels = skin.joint_texels()
+            if block is not None:   # the whole declared block must be backed by the buffer
+                padded = np.zeros((block, 4), np.float32)
+                padded[:len(texels)] = texels
+                buffers.joint_data.upload(padded, self.stats, dynamic=True, target=GL.GL_UNIFORM_BUFFER)
+                GL.glBindBufferBase(GL.GL_UNIFORM_BUFFER, BLOCK_BINDING, buffers.joint_data.handle)
+            else:
+                buffers.joint_data.upload(texels, self.stats, dynamic=True)
+                GL.glActiveTexture(GL.GL_TEXTURE0 + UNIT)
+                GL.glBindTexture(GL.GL_TEXTURE_BUFFER, buffers.joint_data.as_texture(GL.GL_RGBA32F))
+                GL.glActiveTexture(GL.GL_TEXTURE0)
         return program, buffers
 
     def draw(self, draw: MeshDraw, model_view: np.ndarray, normal_matrix: np.ndarray,

@@ -1,7 +1,9 @@
 """OpenGL drawing of RenderFrames: the only package that imports OpenGL.
 
 ``Renderer`` (``render.gl.renderer``) draws into whatever GL 3.3 core context is current — a Qt
-``QOpenGLWidget`` or the headless EGL context of ``render.gl.context``.
+``QOpenGLWidget`` or the headless EGL context of ``render.gl.context``. Skinned meshes (and meshes
+with per-vertex colours: the weight view, bones) go through ``render.gl.skin_renderer`` (skinning in
+the vertex shader, ``skinned_mesh.vert``).
 
 PyOpenGL picks its platform (GLX, EGL, ...) once, when ``OpenGL`` is first imported, from
 ``PYOPENGL_PLATFORM``. We default it to EGL here, before any submodule imports OpenGL, because the

@@ -19,7 +19,8 @@ from types import MappingProxyType
 import numpy as np
 
 from animeditor.core.document import Document, objects_in_parent_order
-from animeditor.core.pose_modifiers import apply_pose_modifiers  # the built-in ones (follow-path) included
+from animeditor.core.pose_modifiers import apply_pose_modifiers
+from animeditor.core.rotation.packed_tracks import PackedTracks  # the built-in ones (follow-path) included
 from animeditor.core.scene_object import local_transform
 from animeditor.core.skeleton.armature import armature_of
 from animeditor.core.skeleton.pose import ArmatureLayout, ArmaturePose, pose_armature
@@ -124,12 +125,15 @@ class _Layout:
         self.curve_slots = np.array(curve_slots, dtype=np.intp)
         # A curve without keys drives nothing: the property keeps its rest value.
         self.curve_valid = (self.curve_slots >= 0) & (self.packed.key_counts > 0)
-        self.tracks = []
+        tracks, track_slots = [], []
         for track in document.rotation_tracks.values():
             t = parse_target(track.target)
             slots = self.slots.get(t.owner)
             if slots and t.property == "rotation_quaternion" and t.component is None:
-                self.tracks.append((track, slots["rotation_quaternion"]))
+                tracks.append(track)
+                track_slots.append(np.arange(slots["rotation_quaternion"].start, slots["rotation_quaternion"].stop))
+        self.tracks = PackedTracks(tracks)
+        self.track_slots = np.array(track_slots, dtype=np.intp).reshape(len(tracks), 4)
         n = len(self.order)
 
         def gather(prop: str) -> np.ndarray:
@@ -215,8 +219,8 @@ def evaluate(document: Document, time_s: float) -> Pose:
     flat = layout.rest.copy()
     flat[layout.curve_slots[layout.curve_valid]] = curve_values[layout.curve_valid]
     # Rotation tracks are written before the modifiers run, so a modifier sees (and may replace) them.
-    for track, slot in layout.tracks:
-        flat[slot] = track.sample(np.array([time_s]))[0]
+    if len(layout.tracks):
+        flat[layout.track_slots] = layout.tracks.sample_at(time_s)
     apply_pose_modifiers(document, time_s, _Values(layout, flat))
     finite = np.isfinite(flat)  # a curve driven past what float64 holds: the property keeps its rest value
     if not finite.all():

@@ -7,7 +7,8 @@ a view built on its own (a test, a benchmark) makes its own. The key clipboard (
 ``gui.keys.clipboard.copy_selected_keys`` made) is one per process, like Blender's keyframe copy
 buffer: every context reads and replaces the same one.
 ``key_bindings`` is the home for per-editor key-binding tables (editor name -> table); none is
-registered yet.
+registered yet: keys are the shortcuts of the window's menu actions (``gui.app.menus``: I, Shift+E
+Add Bone, Ctrl+P Bind, Alt+W Weight View...) and of each panel's own actions.
 """
 
 from __future__ import annotations

@@ -176,6 +176,8 @@ def rename_bone(document: Document, armature_id: str, old: str, new: str) -> tup
     curve and rotation-track targets and skin joint lists follow. ({}, old) for an unchanged name."""
     obj, armature = _armature(document, armature_id)
     armature.bone(old)
+    if not "".join(ch for ch in new.strip() if ch not in "/[]"):
+        return {}, old  # an empty name (or one of only '/', '[', ']') renames nothing
     new = _bone_name(new)
     if new == old:
         return {}, old

@@ -120,6 +120,8 @@ def test_rename_makes_tracks_skins_children_and_limits_follow_and_undoes():
     doc.apply_patch(patch)
     assert doc.rotation_tracks["t1"].target == "rig/bones[hand.001]/rotation_quaternion"
     assert edits.rename_bone(doc, "rig", "hand", "hand") == ({}, "hand")
+    assert edits.rename_bone(doc, "rig", "hand", "  ") == ({}, "hand")
+    assert edits.rename_bone(doc, "rig", "hand", "a/b[c]")[1] == "abc"
 
 
 def test_delete_bone_removes_its_channels_and_keeps_the_children_world_rest():

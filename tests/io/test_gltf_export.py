@@ -46,7 +46,10 @@ def _channels(gltf, buffers) -> dict:
         if target["path"] == "pointer":
             key = (target["extensions"]["KHR_animation_pointer"]["pointer"], "pointer")
         else:
-            key = (gltf["nodes"][target["node"]]["extras"]["animeditor"]["id"], target["path"])
+            mine = gltf["nodes"][target["node"]]["extras"]["animeditor"]
+            # an object's node has its id; a bone's joint node its armature and bone
+            owner = mine["id"] if "id" in mine else f"{mine['armature']}/bones[{mine['bone']}]"
+            key = (owner, target["path"])
         out[key] = read_sampler(gltf, buffers, animation["samplers"][channel["sampler"]],
                                 target["path"] == "rotation", str(key))
     return out

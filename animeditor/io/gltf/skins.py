@@ -91,6 +91,7 @@ class _Armature:
     own_node: int | None               # a node that is the armature object itself (our export)
     bones: list[int]                   # bone nodes, file order
     bone_json: dict[int, dict] = field(default_factory=dict)
+    names: dict[int, str] = field(default_factory=dict)
 
 
 class SkinImport:
@@ -157,7 +158,13 @@ class SkinImport:
         return _Armature(armature_id, top, None, sorted(bones))
 
     def _bones(self, arm: _Armature, nodes: list[dict]) -> None:
-        names = {b: self.ids[b] for b in arm.bones}
+        names: dict[int, str] = {}
+        for b in arm.bones:   # unique within the armature: an export's bone name, else as objects are named
+            wanted = _mine(nodes[b]).get("bone")
+            if not isinstance(wanted, str) or not wanted or _BAD.search(wanted):
+                wanted = _BAD.sub("_", str(nodes[b].get("name") or f"node{b}")) or f"node{b}"
+            names[b] = unique_name(wanted, set(names.values()))
+        arm.names = names
         world: dict[int, np.ndarray] = {}
         for b in sorted(arm.bones, key=lambda n: len(self._chain(n))):   # parents first
             trs = self.rest_of(b)
@@ -216,7 +223,7 @@ class SkinImport:
                                  f"has no joints in the scene); imported unskinned")
             return None
         skin = self.gltf["skins"][skin_index]
-        joints = [self.ids[j] for j in skin["joints"]]
+        joints = [arm.names[j] for j in skin["joints"]]
         vj, vw = joints_weights
         bad = (vj >= len(joints)) | (vj < 0)
         if np.any(bad & (vw > 0)):

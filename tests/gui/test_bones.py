@@ -305,3 +305,24 @@ def test_the_curve_editor_lists_a_bones_channels_under_its_armature(window, qtbo
     texts = [editor.channel_list.item(i).text() for i in range(editor.channel_list.count())]
     assert "Rig ▸ lower · Location X" in texts and "Rig ▸ lower · Rotation Z (°)" in texts
     assert "c1" in editor.channel_list.shown_ids()
+
+
+def test_clicking_a_bone_group_in_the_dope_sheet_selects_the_bone_and_the_panel_toggles_rest(window, qtbot):
+    from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
+
+    window.dope_sheet_dock.raise_()
+    sheet = window.dope_sheet
+    (group,) = [r for r in sheet.view.rows if r.kind == "object"]
+    assert group.label == "Rig ▸ lower" and group.owner == "rig/bones[lower]"
+    y = RULER_HEIGHT_PX + group.top_px - sheet.view.scroll_px + group.height_px // 2
+    qtbot.mouseClick(sheet.channels, LEFT, NO_MOD, QPoint(sheet.channels.width() // 2, int(y)))
+    assert window.selection.active_bone == ("rig", "lower")
+    box = window.properties.bone_panel.show_rest
+    qtbot.mouseClick(box, LEFT, NO_MOD, QPoint(8, box.height() // 2))
+    assert armature_of(window.document.objects["rig"]).show_rest
+    pose = evaluate(window.document, 0.5).armatures["rig"]
+    segment = [s for s in window.viewport.bone_segments() if s[1] == "lower"][0]
+    assert np.allclose(segment[3], pose.tails(rest=True)[pose.index["lower"]])  # the viewport shows the rest pose
+    window.viewport.setFocus()
+    qtbot.keyClick(window, Qt.Key.Key_Z, CTRL)
+    assert not armature_of(window.document.objects["rig"]).show_rest

@@ -194,3 +194,20 @@ def bind_selected(ctx: EditorContext) -> tuple[int, str | None]:
 
 __all__ = ["add_armature", "add_bone", "armature_of_selection", "bind_mesh", "bind_selected", "delete_bones",
            "rename_bone", "set_armature_settings", "set_bone_fields", "set_bone_parent", "set_bone_property"]
+
+
+def bake_ik(ctx: EditorContext, armature_id: str | None = None) -> bool:
+    """Bake the armature's IK into FK rotation keys over the scene's frame range, one undo step
+    (``core.skeleton.bake``); False when there is no armature with IK."""
+    from animeditor.core.skeleton.bake import bake_ik as bake_patch
+
+    armature_id = armature_id or armature_of_selection(ctx)
+    if armature_id is None:
+        return False
+    doc = ctx.document
+    try:
+        patch = bake_patch(doc, armature_id, doc.frame_start, doc.frame_end)
+    except ValueError:
+        return False
+    push_patch(ctx.undo_stack, doc, patch, f"Bake IK of {doc.objects[armature_id].name}")
+    return True

@@ -326,3 +326,34 @@ def test_clicking_a_bone_group_in_the_dope_sheet_selects_the_bone_and_the_panel_
     window.viewport.setFocus()
     qtbot.keyClick(window, Qt.Key.Key_Z, CTRL)
     assert not armature_of(window.document.objects["rig"]).show_rest
+
+
+def test_bake_ik_from_the_armature_menu_keys_the_leg_and_undoes_in_one_step(make_window, qtbot):
+    from pathlib import Path
+
+    from animeditor.io.project.load import load_project
+
+    doc = load_project(Path(__file__).resolve().parents[2] / "examples" / "skinning_demo.animproj")
+    window = make_window(doc)
+    qtbot.waitUntil(lambda: window.viewport.paint_count > 0, timeout=5000)
+    before = {f: evaluate(window.document, f / doc.fps).armatures["leg_rig"].heads() for f in (0, 30, 60)}
+    outliner = window.outliner
+    _click_item(qtbot, outliner.tree, outliner.bone_item("leg_rig", "shin"))
+    assert window.selection.active_bone == ("leg_rig", "shin")
+    bar = window.menuBar()
+    (menu_action,) = [a for a in bar.actions() if a.text().replace("&", "") == "Armature"]
+    qtbot.mouseClick(bar, LEFT, NO_MOD, bar.actionGeometry(menu_action).center())
+    menu = menu_action.menu()
+    qtbot.waitUntil(menu.isVisible, timeout=3000)
+    steps = window.undo_stack.count()
+    qtbot.mouseClick(menu, LEFT, NO_MOD, menu.actionGeometry(window.actions_.bake_ik).center())
+    qtbot.waitUntil(lambda: window.undo_stack.count() == steps + 1, timeout=3000)
+    shin = [c for c in window.document.curves.values() if c.target.startswith("leg_rig/bones[shin]/rotation_euler")]
+    assert len(shin) == 3 and all(len(c) == doc.frame_end - doc.frame_start + 1 for c in shin)
+    assert armature_of(window.document.objects["leg_rig"]).bone("shin").value("ik_influence") == (0.0,)
+    for f, heads in before.items():   # the baked FK pose is the IK pose
+        np.testing.assert_allclose(evaluate(window.document, f / doc.fps).armatures["leg_rig"].heads(), heads,
+                                   atol=1e-9)
+    window.viewport.setFocus()
+    qtbot.keyClick(window, Qt.Key.Key_Z, CTRL)
+    assert not any(c.target.startswith("leg_rig/bones[") for c in window.document.curves.values())

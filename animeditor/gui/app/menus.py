@@ -271,6 +271,9 @@ class EditorActions:
         self.bind_mesh = self._add(menu, "B&ind Mesh to Armature (Automatic Weights)", self.bind_selected_meshes,
                                    "Ctrl+P", "Skin the selected mesh objects to every bone of the armature, "
                                              "weighted by distance to the bones")
+        self.bake_ik = self._add(menu, "Bake &IK to Keys", self.bake_selected_ik,
+                                 tip="Key the IK chains' rotations at every frame of the scene and switch IK "
+                                     "off (ik_influence 0), so the animation plays and exports without IK")
         menu.addSeparator()
         self.weight_view = self._add(menu, "&Weight View", self.set_weight_view, "Alt+W",
                                      "Colour the skinned meshes by the active bone's weights", checkable=True)
@@ -308,6 +311,17 @@ class EditorActions:
             self.w.statusBar().showMessage("Nothing bound: select mesh objects and an armature (or a bone of it)",
                                            5000)
         return n
+
+    def bake_selected_ik(self) -> bool:
+        from animeditor.gui.bone_commands import bake_ik
+
+        done = bake_ik(self.w.editor_context)
+        doc = self.w.document
+        if done:
+            self.w.statusBar().showMessage(f"Baked IK into keys over frames {doc.frame_start}–{doc.frame_end}", 5000)
+        else:
+            self.w.statusBar().showMessage("Nothing baked: select an armature (or a bone of it) with an IK bone", 5000)
+        return done
 
     def set_weight_view(self, on: bool) -> None:
         self.weight_view.setChecked(on)

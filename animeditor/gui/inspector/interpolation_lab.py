@@ -6,8 +6,9 @@ Tabs:
   matrix decompose-lerp-recompose, nlerp, slerp and squad (``core.rotation.interpolation_compare``). Each gets a
   panel with a ghost airplane on a unit sphere and the traces of its forward and up axis tips; under
   them, pyqtgraph plots of the angular speed over t (slerp's is flat) and of det M(t).
-- **Quaternion calculator** (``gui/inspector/quaternion_calculator.py``) and **Quaternions vs matrices**
-  (``gui/inspector/rotation_comparison.py``).
+- **Quaternion calculator** (``gui/inspector/quaternion_calculator.py``), **Quaternions vs matrices**
+  (``gui/inspector/rotation_comparison.py``) and **Skinning** (``gui/inspector/skinning_comparison.py``:
+  a twisted arm, linear blend beside dual-quaternion skinning, with the joint's measured radius).
 
 The lab reads the document and never edits it. Open it with :func:`show_interpolation_lab`.
 """
@@ -31,6 +32,7 @@ from animeditor.gui.inspector.quaternion_calculator import QuaternionCalculator
 from animeditor.gui.inspector.rotation_comparison import RotationComparison
 from animeditor.gui.inspector.rotation_fields import NumberField, order_combo, set_combo_data
 from animeditor.gui.inspector.scheme_panel import SchemePanel
+from animeditor.gui.inspector.skinning_comparison import SkinningComparison
 from animeditor.gui.selection import Selection
 
 SCHEME_COLORS = {
@@ -310,9 +312,11 @@ class InterpolationLab(QWidget):
         self.interpolation = InterpolationTab(document, selection)
         self.calculator = QuaternionCalculator(document, selection)
         self.comparison = RotationComparison()
+        self.skinning = SkinningComparison()
         self.tabs.addTab(self.interpolation, "Interpolation")
         self.tabs.addTab(self.calculator, "Quaternion calculator")
         self.tabs.addTab(self.comparison, "Quaternions vs matrices")
+        self.tabs.addTab(self.skinning, "Skinning")
         layout.addWidget(self.tabs)
 
     def set_document(self, document: Document) -> None:

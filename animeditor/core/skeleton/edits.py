@@ -328,7 +328,8 @@ def bind_with_automatic_weights(document: Document, mesh_object_id: str, armatur
     raw = {"armature": armature_id, "joints": list(pose.names),
            "inverse_bind_matrices": [m.reshape(16).tolist() for m in ibm],
            "influences": int(influences), "vertex_joints": vj.reshape(-1).astype(int).tolist(),
-           "vertex_weights": vw.reshape(-1).tolist(), "method": method}
+           # six decimals: rows still sum to 1 within the loader's tolerance, and the project file stays small
+           "vertex_weights": np.round(vw, 6).reshape(-1).tolist(), "method": method}
     obj = document.objects[mesh_object_id]
     return {("objects", mesh_object_id): with_data(obj, skin=raw)}
 

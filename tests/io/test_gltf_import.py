@@ -45,12 +45,39 @@ def test_export_import_export_round_trips_the_animation_at_every_frame(project, 
         v1, v2 = evaluate_keys(keys, frames), evaluate_keys(two[key], frames)
         error = quat.angle_between(v1, v2) if key[1] == "rotation" else np.abs(v1 - v2).max(axis=1)
         assert error.max() < 1e-6, key
-    # And the imported project itself moves like the original, frame by frame.
-    for t in frames[:: max(1, frames.size // 24)]:
+    # And the imported project itself moves like the original, frame by frame: every object's world
+    # matrix, and every skinned mesh's vertices. A skinned mesh object's own transform comes back from the
+    # export's extras (its node is at the root and identity: glTF ignores that transform), but its own
+    # *animation* cannot be carried (the export drops it with a note), so such an object's world matrix is
+    # left out when it is animated. None of the examples animates one (asserted, so the exclusion stays
+    # honest); tests/io/test_gltf_skins.py checks that case on its own. Skinned vertices are compared
+    # where glTF carries them exactly: linear skinning (dual quaternion exports as linear, with a note)
+    # of an armature without IK (IK exports baked, sampled to a measured error in the report).
+    from animeditor.core.skeleton.armature import armature_of
+    from animeditor.render.skin_build import evaluated_vertices
+
+    skinned = {oid for oid, o in a.objects.items() if "skin" in o.data}
+    exact_skins = {oid for oid in skinned if a.objects[oid].data["skin"].get("method", "linear") == "linear"
+                   and not any(bone.ik is not None
+                               for bone in armature_of(a.objects[a.objects[oid].data["skin"]["armature"]]).bones)}
+    checked = frames[:: max(1, frames.size // 24)]
+    moving = {oid for oid in skinned
+              if not all(np.allclose(evaluate(a, float(t)).objects[oid].local_matrix,
+                                     evaluate(a, float(checked[0])).objects[oid].local_matrix) for t in checked)}
+    assert not moving, moving
+    for t in checked:
         pa, pb = evaluate(a, float(t)), evaluate(b, float(t))
         for oid in a.objects:
-            np.testing.assert_allclose(pb.objects[oid].world_matrix, pa.objects[oid].world_matrix, atol=1e-5,
-                                       err_msg=f"{oid} at {t}")
+            if oid not in moving:
+                np.testing.assert_allclose(pb.objects[oid].world_matrix, pa.objects[oid].world_matrix, atol=1e-5,
+                                           err_msg=f"{oid} at {t}")
+        for oid in exact_skins:
+            np.testing.assert_allclose(evaluated_vertices(b, pb, oid), evaluated_vertices(a, pa, oid), atol=1e-5,
+                                       err_msg=f"{oid} vertices at {t}")
+    for oid in a.objects:
+        assert b.objects[oid].parent == a.objects[oid].parent, oid
+    if skinned:
+        assert exact_skins, "no skinned mesh of this example is compared vertex by vertex"
 
 
 def test_cubicspline_tangents_become_bezier_handles_a_third_of_the_interval_away(tmp_path):

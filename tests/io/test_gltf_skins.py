@@ -21,6 +21,7 @@ from animeditor.io.gltf.read import read_gltf
 from animeditor.io.project.load import load_project
 
 SAMPLES = Path(__file__).resolve().parent.parent / "data" / "gltf_samples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 INTEROP = Path(__file__).resolve().parent.parent / "interop"
 CHARACTERS = ["SimpleSkin", "RiggedSimple", "RiggedFigure", "CesiumMan", "Fox", "BrainStem"]
 
@@ -166,3 +167,63 @@ def test_unnormalised_weights_are_normalised_with_a_warning(tmp_path):
     doc = load_project(tmp_path / "w.animproj")
     w = np.array(doc.objects[skinned_ids(doc)[0]].data["skin"]["vertex_weights"]).reshape(-1, 4)
     np.testing.assert_allclose(w.sum(axis=1), 1.0, atol=1e-12)
+
+
+def test_a_skinned_mesh_objects_own_transform_and_parent_come_back_its_animation_is_dropped_with_a_note(tmp_path):
+    """glTF ignores a skinned mesh node's transform (the export puts the node at the root and identity,
+    as the validator wants); the object's first-frame transform and its parent travel in the node's
+    extras.animeditor and come back on import. Its own animation cannot be said in glTF at all: the
+    export leaves it out and the report says so; the skinned vertices do not depend on it."""
+    import dataclasses
+
+    from animeditor.core.curves.curve import Curve, Key
+    from animeditor.core.evaluate import evaluate
+    from animeditor.core.scene_object import SceneObject
+    from animeditor.io.gltf.importer import import_gltf
+    from animeditor.render.skin_build import evaluated_vertices
+
+    doc = load_project(EXAMPLES / "skinning_demo.animproj")
+    doc.apply_patch({("objects", "holder"): SceneObject(name="holder", kind="empty", parent=None,
+                                                        rotation_mode="xyz",
+                                                        properties={"location": (0.5, -0.25, 2.0)}, data={}),
+                     ("objects", "arm_linear"): dataclasses.replace(doc.objects["arm_linear"], parent="holder")})
+    path = tmp_path / "s.glb"
+    report = export_gltf(doc, path)
+    assert not any("arm_linear" in n and "animated" in n for n in report.notes)
+    gltf, _ = read_gltf(path)
+    node = next(n for n in gltf["nodes"] if n.get("extras", {}).get("animeditor", {}).get("id") == "arm_linear")
+    assert not any(k in node for k in ("translation", "rotation", "scale"))
+    assert node["extras"]["animeditor"]["parent"] == "holder"
+    back, _ = import_gltf(path, tmp_path / "s.animproj")
+    assert back.objects["arm_linear"].parent == "holder"
+    for oid in ("arm_linear", "holder"):
+        np.testing.assert_allclose(evaluate(back, 0.5).objects[oid].world_matrix,
+                                   evaluate(doc, 0.5).objects[oid].world_matrix, atol=1e-6, err_msg=oid)
+
+    # Now animate the skinned object's own location: glTF cannot carry it.
+    keys = [Key(id=f"k{i}", time_s=t, value=v, interp="linear") for i, (t, v) in enumerate(((0.0, 0.0), (2.0, 3.0)))]
+    doc.apply_patch({("curves", "arm_x"): Curve.from_keys("arm_linear/location[0]", keys)})
+    report = export_gltf(doc, path)
+    assert any(n.startswith("arm_linear:") and "animated" in n for n in report.notes), report.notes
+    gltf, _ = read_gltf(path)
+    index = next(i for i, n in enumerate(gltf["nodes"]) if n.get("extras", {}).get("animeditor", {}).get("id") == "arm_linear")
+    assert not any(c["target"].get("node") == index for a in gltf.get("animations", []) for c in a["channels"])
+    back, _ = import_gltf(path, tmp_path / "s2.animproj")
+    assert back.curve_for("arm_linear/location[0]") is None
+    assert back.objects["arm_linear"].value("location")[0] == pytest.approx(0.0)   # the first frame's
+    for t in (0.0, 1.25):   # at frames (where sampled bone rotations are exact) the skinned vertices, which
+        # follow the bones only, are unchanged
+        np.testing.assert_allclose(evaluated_vertices(back, evaluate(back, t), "arm_linear"),
+                                   evaluated_vertices(doc, evaluate(doc, t), "arm_linear"), atol=1e-5)
+
+
+def test_a_foreign_skinned_node_keeps_identity_and_no_parent(tmp_path):
+    """A file we did not make has no extras: the skinned mesh object is at identity, at the root, as before."""
+    from animeditor.io.gltf.importer import import_gltf
+
+    doc, _ = import_gltf(SAMPLES / "SimpleSkin.gltf", tmp_path / "f.animproj")
+    for oid in skinned_ids(doc):
+        o = doc.objects[oid]
+        assert o.parent is None
+        assert (o.value("location"), o.value("rotation_quaternion"), o.value("scale")) == \
+            ((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (1.0, 1.0, 1.0))

@@ -299,7 +299,12 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
                 pointer_plans += texture
                 notes += texture_notes
             step(0.1 + 0.7 * (i + 1) / count)
-        for oid in [o for o in _check_objects(document, plans, trs0, t0, t1) if o not in parts.skinned]:
+        for oid in _check_objects(document, plans, trs0, t0, t1):
+            if oid in parts.skinned:   # its transform held still in the check: it moves, and glTF cannot say so
+                notes.append(f"{oid}: the skinned mesh object's own transform is animated, which glTF cannot "
+                             f"express (a skinned mesh node's transform is ignored); exported without that "
+                             f"animation (the first frame's transform is kept in the node's extras)")
+                continue
             warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
                             f"baked from the evaluated model instead")
             plans[oid] = _baked_plans(document, oid, t0, t1)

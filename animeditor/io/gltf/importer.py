@@ -19,7 +19,7 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +37,7 @@ from animeditor.io.gltf.import_animation import (
 )
 from animeditor.io.gltf.mesh_assets import gltf_mesh, gltf_mesh_skin, image_file, import_material, offset_shift, write_mesh_glb
 from animeditor.io.gltf.scene import CAMERA_DEFAULTS
-from animeditor.io.gltf.skins import SkinImport
+from animeditor.io.gltf.skins import SkinImport, skinned_node_transform
 
 _ID_BAD = re.compile(r"[/\[\]]")
 _COLOR_POINTER = re.compile(r"^/materials/(\d+)/pbrMetallicRoughness/baseColorFactor$")
@@ -174,6 +174,7 @@ class _Importer:
         self.taken: set[str] = set()
         self.skins = skins = SkinImport(gltf, self.buffers, order, parent, ids,
                                         lambda i: _rest_trs(nodes[i], f"/nodes/{i}"), self.warnings)
+        restored: dict[str, str] = {}      # skinned mesh objects' parents from our export's extras
         for index in order:
             node, oid = nodes[index], ids[index]
             if index in skins.bone_of:   # a joint: a bone of its armature (the object comes with the first)
@@ -208,20 +209,42 @@ class _Importer:
             elif "camera" in node:
                 kind = "camera"
                 data["camera"] = self._camera(node["camera"], oid)
+            object_parent = skins.object_parent(index, ids.get(parent.get(index)))
             if node.get("skin") is not None and kind in ("mesh", "morph_mesh"):
                 skin = skins.skin_data(node["skin"], oid, gltf_mesh_skin(gltf, self.buffers, node["mesh"]))
                 if skin is not None:
                     data["skin"] = skin
+                stored = skinned_node_transform(node)   # our export: the object's own transform and parent
+                if stored is not None:
+                    (props["location"], props["rotation_quaternion"], props["scale"]), wanted = stored
+                    if object_parent is None and wanted is not None:
+                        restored[oid] = wanted
             self.objects[oid] = SceneObject(name=str(node.get("name") or oid), kind=kind,
-                                            parent=skins.object_parent(index, ids.get(parent.get(index))),
+                                            parent=object_parent,
                                             rotation_mode="quaternion",
                                             properties=props, component_names=names, data=data)
+        self._restore_parents(restored)
         if animation is not None:
             self._animation(animation, ids, material_users)
         skins.finish(self.objects)
         return Document.from_parts(fps=fps, frame_range=(int(frame_range[0]), int(frame_range[1])),
                                    objects=self.objects, curves=self.curves, rotation_tracks=self.tracks,
                                    assets=self.assets)
+
+    def _restore_parents(self, restored: dict[str, str]) -> None:
+        """Give skinned mesh objects the parents our export wrote in their extras (one that is not an
+        object of this import, or would make a loop, is left out with a warning)."""
+        for oid, wanted in restored.items():
+            p: str | None = wanted
+            seen = {oid}
+            while p is not None and p in self.objects and p not in seen:
+                seen.add(p)
+                p = self.objects[p].parent
+            if wanted not in self.objects or p is not None:
+                self.warnings.append(f"{oid}: its parent {wanted!r} (from the file's extras) is not an object of "
+                                     f"this import or would make a loop; imported without a parent")
+                continue
+            self.objects[oid] = replace(self.objects[oid], parent=wanted)
 
     def _all_times(self, animation) -> np.ndarray:
         if animation is None:

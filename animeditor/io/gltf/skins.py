@@ -23,7 +23,9 @@ Export (:func:`armature_nodes`, :func:`skin_entry`, :func:`bone_channels`, used 
 :mod:`animeditor.io.gltf.export` and :mod:`animeditor.io.gltf.scene`): an armature object is a node
 whose children are its bones' joint nodes (TRS: the bone's rest ∘ pose at the first frame); a
 skinned mesh gets ``JOINTS_0``/``WEIGHTS_0`` (``_1`` beyond four influences) and a ``skin`` with
-the stored inverse bind matrices, its node at identity; bone channels become node channels through
+the stored inverse bind matrices, its node at identity and at the root (the object's own transform
+at the first frame and its parent in the node's ``extras.animeditor`` ``transform`` / ``parent``,
+which :func:`skinned_node_transform` reads back); bone channels become node channels through
 the same planning as objects' (:func:`animeditor.io.gltf.motion.object_channels`, which takes a bone
 as it takes an object).
 """
@@ -275,6 +277,24 @@ class SkinImport:
             objects[arm.armature_id] = replace(obj, kind="armature", data={**obj.data, "armature": raw})
 
 
+def skinned_node_transform(node: dict) -> tuple[tuple[tuple, tuple, tuple], str | None] | None:
+    """((location, rotation (w, x, y, z), scale), parent id) of a skinned mesh node this module
+    exported, from its ``extras.animeditor``; None for a node without them (a file we did not make)."""
+    stored = _mine(node).get("transform")
+    if not isinstance(stored, dict):
+        return None
+    try:
+        trs = (tuple(float(v) for v in stored.get("location", (0.0,) * 3)),
+               tuple(float(v) for v in stored.get("rotation_quaternion", (1.0, 0.0, 0.0, 0.0))),
+               tuple(float(v) for v in stored.get("scale", (1.0,) * 3)))
+    except (TypeError, ValueError):
+        return None
+    if tuple(map(len, trs)) != (3, 4, 3) or not np.all(np.isfinite(np.concatenate(trs))):
+        return None
+    parent = _mine(node).get("parent")
+    return trs, parent if isinstance(parent, str) and parent else None
+
+
 # ---------------------------------------------------------------------------- export
 def bone_owner_of(armature_id: str, bone: str) -> str:
     return f"{armature_id}/bones[{bone}]"
@@ -351,8 +371,16 @@ def add_skins(parts, document, roots: list[int]) -> None:
         parts.skins.append({"name": oid, "joints": nodes, "inverseBindMatrices": len(b.accessors) - 1})
         index = parts.node_of[oid]
         node = parts.nodes[index]
-        for key in ("translation", "rotation", "scale"):
-            node.pop(key, None)
+        # glTF ignores a skinned mesh node's transform (the validator warns unless it is at the root
+        # and identity), so the object's own first-frame transform and parent go into the extras,
+        # where an import of this file finds them again.
+        trs = [node.pop("translation", [0.0, 0.0, 0.0]), node.pop("rotation", [0.0, 0.0, 0.0, 1.0]),
+               node.pop("scale", [1.0, 1.0, 1.0])]
+        mine = node.setdefault("extras", {}).setdefault("animeditor", {})
+        x, y, z, w = trs[1]
+        mine["transform"] = {"location": list(trs[0]), "rotation_quaternion": [w, x, y, z], "scale": list(trs[2])}
+        mine["parent"] = next((o for o, i in parts.node_of.items() if "/" not in o and
+                               index in parts.nodes[i].get("children", ())), None)
         node["skin"] = len(parts.skins) - 1
         parts.skinned.add(oid)
         for other in parts.nodes:

@@ -237,3 +237,56 @@ def test_an_import_that_fails_late_leaves_nothing_behind(tmp_path, monkeypatch):
     monkeypatch.undo()
     report = import_gltf_project(source, out / "demo.animproj")  # and a good import still writes them all
     assert report.files_written and all(p.is_file() for p in report.files_written)
+
+
+def _split_animations(path: Path, groups: list[list[int]]) -> None:
+    """Rewrite the foreign file's one animation as one animation per group of its channels
+    (each with its own copies of the samplers it uses)."""
+    gltf = json.loads(path.read_text())
+    (source,) = gltf["animations"]
+    out = []
+    for g, group in enumerate(groups):
+        channels = [dict(source["channels"][c]) for c in group]
+        samplers = []
+        for ch in channels:
+            samplers.append(source["samplers"][ch["sampler"]])
+            ch["sampler"] = len(samplers) - 1
+        out.append({"name": f"part{g}", "samplers": samplers, "channels": channels})
+    gltf["animations"] = out
+    path.write_text(json.dumps(gltf))
+
+
+def test_animations_on_different_nodes_are_merged_into_one_timeline(tmp_path):
+    # As COLLADA2GLTF writes RiggedFigure: one clip split into one animation per node.
+    one = tmp_path / "one" / "foreign.gltf"
+    one.parent.mkdir()
+    _foreign_gltf(one)
+    merged = tmp_path / "split" / "foreign.gltf"
+    merged.parent.mkdir()
+    _foreign_gltf(merged)
+    _split_animations(merged, [[0, 1], [2]])   # node 1's translation and rotation; node 0's scale
+    want, _ = import_gltf(one, tmp_path / "one" / "out" / "f.animproj")
+    doc, report = import_gltf(merged, tmp_path / "split" / "out" / "f.animproj")
+    assert any("2 animations" in n and "'part0'" in n and "'part1'" in n and "one timeline" in n
+               for n in report.notes), report.notes
+    assert any(line.startswith("note: ") for line in report.lines())
+    assert not any("animations" in w for w in report.warnings), report.warnings
+    assert doc.fps == want.fps and (doc.frame_start, doc.frame_end) == (want.frame_start, want.frame_end)
+    assert sorted(c.target for c in doc.curves.values()) == sorted(c.target for c in want.curves.values())
+    assert [t.target for t in doc.rotation_tracks.values()] == ["child/rotation_quaternion"]
+    t = np.linspace(0.0, 0.1, 31)
+    for cid, curve in want.curves.items():
+        np.testing.assert_array_equal(doc.curve_for(curve.target)[1].sample(t), curve.sample(t))
+
+
+def test_animations_on_the_same_channels_import_the_first_with_a_warning(tmp_path):
+    path = tmp_path / "foreign.gltf"
+    _foreign_gltf(path)
+    # part0: node 1's translation and node 0's scale; part1: node 1's translation again and its rotation.
+    _split_animations(path, [[0, 2], [0, 1]])
+    doc, report = import_gltf(path, tmp_path / "out" / "f.animproj")
+    assert any("2 animations" in w and "imported the first, 'part0'" in w and "'part1'" in w
+               for w in report.warnings), report.warnings
+    assert not report.notes
+    assert doc.curve_for("child/location[0]") is not None and doc.curve_for("Tri angle/scale[0]") is not None
+    assert not doc.rotation_tracks   # part1's rotation is left out with it

@@ -9,7 +9,9 @@
 - skins become armature objects with bones, their joints' animation bone channels, and skinned
   meshes get ``data["skin"]`` (:mod:`animeditor.io.gltf.skins`);
 - perspective cameras become ``"camera"`` objects (``data["camera"]``: fov_y_rad, near, far);
-- the first animation becomes curves and rotation tracks (:mod:`animeditor.io.gltf.import_animation`):
+- the animation becomes curves and rotation tracks (several animations whose channels animate
+  pairwise different (node, path)s are merged into the one timeline, with a note; else the first
+  is imported, with a warning naming the others) (:mod:`animeditor.io.gltf.import_animation`):
   translation/scale as location/scale curves, rotations as quaternion tracks with the matching
   interpolation (CUBICSPLINE ones as component curves), colour animation through
   KHR_animation_pointer as colour curves. Frame rate and range come from the file's animeditor
@@ -57,11 +59,21 @@ class ImportReport:
     rotation_track_count: int
     files_written: tuple[Path, ...]
     warnings: tuple[str, ...]
+    notes: tuple[str, ...] = ()
 
     def lines(self) -> list[str]:
         out = [f"{self.source}: {self.object_count} objects, {self.curve_count} curves, "
                f"{self.rotation_track_count} rotation tracks, {len(self.files_written)} asset files written"]
-        return out + ["warning: " + w for w in self.warnings]
+        return out + ["warning: " + w for w in self.warnings] + ["note: " + n for n in self.notes]
+
+
+def _channel_key(channel: dict) -> tuple:
+    """What a channel animates: (node, path), or the KHR_animation_pointer it points at."""
+    target = channel.get("target", {}) if isinstance(channel.get("target"), dict) else {}
+    if target.get("path") == "pointer":
+        pointer = target.get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer")
+        return ("pointer", str(pointer))
+    return (target.get("node"), target.get("path"))
 
 
 def _object_ids(nodes: list[dict], order: list[int]) -> dict[int, str]:
@@ -125,6 +137,7 @@ class _Importer:
         stem = project_path.stem if project_path is not None else path.stem
         self.asset_dir = (project_path.parent if project_path is not None else path.parent) / f"{stem}_meshes"
         self.warnings: list[str] = []
+        self.notes: list[str] = []
         self.written: list[Path] = []
         self.made: list[Path] = []  # files and folders that did not exist before this import
         # What the document will hold, gathered here and handed to Document.from_parts at the end.
@@ -155,11 +168,8 @@ class _Importer:
         order = sorted(order)  # the file's node order (an animeditor export's object order)
         nodes = gltf.get("nodes", [])
         ids = _object_ids(nodes, order)
-        animation = (gltf.get("animations") or [None])[0]
-        if len(gltf.get("animations", [])) > 1:
-            self.warnings.append(f"the file has {len(gltf['animations'])} animations; imported the first, "
-                                 f"{gltf['animations'][0].get('name', '0')!r}")
-        times = self._all_times(animation)
+        animations = self._chosen_animations(gltf.get("animations") or [])
+        times = self._all_times(animations)
         fps = float(info.get("fps") or guess_fps(times))
         shift = float(info.get("time_shift_s", 0.0))
         frame_range = info.get("frame_range")
@@ -224,8 +234,8 @@ class _Importer:
                                             rotation_mode="quaternion",
                                             properties=props, component_names=names, data=data)
         self._restore_parents(restored)
-        if animation is not None:
-            self._animation(animation, ids, material_users)
+        if animations:
+            self._animation(animations, ids, material_users)
         skins.finish(self.objects)
         return Document.from_parts(fps=fps, frame_range=(int(frame_range[0]), int(frame_range[1])),
                                    objects=self.objects, curves=self.curves, rotation_tracks=self.tracks,
@@ -246,12 +256,35 @@ class _Importer:
                 continue
             self.objects[oid] = replace(self.objects[oid], parent=wanted)
 
-    def _all_times(self, animation) -> np.ndarray:
-        if animation is None:
-            return np.zeros(0)
+    def _chosen_animations(self, animations: list) -> list[tuple[int, dict]]:
+        """(index, animation) of the animations to import into the one timeline: all of them when
+        their channels animate pairwise disjoint things (one clip split into one animation per node,
+        as COLLADA2GLTF writes RiggedFigure), else the first, with a warning naming the others."""
+        found = [(a, anim) for a, anim in enumerate(animations) if isinstance(anim, dict)]
+        if len(found) <= 1:
+            return found
+        seen: set = set()
+        disjoint = True
+        for _, anim in found:
+            own = {_channel_key(c) for c in anim.get("channels", []) if isinstance(c, dict)}
+            if own & seen:
+                disjoint = False
+                break
+            seen |= own
+        names = [repr(anim.get("name", str(a))) for a, anim in found]
+        if disjoint:
+            self.notes.append(f"the file has {len(found)} animations ({', '.join(names)}) animating different "
+                              f"nodes and properties; all were imported into the one timeline")
+            return found
+        self.warnings.append(f"the file has {len(found)} animations that animate the same nodes and properties; "
+                             f"imported the first, {names[0]}; left out {', '.join(names[1:])}")
+        return found[:1]
+
+    def _all_times(self, animations: list[tuple[int, dict]]) -> np.ndarray:
         from animeditor.io.gltf.read import read_accessor
 
-        parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0] for s in animation.get("samplers", [])]
+        parts = [read_accessor(self.gltf, self.buffers, s["input"])[:, 0]
+                 for _, animation in animations for s in animation.get("samplers", [])]
         return np.concatenate(parts) if parts else np.zeros(0)
 
     def _write(self, path: Path, write) -> None:
@@ -315,10 +348,12 @@ class _Importer:
         return {"fov_y_rad": float(p["yfov"]), "near": float(p["znear"]),
                 "far": float(p.get("zfar", CAMERA_DEFAULTS["far"]))}
 
-    def _animation(self, animation: dict, ids: dict[int, str], material_users: dict[int, list[str]]) -> None:
+    def _animation(self, animations: list[tuple[int, dict]], ids: dict[int, str],
+                   material_users: dict[int, list[str]]) -> None:
         texture_channels: dict[str, dict] = {}
-        for c, channel in enumerate(animation.get("channels", [])):
-            where = f"/animations/0/channels/{c}"
+        for a, animation, c, channel in [(a, anim, c, ch) for a, anim in animations
+                                         for c, ch in enumerate(anim.get("channels", []))]:
+            where = f"/animations/{a}/channels/{c}"
             target = channel.get("target", {})
             path = target.get("path")
             sampler = animation["samplers"][channel["sampler"]]
@@ -455,7 +490,7 @@ def _import(path: str | Path, project_path: str | Path | None) -> tuple[_Importe
     # Asset paths are relative to the project it is meant to become; say where that is.
     doc.path = importer.project_path
     report = ImportReport(path, len(doc.objects), len(doc.curves), len(doc.rotation_tracks), tuple(importer.written),
-                          tuple(importer.warnings))
+                          tuple(importer.warnings), tuple(importer.notes))
     return importer, doc, report
 
 

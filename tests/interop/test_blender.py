@@ -1,6 +1,9 @@
 """Blender 3.4 imports every exported example without errors, with every object, its shape keys,
 and (for objects moved only by LINEAR/STEP translation keys, which Blender interpolates exactly as
-glTF does) the same world positions at every frame. One Blender process imports all examples."""
+glTF does) the same world positions at every frame; skinned exports (the skinning demo, and the
+RiggedSimple sample imported and exported again) come in with their armatures, bones posed where the
+editor poses them and linear-skinned vertices where the editor puts them. One Blender process
+imports all files."""
 
 from __future__ import annotations
 
@@ -21,13 +24,32 @@ from tests.interop.conftest import HERE
 pytestmark = pytest.mark.blender
 
 
+SAMPLES = HERE.parent / "data" / "gltf_samples"
+
+
 @pytest.fixture(scope="module")
-def blender_results(exported, tmp_path_factory):
+def skinned_exports(exported, tmp_path_factory) -> dict[str, tuple[Path, Path]]:
+    """Skinned projects and their exports: the skinning demo, and the RiggedSimple sample imported
+    and exported again."""
+    from animeditor.io.gltf.export import export_gltf
+    from animeditor.io.gltf.importer import import_gltf_project
+
+    out = {"skinning_demo": exported["skinning_demo"]}
+    where = tmp_path_factory.mktemp("blender_sample")
+    project = where / "RiggedSimple.animproj"
+    import_gltf_project(SAMPLES / "RiggedSimple.gltf", project)
+    export_gltf(load_project(project), where / "RiggedSimple.glb")
+    out["RiggedSimple"] = (project, where / "RiggedSimple.glb")
+    return out
+
+
+@pytest.fixture(scope="module")
+def blender_results(exported, skinned_exports, tmp_path_factory):
     blender = shutil.which("blender")
     if blender is None:
         pytest.skip("blender is not installed (scripts/install-test-deps.sh installs Debian's Blender 3.4)")
     out = tmp_path_factory.mktemp("blender") / "results.json"
-    files = [str(glb) for _, glb in exported.values()]
+    files = sorted({str(glb) for _, glb in [*exported.values(), *skinned_exports.values()]})
     # Blender's embedded Python takes its prefix from the first python3 on PATH: under a pyenv or
     # venv interpreter that is the wrong one (no numpy for the importer), so Blender's own folder
     # goes first.
@@ -45,7 +67,8 @@ def blender_results(exported, tmp_path_factory):
 def _exact_in_blender(gltf: dict) -> set[str]:
     """Objects whose world position Blender must reproduce: they and their parents are animated by
     LINEAR or STEP translation keys at most (Blender lerps rotations per component and ignores
-    CUBICSPLINE tangents, see README 'glTF')."""
+    CUBICSPLINE tangents, see README 'glTF'). Skinned mesh objects are left out (their node's transform
+    means nothing in glTF: see test_blender_imports_skinned_exports_with_their_armatures)."""
     samplers = gltf["animations"][0]["samplers"] if gltf.get("animations") else []
     channels = gltf["animations"][0]["channels"] if gltf.get("animations") else []
     moving = {}
@@ -61,8 +84,11 @@ def _exact_in_blender(gltf: dict) -> set[str]:
         while j in parent:
             j = parent[j]
             chain.append(j)
-        if all(moving.get(k, True) for k in chain):
-            out.add(node["extras"]["animeditor"]["id"])
+        oid = node.get("extras", {}).get("animeditor", {}).get("id")
+        if "skin" in node:   # glTF ignores a skinned mesh node's transform; Blender puts it under its armature
+            continue
+        if oid is not None and all(moving.get(k, True) for k in chain):   # (joint nodes are bones, no objects)
+            out.add(oid)
     return out
 
 
@@ -98,3 +124,59 @@ def test_blender_places_linearly_keyed_objects_where_the_editor_does(exported, b
                 np.testing.assert_allclose(position, want, atol=1e-4, err_msg=f"{name} {oid} frame {frame}")
                 checked += 1
     assert checked > 100
+
+
+def _blender_point(frame: int, gltf: dict) -> float:
+    """The project time of Blender frame ``frame`` (the script imports at 24 fps; glTF times are the
+    project's shifted by the export's ``time_shift_s``)."""
+    return frame / 24.0 - float(gltf["asset"]["extras"]["animeditor"]["time_shift_s"])
+
+
+def test_blender_imports_skinned_exports_with_their_armatures(skinned_exports, blender_results):
+    """Blender's armatures have as many bones as we export; at three frames (0, 3/8 and 6/8 of the
+    range) its posed bone heads in world space (``arm.matrix_world @ pose_bone.head``) are ours to
+    1e-4 of the model's size (heads do not depend on how Blender's importer re-orients bones, its
+    "Bone Dir" option); the linear-skinned meshes' depsgraph-evaluated vertices (world space) are
+    ``render.skin_build.evaluated_vertices`` to 1e-3 of the size, vertex by vertex (Blender keeps the
+    exported vertex order; the count is asserted). Dual-quaternion meshes export as linear (a note in
+    the export report), so their Blender vertices are not ours and are not compared. Blender
+    interpolates quaternion keys per component, not by slerp: between keys far apart (RiggedSimple's
+    1 s intervals) its vertices are off by some 1e-4 of the size, hence the 1e-3."""
+    from animeditor.core.skeleton.armature import armature_of
+    from animeditor.render.skin_build import evaluated_vertices
+
+    for name, (project, glb) in skinned_exports.items():
+        doc = load_project(project)
+        gltf, _ = read_gltf(glb)
+        got = blender_results[str(glb)]
+        assert got["result"] == ["FINISHED"], name
+        skinned = [oid for oid, o in doc.objects.items() if "skin" in o.data]
+        armatures = [oid for oid, o in doc.objects.items() if o.kind == "armature"]
+        assert skinned and armatures, name
+        pose0 = evaluate(doc, doc.time_range_s()[0])
+        points = np.concatenate([evaluated_vertices(doc, pose0, oid) for oid in skinned])
+        size = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+        assert set(got["armatures"]) == set(armatures), name
+        frames = got["skinned"][skinned[0]]["frames"]
+        assert len(frames) == 3, (name, frames)
+        for aid in armatures:
+            blender = got["armatures"][aid]
+            bones = [b.name for b in armature_of(doc.objects[aid]).bones]
+            exported_joints = [n for n in gltf["nodes"] if n.get("extras", {}).get("animeditor", {}).get("armature") == aid]
+            assert blender["bone_count"] == len(bones) == len(exported_joints), (name, aid)
+            assert set(blender["heads"]) == set(bones), (name, aid)
+            for frame in frames:
+                k = got["frames"].index(frame)
+                pose = evaluate(doc, _blender_point(frame, gltf)).armatures[aid]
+                for bone in bones:
+                    np.testing.assert_allclose(blender["heads"][bone][k], pose.heads()[pose.index[bone]],
+                                               atol=1e-4 * size, rtol=0, err_msg=f"{name} {aid} {bone} frame {frame}")
+        assert set(got["skinned"]) == set(skinned), name
+        linear = [oid for oid in skinned if doc.objects[oid].data["skin"].get("method", "linear") == "linear"]
+        assert linear, name
+        for oid in linear:
+            entry = got["skinned"][oid]
+            for frame, vertices in zip(entry["frames"], entry["vertices"]):
+                ours = evaluated_vertices(doc, evaluate(doc, _blender_point(frame, gltf)), oid)
+                assert np.shape(vertices) == ours.shape, (name, oid)
+                np.testing.assert_allclose(vertices, ours, atol=1e-3 * size, rtol=0, err_msg=f"{name} {oid} frame {frame}")

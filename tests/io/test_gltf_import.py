@@ -290,3 +290,19 @@ def test_animations_on_the_same_channels_import_the_first_with_a_warning(tmp_pat
     assert not report.notes
     assert doc.curve_for("child/location[0]") is not None and doc.curve_for("Tri angle/scale[0]") is not None
     assert not doc.rotation_tracks   # part1's rotation is left out with it
+
+
+def test_a_last_key_just_past_its_frame_in_float32_ends_the_range_on_that_frame(tmp_path):
+    # Fox's last key, 82/24 s, is stored as 82.0000019/24: its range ends at frame 82, not 83.
+    path = tmp_path / "foreign.gltf"
+    _foreign_gltf(path)
+    frame = next(k for k in range(3000, 4000) if float(np.float32(k / 30)) * 30 > k + 1e-5)
+    times = np.array([0, 1 / 30, 2 / 30, frame / 30], dtype=np.float32)
+    raw = bytearray((tmp_path / "foreign.bin").read_bytes())
+    raw[44:60] = times.tobytes()                  # the times follow the positions (36 B) and indices (8 B)
+    (tmp_path / "foreign.bin").write_bytes(bytes(raw))
+    gltf = json.loads(path.read_text())
+    gltf["accessors"][2]["max"] = [float(times[-1])]
+    path.write_text(json.dumps(gltf))
+    doc, _ = import_gltf(path, tmp_path / "out" / "f.animproj")
+    assert doc.fps == 30.0 and (doc.frame_start, doc.frame_end) == (0, frame)

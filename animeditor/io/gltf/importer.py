@@ -174,9 +174,12 @@ class _Importer:
         shift = float(info.get("time_shift_s", 0.0))
         frame_range = info.get("frame_range")
         if not (isinstance(frame_range, list) and len(frame_range) == 2):
-            first = float(times.min()) if times.size else 0.0
-            last = float(times.max()) if times.size else 0.0
-            frame_range = [int(np.floor((first - shift) * fps + 1e-6)), int(np.ceil((last - shift) * fps - 1e-6))]
+            # Key times within float32 rounding of a frame count as on it (Fox's last key, 82/24 s, is
+            # stored as 82.0000019/24: the range ends at frame 82, not 83).
+            first = last = 0.0
+            if times.size:
+                first, last = (float(snap_times(np.array([t - shift]), fps)[0]) for t in (times.min(), times.max()))
+            frame_range = [int(np.floor(first * fps + 1e-6)), int(np.ceil(last * fps - 1e-6))]
             frame_range[1] = max(frame_range[1], frame_range[0] + 1)
         self.fps, self.shift = fps, shift
         material_users: dict[int, list[str]] = {}

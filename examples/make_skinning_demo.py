@@ -73,7 +73,7 @@ def skinning_patch(doc: Document, origin=(0.0, 0.0, 0.0), prefix: str = "") -> N
         f"{p}leg": SceneObject("Leg", kind="mesh", properties={"location": (ox + 3.5, oy + 1.1, oz),
                                                                "color": (0.55, 0.6, 0.85, 1.0)},
                                data={"mesh": dict(LEG)}),
-        f"{p}leg_target": SceneObject("Leg target", kind="empty", properties={"location": (ox + 3.5, oy + 0.4, oz)}),
+        f"{p}leg_target": SceneObject("Leg target", kind="empty", properties={"location": (ox + 3.5, oy + 0.55, oz)}),
         f"{p}knee_pole": SceneObject("Knee pole", kind="empty", properties={"location": (ox + 3.5, oy + 1.2, oz + 2.0)}),
     }
     doc.apply_patch({("objects", oid): obj for oid, obj in objects.items()})
@@ -88,9 +88,11 @@ def skinning_patch(doc: Document, origin=(0.0, 0.0, 0.0), prefix: str = "") -> N
         curves.append(_keys(f"{rig}/bones[forearm]/rotation_euler[1]", twist))
         curves.append(_keys(f"{rig}/bones[forearm]/rotation_euler[0]", bend))
     # the foot target steps forward and back in an arc
-    curves.append(_keys(f"{p}leg_target/location[2]", [(0, oz - 0.6), (48, oz + 0.8), (96, oz - 0.6)]))
-    curves.append(_keys(f"{p}leg_target/location[1]", [(0, oy + 0.3), (24, oy + 0.9), (48, oy + 0.4), (72, oy + 0.3),
-                                                        (96, oy + 0.3)]))
+    # (kept inside the leg's reach: at full stretch the knee angle changes infinitely fast with the
+    # target's distance, which no key spacing can follow)
+    curves.append(_keys(f"{p}leg_target/location[2]", [(0, oz - 0.5), (48, oz + 0.6), (96, oz - 0.5)]))
+    curves.append(_keys(f"{p}leg_target/location[1]", [(0, oy + 0.55), (24, oy + 1.0), (48, oy + 0.55),
+                                                        (72, oy + 0.55), (96, oy + 0.55)]))
     doc.apply_patch({("curves", doc.new_id("curves", c.target.replace("/", "_").replace("[", "_").replace("]", ""))): c
                      for c in curves})
 

@@ -55,8 +55,16 @@ def test_threejs_plays_the_export_like_the_editor(name, exported):
     three = _three(node, glb, times)
     assert three["clips"], "the export has no animation clip"
     assert set(three["objects"]) == set(ours)
+    doc = load_project(project)
+    skinned = {oid for oid, obj in doc.objects.items() if "skin" in obj.data}
     for oid, want in ours.items():
         got = three["objects"][oid]
+        if oid in skinned:
+            # glTF ignores a skinned mesh node's transform, so the export puts it at identity (the
+            # object's own transform travels in its extras); its vertices are compared below
+            world_three = np.array(got["matrixWorld"]).reshape(-1, 4, 4)
+            np.testing.assert_allclose(world_three, np.broadcast_to(np.eye(4), world_three.shape), atol=1e-12)
+            continue
         np.testing.assert_allclose(got["position"], want["location"], atol=TOL, err_msg=f"{oid} location")
         np.testing.assert_allclose(got["scale"], want["scale"], atol=TOL, err_msg=f"{oid} scale")
         q_three = np.array(got["quaternion"])[:, [3, 0, 1, 2]]          # (x, y, z, w) -> (w, x, y, z)
@@ -65,7 +73,8 @@ def test_threejs_plays_the_export_like_the_editor(name, exported):
         np.testing.assert_allclose(q_three * sign, q_ours, atol=TOL, err_msg=f"{oid} rotation")
         world_three = np.array(got["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)   # column-major
         np.testing.assert_allclose(world_three, np.array(want["world_matrix"]), atol=TOL, err_msg=f"{oid} world")
-    doc = load_project(project)
+    if skinned:   # bones and skinned vertices (linear skins: glTF has no dual quaternions)
+        _compare_skins(node, glb, project, times, identity_mesh_nodes=True, methods=("linear",))
     for oid, obj in doc.objects.items():
         if obj.kind in ("morph_mesh", "morph_sequence"):
             want = _editor_weights(doc, oid, sampled["channels"], times.size)
@@ -138,7 +147,10 @@ def _three_skin(node: str, path, times) -> dict:
     return json.loads(result.stdout)
 
 
-def _compare_skins(node: str, gltf_path, project, times, *, identity_mesh_nodes: bool) -> None:
+def _compare_skins(node: str, gltf_path, project, times, *, identity_mesh_nodes: bool,
+                   methods: tuple[str, ...] = ("linear", "dual_quaternion")) -> None:
+    """Joint world matrices and skinned vertices of three.js against the editor's; vertices only for
+    skins whose method is in ``methods``."""
     from animeditor.io.gltf.read import read_gltf
 
     gltf, _ = read_gltf(gltf_path)
@@ -152,13 +164,28 @@ def _compare_skins(node: str, gltf_path, project, times, *, identity_mesh_nodes:
     three = _three_skin(node, gltf_path, times)
     names = _bone_names(gltf)
     joints = {j for s in gltf["skins"] for j in s["joints"]}
-    bones = {name: b for entry in ours["objects"].values() for name, b in entry.get("bones", {}).items()}
+    armatures = {oid: entry["bones"] for oid, entry in ours["objects"].items() if "bones" in entry}
+    parent = {c: i for i, n in enumerate(gltf["nodes"]) for c in n.get("children", ())}
     for j in joints:
+        # the armature a joint belongs to: the nearest ancestor exported as an armature object (our
+        # files), else the one armature with a bone of that name (a file we did not make)
+        owner, k = None, j
+        while k in parent and owner is None:
+            k = parent[k]
+            owner = ((gltf["nodes"][k].get("extras") or {}).get("animeditor") or {}).get("id")
+            owner = owner if owner in armatures else None
+        if owner is None:
+            (owner,) = [a for a, bones in armatures.items() if names[j] in bones]
         world = np.array(three["nodes"][str(j)]["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)
-        np.testing.assert_allclose(world, np.array(bones[names[j]]["world_matrix"]), atol=TOL, err_msg=names[j])
+        np.testing.assert_allclose(world, np.array(armatures[owner][names[j]]["world_matrix"]), atol=TOL,
+                                   err_msg=f"{owner}/bones[{names[j]}]")
     mesh_nodes = [i for i, n in enumerate(gltf["nodes"]) if "skin" in n and "mesh" in n]
     assert len(mesh_nodes) == len(skinned)
     for index, oid in zip(mesh_nodes, sorted(skinned, key=lambda o: list(doc.objects).index(o))):
+        mine = (gltf["nodes"][index].get("extras") or {}).get("animeditor") or {}
+        assert mine.get("id", oid) == oid, (mine, oid)
+        if doc.objects[oid].data["skin"].get("method", "linear") not in methods:
+            continue
         want = np.array(ours["vertices"][oid])
         pre = np.array(three["meshes"][str(index)]["skinned"])
         mesh_world = np.array(three["meshes"][str(index)]["matrixWorld"]).reshape(-1, 4, 4).transpose(0, 2, 1)

@@ -278,13 +278,26 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
         warnings += _extrapolation_warnings(document, t0, t1)
         baked = modifier_truths(document, t0)
         count = max(1, len(document.objects))
+        poses: dict[float, object] = {}   # IK bones: every bone and channel asks for the same times
+
+        def pose_at(times):
+            out = []
+            for t in times:
+                t = float(t)
+                got = poses.get(t)
+                if got is None:
+                    if len(poses) > 200_000:
+                        poses.clear()
+                    got = poses[t] = evaluate(document, t)
+                out.append(got)
+            return out
+
         for i, oid in enumerate(document.objects):
             own = curves.get(oid, {})
             plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
                           object_channels(document, oid, own, t0, t1, baked=baked.get(oid)))
             if document.objects[oid].kind == "armature":
-                bones[oid] = bone_plans(document, oid, curves, t0, t1,
-                                        lambda times: [evaluate(document, float(t)) for t in times])
+                bones[oid] = bone_plans(document, oid, curves, t0, t1, pose_at)
             if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
                 weights = weights_plan(document, oid, own, t0, t1)
                 if weights is not None:

@@ -27,8 +27,8 @@ from animeditor.io.project.save import save_project
 
 FPS = 24.0
 FRAME_END = 96
-ARM = {"primitive": "cylinder", "radius": 0.22, "depth": 3.0, "sides": 24, "rings": 48}
-LEG = {"primitive": "cylinder", "radius": 0.18, "depth": 1.8, "sides": 16, "rings": 24}
+ARM = {"primitive": "cylinder", "radius": 0.22, "depth": 3.0, "sides": 20, "rings": 32}
+LEG = {"primitive": "cylinder", "radius": 0.18, "depth": 1.8, "sides": 16, "rings": 16}
 
 
 def _keys(target: str, points, interp: str = "bezier", **settings) -> Curve:

@@ -300,8 +300,31 @@ PRIMITIVES: dict[str, Callable[..., Mesh]] = {
 }
 
 
+_BUILT: dict[tuple, Mesh] = {}
+_BUILT_LIMIT = 64
+
+
 def make_primitive(name: str, **params: float) -> Mesh:
-    """Build the primitive called ``name`` (a key of ``PRIMITIVES``) with keyword ``params``."""
+    """The primitive called ``name`` (a key of ``PRIMITIVES``) with keyword ``params``. Meshes are
+    immutable, so the same request gives the same Mesh (the last 64 are kept): a project's loader
+    check and the renderer build a skinned cylinder once, not twice."""
+    try:
+        key = (name, tuple(sorted(params.items())))
+        hash(key)
+    except TypeError:
+        key = None
+    got = _BUILT.get(key) if key is not None else None
+    if got is not None:
+        return got
+    mesh = _build_primitive(name, **params)
+    if key is not None:
+        if len(_BUILT) >= _BUILT_LIMIT:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = mesh
+    return mesh
+
+
+def _build_primitive(name: str, **params: float) -> Mesh:
     try:
         factory = PRIMITIVES[name]
     except KeyError:

@@ -181,8 +181,7 @@ def _key_columns(keys: list) -> dict | None:
 def _flat_numbers(values: list, integer: bool) -> np.ndarray | None:
     """A long list of plain numbers as an array, or None when some item is not one (bools, strings,
     nested lists...: the validator then reports each)."""
-    kinds = int if integer else (int, float)
-    if not all(type(v) in (kinds if isinstance(kinds, tuple) else (kinds,)) for v in values):
+    if not set(map(type, values)) <= ({int} if integer else {int, float}):
         return None
     return np.asarray(values, dtype=np.float64)
 
@@ -212,7 +211,8 @@ def _asset_users(raw: dict) -> dict[str, tuple[str, ...]]:
                 visit(v, oid)
         elif isinstance(value, list):
             for v in value:
-                visit(v, oid)
+                if isinstance(v, (dict, list)):   # numbers name no asset (a skin's weights are long lists of them)
+                    visit(v, oid)
 
     objects = raw.get("objects")
     if isinstance(objects, dict):

@@ -6,7 +6,8 @@ JSON: ``{"fps": 24, "times": [...], "channels": {"<target>": [v0, v1, ...]}}`` a
 one entry per time; an armature's entry also has ``"bones": {"<bone name>": {"location": [...],
 "rotation_quaternion": [...], "scale": [...], "world_matrix": [...]}}``, where location, rotation and
 scale are the bone's local transform relative to its parent (rest ∘ pose: a glTF joint node's TRS) and
-world_matrix its scene-space matrix. With ``--vertices OBJ_ID`` (repeatable): ``"vertices": {"<id>":
+world_matrix its scene-space matrix. ``--action NAME`` samples one action alone (its channels as the
+project's only animation, no clip layers). With ``--vertices OBJ_ID`` (repeatable): ``"vertices": {"<id>":
 [per time: [[x, y, z], ...]]}``, the object's vertex positions in scene space after morphing and skinning.
 """
 
@@ -120,6 +121,9 @@ def add_subparsers(sub) -> None:
     sample.add_argument("--target", action="append", help="only this channel (repeatable), e.g. ball/location[0]")
     sample.add_argument("--objects", action="store_true",
                         help="also print each object's location, rotation_quaternion (w,x,y,z), scale and world_matrix")
+    sample.add_argument("--action", metavar="NAME",
+                        help="sample this action alone (by name or id), as if it were the project's only animation "
+                             "(without it, the clip layers and active actions play as in the editor)")
     sample.add_argument("--vertices", action="append", metavar="OBJ_ID",
                         help="also print this mesh object's vertex positions in scene space after morphing and "
                              "skinning (repeatable)")
@@ -182,6 +186,15 @@ def cmd_sample(args) -> int:
         times = _parse_times(args.times)
     else:
         times = _parse_frames(args.frames) / doc.fps
+    if args.action is not None:
+        from animeditor.core.actions.action import action_by_name
+        from animeditor.core.actions.solo import solo_document
+
+        aid = action_by_name(doc, args.action)
+        if aid is None:
+            names = ", ".join(repr(a.name) for a in doc.actions.values()) or "none"
+            raise InputError(f"--action {args.action!r}: no such action; the project has: {names}")
+        doc = solo_document(doc, aid)
     known = {c.target for c in doc.curves.values()}
     for t in args.target or ():
         if t not in known:

@@ -27,7 +27,7 @@ from animeditor.core.signals import Signal
 from animeditor.core.skeleton.armature import armature_of
 from animeditor.core.target import parse_target, target_object_id
 
-COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets")
+COLLECTIONS: tuple[str, ...] = ("objects", "curves", "rotation_tracks", "assets", "actions")
 SETTINGS: tuple[str, ...] = ("fps", "frame_start", "frame_end", "preview_range")
 
 
@@ -53,6 +53,7 @@ class Document:
     curve_changed = Signal(str)            # curve id: its keys or settings changed
     rotation_track_changed = Signal(str)   # rotation track id
     assets_changed = Signal()
+    actions_changed = Signal()             # an action added, removed, renamed or its stored channels changed
     settings_changed = Signal()            # fps / frame range / preview range
     time_changed = Signal(float)           # seconds
     changed = Signal()                     # after any patch (edits, and the asset rebase on save)
@@ -69,6 +70,7 @@ class Document:
         self._curves: dict[str, Curve] = {}
         self._rotation_tracks: dict[str, RotationTrack] = {}
         self._assets: dict[str, Asset] = {}
+        self._actions: dict[str, Any] = {}   # core.actions.action.Action values by id
         self._views = {name: MappingProxyType(getattr(self, "_" + name)) for name in COLLECTIONS}
         self.view: dict[str, Any] = {}  # view state (see the module docstring)
         self.path: Path | None = None   # where the project was loaded from / saved to
@@ -80,6 +82,7 @@ class Document:
                    curves: Mapping[str, Curve] | None = None,
                    rotation_tracks: Mapping[str, RotationTrack] | None = None,
                    assets: Mapping[str, Asset] | None = None,
+                   actions: Mapping[str, Any] | None = None,
                    preview_range: tuple[int, int] | None = None,
                    view: Mapping[str, Any] | None = None,
                    time_s: float | None = None,
@@ -93,7 +96,7 @@ class Document:
         start, end = frame_range
         doc = cls(fps=fps, frame_start=start, frame_end=end)
         for name, items in (("objects", objects), ("curves", curves),
-                            ("rotation_tracks", rotation_tracks), ("assets", assets)):
+                            ("rotation_tracks", rotation_tracks), ("assets", assets), ("actions", actions)):
             doc._store(name).update(items or {})
         doc.preview_range = None if preview_range is None else tuple(int(x) for x in preview_range)
         doc.view = dict(view or {})
@@ -122,6 +125,13 @@ class Document:
     def assets(self) -> Mapping[str, Asset]:
         """Assets by id, in document order (read-only: change them with a patch)."""
         return self._views["assets"]
+
+    @property
+    def actions(self) -> Mapping[str, Any]:
+        """Actions (named clips, ``core.actions.action.Action``) by id, in document order. An action's
+        channels for an object on which it is the active action are the document's own curves and
+        tracks (what the editors edit); the action holds the rest (``core.actions``)."""
+        return self._views["actions"]
 
     def _store(self, collection: str) -> dict:
         return getattr(self, "_" + collection)
@@ -246,6 +256,8 @@ class Document:
                     emit.append((self.curves_changed, ()))
             elif collection == "rotation_tracks":
                 emit.append((self.rotation_track_changed, (key,)))
+            elif collection == "actions":
+                emit.append((self.actions_changed, ()))
             else:
                 emit.append((self.assets_changed, ()))
         for (collection, key), value in patch.items():
@@ -346,6 +358,11 @@ def _bone_problems(obj, bone: str) -> list[tuple[str, str]]:
     if bone not in names:
         return [(f"one of the bones {', '.join(names) or '(none)'}", f"{bone!r} (no such bone)")]
     return []
+
+
+def target_problems(doc: Document, path: str) -> list[tuple[str, str]]:
+    """What is wrong with a target path in ``doc`` as ``(expected, found)`` pairs (none: it is fine)."""
+    return _target_problems(doc, path)
 
 
 def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:

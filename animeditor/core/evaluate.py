@@ -134,6 +134,13 @@ class _Layout:
                 track_slots.append(np.arange(slots["rotation_quaternion"].start, slots["rotation_quaternion"].stop))
         self.tracks = PackedTracks(tracks)
         self.track_slots = np.array(track_slots, dtype=np.intp).reshape(len(tracks), 4)
+        self.strip_layers = []
+        if document.actions and any("animation" in o.data for o in document.objects.values()):
+            from animeditor.core.actions.layers import build_strip_layers
+
+            self.strip_layers = build_strip_layers(document, self.slots.get,
+                                                   lambda target: self._flat_index(document, target),
+                                                   lambda owner: self._rotation_mode(document, owner), self.rest)
         n = len(self.order)
 
         def gather(prop: str) -> np.ndarray:
@@ -157,6 +164,16 @@ class _Layout:
                 parent[i] = self.index[p]
                 depth[i] = depth[parent[i]] + 1
         self.levels = [(np.flatnonzero(depth == d), parent[depth == d]) for d in range(1, int(depth.max(initial=0)) + 1)]
+
+    def _rotation_mode(self, document: Document, owner: str) -> str | None:
+        """The rotation mode of an object or bone (``"<armature>/bones[<bone>]"``)."""
+        if owner in document.objects:
+            return document.objects[owner].rotation_mode
+        try:
+            t = parse_target(owner + "/location")
+            return armature_of(document.objects[t.object_id]).bone(t.bone).rotation_mode
+        except (ValueError, KeyError):
+            return None
 
     def _flat_index(self, document: Document, target: str) -> int:
         t = parse_target(target)
@@ -217,6 +234,12 @@ def evaluate(document: Document, time_s: float) -> Pose:
     layout = _layout_for(document)
     curve_values = layout.packed.sample_at(time_s)
     flat = layout.rest.copy()
+    if layout.strip_layers:   # clip layers blend under the document's own (live) channels
+        from animeditor.core.actions.layers import apply_strip_layers
+
+        live = flat.copy()
+        live[layout.curve_slots[layout.curve_valid]] = curve_values[layout.curve_valid]
+        apply_strip_layers(layout.strip_layers, flat, live, time_s)
     flat[layout.curve_slots[layout.curve_valid]] = curve_values[layout.curve_valid]
     # Rotation tracks are written before the modifiers run, so a modifier sees (and may replace) them.
     if len(layout.tracks):

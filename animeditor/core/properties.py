@@ -81,3 +81,6 @@ register_property(PropertySpec("uv_scale", 2, (1.0, 1.0), ("U", "V"), kinds=("me
                                description="texture-coordinate scale about the image centre (2 = the image twice)"))
 register_property(PropertySpec("uv_rotation", 1, (0.0,), ("Angle",), kinds=("mesh", "billboard"),
                                description="texture-coordinate rotation about the image centre, radians"))
+register_property(PropertySpec("strip_influence", 0, (),
+                               description="the influence (0..1) of each clip-layer strip of the object, one per strip "
+                                           "named by component_names['strip_influence'] (see core.actions.strips)"))

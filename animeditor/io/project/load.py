@@ -196,6 +196,23 @@ def _weight_hook(values: list, path: str) -> bool:
     return a is not None and (a.size == 0 or (bool(np.isfinite(a).all()) and a.min() >= 0 and a.max() <= 1e12))
 
 
+def _with_strip_influences(o: dict) -> dict:
+    """An object's raw form with ``strip_influence`` components for its strips when the file does
+    not list them (each strip's influence then starts at 1)."""
+    strips = ((o.get("data") or {}).get("animation") or {}).get("strips")
+    if not strips or "strip_influence" in (o.get("component_names") or {}):
+        return o
+    names = [s.get("name") for s in strips if isinstance(s, dict)]
+    if not all(isinstance(n, str) for n in names):
+        return o
+    o = dict(o)
+    o["component_names"] = {**(o.get("component_names") or {}), "strip_influence": names}
+    props = dict(o.get("properties") or {})
+    props.setdefault("strip_influence", [1.0] * len(names))
+    o["properties"] = props
+    return o
+
+
 def _asset_users(raw: dict) -> dict[str, tuple[str, ...]]:
     """For each asset id, the objects whose data names it (anywhere in ``data``), for messages."""
     found: dict[str, list[str]] = {}
@@ -302,6 +319,7 @@ class _Loader:
                 self._check_asset_file(aid, a["path"], users.get(aid, ()))
         objects: dict[str, SceneObject] = {}
         for oid, o in raw["objects"].items():
+            o = _with_strip_influences(o)
             try:
                 objects[oid] = SceneObject(
                     name=o["name"], kind=o["kind"], parent=o.get("parent"),
@@ -316,6 +334,24 @@ class _Loader:
             curve = self._build_curve(cid, c)
             if curve is not None:
                 curves[cid] = curve
+        from animeditor.core.actions.action import Action
+
+        actions: dict = {}
+        for aid, a in raw.get("actions", {}).items():
+            stored_c = {}
+            for cid, c in a.get("curves", {}).items():
+                curve = self._build_curve(cid, c, f"actions.{aid}.curves.{cid}")
+                if curve is not None:
+                    stored_c[cid] = curve
+            stored_t = {}
+            for tid, t in a.get("rotation_tracks", {}).items():
+                track = self._build_track(tid, t, f"actions.{aid}.rotation_tracks.{tid}")
+                if track is not None:
+                    stored_t[tid] = track
+            try:
+                actions[aid] = Action(a["name"], tuple(a["frame_range"]), stored_c, stored_t)
+            except ValueError as exc:
+                self.problems.append(Problem(f"actions.{aid}", "a valid action", str(exc)))
         tracks: dict[str, RotationTrack] = {}
         for tid, t in raw.get("rotation_tracks", {}).items():
             track = self._build_track(tid, t)
@@ -327,11 +363,13 @@ class _Loader:
             time_s = None
         preview = raw.get("preview_range")
         doc = Document.from_parts(fps=fps, frame_range=(int(start), int(end)), objects=objects, curves=curves,
-                                  rotation_tracks=tracks, assets=assets, view=view, time_s=time_s,
+                                  rotation_tracks=tracks, assets=assets, actions=actions, view=view, time_s=time_s,
                                   preview_range=None if preview is None else tuple(int(x) for x in preview))
         from animeditor.core.skeleton.skin import skeleton_problems
 
-        self.problems += [Problem(*p) for p in skeleton_problems(doc)]
+        from animeditor.core.actions.action import action_problems
+
+        self.problems += [Problem(*p) for p in skeleton_problems(doc) + action_problems(doc)]
         if self.problems:
             return doc
         from animeditor.core.skeleton.skin import skin_of
@@ -414,8 +452,8 @@ class _Loader:
             except (ValueError, TypeError) as exc:
                 self.problems.append(Problem(path, "valid primitive parameters", str(exc)))
 
-    def _build_curve(self, cid: str, c: dict) -> Curve | None:
-        path = f"curves.{cid}"
+    def _build_curve(self, cid: str, c: dict, path: str | None = None) -> Curve | None:
+        path = path or f"curves.{cid}"
         cols = self.columns.get(id(c["keys"]))
         if cols is None:  # validated per key, so well-formed, just not on the fast path's terms
             cols = _key_columns(c["keys"])
@@ -461,8 +499,8 @@ class _Loader:
             self.problems.append(Problem(path, "a valid curve", str(exc)))
             return None
 
-    def _build_track(self, tid: str, t: dict) -> RotationTrack | None:
-        path = f"rotation_tracks.{tid}"
+    def _build_track(self, tid: str, t: dict, path: str | None = None) -> RotationTrack | None:
+        path = path or f"rotation_tracks.{tid}"
         keys = t["keys"]
         for i, k in enumerate(keys):
             if math.fsum(x * x for x in k["value"]) < 1e-24:

@@ -111,6 +111,17 @@ def _track_text(track: RotationTrack, indent: str) -> str:
     return "{\n" + ",\n".join(parts) + "\n" + indent + "}"
 
 
+def _action_text(action, indent: str) -> str:
+    inner = indent + "  "
+    deeper = inner + "  "
+    parts = [f'{inner}"name": {_dump(action.name)}', f'{inner}"frame_range": {_dump(list(action.frame_range))}',
+             f'{inner}"curves": ' + _mapping_text([(cid, _curve_text(c, deeper)) for cid, c in action.stored_curves.items()],
+                                                  inner),
+             f'{inner}"rotation_tracks": ' + _mapping_text([(tid, _track_text(t, deeper))
+                                                            for tid, t in action.stored_tracks.items()], inner)]
+    return "{\n" + ",\n".join(parts) + "\n" + indent + "}"
+
+
 def _mapping_text(items: list[tuple[str, str]], indent: str) -> str:
     if not items:
         return "{}"
@@ -147,6 +158,8 @@ def dumps_project(document: Document, *, base_dir: Path | None = None) -> str:
         ("curves", _mapping_text([(cid, _curve_text(c, "    ")) for cid, c in document.curves.items()], "  ")),
         ("rotation_tracks", _mapping_text([(tid, _track_text(t, "    "))
                                            for tid, t in document.rotation_tracks.items()], "  ")),
+        *([("actions", _mapping_text([(aid, _action_text(a, "    ")) for aid, a in document.actions.items()], "  "))]
+          if document.actions else []),
         ("assets", _mapping_text([(aid, _dump({"kind": a.kind, "path": asset_paths[aid], **({"settings": _plain(a.settings)}
                                                                                if a.settings else {})}))
                                   for aid, a in document.assets.items()], "  ")),

@@ -31,4 +31,4 @@ def test_example_script_reproduces_its_committed_project(script, tmp_path):
 @pytest.mark.parametrize("project", sorted(EXAMPLES.glob("*.animproj")), ids=lambda p: p.name)
 def test_bundled_projects_load(project):
     doc = load_project(project)
-    assert doc.objects and (doc.curves or doc.rotation_tracks)
+    assert doc.objects and (doc.curves or doc.rotation_tracks or doc.actions)

@@ -68,15 +68,41 @@ class StripLayer:
             self.rot_units.append((mode, np.asarray(slots, np.intp)))
         return i
 
+    def finish(self) -> None:
+        """Index arrays for the per-frame work (after every unit is known)."""
+        self.scalar_array = np.asarray(self.scalar_slots, np.intp)
+        groups: dict[str, list[int]] = {}
+        for u, (mode, _) in enumerate(self.rot_units):
+            groups.setdefault(mode, []).append(u)
+        self.mode_groups = [(mode, np.asarray(units, np.intp),
+                             np.array([self.rot_units[u][1] for u in units], np.intp))
+                            for mode, units in groups.items()]
+
+    def all_quats(self, flat: np.ndarray) -> np.ndarray:
+        """Every rotation unit's value in ``flat`` as a unit quaternion, (units, 4)."""
+        out = np.empty((len(self.rot_units), 4))
+        for mode, units, slots in self.mode_groups:
+            out[units] = (quat.normalize_or_identity(flat[slots]) if mode == "quaternion"
+                          else quat_from_euler(flat[slots], mode))
+        return out
+
     def unit_values(self, flat: np.ndarray, scalar_idx: np.ndarray, quat_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The given units' values in ``flat`` (rotations as unit quaternions)."""
-        scalars = flat[np.asarray([self.scalar_slots[i] for i in scalar_idx], np.intp)] if scalar_idx.size else np.zeros(0)
-        quats = np.empty((quat_idx.size, 4))
-        for k, u in enumerate(quat_idx):
-            mode, slots = self.rot_units[u]
-            quats[k] = (quat.normalize_or_identity(flat[slots]) if mode == "quaternion"
-                        else quat_from_euler(flat[slots], mode))
+        scalars = flat[self.scalar_array[scalar_idx]] if scalar_idx.size else np.zeros(0)
+        quats = self.all_quats(flat)[quat_idx] if quat_idx.size else np.zeros((0, 4))
         return scalars, quats
+
+    def write(self, flat: np.ndarray, scalars: np.ndarray, quats: np.ndarray, touched_s: np.ndarray,
+              touched_q: np.ndarray) -> None:
+        """Write blended units back (rotations in their owner's mode)."""
+        if touched_s.any():
+            flat[self.scalar_array[touched_s]] = scalars[touched_s]
+        for mode, units, slots in self.mode_groups:
+            sel = touched_q[units]
+            if not sel.any():
+                continue
+            q = quats[units[sel]]
+            flat[slots[sel]] = q if mode == "quaternion" else quat_to_euler(q, mode)
 
 
 def build_strip_layers(document, slots_of: Callable[[str], dict | None], flat_index: Callable[[str], int],
@@ -140,11 +166,14 @@ def build_strip_layers(document, slots_of: Callable[[str], dict | None], flat_in
                               PackedCurves(mine_c, fps=document.fps) if mine_c else None, c_slots,
                               PackedTracks(kept_t), t_slots, np.array(sorted(scalar_units), np.intp),
                               np.array(sorted(rot_units), np.intp))
-            if strip.mode == "add":
+            layer.plans.append(plan)
+        layer.finish()
+        for plan in layer.plans:
+            if plan.strip.mode == "add":
                 local = _sample(plan, rest, plan.timing.action_start_s)
                 plan.ref_scalars, plan.ref_quats = layer.unit_values(local, plan.scalar_units, plan.quat_units)
-            layer.plans.append(plan)
         if layer.plans:
+            layer.finish()
             layers.append(layer)
     return layers
 
@@ -178,13 +207,5 @@ def apply_strip_layers(layers: list[StripLayer], flat: np.ndarray, influences: n
                 acc.accumulate_additive(plan.scalar_units, scalars - plan.ref_scalars, plan.quat_units, deltas_q, weight)
             else:
                 acc.accumulate(plan.scalar_units, scalars, plan.quat_units, quats, weight)
-        all_s = np.arange(n_s, dtype=np.intp)
-        all_q = np.arange(n_q, dtype=np.intp)
-        rest_s, rest_q = layer.unit_values(rest, all_s, all_q)
-        out_s, out_q = acc.result(rest_s, rest_q)
-        if n_s:
-            touched = acc.touched_scalar
-            flat[np.asarray(layer.scalar_slots, np.intp)[touched]] = out_s[touched]
-        for u in np.flatnonzero(acc.touched_quat):
-            mode, slots = layer.rot_units[u]
-            flat[slots] = out_q[u] if mode == "quaternion" else quat_to_euler(out_q[u], mode)
+        out_s, out_q = acc.result(rest[layer.scalar_array], layer.all_quats(rest))
+        layer.write(flat, out_s, out_q, acc.touched_scalar, acc.touched_quat)

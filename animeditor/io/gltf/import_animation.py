@@ -7,10 +7,16 @@
 - a CUBICSPLINE rotation becomes ``rotation_quaternion`` component curves, since glTF defines it
   as the cubic of the components, normalised, which is how the editor evaluates such curves;
 - key times are float32 in glTF: times within float32 rounding of a frame are snapped to it, so a
-  key made on frame 10 is on frame 10 again.
+  key made on frame 10 is on frame 10 again;
+- ``KHR_animation_pointer`` channels that point at what an ordinary channel animates
+  (``/nodes/N/translation|rotation|scale|weights``, and ``/meshes/N/weights``: the weights of every
+  node using mesh N) are read as those ordinary channels (:func:`ordinary_channels`).
 """
 
 from __future__ import annotations
+
+import re
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -19,6 +25,9 @@ from animeditor.core import vocabulary as V
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 from animeditor.io.gltf.read import GltfFormatError, read_accessor
 from animeditor.io.gltf.channels import CUBICSPLINE, LINEAR, STEP, SamplerKeys
+
+_NODE_POINTER = re.compile(r"^/nodes/(\d+)/(translation|rotation|scale|weights)$")
+_MESH_WEIGHTS_POINTER = re.compile(r"^/meshes/(\d+)/weights$")
 
 COMMON_FPS = (24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 120.0, 23.976, 29.97, 59.94)
 
@@ -128,4 +137,41 @@ def is_constant(keys: SamplerKeys, column: int) -> bool:
     return True
 
 
-__all__ = ["guess_fps", "is_constant", "read_sampler", "rotation_track", "scalar_curve", "snap_times"]
+def pointer_targets(gltf: dict, pointer: object, scene_nodes=None) -> list[tuple[int, str]]:
+    """The ordinary (node, path) targets a KHR_animation_pointer ``pointer`` means: one for
+    ``/nodes/N/translation|rotation|scale|weights``, one per node using mesh N (of ``scene_nodes``,
+    default every node) for ``/meshes/N/weights``; [] for anything else."""
+    if not isinstance(pointer, str):
+        return []
+    nodes = gltf.get("nodes", [])
+    match = _NODE_POINTER.match(pointer)
+    if match:
+        node = int(match.group(1))
+        return [(node, match.group(2))] if node < len(nodes) else []
+    match = _MESH_WEIGHTS_POINTER.match(pointer)
+    if match:
+        mesh = int(match.group(1))
+        wanted = range(len(nodes)) if scene_nodes is None else sorted(scene_nodes)
+        return [(n, "weights") for n in wanted if 0 <= n < len(nodes) and nodes[n].get("mesh") == mesh]
+    return []
+
+
+def ordinary_channels(gltf: dict, animations: list[tuple[int, dict]], scene_nodes=None
+                      ) -> Iterator[tuple[int, dict, int, dict]]:
+    """(animation index, animation, channel index, channel) of every channel, KHR_animation_pointer
+    channels that mean an ordinary channel given as that channel (``target: {node, path}``; a mesh
+    weights pointer as one channel per node using the mesh), the others as they are."""
+    for a, animation in animations:
+        for c, channel in enumerate(animation.get("channels", [])):
+            target = channel.get("target", {}) if isinstance(channel, dict) else {}
+            if isinstance(target, dict) and target.get("path") == "pointer":
+                ext = target.get("extensions", {}).get("KHR_animation_pointer", {})
+                found = pointer_targets(gltf, ext.get("pointer") if isinstance(ext, dict) else None, scene_nodes)
+                if found:
+                    for node, path in found:
+                        yield a, animation, c, {**channel, "target": {"node": node, "path": path}}
+                    continue
+            yield a, animation, c, channel
+
+
+__all__ = ["guess_fps", "ordinary_channels", "pointer_targets", "is_constant", "read_sampler", "rotation_track", "scalar_curve", "snap_times"]

@@ -95,6 +95,12 @@ def _owned(document: Document, object_ids: set[str]) -> Patch:
     for tid, track in document.rotation_tracks.items():
         if parse_target(track.target).object_id in object_ids:
             patch[("rotation_tracks", tid)] = None
+    # what names the objects elsewhere: stored action channels, IK targets, skins' armatures
+    from animeditor.core.actions.edits import forget_objects as forget_in_actions
+    from animeditor.core.skeleton.edits import forget_objects as forget_in_skeletons
+
+    patch.update(forget_in_actions(document, object_ids))
+    patch.update(forget_in_skeletons(document, object_ids))
     return patch
 
 
@@ -113,7 +119,7 @@ def delete_objects(ctx: EditorContext, object_ids: Iterable[str]) -> int:
         parent = obj.parent
         while parent in doomed:
             parent = document.objects[parent].parent
-        patch[("objects", oid)] = replace(obj, parent=parent)
+        patch[("objects", oid)] = replace(patch.get(("objects", oid), obj), parent=parent)
     names = ", ".join(sorted(document.objects[o].name for o in doomed))
     push_patch(stack, document, patch, f"Delete {names}")
     return len(doomed)

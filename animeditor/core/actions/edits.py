@@ -254,3 +254,16 @@ def _apply(document: Document, patch: Patch) -> Document:
         else:
             parts[collection][key] = value
     return Document.from_parts(fps=document.fps, frame_range=(document.frame_start, document.frame_end), **parts)
+
+
+def forget_objects(document: Document, object_ids: set[str]) -> Patch:
+    """Remove the stored action channels of objects being deleted (their live channels go with the
+    objects), so no action names an object that is gone; actions left empty stay (they may be
+    assigned again)."""
+    patch: Patch = {}
+    for aid, action in document.actions.items():
+        curves = {k: c for k, c in action.stored_curves.items() if target_object_id(c.target) not in object_ids}
+        tracks = {k: t for k, t in action.stored_tracks.items() if target_object_id(t.target) not in object_ids}
+        if len(curves) != len(action.stored_curves) or len(tracks) != len(action.stored_tracks):
+            patch[("actions", aid)] = action.with_stored(curves, tracks)
+    return patch

@@ -413,3 +413,31 @@ __all__ = ["add_armature", "add_bone", "set_bone_parent", "set_bone", "set_bone_
            "set_armature_settings", "rename_bone", "delete_bone", "bind_with_automatic_weights", "unbind",
            "split_owner", "owner_value", "owner_exists", "owner_curves", "owner_tracks", "with_owner_value",
            "owner_patch_value"]
+
+
+def forget_objects(document: Document, object_ids: set[str]) -> Patch:
+    """What deleting objects does to the skeletons that name them: IK modifiers whose target goes
+    are removed, pole targets that go are cleared, skins whose armature goes are removed (the mesh
+    is drawn unskinned). Undo restores all of it with the objects."""
+    from dataclasses import replace as _replace
+
+    patch: Patch = {}
+    for oid, obj in document.objects.items():
+        if oid in object_ids:
+            continue
+        if obj.kind == "armature":
+            armature = armature_of(obj)
+            bones, changed = [], False
+            for bone in armature.bones:
+                ik = bone.ik
+                if ik is not None and ik.target in object_ids:
+                    bone, changed = _replace(bone, ik=None), True
+                elif ik is not None and ik.pole_target in object_ids:
+                    bone, changed = _replace(bone, ik=_replace(ik, pole_target=None)), True
+                bones.append(bone)
+            if changed:
+                patch[("objects", oid)] = with_armature(obj, _replace_bones(armature, bones))
+        skin = obj.data.get("skin")
+        if skin is not None and skin.get("armature") in object_ids:
+            patch[("objects", oid)] = with_data(patch.get(("objects", oid), obj), skin=None)
+    return patch

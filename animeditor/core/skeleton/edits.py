@@ -200,12 +200,36 @@ def rename_bone(document: Document, armature_id: str, old: str, new: str) -> tup
                 target = format_target(armature_id, t.property, t.component, new)
                 patch[(collection, cid)] = item.replace(target=target) if collection == "curves" else \
                     replace(item, target=target)
+    patch.update(_stored_bone_channels(document, armature_id, old, new))
     for oid, mesh_obj in _skinned_by(document, armature_id):
         raw = dict(mesh_obj.data["skin"])
         if old in raw.get("joints", ()):
             raw["joints"] = [ren(j) for j in raw["joints"]]
             patch[("objects", oid)] = with_data(mesh_obj, skin=raw)
     return patch, new
+
+
+def _stored_bone_channels(document: Document, armature_id: str, bone: str, new: str | None) -> Patch:
+    """The actions' stored channels of a bone renamed to ``new`` (None: deleted with the bone)."""
+    patch: Patch = {}
+    for aid, action in document.actions.items():
+        stores = []
+        for channels in (action.stored_curves, action.stored_tracks):
+            out, changed = {}, False
+            for cid, item in channels.items():
+                t = parse_target(item.target)
+                if t.object_id == armature_id and t.bone == bone:
+                    changed = True
+                    if new is None:
+                        continue
+                    target = format_target(armature_id, t.property, t.component, new)
+                    item = item.replace(target=target) if hasattr(item, "key_ids") and hasattr(item, "handle_left") \
+                        else replace(item, target=target)
+                out[cid] = item
+            stores.append(out if changed else None)
+        if any(x is not None for x in stores):
+            patch[("actions", aid)] = action.with_stored(*stores)
+    return patch
 
 
 def _rest_worlds(document: Document, armature_id: str) -> tuple[tuple[str, ...], np.ndarray]:
@@ -282,6 +306,7 @@ def delete_bone(document: Document, armature_id: str, bone: str) -> Patch:
             t = parse_target(item.target)
             if t.object_id == armature_id and t.bone == bone:
                 patch[(collection, cid)] = None
+    patch.update(_stored_bone_channels(document, armature_id, bone, None))
     parent_world = bone_world = None
     skinned = list(_skinned_by(document, armature_id))
     if doomed.parent is not None and skinned:

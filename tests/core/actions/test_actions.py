@@ -188,3 +188,17 @@ def test_files_without_actions_save_as_before():
 
     doc = Document.from_parts(objects={"o": SceneObject("Cube")}, curves={"c": line("o/location[2]", 0, 1)})
     assert '"actions"' not in dumps_project(doc)
+
+
+def test_renaming_and_deleting_a_bone_follow_into_the_actions():
+    from animeditor.core.skeleton import edits as bone_edits
+    from animeditor.core.skeleton.armature import Armature, Bone, with_armature
+
+    rig = with_armature(SceneObject("Rig", kind="armature"), Armature((Bone("a"), Bone("b", parent="a"))))
+    doc = Document.from_parts(objects={"rig": rig})
+    doc.apply_patch({("actions", "act"): Action("act", (0, 24), {"c": line("rig/bones[b]/location[0]", 0, 1)})})
+    doc.apply_patch(bone_edits.rename_bone(doc, "rig", "b", "forearm")[0])
+    assert doc.actions["act"].stored_curves["c"].target == "rig/bones[forearm]/location[0]"
+    assert action_problems(doc) == []
+    doc.apply_patch(bone_edits.delete_bone(doc, "rig", "forearm"))
+    assert not doc.actions["act"].stored_curves and action_problems(doc) == []

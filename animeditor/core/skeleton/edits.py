@@ -214,7 +214,7 @@ def _stored_bone_channels(document: Document, armature_id: str, bone: str, new: 
     patch: Patch = {}
     for aid, action in document.actions.items():
         stores = []
-        for channels in (action.stored_curves, action.stored_tracks):
+        for channels, is_curve in ((action.stored_curves, True), (action.stored_tracks, False)):
             out, changed = {}, False
             for cid, item in channels.items():
                 t = parse_target(item.target)
@@ -223,8 +223,7 @@ def _stored_bone_channels(document: Document, armature_id: str, bone: str, new: 
                     if new is None:
                         continue
                     target = format_target(armature_id, t.property, t.component, new)
-                    item = item.replace(target=target) if hasattr(item, "key_ids") and hasattr(item, "handle_left") \
-                        else replace(item, target=target)
+                    item = item.replace(target=target) if is_curve else replace(item, target=target)
                 out[cid] = item
             stores.append(out if changed else None)
         if any(x is not None for x in stores):

@@ -7,7 +7,9 @@ them into :func:`animeditor.io.media.image_export.write_frames` (PNG folder, GIF
 iteration (a cancel, Ctrl-C) closes the context and keeps the frames written so far.
 
 The picture is seen through a scene camera object (``--camera``: its evaluated world transform
-and ``data["camera"]`` field of view, so an animated camera moves), else through the project's
+and ``data["camera"]`` lens, so an animated camera moves; an orthographic camera
+(``projection: "orthographic"``) shows ``2·ymag`` world units top to bottom, its width from the
+picture's aspect), else through the project's
 saved view (``view["camera"]``: target, distance, yaw_deg, pitch_deg), else a camera framing the
 objects. Renders leave out the editor's aids: grid, axes, empties and path lines.
 """
@@ -33,7 +35,8 @@ DEFAULT_FOV_Y_RAD = math.radians(45.0)
 @dataclass(frozen=True, slots=True, eq=False)
 class ObjectCamera(Camera):
     """A camera placed by a scene object's (4, 4) world matrix, looking down its −Z axis (like glTF),
-    with its own clip distances. Scale in the matrix is ignored."""
+    with its own clip distances. Scale in the matrix is ignored. ``ortho``: orthographic, ``ortho_height``
+    (2·ymag) tall; its near clip distance may then be 0."""
 
     world: np.ndarray = field(default_factory=lambda: np.eye(4))
     near_m: float = 0.1
@@ -44,7 +47,7 @@ class ObjectCamera(Camera):
         world = np.array(self.world, dtype=np.float64)
         if world.shape != (4, 4) or not np.all(np.isfinite(world)):
             raise ValueError(f"camera world matrix must be a finite (4, 4) matrix; got shape {world.shape}")
-        if not 0.0 < self.near_m < self.far_m:
+        if not (0.0 <= self.near_m if self.ortho else 0.0 < self.near_m) or not self.near_m < self.far_m:
             raise ValueError(f"camera clip distances must be 0 < near < far; got {self.near_m!r}, {self.far_m!r}")
         world.flags.writeable = False
         object.__setattr__(self, "world", world)
@@ -76,6 +79,10 @@ class ObjectCamera(Camera):
     def forward(self) -> np.ndarray:
         return -self._frame()[:3, 2]
 
+    def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        frame = self._frame()
+        return frame[:3, 0].copy(), frame[:3, 1].copy(), -frame[:3, 2]
+
 
 def find_camera(document: Document, name: str) -> str:
     """The id of the camera object called ``name`` (its id or its name); ValueError listing the cameras."""
@@ -94,8 +101,14 @@ def scene_camera(document: Document, camera_id: str, time_s: float) -> ObjectCam
     obj = document.objects[camera_id]
     spec = dict(obj.data.get("camera", {}) or {})
     world = np.array(evaluate(document, time_s).objects[camera_id].world_matrix)
+    near, far = float(spec.get("near", 0.1)), float(spec.get("far", 1000.0))
+    if spec.get("projection") == "orthographic":
+        return ObjectCamera(world=world, ortho=True, ortho_height=2.0 * float(spec.get("ymag", 1.0)),
+                            near_m=near, far_m=far)
+    if not 0.0 < near < far:   # a perspective camera needs near > 0 (the schema allows 0 for orthographic ones)
+        near, far = 0.1, max(far, 1000.0)
     return ObjectCamera(fov_y_rad=float(spec.get("fov_y_rad", DEFAULT_FOV_Y_RAD)), world=world,
-                        near_m=float(spec.get("near", 0.1)), far_m=float(spec.get("far", 1000.0)))
+                        near_m=near, far_m=far)
 
 
 def view_camera(document: Document, aspect: float) -> Camera:

@@ -365,6 +365,15 @@ class _Validator:
                     if key in ("yfov", "znear") and key not in p:
                         raise GltfFormatError(f"/cameras/{i}/perspective: has no {key!r}")
                     self.number(p, key, f"/cameras/{i}/perspective", positive=True)
+            elif camera.get("type") == "orthographic":
+                o = self.obj(camera, "orthographic", f"/cameras/{i}", required=True)
+                for key in ("xmag", "ymag", "znear", "zfar"):
+                    if key not in o:
+                        raise GltfFormatError(f"/cameras/{i}/orthographic: has no {key!r}")
+                    self.number(o, key, f"/cameras/{i}/orthographic")
+                if not 0 <= o["znear"] < o["zfar"] or o["xmag"] == 0 or o["ymag"] == 0:
+                    raise GltfFormatError(f"/cameras/{i}/orthographic: expected 0 <= znear < zfar and non-zero "
+                                          f"xmag, ymag; found {_show(o)}")
         for i, image in enumerate(g.get("images", [])):
             if "bufferView" in image:
                 self.index(image["bufferView"], f"/images/{i}/bufferView", "bufferViews")

@@ -14,7 +14,8 @@
   in KHR_texture_transform;
 - an ``"armature"`` object is a node whose children are its bones' joint nodes, and a skinned mesh
   has JOINTS/WEIGHTS and a skin (:mod:`animeditor.io.gltf.skins`);
-- a ``"camera"`` object's ``data["camera"]`` (``fov_y_rad``, ``near``, ``far``) a perspective camera,
+- a ``"camera"`` object's ``data["camera"]`` a perspective camera (``fov_y_rad``, ``near``, ``far``) or,
+  with ``projection: "orthographic"``, an orthographic one (``xmag``, ``ymag``, ``near``, ``far``),
   looking down its −Z axis like ours.
 """
 
@@ -35,7 +36,10 @@ from animeditor.io.gltf.buffer import (ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT
 from animeditor.io.gltf.morph_export import MORPH_KINDS, morph_geometry, morph_target_accessors
 from animeditor.io.media.meshes import AssetError, load_mesh
 
-CAMERA_DEFAULTS = {"fov_y_rad": math.radians(45.0), "near": 0.1, "far": 1000.0}
+# A camera object's data["camera"]: projection "perspective" (fov_y_rad) or "orthographic" (xmag, ymag:
+# half the view's width and height in world units, as glTF's), near and far clip distances.
+CAMERA_DEFAULTS = {"projection": "perspective", "fov_y_rad": math.radians(45.0), "near": 0.1, "far": 1000.0,
+                   "xmag": 1.0, "ymag": 1.0}
 UNLIT = "KHR_materials_unlit"
 _WRAP = {"repeat": 10497, "clamp": 33071, "mirror": 33648}
 _FILTERS = {"linear": (9729, 9987), "nearest": (9728, 9984)}   # (mag, min) filters
@@ -191,6 +195,17 @@ def material_for(parts: SceneParts, document: Document, object_id: str, color: n
 def camera_for(parts: SceneParts, document: Document, object_id: str) -> int:
     obj = document.objects[object_id]
     spec = {**CAMERA_DEFAULTS, **dict(obj.data.get("camera", {}) or {})}
+    if spec["projection"] == "orthographic":
+        xmag, ymag = float(spec["xmag"]), float(spec["ymag"])
+        near, far = float(spec["near"]), float(spec["far"])
+        if not (xmag > 0.0 and ymag > 0.0 and 0.0 <= near < far):
+            parts.warnings.append(f"camera {object_id!r}: xmag {xmag!r}, ymag {ymag!r}, near {near!r}, far {far!r} "
+                                  f"are not xmag, ymag > 0, 0 <= near < far; exported with the defaults")
+            xmag, ymag = CAMERA_DEFAULTS["xmag"], CAMERA_DEFAULTS["ymag"]
+            near, far = CAMERA_DEFAULTS["near"], CAMERA_DEFAULTS["far"]
+        parts.cameras.append({"name": obj.name, "type": "orthographic",
+                              "orthographic": {"xmag": xmag, "ymag": ymag, "znear": near, "zfar": far}})
+        return len(parts.cameras) - 1
     yfov = float(spec["fov_y_rad"])
     near, far = float(spec["near"]), float(spec["far"])
     if not (0.0 < yfov < math.pi) or not (0.0 < near < far):

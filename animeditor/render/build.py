@@ -121,6 +121,7 @@ def build_frame(
     - ``"morph_mesh"`` / ``"morph_sequence"`` objects draw their blend shapes / keyed states at the
       evaluated ``morph_weight`` / ``morph_state`` (render.morph_build; blended on the GPU or the CPU);
     - a mesh with ``data["texture"]`` shows its image (flipbook frame, UV animation; render.texture_build);
+      one with ``data["materials"]`` is one draw per primitive's face range with its own colour and texture;
     - a mesh (any mesh kind) with ``data["skin"]`` whose armature is in the pose is skinned on the GPU
       (render.skin_build: morph first, on the CPU, then skin), drawn in scene space (identity world);
       a skin whose vertex count differs from its mesh's is a problem and the mesh is drawn unskinned;
@@ -169,7 +170,10 @@ def build_frame(
                     draw = MeshDraw(object_id, mesh, world, rgba, selected=is_selected)
                 if "texture" in obj.data:
                     draw = with_texture(draw, document, obj, object_pose, pose.time_s, problems)
-                meshes.append(draw)
+                if "materials" in obj.data:   # one draw per primitive, each with its own material
+                    meshes += primitive_draws(draw, document, obj, object_pose, pose.time_s, problems)
+                else:
+                    meshes.append(draw)
         elif obj.kind in MORPH_KINDS:
             rgba = tuple(min(max(c, 0.0), 1.0) for c in object_pose.value("color").tolist())
             try:
@@ -217,6 +221,50 @@ def build_frame(
             points += rig_points
     return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points),
                        show_grid=show_grid, show_axes=show_axes, problems=tuple(problems), billboards=billboards)
+
+
+_SUBMESHES: "OrderedDict[tuple, Mesh]" = OrderedDict()
+
+
+def _submesh(mesh: Mesh, start: int, count: int) -> Mesh:
+    """The faces ``start:start+count`` of ``mesh`` (all its vertices), the same Mesh for the same request."""
+    key = (mesh.uid, start, count)
+    got = _SUBMESHES.get(key)
+    if got is None:
+        got = _SUBMESHES[key] = Mesh(mesh.positions, mesh.normals, mesh.uvs, mesh.faces[start:start + count],
+                                     mesh.name)
+        while len(_SUBMESHES) > 512:
+            _SUBMESHES.popitem(last=False)
+    return got
+
+
+def primitive_draws(draw: MeshDraw, document: Document, obj, object_pose, time_s: float,
+                    problems: list[str]) -> list[MeshDraw]:
+    """``draw`` (the object's own material) split by ``data["materials"]``: one draw per primitive's
+    face range; an entry with a ``color`` has its own colour and ``texture`` (seen through the object's
+    UV transform), one without is the object's own material. Faces past the entries' ranges keep the
+    object's own material."""
+    from dataclasses import replace
+
+    mesh, out, start = draw.mesh, [], 0
+    total = mesh.face_count
+    entries = [e for e in obj.data.get("materials", ()) if isinstance(e, Mapping)]
+    for entry in entries:
+        count = min(max(int(entry.get("faces", 0)), 0), total - start)
+        if count <= 0:
+            continue
+        part = replace(draw, mesh=_submesh(mesh, start, count))
+        start += count
+        if "color" in entry:
+            rgba = tuple(min(max(float(c), 0.0), 1.0) for c in entry["color"])
+            part = replace(part, color=rgba, texture=None)
+            if "texture" in entry:
+                textured = replace(obj, data={**obj.data, "texture": entry["texture"]})
+                part = with_texture(part, document, textured, object_pose, time_s, problems)
+        out.append(part)
+    if start < total:
+        out.append(replace(draw, mesh=_submesh(mesh, start, total - start)))
+    return out
 
 
 def _skinned(document: Document, pose: Pose, object_id: str, mesh: Mesh, rgba: tuple, is_selected: bool,
@@ -387,6 +435,10 @@ def check_assets(document: Document) -> tuple[list[AssetProblem], list[AssetProb
         texture = data.get("texture")
         if isinstance(texture, Mapping) and "asset" in texture:
             checker.texture(f"objects.{oid}.data.texture.asset", texture["asset"])
+        for i, entry in enumerate(data.get("materials", ()) or ()):
+            texture = entry.get("texture") if isinstance(entry, Mapping) else None
+            if isinstance(texture, Mapping) and "asset" in texture:
+                checker.texture(f"objects.{oid}.data.materials[{i}].texture.asset", texture["asset"])
         if "skin" in data and obj.kind in ("mesh", "morph_mesh", "morph_sequence"):
             checker.skin(oid, obj)
     return checker.problems, checker.warnings

@@ -1,6 +1,7 @@
 """glTF meshes as core ``Mesh`` values, and single-mesh ``.glb`` files for mesh assets.
 
-An imported glTF mesh (all its triangle primitives merged) is written beside the project as a
+An imported glTF mesh (all its triangle primitives merged, their face ranges kept for the
+object's per-primitive ``data["materials"]``) is written beside the project as a
 small ``.glb`` of one node and one mesh, which :func:`animeditor.io.media.meshes.load_mesh` reads back
 like any other mesh file: positions, normals and texture coordinates survive as float32. A skinned
 primitive's ``JOINTS_n``/``WEIGHTS_n`` are read in the same vertex order (:func:`gltf_mesh_skin`).
@@ -108,10 +109,12 @@ def target_names(spec: dict, count: int) -> tuple[str, ...]:
     return tuple(names)
 
 
-def gltf_mesh(gltf: dict, buffers: list[bytes], mesh_index: int
+def gltf_mesh(gltf: dict, buffers: list[bytes], mesh_index: int, face_counts: list[int] | None = None
               ) -> tuple[Mesh | None, list[int], list[str], list[tuple[str, Mesh]]]:
     """Mesh ``mesh_index`` with its triangle primitives merged, the material of each primitive, warnings
-    about what was left out, and its morph targets as (name, full mesh) (merged like the base)."""
+    about what was left out, and its morph targets as (name, full mesh) (merged like the base).
+    ``face_counts``: a list to which each kept primitive's triangle count is appended (its faces are
+    consecutive in the merged mesh, in that order)."""
     spec = gltf["meshes"][mesh_index]
     name = spec.get("name") or f"mesh{mesh_index}"
     parts, targets, materials, warnings = [], [], [], []
@@ -122,6 +125,8 @@ def gltf_mesh(gltf: dict, buffers: list[bytes], mesh_index: int
             warnings.append(f"mesh {name!r} primitive {p}: no triangles (mode {primitive.get('mode', 4)}); left out")
             continue
         parts.append(mesh)
+        if face_counts is not None:
+            face_counts.append(mesh.face_count)
         targets.append(_primitive_targets(gltf, buffers, primitive, mesh, where))
         materials.append(primitive.get("material", -1))
     if not parts:

@@ -7,6 +7,8 @@
   bottom-left) and indices; objects sharing a mesh share its accessors. Morph objects add morph
   targets (:mod:`animeditor.io.gltf.morph_export`); a ``"billboard"`` becomes a quad in its
   object's XY plane (glTF has no camera-facing quads), which the report says;
+- with ``data["materials"]`` (several primitives) one primitive per entry's face range, sharing the
+  vertex accessors: the object's own material, or the entry's colour and texture;
 - its material is its own: the object's ``color`` is the base colour (alpha < 1 or a texture with
   transparency blends), double sided because the editor draws both sides; ``data["texture"]``'s
   image becomes an embedded PNG base-colour texture (its wrap and filter in the sampler; unlit
@@ -22,7 +24,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -149,12 +151,14 @@ def _texture(parts: SceneParts, image: int, wrap: str, filter_name: str) -> int:
 
 
 def material_for(parts: SceneParts, document: Document, object_id: str, color: np.ndarray,
-                 texture_transform: Any = None) -> int:
+                 texture_transform: Any = None, obj: Any = None) -> int:
     """The object's own material: base colour (clamped to [0, 1]) and its texture, if any.
 
-    ``texture_transform(grid) -> dict | None``: the KHR_texture_transform of the first frame.
+    ``texture_transform(grid) -> dict | None``: the KHR_texture_transform of the first frame;
+    ``obj``: the object as it should be read (a primitive's material: its data's texture), else the
+    document's.
     """
-    obj = document.objects[object_id]
+    obj = obj if obj is not None else document.objects[object_id]
     rgba = [float(min(max(c, 0.0), 1.0)) for c in color]
     pbr: dict[str, Any] = {"baseColorFactor": rgba, "metallicFactor": 0.0, "roughnessFactor": 0.5}
     material: dict[str, Any] = {"name": obj.name, "pbrMetallicRoughness": pbr, "doubleSided": True}
@@ -244,6 +248,8 @@ def _mesh_entry(parts: SceneParts, document: Document, oid: str, color, weights,
     primitive: dict[str, Any] = {"attributes": attributes, "indices": indices,
                                  "material": material_for(parts, document, oid, color, texture_transform), "mode": 4}
     entry: dict[str, Any] = {"name": obj.name, "primitives": [primitive]}
+    if obj.kind == "mesh" and obj.data.get("materials"):
+        entry["primitives"] = _primitives(parts, document, oid, mesh, primitive, texture_transform)
     if targets:
         primitive["targets"] = targets
         entry["weights"] = [float(w) for w in weights]
@@ -251,6 +257,42 @@ def _mesh_entry(parts: SceneParts, document: Document, oid: str, color, weights,
     parts.meshes.append(entry)
     parts.mesh_of[oid] = len(parts.meshes) - 1
     return parts.mesh_of[oid]
+
+
+def _primitives(parts: SceneParts, document: Document, oid: str, mesh: Mesh, own: dict[str, Any],
+                texture_transform: Any = None) -> list[dict]:
+    """One primitive per ``data["materials"]`` entry (its face range, the same vertex accessors): the
+    object's own material ``own["material"]``, or the entry's colour and texture."""
+    obj = document.objects[oid]
+    b = parts.builder
+    index_type = UNSIGNED_SHORT if mesh.vertex_count <= 65535 else UNSIGNED_INT
+    out, start = [], 0
+    entries = [e for e in obj.data["materials"] if isinstance(e, Mapping)]
+    ranges = []
+    for e in entries:
+        count = min(max(int(e.get("faces", 0)), 0), mesh.face_count - start)
+        if count > 0:
+            ranges.append((e, start, count))
+            start += count
+    if start < mesh.face_count:
+        ranges.append(({}, start, mesh.face_count - start))
+    for e, first, count in ranges:
+        material = own["material"]
+        if "color" in e:
+            data = {k: v for k, v in obj.data.items() if k not in ("texture", "flipbook")}
+            if "texture" in e:
+                data["texture"] = e["texture"]
+            mine = (parts.material_of.get(oid), parts.grid_of.get(oid))
+            material = material_for(parts, document, oid, np.asarray(e["color"], dtype=np.float64),
+                                    texture_transform, obj=replace(obj, data=data))
+            parts.material_of[oid] = mine[0]            # the object's own material stays the animated one
+            if mine[1] is None:
+                parts.grid_of.pop(oid, None)
+            else:
+                parts.grid_of[oid] = mine[1]
+        indices = b.add_accessor(mesh.faces[first:first + count].reshape(-1), index_type, target=ELEMENT_ARRAY_BUFFER)
+        out.append({"attributes": own["attributes"], "indices": indices, "material": material, "mode": 4})
+    return out
 
 
 def add_nodes(parts: SceneParts, document: Document, trs: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],

@@ -139,7 +139,8 @@ def test_layout_is_saved_restored_and_reset(make_window, editor_env, qtbot):
     window = make_window(scene_document())
     qtbot.waitUntil(lambda: not window.dope_sheet_dock.visibleRegion().isEmpty())
     assert window.curve_editor_dock.visibleRegion().isEmpty()  # the other tab of the bottom dock
-    assert window.tabifiedDockWidgets(window.dope_sheet_dock) == [window.curve_editor_dock]
+    assert window.tabifiedDockWidgets(window.dope_sheet_dock) == [window.curve_editor_dock, window.clip_dock]
+    assert window.clip_dock.visibleRegion().isEmpty()          # the clip editor: the third tab
     qtbot.waitUntil(lambda: window.dope_sheet_dock.height() > 150)
     viewport = window.viewport
     assert viewport.width() > window.width() / 2 and viewport.height() > window.height() / 2

@@ -103,6 +103,11 @@ class MainWindow(QMainWindow):
         # While the inspector is shown, the viewport draws the gimbal rig it shows.
         self.rotation_inspector.gimbal_changed.connect(
             lambda oid, order: self.viewport.set_gimbal(oid or None, order or None))
+        from animeditor.gui.clips.action_list import ActionList
+        from animeditor.gui.clips.clip_editor import ClipEditor
+
+        self.action_list = ActionList(ctx)
+        self.clip_editor = ClipEditor(ctx)
 
     def _dock(self, title: str, name: str, widget: QWidget) -> QDockWidget:
         dock = QDockWidget(title, self)
@@ -123,6 +128,8 @@ class MainWindow(QMainWindow):
         # Built when its tab is first in front: it starts behind the dope sheet.
         self._curve_editor_view = RebuiltView(self.curve_editor_dock, self._new_curve_editor, lazy=True)
         self.undo_dock = self._dock("Undo History", "undo_history_dock", self.undo_history)
+        self.actions_dock = self._dock("Actions", "actions_dock", self.action_list)
+        self.clip_dock = self._dock("Clip Editor", "clip_editor_dock", self.clip_editor)
         self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
         self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks | QMainWindow.DockOption.AllowTabbedDocks
@@ -157,7 +164,7 @@ class MainWindow(QMainWindow):
 
     def docks(self) -> list[QDockWidget]:
         return [self.outliner_dock, self.properties_dock, self.rotation_dock, self.dope_sheet_dock,
-                self.curve_editor_dock, self.undo_dock]
+                self.curve_editor_dock, self.undo_dock, self.actions_dock, self.clip_dock]
 
     def _place_docks(self) -> None:
         area = Qt.DockWidgetArea
@@ -170,7 +177,11 @@ class MainWindow(QMainWindow):
         self.addDockWidget(area.BottomDockWidgetArea, self.dope_sheet_dock)
         self.addDockWidget(area.BottomDockWidgetArea, self.curve_editor_dock)
         self.tabifyDockWidget(self.dope_sheet_dock, self.curve_editor_dock)
+        self.addDockWidget(area.BottomDockWidgetArea, self.clip_dock)
+        self.tabifyDockWidget(self.curve_editor_dock, self.clip_dock)
         self.addDockWidget(area.LeftDockWidgetArea, self.undo_dock)
+        self.addDockWidget(area.LeftDockWidgetArea, self.actions_dock)
+        self.splitDockWidget(self.outliner_dock, self.actions_dock, Qt.Orientation.Vertical)
         for dock in self.docks():
             dock.setVisible(dock is not self.undo_dock)
         self.properties_dock.raise_()
@@ -245,7 +256,7 @@ class MainWindow(QMainWindow):
     def _views(self) -> list:
         """Everything that shows the document; each has ``set_document(document)``."""
         return [self.viewport, self.outliner, self.properties, self._dope_sheet, self.rotation_inspector,
-                self._curve_editor_view, self.playback]
+                self._curve_editor_view, self.action_list, self.clip_editor, self.playback]
 
     def _connect_document(self, document: Document) -> None:
         self._links.link(document, [("time_changed", self._update_time_status),
@@ -288,11 +299,16 @@ class MainWindow(QMainWindow):
         self.setWindowTitle(f"{self.project_name()}{'*' if self.is_dirty() else ''} — {APP_TITLE}")
 
     def focus_area(self) -> str | None:
-        """'objects' when the outliner or the viewport has focus, 'keys' in the dope sheet or curve editor."""
+        """'objects' when the outliner or the viewport has focus, 'keys' in the dope sheet or curve editor,
+        'actions' in the action list, 'strips' in the clip editor."""
         widget = QApplication.focusWidget()
         while widget is not None:
             if widget in (self.outliner, self.viewport):
                 return "objects"
+            if widget is self.action_list:
+                return "actions"
+            if widget is self.clip_editor:
+                return "strips"
             if widget is self.dope_sheet or (widget is self._curve_editor and widget is not None):
                 return "keys"
             widget = widget.parentWidget()

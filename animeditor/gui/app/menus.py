@@ -1,4 +1,4 @@
-"""The main window's menus, actions and shortcuts (File, Edit, View, Key, Armature, Playback, Help).
+"""The main window's menus, actions and shortcuts (File, Edit, View, Key, Animation, Armature, Playback, Help).
 
 Actions live on the window (``Qt.WindowShortcut``), so their keys work wherever focus is, except
 in text fields, which take their own keys first. Edit ▸ Delete / Select All act on objects when
@@ -45,6 +45,7 @@ class EditorActions:
         self._edit_menu(bar.addMenu("&Edit"))
         self._view_menu(bar.addMenu("&View"))
         self._key_menu(bar.addMenu("&Key"))
+        self._animation_menu(bar.addMenu("A&nimation"))
         self._armature_menu(bar.addMenu("&Armature"))
         self._playback_menu(bar.addMenu("&Playback"))
         self._help_menu(bar.addMenu("&Help"))
@@ -157,7 +158,12 @@ class EditorActions:
 
     def delete_selected(self) -> int:
         w = self.w
-        if w.focus_area() != "objects" and w.selection.keys:
+        area = w.focus_area()
+        if area == "actions":
+            return int(w.action_list.delete_current())
+        if area == "strips":
+            return int(w.clip_editor.delete_strip())
+        if area != "objects" and w.selection.keys:
             return key_actions.delete_selected_keys(w.editor_context)
         return w.outliner.delete_selected()
 
@@ -258,6 +264,38 @@ class EditorActions:
         n = euler_filter_objects(w.editor_context, selection_owners(w.editor_context))
         w.statusBar().showMessage(f"Euler filter changed {n} curve{'s' * (n != 1)}", 3000)
         return n
+
+    # ------------------------------------------------------------------ Animation (actions and clip layers)
+    def _animation_menu(self, menu: QMenu) -> None:
+        from animeditor.gui.clips.commands import binding
+
+        w = self.w
+        self.new_action = self._add(menu, "&New Action", lambda: w.action_list.new(),
+                                    tip="A new action for the selected object (its current animation when it "
+                                        "plays none)")
+        self.push_down = self._add(menu, "&Push Down", lambda: w.action_list.push_down(),
+                                   tip="Turn the selected object's active action into a strip on top of its layers")
+        self.cross_fade = self._add(menu, "&Cross-fade to…", self.cross_fade_selected,
+                                    binding(w.editor_context, "cross_fade"),
+                                    "Fade the selected object from what it plays to another action, at the "
+                                    "playhead (two overlapping strips with blend in/out)")
+        menu.addSeparator()
+        menu.addAction(w.actions_dock.toggleViewAction())
+        menu.addAction(w.clip_dock.toggleViewAction())
+
+    def cross_fade_selected(self) -> str | None:
+        from animeditor.gui.clips.cross_fade import ask_cross_fade
+
+        w = self.w
+        oid = w.clip_editor.target_object()
+        if oid is None or not w.document.actions:
+            w.statusBar().showMessage("Nothing to cross-fade: select an object, and have an action to fade to", 4000)
+            return None
+        name = ask_cross_fade(w.editor_context, oid, w)
+        if name is not None:
+            w.clip_editor.canvas.select(oid, name)
+            w.statusBar().showMessage(f"Cross-faded to strip {name}", 3000)
+        return name
 
     # ------------------------------------------------------------------ Armature
     def _armature_menu(self, menu: QMenu) -> None:

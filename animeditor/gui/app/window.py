@@ -33,6 +33,10 @@ class EditorWindow(Protocol):
     viewport: Viewport
     outliner: Outliner
     undo_dock: QDockWidget
+    actions_dock: QDockWidget
+    clip_dock: QDockWidget
+    action_list: Any   # gui.clips.action_list.ActionList
+    clip_editor: Any   # gui.clips.clip_editor.ClipEditor
 
     @property
     def document(self) -> Document: ...

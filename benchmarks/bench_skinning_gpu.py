@@ -1,9 +1,12 @@
 """GPU skinning: ``python benchmarks/bench_skinning_gpu.py [--quick]``.
 
 A mesh of about 100,000 vertices (a uv sphere), 4 influences per vertex over 64 joints, drawn skinned
-in the vertex shader (``render.gl.skin_renderer``: joint data of the frame uploaded to a texture
-buffer, joints and weights uploaded once) against drawing the same mesh unskinned through the plain
-mesh program, on this machine's GL (llvmpipe when headless), 640 x 360. Each frame has new joint
+on the GPU (``render.gl.skin_renderer``: joint data of the frame uploaded to a uniform block, joints
+and weights uploaded once; every frame a skinning pass writes the skinned positions and normals by
+transform feedback, then the triangles are drawn from them) against drawing the same mesh unskinned
+through the plain mesh program, on this machine's GL (llvmpipe when headless), 640 x 360. (llvmpipe
+shades this sphere's 99,904 vertices 396,182 times in an indexed draw; the pass skins each once. The
+skinned shape covers about 6% more fragments than the sphere, which the ratio includes.) Each frame has new joint
 matrices (the skinned path really uploads and skins every frame) and ends with ``glFinish``; both
 draws alternate in the same context so load from elsewhere lands on both; the best frame of each
 counts. Target: skinned / unskinned <= 1.3. Also shown: dual quaternions, and the mesh through the

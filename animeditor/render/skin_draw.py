@@ -3,9 +3,10 @@
 ``MeshDraw.skin`` holds a :class:`SkinBinding`; the draw's ``mesh`` is then the unskinned mesh (after
 any morph, blended on the CPU) and its world matrix the identity (a skinned mesh is drawn in scene
 space; its object's own transform does not move it, glTF's rule). The renderer skins on the GPU
-(``render.gl.skin_renderer``: joint data in a texture buffer, joints and weights as vertex
-attributes) or, where it cannot (a textured skinned mesh), calls :meth:`SkinBinding.cpu_skin`, the
-numpy reference ``core.skeleton.skinning.skin_vertices``.
+(``render.gl.skin_renderer``: joint data in a uniform block or texture buffer, joints and weights as
+vertex attributes, a skinning pass writing the skinned vertices by transform feedback every frame,
+then the draw from them) or, where it cannot (a textured skinned mesh), calls
+:meth:`SkinBinding.cpu_skin`, the numpy reference ``core.skeleton.skinning.skin_vertices``.
 
 Joint data per method (what the GPU reads, :meth:`SkinBinding.joint_texels`, float32 RGBA texels):
 

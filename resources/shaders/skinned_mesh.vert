@@ -1,17 +1,22 @@
 #version 330 core
-// Skinned meshes (and meshes with per-vertex colours): the joint data of this frame in a texture
-// buffer (RGBA32F, any number of joints), the joints and weights of each vertex as two ivec4/vec4
-// pairs (up to 8 influences). Equal to core.skeleton.skinning.skin_vertices to float32 precision.
-//   neither LINEAR nor DUAL_QUATERNION: no skinning (a_position is drawn where it is; u_model_view moves it)
-//   LINEAR: linear blending, 3 texels per joint (rows of bone_world @ inverse_bind's 3x4)
-//   DUAL_QUATERNION: dual quaternions, 5 texels per joint (real, dual, 3 rows of the scale part);
+// Skinned meshes (and meshes with per-vertex colours), in two programs:
+//   LINEAR or DUAL_QUATERNION defined: the skinning pass. Run over the mesh's vertices as points with
+//     rasterisation discarded, it writes each skinned vertex (scene space) to f_object_position and
+//     f_object_normal by transform feedback, and nothing else (no gl_Position, no varyings).
+//   neither: the draw. a_position / a_normal are drawn where they are (the skinning pass's output
+//     buffers for a skinned mesh, the mesh's own for a vertex-coloured one); u_model_view moves them.
+// Skinning in a pass of its own shades every vertex once: drawn indexed, llvmpipe shades each vertex
+// about 4 times (its vertex cache is small: 396,182 invocations for the 99,904 vertices of
+// benchmarks/bench_skinning_gpu.py's sphere), so skinning inside the draw cost 4 skins per vertex.
+// Equal to core.skeleton.skinning.skin_vertices to float32 precision.
+//   LINEAR: linear blending, 3 rows per joint (rows of bone_world @ inverse_bind's 3x4)
+//   DUAL_QUATERNION: dual quaternions, 5 rows per joint (real, dual, 3 rows of the scale part);
 //     with SCALED (some joint has scale or shear) the blended scale parts are applied first
 //   INFLUENCES_8: the second joints/weights pair is read (5..8 influences)
-// The skinned vertex is in scene space; u_model_view is then the view matrix alone.
-// The host inserts these defines, and "#define VERTEX_COLOR" (per-vertex colours, attribute 7) and
-// "#define FEEDBACK" (the transform-feedback outputs), after the version line: one program per variant,
-// because a software rasteriser (llvmpipe) runs both sides of a branch under a mask and pays for every
-// vertex output, so a program holds only the code and outputs it uses.
+// The host inserts these defines, and "#define VERTEX_COLOR" (per-vertex colours, attribute 7, draw
+// only), after the version line: one program per variant, because a software rasteriser (llvmpipe)
+// runs both sides of a branch under a mask and pays for every vertex output, so a program holds only
+// the code and outputs it uses.
 
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -32,6 +37,11 @@ uniform samplerBuffer u_joints;
 #define JOINT(t) texelFetch(u_joints, t)
 #endif
 
+#if defined(LINEAR) || defined(DUAL_QUATERNION)
+#define SKIN_PASS
+out vec3 f_object_position;   // the skinned vertex (scene space), by transform feedback
+out vec3 f_object_normal;
+#else
 uniform mat4 u_model_view;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_projection;
@@ -42,9 +52,6 @@ out vec2 v_uv;
 #ifdef VERTEX_COLOR
 out vec4 v_color;
 #endif
-#ifdef FEEDBACK
-out vec3 f_object_position;   // the skinned vertex (scene space), for transform feedback
-out vec3 f_object_normal;
 #endif
 
 vec3 unit_or_zero(vec3 v) {
@@ -127,24 +134,27 @@ void dual_quaternion(inout vec3 p, inout vec3 n) {
 }
 #endif
 
+#ifdef SKIN_PASS
 void main() {
     vec3 p = a_position;
     vec3 n = a_normal;
 #if defined(LINEAR)
     linear(p, n);
-#elif defined(DUAL_QUATERNION)
+#else
     dual_quaternion(p, n);
 #endif
-#ifdef FEEDBACK
     f_object_position = p;
     f_object_normal = n;
-#endif
-    vec4 position_view = u_model_view * vec4(p, 1.0);
+}
+#else
+void main() {
+    vec4 position_view = u_model_view * vec4(a_position, 1.0);
     v_position_view = position_view.xyz;
-    v_normal_view = u_normal_matrix * n;
+    v_normal_view = u_normal_matrix * a_normal;
     v_uv = a_uv;
 #ifdef VERTEX_COLOR
     v_color = a_color;
 #endif
     gl_Position = u_projection * position_view;
 }
+#endif

@@ -1,6 +1,7 @@
-"""Skinning on the GPU: the vertices the vertex shader computes (read back with transform feedback)
-equal the numpy reference ``core.skeleton.skinning.skin_vertices`` to 1e-5, for linear and
-dual-quaternion skinning with 1, 2, 4 and 8 influences, rigid and scaled joints, more than 256 joints."""
+"""Skinning on the GPU: the vertices the skinning pass computes (its transform-feedback output, which
+the draw then draws) equal the numpy reference ``core.skeleton.skinning.skin_vertices`` to 1e-5, for
+linear and dual-quaternion skinning with 1, 2, 4 and 8 influences, rigid and scaled joints, more than
+256 joints; a skinned draw looks like the CPU-skinned mesh drawn unskinned, frame after frame."""
 
 from __future__ import annotations
 
@@ -94,3 +95,28 @@ def test_the_joint_block_sizes_are_powers_of_two_and_fall_back_to_the_texture_bu
     assert variant_of(binding, 4, 64) == ("DUAL_QUATERNION", "JOINT_BLOCK 64")
     assert variant_of(binding, 8) == ("DUAL_QUATERNION", "INFLUENCES_8")
     assert variant_of(None, 4) == ()
+
+
+@pytest.mark.parametrize("method", ["linear", "dual_quaternion"])
+@pytest.mark.parametrize("colored", [False, True])
+def test_a_skinned_draw_looks_like_the_cpu_skinned_mesh_drawn_unskinned(renderer, gl_context, method, colored):
+    from animeditor.core.mesh.mesh import Mesh
+    from animeditor.render.camera import Camera
+    from animeditor.render.frame import RenderFrame
+
+    mesh, matrices, vj, vw = _case(400, 8, 4, seed=7)
+    colors = np.tile(np.array([[0.9, 0.3, 0.2, 1.0]], np.float32), (len(mesh.positions), 1)) if colored else None
+    gl_context.make_current()
+
+    def image(draw):
+        frame = RenderFrame(Camera(distance=5.0), (draw,), show_grid=False, show_axes=False)
+        renderer.draw(frame, gl_context.width, gl_context.height, gl_context.framebuffer)
+        return gl_context.read_rgba().astype(int)
+
+    for step in range(3):   # new joint data every frame: the pass runs every frame
+        m = matrices @ compose_trs(np.zeros(3), quat.normalize(np.array([1.0, 0.2 * step, 0.1, 0.0])), np.ones(3))
+        gpu = image(MeshDraw("skinned", mesh, skin=SkinBinding(m, vj, vw, method), vertex_colors=colors))
+        p, n = skin_vertices(mesh.positions, m, vj, vw, method=method, normals=mesh.normals)
+        cpu = image(MeshDraw("cpu", Mesh(p, n, mesh.uvs, mesh.faces, mesh.name), vertex_colors=colors))
+        assert (gpu != cpu).any(axis=2).sum() < 0.01 * gpu.shape[0] * gpu.shape[1]   # float32 vs float64 edges
+        assert (gpu[..., :3] != image(MeshDraw("rest", mesh, vertex_colors=colors))[..., :3]).any()

@@ -256,40 +256,48 @@ def _split_animations(path: Path, groups: list[list[int]]) -> None:
     path.write_text(json.dumps(gltf))
 
 
-def test_animations_on_different_nodes_are_merged_into_one_timeline(tmp_path):
-    # As COLLADA2GLTF writes RiggedFigure: one clip split into one animation per node.
+def test_animations_on_different_nodes_become_actions_that_all_play(tmp_path):
+    # As COLLADA2GLTF writes RiggedFigure (one clip split into one animation per node) and Blender
+    # writes one animation per action: each object plays the first animation that animates it.
     one = tmp_path / "one" / "foreign.gltf"
     one.parent.mkdir()
     _foreign_gltf(one)
-    merged = tmp_path / "split" / "foreign.gltf"
-    merged.parent.mkdir()
-    _foreign_gltf(merged)
-    _split_animations(merged, [[0, 1], [2]])   # node 1's translation and rotation; node 0's scale
+    split = tmp_path / "split" / "foreign.gltf"
+    split.parent.mkdir()
+    _foreign_gltf(split)
+    _split_animations(split, [[0, 1], [2]])   # node 1's translation and rotation; node 0's scale
     want, _ = import_gltf(one, tmp_path / "one" / "out" / "f.animproj")
-    doc, report = import_gltf(merged, tmp_path / "split" / "out" / "f.animproj")
-    assert any("2 animations" in n and "'part0'" in n and "'part1'" in n and "one timeline" in n
+    doc, report = import_gltf(split, tmp_path / "split" / "out" / "f.animproj")
+    assert any("2 animations" in n and "'part0' (playing on child)" in n and "'part1' (playing on Tri angle)" in n
                for n in report.notes), report.notes
-    assert any(line.startswith("note: ") for line in report.lines())
     assert not any("animations" in w for w in report.warnings), report.warnings
+    assert [a.name for a in doc.actions.values()] == ["part0", "part1"]
+    assert doc.objects["child"].data["animation"] == {"action": "part0"}
+    assert doc.objects["Tri angle"].data["animation"] == {"action": "part1"}
+    assert all(not a.stored_curves and not a.stored_tracks for a in doc.actions.values())
     assert doc.fps == want.fps and (doc.frame_start, doc.frame_end) == (want.frame_start, want.frame_end)
-    assert sorted(c.target for c in doc.curves.values()) == sorted(c.target for c in want.curves.values())
+    assert {c.target for c in want.curves.values()} <= {c.target for c in doc.curves.values()}
     assert [t.target for t in doc.rotation_tracks.values()] == ["child/rotation_quaternion"]
-    t = np.linspace(0.0, 0.1, 31)
-    for cid, curve in want.curves.items():
-        np.testing.assert_array_equal(doc.curve_for(curve.target)[1].sample(t), curve.sample(t))
+    for t in np.linspace(0.0, 0.1, 31):
+        a, b = evaluate(want, float(t)), evaluate(doc, float(t))
+        for oid in want.objects:
+            np.testing.assert_allclose(b.objects[oid].world_matrix, a.objects[oid].world_matrix, atol=1e-12)
 
 
-def test_animations_on_the_same_channels_import_the_first_with_a_warning(tmp_path):
+def test_animations_on_the_same_channels_become_actions_the_first_playing(tmp_path):
     path = tmp_path / "foreign.gltf"
     _foreign_gltf(path)
     # part0: node 1's translation and node 0's scale; part1: node 1's translation again and its rotation.
     _split_animations(path, [[0, 2], [0, 1]])
     doc, report = import_gltf(path, tmp_path / "out" / "f.animproj")
-    assert any("2 animations" in w and "imported the first, 'part0'" in w and "'part1'" in w
-               for w in report.warnings), report.warnings
-    assert not report.notes
+    assert not report.warnings, report.warnings
+    assert doc.objects["child"].data["animation"] == {"action": "part0"}
+    assert doc.objects["Tri angle"].data["animation"] == {"action": "part0"}
     assert doc.curve_for("child/location[0]") is not None and doc.curve_for("Tri angle/scale[0]") is not None
-    assert not doc.rotation_tracks   # part1's rotation is left out with it
+    assert not doc.rotation_tracks   # part1 plays nowhere: its channels are stored in it
+    part1 = doc.actions["part1"]
+    assert {t.target for t in part1.stored_tracks.values()} == {"child/rotation_quaternion"}
+    assert "child/location[0]" in {c.target for c in part1.stored_curves.values()}
 
 
 def test_a_last_key_just_past_its_frame_in_float32_ends_the_range_on_that_frame(tmp_path):

@@ -21,8 +21,13 @@ from typing import Any, Callable
 import numpy as np
 
 import animeditor
+from animeditor.core.actions.action import active_action_of
+from animeditor.core.actions.solo import solo_document
+from animeditor.core.actions.strips import strips_of
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
+from animeditor.core.scene_object import with_data
+from animeditor.core.target import target_object_id
 from animeditor.core.evaluate import evaluate
 from animeditor.io.atomic_write import write_atomic
 from animeditor.io.gltf.buffer import FLOAT, BufferBuilder, glb_bytes, gltf_text
@@ -158,7 +163,8 @@ def _check_objects(document: Document, plans: dict[str, list[ChannelPlan]],
     return bad
 
 
-def _baked_plans(document: Document, oid: str, t0: float, t1: float) -> list[ChannelPlan]:
+def _baked_plans(document: Document, oid: str, t0: float, t1: float,
+                 keep_constant: bool = False) -> list[ChannelPlan]:
     truths = EvaluatedTruth(document, oid).truths()
     out = []
     for prop, path, rotation, unit in (("location", "translation", False, "m"), ("rotation", "rotation", True, "rad"),
@@ -166,7 +172,7 @@ def _baked_plans(document: Document, oid: str, t0: float, t1: float) -> list[Cha
         pieces = sampled_pieces(truths[prop], t0, t1, document.fps, rotation=rotation)
         keys, fit = build_sampler(pieces, fps=document.fps, allowed=() if rotation else (LINEAR,),
                                   rotation=rotation)
-        if not np.all(keys.values == keys.values[0]):
+        if keep_constant or not np.all(keys.values == keys.values[0]):
             out.append(ChannelPlan(oid, path, keys, fit, f"{prop} (evaluated frame by frame)", unit, truths[prop]))
     return out
 
@@ -193,7 +199,8 @@ def _output_array(keys: SamplerKeys) -> np.ndarray:
     return stacked.reshape(-1, keys.values.shape[1])
 
 
-def _animation(builder: BufferBuilder, plans: list[ChannelPlan], node_of: dict[str, int], shift_s: float) -> dict:
+def _animation(builder: BufferBuilder, plans: list[ChannelPlan], node_of: dict[str, int], shift_s: float,
+               name: str = "Animation", extras: dict | None = None) -> dict:
     samplers, channels = [], []
     inputs: dict[bytes, int] = {}
     for plan in plans:
@@ -210,7 +217,10 @@ def _animation(builder: BufferBuilder, plans: list[ChannelPlan], node_of: dict[s
         else:
             target = {"node": node_of[plan.object_id], "path": plan.path}
         channels.append({"sampler": len(samplers) - 1, "target": target})
-    return {"name": "Animation", "samplers": samplers, "channels": channels}
+    out: dict[str, Any] = {"name": name, "samplers": samplers, "channels": channels}
+    if extras:
+        out["extras"] = {"animeditor": extras}
+    return out
 
 
 def _approximations(plans: list[ChannelPlan], warnings: list[str]) -> list[Approximation]:
@@ -231,6 +241,163 @@ def _approximations(plans: list[ChannelPlan], warnings: list[str]) -> list[Appro
     return out
 
 
+def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple], t0: float, t1: float,
+                    step: Callable[[float], None], lo: float, hi: float, *,
+                    keep_constant: bool = False) -> tuple[list[ChannelPlan], list[str], list[str]]:
+    """The channels of ``document``'s animation over [t0, t1] (per object: transform, bones, morph
+    weights, colour and texture transforms; objects the check finds wrong baked), its warnings and
+    notes. ``keep_constant``: channels that do not change are kept (the nodes hold rest values, not
+    this animation's)."""
+    warnings: list[str] = []
+    notes: list[str] = []
+    plans: dict[str, list[ChannelPlan]] = {}
+    bones: dict[str, list[ChannelPlan]] = {}
+    pointer_plans: list[ChannelPlan] = []
+    curves = curves_by_component(document)
+    warnings += _extrapolation_warnings(document, t0, t1)
+    baked = modifier_truths(document, t0)
+    count = max(1, len(document.objects))
+    poses: dict[float, object] = {}   # IK bones: every bone and channel asks for the same times
+
+    def pose_at(times):
+        out = []
+        for t in times:
+            t = float(t)
+            got = poses.get(t)
+            if got is None:
+                if len(poses) > 200_000:
+                    poses.clear()
+                got = poses[t] = evaluate(document, t)
+            out.append(got)
+        return out
+
+    for i, oid in enumerate(document.objects):
+        own = curves.get(oid, {})
+        plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
+                      object_channels(document, oid, own, t0, t1, baked=baked.get(oid),
+                                      keep_constant=keep_constant))
+        if document.objects[oid].kind == "armature":
+            bones[oid] = bone_plans(document, oid, curves, t0, t1, pose_at, keep_constant=keep_constant)
+        if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
+            weights = weights_plan(document, oid, own, t0, t1)
+            if weights is not None:
+                plans[oid].append(weights)
+        if oid in parts.material_of:
+            color = _color_plan(document, oid, own, parts.material_of[oid], t0, t1)
+            if color is not None:
+                pointer_plans.append(color)
+        if oid in parts.grid_of:
+            texture, texture_notes = texture_plans(document, oid, parts.material_of[oid], parts.grid_of[oid],
+                                                   own, t0, t1)
+            pointer_plans += texture
+            notes += texture_notes
+        step(lo + (hi - lo) * (i + 1) / count)
+    for oid in _check_objects(document, plans, trs0, t0, t1):
+        if oid in parts.skinned:   # its transform held still in the check: it moves, and glTF cannot say so
+            notes.append(f"{oid}: the skinned mesh object's own transform is animated, which glTF cannot "
+                         f"express (a skinned mesh node's transform is ignored); exported without that "
+                         f"animation (the first frame's transform is kept in the node's extras)")
+            continue
+        warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
+                        f"baked from the evaluated model instead")
+        plans[oid] = _baked_plans(document, oid, t0, t1, keep_constant)
+    plans_out = [p for oid in document.objects for p in plans.get(oid, []) + bones.get(oid, [])] + pointer_plans
+    return plans_out, warnings, notes
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class _Job:
+    """One glTF animation to write: its name, the document it plays, its extras and role."""
+
+    name: str
+    document: Document
+    extras: dict | None
+    role: str                 # "scene" (objects without an active action), "action", "layers"
+    object_id: str | None = None
+
+    @property
+    def t0(self) -> float:
+        return self.document.time_range_s()[0]
+
+    @property
+    def t1(self) -> float:
+        return self.document.time_range_s()[1]
+
+
+def _has_actions(document: Document) -> bool:
+    return bool(document.actions) or any(obj.data.get("animation") for obj in document.objects.values())
+
+
+def _without_animation(document: Document, curves: dict, tracks: dict, frame_range: tuple[int, int]) -> Document:
+    objects = {oid: with_data(obj, animation=None) if obj.data.get("animation") else obj
+               for oid, obj in document.objects.items()}
+    return Document.from_parts(fps=document.fps, frame_range=frame_range, objects=objects, curves=curves,
+                               rotation_tracks=tracks, assets=document.assets, view=document.view,
+                               path=document.path)
+
+
+def _rest_document(document: Document) -> Document:
+    """The document with nothing animated: what the nodes hold when no animation plays."""
+    return _without_animation(document, {}, {}, (document.frame_start, document.frame_end))
+
+
+def _layered_objects(document: Document) -> set[str]:
+    out = set()
+    for oid, obj in document.objects.items():
+        try:
+            if strips_of(obj):
+                out.add(oid)
+        except (ValueError, KeyError, TypeError):
+            pass
+    return out
+
+
+def _animation_jobs(document: Document, notes: list[str]) -> list[_Job]:
+    """The animations of a document with actions: every action alone over its own frame range (as
+    ``sample --action`` plays it), the scene's own channels (objects without an active action), and
+    per object with clip layers its evaluated motion, baked (glTF cannot blend animations)."""
+    layered = _layered_objects(document)
+    jobs = []
+    for aid, action in document.actions.items():
+        active = sorted(oid for oid, obj in document.objects.items()
+                        if active_action_of(obj) == aid and oid not in layered)
+        extras = {"id": aid, "frame_range": list(action.frame_range), "active": active}
+        jobs.append(_Job(action.name, solo_document(document, aid), extras, "action"))
+    live = {oid for oid, obj in document.objects.items() if active_action_of(obj) is None and oid not in layered}
+    curves = {cid: c for cid, c in document.curves.items() if target_object_id(c.target) in live}
+    tracks = {tid: t for tid, t in document.rotation_tracks.items() if target_object_id(t.target) in live}
+    if curves or tracks:
+        scene = _without_animation(document, curves, tracks, (document.frame_start, document.frame_end))
+        jobs.append(_Job("Animation", scene, {"role": "scene"}, "scene"))
+    for oid in sorted(layered, key=list(document.objects).index):
+        name = f"{document.objects[oid].name} layers"
+        notes.append(f"{oid}: its clip layers (strips) are exported baked from the evaluated model as the animation "
+                     f"{name!r}; glTF has no blending of animations")
+        jobs.append(_Job(name, document, {"role": "layers", "object": oid, "active": [oid],
+                                          "frame_range": [document.frame_start, document.frame_end]},
+                         "layers", oid))
+    return jobs
+
+
+def _layer_plans(document: Document, oid: str, t0: float, t1: float) -> list[ChannelPlan]:
+    """An object's evaluated motion (strips, active action and all), sampled: its transform and,
+    for an armature, every bone's."""
+    plans = _baked_plans(document, oid, t0, t1, True)
+    if document.objects[oid].kind == "armature":
+        poses: dict[float, object] = {}
+
+        def pose_at(times):
+            out = []
+            for t in times:
+                if float(t) not in poses:
+                    poses[float(t)] = evaluate(document, float(t))
+                out.append(poses[float(t)])
+            return out
+
+        plans += bone_plans(document, oid, {}, t0, t1, pose_at, keep_constant=True, bake_all=True)
+    return plans
+
+
 def build_gltf(document: Document, *, progress: Progress | None = None,
                cancel: Cancel | None = None) -> tuple[dict, bytes, ExportReport]:
     """The glTF JSON, its binary buffer and the report (without writing anything).
@@ -247,82 +414,53 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
     t0, t1 = document.time_range_s()
     warnings: list[str] = []
     notes: list[str] = []
+    layered = _has_actions(document)
+    jobs = _animation_jobs(document, notes) if layered else [_Job("Animation", document, None, "scene")]
     animate = t1 > t0
-    if not animate:
+    if not animate and not layered:
         warnings.append(f"the frame range [{document.frame_start}, {document.frame_end}] is a single frame; "
                         f"exported without animation")
-    shift_s = max(0.0, -t0)   # glTF times may not be negative
+        jobs = []
+    jobs = [job for job in jobs if job.t1 > job.t0]
+    shift_s = max([0.0] + [-job.t0 for job in jobs])   # glTF times may not be negative
     if shift_s:
         notes.append(f"the frame range starts before 0 s; glTF times are shifted by {shift_s:g} s")
-    pose0 = evaluate(document, t0)
-    curves = curves_by_component(document)
+    # With actions, every animation plays on its own: the nodes hold the values nothing animates (rest).
+    node_doc = _rest_document(document) if layered else document
+    pose0 = evaluate(node_doc, t0)
+    curves = curves_by_component(node_doc)
     trs0 = {oid: _local_trs(pose0, oid) for oid in document.objects}
     colors = {oid: np.array(pose0.objects[oid].value("color")) for oid in document.objects}
-    weights0 = {oid: weight_values(document, oid, curves.get(oid, {}), [t0])[0]
-                for oid, obj in document.objects.items() if obj.kind in MORPH_KINDS and _has_morph(document, oid)}
+    weights0 = {oid: weight_values(node_doc, oid, curves.get(oid, {}), [t0])[0]
+                for oid, obj in document.objects.items() if obj.kind in MORPH_KINDS and _has_morph(node_doc, oid)}
     builder = BufferBuilder()
     parts = SceneParts(builder)
 
     def texture_transform(oid, grid):
-        return static_transform(document, oid, grid, curves.get(oid, {}), t0)
+        return static_transform(node_doc, oid, grid, curves.get(oid, {}), t0)
 
-    roots = add_nodes(parts, document, trs0, colors, weights0, texture_transform)
-    add_joint_nodes(parts, document, pose0)
-    add_skins(parts, document, roots)
+    roots = add_nodes(parts, node_doc, trs0, colors, weights0, texture_transform)
+    add_joint_nodes(parts, node_doc, pose0)
+    add_skins(parts, node_doc, roots)
     step(0.1)
 
-    plans: dict[str, list[ChannelPlan]] = {}
-    bones: dict[str, list[ChannelPlan]] = {}
-    pointer_plans: list[ChannelPlan] = []
-    if animate:
-        warnings += _extrapolation_warnings(document, t0, t1)
-        baked = modifier_truths(document, t0)
-        count = max(1, len(document.objects))
-        poses: dict[float, object] = {}   # IK bones: every bone and channel asks for the same times
-
-        def pose_at(times):
-            out = []
-            for t in times:
-                t = float(t)
-                got = poses.get(t)
-                if got is None:
-                    if len(poses) > 200_000:
-                        poses.clear()
-                    got = poses[t] = evaluate(document, t)
-                out.append(got)
-            return out
-
-        for i, oid in enumerate(document.objects):
-            own = curves.get(oid, {})
-            plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
-                          object_channels(document, oid, own, t0, t1, baked=baked.get(oid)))
-            if document.objects[oid].kind == "armature":
-                bones[oid] = bone_plans(document, oid, curves, t0, t1, pose_at)
-            if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
-                weights = weights_plan(document, oid, own, t0, t1)
-                if weights is not None:
-                    plans[oid].append(weights)
-            if oid in parts.material_of:
-                color = _color_plan(document, oid, own, parts.material_of[oid], t0, t1)
-                if color is not None:
-                    pointer_plans.append(color)
-            if oid in parts.grid_of:
-                texture, texture_notes = texture_plans(document, oid, parts.material_of[oid], parts.grid_of[oid],
-                                                       own, t0, t1)
-                pointer_plans += texture
-                notes += texture_notes
-            step(0.1 + 0.7 * (i + 1) / count)
-        for oid in _check_objects(document, plans, trs0, t0, t1):
-            if oid in parts.skinned:   # its transform held still in the check: it moves, and glTF cannot say so
-                notes.append(f"{oid}: the skinned mesh object's own transform is animated, which glTF cannot "
-                             f"express (a skinned mesh node's transform is ignored); exported without that "
-                             f"animation (the first frame's transform is kept in the node's extras)")
-                continue
-            warnings.append(f"object {oid!r}: its curves do not give its evaluated transform (a pose modifier?); "
-                            f"baked from the evaluated model instead")
-            plans[oid] = _baked_plans(document, oid, t0, t1)
-        step(0.9)
-    all_plans = [p for oid in document.objects for p in plans.get(oid, []) + bones.get(oid, [])] + pointer_plans
+    animations: list[dict] = []
+    all_plans: list[ChannelPlan] = []
+    for k, job in enumerate(jobs):
+        lo, hi = 0.1 + 0.8 * k / len(jobs), 0.1 + 0.8 * (k + 1) / len(jobs)
+        if job.role == "layers":
+            job_plans = _layer_plans(job.document, job.object_id, job.t0, job.t1)
+        else:
+            job_plans, more_warnings, more_notes = _plan_animation(job.document, parts, trs0, job.t0, job.t1, step,
+                                                                   lo, hi, keep_constant=layered)
+            warnings += more_warnings
+            notes += more_notes
+        step(hi)
+        if job_plans:
+            animations.append(_animation(builder, job_plans, parts.node_of, shift_s, job.name, job.extras))
+            all_plans += job_plans
+    step(0.9)
+    pointer_plans = [p for p in all_plans if p.path.startswith("/")]
     if any(p.path.endswith("baseColorFactor") for p in pointer_plans):
         notes.append("material colour animation uses KHR_animation_pointer; viewers without it show the "
                      "first frame's colour")
@@ -336,7 +474,7 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
         if np.any(plan.keys.values < 0.0) or np.any(plan.keys.values > 1.0):
             warnings.append(f"{plan.object_id}: the animated colour leaves [0, 1]; viewers may clamp it")
     warnings += parts.warnings
-    gltf = _assemble(document, parts, roots, builder, all_plans, shift_s)
+    gltf = _assemble(document, parts, roots, builder, animations, all_plans, shift_s)
     binary = builder.data()
     approximations = _approximations(all_plans, warnings)
     report = ExportReport(None, 0, len(parts.nodes), len(parts.meshes), len(all_plans),
@@ -347,8 +485,7 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
 
 
 def _assemble(document: Document, parts: SceneParts, roots: list[int], builder: BufferBuilder,
-              plans: list[ChannelPlan], shift_s: float) -> dict:
-    animation = _animation(builder, plans, parts.node_of, shift_s) if plans else None
+              animations: list[dict], plans: list[ChannelPlan], shift_s: float) -> dict:
     extras = {"animeditor": {"fps": document.fps, "frame_range": [document.frame_start, document.frame_end],
                              "time_shift_s": shift_s}}
     gltf: dict[str, Any] = {"asset": {"version": "2.0", "generator": f"animeditor {animeditor.__version__}",
@@ -363,8 +500,8 @@ def _assemble(document: Document, parts: SceneParts, roots: list[int], builder: 
                         ("cameras", parts.cameras), ("skins", parts.skins)):
         if items:
             gltf[name] = items
-    if animation is not None:
-        gltf["animations"] = [animation]
+    if animations:
+        gltf["animations"] = animations
     if builder.accessors:
         gltf["accessors"] = builder.accessors
         gltf["bufferViews"] = builder.buffer_views

@@ -8,10 +8,15 @@
   material gives the object its colour, and a base-colour texture becomes an image asset there too;
 - skins become armature objects with bones, their joints' animation bone channels, and skinned
   meshes get ``data["skin"]`` (:mod:`animeditor.io.gltf.skins`);
-- perspective cameras become ``"camera"`` objects (``data["camera"]``: fov_y_rad, near, far);
-- the animation becomes curves and rotation tracks (several animations whose channels animate
-  pairwise different (node, path)s are merged into the one timeline, with a note; else the first
-  is imported, with a warning naming the others) (:mod:`animeditor.io.gltf.import_animation`):
+- cameras become ``"camera"`` objects (``data["camera"]``: fov_y_rad, near, far; an orthographic one
+  ``projection: "orthographic"``, xmag, ymag, near, far);
+- every animation becomes an action named as in the file (unnamed ones ``animation<i>``), all in
+  ``document.actions``; each object's (armature's, for bone channels) active action is the first
+  animation in the file that animates it (Blender's importer rule; an animeditor export's extras
+  say which instead), so its channels for that object are the document's own and the others are
+  stored in the actions; an action's frame range is its own keys' range, the document's covers the
+  active ones (or the extras'); animeditor's "scene" animation (extras ``role``) is the scene's own.
+  Channels (:mod:`animeditor.io.gltf.import_animation`):
   translation/scale as location/scale curves, rotations as quaternion tracks with the matching
   interpolation (CUBICSPLINE ones as component curves), colour animation through
   KHR_animation_pointer as colour curves. Frame rate and range come from the file's animeditor
@@ -27,15 +32,17 @@ from typing import Any
 
 import numpy as np
 
+from animeditor.core.actions.action import Action
 from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Asset, Document, unique_name
 from animeditor.core.rotation.matrix import decompose_trs
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.scene_object import SceneObject, with_data, with_property
+from animeditor.core.target import target_object_id
 from animeditor.io.gltf.read import GltfFormatError, read_gltf
 from animeditor.io.gltf.channels import CUBICSPLINE, SamplerKeys, evaluate_keys
 from animeditor.io.gltf.import_animation import (
-    guess_fps, is_constant, read_sampler, rotation_track, scalar_curve, snap_times,
+    guess_fps, is_constant, ordinary_channels, read_sampler, rotation_track, scalar_curve, snap_times,
 )
 from animeditor.io.gltf.mesh_assets import gltf_mesh, gltf_mesh_skin, image_file, import_material, offset_shift, write_mesh_glb
 from animeditor.io.gltf.scene import CAMERA_DEFAULTS
@@ -65,15 +72,6 @@ class ImportReport:
         out = [f"{self.source}: {self.object_count} objects, {self.curve_count} curves, "
                f"{self.rotation_track_count} rotation tracks, {len(self.files_written)} asset files written"]
         return out + ["warning: " + w for w in self.warnings] + ["note: " + n for n in self.notes]
-
-
-def _channel_key(channel: dict) -> tuple:
-    """What a channel animates: (node, path), or the KHR_animation_pointer it points at."""
-    target = channel.get("target", {}) if isinstance(channel.get("target"), dict) else {}
-    if target.get("path") == "pointer":
-        pointer = target.get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer")
-        return ("pointer", str(pointer))
-    return (target.get("node"), target.get("path"))
 
 
 def _object_ids(nodes: list[dict], order: list[int]) -> dict[int, str]:
@@ -138,6 +136,7 @@ class _Importer:
         self.asset_dir = (project_path.parent if project_path is not None else path.parent) / f"{stem}_meshes"
         self.warnings: list[str] = []
         self.notes: list[str] = []
+        self.fold_constants = True   # constant channels become rest values (one animation only)
         self.written: list[Path] = []
         self.made: list[Path] = []  # files and folders that did not exist before this import
         # What the document will hold, gathered here and handed to Document.from_parts at the end.
@@ -168,19 +167,11 @@ class _Importer:
         order = sorted(order)  # the file's node order (an animeditor export's object order)
         nodes = gltf.get("nodes", [])
         ids = _object_ids(nodes, order)
-        animations = self._chosen_animations(gltf.get("animations") or [])
-        times = self._all_times(animations)
-        fps = float(info.get("fps") or guess_fps(times))
+        animations = [(a, anim) for a, anim in enumerate(gltf.get("animations") or []) if isinstance(anim, dict)]
+        # The frame rate from the first animation's keys (always active somewhere; the others' may be
+        # on a finer grid: Fox's Walk would make it 120 fps)
+        fps = float(info.get("fps") or guess_fps(self._all_times(animations[:1])))
         shift = float(info.get("time_shift_s", 0.0))
-        frame_range = info.get("frame_range")
-        if not (isinstance(frame_range, list) and len(frame_range) == 2):
-            # Key times within float32 rounding of a frame count as on it (Fox's last key, 82/24 s, is
-            # stored as 82.0000019/24: the range ends at frame 82, not 83).
-            first = last = 0.0
-            if times.size:
-                first, last = (float(snap_times(np.array([t - shift]), fps)[0]) for t in (times.min(), times.max()))
-            frame_range = [int(np.floor(first * fps + 1e-6)), int(np.ceil(last * fps - 1e-6))]
-            frame_range[1] = max(frame_range[1], frame_range[0] + 1)
         self.fps, self.shift = fps, shift
         material_users: dict[int, list[str]] = {}
         mesh_assets: dict[int, tuple[str | None, list[int], tuple[str, ...]]] = {}
@@ -219,6 +210,8 @@ class _Importer:
                 if material >= 0:
                     material_users.setdefault(material, []).append(oid)
                     self._material(material, props, data, kind)
+                if kind == "mesh" and len(set(materials)) > 1:
+                    data["materials"] = self._primitive_materials(node["mesh"], materials)
             elif "camera" in node:
                 kind = "camera"
                 data["camera"] = self._camera(node["camera"], oid)
@@ -237,12 +230,14 @@ class _Importer:
                                             rotation_mode="quaternion",
                                             properties=props, component_names=names, data=data)
         self._restore_parents(restored)
-        if animations:
-            self._animation(animations, ids, material_users)
+        actions, active_times = self._actions(animations, ids, material_users)
         skins.finish(self.objects)
+        frame_range = info.get("frame_range")
+        if not (isinstance(frame_range, list) and len(frame_range) == 2):
+            frame_range = self._frame_range(active_times)
         return Document.from_parts(fps=fps, frame_range=(int(frame_range[0]), int(frame_range[1])),
                                    objects=self.objects, curves=self.curves, rotation_tracks=self.tracks,
-                                   assets=self.assets)
+                                   assets=self.assets, actions=actions)
 
     def _restore_parents(self, restored: dict[str, str]) -> None:
         """Give skinned mesh objects the parents our export wrote in their extras (one that is not an
@@ -259,29 +254,92 @@ class _Importer:
                 continue
             self.objects[oid] = replace(self.objects[oid], parent=wanted)
 
-    def _chosen_animations(self, animations: list) -> list[tuple[int, dict]]:
-        """(index, animation) of the animations to import into the one timeline: all of them when
-        their channels animate pairwise disjoint things (one clip split into one animation per node,
-        as COLLADA2GLTF writes RiggedFigure), else the first, with a warning naming the others."""
-        found = [(a, anim) for a, anim in enumerate(animations) if isinstance(anim, dict)]
-        if len(found) <= 1:
-            return found
-        seen: set = set()
-        disjoint = True
-        for _, anim in found:
-            own = {_channel_key(c) for c in anim.get("channels", []) if isinstance(c, dict)}
-            if own & seen:
-                disjoint = False
-                break
-            seen |= own
-        names = [repr(anim.get("name", str(a))) for a, anim in found]
-        if disjoint:
-            self.notes.append(f"the file has {len(found)} animations ({', '.join(names)}) animating different "
-                              f"nodes and properties; all were imported into the one timeline")
-            return found
-        self.warnings.append(f"the file has {len(found)} animations that animate the same nodes and properties; "
-                             f"imported the first, {names[0]}; left out {', '.join(names[1:])}")
-        return found[:1]
+    def _frame_range(self, times: np.ndarray) -> list[int]:
+        """Whole frames covering key times (as they are imported: shifted and snapped)."""
+        # Key times within float32 rounding of a frame count as on it (Fox's last key, 82/24 s, is
+        # stored as 82.0000019/24: the range ends at frame 82, not 83).
+        fps = self.fps
+        first = last = 0.0
+        if times.size:
+            first, last = (float(snap_times(np.array([t - self.shift]), fps)[0]) for t in (times.min(), times.max()))
+        frame_range = [int(np.floor(first * fps + 1e-6)), int(np.ceil(last * fps - 1e-6))]
+        frame_range[1] = max(frame_range[1], frame_range[0] + 1)
+        return frame_range
+
+    def _actions(self, animations: list[tuple[int, dict]], ids: dict[int, str],
+                 material_users: dict[int, list[str]]) -> tuple[dict[str, Action], np.ndarray]:
+        """Every animation as an action (see the module docstring); returns the actions and the key
+        times of the animations active somewhere (for the document's frame range).
+
+        With several animations a constant channel stays a curve (folding it into the rest value
+        would change what the other animations play)."""
+        self.fold_constants = len(animations) <= 1
+        scene_c, scene_t = self.curves, self.tracks
+        taken_channels: set[str] = set(scene_c) | set(scene_t)
+        made: list[tuple[str | None, dict, dict, dict, np.ndarray]] = []   # (action id | None: scene's own, ...)
+        action_ids: set[str] = set()
+        names: set[str] = set()
+        actions: dict[str, Action] = {}
+        for a, anim in animations:
+            self.curves, self.tracks = {}, {}
+            self._animation([(a, anim)], ids, material_users)
+            curves, tracks = {}, {}
+            for got, out in ((self.curves, curves), (self.tracks, tracks)):
+                for cid, channel in got.items():
+                    nid = unique_name(cid, taken_channels)
+                    taken_channels.add(nid)
+                    out[nid] = channel
+            extras = anim.get("extras", {})
+            mine = extras.get("animeditor", {}) if isinstance(extras, dict) else {}
+            mine = mine if isinstance(mine, dict) else {}
+            times = self._all_times([(a, anim)])
+            if mine.get("role") == "scene":
+                made.append((None, curves, tracks, mine, times))
+                continue
+            name = anim.get("name") if isinstance(anim.get("name"), str) and anim.get("name").strip() else f"animation{a}"
+            name = unique_name(name, names)
+            names.add(name)
+            wanted = mine.get("id") if isinstance(mine.get("id"), str) and mine.get("id") else name
+            aid = unique_name(_ID_BAD.sub("_", wanted), action_ids)
+            action_ids.add(aid)
+            rng = mine.get("frame_range")
+            if not (isinstance(rng, list) and len(rng) == 2 and all(isinstance(v, int) for v in rng) and rng[1] >= rng[0]):
+                rng = self._frame_range(times)
+            actions[aid] = Action(name, (int(rng[0]), int(rng[1])))
+            made.append((aid, curves, tracks, mine, times))
+        self.curves, self.tracks = scene_c, scene_t
+        # Which action plays on which object: an animeditor export says so; else the first that animates it.
+        listed = any(isinstance(m.get("active"), list) for _, _, _, m, _ in made)
+        active: dict[str, str | None] = {}
+        for aid, curves, tracks, mine, _ in made:
+            if aid is None:
+                continue
+            owners = {target_object_id(c.target) for c in curves.values()} | \
+                     {target_object_id(t.target) for t in tracks.values()}
+            chosen = set(mine.get("active") or ()) & owners if listed else owners
+            for oid in chosen:
+                active.setdefault(oid, aid)
+        active_times = []
+        for aid, curves, tracks, _, times in made:
+            live_c = {k: c for k, c in curves.items() if aid is None or active.get(target_object_id(c.target)) == aid}
+            live_t = {k: t for k, t in tracks.items() if aid is None or active.get(target_object_id(t.target)) == aid}
+            self.curves.update(live_c)
+            self.tracks.update(live_t)
+            if aid is None or aid in active.values():
+                active_times.append(times)
+            if aid is not None:
+                actions[aid] = actions[aid].with_stored({k: c for k, c in curves.items() if k not in live_c},
+                                                        {k: t for k, t in tracks.items() if k not in live_t})
+        for oid, aid in active.items():
+            if oid in self.objects:
+                self.objects[oid] = with_data(self.objects[oid], animation={"action": aid})
+        if len(actions) > 1:
+            said = []
+            for aid, action in actions.items():
+                on = sorted(oid for oid, a in active.items() if a == aid)
+                said.append(f"{action.name!r} (playing on {', '.join(on)})" if on else f"{action.name!r} (ready to assign)")
+            self.notes.append(f"the file has {len(actions)} animations, imported as actions: {'; '.join(said)}")
+        return actions, (np.concatenate(active_times) if active_times else np.zeros(0))
 
     def _all_times(self, animations: list[tuple[int, dict]]) -> np.ndarray:
         from animeditor.io.gltf.read import read_accessor
@@ -312,7 +370,10 @@ class _Importer:
         self.made.clear()
 
     def _mesh_asset(self, mesh_index: int) -> tuple[str | None, list[int], tuple[str, ...]]:
-        mesh, materials, warnings, targets = gltf_mesh(self.gltf, self.buffers, mesh_index)
+        if not hasattr(self, "face_counts"):
+            self.face_counts: dict[int, list[int]] = {}
+        mesh, materials, warnings, targets = gltf_mesh(self.gltf, self.buffers, mesh_index,
+                                                       self.face_counts.setdefault(mesh_index, []))
         self.warnings += warnings
         if mesh is None:
             return None, materials, ()
@@ -320,9 +381,9 @@ class _Importer:
         self._write(path, lambda: write_mesh_glb(mesh, path, targets))
         asset_id = unique_name(path.stem, self.assets)
         self.assets[asset_id] = Asset("mesh", self._relative(path))
-        if len(set(materials)) > 1:
+        if len(set(materials)) > 1 and targets:
             self.warnings.append(f"mesh {mesh.name!r} has primitives with {len(set(materials))} materials; "
-                                 f"the object takes the first one's colour")
+                                 f"a morph object takes the first one's colour")
         return asset_id, materials, tuple(name for name, _ in targets)
 
     def _material(self, index: int, props: dict, data: dict, kind: str) -> None:
@@ -342,11 +403,37 @@ class _Importer:
         data["texture"] = {"asset": got.image_key, **got.texture}
         props.update(got.uv)
 
+    def _primitive_materials(self, mesh_index: int, materials: list[int]) -> list[dict]:
+        """``data["materials"]``: each primitive's face count; the first primitive's material (and any
+        primitive sharing it) is the object's own, the others have their colour and texture."""
+        entries: list[dict] = []
+        for material, faces in zip(materials, self.face_counts[mesh_index]):
+            if material == materials[0]:
+                entries.append({"faces": faces})
+                continue
+            props: dict = {"color": (1.0, 1.0, 1.0, 1.0)}   # glTF's default material is white
+            own: dict = {}
+            if material >= 0:
+                self._material(material, props, own, "mesh")
+                if any(props.get(k) not in (None, v) for k, v in
+                       (("uv_offset", (0.0, 0.0)), ("uv_scale", (1.0, 1.0)), ("uv_rotation", (0.0,)))):
+                    self.warnings.append(f"mesh {mesh_index} material {material}: its texture transform is "
+                                         f"left out (a primitive's texture is seen through the object's)")
+            entry: dict = {"faces": faces, "color": [float(c) for c in props["color"]]}
+            if "texture" in own:
+                entry["texture"] = own["texture"]
+            entries.append(entry)
+        return entries
+
     def _camera(self, index: int, oid: str) -> dict:
         camera = self.gltf.get("cameras", [])[index]
+        if camera.get("type") == "orthographic" and isinstance(camera.get("orthographic"), dict):
+            o = camera["orthographic"]   # glTF's xmag/ymag may be negative (a mirrored view): kept by size
+            return {"projection": "orthographic", "xmag": abs(float(o["xmag"])), "ymag": abs(float(o["ymag"])),
+                    "near": float(o["znear"]), "far": float(o["zfar"])}
         if camera.get("type") != "perspective":
             self.warnings.append(f"camera {oid!r} is {camera.get('type')!r}; imported as a perspective camera")
-            return dict(CAMERA_DEFAULTS)
+            return {k: CAMERA_DEFAULTS[k] for k in ("fov_y_rad", "near", "far")}
         p = camera["perspective"]
         return {"fov_y_rad": float(p["yfov"]), "near": float(p["znear"]),
                 "far": float(p.get("zfar", CAMERA_DEFAULTS["far"]))}
@@ -354,8 +441,8 @@ class _Importer:
     def _animation(self, animations: list[tuple[int, dict]], ids: dict[int, str],
                    material_users: dict[int, list[str]]) -> None:
         texture_channels: dict[str, dict] = {}
-        for a, animation, c, channel in [(a, anim, c, ch) for a, anim in animations
-                                         for c, ch in enumerate(anim.get("channels", []))]:
+        # KHR_animation_pointer channels addressing node TRS or weights come as ordinary channels.
+        for a, animation, c, channel in ordinary_channels(self.gltf, animations, ids):
             where = f"/animations/{a}/channels/{c}"
             target = channel.get("target", {})
             path = target.get("path")
@@ -379,7 +466,8 @@ class _Importer:
             if target.get("node") in self.skins.bone_of and path in _BONE_PATHS:
                 keys = read_sampler(self.gltf, self.buffers, sampler, path == "rotation", where,
                                     3 if path in _PATHS else None)
-                self.skins.add_channel(target["node"], path, keys, self._times(keys), self.curves, self.tracks)
+                self.skins.add_channel(target["node"], path, keys, self._times(keys), self.curves, self.tracks,
+                                       fold_constants=self.fold_constants)
                 continue
             oid = ids.get(target.get("node"))
             if oid is None or target.get("node") in self.skins.bone_of:
@@ -454,7 +542,7 @@ class _Importer:
         rest = list(obj.value(prop))
         names = obj.component_names.get(prop, ())
         for i in range(min(size, keys.values.shape[1])):
-            if is_constant(keys, i):
+            if self.fold_constants and is_constant(keys, i):
                 rest[i] = float(keys.values[0, i])
                 continue
             component = names[i] if i < len(names) else i

@@ -173,7 +173,7 @@ def sampled_pieces(truth: Truth, t0: float, t1: float, fps: float, rotation: boo
 
 # ---------------------------------------------------------------------------- one object
 def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation: bool, source: str,
-          unit: str, tol: float) -> ChannelPlan | None:
+          unit: str, tol: float, keep_constant: bool = False) -> ChannelPlan | None:
     keys, fit = build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol)
     if rotation and keys.interpolation == CUBICSPLINE:
         norms = np.linalg.norm(keys.values, axis=1)
@@ -181,14 +181,16 @@ def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation:
             # glTF wants unit rotation values; non-unit keyed components are sampled instead.
             keys, fit = build_sampler(replace(pieces, degree=np.full(pieces.count, OTHER, dtype=np.int8)),
                                       fps=fps, allowed=(), rotation=True, tol=tol)
-    if keys.count and np.all(keys.values == keys.values[0]):
+    if keys.count and np.all(keys.values == keys.values[0]) and not keep_constant:
         return None  # it never moves: the node's static value says it
     return ChannelPlan(oid, path, keys, fit, source, unit, pieces.truth)
 
 
 def object_channels(document: Document, oid: str, curves: dict[str, dict[int, object]], t0: float, t1: float,
-                    *, baked: dict[str, Truth] | None = None, tol: float = SAMPLE_TOLERANCE) -> list[ChannelPlan]:
-    """translation / rotation / scale channels of one object (those that change over [t0, t1]).
+                    *, baked: dict[str, Truth] | None = None, tol: float = SAMPLE_TOLERANCE,
+                    keep_constant: bool = False) -> list[ChannelPlan]:
+    """translation / rotation / scale channels of one object (those that change over [t0, t1]; all
+    that have channels when ``keep_constant``: the node's static value is then not this animation's).
 
     ``baked``: truth functions replacing the model's own for ``"location"``/``"rotation"`` (the
     outputs of pose modifiers): (m,) times -> (m, 3) locations or (m, 4) quaternions (w, x, y, z).
@@ -201,10 +203,10 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
     vec = (STEP, LINEAR, CUBICSPLINE)
     if "location" in baked:
         plans.append(_plan(oid, "translation", sampled_pieces(baked["location"], t0, t1, fps), fps, allowed=vec,
-                           rotation=False, source="location (pose modifier, sampled)", unit="m", tol=tol))
+                           rotation=False, source="location (pose modifier, sampled)", unit="m", tol=tol, keep_constant=keep_constant))
     elif curves.get("location"):
         plans.append(_plan(oid, "translation", property_pieces(curves["location"], obj.value("location"), t0, t1, fps),
-                           fps, allowed=vec, rotation=False, source="location curves", unit="m", tol=tol))
+                           fps, allowed=vec, rotation=False, source="location curves", unit="m", tol=tol, keep_constant=keep_constant))
     if "rotation" in baked:
         pieces = sampled_pieces(baked["rotation"], t0, t1, fps, rotation=True)
         allowed, source = (), "rotation (pose modifier, sampled)"
@@ -221,10 +223,10 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
         pieces = None
     if pieces is not None:
         plans.append(_plan(oid, "rotation", pieces, fps, allowed=allowed, rotation=True, source=source,
-                           unit="rad", tol=tol))
+                           unit="rad", tol=tol, keep_constant=keep_constant))
     if curves.get("scale"):
         plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1, fps), fps,
-                           allowed=vec, rotation=False, source="scale curves", unit="", tol=tol))
+                           allowed=vec, rotation=False, source="scale curves", unit="", tol=tol, keep_constant=keep_constant))
     return [p for p in plans if p is not None]
 
 

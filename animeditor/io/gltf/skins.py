@@ -247,8 +247,10 @@ class SkinImport:
         return out
 
     # ------------------------------------------------------------------ animation
-    def add_channel(self, node: int, path: str, keys: SamplerKeys, times: np.ndarray, curves: dict, tracks: dict) -> None:
-        """A joint node's translation / rotation / scale channel as its bone's channels."""
+    def add_channel(self, node: int, path: str, keys: SamplerKeys, times: np.ndarray, curves: dict, tracks: dict,
+                    fold_constants: bool = True) -> None:
+        """A joint node's translation / rotation / scale channel as its bone's channels (constant
+        components as the bone's pose values when ``fold_constants``, else as curves)."""
         arm = self.bone_of[node]
         bone = arm.bone_json[node]
         prop, size = _CHANNEL_PROP[path]
@@ -262,7 +264,7 @@ class SkinImport:
         value = list(bone.get("properties", {}).get(prop, (1.0, 0.0, 0.0, 0.0) if prop == "rotation_quaternion"
                                                            else (1.0,) * 3 if prop == "scale" else (0.0,) * 3))
         for i in range(size):
-            if is_constant(posed, i):
+            if fold_constants and is_constant(posed, i):
                 value[i] = float(posed.values[0, i])
                 continue
             curves[unique_name(f"{arm.armature_id}_{bone['name']}_{prop}_{i}", curves)] = \
@@ -394,16 +396,20 @@ def add_skins(parts, document, roots: list[int]) -> None:
                                f"blend skinning (viewers show linear skinning)")
 
 
-def bone_plans(document, aid: str, curves: dict, t0: float, t1: float, pose_at) -> list:
+def bone_plans(document, aid: str, curves: dict, t0: float, t1: float, pose_at, *, keep_constant: bool = False,
+               bake_all: bool = False) -> list:
     """The channels of an armature's bones as joint-node channels: each bone's pose channels planned as
     an object's (exact where glTF can say them), then mapped exactly to rest ∘ pose; bones moved by
-    IK are baked from the evaluated pose (``pose_at(times) -> list of Pose``)."""
+    IK (every bone when ``bake_all``) are baked from the evaluated pose (``pose_at(times) -> list of
+    Pose``). ``keep_constant``: channels that do not change are kept too."""
     from animeditor.core.skeleton.armature import armature_of
     from animeditor.io.gltf.channels import LINEAR, build_sampler
     from animeditor.io.gltf.motion import ChannelPlan, object_channels, sampled_pieces
 
     armature = armature_of(document.objects[aid])
     baked_bones = {name for b in armature.bones if b.ik is not None for name in armature.chain(b.name, b.ik.chain_length)}
+    if bake_all:
+        baked_bones = {b.name for b in armature.bones}
     out = []
     for bone in armature.bones:
         owner = bone_owner_of(aid, bone.name)
@@ -417,12 +423,12 @@ def bone_plans(document, aid: str, curves: dict, t0: float, t1: float, pose_at) 
                 pieces = sampled_pieces(truth, t0, t1, document.fps, rotation=rotation)
                 keys, fit = build_sampler(pieces, fps=document.fps, allowed=() if rotation else (LINEAR,),
                                           rotation=rotation)
-                if not np.all(keys.values == keys.values[0]):
+                if keep_constant or not np.all(keys.values == keys.values[0]):
                     out.append(ChannelPlan(owner, path, keys, fit, f"bone {bone.name} (IK, evaluated frame by frame)",
                                            unit, truth))
             continue
         rest = (bone.rest_location, bone.rest_rotation, bone.rest_scale)
-        for plan in object_channels(document, owner, curves.get(owner, {}), t0, t1):
+        for plan in object_channels(document, owner, curves.get(owner, {}), t0, t1, keep_constant=keep_constant):
             out.append(_local_plan(plan, rest))
     return out
 

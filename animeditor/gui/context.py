@@ -6,9 +6,12 @@ menus) and into every view. The main window owns one and swaps its document on N
 a view built on its own (a test, a benchmark) makes its own. The key clipboard (what
 ``gui.keys.clipboard.copy_selected_keys`` made) is one per process, like Blender's keyframe copy
 buffer: every context reads and replaces the same one.
-``key_bindings`` is the home for per-editor key-binding tables (editor name -> table); none is
-registered yet: keys are the shortcuts of the window's menu actions (``gui.app.menus``: I, Shift+E
-Add Bone, Ctrl+P Bind, Alt+W Weight View...) and of each panel's own actions.
+``key_bindings`` is the home for per-editor key-binding tables (editor name -> table of command ->
+key sequence): ``"clips"`` (``gui.clips.commands.BINDINGS``: the action list's F2 and Shift+D, the
+clip editor's I over the influence field, Animation ▸ Cross-fade to…) is registered by its views
+and read by them and the menus. Other keys are the shortcuts of the window's menu actions
+(``gui.app.menus``: I, Shift+E Add Bone, Ctrl+P Bind, Alt+W Weight View...) and of each panel's own
+actions; Help ▸ Keyboard Shortcuts lists them all, read from the actions.
 """
 
 from __future__ import annotations

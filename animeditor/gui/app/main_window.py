@@ -177,7 +177,6 @@ class MainWindow(QMainWindow):
         self.addDockWidget(area.BottomDockWidgetArea, self.dope_sheet_dock)
         self.addDockWidget(area.BottomDockWidgetArea, self.curve_editor_dock)
         self.tabifyDockWidget(self.dope_sheet_dock, self.curve_editor_dock)
-        self.addDockWidget(area.BottomDockWidgetArea, self.clip_dock)
         self.tabifyDockWidget(self.curve_editor_dock, self.clip_dock)
         self.addDockWidget(area.LeftDockWidgetArea, self.undo_dock)
         self.addDockWidget(area.LeftDockWidgetArea, self.actions_dock)

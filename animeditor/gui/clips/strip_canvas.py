@@ -368,7 +368,7 @@ class StripCanvas(ContextView, QWidget):
                     rect = QRectF(self._x(s), y + 5, max(self._x(e) - self._x(s), 2), ROW_HEIGHT_PX - 10)
                     p.fillRect(rect, ACTIVE_FILL)
                     p.setPen(QPen(theme.TEXT, 1))
-                    p.drawText(rect.adjusted(4, 0, -2, 0), Qt.AlignmentFlag.AlignVCenter,
+                    p.drawText(QRectF(rect.left() + 4, rect.top(), w, rect.height()), Qt.AlignmentFlag.AlignVCenter,
                                f"{doc.actions[aid].name} — active (edited in the Dope Sheet), plays on top")
                 continue
             self._paint_strip(p, row, fps)

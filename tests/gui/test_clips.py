@@ -274,3 +274,19 @@ def test_the_shortcuts_help_lists_the_clip_keys(window):
     assert ("Animation", "Cross-fade to…", "Ctrl+Shift+F") in rows
     assert ("Actions", "Rename", "F2") in rows
     assert window.editor_context.key_bindings["clips"]["cross_fade"] == "Ctrl+Shift+F"
+
+
+def test_delete_with_the_clip_editor_focused_deletes_the_chosen_strip_and_a_new_document_empties_both(
+        clip_window, qtbot):
+    canvas = clip_window.clip_editor.canvas
+    clip_window.clip_dock.activateWindow()        # floating: its own window (the main window's shortcuts work in it)
+    qtbot.waitUntil(clip_window.clip_dock.isActiveWindow, timeout=3000)
+    qtbot.mouseClick(canvas, LEFT, NO_MOD, canvas.handle_pos("ball", "walk", "body").toPoint())
+    assert canvas.hasFocus() and canvas.selected == ("ball", "walk")
+    qtbot.keyClick(canvas, Qt.Key.Key_Delete)
+    assert [s.name for s in strips_of(clip_window.document.objects["ball"])] == ["run"]
+    clip_window.undo_stack.undo()
+    assert [s.name for s in strips_of(clip_window.document.objects["ball"])] == ["walk", "run"]
+    clip_window.set_document(two_actions())
+    assert canvas.selected is None and [r.object_id for r in canvas.rows] == ["ball"]
+    assert clip_window.action_list.tree.topLevelItemCount() == 2

@@ -69,7 +69,8 @@ def action_channels(document, action_id: str) -> tuple[dict[str, Curve], dict[st
     tracks = dict(action.stored_tracks)
     live = {oid for oid, obj in document.objects.items() if active_action_of(obj) == action_id}
     if live:
-        curves.update({cid: c for cid, c in document.curves.items() if target_object_id(c.target) in live})
+        curves.update({cid: c for cid, c in document.curves.items() if target_object_id(c.target) in live
+                       and not c.target.split("/")[-1].startswith("strip_influence")})
         tracks.update({tid: t for tid, t in document.rotation_tracks.items() if target_object_id(t.target) in live})
     return curves, tracks
 

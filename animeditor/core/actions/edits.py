@@ -16,7 +16,7 @@ from animeditor.core.actions.action import Action, action_channels, active_actio
 from animeditor.core.actions.strips import Strip, strip_timing, strips_of
 from animeditor.core.document import Document, unique_name
 from animeditor.core.scene_object import SceneObject, with_data
-from animeditor.core.target import target_object_id
+from animeditor.core.target import parse_target, target_object_id
 
 Patch = dict
 
@@ -55,7 +55,10 @@ def _with_animation(obj: SceneObject, *, action: Any = ..., strips: Any = ...) -
 
 
 def _live(document: Document, object_id: str) -> tuple[dict, dict]:
-    curves = {cid: c for cid, c in document.curves.items() if target_object_id(c.target) == object_id}
+    """The object's live channels that belong to its action (not the keyed strip influences, which
+    belong to the object's clip layers and stay when its action changes)."""
+    curves = {cid: c for cid, c in document.curves.items()
+              if target_object_id(c.target) == object_id and parse_target(c.target).property != "strip_influence"}
     tracks = {tid: t for tid, t in document.rotation_tracks.items() if target_object_id(t.target) == object_id}
     return curves, tracks
 

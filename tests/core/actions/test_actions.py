@@ -202,3 +202,12 @@ def test_renaming_and_deleting_a_bone_follow_into_the_actions():
     assert action_problems(doc) == []
     doc.apply_patch(bone_edits.delete_bone(doc, "rig", "forearm"))
     assert not doc.actions["act"].stored_curves and action_problems(doc) == []
+
+
+def test_a_keyed_strip_influence_stays_with_the_object_when_its_action_changes():
+    doc = two_actions()
+    doc.apply_patch(edits.add_strip(doc, "ball", "run", start_s=0.0)[0])
+    doc.apply_patch({("curves", "infl"): line("ball/strip_influence[run]", 0.0, 1.0)})
+    doc.apply_patch(edits.set_active_action(doc, "ball", None))
+    assert "infl" in doc.curves and not any("infl" in a.stored_curves for a in doc.actions.values())
+    assert "infl" not in action_channels(doc, "walk")[0]

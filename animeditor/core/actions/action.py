@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 from animeditor.core.curves.curve import Curve
 from animeditor.core.rotation.track import RotationTrack
-from animeditor.core.target import target_object_id
+from animeditor.core.target import parse_target, target_object_id
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -70,7 +70,7 @@ def action_channels(document, action_id: str) -> tuple[dict[str, Curve], dict[st
     live = {oid for oid, obj in document.objects.items() if active_action_of(obj) == action_id}
     if live:
         curves.update({cid: c for cid, c in document.curves.items() if target_object_id(c.target) in live
-                       and not c.target.split("/")[-1].startswith("strip_influence")})
+                       and parse_target(c.target).property != "strip_influence"})
         tracks.update({tid: t for tid, t in document.rotation_tracks.items() if target_object_id(t.target) in live})
     return curves, tracks
 

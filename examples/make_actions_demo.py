@@ -111,8 +111,8 @@ def actions_patch(doc: Document, origin=(0.0, 0.0, 0.0), prefix: str = "") -> No
 
 
 def add_actions_to_showcase(doc: Document) -> None:
-    """The character, to the right of the showcase's stage."""
-    actions_patch(doc, origin=(6.0, 0.0, 0.0), prefix="act_")
+    """The character, at the front right of the showcase's stage."""
+    actions_patch(doc, origin=(3.0, 0.0, 1.4), prefix="act_")
 
 
 def build_actions_demo() -> Document:

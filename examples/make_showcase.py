@@ -18,7 +18,7 @@ Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds
   three-bone armature whose forearm bends and twists 180°, linear-blend skinned (the "candy wrapper"
   collapse at the elbow) beside dual-quaternion skinned (keeps its volume), and a two-bone IK leg
   whose foot follows an animated target (``make_skinning_demo.py``);
-- ``act_character`` (right of the stage): a skinned stick character with four actions (idle, walk,
+- ``act_character`` (front right of the stage): a skinned stick character with four actions (idle, walk,
   run, nod) whose clip layers cross-fade walk into run and add a nod on top (``make_actions_demo.py``);
 - ``ground``: a plane to stand on.
 Copy this script to make your own projects: it uses only the public model API.

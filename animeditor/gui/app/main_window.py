@@ -134,7 +134,10 @@ class MainWindow(QMainWindow):
         self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
         self.setDockOptions(QMainWindow.DockOption.AnimatedDocks | QMainWindow.DockOption.AllowTabbedDocks
                             | QMainWindow.DockOption.AllowNestedDocks)
-        self._place_docks()
+        # Placed plainly here: the saved layout (``_restore_layout``) or the default one (``_place_docks``)
+        # arranges them. Restoring over docks already tabified leaves Qt's old tab bar on screen.
+        for dock in self.docks():
+            self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, dock)
 
     def _new_dope_sheet(self) -> QWidget:
         from animeditor.gui.dope_sheet.dope_sheet import DopeSheet
@@ -169,6 +172,7 @@ class MainWindow(QMainWindow):
     def _place_docks(self) -> None:
         area = Qt.DockWidgetArea
         for dock in self.docks():
+            self.removeDockWidget(dock)   # out of any tab group first, or Qt keeps the old group's tab bar
             dock.setFloating(False)
         self.addDockWidget(area.LeftDockWidgetArea, self.outliner_dock)
         self.addDockWidget(area.RightDockWidgetArea, self.properties_dock)
@@ -202,7 +206,10 @@ class MainWindow(QMainWindow):
         state = self.settings.value("window/state")
         if geometry is not None:
             self.restoreGeometry(geometry)
-        return state is not None and self.restoreState(state, _LAYOUT_VERSION)
+        if state is not None and self.restoreState(state, _LAYOUT_VERSION):
+            return True
+        self._place_docks()
+        return False
 
     def save_layout(self) -> None:
         self.settings.setValue("window/geometry", self.saveGeometry())

@@ -1,5 +1,5 @@
 // Load a .glb/.gltf with three.js's GLTFLoader (in node, no WebGL) and play its first animation
-// clip with an AnimationMixer; print what three.js computes for every node at the given times:
+// clip (an animeditor file with actions: every clip on the objects it is active on) with an AnimationMixer; print what three.js computes for every node at the given times:
 // {"clips": [{"name", "duration", "tracks"}], "warnings": [...],
 //  "objects": {"<extras.animeditor.id or name>": {"position": [[x, y, z], ...], "quaternion": [[x, y, z, w], ...],
 //              "scale": [...], "matrixWorld": [[16 numbers, column-major], ...], "morph": [[w0, w1, ...], ...]}}}
@@ -45,8 +45,29 @@ scene.traverse((o) => {
   if (id !== undefined) nodes.push([id, o]);
 });
 const mixer = new THREE.AnimationMixer(scene);
-const clip = gltf.animations[0];
-if (clip) mixer.clipAction(clip).play();
+// An animeditor file with actions has one clip per action (and the scene's own, and baked clip layers):
+// the editor's whole document is every clip's tracks for the objects it is active on (extras.animeditor
+// .active; the scene's clip whole), each played once and held at its end, as the editor holds keys.
+const mine = (gltf.parser.json.animations || []).map((d) => d.extras?.animeditor);
+if (mine.some((m) => m && (m.active || m.role))) {
+  gltf.animations.forEach((clip, i) => {
+    const m = mine[i] || {};
+    const active = new Set(m.active || []);
+    const tracks = m.role === "scene" ? clip.tracks : clip.tracks.filter((track) => {
+      const o = THREE.PropertyBinding.findNode(scene, THREE.PropertyBinding.parseTrackName(track.name).nodeName);
+      const u = o?.userData?.animeditor || {};
+      return active.has(u.id) || active.has(u.armature);
+    });
+    if (!tracks.length) return;
+    const action = mixer.clipAction(new THREE.AnimationClip(clip.name, clip.duration, tracks));
+    action.setLoop(THREE.LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+  });
+} else {
+  const clip = gltf.animations[0];
+  if (clip) mixer.clipAction(clip).play();
+}
 
 const objects = {};
 for (const [id] of nodes) objects[id] = { position: [], quaternion: [], scale: [], matrixWorld: [], morph: [] };

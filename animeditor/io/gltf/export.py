@@ -9,6 +9,14 @@ it cannot. Before writing, every object's exported transform is compared with
 :func:`~animeditor.core.evaluate.evaluate` at 25 frames spread over the range; an object that
 disagrees (a pose modifier the exporter does not know) is baked from ``evaluate`` instead.
 
+A document with actions (or clip layers) writes its nodes at their rest values (what holds when no
+animation plays) and several animations: every action alone (``core.actions.solo.solo_document``)
+over its own frame range, named as the action, with ``extras.animeditor`` ``id``, ``frame_range`` and
+``active`` (the objects it plays on, which the importer restores); the scene's own channels
+(objects without an active action; ``role: "scene"``); and per object with strips one animation
+``"<name> layers"`` baked from the evaluated model (``role: "layers"``), since glTF cannot blend.
+Constant channels are kept in these (the nodes do not hold their values).
+
 Output is deterministic: the same document gives the same bytes.
 """
 

@@ -377,7 +377,10 @@ def _target_problems(doc: Document, path: str) -> list[tuple[str, str]]:
         problems = _bone_problems(obj, t.bone)
         if problems:
             return problems
-        obj = armature_of(obj).bone(t.bone)
+        try:
+            obj = armature_of(obj).bone(t.bone)
+        except (ValueError, KeyError, TypeError):
+            return []   # bones that do not parse: core.skeleton.skin.skeleton_problems reports them
     if t.property not in obj.animatable():
         return [(f"one of the properties {', '.join(obj.animatable())}", f"{t.property!r}")]
     try:

@@ -108,17 +108,20 @@ def test_every_action_exports_as_its_own_animation_over_its_own_range():
     doc = multi_action_project()
     gltf, _, report = build_gltf(doc)
     names = [a["name"] for a in gltf["animations"]]
-    assert names == ["Walk", "Run", "Nod", "Animation"]
+    # what plays comes first (viewers start each object on the first animation that moves it): the
+    # active Walk, the scene's own animation, then the actions waiting to be assigned
+    assert names == ["Walk", "Animation", "Run", "Nod"]
     extras = [a["extras"]["animeditor"] for a in gltf["animations"]]
     assert extras[0] == {"id": "walk", "frame_range": [0, 24], "active": ["kid", "root"]}
-    assert extras[1]["active"] == [] and extras[3] == {"role": "scene"}
+    assert extras[2]["active"] == [] and extras[1] == {"role": "scene"}
     accessors = gltf["accessors"]
-    for animation, (f0, f1) in zip(gltf["animations"][:3], [(0, 24), (0, 12), (10, 20)]):
+    by_name = {a["name"]: a for a in gltf["animations"]}
+    for animation, (f0, f1) in zip([by_name["Walk"], by_name["Run"], by_name["Nod"]], [(0, 24), (0, 12), (10, 20)]):
         lows = [accessors[s["input"]]["min"][0] for s in animation["samplers"]]
         highs = [accessors[s["input"]]["max"][0] for s in animation["samplers"]]
         assert min(lows) == pytest.approx(f0 / FPS, abs=1e-6) and max(highs) == pytest.approx(f1 / FPS, abs=1e-6)
     # Run's constant y (1, away from the rest 0) is kept: the nodes hold rest values, not Walk's.
-    run_paths = {(gltf["nodes"][c["target"]["node"]]["name"], c["target"]["path"]) for c in gltf["animations"][1]["channels"]}
+    run_paths = {(gltf["nodes"][c["target"]["node"]]["name"], c["target"]["path"]) for c in by_name["Run"]["channels"]}
     assert ("Root", "translation") in run_paths and ("Kid", "scale") in run_paths
     node_of = {n["name"]: n for n in gltf["nodes"]}
     assert node_of["Root"].get("translation", [0, 0, 0]) == [0, 0, 0]
@@ -161,7 +164,7 @@ def test_a_file_with_one_animation_per_object_plays_every_object(tmp_path):
     gltf["buffers"] = [{"byteLength": len(binary), "uri": "blender.bin"}]
     path.write_text(json.dumps(gltf))
     back, report = import_gltf(path, tmp_path / "b" / "b.animproj")
-    assert [a.name for a in back.actions.values()] == ["Walk", "Run", "Nod", "Animation"]
+    assert sorted(a.name for a in back.actions.values()) == sorted(["Walk", "Run", "Nod", "Animation"])
     # Walk is the first to animate Root and Kid (Nod is not: Blender's rule, the file's order).
     assert back.objects["Root"].data["animation"] == {"action": "Walk"}
     assert back.objects["Kid"].data["animation"] == {"action": "Walk"}
@@ -183,8 +186,9 @@ def test_clip_layers_export_as_one_more_baked_animation_with_a_report_line():
     doc.apply_patch(patch)
     gltf, _, report = build_gltf(doc)
     names = [a["name"] for a in gltf["animations"]]
-    assert names[-1] == "Kid layers", names
-    assert gltf["animations"][-1]["extras"]["animeditor"]["role"] == "layers"
+    # what plays comes before the actions waiting to be assigned
+    assert "Kid layers" in names and names.index("Kid layers") < min(names.index(n) for n in ("Run", "Nod")), names
+    assert gltf["animations"][names.index("Kid layers")]["extras"]["animeditor"]["role"] == "layers"
     assert any("Kid layers" in n and "no blending" in n for n in report.notes), report.notes
     assert "kid" not in gltf["animations"][0]["extras"]["animeditor"]["active"]
 

@@ -136,8 +136,7 @@ def test_sample_vertices_refuses_what_has_no_vertices_with_a_clear_error(tmp_pat
     assert set(report["objects"]["rig"]["bones"]) == {"upper", "lower"}
 
 def test_old_projects_without_skeletons_load_unchanged():
-    for project in (ROOT / "examples").glob("*.animproj"):
-        if project.name in ("skinning_demo.animproj", "showcase.animproj"):
-            continue
+    for name in ("gimbal_lock", "gltf_demo", "morph_demo", "path_demo", "texture_demo"):   # made before skeletons
+        project = ROOT / "examples" / f"{name}.animproj"
         doc = loads_project(project.read_text(), base_dir=project.parent)
         assert not any(o.kind == "armature" for o in doc.objects.values())

@@ -29,7 +29,7 @@ from typing import Any, Callable
 import numpy as np
 
 import animeditor
-from animeditor.core.actions.action import active_action_of
+from animeditor.core.actions.action import action_objects, active_action_of
 from animeditor.core.actions.solo import solo_document
 from animeditor.core.actions.strips import strips_of
 from animeditor.core.rotation import quaternion as quat
@@ -251,11 +251,12 @@ def _approximations(plans: list[ChannelPlan], warnings: list[str]) -> list[Appro
 
 def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple], t0: float, t1: float,
                     step: Callable[[float], None], lo: float, hi: float, *,
-                    keep_constant: bool = False) -> tuple[list[ChannelPlan], list[str], list[str]]:
+                    keep_constant: bool = False,
+                    only: frozenset | None = None) -> tuple[list[ChannelPlan], list[str], list[str]]:
     """The channels of ``document``'s animation over [t0, t1] (per object: transform, bones, morph
     weights, colour and texture transforms; objects the check finds wrong baked), its warnings and
     notes. ``keep_constant``: channels that do not change are kept (the nodes hold rest values, not
-    this animation's)."""
+    this animation's). ``only``: the objects this animation animates (None: all)."""
     warnings: list[str] = []
     notes: list[str] = []
     plans: dict[str, list[ChannelPlan]] = {}
@@ -280,6 +281,8 @@ def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple
         return out
 
     for i, oid in enumerate(document.objects):
+        if only is not None and oid not in only:
+            continue
         own = curves.get(oid, {})
         plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
                       object_channels(document, oid, own, t0, t1, baked=baked.get(oid),
@@ -322,6 +325,7 @@ class _Job:
     extras: dict | None
     role: str                 # "scene" (objects without an active action), "action", "layers"
     object_id: str | None = None
+    objects: frozenset | None = None   # the objects the animation moves (None: all)
 
     @property
     def t0(self) -> float:
@@ -370,13 +374,15 @@ def _animation_jobs(document: Document, notes: list[str]) -> list[_Job]:
         active = sorted(oid for oid, obj in document.objects.items()
                         if active_action_of(obj) == aid and oid not in layered)
         extras = {"id": aid, "frame_range": list(action.frame_range), "active": active}
-        jobs.append(_Job(action.name, solo_document(document, aid), extras, "action"))
+        # only the objects the action animates: the others (a follow-path glider, an IK leg) are not its
+        jobs.append(_Job(action.name, solo_document(document, aid), extras, "action",
+                         objects=frozenset(action_objects(document, aid))))
     live = {oid for oid, obj in document.objects.items() if active_action_of(obj) is None and oid not in layered}
     curves = {cid: c for cid, c in document.curves.items() if target_object_id(c.target) in live}
     tracks = {tid: t for tid, t in document.rotation_tracks.items() if target_object_id(t.target) in live}
     if curves or tracks:
         scene = _without_animation(document, curves, tracks, (document.frame_start, document.frame_end))
-        jobs.append(_Job("Animation", scene, {"role": "scene"}, "scene"))
+        jobs.append(_Job("Animation", scene, {"role": "scene"}, "scene", objects=frozenset(live)))
     for oid in sorted(layered, key=list(document.objects).index):
         name = f"{document.objects[oid].name} layers"
         notes.append(f"{oid}: its clip layers (strips) are exported baked from the evaluated model as the animation "
@@ -384,7 +390,11 @@ def _animation_jobs(document: Document, notes: list[str]) -> list[_Job]:
         jobs.append(_Job(name, document, {"role": "layers", "object": oid, "active": [oid],
                                           "frame_range": [document.frame_start, document.frame_end]},
                          "layers", oid))
-    return jobs
+    # Viewers (Blender's importer, three.js loaders) start each object on the first animation that moves
+    # it: what plays in the editor comes first (actions active somewhere, the scene's own animation,
+    # the clip layers), the actions waiting to be assigned after.
+    playing = [j for j in jobs if j.role != "action" or j.extras["active"]]
+    return playing + [j for j in jobs if j not in playing]
 
 
 def _layer_plans(document: Document, oid: str, t0: float, t1: float) -> list[ChannelPlan]:
@@ -460,7 +470,7 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
             job_plans = _layer_plans(job.document, job.object_id, job.t0, job.t1)
         else:
             job_plans, more_warnings, more_notes = _plan_animation(job.document, parts, trs0, job.t0, job.t1, step,
-                                                                   lo, hi, keep_constant=layered)
+                                                                   lo, hi, keep_constant=layered, only=job.objects)
             warnings += more_warnings
             notes += more_notes
         step(hi)

@@ -369,7 +369,9 @@ class _Loader:
 
         from animeditor.core.actions.action import action_problems
 
-        self.problems += [Problem(*p) for p in skeleton_problems(doc) + action_problems(doc)]
+        self.problems += [Problem(*p) for p in skeleton_problems(doc)]
+        if not self.problems:   # actions name bones: only once the bones are known to be sound
+            self.problems += [Problem(*p) for p in action_problems(doc)]
         if self.problems:
             return doc
         from animeditor.core.skeleton.skin import skin_of

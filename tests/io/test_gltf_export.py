@@ -37,10 +37,11 @@ def demo_file(demo, tmp_path_factory):
     return path, report, gltf, buffers
 
 
-def _channels(gltf, buffers) -> dict:
-    """{(object id or pointer, path): SamplerKeys} of the file's animation (rotations back to w-first)."""
+def _channels(gltf, buffers, name: str | None = None) -> dict:
+    """{(object id or pointer, path): SamplerKeys} of the file's first animation, or of the one called
+    ``name`` (rotations back to w-first)."""
     out = {}
-    animation = gltf["animations"][0]
+    animation = gltf["animations"][0] if name is None else next(a for a in gltf["animations"] if a["name"] == name)
     for channel in animation["channels"]:
         target = channel["target"]
         if target["path"] == "pointer":

@@ -25,8 +25,12 @@ from animeditor.io.project.load import load_project
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
-def _channels(path) -> dict:
-    return _file_channels(*read_gltf(path))
+def _channels(path, name: str | None = None) -> dict:
+    return _file_channels(*read_gltf(path), name)
+
+
+def _animation_names(path) -> list[str]:
+    return [a.get("name") for a in read_gltf(path)[0].get("animations", [])]
 
 
 @pytest.mark.parametrize("project", sorted(EXAMPLES.glob("*.animproj")), ids=lambda p: p.stem)
@@ -38,13 +42,17 @@ def test_export_import_export_round_trips_the_animation_at_every_frame(project, 
     b = load_project(tmp_path / "imported" / "project.animproj")
     second = tmp_path / "second.glb"
     export_gltf(b, second)
-    one, two = _channels(first), _channels(second)
-    assert set(one) == set(two)
+    # every animation of the first export comes back under its name (with actions, each is one)
+    names = _animation_names(first)
+    assert sorted(names) == sorted(_animation_names(second))
     frames = np.arange(a.frame_start, a.frame_end + 1) / a.fps
-    for key, keys in one.items():
-        v1, v2 = evaluate_keys(keys, frames), evaluate_keys(two[key], frames)
-        error = quat.angle_between(v1, v2) if key[1] == "rotation" else np.abs(v1 - v2).max(axis=1)
-        assert error.max() < 1e-6, key
+    for name in names:
+        one, two = _channels(first, name), _channels(second, name)
+        assert set(one) == set(two), name
+        for key, keys in one.items():
+            v1, v2 = evaluate_keys(keys, frames), evaluate_keys(two[key], frames)
+            error = quat.angle_between(v1, v2) if key[1] == "rotation" else np.abs(v1 - v2).max(axis=1)
+            assert error.max() < 1e-6, (name, key)
     # And the imported project itself moves like the original, frame by frame: every object's world
     # matrix, and every skinned mesh's vertices. A skinned mesh object's own transform comes back from the
     # export's extras (its node is at the root and identity: glTF ignores that transform), but its own

@@ -6,6 +6,7 @@
 // Usage: node three_sample.mjs FILE TIMES   (TIMES: seconds separated by commas)
 import { readFile } from "node:fs/promises";
 import path from "node:path";
+import { playDocument } from "./play_document.mjs";
 
 // GLTFLoader touches a few browser globals; node has none of them.
 globalThis.self ??= globalThis;
@@ -45,29 +46,7 @@ scene.traverse((o) => {
   if (id !== undefined) nodes.push([id, o]);
 });
 const mixer = new THREE.AnimationMixer(scene);
-// An animeditor file with actions has one clip per action (and the scene's own, and baked clip layers):
-// the editor's whole document is every clip's tracks for the objects it is active on (extras.animeditor
-// .active; the scene's clip whole), each played once and held at its end, as the editor holds keys.
-const mine = (gltf.parser.json.animations || []).map((d) => d.extras?.animeditor);
-if (mine.some((m) => m && (m.active || m.role))) {
-  gltf.animations.forEach((clip, i) => {
-    const m = mine[i] || {};
-    const active = new Set(m.active || []);
-    const tracks = m.role === "scene" ? clip.tracks : clip.tracks.filter((track) => {
-      const o = THREE.PropertyBinding.findNode(scene, THREE.PropertyBinding.parseTrackName(track.name).nodeName);
-      const u = o?.userData?.animeditor || {};
-      return active.has(u.id) || active.has(u.armature);
-    });
-    if (!tracks.length) return;
-    const action = mixer.clipAction(new THREE.AnimationClip(clip.name, clip.duration, tracks));
-    action.setLoop(THREE.LoopOnce, 1);
-    action.clampWhenFinished = true;
-    action.play();
-  });
-} else {
-  const clip = gltf.animations[0];
-  if (clip) mixer.clipAction(clip).play();
-}
+playDocument(THREE, gltf, scene, mixer);   // as the editor plays it (play_document.mjs)
 
 const objects = {};
 for (const [id] of nodes) objects[id] = { position: [], quaternion: [], scale: [], matrixWorld: [], morph: [] };

@@ -9,6 +9,7 @@
 // Usage: node three_skin.mjs FILE TIMES   (TIMES: seconds separated by commas)
 import { readFile } from "node:fs/promises";
 import path from "node:path";
+import { playDocument } from "./play_document.mjs";
 
 globalThis.self ??= globalThis;
 globalThis.window ??= globalThis;
@@ -36,24 +37,7 @@ scene.traverse((o) => {
   if (a && a.nodes !== undefined && !byNode.has(a.nodes)) byNode.set(a.nodes, o);
 });
 const mixer = new THREE.AnimationMixer(scene);
-// An animeditor file with actions: every clip on the objects it is active on (as three_sample.mjs).
-const mine = (gltf.parser.json.animations || []).map((d) => d.extras?.animeditor);
-if (mine.some((m) => m && (m.active || m.role))) {
-  gltf.animations.forEach((clip, i) => {
-    const m = mine[i] || {};
-    const active = new Set(m.active || []);
-    const tracks = m.role === "scene" ? clip.tracks : clip.tracks.filter((track) => {
-      const o = THREE.PropertyBinding.findNode(scene, THREE.PropertyBinding.parseTrackName(track.name).nodeName);
-      const u = o?.userData?.animeditor || {};
-      return active.has(u.id) || active.has(u.armature);
-    });
-    if (!tracks.length) return;
-    const action = mixer.clipAction(new THREE.AnimationClip(clip.name, clip.duration, tracks));
-    action.setLoop(THREE.LoopOnce, 1);
-    action.clampWhenFinished = true;
-    action.play();
-  });
-} else if (gltf.animations[0]) mixer.clipAction(gltf.animations[0]).play();
+playDocument(THREE, gltf, scene, mixer);   // as the editor plays it (play_document.mjs)
 
 const nodes = {}, meshes = {};
 for (const [index, o] of byNode) {

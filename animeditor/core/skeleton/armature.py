@@ -259,13 +259,19 @@ def armature_of(obj: Any) -> Armature:
     raw = obj.data.get("armature") if obj.kind == "armature" else None
     if raw is None:
         return _EMPTY
-    got = _CACHE.get(id(raw))
+    return cached_on_identity(_CACHE, raw, armature_from_json)
+
+
+def cached_on_identity(cache: dict, raw: Any, build, limit: int = 512) -> Any:
+    """``build(raw)``, remembered in ``cache`` by the identity of ``raw`` (an object's immutable data
+    entry: the same mapping gives the same value; the cache is emptied past ``limit`` entries)."""
+    got = cache.get(id(raw))
     if got is not None and got[0] is raw:
         return got[1]
-    value = armature_from_json(raw)
-    if len(_CACHE) > 512:
-        _CACHE.clear()
-    _CACHE[id(raw)] = (raw, value)
+    value = build(raw)
+    if len(cache) > limit:
+        cache.clear()
+    cache[id(raw)] = (raw, value)
     return value
 
 
@@ -275,5 +281,5 @@ def with_armature(obj: Any, armature: Armature) -> Any:
 
     raw = armature.to_json()
     new = with_data(obj, armature=raw)
-    _CACHE[id(new.data["armature"])] = (new.data["armature"], armature)
+    cached_on_identity(_CACHE, new.data["armature"], lambda _: armature)
     return new

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from animeditor.core.skeleton.armature import MAX_INFLUENCES, SKIN_METHODS, armature_of
+from animeditor.core.skeleton.armature import MAX_INFLUENCES, SKIN_METHODS, armature_of, cached_on_identity
 from animeditor.core.skeleton.skinning import normalize_weights
 
 
@@ -96,16 +96,7 @@ _CACHE: dict[int, tuple[Any, Skin]] = {}
 def skin_of(obj: Any) -> Skin | None:
     """The skin of a mesh object, or None (cached on the identity of the immutable data)."""
     raw = obj.data.get("skin")
-    if raw is None:
-        return None
-    got = _CACHE.get(id(raw))
-    if got is not None and got[0] is raw:
-        return got[1]
-    value = skin_from_json(raw)
-    if len(_CACHE) > 256:
-        _CACHE.clear()
-    _CACHE[id(raw)] = (raw, value)
-    return value
+    return None if raw is None else cached_on_identity(_CACHE, raw, skin_from_json, limit=256)
 
 
 def joint_indices(skin: Skin, armature_pose) -> np.ndarray:

@@ -6,7 +6,7 @@ menus) and into every view. The main window owns one and swaps its document on N
 a view built on its own (a test, a benchmark) makes its own. The key clipboard (what
 ``gui.keys.clipboard.copy_selected_keys`` made) is one per process, like Blender's keyframe copy
 buffer: every context reads and replaces the same one.
-``key_bindings`` is the home for per-editor key-binding tables (editor name -> table of command ->
+Key bindings proper are ``gui.keymap`` tables (one per editor). ``key_bindings`` is the older home for per-editor key-binding tables (editor name -> table of command ->
 key sequence): ``"clips"`` (``gui.clips.commands.BINDINGS``: the action list's F2 and Shift+D, the
 clip editor's I over the influence field, Animation ▸ Cross-fade to…) is registered by its views
 and read by them and the menus. Other keys are the shortcuts of the window's menu actions
@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 class EditorContext:
     """``EditorContext(document, undo_stack, selection)``; ``set_document`` swaps the document."""
 
-    __slots__ = ("document", "undo_stack", "selection", "key_bindings")
+    __slots__ = ("document", "undo_stack", "selection", "key_bindings", "auto_key", "auto_key_only_animated")
     _clipboard: "KeyClipboard | None" = None  # the process's (see the module docstring)
 
     def __init__(self, document: "Document", undo_stack: "QUndoStack", selection: "Selection") -> None:
@@ -37,6 +37,11 @@ class EditorContext:
         self.undo_stack = undo_stack
         self.selection = selection
         self.key_bindings: dict[str, Any] = {}
+        # Auto-key (the transport bar's record toggle; off by default, as in Blender): on, an edit to a
+        # property keys that property at the playhead; ``auto_key_only_animated`` (a preference) limits
+        # that to properties that already have keys.
+        self.auto_key = False
+        self.auto_key_only_animated = False
 
     @property
     def clipboard(self) -> "KeyClipboard | None":

@@ -29,7 +29,8 @@ if TYPE_CHECKING:
 class EditorContext:
     """``EditorContext(document, undo_stack, selection)``; ``set_document`` swaps the document."""
 
-    __slots__ = ("document", "undo_stack", "selection", "key_bindings", "auto_key", "auto_key_only_animated")
+    __slots__ = ("document", "undo_stack", "selection", "key_bindings", "auto_key", "auto_key_only_animated",
+                 "pending_values")
     _clipboard: "KeyClipboard | None" = None  # the process's (see the module docstring)
 
     def __init__(self, document: "Document", undo_stack: "QUndoStack", selection: "Selection") -> None:
@@ -42,6 +43,9 @@ class EditorContext:
         # that to properties that already have keys.
         self.auto_key = False
         self.auto_key_only_animated = False
+        # Edits to animated properties with auto-key off, shown but not keyed until the frame changes
+        # (a ``gui.fields.pending.PendingValues``, made by ``gui.fields.pending.pending_of``).
+        self.pending_values = None
 
     @property
     def clipboard(self) -> "KeyClipboard | None":

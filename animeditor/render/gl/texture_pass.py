@@ -31,6 +31,7 @@ from animeditor.render.texture_draw import INSTANCE_FLOATS, BillboardBatch
 # (location, components, first float) of each instance attribute: see render.texture_draw.INSTANCE_FLOATS.
 _INSTANCE_ATTRIBUTES = ((0, 3, 0), (1, 2, 3), (2, 3, 5), (3, 4, 8), (4, 3, 12), (5, 3, 15), (6, 1, 18))
 _WRAP_CODE = {name: i for i, name in enumerate(WRAP_MODES)}
+_GL_WRAP = {"repeat": GL.GL_REPEAT, "clamp": GL.GL_CLAMP_TO_EDGE, "mirror": GL.GL_MIRRORED_REPEAT}
 
 
 def _renderer_blending() -> None:
@@ -55,9 +56,9 @@ def back_to_front(centers: np.ndarray, forward: np.ndarray) -> np.ndarray:
 class TexturePass:
     """The programs, instance buffer and texture cache of textured drawing in one GL context."""
 
-    def __init__(self, stats: UploadStats) -> None:
+    def __init__(self, stats: UploadStats, mipmaps: bool = True) -> None:
         self.stats = stats
-        self.textures = TextureCache(stats)
+        self.textures = TextureCache(stats, mipmaps)
         self._mesh_program: IncludingProgram | None = None
         self._billboard_program: IncludingProgram | None = None
         self._vao = self._vbo = 0
@@ -103,8 +104,15 @@ class TexturePass:
         self.textures.end_frame()
 
     def _set_atlas(self, program: IncludingProgram, image, wrap: str) -> None:
-        self.textures.bind(image, 0)   # u_atlas samples unit 0 (set once, in initialize)
+        layout = self.textures.bind(image, 0)   # u_atlas samples unit 0 (set once, in initialize)
         GL.glUniform2i(program.location("u_grid"), image.grid.cols, image.grid.rows)
+        GL.glUniform2f(program.location("u_cell"), *layout.cell)
+        GL.glUniform2f(program.location("u_content"), *layout.content)
+        GL.glUniform2f(program.location("u_pad"), *layout.pad)
+        if image.grid.rows * image.grid.cols == 1:   # one image: the sampler wraps (see flipbook_sample.glsl)
+            gl_wrap = _GL_WRAP[wrap]
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, gl_wrap)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, gl_wrap)
         program.set_int("u_wrap", _WRAP_CODE[wrap])
 
     # ------------------------------------------------------------------ meshes

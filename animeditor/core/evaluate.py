@@ -6,7 +6,8 @@ built-in follow-path one and any registered), and each object's transform assemb
 evaluated properties (location, rotation in the object's rotation mode, scale; see
 ``scene_object.local_transform``) and its parent's world matrix. Curves are sampled
 through a packed, vectorised evaluator cached on the document's revision, so a frame with a
-thousand curves costs a handful of numpy calls, not a thousand.
+thousand curves costs a handful of numpy calls, not a thousand. Muted channels (``core.channel_flags``)
+are skipped: their properties keep their rest values.
 """
 
 from __future__ import annotations
@@ -72,12 +73,20 @@ class Pose:
 
 def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.ndarray]:
     """Each curve's values at ``times_s`` ((m,) seconds), by target path, at the document's fps
-    (Blender's 1e-4-frame key snap). Returns (m,) arrays."""
+    (Blender's 1e-4-frame key snap); a muted curve gives its property's rest value. Returns (m,) arrays."""
     t = np.asarray(times_s, dtype=np.float64).reshape(-1)
     out = {}
+    layout = None
     for curve in document.curves.values():
         if targets is None or curve.target in targets:
-            out[curve.target] = curve.sample(t, document.fps)
+            slot = -1
+            if curve.mute:  # not evaluated: the property's rest value
+                layout = layout or _layout_for(document)
+                slot = layout._flat_index(document, curve.target)
+            if slot >= 0:
+                out[curve.target] = np.full(t.shape, layout.rest[slot])
+            else:
+                out[curve.target] = curve.sample(t, document.fps)
     return out
 
 
@@ -123,13 +132,14 @@ class _Layout:
         for target in self.packed.targets:
             curve_slots.append(self._flat_index(document, target))
         self.curve_slots = np.array(curve_slots, dtype=np.intp)
-        # A curve without keys drives nothing: the property keeps its rest value.
-        self.curve_valid = (self.curve_slots >= 0) & (self.packed.key_counts > 0)
+        # A curve without keys drives nothing, nor does a muted one: the property keeps its rest value.
+        self.curve_muted = np.array([c.mute for c in document.curves.values()], dtype=bool).reshape(-1)
+        self.curve_valid = (self.curve_slots >= 0) & (self.packed.key_counts > 0) & ~self.curve_muted
         tracks, track_slots = [], []
         for track in document.rotation_tracks.values():
             t = parse_target(track.target)
             slots = self.slots.get(t.owner)
-            if slots and t.property == "rotation_quaternion" and t.component is None:
+            if slots and t.property == "rotation_quaternion" and t.component is None and not track.mute:
                 tracks.append(track)
                 track_slots.append(np.arange(slots["rotation_quaternion"].start, slots["rotation_quaternion"].stop))
         self.tracks = PackedTracks(tracks)
@@ -273,5 +283,9 @@ def evaluate(document: Document, time_s: float) -> Pose:
         a.setflags(write=False)
     objects = {oid: ObjectPose(oid, flat, layout.slots[oid], q[i], local[i], world[i])
                for i, oid in enumerate(layout.order)}
+    if layout.curve_muted.any():  # a muted channel's value is its property's rest value
+        curve_values = curve_values.copy()
+        muted = np.flatnonzero(layout.curve_muted & (layout.curve_slots >= 0))
+        curve_values[muted] = layout.rest[layout.curve_slots[muted]]
     channels = dict(zip(layout.packed.targets, curve_values.tolist()))
     return Pose(float(time_s), channels, objects, MappingProxyType(armatures))

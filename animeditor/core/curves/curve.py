@@ -7,6 +7,10 @@ points, as in Blender; handles of ``vector``/``auto``/``auto_clamped`` keys are 
 neighbouring keys by :func:`animeditor.core.curves.bezier_handles.recalc_handles`, which every constructor
 here runs, so a Curve never holds stale derived handles.
 
+The channel toggles ``mute`` (evaluation skips the curve: its property keeps its rest value), ``lock``
+(edits of its keys are refused, see ``core.channel_flags``) and ``hide`` (the curve editor does not
+draw it) are per-curve settings; :meth:`Curve.sample` itself ignores them.
+
 Evaluation (:meth:`Curve.sample`) follows Blender 3.4 at the edges too: exact cycle seams land on the
 key Blender lands on, and a time within 1e-4 frames of a key gives the key's value (so it takes the
 document's ``fps``; :mod:`animeditor.core.curves.curve_eval` states the rule).
@@ -86,12 +90,16 @@ class Curve:
     extrapolation_before: str = "constant"
     extrapolation_after: str = "constant"
     auto_smoothing: str = "none"
+    mute: bool = False
+    lock: bool = False
+    hide: bool = False
     _index: dict = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
 
     # ----------------------------------------------------------------- construction
     @staticmethod
     def from_keys(target: str, keys: Iterable[Key], *, extrapolation_before: str = "constant",
-                  extrapolation_after: str = "constant", auto_smoothing: str = "none") -> "Curve":
+                  extrapolation_after: str = "constant", auto_smoothing: str = "none",
+                  mute: bool = False, lock: bool = False, hide: bool = False) -> "Curve":
         """Build a curve from key rows (any order; sorted here). Equal times raise ValueError."""
         rows = sorted(keys, key=lambda k: k.time_s)
         n = len(rows)
@@ -122,14 +130,16 @@ class Curve:
         )
         return Curve.from_arrays(target, extrapolation_before=extrapolation_before,
                                  extrapolation_after=extrapolation_after,
-                                 auto_smoothing=auto_smoothing, missing_handles=missing, **columns)
+                                 auto_smoothing=auto_smoothing, mute=mute, lock=lock, hide=hide,
+                                 missing_handles=missing, **columns)
 
     @staticmethod
     def from_arrays(target: str, *, key_ids: Sequence[str], times, values, handle_left=None,
                     handle_right=None, handle_left_type=None, handle_right_type=None, interp=None,
                     easing=None, back=None, amplitude=None, period_s=None,
                     extrapolation_before: str = "constant", extrapolation_after: str = "constant",
-                    auto_smoothing: str = "none", missing_handles=None) -> "Curve":
+                    auto_smoothing: str = "none", mute: bool = False, lock: bool = False,
+                    hide: bool = False, missing_handles=None) -> "Curve":
         """Build a curve from columns (already sorted by time); omitted columns take defaults.
 
         ``missing_handles`` (n,) bool marks free/aligned keys whose handles were not given: they are
@@ -190,6 +200,9 @@ class Curve:
             extrapolation_before=extrapolation_before,
             extrapolation_after=extrapolation_after,
             auto_smoothing=auto_smoothing,
+            mute=bool(mute),
+            lock=bool(lock),
+            hide=bool(hide),
         )
 
     def replace(self, **changes) -> "Curve":
@@ -222,6 +235,7 @@ class Curve:
                 and self.extrapolation_before == other.extrapolation_before
                 and self.extrapolation_after == other.extrapolation_after
                 and self.auto_smoothing == other.auto_smoothing
+                and self.mute == other.mute and self.lock == other.lock and self.hide == other.hide
                 and all(np.array_equal(getattr(self, n), getattr(other, n)) for n in KEY_COLUMNS))
 
     __hash__ = None  # type: ignore[assignment]
@@ -262,6 +276,10 @@ class Curve:
         t = np.asarray(times_s, dtype=np.float64)
         return sample_curve(self, t.reshape(-1), fps).reshape(t.shape)
 
+    def settings(self) -> dict:
+        """The per-curve :data:`SETTINGS` as keyword arguments (for building a changed copy)."""
+        return {name: getattr(self, name) for name in SETTINGS}
+
     def time_range(self) -> tuple[float, float]:
         """(first, last) key time in seconds; (0, 0) for an empty curve."""
         if len(self) == 0:
@@ -273,7 +291,7 @@ class Curve:
 # once here; edits, packing and evaluation take their column names from these.
 KEY_COLUMNS = ("times", "values", "handle_left", "handle_right", "handle_left_type", "handle_right_type",
                "interp", "easing", "back", "amplitude", "period_s")
-SETTINGS = ("extrapolation_before", "extrapolation_after", "auto_smoothing")
+SETTINGS = ("extrapolation_before", "extrapolation_after", "auto_smoothing", "mute", "lock", "hide")
 _REPLACEABLE = frozenset(("target", "key_ids") + KEY_COLUMNS + SETTINGS)
 
 

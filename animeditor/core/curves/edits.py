@@ -60,8 +60,7 @@ def insert_key(curve: Curve, key: Key) -> Curve:
         if key.id in curve.key_ids:
             raise ValueError(f"curve {curve.target!r} already has a key with id {key.id!r}")
         rows.append(key)
-    return Curve.from_keys(curve.target, rows, extrapolation_before=curve.extrapolation_before,
-                           extrapolation_after=curve.extrapolation_after, auto_smoothing=curve.auto_smoothing)
+    return Curve.from_keys(curve.target, rows, **curve.settings())
 
 
 def insert_value(curve: Curve, time_s: float, value: float, *, key_id: str | None = None,

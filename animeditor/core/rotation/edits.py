@@ -14,6 +14,9 @@ object's own rotation mode, as typing into a property field would:
 
 ``object_id`` may also name a bone, ``"<armature>/bones[<bone>]"`` (an *owner*, see
 ``core.skeleton.edits``): a bone's rotation is read and keyed the same way.
+
+Locked channels (``core.channel_flags``) are never changed: each patch function leaves them out and,
+given a ``skipped`` list, appends their channel keys to it, so the editor can say which were locked.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from animeditor.core.rotation import quaternion as quat
+from animeditor.core.channel_flags import skip_locked
 from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Document, Patch
 from animeditor.core.curves.edits import TIME_EPSILON_S, empty_curve, insert_value, set_values
@@ -98,8 +102,18 @@ def _key_curve(curve: Curve, time_s: float, value: float) -> Curve:
     return insert_value(curve, time_s, value)
 
 
-def set_euler_patch(document: Document, object_id: str, angles, time_s: float) -> Patch:
-    """Patch setting the Euler angles (3,) radians, in the object's (Euler) rotation mode, at ``time_s``."""
+def _unlocked(document: Document, patch: Patch, skipped: list | None) -> Patch:
+    """``patch`` without changes to locked channels (``core.channel_flags``); those go to ``skipped``."""
+    kept, locked = skip_locked(document, patch)
+    if skipped is not None:
+        skipped.extend(locked)
+    return kept
+
+
+def set_euler_patch(document: Document, object_id: str, angles, time_s: float, skipped: list | None = None) -> Patch:
+    """Patch setting the Euler angles (3,) radians, in the object's (Euler) rotation mode, at ``time_s``.
+
+    Locked channels are left as they are; their keys (``("curves", id)``) are appended to ``skipped``."""
     obj = owner_value(document, object_id)
     if obj.rotation_mode == "quaternion":
         raise ValueError(f"object {object_id!r} is in quaternion mode; expected an Euler rotation mode "
@@ -107,7 +121,7 @@ def set_euler_patch(document: Document, object_id: str, angles, time_s: float) -
     a = np.asarray(angles, dtype=np.float64).reshape(3)
     patch: Patch = {}
     _key_component(document, object_id, "rotation_euler", {c: float(a[c]) for c in range(3)}, time_s, patch)
-    return patch
+    return _unlocked(document, patch, skipped)
 
 
 def _track_with_key(track: RotationTrack, time_s: float, q: np.ndarray) -> RotationTrack:
@@ -126,15 +140,15 @@ def _track_with_key(track: RotationTrack, time_s: float, q: np.ndarray) -> Rotat
         values.insert(i, tuple(q))
         interp.insert(i, code)
         ids.insert(i, f"k{n}")
-    return RotationTrack.from_arrays(track.target, ids, times, values, interp, shortest_arc=track.shortest_arc)
+    return RotationTrack.from_arrays(track.target, ids, times, values, interp, **track.settings())
 
 
-def set_quaternion_patch(document: Document, object_id: str, q, time_s: float) -> Patch:
+def set_quaternion_patch(document: Document, object_id: str, q, time_s: float, skipped: list | None = None) -> Patch:
     """Patch setting the quaternion (4,) of a quaternion-mode object at ``time_s`` (see module docstring).
 
     With a rotation track the key at ``time_s`` is set (inserted if none is there; the track stores
     it normalised); without one the components are written as given, any norm, as the property
-    fields do (evaluation normalises).
+    fields do (evaluation normalises). Locked channels are left alone and listed in ``skipped``.
     """
     obj = owner_value(document, object_id)
     if obj.rotation_mode != "quaternion":
@@ -146,35 +160,37 @@ def set_quaternion_patch(document: Document, object_id: str, q, time_s: float) -
         q = -q
     found = rotation_track_of(document, object_id)
     if found is not None and len(found[1]):
-        return {("rotation_tracks", found[0]): _track_with_key(found[1], float(time_s), q)}
+        return _unlocked(document, {("rotation_tracks", found[0]): _track_with_key(found[1], float(time_s), q)},
+                         skipped)
     patch: Patch = {}
     _key_component(document, object_id, "rotation_quaternion", {c: float(q[c]) for c in range(4)}, time_s, patch)
-    return patch
+    return _unlocked(document, patch, skipped)
 
 
-def set_orientation_patch(document: Document, object_id: str, q, time_s: float) -> Patch:
+def set_orientation_patch(document: Document, object_id: str, q, time_s: float, skipped: list | None = None) -> Patch:
     """Patch making the object's orientation at ``time_s`` the rotation of q (4,), in its own mode.
 
     Euler modes get the equivalent triple nearest their current angles; quaternion mode the unit q.
+    Locked channels are left alone and listed in ``skipped``.
     """
     obj = owner_value(document, object_id)
     q = quat.normalize(quat.as_quaternions(q).reshape(4))
     if obj.rotation_mode == "quaternion":
-        return set_quaternion_patch(document, object_id, q, time_s)
+        return set_quaternion_patch(document, object_id, q, time_s, skipped)
     current = euler_angles_at(document, object_id, time_s)
     angles = nearest_euler(quat_to_euler(q, obj.rotation_mode), current, obj.rotation_mode)
     # Keep the current triple when it already is this rotation (no churn from rounding).
     if float(quat.angle_between(quat_from_euler(current, obj.rotation_mode), q)) < 1e-12:
         angles = current
-    return set_euler_patch(document, object_id, angles, time_s)
+    return set_euler_patch(document, object_id, angles, time_s, skipped)
 
 
-def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float) -> Patch:
+def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float, skipped: list | None = None) -> Patch:
     """Patch keying the object's rotation at ``time_s`` with its value there, in its rotation mode.
 
     Euler modes key all three ``rotation_euler`` curves (creating missing ones, named after their
     targets as the editor's Insert Key does); quaternion mode keys the rotation track (creating one,
-    with slerp keys, if the object has none).
+    with slerp keys, if the object has none). Locked channels are left alone and listed in ``skipped``.
     """
     obj = owner_value(document, object_id)
     t = float(time_s)
@@ -189,7 +205,7 @@ def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float
             tid = document.new_id("rotation_tracks", f"{object_id}_rotation")
             patch[("rotation_tracks", tid)] = RotationTrack.from_arrays(
                 format_target(object_id, "rotation_quaternion"), ["k0"], [t], [q], [ROTATION_INTERP_CODE["slerp"]])
-        return patch
+        return _unlocked(document, patch, skipped)
     angles = euler_angles_at(document, object_id, t)
     for c in range(3):
         target = format_target(object_id, "rotation_euler", c)
@@ -198,7 +214,7 @@ def insert_rotation_keys_patch(document: Document, object_id: str, time_s: float
             patch[("curves", document.new_id("curves", target))] = insert_value(empty_curve(target), t, angles[c])
         else:
             patch[("curves", found[0])] = _key_curve(found[1], t, float(angles[c]))
-    return patch
+    return _unlocked(document, patch, skipped)
 
 
 def rotation_key_times(document: Document, object_id: str) -> np.ndarray:

@@ -17,6 +17,10 @@ from animeditor.core.rotation.quaternion_keys import QUAT_INTERPOLATIONS as ROTA
 from animeditor.core.rotation.quaternion_keys import sample_quaternion_keys
 
 ROTATION_INTERP_CODE = {name: i for i, name in enumerate(ROTATION_INTERPOLATIONS)}
+# The per-track settings: the arc rule and the channel toggles (``mute``: not evaluated, the
+# rotation keeps its rest value; ``lock``: its keys are not editable; ``hide``: not drawn in the
+# curve editor), kept by every edit through :meth:`RotationTrack.settings`.
+TRACK_SETTINGS = ("shortest_arc", "mute", "lock", "hide")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -34,9 +38,13 @@ class RotationTrack:
     values: np.ndarray
     interp: np.ndarray
     shortest_arc: bool = True
+    mute: bool = False
+    lock: bool = False
+    hide: bool = False
 
     @staticmethod
-    def from_keys(target: str, keys, *, shortest_arc: bool = True) -> "RotationTrack":
+    def from_keys(target: str, keys, *, shortest_arc: bool = True, mute: bool = False, lock: bool = False,
+                  hide: bool = False) -> "RotationTrack":
         """Build from ``(id, time_s, (w, x, y, z), interp_name)`` tuples (sorted here; normalised)."""
         rows = sorted(keys, key=lambda k: k[1])
         n = len(rows)
@@ -48,10 +56,11 @@ class RotationTrack:
                                  f"{', '.join(ROTATION_INTERPOLATIONS)}")
         interp = np.array([ROTATION_INTERP_CODE[r[3]] for r in rows], dtype=np.int8).reshape(n)
         return RotationTrack.from_arrays(target, [r[0] for r in rows], times, values, interp,
-                                         shortest_arc=shortest_arc)
+                                         shortest_arc=shortest_arc, mute=mute, lock=lock, hide=hide)
 
     @staticmethod
-    def from_arrays(target, key_ids, times, values, interp, *, shortest_arc: bool = True) -> "RotationTrack":
+    def from_arrays(target, key_ids, times, values, interp, *, shortest_arc: bool = True, mute: bool = False,
+                    lock: bool = False, hide: bool = False) -> "RotationTrack":
         """Build from columns (sorted by time); quaternions are normalised, zero ones rejected."""
         times = np.array(times, dtype=np.float64).reshape(-1)
         n = times.shape[0]
@@ -67,7 +76,12 @@ class RotationTrack:
         values = values / norms[:, None]
         for a in (times, values, interp):
             a.setflags(write=False)
-        return RotationTrack(target, tuple(key_ids), times, values, interp, bool(shortest_arc))
+        return RotationTrack(target, tuple(key_ids), times, values, interp, bool(shortest_arc), bool(mute),
+                             bool(lock), bool(hide))
+
+    def settings(self) -> dict:
+        """The per-track :data:`TRACK_SETTINGS` as keyword arguments (for building a changed copy)."""
+        return {name: getattr(self, name) for name in TRACK_SETTINGS}
 
     def __len__(self) -> int:
         return self.times.shape[0]
@@ -76,7 +90,8 @@ class RotationTrack:
         if not isinstance(other, RotationTrack):
             return NotImplemented
         return (self.target == other.target and self.key_ids == other.key_ids
-                and self.shortest_arc == other.shortest_arc and np.array_equal(self.times, other.times)
+                and self.shortest_arc == other.shortest_arc and self.mute == other.mute
+                and self.lock == other.lock and self.hide == other.hide and np.array_equal(self.times, other.times)
                 and np.array_equal(self.values, other.values) and np.array_equal(self.interp, other.interp))
 
     __hash__ = None  # type: ignore[assignment]

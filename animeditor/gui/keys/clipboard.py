@@ -125,8 +125,7 @@ def merge_keys(curve: Curve, keys: list[Key]) -> tuple[Curve, list[str]]:
         rows.append(replace(key, id=kid))
         previous = len(rows) - 1
         ids.append(kid)
-    merged = Curve.from_keys(curve.target, rows, extrapolation_before=curve.extrapolation_before,
-                             extrapolation_after=curve.extrapolation_after, auto_smoothing=curve.auto_smoothing)
+    merged = Curve.from_keys(curve.target, rows, **curve.settings())
     return merged, list(dict.fromkeys(ids))
 
 

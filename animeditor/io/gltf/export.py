@@ -31,6 +31,7 @@ import numpy as np
 import animeditor
 from animeditor.core.actions.action import action_objects, active_action_of
 from animeditor.core.actions.solo import solo_document
+from animeditor.core.channel_flags import without_muted
 from animeditor.core.actions.strips import strips_of
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
@@ -429,6 +430,7 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
         if progress is not None:
             progress(min(max(fraction, 0.0), 1.0))
 
+    document = without_muted(document)  # a muted channel is not evaluated: its property keeps its rest value
     t0, t1 = document.time_range_s()
     warnings: list[str] = []
     notes: list[str] = []

@@ -496,7 +496,8 @@ class _Loader:
         try:
             return Curve.from_arrays(c["target"], extrapolation_before=extrap.get("before", "constant"),
                                      extrapolation_after=extrap.get("after", "constant"),
-                                     auto_smoothing=c.get("auto_smoothing", "none"), **cols)
+                                     auto_smoothing=c.get("auto_smoothing", "none"), mute=c.get("mute", False),
+                                     lock=c.get("lock", False), hide=c.get("hide", False), **cols)
         except ValueError as exc:
             self.problems.append(Problem(path, "a valid curve", str(exc)))
             return None
@@ -525,7 +526,8 @@ class _Loader:
         if self.problems:
             return None
         return RotationTrack.from_keys(t["target"], [(k["id"], k["t"], k["value"], k["interp"]) for k in keys],
-                                       shortest_arc=t.get("shortest_arc", True))
+                                       shortest_arc=t.get("shortest_arc", True), mute=t.get("mute", False),
+                                       lock=t.get("lock", False), hide=t.get("hide", False))
 
 
 def loads_project(data: bytes | str, *, base_dir: str | Path | None = None, path: Path | None = None,

@@ -95,15 +95,23 @@ def _curve_text(curve: Curve, indent: str) -> str:
     head = {"target": curve.target,
             "extrapolation": {"before": curve.extrapolation_before, "after": curve.extrapolation_after},
             "auto_smoothing": curve.auto_smoothing}
+    head.update(_flags(curve))
     inner = indent + "  "
     parts = [f'{inner}"{k}": {_dump(v)}' for k, v in head.items()]
     parts.append(_keys_block(_key_lines(curve), inner))
     return "{\n" + ",\n".join(parts) + "\n" + indent + "}"
 
 
+def _flags(channel) -> dict:
+    """The channel toggles that are on (``"mute": true``...); off ones are never written, so files
+    without toggles save byte-identically to before they existed."""
+    return {name: True for name in ("mute", "lock", "hide") if getattr(channel, name)}
+
+
 def _track_text(track: RotationTrack, indent: str) -> str:
     inner = indent + "  "
     parts = [f'{inner}"target": {_dump(track.target)}', f'{inner}"shortest_arc": {_dump(track.shortest_arc)}']
+    parts += [f'{inner}"{k}": true' for k in _flags(track)]
     keys = [_dump({"id": kid, "t": float(track.times[i]), "value": track.values[i].tolist(),
                    "interp": ROTATION_INTERPOLATIONS[int(track.interp[i])]})
             for i, kid in enumerate(track.key_ids)]

@@ -1,7 +1,9 @@
-"""``animeditor export``, ``import`` and ``render``: glTF out and in, and frames to images or video.
+"""``animeditor export``, ``import`` and ``render``: glTF and BVH out and in, and frames to images or video.
 
     animeditor export PROJECT -o OUT.glb|OUT.gltf
+    animeditor export PROJECT -o OUT.bvh [--armature ID] [--action NAME]
     animeditor import IN.glb|IN.gltf -o PROJECT.animproj
+    animeditor import IN.bvh -o PROJECT.animproj [--rotations euler|quaternion] [--scale F] [--up y|z]
     animeditor render PROJECT -o OUT [--frames A:B] [--size 1280x720] [--camera NAME]
 
 ``render``'s OUT is a folder of PNGs (``frame_0001.png`` ... by scene frame), a ``.gif`` or an
@@ -21,12 +23,21 @@ from pathlib import Path
 
 def add_subparsers(sub) -> None:
     """Add the three subcommands to the ``animeditor`` parser's subparsers."""
-    export = sub.add_parser("export", help="write the project as glTF 2.0 (.glb binary or .gltf JSON)")
+    export = sub.add_parser("export", help="write the project as glTF 2.0 (.glb binary or .gltf JSON) or an "
+                                           "armature's motion as BVH (.bvh)")
     export.add_argument("project")
-    export.add_argument("-o", "--output", required=True, help="OUT.glb or OUT.gltf (in a folder that exists)")
+    export.add_argument("-o", "--output", required=True, help="OUT.glb, OUT.gltf or OUT.bvh (in a folder that exists)")
+    export.add_argument("--armature", help="BVH: the armature to write (id or name; default: the only one)")
+    export.add_argument("--action", help="BVH: the action to write (name or id; default: what the project plays)")
     export.set_defaults(handler=cmd_export)
-    imp = sub.add_parser("import", help="make a project from a glTF 2.0 file (meshes written beside it)")
-    imp.add_argument("gltf", help="IN.glb or IN.gltf")
+    imp = sub.add_parser("import", help="make a project from a glTF 2.0 file (meshes written beside it) or a BVH "
+                                        "motion capture file")
+    imp.add_argument("gltf", metavar="input", help="IN.glb, IN.gltf or IN.bvh")
+    imp.add_argument("--rotations", choices=("euler", "quaternion"),
+                     help="BVH: bone rotations as Euler curves in each joint's channel order (default) or "
+                          "quaternion tracks")
+    imp.add_argument("--scale", help="BVH: length unit, multiplies offsets and positions (e.g. 0.01: cm to m)")
+    imp.add_argument("--up", choices=("y", "z"), help="BVH: the file's up axis (default y; z converts a Z-up file)")
     imp.add_argument("-o", "--output", required=True,
                      help="PROJECT.animproj (in a folder that exists; meshes and images go beside it)")
     imp.set_defaults(handler=cmd_import)
@@ -73,8 +84,12 @@ def cmd_export(args) -> int:
     from animeditor.io.gltf.export import SUFFIXES, export_gltf
 
     input_error, usage_error = _errors()
+    if Path(args.output).suffix.lower() == ".bvh":
+        return _export_bvh(args)
+    if args.armature is not None or args.action is not None:
+        raise usage_error("animeditor export: --armature and --action are for BVH output (-o OUT.bvh)")
     if Path(args.output).suffix.lower() not in SUFFIXES:
-        raise usage_error(f"animeditor export: -o expects a .glb or .gltf file; got {args.output!r}")
+        raise usage_error(f"animeditor export: -o expects a .glb, .gltf or .bvh file; got {args.output!r}")
     doc = _load(args.project)
     check_output_folder(args.output, input_error)
     refuse_asset_problems(doc, args.project, input_error)
@@ -94,9 +109,14 @@ def cmd_import(args) -> int:
     input_error, usage_error = _errors()
     if Path(args.output).suffix.lower() != ".animproj":
         raise usage_error(f"animeditor import: -o expects a .animproj project file; got {args.output!r}")
+    bvh = Path(args.gltf).suffix.lower() == ".bvh"
+    if not bvh and (args.rotations, args.scale, args.up) != (None, None, None):
+        raise usage_error("animeditor import: --rotations, --scale and --up are for BVH files (IN.bvh)")
     if not Path(args.gltf).is_file():
         raise input_error(f"{args.gltf}: no such file")
     check_output_folder(args.output, input_error)
+    if bvh:
+        return _import_bvh(args, input_error, usage_error)
     try:
         report = import_gltf_project(args.gltf, args.output)
     except (GltfFormatError, ValueError, KeyError, IndexError, TypeError) as exc:
@@ -104,6 +124,50 @@ def cmd_import(args) -> int:
         raise input_error(f"{args.gltf}: cannot import ({message})") from None
     except OSError as exc:
         raise input_error(f"cannot write the project ({exc.strerror or exc})") from None
+    for line in report.lines():
+        print(line)
+    return 0
+
+
+def _import_bvh(args, input_error, usage_error) -> int:
+    from animeditor.io.bvh.importer import import_bvh_project
+    from animeditor.io.bvh.reader import BvhFormatError
+
+    scale = 1.0
+    if args.scale is not None:
+        try:
+            scale = float(args.scale)
+        except ValueError:
+            scale = float("nan")
+        if not (scale > 0.0 and scale < float("inf")):
+            raise usage_error(f"animeditor import: --scale expects a positive number like 0.01; got {args.scale!r}")
+    try:
+        report = import_bvh_project(args.gltf, args.output, rotations=args.rotations or "euler", scale=scale,
+                                    up=args.up or "y")
+    except BvhFormatError as exc:
+        raise input_error(str(exc)) from None
+    except ValueError as exc:
+        raise input_error(f"{args.gltf}: cannot import ({exc})") from None
+    except OSError as exc:
+        raise input_error(f"cannot write the project ({exc.strerror or exc})") from None
+    for line in report.lines():
+        print(line)
+    return 0
+
+
+def _export_bvh(args) -> int:
+    from animeditor.cli.common import load_or_fail as _load
+    from animeditor.io.bvh.writer import BvhExportError, export_bvh
+
+    input_error, _ = _errors()
+    doc = _load(args.project)
+    check_output_folder(args.output, input_error)
+    try:
+        report = export_bvh(doc, args.output, armature=args.armature, action=args.action)
+    except BvhExportError as exc:
+        raise input_error(f"{args.project}: {exc}") from None
+    except OSError as exc:
+        raise input_error(f"{args.output}: cannot write ({exc.strerror or exc})") from None
     for line in report.lines():
         print(line)
     return 0

@@ -1,0 +1,212 @@
+"""A BVH file as a project: one armature object, its bones the joints, one action of the motion.
+
+- **Bones**: every ``ROOT``/``JOINT`` is a bone named as the joint (spaces joined by ``_``, as
+  Blender's importer does), its parent the enclosing joint; its rest location the ``OFFSET`` (times
+  ``scale``), rest rotation identity (the bone's axes are the joint's, so the file's angles are the
+  bone's pose angles unchanged), its length the distance to its tail: the ``End Site`` (a leaf), the
+  one child's head, or the mean of the children's heads (Blender's rule); a zero length becomes a
+  tenth of the mean length.
+- **Rotations**: a joint's rotation channels in file order are an intrinsic rotation (``Zrotation
+  Xrotation Yrotation`` is R = Rz·Rx·Ry, what Blender and three.js compute), so the bone's
+  ``rotation_mode`` is that order in capitals (``"ZXY"``) and its ``rotation_euler[k]`` curve holds the
+  k-th rotation channel in radians, key for key (missing axes come last, at zero). With
+  ``rotations="quaternion"`` the bone is in quaternion mode and gets a slerp rotation track of the
+  same rotations, hemisphere-continuous (each key on the side of the previous one).
+- **Positions**: a joint's position channels replace its ``OFFSET`` (Blender's importer: its pose
+  location is position − offset, so the joint's head sits at the channel values in its parent's
+  frame; a missing component counts as 0, as in Blender). three.js's ``BVHLoader`` adds them to the
+  offset instead; the two agree when the offset is zero (almost every root).
+- **Motion**: one key per frame on every channel, linear, frame i at i / fps, fps = 1 / Frame Time
+  (rounded to a whole number when within 0.01 of one: 0.0083333 s → 120 fps). The action is named
+  after the file and is the armature's active action.
+- **Units and axes**: ``scale`` multiplies offsets and positions (0.01 turns centimetres into
+  metres); ``up="z"`` turns a Z-up file into the editor's Y-up world by a −90° X rotation of the
+  armature object (the channels stay as in the file).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from animeditor.core import vocabulary as V
+from animeditor.core.actions.action import Action
+from animeditor.core.curves.curve import Curve
+from animeditor.core.document import Document
+from animeditor.core.rotation import quaternion as quat
+from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
+from animeditor.core.scene_object import SceneObject
+from animeditor.io.bvh.reader import BvhFile, read_bvh
+
+ROTATIONS = ("euler", "quaternion")
+UP_AXES = ("y", "z")
+_BAD_ID = re.compile(r"[^A-Za-z0-9_.-]+")
+
+
+@dataclass(frozen=True, slots=True)
+class BvhImportReport:
+    """What an import made."""
+
+    source: Path
+    armature_id: str
+    bone_count: int
+    frame_count: int
+    fps: float
+    curve_count: int
+    rotation_track_count: int
+    warnings: tuple[str, ...] = ()
+
+    def lines(self) -> list[str]:
+        return [f"{self.source}: armature {self.armature_id!r} with {self.bone_count} bones, "
+                f"{self.frame_count} frames at {self.fps:g} fps, {self.curve_count} curves, "
+                f"{self.rotation_track_count} rotation tracks"] + ["warning: " + w for w in self.warnings]
+
+
+def fps_of(frame_time_s: float) -> float:
+    """The frame rate of a BVH ``Frame Time`` (a whole number when the file rounded one)."""
+    fps = 1.0 / frame_time_s
+    whole = round(fps)
+    return float(whole) if whole >= 1 and abs(fps - whole) < 0.01 else fps
+
+
+def euler_order(channels: tuple[str, ...]) -> str:
+    """The intrinsic order string of a joint's rotation channels (missing axes appended)."""
+    axes = [c[0] for c in channels if c.endswith("rotation")]
+    axes += [a for a in "XYZ" if a not in axes]
+    return "".join(axes)
+
+
+def _lengths(bvh: BvhFile, scale: float) -> np.ndarray:
+    n = len(bvh.joints)
+    out = np.zeros(n)
+    for i, j in enumerate(bvh.joints):
+        kids = bvh.children.get(i, [])
+        if j.end_site is not None and not kids:
+            tail = np.array(j.end_site)
+        elif kids:
+            tail = np.mean([bvh.joints[k].offset for k in kids], axis=0)
+        elif j.end_site is not None:
+            tail = np.array(j.end_site)
+        else:
+            tail = np.zeros(3)
+        out[i] = float(np.linalg.norm(tail)) * scale
+    positive = out[out > 1e-9]
+    fallback = 0.1 * float(positive.mean()) if positive.size else 0.1 * max(scale, 1e-9)
+    return np.where(out > 1e-9, out, fallback)
+
+
+def _linear_curve(target: str, times: np.ndarray, values: np.ndarray, ids: tuple[str, ...]) -> Curve:
+    n = times.shape[0]
+    return Curve.from_arrays(target, key_ids=ids, times=times, values=values,
+                             interp=np.full(n, V.LINEAR, np.int8),
+                             handle_left_type=np.full(n, V.H_VECTOR, np.int8),
+                             handle_right_type=np.full(n, V.H_VECTOR, np.int8))
+
+
+def _unique(wanted: str, taken) -> str:
+    name, k = wanted, 1
+    while name in taken:
+        name = f"{wanted}.{k:03d}"
+        k += 1
+    return name
+
+
+def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: float = 1.0,
+                 up: str = "y") -> tuple[Document, BvhImportReport]:
+    """The document of a read BVH file (see the module docstring); ``name`` names the armature
+    object and the action (the file's stem)."""
+    if rotations not in ROTATIONS:
+        raise ValueError(f"rotations must be one of {', '.join(ROTATIONS)}; got {rotations!r}")
+    if up not in UP_AXES:
+        raise ValueError(f"up must be one of {', '.join(UP_AXES)}; got {up!r}")
+    if not (np.isfinite(scale) and scale > 0.0):
+        raise ValueError(f"scale must be a positive number; got {scale!r}")
+    aid = _BAD_ID.sub("_", name).strip("._") or "bvh"
+    fps = fps_of(bvh.frame_time_s)
+    frames = bvh.frame_count
+    times = np.arange(frames, dtype=np.float64) / fps
+    ids = tuple(f"f{i}" for i in range(frames))
+    motion = bvh.motion
+    lengths = _lengths(bvh, scale)
+    bones: list[dict] = []
+    curves: dict[str, Curve] = {}
+    tracks: dict[str, RotationTrack] = {}
+    warnings: list[str] = []
+    slerp = ROTATION_INTERP_CODE["slerp"]
+    for i, j in enumerate(bvh.joints):
+        owner = f"{aid}/bones[{j.name}]"
+        stem = f"{aid}_{j.name}"
+        offset = np.array(j.offset) * scale
+        order = euler_order(j.channels)
+        bone: dict = {"name": j.name, "parent": None if j.parent is None else bvh.joints[j.parent].name,
+                      "rest": {"location": [float(v) for v in offset], "rotation_quaternion": [1.0, 0.0, 0.0, 0.0],
+                               "scale": [1.0, 1.0, 1.0]},
+                      "length": float(lengths[i]),
+                      "rotation_mode": order if rotations == "euler" else "quaternion"}
+        props: dict[str, list[float]] = {}
+        if j.position_channels:
+            pose_loc = [0.0, 0.0, 0.0]
+            for axis in range(3):
+                col = j.column("XYZ"[axis] + "position")
+                if col is None or frames == 0:
+                    pose_loc[axis] = -float(offset[axis])    # a missing component is 0 (Blender)
+                    continue
+                values = motion[:, col] * scale - offset[axis]
+                curves[_unique(f"{stem}_location_{axis}", curves)] = _linear_curve(
+                    f"{owner}/location[{axis}]", times, values, ids)
+            if any(pose_loc):
+                props["location"] = pose_loc
+        rot = j.rotation_channels
+        if rot and frames:
+            angles = np.zeros((frames, 3))
+            for k, c in enumerate(rot):
+                angles[:, k] = np.deg2rad(motion[:, j.column(c)])
+            if rotations == "euler":
+                for k in range(len(rot)):
+                    curves[_unique(f"{stem}_rotation_euler_{k}", curves)] = _linear_curve(
+                        f"{owner}/rotation_euler[{k}]", times, angles[:, k], ids)
+            else:
+                q = quat.align_hemisphere(quat_from_euler(angles, order))
+                tracks[_unique(f"{stem}_rotation", tracks)] = RotationTrack.from_arrays(
+                    f"{owner}/rotation_quaternion", ids, times, q, np.full(frames, slerp, np.int8), shortest_arc=True)
+        if props:
+            bone["properties"] = props
+        bones.append(bone)
+    action_id = aid
+    armature = SceneObject(name=aid, kind="armature", parent=None,
+                           rotation_mode="quaternion",
+                           properties={"rotation_quaternion": tuple(float(v) for v in (
+                               (np.cos(-np.pi / 4), np.sin(-np.pi / 4), 0.0, 0.0) if up == "z" else (1.0, 0.0, 0.0, 0.0)))},
+                           data={"armature": {"display": "octahedral", "show_rest": False, "bones": bones},
+                                 "animation": {"action": action_id}})
+    last = max(frames - 1, 1)
+    action = Action(name, (0, last))
+    doc = Document.from_parts(fps=fps, frame_range=(0, last), objects={aid: armature}, curves=curves,
+                              rotation_tracks=tracks, actions={action_id: action})
+    report = BvhImportReport(Path(bvh.source), aid, len(bones), frames, fps, len(curves), len(tracks), tuple(warnings))
+    return doc, report
+
+
+def import_bvh(path: str | Path, *, rotations: str = "euler", scale: float = 1.0,
+               up: str = "y") -> tuple[Document, BvhImportReport]:
+    """Read ``path`` into a new Document; raises ``BvhFormatError`` for a file that cannot be read."""
+    path = Path(path)
+    return bvh_document(read_bvh(path), path.stem, rotations=rotations, scale=scale, up=up)
+
+
+def import_bvh_project(path: str | Path, project_path: str | Path, **options) -> BvhImportReport:
+    """Import ``path`` and save it as the project ``project_path``."""
+    from animeditor.io.project.save import save_project
+
+    doc, report = import_bvh(path, **options)
+    doc.path = Path(project_path)
+    save_project(doc, project_path)
+    return report
+
+
+__all__ = ["BvhImportReport", "ROTATIONS", "UP_AXES", "bvh_document", "euler_order", "fps_of", "import_bvh",
+           "import_bvh_project"]

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
+from animeditor.core.channel_flags import locked_message, skip_locked
 from animeditor.core.document import Document, Patch
 
 
@@ -76,15 +77,33 @@ def _current(document: Document, key: tuple[str, str]) -> Any:
     return getattr(document, collection).get(name)
 
 
+# Told "Ball · Location Z is locked" when push_patch leaves locked channels out (the main window's status bar).
+locked_channel_listeners: list[Callable[[str], None]] = []
+
+
 def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, str], Any], text: str,
-               merge_id: int = -1) -> None:
-    """Push one undoable change (nothing is pushed for an empty patch or one that changes nothing)."""
+               merge_id: int = -1) -> list[tuple[str, str]]:
+    """Push one undoable change (nothing is pushed for an empty patch or one that changes nothing).
+
+    Changes to the keys of locked channels (``core.channel_flags.skip_locked``) are left out, the
+    listeners in :data:`locked_channel_listeners` are told which, and their keys are returned."""
     if not patch:
-        return
+        return []
+    patch, skipped = skip_locked(document, patch)
+    if skipped:
+        message = locked_message(document, skipped)
+        for listener in list(locked_channel_listeners):
+            try:
+                listener(message)
+            except RuntimeError:  # its window was closed (the Qt object is gone)
+                locked_channel_listeners.remove(listener)
+    if not patch:
+        return skipped
     command = PatchCommand(document, patch, text, merge_id)
     if all(command.before.get(k) is v for k, v in command.after.items()):
-        return
+        return skipped
     stack.push(command)
+    return skipped
 
 
 # merge ids for continuous edits (one undo step per gesture or per field)

@@ -3,7 +3,8 @@
 Each action takes the :class:`gui.context.EditorContext` it edits (document, undo stack, selection,
 key clipboard), computes the new curves with the pure functions of ``core.curves.edits`` (moves and
 scales of keys: ``core.curves.retime``, shared with the editors' drags) and pushes ONE undo
-command through ``gui.commands.push_patch`` (nothing when there is nothing to do). The ``*_patch``
+command through ``gui.commands.push_patch`` (nothing when there is nothing to do). Keys of locked
+channels (``core.channel_flags``) are left alone: ``push_patch`` drops those changes and says which. The ``*_patch``
 functions compute the same patches without pushing them, so a drag can preview exactly what its
 release will commit.
 """
@@ -108,8 +109,8 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                 patch[("curves", cid)] = edits.insert_value(curve, t, value)
     for armature_id, bone in selection.bones:
         _bone_key_patch(document, armature_id, bone, t, patch)
-    push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
-    return len(patch)
+    skipped = push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
+    return len(patch) - len(skipped)
 
 
 def _bone_key_patch(document: Document, armature_id: str, bone_name: str, t: float, patch: dict) -> None:
@@ -151,10 +152,14 @@ def delete_selected_keys(ctx: EditorContext) -> int:
     count = 0
     for cid, ids in keys.items():
         curve = document.curves[cid]
+        if curve.lock:  # push_patch says which channels were locked
+            patch[("curves", cid)] = None
+            continue
         count += len(ids)
         patch[("curves", cid)] = None if len(ids) == len(curve) else edits.delete_keys(curve, ids)
-    if count:
+    if patch:
         push_patch(ctx.undo_stack, document, patch, f"Delete {count} Key{'s' * (count != 1)}")
+    if count:
         selection.select_keys([])
     return count
 

@@ -6,7 +6,7 @@ import time
 import pytest
 
 from animeditor.core.document import Document
-from animeditor.gui.app.playback import Playback
+from animeditor.gui.transport.playback import Playback
 
 pytestmark = pytest.mark.gui
 

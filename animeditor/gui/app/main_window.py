@@ -21,7 +21,7 @@ from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.app.file_actions import FileActions, new_document
 from animeditor.gui.app.menus import EditorActions
 from animeditor.gui.panels.outliner import Outliner
-from animeditor.gui.app.playback import Playback
+from animeditor.gui.transport.playback import Playback
 from animeditor.gui.app.preferences import Preferences
 from animeditor.gui.app.rebuilt_view import RebuiltView
 from animeditor.gui.panels.properties_panel import PropertiesPanel
@@ -54,6 +54,7 @@ class MainWindow(QMainWindow):
         self._build_views()
         self._build_docks()
         self.actions_ = EditorActions(self)
+        self._build_transport()
         self._build_status_bar()
         self._links = DocumentLinks(self)
         self._connect_document(self.document)
@@ -224,6 +225,21 @@ class MainWindow(QMainWindow):
             self._layout_pending = False
             QTimer.singleShot(0, self._size_docks)
 
+    def _build_transport(self) -> None:
+        """The transport bar (``gui.transport``) as a thin toolbar along the bottom, as Blender's Timeline."""
+        from PySide6.QtWidgets import QToolBar
+
+        from animeditor.gui.transport.transport_bar import TransportBar
+
+        self.transport = TransportBar(self.editor_context, self.playback)
+        self.transport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.playback.loop_changed.connect(self.actions_.loop.setChecked)
+        self.transport_toolbar = QToolBar("Timeline", self)
+        self.transport_toolbar.setObjectName("transport_toolbar")  # saveState finds it by name
+        self.transport_toolbar.setMovable(False)
+        self.transport_toolbar.addWidget(self.transport)
+        self.addToolBar(Qt.ToolBarArea.BottomToolBarArea, self.transport_toolbar)
+
     # ------------------------------------------------------------------ status bar
     def _build_status_bar(self) -> None:
         bar = self.statusBar()
@@ -265,7 +281,7 @@ class MainWindow(QMainWindow):
     def _views(self) -> list:
         """Everything that shows the document; each has ``set_document(document)``."""
         return [self.viewport, self.outliner, self.properties, self._dope_sheet, self.rotation_inspector,
-                self._curve_editor_view, self.action_list, self.clip_editor, self.playback]
+                self._curve_editor_view, self.action_list, self.clip_editor, self.playback, self.transport]
 
     def _connect_document(self, document: Document) -> None:
         self._links.link(document, [("time_changed", self._update_time_status),

@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
     from animeditor.core.document import Document
     from animeditor.gui.app.autosave import Autosave
-    from animeditor.gui.app.playback import Playback
+    from animeditor.gui.transport.playback import Playback
     from animeditor.gui.app.preferences import Preferences
     from animeditor.gui.context import EditorContext
     from animeditor.gui.panels.outliner import Outliner

@@ -13,11 +13,12 @@ selected diamonds are drawn); the release, click or Enter pushes one undo comman
 from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QPoint, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QCursor, QKeySequence, QPainter
+from PySide6.QtGui import QCursor, QPainter
 from PySide6.QtWidgets import QWidget
 
 from animeditor.core.curves import retime
 from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.dope_sheet.bindings import TABLE
 from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.gui.context import EditorContext
@@ -27,8 +28,7 @@ from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform
 
 _DRAG_START_PX = 3
 _HIT_PX = KEY_RADIUS_PX + 2.5
-_OWN_KEYS = {Qt.Key.Key_G, Qt.Key.Key_S, Qt.Key.Key_I, Qt.Key.Key_X, Qt.Key.Key_Delete, Qt.Key.Key_Backspace,
-             Qt.Key.Key_Home, Qt.Key.Key_Escape, Qt.Key.Key_A, Qt.Key.Key_Return, Qt.Key.Key_Enter}
+_TOOL_KEYS = {Qt.Key.Key_Escape, Qt.Key.Key_Return, Qt.Key.Key_Enter}
 
 
 class DopeSheetConversion:
@@ -323,6 +323,10 @@ class DopeSheetCanvas(QWidget):
         event.accept()
 
     # ----------------------------------------------------------------- keyboard
+    # The keys are the dope sheet's binding table (``dope_sheet.bindings``): the window's key router
+    # sends a key pressed over the dope sheet to ``run_command`` whatever has focus; with the focus
+    # here, ``keyPressEvent`` looks the key up in the same table. Enter/Esc of a running G/S and Esc of
+    # a box selection are the running tool's, not bindings.
     def event(self, event) -> bool:  # noqa: A003 - Qt override
         # Claim our keys before window-level shortcuts (the main window's Delete, I, Ctrl+C...) see them.
         if event.type() == QEvent.Type.ShortcutOverride and self._handles(event):
@@ -331,49 +335,78 @@ class DopeSheetCanvas(QWidget):
         return super().event(event)
 
     def _handles(self, event) -> bool:
-        if event.matches(QKeySequence.StandardKey.Copy) or event.matches(QKeySequence.StandardKey.Paste):
-            return True
-        mods = event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier
-        return event.key() in _OWN_KEYS and mods in (Qt.KeyboardModifier.NoModifier, Qt.KeyboardModifier.AltModifier)
+        if self.transform is not None or self._mode == "box":
+            return event.key() in _TOOL_KEYS
+        return TABLE.command_for(event) is not None
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 - Qt override
         key = event.key()
-        ctx = EditorContext(self.document, self.stack, self.selection)
-        sel = ctx.selection
-        alt = bool(event.modifiers() & Qt.KeyboardModifier.AltModifier)
         if self.transform is not None:
             self._transform_key(key)
-        elif key == Qt.Key.Key_Escape:
-            if self._mode == "box":
-                self._box, self._mode = None, "cancelled"
-                self.update()
-        elif self._mode is not None:
-            return  # no other tool while one runs
-        elif event.matches(QKeySequence.StandardKey.Copy):
-            key_actions.copy_selected_keys(ctx)
-        elif event.matches(QKeySequence.StandardKey.Paste):
-            key_actions.paste_keys(ctx)
-        elif key == Qt.Key.Key_G:
-            self.start_transform(MOVE)
-        elif key == Qt.Key.Key_S:
-            self.start_transform(SCALE)
-        elif key in (Qt.Key.Key_Delete, Qt.Key.Key_X, Qt.Key.Key_Backspace):
-            key_actions.delete_selected_keys(ctx)
-        elif key == Qt.Key.Key_I:
-            key_actions.insert_keys(ctx)
-        elif key == Qt.Key.Key_A:
-            if alt:
-                sel.select_keys([])
-            else:
-                key_actions.select_all_keys(ctx, {r.object_id for r in self.view.rows})
-        elif key == Qt.Key.Key_Home:
-            self.frame_all()
+        elif key == Qt.Key.Key_Escape and self._mode == "box":
+            self._box, self._mode = None, "cancelled"
+            self.update()
         else:
-            super().keyPressEvent(event)
+            command = TABLE.command_for(event)
+            if command is None or not self.run_command(command):
+                super().keyPressEvent(event)
+
+    def run_command(self, command: str) -> bool:
+        """Run a command of the dope sheet's binding table; False when it does not apply now (a tool
+        is running, or the command is not the dope sheet's)."""
+        if self.transform is not None or self._mode is not None:
+            return self.transform is not None or self._mode == "box"  # swallowed while a tool runs
+        ctx = EditorContext(self.document, self.stack, self.selection)
+        if command == "grab":
+            return self._start_modal(MOVE)
+        if command == "scale":
+            return self._start_modal(SCALE)
+        if command == "delete":
+            key_actions.delete_selected_keys(ctx)
+        elif command == "insert_key":
+            key_actions.insert_keys(ctx)
+        elif command == "select_all":
+            key_actions.select_all_keys(ctx, {r.object_id for r in self.view.rows})
+        elif command == "select_none":
+            self.selection.select_keys([])
+        elif command == "frame_all":
+            self.frame_all()
+        elif command == "frame_selected":
+            self.frame_selected()
+        elif command == "copy":
+            key_actions.copy_selected_keys(ctx)
+        elif command == "paste":
+            key_actions.paste_keys(ctx)
+        else:
+            return False
+        return True
+
+    def _start_modal(self, kind: str) -> bool:
+        started = self.start_transform(kind)
+        if started:
+            self.setFocus(Qt.FocusReason.OtherFocusReason)  # Enter and Esc of the running G/S come here
+        return started
 
     def frame_all(self) -> None:
-        """Fit the time axis to all keys (or the frame range when there are none)."""
+        """Fit the time axis to the keys of the rows shown (the frame range without keys): Blender's View All."""
         span = self.view.key_frame_range() or (self.document.frame_start, self.document.frame_end)
         self.view.axis.fit(span[0], span[1], self.width())
+        self.view_changed.emit()
+        self.update()
+
+    def frame_selected(self) -> None:
+        """Fit the time axis to the selected keys (all keys shown when none is selected)."""
+        fps = self.document.fps
+        frames = [float(self.document.curves[c].times[self.document.curves[c].index_of(k)]) * fps
+                  for c, k in self.selection.keys if c in self.document.curves
+                  and k in self.document.curves[c].key_ids]
+        if not frames:
+            self.frame_all()
+            return
+        first, last = min(frames), max(frames)
+        if last - first < 10:  # one key, or a few close together: some frames either side
+            middle = (first + last) / 2
+            first, last = middle - 5, middle + 5
+        self.view.axis.fit(first, last, self.width())
         self.view_changed.emit()
         self.update()

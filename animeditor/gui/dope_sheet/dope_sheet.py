@@ -1,10 +1,17 @@
 """The dope sheet / timeline: every animated channel as a row of keys, grouped by object.
 
-``DopeSheet(document, undo_stack, selection)`` is a header (filter, frame all, key-colour legend),
-the channel list (:mod:`dope_sheet_channels`), the key canvas with its ruler and tools
-(:mod:`dope_sheet_canvas`) and a vertical scroll bar. It listens to the model: the row layout is
-rebuilt only when curves or objects are added or removed (or a group collapses); a changed curve
-or a time change only repaints, and painting reuses per-curve caches.
+``DopeSheet(document, undo_stack, selection)`` is a header (the "Only Selected" filter, frame all,
+key-colour legend), the channel list (:mod:`channels`, with the mute and lock toggles), the key
+canvas with its ruler and tools (:mod:`canvas`) and a vertical scroll bar. It listens to the model:
+the row layout is rebuilt only when curves or objects are added or removed (or a group collapses,
+or the filter's selection changes); a changed curve or a time change only repaints, and painting
+reuses per-curve caches and, on a time change, the cached key layers.
+
+It follows the selection: selecting an object (or a bone) expands its group and scrolls it into
+view; "Only Selected" (on by default, as Blender's) hides the other objects' rows. Its first view
+shows the whole frame range, the last frame included, and keeps doing so as the dock is resized
+until the user zooms or pans. Keys: ``keymap_editor`` names its table (``bindings``) and the
+window's router calls ``run_command`` for keys pressed over it.
 """
 
 from __future__ import annotations
@@ -28,7 +35,9 @@ TOOLS_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag empty 
 
 
 class DopeSheet(QWidget):
-    """Dope sheet widget for the bottom dock; give it keyboard focus to use its keys."""
+    """Dope sheet widget for the bottom dock; keys pressed over it run its binding table's commands."""
+
+    keymap_editor = "dope_sheet"
 
     def __init__(self, document: Document, undo_stack, selection, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -44,7 +53,9 @@ class DopeSheet(QWidget):
         bar = QHBoxLayout(header)
         bar.setContentsMargins(6, 2, 6, 2)
         self.only_selected_button = QToolButton(header, text="Only Selected", checkable=True)
-        self.only_selected_button.setToolTip("Show only the channels of the selected objects")
+        self.only_selected_button.setChecked(self.view.only_selected)
+        self.only_selected_button.setToolTip("Show only the channels of the selected objects and bones "
+                                             "(every channel while nothing is selected)")
         self.only_selected_button.toggled.connect(self._on_only_selected_toggled)
         frame_all = QToolButton(header, text="Frame All")
         frame_all.setToolTip("Fit all keys in view (Home)")
@@ -79,10 +90,12 @@ class DopeSheet(QWidget):
         layout.addWidget(self.splitter, 1)
         self.setFocusProxy(self.canvas)
 
-        self.canvas.view_changed.connect(self._on_view_changed)
+        self.canvas.view_changed.connect(self._on_canvas_view_changed)
         self.channels.view_changed.connect(self._on_view_changed)
         self.channels.layout_changed.connect(self._on_layout_changed)
         selection.changed.connect(self._on_selection_changed)
+        selection.objects_changed.connect(self._on_selected_owner_changed)
+        selection.bones_changed.connect(self._on_selected_owner_changed)
         self._document_links = DocumentLinks(self)  # undone when Qt destroys the widget
         self._document_links.link(document, [
             ("curves_changed", self._on_layout_changed),
@@ -91,7 +104,8 @@ class DopeSheet(QWidget):
             ("time_changed", self._on_time_changed),
             ("settings_changed", self._on_settings_changed),
         ])
-        self._framed = False
+        self._auto_fit = True   # fit the frame range on each resize until the user zooms or pans
+        self._fitted_axis: tuple[float, float] | None = None
         self.view.rebuild()
 
     # ----------------------------------------------------------------- model and selection
@@ -121,9 +135,23 @@ class DopeSheet(QWidget):
         self.canvas.update()
         self.channels.update()
 
+    def _on_selected_owner_changed(self) -> None:
+        """Bring the newly selected object's (or bone's) rows into view, expanded."""
+        owner = self.selection.active_owner
+        if owner is None:
+            return
+        if self.view.reveal(owner, max(self.canvas.height() - RULER_HEIGHT_PX, 0)):
+            self._on_view_changed()
+
     def _on_only_selected_toggled(self, checked: bool) -> None:
         self.view.only_selected = checked
         self._on_layout_changed()
+        self._on_selected_owner_changed()
+
+    # ----------------------------------------------------------------- keys
+    def run_command(self, command: str) -> bool:
+        """Run a command of the dope sheet's binding table (``gui.dope_sheet.bindings``)."""
+        return self.canvas.run_command(command)
 
     # ----------------------------------------------------------------- scrolling
     def _on_view_changed(self) -> None:
@@ -143,14 +171,33 @@ class DopeSheet(QWidget):
         self.canvas.update()
         self.channels.update()
 
+    def fit_frame_range(self) -> None:
+        """Show the whole frame range, its first and last frames included (the first view)."""
+        doc = self.document
+        axis = self.view.axis
+        axis.fit(doc.frame_start, doc.frame_end, max(self.canvas.width(), 200))
+        self._fitted_axis = (axis.left_frame, axis.px_per_frame)
+        self._on_view_changed()
+
+    def _still_auto_fit(self) -> bool:
+        """Whether the view is still the fitted first view (nobody zoomed, panned or set the axis)."""
+        axis = self.view.axis
+        if self._fitted_axis is not None and self._fitted_axis != (axis.left_frame, axis.px_per_frame):
+            self._auto_fit = False
+        return self._auto_fit
+
+    def _on_canvas_view_changed(self) -> None:
+        self._auto_fit = False   # the user zoomed or panned: keep their view
+        self._on_view_changed()
+
     def showEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().showEvent(event)
-        if not self._framed:
-            self._framed = True
-            doc = self.document
-            self.view.axis.fit(doc.frame_start, doc.frame_end, max(self.canvas.width(), 200))
+        if self._still_auto_fit():
+            self.fit_frame_range()
         self._on_view_changed()
 
     def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().resizeEvent(event)
+        if self.isVisible() and self._still_auto_fit():
+            self.fit_frame_range()
         self._on_view_changed()

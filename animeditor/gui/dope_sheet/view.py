@@ -1,14 +1,21 @@
 """View state of the dope sheet shared by its channel list and key canvas (never saved in the document).
 
-Holds the time axis, the vertical scroll, collapsed groups, the row layout, the key caches, the
-selection split per curve, and the transform previewed during a drag, G or S (``preview``: the running
-``KeyTransform``'s map from the selected keys' frames to where they would go), so both widgets paint
-from one source.
+Holds the time axis, the vertical scroll, collapsed groups, the "Only Selected" filter, the row
+layout, the key caches, the selection split per curve, and the transform previewed during a drag, G
+or S (``preview``: the running ``KeyTransform``'s map from the selected keys' frames to where they
+would go), so both widgets paint from one source.
+
+"Only Selected" (on by default, as Blender's "Only Show Selected") shows the rows of the selected
+objects, and of an armature with selected bones only its own group and those bones' groups; with
+nothing selected it shows every row (an empty dope sheet would only puzzle). ``reveal(owner)`` expands
+a group and scrolls it into view: the dope sheet calls it when the selection changes.
 """
 
 from __future__ import annotations
 
 from typing import Callable
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -27,7 +34,7 @@ class DopeSheetView:
         self.axis = TimeAxis()
         self.scroll_px = 0
         self.collapsed: set[str] = set()
-        self.only_selected = False
+        self.only_selected = True
         self.cache = KeyCache()
         self.index = RowIndex([])
         self.preview: Callable[[np.ndarray], np.ndarray] | None = None
@@ -41,9 +48,38 @@ class DopeSheetView:
     # ----------------------------------------------------------------- layout
     def rebuild(self) -> None:
         """Recompute the rows (when curves/objects change, a group collapses or the filter changes)."""
-        only = set(self.selection.objects) if self.only_selected else None
-        self.index = RowIndex(build_rows(self.document, self.collapsed, only))
+        objects = set(self.selection.objects)
+        only = objects if self.only_selected and objects else None
+        rows = build_rows(self.document, self.collapsed, only)
+        if only is not None and self.selection.bones:
+            rows = _only_selected_bones(rows, self.selection.bones)
+        self.index = RowIndex(rows)
         self.cache.forget(self.document.curves)
+
+    @property
+    def filtered(self) -> bool:
+        """Whether the "Only Selected" filter hides rows right now."""
+        return self.only_selected and bool(self.selection.objects)
+
+    def reveal(self, owner: str, visible_px: int) -> bool:
+        """Expand ``owner``'s group (an object id or a bone's owner path) and scroll so that its group
+        row and as many of its channels as fit are in view; False when no row shows it."""
+        if owner in self.collapsed:
+            self.collapsed.discard(owner)
+            self.rebuild()
+        rows = [r for r in self.rows if r.group == owner]
+        if not rows:
+            return False
+        top = rows[0].top_px
+        bottom = rows[-1].top_px + rows[-1].height_px
+        if top < self.scroll_px or bottom > self.scroll_px + visible_px:
+            # the group's first row at the top (or its end at the bottom when it starts in view and fits)
+            if top >= self.scroll_px and bottom - top <= visible_px:
+                self.scroll_px = bottom - visible_px
+            else:
+                self.scroll_px = top
+        self.clamp_scroll(visible_px)
+        return True
 
     @property
     def rows(self) -> list[ChannelRow]:
@@ -118,13 +154,34 @@ class DopeSheetView:
             out += [(cid, curve.key_ids[i]) for i in range(int(lo), int(hi))]
         return out
 
+    def row_curve_ids(self) -> list[str]:
+        """The curves of the rows shown (every channel of a collapsed group too)."""
+        return list(dict.fromkeys(c for r in self.rows for c in r.curve_ids))
+
     def key_frame_range(self) -> tuple[float, float] | None:
         """(first, last) key frame over the rows' curves, or None without keys."""
         lo, hi = np.inf, -np.inf
-        for cid, curve in self.document.curves.items():
-            if len(curve):
+        for cid in self.row_curve_ids():
+            curve = self.document.curves.get(cid)
+            if curve is not None and len(curve):
                 lo = min(lo, float(curve.times[0]))
                 hi = max(hi, float(curve.times[-1]))
         if lo > hi:
             return None
         return lo * self.document.fps, hi * self.document.fps
+
+
+def _only_selected_bones(rows: list[ChannelRow], bones) -> list[ChannelRow]:
+    """``rows`` without the bone groups of unselected bones of armatures that have selected bones,
+    laid out again from the top."""
+    chosen: dict[str, set[str]] = {}
+    for armature_id, bone in bones:
+        chosen.setdefault(armature_id, set()).add(bone)
+    out: list[ChannelRow] = []
+    top = 0
+    for row in rows:
+        if row.bone is not None and row.object_id in chosen and row.bone not in chosen[row.object_id]:
+            continue
+        out.append(row if row.top_px == top else replace(row, top_px=top))
+        top += row.height_px
+    return out

@@ -1,0 +1,246 @@
+"""The transport bar driven with real clicks and typing: play/stop/jump/step, the frame fields (undoable),
+the fps field, loop and the auto-key toggle; playback backwards."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QUndoStack
+
+from animeditor.core.curves.curve import Curve, Key
+from animeditor.core.document import Document
+from animeditor.core.scene_object import SceneObject
+from animeditor.gui.context import EditorContext
+from animeditor.gui.selection import Selection
+from animeditor.gui.transport import glyphs
+from animeditor.gui.transport.playback import Playback
+from animeditor.gui.transport.transport_bar import TransportBar
+
+pytestmark = pytest.mark.gui
+
+FPS = 24.0
+Left = Qt.MouseButton.LeftButton
+
+
+class FakeClock:
+    def __init__(self):
+        self.now = 50.0
+
+    def __call__(self):
+        return self.now
+
+
+def _tick(pb, clock, seconds):
+    clock.now += seconds
+    pb._on_timer_timeout()
+
+
+@pytest.fixture
+def bar(qtbot):
+    doc = Document(fps=FPS, frame_start=0, frame_end=96)
+    doc.apply_patch({("objects", "ball"): SceneObject(name="Ball"), ("objects", "cube"): SceneObject(name="Cube")})
+    doc.apply_patch({
+        ("curves", "bx"): Curve.from_keys("ball/location[0]", [Key(f"k{f}", f / FPS, 0.0) for f in (10, 30)]),
+        ("curves", "cz"): Curve.from_keys("cube/location[2]", [Key(f"k{f}", f / FPS, 0.0) for f in (20, 50)]),
+    })
+    ctx = EditorContext(doc, QUndoStack(), Selection())
+    pb = Playback(doc)
+    clock = FakeClock()
+    pb._clock = clock
+    widget = TransportBar(ctx, pb)
+    qtbot.addWidget(widget)
+    widget.show()
+    qtbot.waitExposed(widget)
+    yield widget, ctx, pb, clock
+    pb.pause()
+
+
+def _type(qtbot, field, text):
+    qtbot.mouseDClick(field, Left)
+    field.lineEdit().selectAll()
+    qtbot.keyClicks(field.lineEdit(), text)
+    qtbot.keyClick(field.lineEdit(), Qt.Key.Key_Return)
+
+
+def test_play_pause_and_stop_go_back_to_where_playback_started(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc = ctx.document
+    doc.set_frame(12)
+    qtbot.mouseClick(widget.play_button, Left)
+    assert pb.playing and not pb.reverse
+    assert widget.play_button.icon().cacheKey() == glyphs.icon("pause").cacheKey()
+    _tick(pb, clock, 0.5)
+    assert math.isclose(doc.frame, 24)
+    assert widget.frame_field.value() == 24             # the field follows the playhead
+    qtbot.mouseClick(widget.play_button, Left)           # pause: stays where it is
+    assert not pb.playing and math.isclose(doc.frame, 24)
+    assert widget.play_button.icon().cacheKey() == glyphs.icon("play").cacheKey()
+    qtbot.mouseClick(widget.play_button, Left)
+    _tick(pb, clock, 0.25)
+    assert math.isclose(doc.frame, 30)
+    qtbot.mouseClick(widget.stop_button, Left)           # stop: back to where this playback started
+    assert not pb.playing and math.isclose(doc.frame, 24)
+
+
+def test_play_reverse_runs_backwards_wraps_with_loop_and_stops_without(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc = ctx.document
+    doc.set_frame(6)
+    qtbot.mouseClick(widget.play_reverse_button, Left)
+    assert pb.playing and pb.reverse
+    assert widget.play_reverse_button.icon().cacheKey() == glyphs.icon("pause").cacheKey()
+    _tick(pb, clock, 0.125)                               # 3 frames back
+    assert math.isclose(doc.frame, 3)
+    _tick(pb, clock, 0.25)                                # 9 frames back from 6: 0, then wraps to 96, 95, 94
+    assert math.isclose(doc.frame, 94)
+    qtbot.mouseClick(widget.play_button, Left)            # play forwards turns round in place
+    assert pb.playing and not pb.reverse
+    _tick(pb, clock, 0.125)                               # 3 frames on from 94: 95, 96, then 0 again
+    assert math.isclose(doc.frame, 0)
+    qtbot.mouseClick(widget.play_button, Left)
+    qtbot.mouseClick(widget.loop_button, Left)            # loop off
+    assert pb.loop is False and not widget.loop_button.isChecked()
+    doc.set_frame(2)
+    qtbot.mouseClick(widget.play_reverse_button, Left)
+    with qtbot.waitSignal(pb.playing_changed, check_params_cb=lambda playing: playing is False):
+        _tick(pb, clock, 1.0)
+    assert math.isclose(doc.frame, 0) and not pb.playing
+
+
+def test_reverse_from_the_start_plays_from_the_end(qtbot):
+    doc = Document(fps=10.0, frame_start=5, frame_end=20)
+    pb = Playback(doc)
+    clock = FakeClock()
+    pb._clock = clock
+    doc.set_frame(5)
+    pb.play_reverse()
+    assert math.isclose(doc.frame, 20)
+    _tick(pb, clock, 0.55)
+    assert math.isclose(doc.frame, 15)
+    pb.toggle_reverse()
+    assert not pb.playing
+
+
+def test_jump_buttons_and_key_jumps_follow_the_selection(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc = ctx.document
+    doc.set_frame(40)
+    qtbot.mouseClick(widget.jump_start_button, Left)
+    assert doc.frame == 0
+    qtbot.mouseClick(widget.jump_end_button, Left)
+    assert doc.frame == 96
+    qtbot.mouseClick(widget.prev_key_button, Left)        # no selection: every object's keys
+    assert math.isclose(doc.frame, 50)
+    qtbot.mouseClick(widget.prev_key_button, Left)
+    assert math.isclose(doc.frame, 30)
+    ctx.selection.select_objects(["ball"])
+    qtbot.mouseClick(widget.prev_key_button, Left)        # the ball's keys only: 10, not the cube's 20
+    assert math.isclose(doc.frame, 10)
+    qtbot.mouseClick(widget.next_key_button, Left)
+    assert math.isclose(doc.frame, 30)
+    with qtbot.waitSignal(widget.status_message) as said:
+        qtbot.mouseClick(widget.next_key_button, Left)    # no later key of the ball: stays, and says so
+    assert math.isclose(doc.frame, 30) and "No later key" in said.args[0]
+
+
+def test_typing_a_frame_jumps_there(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    _type(qtbot, widget.frame_field, "42")
+    assert ctx.document.frame == 42
+    assert ctx.undo_stack.count() == 0   # moving the playhead is not an edit
+
+
+def test_start_and_end_fields_edit_the_frame_range_one_undo_step_each(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc, stack = ctx.document, ctx.undo_stack
+    _type(qtbot, widget.end_field, "120")
+    assert (doc.frame_start, doc.frame_end) == (0, 120)
+    assert stack.count() == 1 and stack.text(0) == "Frame range 0–120"
+    _type(qtbot, widget.start_field, "10")
+    assert (doc.frame_start, doc.frame_end) == (10, 120) and stack.count() == 2
+    _type(qtbot, widget.start_field, "150")                 # past the end: the end goes along
+    assert (doc.frame_start, doc.frame_end) == (150, 150)
+    assert widget.end_field.value() == 150 and stack.count() == 3
+    stack.undo()
+    assert (doc.frame_start, doc.frame_end) == (10, 120)
+    assert (widget.start_field.value(), widget.end_field.value()) == (10, 120)   # the fields follow undo
+    stack.undo()
+    stack.undo()
+    assert (doc.frame_start, doc.frame_end) == (0, 96)
+    _type(qtbot, widget.end_field, "96")                    # unchanged: nothing pushed
+    assert stack.count() == 3 and stack.index() == 0
+
+
+def test_fps_field_takes_a_typed_rate_and_refuses_nonsense(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc, stack = ctx.document, ctx.undo_stack
+    _type(qtbot, widget.fps_field, "30 fps")
+    assert doc.fps == 30.0 and stack.count() == 1 and stack.text(0) == "Frame rate 30 fps"
+    with qtbot.waitSignal(widget.status_message) as said:
+        _type(qtbot, widget.fps_field, "fast")
+    assert doc.fps == 30.0 and stack.count() == 1
+    assert widget.fps_field.property("invalid") is True
+    assert "not a number" in widget.fps_field.toolTip() and "not changed" in said.args[0]
+    _type(qtbot, widget.fps_field, "0")
+    assert doc.fps == 30.0 and "above 0" in widget.fps_field.toolTip()
+    index = widget.fps_field.findData(25.0)
+    widget.fps_field.setCurrentIndex(index)
+    widget.fps_field.activated.emit(index)                  # chosen from the list
+    assert doc.fps == 25.0 and stack.count() == 2
+    assert widget.fps_field.property("invalid") is False
+    stack.undo()
+    assert doc.fps == 30.0 and widget.fps_field.currentText() == "30 fps"
+
+
+def test_auto_key_toggle_flips_the_context_and_turns_red(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    assert ctx.auto_key is False and not widget.auto_key_button.isChecked()   # off by default, as Blender
+    off = widget.auto_key_button.grab().toImage()
+    qtbot.mouseClick(widget.auto_key_button, Left)
+    assert ctx.auto_key is True and widget.auto_key_button.isChecked()
+    on = widget.auto_key_button.grab().toImage()
+    corner_on, corner_off = on.pixelColor(3, on.height() // 2), off.pixelColor(3, off.height() // 2)
+    assert corner_on.red() > 150 and corner_on.red() > 2 * corner_on.green()   # the recording red
+    assert corner_off.red() < 100
+    qtbot.mouseClick(widget.auto_key_button, Left)
+    assert ctx.auto_key is False
+    ctx.auto_key = True            # changed elsewhere (a menu): the button shows it when synced
+    widget.sync_auto_key()
+    assert widget.auto_key_button.isChecked()
+
+
+def test_loop_follows_the_playback_setting(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    assert widget.loop_button.isChecked() is pb.loop is True
+    pb.loop = False                  # the Playback menu's Loop
+    assert not widget.loop_button.isChecked()
+
+
+def test_a_new_document_is_shown(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    other = Document(fps=30.0, frame_start=5, frame_end=40)
+    ctx.set_document(other)
+    pb.set_document(other)
+    widget.set_document(other)
+    assert (widget.start_field.value(), widget.end_field.value()) == (5, 40)
+    assert widget.fps_field.currentText() == "30 fps"
+    _type(qtbot, widget.end_field, "50")
+    assert other.frame_end == 50
+
+
+def test_the_bars_own_keys(bar, qtbot):
+    from animeditor.gui.keymap import table
+
+    widget, ctx, pb, clock = bar
+    assert widget.keymap_editor == "timeline" and table("timeline").command_for("Escape") == "stop"
+    doc = ctx.document
+    doc.set_frame(10)
+    assert widget.run_command("stop") is False          # not playing: Esc is left to others
+    pb.play()
+    _tick(pb, clock, 0.5)
+    assert widget.run_command("stop") is True and not pb.playing and math.isclose(doc.frame, 10)
+    assert widget.run_command("toggle_auto_key") and ctx.auto_key is True
+    assert widget.run_command("toggle_loop") and pb.loop is False
+    assert widget.run_command("no_such_command") is False

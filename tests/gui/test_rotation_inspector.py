@@ -143,9 +143,20 @@ def test_switching_the_rotation_mode_converts_the_animation_in_one_step(qtbot, m
     choose(qtbot, inspector.mode, "quaternion")
     assert doc.objects["plane"].rotation_mode == "quaternion" and doc.rotation_tracks and not doc.curves
     assert max(Q.angle_between(orientation_at(doc, "plane", t), q) for t, q in zip(times, before)) < 1e-12
-    assert "largest orientation error" in inspector.status.text() and stack.count() == 1
+    assert inspector.status.text().startswith("Converted ") and stack.count() == 1
+    assert ": 2 keys (0 added), largest error " in inspector.status.text()    # a turn about one axis is a slerp
+    assert len(next(iter(doc.rotation_tracks.values()))) == 2
     stack.undo()
     assert doc.objects["plane"].rotation_mode == "XYZ" and "ry" in doc.curves and not doc.rotation_tracks
+    # with "Bake every frame" checked, every frame is keyed
+    qtbot.mouseClick(inspector.bake, Qt.MouseButton.LeftButton)
+    try:
+        assert inspector.bake.isChecked()
+        choose(qtbot, inspector.mode, "quaternion")
+        assert len(next(iter(doc.rotation_tracks.values()))) == doc.frame_end - doc.frame_start + 1
+        assert "every frame baked" in inspector.status.text()
+    finally:
+        inspector.bake.setChecked(False)
 
 
 def test_pitch_90_in_xyz_shows_the_lock_and_names_the_axes(qtbot, make):

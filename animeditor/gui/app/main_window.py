@@ -104,6 +104,9 @@ class MainWindow(QMainWindow):
         from animeditor.gui.commands import locked_channel_listeners  # "Ball · Location Z is locked"
 
         locked_channel_listeners.append(lambda text: self.statusBar().showMessage(text, 8000))
+        from animeditor.gui.rotation_mode_command import status_listeners as rotation_mode_listeners
+
+        rotation_mode_listeners.append(lambda text: self.statusBar().showMessage(text, 8000))
         # While the inspector is shown, the viewport draws the gimbal rig it shows.
         self.rotation_inspector.gimbal_changed.connect(
             lambda oid, order: self.viewport.set_gimbal(oid or None, order or None))

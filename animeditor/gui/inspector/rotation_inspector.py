@@ -26,13 +26,14 @@ import math
 
 import numpy as np
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QCheckBox, QHBoxLayout, QLabel, QPushButton, QTabWidget, QVBoxLayout, QWidget
 
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
 from animeditor.core.rotation.euler import quat_from_euler
 from animeditor.core.rotation.gimbal import lock_closeness
-from animeditor.core.rotation.conversion import convert_rotation_mode
+from animeditor.gui.rotation_mode_command import convert_rotation, status_listeners
+from animeditor.gui.rotation_mode_command import preferences as rotation_mode_preferences
 from animeditor.core.rotation.edits import (
     insert_rotation_keys_patch, orientation_at, rotation_track_of, set_euler_patch, set_orientation_patch,
     set_quaternion_patch,
@@ -116,9 +117,16 @@ class RotationInspector(ContextView, QWidget):
         self.mode = order_combo(with_quaternion=True)
         self.mode.setObjectName("rotation_mode")
         self.mode.setToolTip("How the object stores its rotation. Choosing another converts its animation "
-                             "frame by frame (one undo step) and reports the largest orientation error.")
+                             "(one undo step): its keys are kept, keys are added only where the orientation "
+                             "would drift by more than 0.1°; the status bar says how many and the largest error.")
         self.mode.currentIndexChanged.connect(self._on_mode_chosen)
         mode_row.addWidget(self.mode, 1)
+        self.bake = QCheckBox("Bake every frame")
+        self.bake.setObjectName("rotation_mode_bake")
+        self.bake.setToolTip("Converting the rotation mode keys every frame instead of keeping the keys")
+        self.bake.setChecked(rotation_mode_preferences.bake_every_frame)
+        self.bake.toggled.connect(lambda on: setattr(rotation_mode_preferences, "bake_every_frame", bool(on)))
+        mode_row.addWidget(self.bake)
         layout.addLayout(mode_row)
         self.gimbal = GimbalView()
         self.gimbal.ring_drag_moved.connect(self._on_ring_drag_moved)
@@ -358,15 +366,17 @@ class RotationInspector(ContextView, QWidget):
         if oid is None or not mode or mode == owner_value(self.document, oid).rotation_mode:
             return
         old = owner_value(self.document, oid).rotation_mode
-        patch, report = convert_rotation_mode(self.document, oid, mode)
-        self._push(patch, f"Convert rotation of {owner_value(self.document, oid).name} to {order_label(mode)}")
-        if mode != "quaternion" and self.display_order == old:
+        messages: list[str] = []
+        status_listeners.append(messages.append)
+        try:
+            report = convert_rotation(self.editor_context, oid, mode, bake=self.bake.isChecked())
+        finally:
+            status_listeners.remove(messages.append)
+        if report is not None and mode != "quaternion" and self.display_order == old:
             self.state.display_order = mode
-        message = (f"Converted {owner_value(self.document, oid).name}: {order_label(old)} → {order_label(mode)}, "
-                   f"{report.frames} frame{'s' * (report.frames != 1)} keyed; largest orientation error "
-                   f"{report.max_error_rad:.2e} rad ({math.degrees(report.max_error_rad):.2e}°)")
-        self.status.setText(message)
-        self.status_message.emit(message)
+        if messages:
+            self.status.setText(messages[-1])
+            self.status_message.emit(messages[-1])
         self.state.shown = None
         self.refresh()
 

@@ -21,6 +21,7 @@ from animeditor.core.skeleton.armature import BONE_DISPLAYS, IK_SOLVERS, IKSetti
 from animeditor.core.target import format_target
 from animeditor.gui import bone_commands as bc
 from animeditor.gui.context import ContextView, EditorContext
+from animeditor.gui.rotation_mode_command import convert_rotation
 from animeditor.gui.keys.units import display_scale
 
 
@@ -264,9 +265,8 @@ class BonePanel(ContextView, QWidget):
     def _on_mode_chosen(self, _index: int) -> None:
         got = self.active()
         mode = self.rotation_mode.currentData()
-        if got is not None and got[1] is not None and mode:
-            bc.set_bone_fields(self.editor_context, got[0], got[1], f"Rotation mode of {got[1]}: {mode}",
-                               rotation_mode=mode)
+        if got is not None and got[1] is not None and mode:  # the animation is converted, its keys kept
+            convert_rotation(self.editor_context, f"{got[0]}/bones[{got[1]}]", mode)
 
     def _on_component_edited(self, prop: str, component: int, shown: float, spin) -> None:
         got = self.active()

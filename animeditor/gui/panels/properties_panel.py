@@ -29,7 +29,8 @@ from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.keys.units import DEG_PER_RAD, display_scale, target_display_scale
 from animeditor.gui.panels.morph_panel import MORPH_KINDS, MorphPanel
-from animeditor.gui.object_commands import rename_object, set_property, set_rotation_mode
+from animeditor.gui.object_commands import rename_object, set_property
+from animeditor.gui.rotation_mode_command import convert_rotation
 
 _merge_ids = itertools.count(20_000)  # one id per editing session of one field
 _TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": ""}
@@ -383,8 +384,8 @@ class PropertiesPanel(ContextView, QScrollArea):
     def _on_rotation_mode_chosen(self, _index: int) -> None:
         oid = self.active_object()
         mode = self.rotation_mode.currentData()
-        if oid is not None and mode:
-            set_rotation_mode(self.editor_context, oid, mode)
+        if oid is not None and mode:  # the animation is converted, its keys kept (gui.rotation_mode_command)
+            convert_rotation(self.editor_context, oid, mode)
 
     def ask_color(self, initial: QColor) -> QColor | None:
         """The colour chosen in a dialog (None if cancelled); tests replace this method."""

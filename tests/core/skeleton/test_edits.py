@@ -213,7 +213,7 @@ def test_rotation_edits_and_mode_conversion_work_on_a_bone_owner():
     owner = "rig/bones[lower]"
     times = np.linspace(0.0, 1.0, 5)
     before = orientations(doc, owner, times)
-    patch, report = convert_rotation_mode(doc, owner, "quaternion")
+    patch, report = convert_rotation_mode(doc, owner, "quaternion", bake=True)
     doc.apply_patch(patch)
     assert armature_of(doc.objects["rig"]).bone("lower").rotation_mode == "quaternion"
     assert "c1" not in doc.curves

@@ -1,62 +1,296 @@
-"""The channel list of the curve editor: which curves it shows.
+"""The channel list of the curve editor: which curves it shows, and their toggles.
 
-It lists the channels of the selected objects (all channels when no object is selected), in the
-dope sheet's order, each with its curve colour; rotation channels say they are shown in degrees.
-Selecting some items narrows the plot down to them; with none selected, every listed curve shows.
+It lists the channels of the selected objects (of the selected bones, for an armature whose bones
+are selected; all channels when nothing is selected), in the dope sheet's order: one group row per
+owner (object or bone), then its channels, each with its curve colour; rotation channels say they
+are shown in degrees. Names elide in the middle ("Airplane (Eul…Rotation X (°)"), the full name in
+the tooltip. Selecting some rows narrows the plot down to them (a group row stands for its
+channels); with none selected, every listed curve shows.
+
+Each row ends with Blender's channel toggles, clickable: a speaker for **mute**, a padlock for
+**lock**, an eye for **hide**, a star for **solo**. A group row's toggle shows and sets all of its
+channels. Mute, lock and hide are the channels' own flags (the list only asks for them to change:
+``flag_toggled(targets, flag)``, the editor runs the undoable command); solo is the curve editor's
+view state (kept here, not saved, not undoable): while any channel is soloed only the soloed ones
+show. Hidden channels are listed (greyed, so they can be shown again) but not drawn.
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QIcon, QPixmap
-from PySide6.QtWidgets import QAbstractItemView, QListWidget, QListWidgetItem, QWidget
+import math
+
+from PySide6.QtCore import QPointF, QRect, QRectF, QSize, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QIcon, QPainter, QPainterPath, QPen, QPixmap, QPolygonF
+from PySide6.QtWidgets import (QAbstractItemView, QListWidget, QListWidgetItem, QStyle, QStyledItemDelegate,
+                               QStyleOptionViewItem, QWidget)
 
 from animeditor.gui.keys import theme
 from animeditor.gui.curve_editor.display import unit_scale
 from animeditor.gui.keys.channel_rows import build_rows
 
+TOGGLES = ("mute", "lock", "hide", "solo")
+TOGGLE_TIPS = {"mute": "Mute: not evaluated (the property keeps its rest value)",
+               "lock": "Lock: keys cannot be edited", "hide": "Hide: not drawn in the curve editor",
+               "solo": "Solo: show only the soloed channels in the curve editor"}
+ICON_PX = 16
+_ROLE = Qt.ItemDataRole.UserRole          # a channel's curve id (None for a group row)
+_GROUP_ROLE = Qt.ItemDataRole.UserRole + 1  # a group row: (owner, curve ids)
+_ON = QColor("#e8e8e8")
+_OFF = QColor("#6c6c6c")
+_ACCENT = {"mute": QColor("#f07070"), "lock": QColor("#f0c060"), "hide": QColor("#9ab8f0"), "solo": QColor("#ffd040")}
+
+
+def _flag(curve, name: str) -> bool:
+    return bool(getattr(curve, name, False))
+
+
+class _ToggleDelegate(QStyledItemDelegate):
+    """Draws a row's text elided in the middle, then its four toggle icons at the right."""
+
+    def __init__(self, channel_list: "CurveChannelList") -> None:
+        super().__init__(channel_list)
+        self.channel_list = channel_list
+
+    def sizeHint(self, option, index) -> QSize:  # noqa: N802 - Qt override
+        size = super().sizeHint(option, index)
+        return QSize(size.width(), max(size.height(), 20))
+
+    def paint(self, painter: QPainter, option: QStyleOptionViewItem, index) -> None:
+        item = self.channel_list.itemFromIndex(index)
+        group = item is not None and item.data(_GROUP_ROLE) is not None
+        if group:
+            painter.fillRect(option.rect, theme.GROUP_ROW)
+        text_option = QStyleOptionViewItem(option)
+        text_option.rect = option.rect.adjusted(0, 0, -self.channel_list.toggles_width(), 0)
+        text_option.textElideMode = Qt.TextElideMode.ElideMiddle
+        states = self.channel_list.states(item) if item is not None else {}
+        if states.get("hide") or states.get("lock"):
+            text_option.palette.setColor(text_option.palette.ColorRole.Text, theme.TEXT_DIM)
+            text_option.palette.setColor(text_option.palette.ColorRole.HighlightedText, theme.TEXT_DIM)
+        super().paint(painter, text_option, index)
+        painter.save()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        for name in TOGGLES:
+            rect = self.channel_list.toggle_rect(option.rect, name)
+            draw_toggle(painter, QRectF(rect), name, states.get(name, False))
+        painter.restore()
+
+
+def draw_toggle(p: QPainter, r: QRectF, name: str, state) -> None:
+    """One toggle icon in ``r``; ``state`` True (on), False (off) or None (a group's mixed channels)."""
+    on = state is True
+    color = _ACCENT[name] if on else (_ON if state is None else _OFF)
+    if state is None:
+        color = QColor(color)
+        color.setAlpha(170)
+    pen = QPen(color, 1.4)
+    p.setPen(pen)
+    p.setBrush(Qt.BrushStyle.NoBrush)
+    c = r.center()
+    s = min(r.width(), r.height()) / 16.0
+    if name == "mute":  # a speaker; muted: crossed out
+        body = QPolygonF([QPointF(c.x() - 6 * s, c.y() - 2 * s), QPointF(c.x() - 3 * s, c.y() - 2 * s),
+                          QPointF(c.x() + 1 * s, c.y() - 5.5 * s), QPointF(c.x() + 1 * s, c.y() + 5.5 * s),
+                          QPointF(c.x() - 3 * s, c.y() + 2 * s), QPointF(c.x() - 6 * s, c.y() + 2 * s)])
+        p.setBrush(QBrush(color))
+        p.drawPolygon(body)
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        if on:
+            p.drawLine(QPointF(c.x() + 3 * s, c.y() - 3 * s), QPointF(c.x() + 7 * s, c.y() + 3 * s))
+            p.drawLine(QPointF(c.x() + 3 * s, c.y() + 3 * s), QPointF(c.x() + 7 * s, c.y() - 3 * s))
+        else:
+            arc = QRectF(c.x() - 2 * s, c.y() - 4 * s, 8 * s, 8 * s)
+            p.drawArc(arc, -50 * 16, 100 * 16)
+    elif name == "lock":  # a padlock: closed when locked, its shackle open when not
+        p.setBrush(QBrush(color))
+        p.drawRoundedRect(QRectF(c.x() - 5 * s, c.y() - 0.5 * s, 10 * s, 7 * s), 1.5 * s, 1.5 * s)
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        shackle = QPainterPath()
+        left = c.x() - 3.2 * s
+        if on:
+            shackle.moveTo(left, c.y() - 0.5 * s)
+            shackle.lineTo(left, c.y() - 3.5 * s)
+            shackle.arcTo(QRectF(left, c.y() - 6.7 * s, 6.4 * s, 6.4 * s), 180, -180)
+            shackle.lineTo(left + 6.4 * s, c.y() - 0.5 * s)
+        else:
+            shackle.moveTo(left + 6.4 * s, c.y() - 0.5 * s)
+            shackle.lineTo(left + 6.4 * s, c.y() - 3.5 * s)
+            shackle.arcTo(QRectF(left + 6.4 * s, c.y() - 6.7 * s, 6.4 * s, 6.4 * s), 180, -180)
+        p.drawPath(shackle)
+    elif name == "hide":  # an eye: open when shown, closed (lashes down) when hidden
+        eye = QPainterPath()
+        eye.moveTo(c.x() - 6.5 * s, c.y())
+        eye.quadTo(c.x(), c.y() - 6.5 * s, c.x() + 6.5 * s, c.y())
+        eye.quadTo(c.x(), c.y() + 6.5 * s, c.x() - 6.5 * s, c.y())
+        if on:  # closed: the lower lid and lashes
+            closed = QPainterPath()
+            closed.moveTo(c.x() - 6.5 * s, c.y() - 1 * s)
+            closed.quadTo(c.x(), c.y() + 5 * s, c.x() + 6.5 * s, c.y() - 1 * s)
+            p.drawPath(closed)
+            for dx in (-3.5, 0.0, 3.5):
+                p.drawLine(QPointF(c.x() + dx * s, c.y() + 2 * s), QPointF(c.x() + dx * 1.3 * s, c.y() + 4.5 * s))
+        else:
+            p.drawPath(eye)
+            p.setBrush(QBrush(color))
+            p.drawEllipse(c, 2.2 * s, 2.2 * s)
+    else:  # solo: a star, filled when soloed
+        points = []
+        for i in range(10):
+            radius = (6.5 if i % 2 == 0 else 2.8) * s
+            angle = -math.pi / 2 + i * math.pi / 5
+            points.append(QPointF(c.x() + radius * math.cos(angle), c.y() + radius * math.sin(angle)))
+        if on:
+            p.setBrush(QBrush(color))
+        p.drawPolygon(QPolygonF(points))
+
 
 class CurveChannelList(QListWidget):
-    """Channels listed for the curve editor; ``shown_changed`` when the shown set may differ."""
+    """Channels listed for the curve editor; ``shown_changed`` when the shown set may differ,
+    ``flag_toggled(targets, flag)`` when a mute / lock / hide icon was clicked (``targets``: the
+    channel keys ``("curves", id)`` of the row, or of a group row's channels)."""
 
     shown_changed = Signal()
+    flag_toggled = Signal(list, str)
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._listed: list[str] = []
+        self._document = None
+        self.solo: set[str] = set()
         self.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
-        self.setToolTip("Channels shown (select some to show only those)")
+        self.setTextElideMode(Qt.TextElideMode.ElideMiddle)
+        self.setMouseTracking(True)
+        self.setItemDelegate(_ToggleDelegate(self))
         self.setStyleSheet(f"QListWidget {{ background: {theme.CHANNEL_PANEL.name()}; color: {theme.TEXT.name()}; "
                            f"border: none; }} QListWidget::item:selected {{ background: "
                            f"{theme.GROUP_ROW_ACTIVE.name()}; }}")
         self.itemSelectionChanged.connect(self.shown_changed)
 
-    def rebuild(self, document, object_ids) -> None:
-        """List the channels of ``object_ids`` (all when empty), keeping the picked ones picked."""
+    # ----------------------------------------------------------------- rows
+    def rebuild(self, document, object_ids, bones=()) -> None:
+        """List the channels of ``object_ids`` (all when empty; of an armature with selected
+        ``bones`` (``(armature, bone)`` pairs), only those bones'), keeping the picked ones picked."""
+        self._document = document
         objects = set(object_ids)
         rows = build_rows(document, set(), objects if objects else None)
+        bone_owners: dict[str, set[str]] = {}
+        for armature, bone in bones:
+            bone_owners.setdefault(armature, set()).add(f"{armature}/bones[{bone}]")
+        rows = [r for r in rows if r.object_id not in bone_owners or r.group in bone_owners[r.object_id]]
         names = {r.group: r.label for r in rows if r.kind == "object"}
         keep = set(self.picked())
         self.blockSignals(True)
         self.clear()
         self._listed = []
+        bold = QFont(self.font())
+        bold.setBold(True)
         for r in rows:
-            if r.kind != "channel":
+            if r.kind == "object":
+                item = QListWidgetItem(r.label)
+                item.setData(_GROUP_ROLE, (r.group, tuple(c for c in r.curve_ids if c in document.curves)))
+                item.setFont(bold)
+                item.setToolTip(f"{r.label}: {len(r.curve_ids)} channel{'s' if len(r.curve_ids) != 1 else ''} "
+                                "(select to show only these; the icons set all of them)")
+                self.addItem(item)
                 continue
             unit = " (°)" if unit_scale(document.curves[r.curve_id].target) != 1.0 else ""
-            item = QListWidgetItem(f"{names.get(r.group, r.group)} · {r.label}{unit}")
-            item.setData(Qt.ItemDataRole.UserRole, r.curve_id)
+            text = f"{names.get(r.group, r.group)} · {r.label}{unit}"
+            item = QListWidgetItem(text)
+            item.setData(_ROLE, r.curve_id)
+            item.setToolTip(f"{text}\n{document.curves[r.curve_id].target}")
             swatch = QPixmap(10, 10)
             swatch.fill(theme.curve_color(document, r.curve_id))
             item.setIcon(QIcon(swatch))
             self.addItem(item)
             item.setSelected(r.curve_id in keep)
             self._listed.append(r.curve_id)
+        self.solo &= set(self._listed)
         self.blockSignals(False)
         self.shown_changed.emit()
 
+    def channel_items(self) -> list[QListWidgetItem]:
+        return [self.item(i) for i in range(self.count()) if self.item(i).data(_ROLE) is not None]
+
+    def item_for(self, key) -> QListWidgetItem | None:
+        """The row of a curve id, or of an owner's group (``"ball"``, ``"rig/bones[arm]"``)."""
+        for i in range(self.count()):
+            item = self.item(i)
+            group = item.data(_GROUP_ROLE)
+            if item.data(_ROLE) == key or (group is not None and group[0] == key):
+                return item
+        return None
+
+    def curve_ids_of(self, item: QListWidgetItem) -> tuple[str, ...]:
+        group = item.data(_GROUP_ROLE)
+        if group is not None:
+            return tuple(group[1])
+        return (item.data(_ROLE),)
+
+    # ----------------------------------------------------------------- toggles
+    def toggles_width(self) -> int:
+        return len(TOGGLES) * ICON_PX + 6
+
+    def toggle_rect(self, row_rect: QRect, name: str) -> QRect:
+        i = TOGGLES.index(name)
+        right = row_rect.right() - 3 - (len(TOGGLES) - 1 - i) * ICON_PX
+        top = row_rect.top() + (row_rect.height() - ICON_PX) // 2
+        return QRect(right - ICON_PX + 1, top, ICON_PX, ICON_PX)
+
+    def toggle_at(self, pos) -> tuple[QListWidgetItem, str] | None:
+        """The row and toggle under a viewport position, or None."""
+        item = self.itemAt(pos)
+        if item is None:
+            return None
+        rect = self.visualItemRect(item)
+        for name in TOGGLES:
+            if self.toggle_rect(rect, name).contains(pos):
+                return item, name
+        return None
+
+    def toggle_pos(self, key, name: str):
+        """Viewport position of a row's toggle (tests click it)."""
+        item = self.item_for(key)
+        return self.toggle_rect(self.visualItemRect(item), name).center()
+
+    def states(self, item: QListWidgetItem) -> dict:
+        """Each toggle's state for a row: True, False, or None (a group whose channels differ)."""
+        doc = self._document
+        cids = [c for c in self.curve_ids_of(item) if doc is not None and c in doc.curves]
+        out = {}
+        for name in TOGGLES:
+            values = {(c in self.solo) if name == "solo" else _flag(doc.curves[c], name) for c in cids}
+            out[name] = values.pop() if len(values) == 1 else (None if values else False)
+        return out
+
+    def mousePressEvent(self, event) -> None:  # noqa: N802 - Qt override
+        hit = self.toggle_at(event.position().toPoint())
+        if hit is None or event.button() != Qt.MouseButton.LeftButton:
+            return super().mousePressEvent(event)
+        item, name = hit
+        event.accept()
+        cids = [c for c in self.curve_ids_of(item) if self._document is not None and c in self._document.curves]
+        if not cids:
+            return
+        on = self.states(item)[name] is not True  # a mixed group turns on
+        if name == "solo":
+            self.solo = (self.solo | set(cids)) if on else (self.solo - set(cids))
+            self.viewport().update()
+            self.shown_changed.emit()
+        else:
+            self.flag_toggled.emit([("curves", c) for c in cids], name)
+
+    def mouseDoubleClickEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if self.toggle_at(event.position().toPoint()) is not None:
+            event.accept()  # a fast second click on an icon is a second toggle, not a double click
+            return self.mousePressEvent(event)
+        super().mouseDoubleClickEvent(event)
+
+    # ----------------------------------------------------------------- what is shown
     def picked(self) -> list[str]:
-        return [item.data(Qt.ItemDataRole.UserRole) for item in self.selectedItems()]
+        out: list[str] = []
+        for item in self.selectedItems():
+            out += self.curve_ids_of(item)
+        return list(dict.fromkeys(out))
 
     def pick(self, curve_ids) -> None:
         """Pick exactly these channels (an empty list shows them all)."""
@@ -64,11 +298,23 @@ class CurveChannelList(QListWidget):
         self.blockSignals(True)
         for i in range(self.count()):
             item = self.item(i)
-            item.setSelected(item.data(Qt.ItemDataRole.UserRole) in wanted)
+            item.setSelected(item.data(_ROLE) in wanted)
         self.blockSignals(False)
         self.shown_changed.emit()
 
+    def listed_ids(self) -> list[str]:
+        return list(self._listed)
+
     def shown_ids(self) -> list[str]:
-        """The curves to draw: the picked ones, else every listed one."""
+        """The curves to draw: of the listed ones those not hidden, only the soloed ones while any
+        is, narrowed to the picked ones when some are picked."""
+        doc = self._document
+        visible = [c for c in self._listed if doc is None or c not in doc.curves or not _flag(doc.curves[c], "hide")]
+        if self.solo:
+            visible = [c for c in visible if c in self.solo]
         picked = set(self.picked())
-        return [c for c in self._listed if c in picked] or list(self._listed)
+        return [c for c in visible if c in picked] or visible
+
+    def refresh_states(self) -> None:
+        """Redraw the toggles after the channels' flags changed."""
+        self.viewport().update()

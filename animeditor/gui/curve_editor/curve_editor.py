@@ -1,10 +1,12 @@
 """The curve editor (Blender's Graph Editor) on a pyqtgraph plot: x in frames, y in display units.
 
-Shows the channels of the selected objects (all curves when none is selected; pick some in the
-channel list to narrow it down), each evaluated densely from the model in its own colour with the
-extrapolation dashed, keys as diamonds and the Bezier handles of the selected keys. Keys and
-handles drag and G / S grab and scale the selected keys (:mod:`tool`, through the editors' shared
-``gui.keys.transform``), the toolbar and the right-click menu set interpolation, easing,
+Shows the channels of the selected objects or bones (all curves when none is selected; pick some in
+the channel list to narrow it down) and frames them when the selection changes; each curve is
+evaluated densely from the model in its own colour with the extrapolation dashed (a muted curve
+dashed and dim, a locked one grey with greyed keys that cannot be picked; hidden ones not at all),
+keys as diamonds and the Bezier handles of the selected keys. Keys and handles drag, and G / S / R
+grab, scale and rotate the handles of the selected keys (:mod:`tool`, through the editors' shared
+``gui.keys.transform``) with a readout over the plot while they run; the toolbar and the right-click menu set interpolation, easing,
 handle type and extrapolation of the selected keys (:mod:`key_actions`), "Normalize" scales each
 curve to -1...1 for display only, and the playhead line and the frame axis scrub.
 """
@@ -24,10 +26,11 @@ from animeditor.core.document import Document
 from animeditor.gui.keys import theme
 from animeditor.gui.keys import menus as key_menus
 from animeditor.gui.curve_editor.channels import CurveChannelList
-from animeditor.gui.curve_editor.display import DisplayMap, SampleCache, display_map
+from animeditor.gui.curve_editor.display import DisplayMap, SampleCache, display_map, unit_scale
 from animeditor.gui.context import EditorContext
 from animeditor.gui.document_links import DocumentLinks
-from animeditor.gui.curve_editor.keys import claims_key, handle_key
+from animeditor.gui.curve_editor.keys import claims_key, handle_key, run_command
+from animeditor.gui.keys.channel_flags import set_channel_flag, toggle_channel_flag
 from animeditor.gui.curve_editor.layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
                                         handle_pen)
 from animeditor.gui.curve_editor.framing import frame_curves
@@ -36,17 +39,22 @@ from animeditor.gui.curve_editor.tool import CurveTool
 
 MOUSE_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag on empty space (with or without Ctrl): box select\n"
               "Drag a key: move in time and value (whole frames; Alt: free; Shift: lock to one axis)\n"
-              "G: grab · S: scale (time about the playhead, value about the keys' middle) · click or Enter confirms\n"
+              "G: grab · S: scale (time about the playhead, value about the keys' middle) · R: rotate handles\n"
+              "  while they run: X / Y constrain · type an amount (G Y 0.5) · Ctrl snaps · click or Enter confirms\n"
               "Drag a handle of a selected key: shape the curve (auto handles become aligned, vector free)\n"
               "Esc or right button while dragging: cancel · right click: key menu · wheel: zoom · middle drag: pan\n"
               "Home: frame all · F: frame selected · Delete/X · Ctrl+C/Ctrl+V · T/V/Shift+E/Ctrl+E: key menus\n"
+              "H / Shift+H / Alt+H: hide selected / hide others / show all · channel icons: mute, lock, hide, solo\n"
               "Drag the playhead or click the frame axis to scrub")
 
 _NO_KEYS: frozenset = frozenset()  # one object, so "no key selected" hits the caches
 
 
 class CurveEditor(QWidget):
-    """Curve editor for the bottom dock."""
+    """Curve editor for the bottom dock. Its keys are ``bindings.TABLE`` (``keymap_editor``): the
+    window's key router calls :meth:`run_command` for a key pressed over it, whatever has focus."""
+
+    keymap_editor = "curve_editor"
 
     def __init__(self, document: Document, undo_stack, selection, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -69,7 +77,7 @@ class CurveEditor(QWidget):
         self.view_box = CurveViewBox(self.tool)
         self.plot = CurvePlotWidget(self.view_box, ScrubAxis(self._scrub_to_frame), self)
         self.plot.key_handler = partial(handle_key, self)
-        self.plot.claims_key = claims_key
+        self.plot.claims_key = partial(claims_key, editor=self)
         self.plot.tool = self.tool
         self._style_plot()
         # Qt keeps the layers' device pixmaps in QPixmapCache; its default 10 MB holds two full-size
@@ -96,8 +104,18 @@ class CurveEditor(QWidget):
         self.box_item.hide()
         self.view_box.addItem(self.box_item, ignoreBounds=True)
 
+        # the running transform's readout, over the plot's top left corner (outside any layout, so
+        # its changing text never moves the plot under the mouse)
+        self.readout = QLabel("", self.plot)
+        self.readout.setObjectName("transformReadout")
+        self.readout.setStyleSheet(f"QLabel {{ color: {theme.SELECTED.name()}; font-weight: bold; padding: 3px 8px; "
+                                   f"background: rgba(20, 20, 20, 200); border-radius: 3px; }}")
+        self.readout.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents, True)
+        self.readout.hide()
+
         self.channel_list = CurveChannelList(self)
         self.channel_list.shown_changed.connect(self._update_displayed)
+        self.channel_list.flag_toggled.connect(self.toggle_flag)
         splitter = QSplitter(Qt.Orientation.Horizontal, self)
         splitter.addWidget(self.channel_list)
         splitter.addWidget(self.plot)
@@ -179,6 +197,44 @@ class CurveEditor(QWidget):
         row.addWidget(help_label)
         return bar
 
+    # ----------------------------------------------------------------- transforms' helpers
+    def set_readout(self, text: str) -> None:
+        """The running transform's Δtime / Δvalue (factor, angle) over the plot; "" hides it."""
+        self.readout.setText(text)
+        if text:
+            self.readout.adjustSize()
+            self.readout.move(self.plot.getPlotItem().getAxis("left").width() + 8, 6)
+            self.readout.show()
+            self.readout.raise_()
+        else:
+            self.readout.hide()
+
+    def editable(self, curve_id: str) -> bool:
+        """Whether the keys of this curve may be picked and moved (not locked, not hidden)."""
+        curve = self.document.curves.get(curve_id)
+        return curve is not None and not curve.lock and not curve.hide
+
+    def value_unit(self, curve_ids) -> str:
+        """The unit of the shown values of these curves: "°" when all are shown in degrees."""
+        if self.normalize:
+            return ""
+        scales = {unit_scale(self.document.curves[c].target) for c in curve_ids}
+        return "°" if scales and all(sc != 1.0 for sc in scales) else ""
+
+    def value_grid_step(self) -> float:
+        """The value axis' minor grid step (display units): what Ctrl snaps a moved value to."""
+        (_x0, _x1), (y0, y1) = self.view_box.viewRange()
+        axis = self.plot.getPlotItem().getAxis("left")
+        levels = axis.tickSpacing(y0, y1, max(self.view_box.height(), 1.0))
+        return float(levels[-1][0]) if levels else 0.0
+
+    def screen_aspect(self, curve_id: str) -> float:
+        """Pixels per second over pixels per value unit of this curve (how R turns its handles on screen)."""
+        px_w, px_h = self.view_box.viewPixelSize()  # plot units per pixel
+        per_second = self.document.fps / max(px_w, 1e-300)
+        per_value = self.mapping(curve_id).scale / max(px_h, 1e-300)
+        return per_second / per_value
+
     # ----------------------------------------------------------------- what is shown
     def displayed_ids(self) -> list[str]:
         """Ids of the curves drawn, in channel-list order."""
@@ -222,7 +278,8 @@ class CurveEditor(QWidget):
 
         marks = KeyMarks(keys_xy[:, 0], keys_xy[:, 1], mask,
                          side(curve.handle_left, curve.handle_left_type, left_idx),
-                         side(curve.handle_right, curve.handle_right_type, right_idx))
+                         side(curve.handle_right, curve.handle_right_type, right_idx),
+                         locked=bool(curve.lock))
         self._marks[(curve_id, original)] = (curve, (m, fps), selected, marks)
         return marks
 
@@ -240,16 +297,24 @@ class CurveEditor(QWidget):
 
     def _pens_for(self, curve_id: str):
         """Curve pens, 1 px (Qt's fast cosmetic stroker: what keeps a hundred long curves cheap to
-        redraw); curves with selected keys are stroked thick, as Blender emphasises selected curves."""
-        target = self.document.curves[curve_id].target
-        emphasised = bool(self._selected.get(curve_id)) or curve_id in self._preview
+        redraw); curves with selected keys are stroked thick, as Blender emphasises selected curves.
+        A muted curve is drawn dashed and dim, a locked one grey."""
+        curve = self.document.curves[curve_id]
+        muted, locked = bool(curve.mute), bool(curve.lock)
+        emphasised = (bool(self._selected.get(curve_id)) or curve_id in self._preview) and not locked
+        token = (curve.target, emphasised, muted, locked)
         hit = self._pens.get(curve_id)
-        if hit is not None and hit[0] == (target, emphasised):
+        if hit is not None and hit[0] == token:
             return hit[1], hit[2], emphasised
-        color = theme.curve_color(self.document, curve_id)
-        pen = handle_pen(color, 1.0)
-        dashed = handle_pen(QColor(color.red(), color.green(), color.blue(), 170), 1.0, True)
-        self._pens[curve_id] = ((target, emphasised), pen, dashed)
+        color = QColor(theme.curve_color(self.document, curve_id))
+        if locked:
+            grey = int(0.3 * color.red() + 0.59 * color.green() + 0.11 * color.blue())
+            color = QColor(grey, grey, grey).darker(130)
+        if muted:
+            color.setAlpha(110)
+        pen = handle_pen(color, 1.0, dashed=muted)
+        dashed = handle_pen(QColor(color.red(), color.green(), color.blue(), min(color.alpha(), 170)), 1.0, True)
+        self._pens[curve_id] = (token, pen, dashed)
         return pen, dashed, emphasised
 
     # ----------------------------------------------------------------- drawing
@@ -318,10 +383,43 @@ class CurveEditor(QWidget):
         t, v = (curve.handle_left if side == "left" else curve.handle_right)[curve.index_of(key_id)]
         return self.plot_pos(float(t) * self.document.fps, float(self.mapping(curve_id).to_display(v)))
 
+    # ----------------------------------------------------------------- commands and channel toggles
+    def run_command(self, command: str) -> bool:
+        """Run a command of ``bindings.TABLE`` (the key router's entry); True if it was one."""
+        return run_command(self, command)
+
+    def toggle_flag(self, targets, flag: str) -> None:
+        """Toggle ``mute`` / ``lock`` / ``hide`` of channels (``("curves", id)`` keys or owners):
+        one undo step (the channel-flags command)."""
+        toggle_channel_flag(EditorContext(self.document, self.undo_stack, self.selection), list(targets), flag)
+
+    def _chosen_curves(self) -> set[str]:
+        # what H hides: the curves picked in the channel list and those with selected keys
+        return set(self.channel_list.picked()) | {c for c, ids in self._selected.items() if ids}
+
+    def hide_curves(self, selected: bool = True) -> bool:
+        """H: hide the selected curves (picked in the list or with selected keys); Shift+H
+        (``selected=False``): hide the other shown curves. One undo step; False if none."""
+        chosen = self._chosen_curves()
+        targets = [c for c in self._displayed if (c in chosen) == selected]
+        if not targets:
+            return False
+        return set_channel_flag(EditorContext(self.document, self.undo_stack, self.selection),
+                                [("curves", c) for c in targets], "hide", True)
+
+    def reveal_curves(self) -> bool:
+        """Alt+H: show every hidden curve of the list (one undo step); False if none was hidden."""
+        hidden = [c for c in self.channel_list.listed_ids()
+                  if c in self.document.curves and self.document.curves[c].hide]
+        if not hidden:
+            return False
+        return set_channel_flag(EditorContext(self.document, self.undo_stack, self.selection),
+                                [("curves", c) for c in hidden], "hide", False)
+
     # ----------------------------------------------------------------- model and selection
     def _rebuild_channels(self, *args) -> None:
         self.tool.abandon_if_stale()
-        self.channel_list.rebuild(self.document, self.selection.objects)
+        self.channel_list.rebuild(self.document, self.selection.objects, self.selection.bones)
 
     def _update_displayed(self) -> None:
         was_empty = not self._displayed
@@ -338,6 +436,10 @@ class CurveEditor(QWidget):
 
     def _on_curve_changed(self, curve_id: str) -> None:
         self.tool.abandon_if_stale()
+        self.channel_list.refresh_states()
+        if self.channel_list.shown_ids() != self._displayed:  # a channel was hidden or shown
+            self._update_displayed()
+            return
         if curve_id in self._displayed and curve_id in self.document.curves:
             self.refresh(static=curve_id not in self._preview, active=curve_id in self._preview)
 
@@ -347,10 +449,16 @@ class CurveEditor(QWidget):
             selected.setdefault(cid, set()).add(kid)
         old = self._selected
         self._selected = {c: (old[c] if old.get(c) == s else s) for c, s in selected.items()}
-        objects = tuple(self.selection.objects)
-        if getattr(self, "_listed_for", None) != objects:
-            self._listed_for = objects
+        listed_for = (tuple(self.selection.objects), tuple(self.selection.bones))
+        if getattr(self, "_listed_for", None) != listed_for:
+            first = not hasattr(self, "_listed_for")
+            self._listed_for = listed_for
             self._rebuild_channels()
+            if not first:  # follow the selection: frame the newly listed curves
+                if self.isVisible():
+                    self.frame_all()
+                else:
+                    self._framed = False  # frame them when shown
         else:
             self.refresh()
 

@@ -1,8 +1,15 @@
-"""Framing in the curve editor: fit the view to curves (Home) or to the selected keys (F)."""
+"""Framing in the curve editor: fit the view to curves (Home, a selection change) or to the selected keys (F).
+
+Whole curves are framed with their keys, the curve between its first and last key and the Bezier
+handles of every key (a handle is drawn only for a selected key, but one far out bends the curve
+and is one click away); the selected keys with their handles.
+"""
 
 from __future__ import annotations
 
 import numpy as np
+
+from animeditor.core import vocabulary as V
 
 
 def frame_curves(editor, curve_ids, selected_only: bool) -> bool:
@@ -23,7 +30,14 @@ def frame_curves(editor, curve_ids, selected_only: bool) -> bool:
         if not selected_only and len(marks.x) > 1:
             curve = editor.curve(cid)
             t0, t1 = curve.time_range()
-            ys.append(editor.mapping(cid).to_display(curve.sample(np.linspace(t0, t1, 200))))
+            mapping = editor.mapping(cid)
+            ys.append(mapping.to_display(curve.sample(np.linspace(t0, t1, 200))))
+            bezier = np.asarray(curve.interp) == V.BEZIER
+            fps = editor.document.fps
+            # a left handle shapes the segment before its key, a right one the segment it starts
+            for points, used in ((curve.handle_left[1:], bezier[:-1]), (curve.handle_right[:-1], bezier[:-1])):
+                xs.append(points[used, 0] * fps)
+                ys.append(mapping.to_display(points[used, 1]))
     xs = [a for a in xs if len(a)]
     ys = [a for a in ys if len(a)]
     if not xs:

@@ -24,6 +24,7 @@ from animeditor.gui.keys.diamonds import draw_diamonds
 KEY_RADIUS_PX = 4.5
 HANDLE_RADIUS_PX = 3.5
 _PAD_PX = 8.0
+LOCKED_KEY = QColor("#6a6a6a")   # keys of a locked curve: greyed, not pickable
 
 # Blender's (selected) handle colours by type, lightened where Blender's would vanish on dark grey.
 HANDLE_COLORS = {V.H_FREE: QColor("#d0d0d0"), V.H_ALIGNED: QColor("#f033a1"), V.H_VECTOR: QColor("#40ff40"),
@@ -57,13 +58,14 @@ class HandleMarks:
 @dataclass(frozen=True, slots=True)
 class KeyMarks:
     """One curve's keys in plot coordinates, ``x``, ``y`` (n,) with ``selected`` (n,) bool, and the
-    handles drawn for the selected keys (``left``, ``right``)."""
+    handles drawn for the selected keys (``left``, ``right``); ``locked`` keys are drawn greyed."""
 
     x: np.ndarray
     y: np.ndarray
     selected: np.ndarray
     left: HandleMarks
     right: HandleMarks
+    locked: bool = False
 
 
 class _Layer(pg.GraphicsObject):
@@ -179,6 +181,7 @@ class KeyLayerItem(_Layer):
             return x * t.m11() + y * t.m21() + t.dx(), x * t.m12() + y * t.m22() + t.dy()
 
         plain: list[tuple[np.ndarray, np.ndarray]] = []
+        greyed: list[tuple[np.ndarray, np.ndarray]] = []
         chosen: list[tuple[np.ndarray, np.ndarray]] = []
         for m, part in zip(self._marks, self._parts):
             if not len(m.x):
@@ -189,13 +192,14 @@ class KeyLayerItem(_Layer):
             px, py = to_px(x[keep], y[keep])
             sel = sel[keep]
             if part != "selected":
-                plain.append((px[~sel], py[~sel]))
+                (greyed if m.locked else plain).append((px[~sel], py[~sel]))
             if part != "unselected":
                 chosen.append((px[sel], py[sel]))
         p.resetTransform()
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         self._paint_handles(p, to_px)
         draw_diamonds(p, plain, KEY_RADIUS_PX, theme.CURVE_KEY, theme.KEY_OUTLINE)
+        draw_diamonds(p, greyed, KEY_RADIUS_PX, LOCKED_KEY, theme.KEY_OUTLINE)
         draw_diamonds(p, chosen, KEY_RADIUS_PX, theme.SELECTED, theme.KEY_OUTLINE)
 
     def _paint_handles(self, p: QPainter, to_px) -> None:

@@ -1,4 +1,4 @@
-"""The curve editor's mouse tool: select keys, drag keys and handles, box select, G and S.
+"""The curve editor's mouse tool: select keys, drag keys and handles, box select, G, S and R.
 
 Everything is decided in pixels (scene coordinates of the plot) and applied in model units through
 the curves' display mappings. Key drags and the modal G (grab) and S (scale) run the editors'
@@ -7,7 +7,14 @@ edit (a move by Δframes, whole unless Alt, and Δvalue, Shift locking the axis 
 along; or a scale of time about the playhead and of value about the selected keys' middle, by how
 much farther from that point the mouse is than where it started) and shows the patched curves
 through the editor's *preview*, computed by the fast windowed ``preview.preview_moves`` for moves.
-The document is untouched until the release (a drag) or a click / Enter (G, S), which pushes ONE
+R turns the selected keys' handles (:mod:`rotate`) by the on-screen angle the mouse sweeps about
+the keys' middle. G, S and R take Blender's modal keys (``gui.keys.transform.ModalInput``): X / Y
+constrain to time / value, a typed amount is exact (frames along X, display units along Y, a factor
+for S, degrees for R); Ctrl snaps (a move's value to the grid's minor step, a scale's factor to
+0.1, R to 5°; time snaps to whole frames unless Alt). The conversion keeps a readout of the edit
+(Δtime / Δvalue, factor, angle) that the editor's header shows while any transform runs, a plain
+key drag included.
+The document is untouched until the release (a drag) or a click / Enter (G, S, R), which pushes ONE
 undo command; Escape (or the right button) cancels.
 
 Handle drags are not key transforms and stay this tool's own: they go through
@@ -25,7 +32,8 @@ from animeditor.core.curves import edits, retime
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.commands import push_patch
 from animeditor.gui.curve_editor.preview import preview_moves
-from animeditor.gui.keys.transform import MOVE, KeyTransform, curves_changed
+from animeditor.gui.curve_editor.rotate import RotateHandles
+from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform, curves_changed
 
 HIT_PX = 8.0
 KEY_BIAS_PX = 3.0
@@ -43,45 +51,111 @@ def preview_curves(originals, keys, edit: retime.Retime) -> dict:
 
 class CurveConversion:
     """The curve editor's step of a :class:`KeyTransform` (see the module docstring); positions are
-    scene positions of the plot. ``value_pivot`` (display units) is where S scales values about."""
+    scene positions of the plot. ``value_pivot`` (display units) is where S scales values about;
+    ``key_center`` (plot coordinates) the middle of the selected keys, what R's mouse angle turns
+    about. ``readout`` is the last edit as a person reads it (the editor's header shows it)."""
 
-    def __init__(self, editor, value_pivot: float = 0.0) -> None:
+    def __init__(self, editor, value_pivot: float = 0.0, key_center: tuple[float, float] = (0.0, 0.0)) -> None:
         self.editor = editor
         self.value_pivot = value_pivot
+        self.key_center = key_center
+        self.readout = ""
         self._start_data: QPointF | None = None  # the start position in plot coordinates (the view holds still)
 
-    def edit_for(self, transform: KeyTransform, scene_pos: QPointF, modifiers) -> retime.Retime:
+    def edit_for(self, transform: KeyTransform, scene_pos: QPointF, modifiers):
+        modal_input = transform.input
+        typed = modal_input.value() if modal_input is not None else None
+        axis = modal_input.axis if modal_input is not None else None
+        if transform.kind == MOVE:
+            edit, text = self._move(transform, scene_pos, modifiers, typed, axis)
+        elif transform.kind == SCALE:
+            edit, text = self._scale(transform, scene_pos, modifiers, typed, axis)
+        else:
+            edit, text = self._rotate(transform, scene_pos, modifiers, typed)
+        extra = modal_input.describe() if modal_input is not None else ""
+        self.readout = text + (f"   [{extra}]" if extra else "")
+        return edit
+
+    def _move(self, transform, scene_pos, modifiers, typed, axis):
+        editor = self.editor
+        fps = editor.document.fps
+        if self._start_data is None:
+            self._start_data = editor.scene_to_data(transform.start_pos)
+        data, down = editor.scene_to_data(scene_pos), self._start_data
+        dx_frames, dy_display = data.x() - down.x(), data.y() - down.y()
+        if modifiers & Qt.KeyboardModifier.ShiftModifier:  # lock to the axis the mouse moved most along
+            delta = scene_pos - transform.start_pos
+            if abs(delta.x()) >= abs(delta.y()):
+                dy_display = 0.0
+            else:
+                dx_frames = 0.0
+        if axis == "x":
+            dy_display = 0.0
+        elif axis == "y":
+            dx_frames = 0.0
+        if typed is not None:  # an exact amount: frames along X (the default), display units along Y
+            dx_frames, dy_display = (0.0, typed) if axis == "y" else (typed, 0.0)
+        else:
+            if not modifiers & Qt.KeyboardModifier.AltModifier:
+                dx_frames = float(round(dx_frames))
+            if modifiers & Qt.KeyboardModifier.ControlModifier:
+                step = editor.value_grid_step()
+                dy_display = float(round(dy_display / step) * step) if step > 0 else dy_display
+        edit = retime.Move(dx_frames / fps, {c: dy_display / editor.mapping(c).scale for c in transform.keys},
+                           fps=fps)
+        return edit, f"Move   Δt {_signed(dx_frames)} frames   Δv {_signed(dy_display)}{editor.value_unit(transform.keys)}"
+
+    def _scale(self, transform, scene_pos, modifiers, typed, axis):
         editor = self.editor
         doc = editor.document
         fps = doc.fps
+        if typed is not None:
+            factor = typed
+        else:
+            px, py = editor.data_to_scene(float(doc.frame), self.value_pivot)
+            start = transform.start_pos
+            reference = float(np.hypot(start.x() - px, start.y() - py))
+            if reference < 8:  # started on the pivot: measure from 100 px away instead
+                reference = 100.0
+            factor = max(float(np.hypot(scene_pos.x() - px, scene_pos.y() - py)) / reference, 0.01)
+            if modifiers & Qt.KeyboardModifier.ControlModifier:
+                factor = max(round(factor * 10.0) / 10.0, 0.1)
+        time_factor = 1.0 if axis == "y" else max(factor, 0.01)  # time cannot be reversed
+        value_factor = 1.0 if axis == "x" else factor
         snap = not modifiers & Qt.KeyboardModifier.AltModifier
-        if transform.kind == MOVE:
-            if self._start_data is None:
-                self._start_data = editor.scene_to_data(transform.start_pos)
-            data, down = editor.scene_to_data(scene_pos), self._start_data
-            dx_frames, dy_display = data.x() - down.x(), data.y() - down.y()
-            if modifiers & Qt.KeyboardModifier.ShiftModifier:  # lock to the axis the mouse moved most along
-                delta = scene_pos - transform.start_pos
-                if abs(delta.x()) >= abs(delta.y()):
-                    dy_display = 0.0
-                else:
-                    dx_frames = 0.0
-            if snap:
-                dx_frames = float(round(dx_frames))
-            return retime.Move(dx_frames / fps, {c: dy_display / editor.mapping(c).scale for c in transform.keys},
-                               fps=fps)
-        px, py = editor.data_to_scene(float(doc.frame), self.value_pivot)
-        start = transform.start_pos
-        reference = float(np.hypot(start.x() - px, start.y() - py))
-        if reference < 8:  # started on the pivot: measure from 100 px away instead
-            reference = 100.0
-        factor = max(float(np.hypot(scene_pos.x() - px, scene_pos.y() - py)) / reference, 0.01)
         pivots = {c: float(editor.mapping(c).to_value(self.value_pivot)) for c in transform.keys}
-        return retime.Scale(doc.time_s, factor, snap_fps=fps if snap else None, value_factor=factor,
+        edit = retime.Scale(doc.time_s, time_factor, snap_fps=fps if snap else None, value_factor=value_factor,
                             value_pivot=pivots)
+        note = "" if time_factor == factor or axis == "y" else " (time factor kept above 0)"
+        return edit, (f"Scale   time ×{time_factor:.3f} about frame {doc.frame:g}   value ×{value_factor:.3f} "
+                      f"about {self.value_pivot:.4g}{note}")
+
+    def _rotate(self, transform, scene_pos, modifiers, typed):
+        editor = self.editor
+        if typed is not None:
+            degrees = typed
+        else:
+            cx, cy = editor.data_to_scene(*self.key_center)
+            start = transform.start_pos
+            a0 = np.arctan2(-(start.y() - cy), start.x() - cx)
+            a1 = np.arctan2(-(scene_pos.y() - cy), scene_pos.x() - cx)
+            degrees = float(np.degrees((a1 - a0 + np.pi) % (2 * np.pi) - np.pi))
+            if modifiers & Qt.KeyboardModifier.ControlModifier:
+                degrees = float(round(degrees / 5.0) * 5.0)
+        edit = RotateHandles(np.radians(degrees), {c: editor.screen_aspect(c) for c in transform.keys})
+        return edit, f"Rotate handles   {_signed(degrees)}°"
 
     def show(self, transform: KeyTransform) -> None:
         self.editor.set_preview(transform.preview() if transform.running else {})
+        self.editor.set_readout(self.readout if transform.running else "")
+
+
+def _signed(x: float) -> str:
+    """``+10``, ``-0.5``, ``+0.1235``: a delta as a person reads it."""
+    x = float(x)
+    if x == round(x):
+        return f"{x:+.0f}"
+    return f"{x:+.4g}"
 
 
 class CurveTool:
@@ -106,6 +180,8 @@ class CurveTool:
         px, py = scene_pos.x(), scene_pos.y()
         best, best_d = None, HIT_PX + KEY_BIAS_PX
         for cid in self.editor.displayed_ids():
+            if not self.editor.editable(cid):
+                continue  # a locked curve's keys are not picked
             marks = self.editor.marks(cid)
             ids = self.editor.curve(cid).key_ids
             candidates = [("key", marks.x, marks.y, None, KEY_BIAS_PX)]
@@ -129,6 +205,8 @@ class CurveTool:
         rect = rect.normalized()
         out = []
         for cid in self.editor.displayed_ids():
+            if not self.editor.editable(cid):
+                continue
             marks = self.editor.marks(cid)
             if not len(marks.x):
                 continue
@@ -162,27 +240,46 @@ class CurveTool:
 
     # ----------------------------------------------------------------- transforms (drag, G, S)
     def start_transform(self, kind: str, scene_pos: QPointF, modal: bool = True) -> bool:
-        """Begin moving (``"move"``) or scaling (``"scale"``) the selected keys from ``scene_pos``;
-        ``modal`` (G, S) until a click or Enter, else (a drag) until the button is released."""
+        """Begin moving (``"move"``), scaling (``"scale"``) or rotating the handles of (``"rotate"``)
+        the selected keys from ``scene_pos``; ``modal`` (G, S, R: typed amounts and X / Y
+        constraints) until a click or Enter, else (a drag) until the button is released. Keys of
+        locked or hidden curves stay put."""
         editor = self.editor
         doc = editor.document
-        keys = key_actions.selected_keys_by_curve(doc, editor.selection)
+        keys = {cid: ids for cid, ids in key_actions.selected_keys_by_curve(doc, editor.selection).items()
+                if editor.editable(cid)}
         if not keys or self.active():
             return False
+        center = self._key_center(keys)
         self.transform = KeyTransform(doc, editor.undo_stack, keys, kind,
-                                      CurveConversion(editor, self._value_middle(keys)), QPointF(scene_pos),
-                                      modal=modal, previewer=preview_curves)
+                                      CurveConversion(editor, center[1], center), QPointF(scene_pos),
+                                      modal=modal, previewer=preview_curves, typed_input=modal)
         self.transform.follow(scene_pos)
         return True
 
-    def _value_middle(self, keys) -> float:
-        # the middle of the selected keys' display values: where S scales values about
-        lo, hi = np.inf, -np.inf
+    def _key_center(self, keys) -> tuple[float, float]:
+        # the middle of the selected keys in plot coordinates (frames, display values): where S
+        # scales values about and what R's mouse angle turns about
+        lo, hi = np.array([np.inf, np.inf]), np.array([-np.inf, -np.inf])
+        fps = self.editor.document.fps
         for cid, ids in keys.items():
             curve = self.editor.document.curves[cid]
-            shown = self.editor.mapping(cid).to_display(np.asarray(curve.values)[[curve.index_of(k) for k in ids]])
-            lo, hi = min(lo, float(np.min(shown))), max(hi, float(np.max(shown)))
-        return (lo + hi) / 2.0
+            idx = [curve.index_of(k) for k in ids]
+            xy = np.stack([np.asarray(curve.times)[idx] * fps,
+                           self.editor.mapping(cid).to_display(np.asarray(curve.values)[idx])], axis=1)
+            lo, hi = np.minimum(lo, xy.min(axis=0)), np.maximum(hi, xy.max(axis=0))
+        mid = (lo + hi) / 2.0
+        return float(mid[0]), float(mid[1])
+
+    def modal_key(self, key) -> bool:
+        """A key pressed while a G, S or R runs: Esc, Enter and the modal keys (X, Y, digits, ...).
+        True if the transform took it."""
+        transform = self.transform
+        if not self.modal():
+            return False
+        used = transform.key_press(key)
+        self._forget_ended(transform)
+        return used
 
     def modal(self) -> bool:
         """Whether a G or S is running (it follows the mouse with no button held)."""

@@ -9,6 +9,13 @@ curves and pushes ONE undo command. :meth:`~KeyTransform.cancel` (Esc, the right
 the document as it was; :meth:`~KeyTransform.abandon_if_stale` cancels a transform whose curves
 changed under it (an undo, a script), since its preview no longer matches the document.
 
+Modal transforms of an editor that opts in (``typed_input=True``) also take Blender's modal keys
+(:class:`ModalInput`): ``X`` / ``Y`` constrain to the time or the value axis (pressing the same
+one again frees it), digits, ``.``, ``-`` and Backspace type an exact amount (``G Y 0.5 Enter``), and
+each key re-asks the conversion for the edit at the last mouse position, so the preview follows.
+Besides ``move`` and ``scale`` there is a third kind, ``rotate`` (the curve editor's R), whose edit
+is any object with ``is_identity``, ``map_times`` and ``apply(curve, key_ids, curve_id)``.
+
 This is the shape of Blender's shared transform system with a per-editor conversion step
 (``editors/transform/transform_convert_graph.cc``, ``..._action.cc``): the editors differ only in
 their :class:`Conversion`, which maps pixels to edits and draws the preview (the dope sheet draws
@@ -27,8 +34,56 @@ from animeditor.core.curves import retime
 from animeditor.core.curves.curve import Curve
 from animeditor.gui.commands import push_patch
 
-MOVE, SCALE = "move", "scale"
+MOVE, SCALE, ROTATE = "move", "scale", "rotate"
+KINDS = (MOVE, SCALE, ROTATE)
 _CONFIRM_KEYS = (Qt.Key.Key_Return, Qt.Key.Key_Enter)
+_LABELS = {MOVE: "Move Keys", SCALE: "Scale Keys", ROTATE: "Rotate Handles"}
+_DIGITS = {getattr(Qt.Key, f"Key_{d}"): str(d) for d in range(10)}
+
+
+class ModalInput:
+    """The modal keys of a G / S / R (Blender's numeric input and axis constraints).
+
+    ``axis`` is None (free), ``"x"`` (time only) or ``"y"`` (value only); ``text`` the amount typed
+    so far (``""``: none, the mouse decides). :meth:`value` is the typed amount (None while nothing
+    or only ``-`` / ``.`` is typed)."""
+
+    def __init__(self) -> None:
+        self.axis: str | None = None
+        self.text = ""
+
+    def key(self, key) -> bool:
+        """Take a key; True if it was one of the modal keys (and so changed the input)."""
+        if key in (Qt.Key.Key_X, Qt.Key.Key_Y):
+            axis = "x" if key == Qt.Key.Key_X else "y"
+            self.axis = None if self.axis == axis else axis
+        elif key in _DIGITS:
+            self.text += _DIGITS[key]
+        elif key in (Qt.Key.Key_Period, Qt.Key.Key_Comma):
+            if "." not in self.text:
+                self.text += "."
+        elif key == Qt.Key.Key_Minus:  # toggles the sign, wherever it is pressed (as Blender)
+            self.text = self.text[1:] if self.text.startswith("-") else "-" + self.text
+        elif key == Qt.Key.Key_Backspace:
+            self.text = self.text[:-1]
+        else:
+            return False
+        return True
+
+    def value(self) -> float | None:
+        try:
+            return float(self.text)
+        except ValueError:
+            return None
+
+    def describe(self) -> str:
+        """``"[Y] 0.5|"``-style suffix for a readout (empty when nothing is constrained or typed)."""
+        parts = []
+        if self.axis:
+            parts.append(f"along {'time' if self.axis == 'x' else 'value'} ({self.axis.upper()})")
+        if self.text:
+            parts.append(f"typed {self.text}▏")
+        return " · ".join(parts)
 
 Previewer = Callable[[Mapping[str, Curve], Mapping[str, list[str]], retime.Retime], dict[str, Curve]]
 
@@ -50,17 +105,20 @@ def curves_changed(document, originals: Mapping[str, Curve]) -> bool:
 
 
 class KeyTransform:
-    """One running move (``kind="move"``) or scale (``"scale"``) of ``keys`` (``{curve_id: [key_id]}``).
+    """One running move (``kind="move"``), scale (``"scale"``) or rotation of handles (``"rotate"``)
+    of ``keys`` (``{curve_id: [key_id]}``).
 
-    ``modal`` transforms (G, S) follow the mouse with no button held and end with a click or Enter;
-    the others (a drag) end when the button is released. ``previewer(originals, keys, edit)``
+    ``modal`` transforms (G, S, R) follow the mouse with no button held and end with a click or
+    Enter; the others (a drag) end when the button is released. With ``typed_input`` a modal
+    transform takes :class:`ModalInput`'s keys (``self.input``). ``previewer(originals, keys, edit)``
     computes the previewed curves (default ``core.curves.retime.retime``; a faster one only has to
     look the same)."""
 
     def __init__(self, document, stack, keys: Mapping[str, list[str]], kind: str, conversion: Conversion,
-                 start_pos, *, modal: bool = False, previewer: Previewer | None = None) -> None:
-        if kind not in (MOVE, SCALE):
-            raise ValueError(f"kind must be {MOVE!r} or {SCALE!r}; got {kind!r}")
+                 start_pos, *, modal: bool = False, previewer: Previewer | None = None,
+                 typed_input: bool = False) -> None:
+        if kind not in KINDS:
+            raise ValueError(f"kind must be one of {KINDS}; got {kind!r}")
         self.document = document
         self.stack = stack
         self.keys = {cid: list(ids) for cid, ids in keys.items() if ids}
@@ -70,6 +128,9 @@ class KeyTransform:
         self.conversion = conversion
         self.start_pos = start_pos
         self.edit: retime.Retime = retime.Move() if kind == MOVE else retime.Scale(document.time_s)
+        self.input = ModalInput() if typed_input else None
+        self.last_pos = start_pos
+        self.last_modifiers = Qt.KeyboardModifier.NoModifier
         self.running = True
         self._previewer = previewer or retime.retime
         self._preview: dict[str, Curve] | None = None
@@ -78,7 +139,12 @@ class KeyTransform:
     def follow(self, pos, modifiers=Qt.KeyboardModifier.NoModifier) -> None:
         """Update to the edit the mouse at ``pos`` means, and show it."""
         if self.running:
+            self.last_pos, self.last_modifiers = pos, modifiers
             self.update(self.conversion.edit_for(self, pos, modifiers))
+
+    def refollow(self) -> None:
+        """Re-ask the conversion for the edit at the last mouse position (after a modal key)."""
+        self.follow(self.last_pos, self.last_modifiers)
 
     def update(self, edit: retime.Retime) -> None:
         """Preview ``edit`` (a ``retime.Move`` or ``retime.Scale`` of the original keys)."""
@@ -109,6 +175,8 @@ class KeyTransform:
 
     def describe(self) -> str:
         """A line for the editor's hint: ``Move: +2 frames``, ``Scale: ×1.500 about frame 10``."""
+        if hasattr(self.edit, "describe"):
+            return self.edit.describe()
         if isinstance(self.edit, retime.Move):
             frames = round(self.edit.dt_s * self.document.fps, 6)
             return f"Move: {frames:+.0f} frames" if frames == round(frames) else f"Move: {frames:+.2f} frames"
@@ -123,7 +191,7 @@ class KeyTransform:
         self._end()
         patch = {("curves", cid): c for cid, c in retime.retime(self.originals, self.keys, self.edit).items()}
         before = self.stack.count()
-        push_patch(self.stack, self.document, patch, "Move Keys" if self.kind == MOVE else "Scale Keys")
+        push_patch(self.stack, self.document, patch, _LABELS[self.kind])
         return self.stack.count() != before
 
     def cancel(self) -> None:
@@ -149,12 +217,16 @@ class KeyTransform:
 
     # ----------------------------------------------------------------- the shared modal keys and buttons
     def key_press(self, key) -> bool:
-        """Esc cancels; Enter/Return confirms a modal transform. True if the key was used."""
+        """Esc cancels; Enter/Return confirms a modal transform; with typed input, the modal keys
+        (X, Y, digits, ., -, Backspace) change the input and the preview. True if the key was used."""
         if key == Qt.Key.Key_Escape:
             self.cancel()
             return True
         if self.modal and key in _CONFIRM_KEYS:
             self.commit()
+            return True
+        if self.modal and self.input is not None and self.running and self.input.key(key):
+            self.refollow()
             return True
         return False
 
@@ -170,4 +242,4 @@ class KeyTransform:
         return False
 
 
-__all__ = ["Conversion", "KeyTransform", "MOVE", "SCALE", "curves_changed"]
+__all__ = ["Conversion", "KINDS", "KeyTransform", "MOVE", "ModalInput", "ROTATE", "SCALE", "curves_changed"]

@@ -113,14 +113,14 @@ class _Tokens:
         first_line = self.peek()[1] if self.peek() else None
         for _ in range(count):
             tok, line = self.take(f"{count} numbers after {what}")
+            if first_line is not None and line != first_line:
+                raise self.error(f"{what} expects {count} numbers on its line; found {len(out)}", first_line)
             try:
                 value = float(tok)
             except ValueError:
                 raise self.error(f"{what} expects {count} numbers; found {tok!r}", line) from None
             if not np.isfinite(value):
                 raise self.error(f"{what}: {tok!r} is not a finite number", line)
-            if first_line is not None and line != first_line:
-                raise self.error(f"{what} expects {count} numbers on its line; found {len(out)}", first_line)
             out.append(value)
         return tuple(out)
 
@@ -340,19 +340,31 @@ def _motion(body: str, first_line: int, frames: int, width: int, where: str) -> 
                              f"hierarchy's CHANNELS add up to {width}")
     if frames == 0 or width == 0:
         return np.zeros((frames, width))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        values = np.fromstring(body, dtype=np.float64, sep=" ")
-    if values.size != frames * width or not np.all(np.isfinite(values)):
-        bad = values.size if values.size != frames * width else int(np.flatnonzero(~np.isfinite(values))[0])
-        k = int(used[bad // width]) if bad // width < used.size else int(used[-1])
-        line_text = body.split("\n")[k].split()
-        token = line_text[bad % width] if bad % width < len(line_text) else "?"
-        raise BvhFormatError(f"{where}:{first_line + k}: motion value {bad % width + 1} is {token!r}, not a "
-                             f"finite number")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            values = np.fromstring(body, dtype=np.float64, sep=" ")
+    except ValueError:        # numpy ≥ 2.3 refuses text it cannot read to the end
+        values = None
+    if values is None or values.size != frames * width or not np.all(np.isfinite(values)):
+        _locate_bad_value(body, first_line, where)
     out = values.reshape(frames, width)
     out.setflags(write=False)
     return out
+
+
+def _locate_bad_value(body: str, first_line: int, where: str) -> None:
+    """Raise the error naming the first motion value that is not a finite number (the slow path,
+    only for a file already known to be bad)."""
+    for k, line in enumerate(body.split("\n")):
+        for n, token in enumerate(line.split()):
+            try:
+                ok = np.isfinite(float(token))
+            except ValueError:
+                ok = False
+            if not ok:
+                raise BvhFormatError(f"{where}:{first_line + k}: motion value {n + 1} is {token!r}, not a finite number")
+    raise BvhFormatError(f"{where}:{first_line}: the motion block cannot be read as numbers")
 
 
 __all__ = ["BvhFile", "BvhFormatError", "BvhJoint", "CHANNEL_NAMES", "parse_bvh", "read_bvh"]

@@ -16,8 +16,11 @@ from typing import Iterable, Mapping, Sequence
 
 
 from animeditor.core.document import Asset, Document, Patch, unique_name
-from animeditor.core.curves.edits import TIME_EPSILON_S, insert_value, set_values
+import numpy as np
+
+from animeditor.core.curves.edits import TIME_EPSILON_S, delete_keys, empty_curve, insert_value, set_values
 from animeditor.core.scene_object import SceneObject, with_property
+from animeditor.core.skeleton.edits import owner_value, split_owner
 from animeditor.core.target import format_target, parse_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.context import EditorContext
@@ -185,14 +188,209 @@ def set_rotation_mode(ctx: EditorContext, object_id: str, mode: str) -> None:
                    f"Rotation mode of {obj.name}: {mode}")
 
 
+def property_title(document: Document, target: str) -> str:
+    """What a person reads for a target: ``"Ball · Location Z"``, ``"Rig ▸ forearm · Rotation X"``."""
+    from animeditor.gui.keys.channel_rows import channel_label
+
+    try:
+        t = parse_target(target)
+        owner = owner_value(document, t.owner)
+    except (KeyError, ValueError):
+        return target
+    name = owner.name if t.bone is None else f"{document.objects[t.object_id].name} ▸ {owner.name}"
+    return f"{name} · {channel_label(document, target)}"
+
+
+def _animated(document: Document, target: str):
+    found = document.curve_for(target)
+    return found if found is not None and len(found[1]) else None
+
+
+def _keyed_curve(curve, t: float, value: float):
+    near = np.flatnonzero(np.abs(curve.times - t) <= TIME_EPSILON_S)
+    if near.size:
+        return set_values(curve, [curve.key_ids[int(near[0])]], [float(value)])
+    return insert_value(curve, t, float(value))
+
+
+def _new_curve_id(document: Document, patch: Patch, target: str) -> str:
+    return _fresh_id(document, patch, "curves", target)
+
+
+def edit_property(ctx: EditorContext, owner: str, prop: str, components: Mapping[int | str, float], *,
+                  merge_id: int = -1, text: str | None = None) -> str:
+    """Set components of an object's or a bone's property (``{0: 1.5}``) as a field edit does,
+    following auto-key (``ctx.auto_key``, ``ctx.auto_key_only_animated``), in one undo step:
+
+    - an animated component (a curve with keys drives it): auto-key on keys it at the playhead (the
+      key there takes the value, keeping its settings); off, the value is pending (shown until the
+      frame or the document changes, ``gui.fields.pending``; ``I`` keys it): no key is made silently;
+    - a component without keys: auto-key on (and not "only animated") gets a new curve with one key;
+      otherwise its rest value changes.
+
+    Returns ``"keyed"``, ``"pending"``, ``"set"`` (rest values) or ``""`` (nothing changed); when
+    several components differ, the first of keyed/set/pending in that order.
+    """
+    from animeditor.gui.fields.pending import pending_of
+
+    document = ctx.document
+    t = document.time_s
+    obj = owner_value(document, owner)
+    object_id, bone = split_owner(owner)
+    rest = list(obj.value(prop))
+    patch: Patch = {}
+    pending_now: dict[str, float] = {}
+    written: set[str] = set()   # targets this edit writes into the document
+    outcome: list[str] = []
+    for component, value in components.items():
+        index = obj.component_index(prop, component)
+        target = format_target(object_id, prop, component, bone)
+        found = _animated(document, target)
+        if found is None or ctx.auto_key:
+            written.add(target)
+        if found is not None:
+            if ctx.auto_key:
+                patch[("curves", found[0])] = _keyed_curve(found[1], t, value)
+                outcome.append("keyed")
+            else:
+                pending_now[target] = float(value)
+                outcome.append("pending")
+            continue
+        if ctx.auto_key and not ctx.auto_key_only_animated:
+            empty = document.curve_for(target)   # a curve without keys is reused
+            cid = empty[0] if empty is not None else _new_curve_id(document, patch, target)
+            patch[("curves", cid)] = insert_value(empty[1] if empty is not None else empty_curve(target), t, float(value))
+            outcome.append("keyed")
+        else:
+            outcome.append("set")
+        rest[index] = float(value)
+    if tuple(rest) != tuple(obj.value(prop)):
+        _with_rest(document, owner, prop, rest, patch)
+    pending = pending_of(ctx)
+    before = pending.values(document)
+    if text is None:
+        targets = [format_target(object_id, prop, c, bone) for c in components]
+        text = f"Set {property_title(document, targets[0])}" if len(targets) == 1 else \
+            f"Set {property_title(document, targets[0]).rsplit(' ', 1)[0]}"
+    pushed_before = document.revision
+    push_patch(ctx.undo_stack, document, patch, text, merge_id)
+    if pending_now or (before and document.revision != pushed_before):
+        kept = {k: v for k, v in before.items() if k not in written}
+        kept.update(pending_now)
+        pending.restamp(document, kept)
+    for kind in ("keyed", "set", "pending"):
+        if kind in outcome:
+            return kind
+    return ""
+
+
+def _with_rest(document: Document, owner: str, prop: str, rest: list[float], patch: Patch) -> None:
+    """Put the owner's new rest (un-animated) value of ``prop`` into ``patch``."""
+    from animeditor.core.skeleton import edits as bone_edits
+
+    object_id, bone = split_owner(owner)
+    if bone is None:
+        obj = patch.get(("objects", object_id)) or document.objects[object_id]
+        patch[("objects", object_id)] = with_property(obj, prop, rest)
+    else:
+        patch.update(bone_edits.set_bone_property(document, object_id, bone, prop, rest))
+
+
+def _owner_and_index(document: Document, target: str):
+    t = parse_target(target)
+    obj = owner_value(document, t.owner)
+    return t, obj, obj.component_index(t.property, t.component)
+
+
+def shown_value(ctx: EditorContext, target: str) -> float:
+    """The value a field of ``target`` shows now: pending, else its curve's at the playhead, else rest."""
+    from animeditor.gui.fields.pending import pending_of
+
+    document = ctx.document
+    pending = pending_of(ctx).get(document, target)
+    if pending is not None:
+        return pending
+    found = _animated(document, target)
+    if found is not None:
+        return float(found[1].sample(np.array([document.time_s]), fps=document.fps)[0])
+    t, obj, index = _owner_and_index(document, target)
+    return float(obj.value(t.property)[index])
+
+
+def key_property(ctx: EditorContext, target: str, value: float | None = None) -> bool:
+    """Key one property component at the playhead (``I`` over its field) with ``value`` (default:
+    what its field shows, a pending value included); one undo step. False if nothing was keyed
+    (a locked channel: the window is told why)."""
+    from animeditor.gui.fields.pending import pending_of
+
+    document = ctx.document
+    value = shown_value(ctx, target) if value is None else float(value)
+    found = document.curve_for(target)
+    patch: Patch = {}
+    if found is None:
+        patch[("curves", _new_curve_id(document, patch, target))] = insert_value(empty_curve(target), document.time_s,
+                                                                                value)
+    else:
+        patch[("curves", found[0])] = _keyed_curve(found[1], document.time_s, value)
+    pending = pending_of(ctx)
+    before = pending.values(document)
+    revision = document.revision
+    push_patch(ctx.undo_stack, document, patch, f"Insert Keyframe · {property_title(document, target)}")
+    if document.revision == revision:
+        return False
+    before.pop(target, None)
+    if before:
+        pending.restamp(document, before)
+    return True
+
+
+def delete_property_key(ctx: EditorContext, target: str) -> bool:
+    """Delete the key of ``target`` at the playhead (one undo step); False if it has none there. The
+    last key's value becomes the rest value, so the property stays where it was."""
+    document = ctx.document
+    found = _animated(document, target)
+    if found is None:
+        return False
+    cid, curve = found
+    near = np.flatnonzero(np.abs(curve.times - document.time_s) <= TIME_EPSILON_S)
+    if not near.size:
+        return False
+    patch: Patch = {}
+    if len(curve) == 1:
+        t, obj, index = _owner_and_index(document, target)
+        rest = list(obj.value(t.property))
+        rest[index] = float(curve.values[int(near[0])])
+        patch[("curves", cid)] = None
+        _with_rest(document, t.owner, t.property, rest, patch)
+    else:
+        patch[("curves", cid)] = delete_keys(curve, [curve.key_ids[int(near[0])]])
+    revision = document.revision
+    push_patch(ctx.undo_stack, document, patch, f"Delete Keyframe · {property_title(document, target)}")
+    return document.revision != revision
+
+
+def clear_property_keys(ctx: EditorContext, target: str) -> bool:
+    """Remove every key of ``target`` (its curve); the value it has now becomes its rest value."""
+    document = ctx.document
+    found = document.curve_for(target)
+    if found is None:
+        return False
+    t, obj, index = _owner_and_index(document, target)
+    rest = list(obj.value(t.property))
+    rest[index] = shown_value(ctx, target)
+    patch: Patch = {("curves", found[0]): None}
+    _with_rest(document, t.owner, t.property, rest, patch)
+    revision = document.revision
+    push_patch(ctx.undo_stack, document, patch, f"Clear Keyframes · {property_title(document, target)}")
+    return document.revision != revision
+
+
 def set_property(ctx: EditorContext, object_id: str, prop: str,
                  components: Mapping[int, float], *, time_s: float | None = None, merge_id: int = -1) -> None:
-    """Set components of a property (``{0: 1.5}``) in one undo step, as typing into its fields does.
-
-    An animated component (a curve drives it) gets a key at ``time_s`` (default: the current
-    time) — its value is changed if a key is already there, so the key keeps its settings —
-    otherwise the object's rest value changes.
-    """
+    """Set components of a property (``{0: 1.5}``) in one undo step and key them at ``time_s``
+    (default: the current time) where a curve drives them — the key there takes the value, keeping
+    its settings — otherwise the object's rest value changes. What a script or an importer means;
+    the editor's fields use :func:`edit_property`, which follows auto-key."""
     document, stack = ctx.document, ctx.undo_stack
     obj = document.objects[object_id]
     t = document.time_s if time_s is None else float(time_s)
@@ -204,12 +402,9 @@ def set_property(ctx: EditorContext, object_id: str, prop: str,
             rest[component] = float(value)
             continue
         curve_id, curve = found
-        near = [i for i in range(len(curve)) if abs(float(curve.times[i]) - t) <= TIME_EPSILON_S]
-        if near:
-            patch[("curves", curve_id)] = set_values(curve, [curve.key_ids[near[0]]], [float(value)])
-        else:
-            patch[("curves", curve_id)] = insert_value(curve, t, float(value))
+        patch[("curves", curve_id)] = _keyed_curve(curve, t, value)
     if tuple(rest) != obj.value(prop):
         patch[("objects", object_id)] = with_property(obj, prop, rest)
-    which = ", ".join(str(c) for c in components)
-    push_patch(stack, document, patch, f"Set {obj.name} {prop}[{which}]", merge_id)
+    which = [format_target(object_id, prop, c) for c in components]
+    text = f"Set {property_title(document, which[0])}" if len(which) == 1 else f"Set {obj.name} · {prop}"
+    push_patch(stack, document, patch, text, merge_id)

@@ -123,10 +123,12 @@ def test_pose_a_bone_in_the_properties_key_it_with_I_see_it_in_the_dope_sheet_an
     assert armature_of(doc.objects["rig"]).bone("lower").value("location") == (0.5, 0.0, 0.0)
     pose = evaluate(doc, doc.time_s).armatures["rig"]
     assert np.allclose(pose.local_location[pose.index["lower"]], [0.5, 1.0, 0.0])
-    # typing into the animated rotation Z keys the current frame
+    # typing into the animated rotation Z with auto-key on keys the current frame
+    window.editor_context.auto_key = True
     for _ in range(6):
         qtbot.keyClick(window, Qt.Key.Key_Right)
     _type_into(qtbot, panel.euler_spins[2], "90")
+    window.editor_context.auto_key = False
     curve = doc.curves["c1"]
     assert len(curve) == 3 and math.isclose(curve.sample([0.25])[0], math.pi / 2)
     assert panel.euler_spins[2].property("anim") == "keyed"

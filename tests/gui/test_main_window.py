@@ -45,7 +45,7 @@ def test_pressing_I_keys_the_selected_object(make_window, qtbot):
     assert window.undo_stack.count() == 1 and window.is_dirty()
 
 
-def test_typing_into_an_animated_field_keys_the_frame_as_one_step(make_window, qtbot):
+def test_typing_into_an_animated_field_keys_nothing_until_I_with_auto_key_off(make_window, qtbot):
     window = make_window(scene_document())
     _click_outliner(qtbot, window, "ball")
     qtbot.keyClick(window, Qt.Key.Key_I)
@@ -56,12 +56,18 @@ def test_typing_into_an_animated_field_keys_the_frame_as_one_step(make_window, q
     steps = window.undo_stack.count()
     spin = window.properties.location_spins[0]
     _type_into(qtbot, spin, "1.5")
-    assert window.undo_stack.count() == steps + 1  # three keystrokes, one undo step
-    found = window.document.curve_for("ball/location[0]")
-    curve = found[1]
+    # auto-key off (the default): no key is made, the value shows (orange) until the frame changes
+    assert window.undo_stack.count() == steps
+    assert len(window.document.curve_for("ball/location[0]")[1]) == 1
+    assert math.isclose(spin.value(), 1.5) and spin.property("anim") == "changed"
+    # I over the field keys it with the value shown: one undo step
+    qtbot.keyClick(spin, Qt.Key.Key_I)
+    assert window.undo_stack.count() == steps + 1
+    curve = window.document.curve_for("ball/location[0]")[1]
     assert len(curve) == 2 and math.isclose(curve.times[1], 0.5)
     assert math.isclose(curve.sample([0.5])[0], 1.5)
     assert spin.property("anim") == "keyed"
+    assert window.undo_stack.undoText() == "Insert Keyframe · Ball · Location X"
     window.viewport.setFocus()
     qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
     assert len(window.document.curve_for("ball/location[0]")[1]) == 1

@@ -1,8 +1,8 @@
 """The properties of the active bone and of its armature, shown by the properties panel.
 
 Bone: name (renames it: its tracks follow), parent, rotation mode, the pose location / rotation /
-scale at the current time (tinted and keyed like an object's fields: typing into an animated field
-keys the current frame), length, IK (target, chain length, solver, pole, influence). Armature: how
+scale at the current time (``gui.fields`` number fields, coloured and keyed like an object's: edits
+follow auto-key through ``gui.object_commands.edit_property``, ``I`` over a field keys it), length, IK (target, chain length, solver, pole, influence). Armature: how
 bones are drawn (octahedral or stick) and "show rest pose". Every edit is one undo step
 (``gui.bone_commands``); typing into one field merges into one step until editing finishes.
 """
@@ -14,7 +14,6 @@ from dataclasses import replace
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QFormLayout, QGroupBox, QHBoxLayout, QLineEdit, QSpinBox,
                                QVBoxLayout, QWidget)
 
-from animeditor.core.curves import edits as curve_edits
 from animeditor.core.properties import ROTATION_MODES
 from animeditor.core.rotation.edits import quaternion_at
 from animeditor.core.skeleton.armature import BONE_DISPLAYS, IK_SOLVERS, IKSettings, armature_of
@@ -22,7 +21,9 @@ from animeditor.core.target import format_target
 from animeditor.gui import bone_commands as bc
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.rotation_mode_command import convert_rotation
+from animeditor.gui.fields.state import field_state
 from animeditor.gui.keys.units import display_scale
+from animeditor.gui.object_commands import edit_property, property_title, shown_value
 
 
 def _mode_label(mode: str) -> str:
@@ -63,7 +64,7 @@ class BonePanel(ContextView, QWidget):
                                       "keyed rotations keeping the orientation")
         self.rotation_mode.activated.connect(self._on_mode_chosen)
         form.addRow("Mode", self.rotation_mode)
-        row, self.location_spins = self._vector("location", "XYZ", 3, 0.1)
+        row, self.location_spins = self._vector("location", "XYZ", 3, 0.1, " m")
         form.addRow("Location", row)
         self.euler_row, self.euler_spins = self._vector("rotation_euler", "XYZ", 2, 5.0, "°")
         form.addRow("Rotation", self.euler_row)
@@ -191,14 +192,20 @@ class BonePanel(ContextView, QWidget):
             rest, scale = bone.value(prop), display_scale(prop)
             for c, spin in enumerate(spins):
                 value, anim = self._channel(armature_id, bone_name, prop, c, rest[c])
+                self._aim(spin, armature_id, bone_name, prop, c)
                 spin.show_value(value * scale, anim)
         owner = f"{armature_id}/bones[{bone_name}]"
         tracked = any(t.target == f"{owner}/rotation_quaternion" for t in doc.rotation_tracks.values())
         q = quaternion_at(doc, owner, doc.time_s)
         for c, spin in enumerate(self.quat_spins):
-            spin.show_value(float(q[c]), "animated" if tracked else "")
-            spin.setEnabled(not tracked)
-            spin.setToolTip("Animated by a rotation track: edit its keys in the Rotation Inspector" if tracked else "")
+            if tracked:   # the rotation track drives all four: edit its keys in the Rotation Inspector
+                spin.set_target(None, None, label=f"{bone_name} · Quaternion {'WXYZ'[c]} (rotation track: edit "
+                                                  "its keys in the Rotation Inspector)")
+                spin.show_value(float(q[c]), "driven")
+            else:
+                value, anim = self._channel(armature_id, bone_name, "rotation_quaternion", c, float(q[c]))
+                self._aim(spin, armature_id, bone_name, "rotation_quaternion", c)
+                spin.show_value(value, anim)
         is_quat = bone.rotation_mode == "quaternion"
         self._form.setRowVisible(self.euler_row, not is_quat)
         self._form.setRowVisible(self.quat_row, is_quat)
@@ -219,13 +226,15 @@ class BonePanel(ContextView, QWidget):
         return out
 
     def _channel(self, armature_id: str, bone: str, prop: str, component: int, rest: float) -> tuple[float, str]:
-        found = self.document.curve_for(format_target(armature_id, prop, component, bone))
-        if found is None or len(found[1]) == 0:
-            return rest, ""
-        curve = found[1]
-        t = self.document.time_s
-        keyed = float(min(abs(curve.times - t))) <= curve_edits.TIME_EPSILON_S
-        return float(curve.sample([t], fps=self.document.fps)[0]), "keyed" if keyed else "animated"
+        """(value shown, field state): pending, else the curve's at the playhead, else ``rest``."""
+        target = format_target(armature_id, prop, component, bone)
+        state = field_state(self.editor_context, target)
+        return (shown_value(self.editor_context, target) if state else rest), state
+
+    def _aim(self, spin, armature_id: str, bone: str, prop: str, component: int) -> None:
+        target = format_target(armature_id, prop, component, bone)
+        spin.set_target(self.editor_context, target, scale=display_scale(prop),
+                        label=property_title(self.document, target))
 
     def _show_ik(self, armature_id: str, bone_name: str, bone) -> None:
         ik = bone.ik
@@ -247,6 +256,7 @@ class BonePanel(ContextView, QWidget):
         self.ik_chain.blockSignals(False)
         _set_combo(self.ik_solver, ik.solver if ik else "two_bone")
         value, anim = self._channel(armature_id, bone_name, "ik_influence", 0, bone.value("ik_influence")[0])
+        self._aim(self.influence_spin, armature_id, bone_name, "ik_influence", 0)
         self.influence_spin.show_value(value, anim)
 
     # ------------------------------------------------------------------ editing
@@ -272,8 +282,8 @@ class BonePanel(ContextView, QWidget):
         got = self.active()
         if got is None or got[1] is None:
             return
-        bc.set_bone_property(self.editor_context, got[0], got[1], prop, {component: shown / display_scale(prop)},
-                             merge_id=spin.merge_id)
+        edit_property(self.editor_context, f"{got[0]}/bones[{got[1]}]", prop, {component: shown / display_scale(prop)},
+                      merge_id=spin.merge_id)
 
     def _on_length_edited(self, value: float) -> None:
         got = self.active()

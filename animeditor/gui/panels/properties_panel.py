@@ -2,21 +2,21 @@
 numerically. An active bone shows ``panels.bone_panel`` in place of the object box; an armature
 object shows its armature settings below its object box.
 
-Fields show values at the current time (degrees for Euler rotations, as ``gui.keys.units`` decides
-for the curve editor too; frames for key times). Each edit is
-one undo step; typing into one spin box merges into one step until editing finishes (Enter or
-focus out), so undo does not replay every keystroke. A field driven by a curve is tinted (green:
-animated, yellow: keyed on this frame) and typing into it keys the current frame.
+Fields are ``gui.fields.NumberField`` (drag to scrub, click to type an expression, ``I`` over one
+keys that property) and show values at the current time (degrees for Euler rotations, as
+``gui.keys.units`` decides for the curve editor too; metres; frames for key times). Each edit is
+one undo step (a drag or a typed edit is one session). Edits follow auto-key
+(``gui.object_commands.edit_property``): with it off, editing an animated property shows the new
+value (orange) until the frame changes, and ``I`` keys it; with it on, the edit keys that property.
+Colours as Blender's: yellow keyed on this frame, green animated, orange changed but not keyed.
 """
 
 from __future__ import annotations
 
-import itertools
-
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import (QAbstractSpinBox, QColorDialog, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
-                               QHBoxLayout, QLabel, QLineEdit, QPushButton, QScrollArea, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QColorDialog, QComboBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel, QLineEdit,
+                               QPushButton, QScrollArea, QVBoxLayout, QWidget)
 
 from animeditor.core import vocabulary as V
 from animeditor.core.curves import edits
@@ -28,44 +28,20 @@ from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.keys.units import DEG_PER_RAD, display_scale, target_display_scale
+from animeditor.gui.fields import NumberField
+from animeditor.gui.fields.pending import pending_of
+from animeditor.gui.fields.state import field_state
 from animeditor.gui.panels.morph_panel import MORPH_KINDS, MorphPanel
-from animeditor.gui.object_commands import rename_object, set_property
+from animeditor.gui.object_commands import edit_property, property_title, rename_object, shown_value
 from animeditor.gui.rotation_mode_command import convert_rotation
 
-_merge_ids = itertools.count(20_000)  # one id per editing session of one field
-_TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": ""}
-_STYLE = "".join(f'QDoubleSpinBox[anim="{k}"] {{ background-color: {c}; }}' for k, c in _TINT.items() if c)
 
 
-class FieldSpin(QDoubleSpinBox):
-    """A spin box whose edits share one merge id until editing finishes."""
+class FieldSpin(NumberField):
+    """The panel's number field (``gui.fields.NumberField``): ``FieldSpin(decimals, step, suffix)``."""
 
     def __init__(self, decimals: int, step: float, suffix: str = "", limit: float = 1e7) -> None:
-        super().__init__()
-        self.setRange(-limit, limit)
-        self.setDecimals(decimals)
-        self.setSingleStep(step)
-        self.setSuffix(suffix)
-        self.setAccelerated(True)
-        self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
-        self.setAlignment(Qt.AlignmentFlag.AlignRight)
-        self.setMinimumWidth(48)
-        self.merge_id = next(_merge_ids)
-        self.editingFinished.connect(self._on_editing_finished)
-
-    def _on_editing_finished(self) -> None:
-        self.merge_id = next(_merge_ids)
-
-    def show_value(self, value: float, anim: str = "") -> None:
-        """Display ``value`` without emitting; leave a field being typed into alone if it agrees."""
-        if not (self.hasFocus() and abs(self.value() - value) < 0.5 * 10 ** -self.decimals()):
-            self.blockSignals(True)
-            self.setValue(value)
-            self.blockSignals(False)
-        if self.property("anim") != anim:
-            self.setProperty("anim", anim)
-            self.style().unpolish(self)
-            self.style().polish(self)
+        super().__init__(decimals, step, suffix, limit)
 
 
 def _combo(items: tuple[str, ...]) -> QComboBox:
@@ -102,7 +78,6 @@ class PropertiesPanel(ContextView, QScrollArea):
         self.setWidgetResizable(True)
         self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         body = QWidget()
-        body.setStyleSheet(_STYLE)
         layout = QVBoxLayout(body)
         layout.setContentsMargins(6, 6, 6, 6)
         self.empty_label = QLabel("Select an object in the viewport or the outliner.")
@@ -124,7 +99,12 @@ class PropertiesPanel(ContextView, QScrollArea):
         selection.changed.connect(self.refresh)
         self._links = DocumentLinks(self)
         self._connect(document)
+        pending_of(context).changed.connect(self._on_pending_changed)
         self.refresh()
+
+    def _on_pending_changed(self) -> None:
+        if self.isVisible():
+            self.refresh()
 
     # ------------------------------------------------------------------ building
     def _insert_after(self, widget: QWidget, *before: QWidget | None) -> None:
@@ -208,7 +188,7 @@ class PropertiesPanel(ContextView, QScrollArea):
         self.name_edit.setObjectName("name")
         self.name_edit.editingFinished.connect(self._on_name_edited)
         form.addRow("Name", self.name_edit)
-        row, self.location_spins = self._vector("location", "XYZ", 3, 0.1)
+        row, self.location_spins = self._vector("location", "XYZ", 3, 0.1, " m")
         form.addRow("Location", row)
         self.euler_row, self.euler_spins = self._vector("rotation_euler", "XYZ", 2, 5.0, "°")
         form.addRow("Rotation", self.euler_row)
@@ -313,13 +293,16 @@ class PropertiesPanel(ContextView, QScrollArea):
         self.empty_label.setVisible(oid is None and not keys)
 
     def _channel(self, oid: str, prop: str, component: int, rest: float) -> tuple[float, str]:
-        found = self.document.curve_for(format_target(oid, prop, component))
-        if found is None or len(found[1]) == 0:
-            return rest, ""
-        curve = found[1]
-        t = self.document.time_s
-        keyed = bool(len(curve)) and float(min(abs(curve.times - t))) <= edits.TIME_EPSILON_S
-        return float(curve.sample([t], fps=self.document.fps)[0]), "keyed" if keyed else "animated"
+        """(value shown at the playhead, field state) of one component: a pending (changed, not
+        keyed) value first, then its curve's, then the rest value."""
+        target = format_target(oid, prop, component)
+        state = field_state(self.editor_context, target)
+        return (shown_value(self.editor_context, target) if state else rest), state
+
+    def _aim(self, spin: FieldSpin, oid: str, prop: str, component: int) -> None:
+        target = format_target(oid, prop, component)
+        spin.set_target(self.editor_context, target, scale=display_scale(prop),
+                        label=property_title(self.document, target))
 
     def _show_object(self, oid: str) -> None:
         obj = self.document.objects[oid]
@@ -330,25 +313,33 @@ class PropertiesPanel(ContextView, QScrollArea):
             rest, scale = obj.value(prop), display_scale(prop)
             for c, spin in enumerate(spins):
                 value, anim = self._channel(oid, prop, c, rest[c])
+                self._aim(spin, oid, prop, c)
                 spin.show_value(value * scale, anim)
         quat = obj.value("rotation_quaternion")
         tracks = [t for t in self.document.tracks_of(oid).values() if t.target == f"{oid}/rotation_quaternion"]
         if tracks and len(tracks[0].times):
             quat = tuple(float(x) for x in tracks[0].sample([self.document.time_s])[0])
         for c, spin in enumerate(self.quat_spins):
-            spin.show_value(quat[c], "animated" if tracks else "")
-            spin.setEnabled(not tracks)
-            spin.setToolTip("Animated by a rotation track: edit its keys" if tracks else "")
+            if tracks:   # a rotation track drives all four: keyed through the rotation inspector or I
+                spin.set_target(None, None, label=f"{obj.name} · Quaternion {'WXYZ'[c]} (rotation track: "
+                                                  "edit its keys)")
+                spin.show_value(quat[c], "driven")
+            else:
+                value, anim = self._channel(oid, "rotation_quaternion", c, quat[c])
+                self._aim(spin, oid, "rotation_quaternion", c)
+                spin.show_value(value, anim)
         is_quat = obj.rotation_mode == "quaternion"
         self._form.setRowVisible(self.euler_row, not is_quat)
         self._form.setRowVisible(self.quat_row, is_quat)
         _set_combo(self.rotation_mode, obj.rotation_mode)
-        rgba = [self._channel(oid, "color", c, obj.value("color")[c])[0] for c in range(4)]
+        channels = [self._channel(oid, "color", c, obj.value("color")[c]) for c in range(4)]
+        rgba = [value for value, _anim in channels]
         self._color = rgba
         shown = QColor.fromRgbF(*(srgb_from_linear(c) for c in rgba[:3]))
         self.color_button.setStyleSheet(f"background-color: {shown.name()}; min-height: 18px;")
         self.color_button.setText("")
-        self.alpha_spin.show_value(rgba[3])
+        self._aim(self.alpha_spin, oid, "color", 3)
+        self.alpha_spin.show_value(rgba[3], channels[3][1])
 
     def _show_keys(self, keys: list[tuple[str, str]]) -> None:
         curve_id, key_id = keys[0]
@@ -379,7 +370,7 @@ class PropertiesPanel(ContextView, QScrollArea):
         if oid is None:
             return
         value = shown / display_scale(prop)
-        set_property(self.editor_context, oid, prop, {component: value}, merge_id=spin.merge_id)
+        edit_property(self.editor_context, oid, prop, {component: value}, merge_id=spin.merge_id)
 
     def _on_rotation_mode_chosen(self, _index: int) -> None:
         oid = self.active_object()
@@ -401,7 +392,7 @@ class PropertiesPanel(ContextView, QScrollArea):
         if chosen is None:
             return
         rgb = (linear_from_srgb(chosen.redF()), linear_from_srgb(chosen.greenF()), linear_from_srgb(chosen.blueF()))
-        set_property(self.editor_context, oid, "color", dict(enumerate(rgb)))
+        edit_property(self.editor_context, oid, "color", dict(enumerate(rgb)))
 
     def _on_key_time_edited(self, frame: float) -> None:
         keys = self.selected_keys()

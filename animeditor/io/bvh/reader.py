@@ -23,6 +23,7 @@ _CHANNEL_OF = {name.lower(): name for name in CHANNEL_NAMES}
 _BAD_NAME = re.compile(r"[/\[\]]")
 MAX_JOINTS = 10_000
 MAX_FRAMES = 10_000_000
+MAX_VALUE = 1e9      # offsets, positions and angles past this are refused (a project holds at most 1e12)
 
 
 class BvhFormatError(ValueError):
@@ -119,8 +120,8 @@ class _Tokens:
                 value = float(tok)
             except ValueError:
                 raise self.error(f"{what} expects {count} numbers; found {tok!r}", line) from None
-            if not np.isfinite(value):
-                raise self.error(f"{what}: {tok!r} is not a finite number", line)
+            if not abs(value) <= MAX_VALUE:
+                raise self.error(f"{what}: {tok!r} is not a finite number of magnitude at most {MAX_VALUE:g}", line)
             out.append(value)
         return tuple(out)
 
@@ -346,7 +347,7 @@ def _motion(body: str, first_line: int, frames: int, width: int, where: str) -> 
             values = np.fromstring(body, dtype=np.float64, sep=" ")
     except ValueError:        # numpy ≥ 2.3 refuses text it cannot read to the end
         values = None
-    if values is None or values.size != frames * width or not np.all(np.isfinite(values)):
+    if values is None or values.size != frames * width or not np.all(np.abs(values) <= MAX_VALUE):
         _locate_bad_value(body, first_line, where)
     out = values.reshape(frames, width)
     out.setflags(write=False)
@@ -359,11 +360,12 @@ def _locate_bad_value(body: str, first_line: int, where: str) -> None:
     for k, line in enumerate(body.split("\n")):
         for n, token in enumerate(line.split()):
             try:
-                ok = np.isfinite(float(token))
+                ok = abs(float(token)) <= MAX_VALUE
             except ValueError:
                 ok = False
             if not ok:
-                raise BvhFormatError(f"{where}:{first_line + k}: motion value {n + 1} is {token!r}, not a finite number")
+                raise BvhFormatError(f"{where}:{first_line + k}: motion value {n + 1} is {token!r}, not a finite number "
+                                     f"of magnitude at most {MAX_VALUE:g}")
     raise BvhFormatError(f"{where}:{first_line}: the motion block cannot be read as numbers")
 
 

@@ -285,11 +285,21 @@ def test_channel_names_elide_in_the_middle_with_the_full_name_in_the_tooltip(edi
     full = "Airplane with a rather long name (Euler XYZ) · Rotation X (°)"
     assert item.text() == full and item.toolTip().startswith(full)
     assert lst.textElideMode() == Qt.TextElideMode.ElideMiddle
-    # what is painted is elided in the middle: both ends of the name are there
+    # under its group row the channel reads by its own name; the group's long name elides in the middle
     from PySide6.QtGui import QFontMetrics
-    width = lst.visualItemRect(item).width() - lst.toggles_width() - 24
-    elided = QFontMetrics(lst.font()).elidedText(full, Qt.TextElideMode.ElideMiddle, width)
-    assert elided != full and elided.startswith("Airplane") and elided.endswith("(°)")
+    from PySide6.QtWidgets import QStyleOptionViewItem
+    option = QStyleOptionViewItem()
+    lst.itemDelegate().initStyleOption(option, lst.indexFromItem(item))
+    assert option.text == "Rotation X (°)"
+    group = lst.item_for("plane")
+    name = "Airplane with a rather long name (Euler XYZ)"
+    assert group.text() == name and group.toolTip().startswith(name)
+    width = lst.viewport().width() - lst.toggles_width()
+    elided = QFontMetrics(group.font()).elidedText(name, Qt.TextElideMode.ElideMiddle, width)
+    assert elided != name and elided.startswith("Airplane") and elided.endswith("(Euler XYZ)")
+    # every row is as wide as the list and its toggles inside it (no sideways scrolling)
+    for row in (item, group):
+        assert lst.viewport().rect().contains(lst.toggle_rect(lst.visualItemRect(row), "solo"))
 
 
 def test_solo_shows_only_the_soloed_channels(editor, qtbot):

@@ -3,8 +3,9 @@
 It lists the channels of the selected objects (of the selected bones, for an armature whose bones
 are selected; all channels when nothing is selected), in the dope sheet's order: one group row per
 owner (object or bone), then its channels, each with its curve colour; rotation channels say they
-are shown in degrees. Names elide in the middle ("Airplane (Eul…Rotation X (°)"), the full name in
-the tooltip. Selecting some rows narrows the plot down to them (a group row stands for its
+are shown in degrees. A channel row under its group reads "Rotation X (°)" (its item text, and
+tooltip, is the full "Airplane (Euler XYZ) · Rotation X (°)"); names elide in the middle
+("Airplane wit…(Euler XYZ)") with the full name in the tooltip; the toggles stay at the right edge. Selecting some rows narrows the plot down to them (a group row stands for its
 channels); with none selected, every listed curve shows.
 
 Each row ends with Blender's channel toggles, clickable: a speaker for **mute**, a padlock for
@@ -35,6 +36,7 @@ TOGGLE_TIPS = {"mute": "Mute: not evaluated (the property keeps its rest value)"
 ICON_PX = 16
 _ROLE = Qt.ItemDataRole.UserRole          # a channel's curve id (None for a group row)
 _GROUP_ROLE = Qt.ItemDataRole.UserRole + 1  # a group row: (owner, curve ids)
+_SHORT_ROLE = Qt.ItemDataRole.UserRole + 2  # a channel row's name without its group's
 _ON = QColor("#e8e8e8")
 _OFF = QColor("#6c6c6c")
 _ACCENT = {"mute": QColor("#f07070"), "lock": QColor("#f0c060"), "hide": QColor("#9ab8f0"), "solo": QColor("#ffd040")}
@@ -52,8 +54,15 @@ class _ToggleDelegate(QStyledItemDelegate):
         self.channel_list = channel_list
 
     def sizeHint(self, option, index) -> QSize:  # noqa: N802 - Qt override
+        # as wide as the list (the text elides; the toggles sit at the right edge, never scrolled off)
         size = super().sizeHint(option, index)
-        return QSize(size.width(), max(size.height(), 20))
+        return QSize(max(self.channel_list.viewport().width() - 2, 40), max(size.height(), 20))
+
+    def initStyleOption(self, option, index) -> None:  # noqa: N802 - Qt override
+        super().initStyleOption(option, index)
+        short = index.data(_SHORT_ROLE)
+        if short:  # a channel under its group row reads "Rotation X (°)"; the full name is its text and tooltip
+            option.text = short
 
     def paint(self, painter: QPainter, option: QStyleOptionViewItem, index) -> None:
         item = self.channel_list.itemFromIndex(index)
@@ -61,7 +70,9 @@ class _ToggleDelegate(QStyledItemDelegate):
         if group:
             painter.fillRect(option.rect, theme.GROUP_ROW)
         text_option = QStyleOptionViewItem(option)
-        text_option.rect = option.rect.adjusted(0, 0, -self.channel_list.toggles_width(), 0)
+        right = self.channel_list.viewport().width() - self.channel_list.toggles_width()
+        text_option.rect = QRect(option.rect.left() + (0 if group else 10), option.rect.top(),
+                                 max(right - option.rect.left() - (0 if group else 10), 0), option.rect.height())
         text_option.textElideMode = Qt.TextElideMode.ElideMiddle
         states = self.channel_list.states(item) if item is not None else {}
         if states.get("hide") or states.get("lock"):
@@ -107,15 +118,11 @@ def draw_toggle(p: QPainter, r: QRectF, name: str, state) -> None:
         p.setBrush(Qt.BrushStyle.NoBrush)
         shackle = QPainterPath()
         left = c.x() - 3.2 * s
-        if on:
-            shackle.moveTo(left, c.y() - 0.5 * s)
-            shackle.lineTo(left, c.y() - 3.5 * s)
-            shackle.arcTo(QRectF(left, c.y() - 6.7 * s, 6.4 * s, 6.4 * s), 180, -180)
-            shackle.lineTo(left + 6.4 * s, c.y() - 0.5 * s)
-        else:
-            shackle.moveTo(left + 6.4 * s, c.y() - 0.5 * s)
-            shackle.lineTo(left + 6.4 * s, c.y() - 3.5 * s)
-            shackle.arcTo(QRectF(left + 6.4 * s, c.y() - 6.7 * s, 6.4 * s, 6.4 * s), 180, -180)
+        lift = 0.0 if on else 2.5 * s  # unlocked: the shackle lifted out of the body
+        shackle.moveTo(left, c.y() - 0.5 * s - lift)
+        shackle.lineTo(left, c.y() - 3.5 * s - lift)
+        shackle.arcTo(QRectF(left, c.y() - 6.7 * s - lift, 6.4 * s, 6.4 * s), 180, -180)
+        shackle.lineTo(left + 6.4 * s, c.y() - (0.5 * s if on else 3.5 * s) - (0.0 if on else lift - 2.5 * s))
         p.drawPath(shackle)
     elif name == "hide":  # an eye: open when shown, closed (lashes down) when hidden
         eye = QPainterPath()
@@ -159,6 +166,8 @@ class CurveChannelList(QListWidget):
         self.solo: set[str] = set()
         self.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
         self.setTextElideMode(Qt.TextElideMode.ElideMiddle)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setResizeMode(QListWidget.ResizeMode.Adjust)
         self.setMouseTracking(True)
         self.setItemDelegate(_ToggleDelegate(self))
         self.setStyleSheet(f"QListWidget {{ background: {theme.CHANNEL_PANEL.name()}; color: {theme.TEXT.name()}; "
@@ -197,6 +206,7 @@ class CurveChannelList(QListWidget):
             text = f"{names.get(r.group, r.group)} · {r.label}{unit}"
             item = QListWidgetItem(text)
             item.setData(_ROLE, r.curve_id)
+            item.setData(_SHORT_ROLE, f"{r.label}{unit}")
             item.setToolTip(f"{text}\n{document.curves[r.curve_id].target}")
             swatch = QPixmap(10, 10)
             swatch.fill(theme.curve_color(document, r.curve_id))
@@ -231,8 +241,9 @@ class CurveChannelList(QListWidget):
         return len(TOGGLES) * ICON_PX + 6
 
     def toggle_rect(self, row_rect: QRect, name: str) -> QRect:
+        """Where a row's toggle is: at the list's right edge, whatever the row's width."""
         i = TOGGLES.index(name)
-        right = row_rect.right() - 3 - (len(TOGGLES) - 1 - i) * ICON_PX
+        right = self.viewport().width() - 4 - (len(TOGGLES) - 1 - i) * ICON_PX
         top = row_rect.top() + (row_rect.height() - ICON_PX) // 2
         return QRect(right - ICON_PX + 1, top, ICON_PX, ICON_PX)
 

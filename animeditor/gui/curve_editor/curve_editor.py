@@ -120,7 +120,7 @@ class CurveEditor(QWidget):
         splitter.addWidget(self.channel_list)
         splitter.addWidget(self.plot)
         splitter.setStretchFactor(1, 1)
-        splitter.setSizes([180, 800])
+        splitter.setSizes([250, 800])
         splitter.setHandleWidth(2)
         splitter.setStyleSheet(theme.SPLITTER_STYLE)
         layout = QVBoxLayout(self)

@@ -77,12 +77,12 @@ class ModalInput:
             return None
 
     def describe(self) -> str:
-        """``"[Y] 0.5|"``-style suffix for a readout (empty when nothing is constrained or typed)."""
+        """``"along value (Y) · typed 0.5"``: a suffix for a readout (empty when nothing is constrained or typed)."""
         parts = []
         if self.axis:
             parts.append(f"along {'time' if self.axis == 'x' else 'value'} ({self.axis.upper()})")
         if self.text:
-            parts.append(f"typed {self.text}▏")
+            parts.append(f"typed {self.text}")
         return " · ".join(parts)
 
 Previewer = Callable[[Mapping[str, Curve], Mapping[str, list[str]], retime.Retime], dict[str, Curve]]

@@ -112,6 +112,7 @@ def build_frame(
     bone_selection: Iterable[tuple[str, str]] = (),
     weight_view: tuple[str, str] | None = None,
     show_bones: bool = True,
+    only: Collection[str] | None = None,
 ) -> RenderFrame:
     """What the viewport shows of ``document`` at ``time_s``.
 
@@ -139,6 +140,8 @@ def build_frame(
       ``gimbal_order`` (None: the object's own rotation mode; a quaternion-mode object then has none).
 
     ``pose``: a ``evaluate(document, time_s)`` result the caller already has, to avoid evaluating twice.
+    ``only``: draw just these objects' own geometry (no bones, billboards, paths or rigs), as the
+    onion skins (``render.onion``) need.
     """
     if pose is None:
         pose = evaluate(document, time_s)
@@ -149,7 +152,7 @@ def build_frame(
     problems: list[str] = []
     for object_id, obj in document.objects.items():
         object_pose = pose.objects.get(object_id)
-        if not obj.visible or object_pose is None:
+        if not obj.visible or object_pose is None or (only is not None and object_id not in only):
             continue
         world = object_pose.world_matrix
         is_selected = object_id in selected
@@ -200,6 +203,9 @@ def build_frame(
                 continue
             if line is not None:
                 lines.append(line)
+    if only is not None:
+        return RenderFrame(camera, tuple(meshes), tuple(lines), tuple(points), show_grid=show_grid,
+                           show_axes=show_axes, problems=tuple(problems))
     if show_bones and pose.armatures:
         bone_meshes, bone_lines, bone_points = bone_draws(document, pose, selected, bone_selection)
         meshes += bone_meshes

@@ -166,6 +166,8 @@ class RenderFrame:
     The grid (``grid_size`` wide, lines every ``grid_step``) lies in the XZ plane through the origin.
     ``problems``: messages about what could not be drawn as asked (a missing mesh file), for the UI.
     ``billboards``: camera-facing textured quads, one instanced batch per atlas (render.texture_draw).
+    ``ghosts``: translucent onion-skin draws of an object at other times (render.onion; viewport only),
+    drawn with the transparent meshes.
     """
 
     camera: Camera
@@ -180,11 +182,12 @@ class RenderFrame:
     axes_length: float = 1.5
     problems: tuple[str, ...] = ()
     billboards: tuple[BillboardBatch, ...] = ()
+    ghosts: tuple[MeshDraw, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "problems", tuple(self.problems))
         for name, kind in (("meshes", MeshDraw), ("lines", LineDraw), ("points", PointDraw),
-                           ("billboards", BillboardBatch)):
+                           ("billboards", BillboardBatch), ("ghosts", MeshDraw)):
             items = tuple(getattr(self, name))
             for item in items:
                 if not isinstance(item, kind):

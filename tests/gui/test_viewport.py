@@ -156,3 +156,33 @@ def test_motion_path_toggle_and_redraw_on_time_change(window, qtbot):
     qtbot.waitUntil(lambda: window.viewport.paint_count > count, timeout=2000)
     ball = [m for m in window.viewport._last_frame.meshes if m.object_id == "ball"][0]
     assert math.isclose(ball.world_matrix[0, 3], float(doc.curves["bx"].sample([10 / 24])[0]))
+
+
+def test_the_header_toggles_onion_skins_of_the_selected_object(window, qtbot):
+    from animeditor.render.onion import ghost_times
+
+    vp = window.viewport
+    doc = window.document
+    header = vp.header
+    assert header.isVisible() and header.toggle.objectName() == "onion_toggle" and not header.toggle.isChecked()
+    from animeditor.core.curves.curve import Curve, Key
+
+    animated = "ball"
+    doc.apply_patch({("curves", "bx"): Curve.from_keys("ball/location[0]", [Key("a", 0.0, -3.0), Key("b", 1.0, -1.0),
+                                                                            Key("c", 2.0, -3.0)])})
+    doc.set_time(1.0)
+    window.selection.select_objects([animated])
+    assert vp.build().ghosts == ()
+    qtbot.mouseClick(header.toggle, LEFT)
+    assert vp.onion.enabled
+    frame = vp.build()
+    times = ghost_times(doc, animated, doc.time_s, vp.onion)
+    assert times and len(frame.ghosts) == len(times) and {g.object_id for g in frame.ghosts} == {animated}
+    header.before.setValue(0)
+    header.after.setValue(1)
+    assert len(vp.build().ghosts) == len(ghost_times(doc, animated, doc.time_s, vp.onion)) <= 1
+    header.keys_mode.trigger()
+    assert vp.onion.mode == "keys"
+    qtbot.waitUntil(lambda: vp.paint_count > 2, timeout=5000)
+    qtbot.mouseClick(header.toggle, LEFT)
+    assert not vp.onion.enabled and vp.build().ghosts == ()

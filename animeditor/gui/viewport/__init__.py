@@ -1,7 +1,7 @@
 """The 3-D viewport: a QOpenGLWidget drawing ``render.build_frame``'s RenderFrame, and picking.
 
 ``viewport`` (the widget: camera navigation, drawing through ``render.gl.Renderer``), ``picking``
-(which object a click hits).
+(which object a click hits), ``onion_header`` (the header strip: the onion-skin toggle and its settings).
 
 May import: ``gui``'s top-level modules, render, render.gl, core. Imported by: ``gui.app``.
 """

@@ -6,7 +6,9 @@ orbit with a left drag (or Alt+left), pan with a middle drag (or Shift+left), zo
 a left click without dragging selects the bone whose segment is under the cursor (within
 ``BONE_PICK_PX`` on the screen), else the object under it (Ctrl/Shift+click extends); clicking empty
 space clears the selection. The weight view (``set_weight_view``) colours the skinned meshes by the
-active bone's weights. Escape during a drag puts the camera back.
+active bone's weights. Escape during a drag puts the camera back. The header over the top-left
+corner (``gui.viewport.onion_header``) toggles onion skinning: ghosts of the selected objects at
+other times (``render.onion``), in the viewport only.
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ from animeditor.core.document import Document
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.viewport.picking import PickTarget, pick, pick_segment, project_points, world_bounds
+from animeditor.gui.viewport.onion_header import OnionHeader
 from animeditor.render.camera import Camera
+from animeditor.render.onion import OnionSettings, with_ghosts
 
 ORBIT_RAD_PER_PX = 0.008
 WHEEL_DOLLY_PER_NOTCH = 0.88      # one wheel notch moves 12 % closer
@@ -75,6 +79,11 @@ class Viewport(ContextView, QOpenGLWidget):
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
+        # Onion skinning (render.onion): ghosts of the selected objects, toggled in the header.
+        self.onion = OnionSettings()
+        self.header = OnionHeader(self, self.onion)
+        self.header.settings_changed.connect(self.set_onion)
+        self.header.move(0, 0)
         selection.changed.connect(self.update)
         self._links = DocumentLinks(self)
         self._connect(document)
@@ -107,6 +116,14 @@ class Viewport(ContextView, QOpenGLWidget):
         """Colour the skinned meshes by the active bone's weights (view state, not undoable)."""
         self.weight_view = bool(on)
         self.update()
+
+    def set_onion(self, settings: OnionSettings) -> None:
+        """Draw onion-skin ghosts of the selected objects with these settings (view state)."""
+        if settings != self.onion:
+            self.onion = settings
+            if self.header.settings != settings:
+                self.header.set_settings(settings)
+            self.update()
 
     def set_show_motion_path(self, on: bool) -> None:
         self.show_motion_path = bool(on)
@@ -150,7 +167,8 @@ class Viewport(ContextView, QOpenGLWidget):
         doc = self.document
         bones = self.selection.bones
         weights = self.selection.active_bone if self.weight_view else None
-        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal, bones, weights)
+        key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal, bones, weights,
+               self.onion)
         if self._last_frame is not None and self._last_key == key:
             if self._last_frame.camera != self.camera:
                 self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
@@ -162,6 +180,7 @@ class Viewport(ContextView, QOpenGLWidget):
         frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
                             gimbal_for=gimbal_for, gimbal_order=gimbal_order, bone_selection=bones,
                             weight_view=weights)
+        frame = with_ghosts(frame, doc, key[3], doc.time_s, self.onion)
         self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 

@@ -3,8 +3,8 @@
 The same object serves a Qt ``QOpenGLWidget`` (pass its ``defaultFramebufferObject()``, which is not
 0) and the headless EGL context. It never creates or makes a context current itself.
 
-Draw order: opaque meshes, ground grid and axes, depth-tested overlay lines, transparent meshes
-(back to front, no depth writes), billboards (render.gl.texture_pass), depth-tested points, then
+Draw order: opaque meshes, ground grid and axes, depth-tested overlay lines, transparent meshes and
+onion-skin ghosts (back to front, no depth writes), billboards (render.gl.texture_pass), depth-tested points, then
 ``on_top`` lines and points.
 """
 
@@ -113,6 +113,7 @@ class Renderer:
         view_projection = projection @ view
         opaque = [d for d in frame.meshes if d.color[3] >= 1.0 and not (d.texture and d.texture.translucent)]
         transparent = [d for d in frame.meshes if d.color[3] < 1.0 or (d.texture and d.texture.translucent)]
+        transparent += frame.ghosts   # onion skins (render.onion): translucent, tinted, no depth writes
         self._draw_meshes(opaque, view, projection, camera.ortho)
 
         GL.glEnable(GL.GL_BLEND)

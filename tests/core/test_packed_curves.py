@@ -133,3 +133,31 @@ def test_many_keys_and_a_compacted_store():
     for t in probe:
         expect = [long.sample(np.array([t]))[0], short.sample(np.array([t]))[0]]
         np.testing.assert_allclose(second.sample_at(float(t)), expect, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=60)
+@given(st.lists(curves(), min_size=1, max_size=8), st.lists(st.floats(-6, 8), min_size=1, max_size=12))
+def test_sample_many_is_sample_at_at_each_time_to_the_bit(cs, times):
+    times = times + [float(c.times[0]) for c in cs if len(c)] + [float(c.times[-1]) for c in cs if len(c)]
+    times += [float(np.nextafter(c.times[0], 9.0)) + 0.5e-4 / 24 for c in cs if len(c)]   # inside the key snap
+    many = PackedCurves(cs, fps=24.0).sample_many(times)
+    single = PackedCurves(cs, fps=24.0)     # a fresh pack: tabulated in another order
+    assert many.shape == (len(times), len(cs))
+    for j, t in enumerate(times):
+        assert np.array_equal(many[j], single.sample_at(t)), t
+
+
+def test_sample_many_covers_every_row_kind_and_non_finite_times():
+    easy, flat, stationary = _bezier(0.3, 0.7), _bezier(0.99, 0.0), _bezier(1.0, 0.0)
+    eased = Curve.from_arrays("o/location[1]", key_ids=["a", "b"], times=[0.0, 1.0], values=[2.0, 5.0],
+                              interp=[V.INTERP_CODE["bounce"], 0], extrapolation_after="cycle")
+    cs = [easy, flat, stationary, eased, Curve.from_arrays("o/location[2]", key_ids=[], times=[], values=[])]
+    times = np.linspace(-0.5, 2.5, 61)
+    many = PackedCurves(cs).sample_many(times)
+    single = PackedCurves(cs)
+    for j, t in enumerate(times):
+        assert np.array_equal(many[j], single.sample_at(float(t)))
+    assert PackedCurves(cs).sample_many([]).shape == (0, 5)
+    held = cs[:3]      # non-finite times go through sample_at (each curve's own code)
+    odd = [np.inf, 0.5, -np.inf]
+    assert np.array_equal(PackedCurves(held).sample_many(odd), np.stack([PackedCurves(held).sample_at(t) for t in odd]))

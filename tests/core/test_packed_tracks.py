@@ -36,3 +36,48 @@ def test_packed_sampling_equals_each_track(seed):
 
 def test_no_tracks():
     assert PackedTracks([]).sample_at(0.3).shape == (0, 4)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_packed_sampling_is_each_tracks_own_to_the_bit_at_one_and_many_times(seed):
+    rng = np.random.default_rng(10 + seed)
+    tracks = [random_track(rng, int(rng.integers(0, 40)), [0, 1, 2, 3], shortest=bool(rng.integers(0, 2)))
+              for _ in range(25)]
+    packed = PackedTracks(tracks)
+    keyed = [tr for tr in tracks if len(tr)]
+    times = np.concatenate([rng.uniform(-2.0, 12.0, 300), [tr.times[0] for tr in keyed],
+                            [tr.times[-1] for tr in keyed], [np.nextafter(tr.times[1], -1.0) for tr in keyed
+                                                             if len(tr) > 1]])
+    many = packed.sample_at(times)
+    assert many.shape == (times.size, len(tracks), 4)
+    for i, tr in enumerate(tracks):
+        want = tr.sample(times)
+        assert np.array_equal(many[:, i], want), i
+    for j in rng.choice(times.size, 20):
+        assert np.array_equal(packed.sample_at(float(times[j])), many[j])
+
+
+def test_track_keeps_its_segment_table_and_a_new_track_gets_a_new_one():
+    import dataclasses
+
+    rng = np.random.default_rng(1)
+    track = random_track(rng, 6, [1])
+    first = track.sampler()
+    assert track.sampler() is first                        # validated and aligned once per track value
+    flipped = dataclasses.replace(track, shortest_arc=False)
+    assert flipped.sampler() is not first
+    # the cached table samples what the stateless kernel gives
+    from animeditor.core.rotation.quaternion_keys import sample_quaternion_keys
+    t = np.linspace(-1.0, 4.0, 97)
+    assert np.array_equal(flipped.sample(t), sample_quaternion_keys(track.times, track.values, track.interp, t,
+                                                                    shortest=False))
+
+
+def test_one_key_and_long_tracks_mixed():
+    # one-key tracks hold their key; long tracks find their segment by the packed search
+    rng = np.random.default_rng(2)
+    tracks = [random_track(rng, n, [1, 2]) for n in (1, 5000, 1, 3)]
+    packed = PackedTracks(tracks)
+    got = packed.sample_at(0.7)
+    assert np.array_equal(got, np.array([tr.sample([0.7])[0] for tr in tracks]))
+    assert packed.sample_at(np.zeros(0)).shape == (0, 4, 4)

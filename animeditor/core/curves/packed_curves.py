@@ -57,6 +57,7 @@ _GRID_CELLS_PER_KEY = 4
 _TABULATE_LOCK = threading.Lock()
 _GRID_MAX_CELLS = 4096
 _GRID_MAX_ENTRIES = 2_000_000
+_PAIR_BLOCK = 262_144  # (time, curve) pairs per pass of sample_many
 
 
 def _starts(counts: np.ndarray) -> np.ndarray:
@@ -211,6 +212,7 @@ class PackedCurves:
         self._has_solver_rows = bool(np.any((self._states == EASED) | (self._states == SOLVED)))
         self._has_searched_rows = bool(np.any(self._states == SEARCHED))
         self._search = None  # (keys, columns) of the pieces of SEARCHED rows, built on first need
+        self._pair_search = None  # every key as curve + 1j * time (sample_many's row search), on first need
         self._keys: _Keys | None = None
         key_start = _starts(sizes)
         self._key_of_row = np.repeat(key_start - self._first_row - 1, rows_per) + np.arange(n_rows)
@@ -369,12 +371,62 @@ class PackedCurves:
             return np.zeros(0)
         if not math.isfinite(t):
             return np.array([c.sample(np.array([t]), self.fps)[0] if len(c) else 0.0 for c in self._curves])
-        row = self._locate(t)
+        values = self._rows_at_times(t, self._locate(t))
+        if t < self._before_until or t > self._after_from:
+            self._extrapolate(t, values)
+        return values
+
+    def sample_many(self, times_s) -> np.ndarray:
+        """Every curve's value at each of ``times_s`` ((k,) seconds) in one pass: (k, c) float64,
+        row j equal to the bit to ``sample_at(times_s[j])`` (the same arithmetic on every (time,
+        curve) pair at once; each pair's row found by one search over all keys)."""
+        times = np.asarray(times_s, dtype=np.float64).reshape(-1)
+        k, c = times.shape[0], self._n_curves
+        if not c or not k:
+            return np.zeros((k, c))
+        if not np.all(np.isfinite(times)):
+            return np.stack([self.sample_at(float(t)) for t in times])
+        out = np.empty((k, c))
+        block = max(1, _PAIR_BLOCK // c)
+        for start in range(0, k, block):
+            tb = times[start:start + block]
+            t = np.repeat(tb, c)
+            curve = np.tile(np.arange(c), tb.shape[0])
+            row = self._locate_pairs(curve, t)
+            self._tabulate_in_time_order(row.reshape(tb.shape[0], c))
+            values = self._rows_at_times(t, row)
+            self._extrapolate_pairs(t, curve, values)
+            out[start:start + tb.shape[0]] = values.reshape(tb.shape[0], c)
+        return out
+
+    def _tabulate_in_time_order(self, rows: np.ndarray) -> None:
+        """Tabulate the Bezier rows first met at each time of ``rows`` ((k, c): each time's rows),
+        time after time, as ``sample_at`` at those times would: a batch's inverse pieces round
+        differently from another batch's, and this keeps ``sample_many`` equal to the bit to
+        ``sample_at`` called at each time in order on the same pack."""
+        pending = self._states.take(rows) == UNTABULATED
+        if not pending.any():
+            return
+        for j in np.flatnonzero(pending.any(axis=1)).tolist():
+            self._tabulate(rows[j][pending[j]])
+
+    def _locate_pairs(self, curve: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """The row of each (curve, time) pair: the curve's first row plus its keys at or before t."""
+        if self._pair_search is None:
+            sizes = self.key_counts
+            key_times = (np.concatenate([c.times for c in self._curves if len(c)]) if sizes.sum()
+                         else np.zeros(0))
+            self._pair_search = np.repeat(np.arange(self._n_curves, dtype=np.float64), sizes) + 1j * key_times
+        found = np.searchsorted(self._pair_search, curve + 1j * t, side="right")
+        return self._first_row[curve] + found - _starts(self.key_counts)[curve]
+
+    def _rows_at_times(self, t, row: np.ndarray) -> np.ndarray:
+        """Values of rows ``row`` at ``t`` (a number, or an array of row's shape): the frame's pass."""
         states = self._states.take(row)
         if states.any():
             untabulated = row[states == UNTABULATED]
             if untabulated.size:
-                self._tabulate(untabulated)
+                self._tabulate(np.unique(untabulated))
                 states = self._states.take(row)
         f = self._floats.take(row, axis=1)
         ints = self._ints.take(row, axis=1)
@@ -392,11 +444,9 @@ class PackedCurves:
             self._solve(t, row, states, f, values)
         if self._has_inner_rows:
             self._snap_to_keys(t, row, values)
-        if t < self._before_until or t > self._after_from:
-            self._extrapolate(t, values)
         return values
 
-    def _search_pieces(self, t: float, row, states, column, u) -> None:
+    def _search_pieces(self, t, row, states, column, u) -> None:
         # Rows cut into pieces equal in s: the piece is the last one starting at or before t, found
         # by one search over all such rows' piece starts (complex numbers row + 1j * start).
         searched = np.flatnonzero(states == SEARCHED)
@@ -409,11 +459,12 @@ class PackedCurves:
             columns = np.repeat(self._ints[BASE, rows] - starts, counts) + np.arange(int(counts.sum()))
             self._search = (np.repeat(rows, counts) + 1j * self._store.start[columns], columns)
         keys, columns = self._search
-        found = columns[np.searchsorted(keys, row[searched] + 1j * t, side="right") - 1]
+        ts = t if np.ndim(t) == 0 else t[searched]
+        found = columns[np.searchsorted(keys, row[searched] + 1j * ts, side="right") - 1]
         column[searched] = found
-        u[searched] = (t - self._store.start[found]) * self._store.scale[found] - 1.0
+        u[searched] = (ts - self._store.start[found]) * self._store.scale[found] - 1.0
 
-    def _solve(self, t: float, row, states, f, values) -> None:
+    def _solve(self, t, row, states, f, values) -> None:
         # Rows the uniform pass does not cover, with the single-curve path's own code (so the values
         # are the same to the bit): Bezier segments whose x'(s) nearly vanishes, and easing presets.
         solved = np.flatnonzero(states == SOLVED)
@@ -421,11 +472,13 @@ class PackedCurves:
             entries = [self._solver[r] for r in row[solved].tolist()]
             cx = np.stack([e[0] for e in entries], axis=1)
             end = np.array([e[1] for e in entries])
-            local = np.minimum(np.maximum(np.full(solved.size, t), cx[0]), end)
+            ts = np.full(solved.size, t) if np.ndim(t) == 0 else t[solved]
+            local = np.minimum(np.maximum(ts, cx[0]), end)
             values[solved] = horner(f[Y0:Y3 + 1, solved], solve_s(cx, local, end))
         eased = np.flatnonzero(states == EASED)
         if eased.size:
-            values[eased] = evaluate_segments(self._key_columns(), np.full(eased.size, t), self._key_of_row[row[eased]])
+            ts = np.full(eased.size, t) if np.ndim(t) == 0 else t[eased]
+            values[eased] = evaluate_segments(self._key_columns(), ts, self._key_of_row[row[eased]])
 
     def _snap_to_keys(self, t: float, row, values) -> None:
         # Blender's key snap: within 1e-4 frames of the interval's start or end key, that key's value.
@@ -436,6 +489,22 @@ class PackedCurves:
             at = np.flatnonzero(near)
             r = row[at]
             values[at] = np.where(since[at] <= until[at], self._floats[Y0].take(r), self._row_end_value.take(r))
+
+    def _extrapolate_pairs(self, t: np.ndarray, curve: np.ndarray, values: np.ndarray) -> None:
+        # As _extrapolate, for (time, curve) pairs: each such curve sampled once at all its times.
+        if not (self._before.any() or self._after.any()):
+            return
+        first = np.full(self._n_curves, -np.inf)   # extrapolated before this time (never, by default)
+        last = np.full(self._n_curves, np.inf)     # and after this one
+        first[self._with_keys[self._before]] = self._first_time[self._before]
+        last[self._with_keys[self._after]] = self._last_time[self._after]
+        special = np.flatnonzero((t < first[curve]) | (t > last[curve]))
+        if not special.size:
+            return
+        by_curve = curve[special]
+        for i in np.unique(by_curve).tolist():
+            pairs = special[by_curve == i]
+            values[pairs] = [self._curves[i].sample(np.array([x]), self.fps)[0] for x in t[pairs].tolist()]
 
     def _extrapolate(self, t: float, values: np.ndarray) -> None:
         # The few curves that cycle or extrapolate linearly beyond their keys, one by one.

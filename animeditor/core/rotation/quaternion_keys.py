@@ -5,6 +5,12 @@ segment that starts at it, as in Blender's F-curves. Sampling is vectorised over
 one ``searchsorted`` finds the segments, everything per segment (the slerp arc's Ω and unit tangent,
 squad's control points) is computed once per key, and per sample only a cosine, a sine and a
 weighted sum remain.
+
+:class:`QuaternionKeys` is that per-key work done once: the keys checked, hemisphere-aligned and
+turned into the segment table. ``RotationTrack`` keeps one per track (built on its first sample, so
+an edit, which makes a new track, makes a new table) and ``core.rotation.packed_tracks`` packs the
+tables of many tracks; :func:`segment_values` is the one per-sample kernel all of them run, so a
+track sampled alone, packed with others, at one time or at many gives the same bits.
 """
 
 from __future__ import annotations
@@ -53,6 +59,101 @@ def _check_keys(times_s, quats, interp_codes) -> tuple[np.ndarray, np.ndarray, n
     return times, quat.normalize(q), codes.astype(np.int64)
 
 
+class QuaternionKeys:
+    """A key track checked and tabulated once: ``sample(t)`` at any times afterwards.
+
+    Columns (n rows, one per key; row n-1 is a virtual constant segment holding the last key):
+    ``times``, ``keys`` (unit, aligned for the shorter arc when ``shortest``), ``q0`` and ``tangent``
+    (the slerp arc of each segment), ``omega`` (its angle; 0 for constant segments), ``inv_dt``
+    (1/Δt), ``kernel`` (the code that runs: slerp with a tiny arc becomes nlerp, the last key
+    constant) and ``controls`` (squad control points, or None when no segment is squad).
+    """
+
+    __slots__ = ("times", "keys", "q0", "tangent", "omega", "inv_dt", "kernel", "controls", "_table",
+                 "needs_nlerp", "needs_squad")
+
+    def __init__(self, times_s, quats, interp_codes, shortest: bool = True) -> None:
+        times, keys, codes = _check_keys(times_s, quats, interp_codes)
+        if shortest:
+            keys = quat.align_hemisphere(keys)
+        n = times.size
+        q0 = keys.copy()
+        tangent = np.zeros((n, 4))
+        omega = np.zeros(n)
+        inv_dt = np.zeros(n)
+        kernel = codes.copy()
+        kernel[-1] = QUAT_CONSTANT
+        if n > 1:
+            q0[:-1], tangent[:-1], omega[:-1], _ = slerp_frame(keys[:-1], keys[1:], shortest=False)
+            inv_dt[:-1] = 1.0 / np.diff(times)
+            kernel[(kernel == QUAT_SLERP) & (omega < SLERP_NLERP_THRESHOLD_RAD)] = QUAT_NLERP
+        # A constant segment is the slerp kernel with Ω = 0: cos 0 = 1 and sin 0 = 0 give q0 exactly.
+        omega[kernel == QUAT_CONSTANT] = 0.0
+        self.times, self.keys, self.q0, self.tangent = times, keys, q0, tangent
+        self.omega, self.inv_dt, self.kernel = omega, inv_dt, kernel
+        self.needs_nlerp = bool(np.any(kernel == QUAT_NLERP))
+        self.needs_squad = bool(np.any(kernel == QUAT_SQUAD))
+        self.controls = squad_control_points(keys, times) if self.needs_squad else None
+        table = np.empty((n, _TABLE_WIDTH))
+        table[:, 0:4], table[:, 4:8], table[:, 8], table[:, 9], table[:, 10] = q0, tangent, omega, times, inv_dt
+        self._table = table
+        for a in (times, keys, q0, tangent, omega, inv_dt, kernel, table) + ((self.controls,) if self.needs_squad else ()):
+            a.setflags(write=False)
+
+    def __len__(self) -> int:
+        return self.times.shape[0]
+
+    def sample(self, t) -> np.ndarray:
+        """Orientations at times ``t`` (any shape) -> (*t.shape, 4)."""
+        t = np.asarray(t, dtype=np.float64)
+        flat_t = t.ravel()
+        out = np.empty((flat_t.size, 4))
+        if len(self) == 1:
+            out[:] = self.keys[0]
+            return out.reshape(t.shape + (4,))
+        block = min(_BLOCK, max(flat_t.size, 1))
+        seg = np.empty(block, dtype=np.intp)
+        rows = np.empty((block, _TABLE_WIDTH))
+        for start in range(0, flat_t.size, _BLOCK):
+            stop = min(start + _BLOCK, flat_t.size)
+            m = stop - start
+            tb, sb, rb = flat_t[start:stop], seg[:m], rows[:m]
+            np.subtract(np.searchsorted(self.times, tb, side="right"), 1, out=sb)
+            np.maximum(sb, 0, out=sb)
+            np.take(self._table, sb, axis=0, out=rb)
+            segment_values(rb, tb, sb, self.kernel if (self.needs_nlerp or self.needs_squad) else None,
+                           self.keys, self.controls, out[start:stop])
+        return out.reshape(t.shape + (4,))
+
+
+def segment_values(rows: np.ndarray, t: np.ndarray, seg: np.ndarray, kernel, keys, controls,
+                   out: np.ndarray) -> np.ndarray:
+    """The per-sample kernel: ``rows`` (m, 11) the table rows of the samples' segments (overwritten),
+    ``t`` (m,) their times, ``seg`` (m,) the segments' key indices into ``keys`` (and ``kernel``,
+    ``controls``; ``kernel`` None when every segment is slerp or constant). Writes (m, 4) into ``out``."""
+    u = np.subtract(t, rows[:, 9])
+    u *= rows[:, 10]
+    np.clip(u, 0.0, 1.0, out=u)
+    angle = np.multiply(u, rows[:, 8])
+    sin_angle = np.sin(angle)
+    np.cos(angle, out=angle)
+    np.multiply(rows[:, 0:4], angle[:, None], out=out)
+    rows[:, 4:8] *= sin_angle[:, None]
+    out += rows[:, 4:8]
+    if kernel is not None:
+        k = kernel[seg]
+        sel = np.flatnonzero(k == QUAT_NLERP)
+        if sel.size:
+            i = seg[sel]
+            out[sel] = nlerp(keys[i], keys[i + 1], u[sel], shortest=False)
+        if controls is not None:
+            sel = np.flatnonzero(k == QUAT_SQUAD)
+            if sel.size:
+                i = seg[sel]
+                out[sel] = squad(keys[i], keys[i + 1], controls[i], controls[i + 1], u[sel])
+    return out
+
+
 def sample_quaternion_keys(times_s, quats, interp_codes, t, shortest: bool = True) -> np.ndarray:
     """Sample a quaternion key track at times ``t``; returns (*t.shape, 4) unit quaternions (w, x, y, z).
 
@@ -67,69 +168,6 @@ def sample_quaternion_keys(times_s, quats, interp_codes, t, shortest: bool = Tru
     full 360° turn). Slerp segments with an arc angle below SLERP_NLERP_THRESHOLD_RAD use nlerp.
     Squad control points come from ``squad_control_points`` with the key times, so the angular
     velocity is continuous across keys between squad segments even for uneven key spacing.
+    Sampling the same keys many times: build a :class:`QuaternionKeys` once and call its ``sample``.
     """
-    times, keys, codes = _check_keys(times_s, quats, interp_codes)
-    t = np.asarray(t, dtype=np.float64)
-    flat_t = t.ravel()
-    out = np.empty((flat_t.size, 4))
-    if shortest:
-        keys = quat.align_hemisphere(keys)
-    n = times.size
-    if n == 1:
-        out[:] = keys[0]
-        return out.reshape(t.shape + (4,))
-
-    # Segment table; row n−1 is a virtual constant segment holding the last key for t >= times[-1].
-    table = np.zeros((n, _TABLE_WIDTH))
-    q0, tangent, omega, _ = slerp_frame(keys[:-1], keys[1:], shortest=False)
-    table[:-1, 0:4] = q0
-    table[-1, 0:4] = keys[-1]
-    table[:-1, 4:8] = tangent
-    table[:-1, 8] = omega
-    table[:, 9] = times
-    table[:-1, 10] = 1.0 / np.diff(times)
-    kernel = codes.copy()
-    kernel[-1] = QUAT_CONSTANT
-    kernel[(kernel == QUAT_SLERP) & (table[:, 8] < SLERP_NLERP_THRESHOLD_RAD)] = QUAT_NLERP
-    # A constant segment is the slerp kernel with Ω = 0: cos 0 = 1 and sin 0 = 0 give q0 exactly.
-    table[kernel == QUAT_CONSTANT, 8] = 0.0
-    needs_nlerp = bool(np.any(kernel == QUAT_NLERP))
-    needs_squad = bool(np.any(kernel == QUAT_SQUAD))
-    controls = squad_control_points(keys, times) if needs_squad else None
-
-    block = min(_BLOCK, max(flat_t.size, 1))
-    seg = np.empty(block, dtype=np.intp)
-    u = np.empty(block)
-    angle = np.empty(block)
-    sin_angle = np.empty(block)
-    rows = np.empty((block, _TABLE_WIDTH))
-    for start in range(0, flat_t.size, _BLOCK):
-        stop = min(start + _BLOCK, flat_t.size)
-        m = stop - start
-        tb, sb, ub, ab, sinb, rb = flat_t[start:stop], seg[:m], u[:m], angle[:m], sin_angle[:m], rows[:m]
-        np.subtract(np.searchsorted(times, tb, side="right"), 1, out=sb)
-        np.maximum(sb, 0, out=sb)
-        np.take(table, sb, axis=0, out=rb)
-        np.subtract(tb, rb[:, 9], out=ub)
-        ub *= rb[:, 10]
-        np.clip(ub, 0.0, 1.0, out=ub)
-        np.multiply(ub, rb[:, 8], out=ab)
-        np.sin(ab, out=sinb)
-        np.cos(ab, out=ab)
-        ob = out[start:stop]
-        np.multiply(rb[:, 0:4], ab[:, None], out=ob)
-        rb[:, 4:8] *= sinb[:, None]
-        ob += rb[:, 4:8]
-        if needs_nlerp or needs_squad:
-            kb = kernel[sb]
-            if needs_nlerp:
-                sel = np.flatnonzero(kb == QUAT_NLERP)
-                if sel.size:
-                    i = sb[sel]
-                    ob[sel] = nlerp(keys[i], keys[i + 1], ub[sel], shortest=False)
-            if needs_squad:
-                sel = np.flatnonzero(kb == QUAT_SQUAD)
-                if sel.size:
-                    i = sb[sel]
-                    ob[sel] = squad(keys[i], keys[i + 1], controls[i], controls[i + 1], ub[sel])
-    return out.reshape(t.shape + (4,))
+    return QuaternionKeys(times_s, quats, interp_codes, shortest).sample(t)

@@ -9,12 +9,12 @@ the arc as keyed (a key and its negation then make a full 360° turn).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from animeditor.core.rotation.quaternion_keys import QUAT_INTERPOLATIONS as ROTATION_INTERPOLATIONS
-from animeditor.core.rotation.quaternion_keys import sample_quaternion_keys
+from animeditor.core.rotation.quaternion_keys import QuaternionKeys
 
 ROTATION_INTERP_CODE = {name: i for i, name in enumerate(ROTATION_INTERPOLATIONS)}
 # The per-track settings: the arc rule and the channel toggles (``mute``: not evaluated, the
@@ -30,6 +30,11 @@ class RotationTrack:
     ``times`` (n,) float64 seconds strictly increasing; ``values`` (n, 4) unit quaternions (w, x, y, z);
     ``interp`` (n,) int8 codes of ROTATION_INTERPOLATIONS (the segment starting at each key);
     ``key_ids`` n unique strings.
+
+    The keys' segment table (``core.rotation.quaternion_keys.QuaternionKeys``: checked, aligned for
+    the shorter arc) is built on the first sample and kept with the value: a track never changes,
+    an edit makes a new one, so every later sample of it (every frame of playback, export, packing
+    into ``core.rotation.packed_tracks``) skips that work.
     """
 
     target: str
@@ -41,6 +46,7 @@ class RotationTrack:
     mute: bool = False
     lock: bool = False
     hide: bool = False
+    _sampler: object = field(default_factory=lambda: None, init=False, repr=False, compare=False)
 
     @staticmethod
     def from_keys(target: str, keys, *, shortest_arc: bool = True, mute: bool = False, lock: bool = False,
@@ -109,4 +115,12 @@ class RotationTrack:
             out = np.zeros((t.shape[0], 4))
             out[:, 0] = 1.0
             return out
-        return sample_quaternion_keys(self.times, self.values, self.interp, t, shortest=self.shortest_arc)
+        return self.sampler().sample(t)
+
+    def sampler(self) -> QuaternionKeys:
+        """The keys' segment table (built once per track value; the track must have keys)."""
+        sampler = self._sampler
+        if sampler is None:
+            sampler = QuaternionKeys(self.times, self.values, self.interp, shortest=self.shortest_arc)
+            object.__setattr__(self, "_sampler", sampler)
+        return sampler

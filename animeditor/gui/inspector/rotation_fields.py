@@ -1,14 +1,16 @@
-"""Small widgets shared by the rotation inspector and the interpolation lab: number fields whose
-edits merge into one undo step per editing session, and Euler-order choosers with clear labels."""
+"""Small widgets shared by the rotation inspector and the interpolation lab: number fields
+(``gui.fields.NumberField``, edits merging into one undo step per editing session), and Euler-order
+choosers with clear labels."""
 
 from __future__ import annotations
 
 import itertools
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QAbstractSpinBox, QComboBox, QDoubleSpinBox, QLabel
+from PySide6.QtWidgets import QComboBox, QLabel
 
 from animeditor.core.rotation.euler import EULER_ORDERS, parse_euler_order
+from animeditor.gui.fields import NumberField as BlenderField
 
 _merge_ids = itertools.count(40_000)  # one id per editing session of one field (or one dial drag)
 
@@ -19,10 +21,14 @@ def new_merge_id() -> int:
 
 
 def order_label(order: str) -> str:
-    """'XYZ (intrinsic)', 'xyz (extrinsic)', 'Quaternion' — how an order or rotation mode is shown."""
+    """'XYZ (intrinsic)', 'xyz (extrinsic · Blender XYZ)', 'Quaternion' — how an order or rotation
+    mode is shown (a lowercase Tait-Bryan order is Blender's Euler mode of the same letters)."""
     if order == "quaternion":
         return "Quaternion (w, x, y, z)"
-    return f"{order} ({'intrinsic' if parse_euler_order(order).intrinsic else 'extrinsic'})"
+    if parse_euler_order(order).intrinsic:
+        return f"{order} (intrinsic)"
+    blender = f" · Blender {order.upper()}" if len(set(order)) == 3 else ""
+    return f"{order} (extrinsic{blender})"
 
 
 ORDER_TOOLTIP = ("Uppercase: intrinsic, about the object's own (moving) axes — XYZ means R = Rx·Ry·Rz. "
@@ -46,32 +52,13 @@ def set_combo_data(box: QComboBox, data: str) -> None:
     box.blockSignals(False)
 
 
-class NumberField(QDoubleSpinBox):
-    """A spin box whose edits share one merge id until editing finishes (Enter or focus out)."""
+class NumberField(BlenderField):
+    """The inspector's number field (``gui.fields.NumberField``: drag to scrub, click to type an
+    expression, Ctrl+wheel); one merge id per editing session."""
 
     def __init__(self, decimals: int, step: float, suffix: str = "", limit: float = 1e6) -> None:
-        super().__init__()
-        self.setRange(-limit, limit)
-        self.setDecimals(decimals)
-        self.setSingleStep(step)
-        self.setSuffix(suffix)
-        self.setKeyboardTracking(True)
-        self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
-        self.setAlignment(Qt.AlignmentFlag.AlignRight)
+        super().__init__(decimals, step, suffix, limit)
         self.setMinimumWidth(58)
-        self.merge_id = new_merge_id()
-        self.editingFinished.connect(self._on_editing_finished)
-
-    def _on_editing_finished(self) -> None:
-        self.merge_id = new_merge_id()
-
-    def show_value(self, value: float) -> None:
-        """Display ``value`` without emitting; a field being typed into keeps its text if it agrees."""
-        if self.hasFocus() and abs(self.value() - value) < 0.5 * 10 ** -self.decimals():
-            return
-        self.blockSignals(True)
-        self.setValue(value)
-        self.blockSignals(False)
 
 
 def value_label(text: str = "", *, mono: bool = True, selectable: bool = True) -> QLabel:

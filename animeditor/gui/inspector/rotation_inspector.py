@@ -30,12 +30,12 @@ from PySide6.QtWidgets import QCheckBox, QHBoxLayout, QLabel, QPushButton, QTabW
 
 from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
-from animeditor.core.rotation.euler import quat_from_euler
+from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.gimbal import lock_closeness
 from animeditor.gui.rotation_mode_command import convert_rotation, status_listeners
 from animeditor.gui.rotation_mode_command import preferences as rotation_mode_preferences
 from animeditor.core.rotation.edits import (
-    insert_rotation_keys_patch, orientation_at, rotation_track_of, set_euler_patch, set_orientation_patch,
+    insert_rotation_keys_patch, nearest_euler, orientation_at, rotation_track_of, set_orientation_patch,
     set_quaternion_patch,
 )
 from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize
@@ -44,7 +44,10 @@ from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.dock_presence import DockPresence
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.fields.pending import pending_of
+from animeditor.gui.fields.state import field_state
 from animeditor.gui.local_key import LocalKey
+from animeditor.gui.object_commands import edit_property, property_title
 from animeditor.gui.inspector.rotation_fields import order_combo, order_label, set_combo_data
 from animeditor.gui.inspector.rotation_view_state import RotationViewState
 
@@ -68,6 +71,8 @@ class RotationInspector(ContextView, QWidget):
         document = context.document
         selection = context.selection
         self.state = RotationViewState(DEFAULT_DISPLAY_ORDER)
+        self.state.pending = lambda: pending_of(self.editor_context).values(self.document)
+        self._order_owner: str | None = None   # the owner whose rotation mode the display order follows
         self._gimbal_shown: tuple[str, str] = ("", "")
         self._stale = True
         self._presence = DockPresence(self, self._on_presence_changed)
@@ -75,6 +80,7 @@ class RotationInspector(ContextView, QWidget):
         # first asked for): its tab starts behind Properties, and it would only cost start-up time.
         self._built = False
         selection.changed.connect(self._on_selection_changed)
+        pending_of(context).changed.connect(self.refresh)
         self._links = DocumentLinks(self)
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
         self.refresh()
@@ -243,6 +249,11 @@ class RotationInspector(ContextView, QWidget):
         owner_name = obj.name if oid in doc.objects else f"{doc.objects[split_owner(oid)[0]].name} ▸ {obj.name}"
         self.object_label.setText(f"{owner_name}  ·  frame {doc.frame:g}")
         set_combo_data(self.mode, obj.rotation_mode)
+        if oid != self._order_owner:   # a new object: show its own Euler order (xyz is not XYZ)
+            self._order_owner = oid
+            if obj.rotation_mode != "quaternion" and self.state.preview is None:
+                self.state.display_order = obj.rotation_mode
+                self.state.shown = None
         angles = self.shown_angles()
         q = self.shown_quaternion()
         self.state.remember(oid, angles, q)
@@ -250,6 +261,7 @@ class RotationInspector(ContextView, QWidget):
         closeness = float(lock_closeness(angles, order))
         text, locked = lock_text(angles, order)
         self.euler_page.show_angles(order, np.degrees(angles), closeness, text, locked)
+        self._aim_angle_fields(oid, obj, order)
         rig = gimbal_rig(angles, order)
         self.gimbal.set_rig(rig, quat.to_matrix(q), f"{order_label(order)} · outer → inner: "
                             + " → ".join(r.axis_name for r in rig.rings))
@@ -262,6 +274,24 @@ class RotationInspector(ContextView, QWidget):
         rotated = quat.rotate_vectors_sandwich(quat.normalize(shown_q), np.array(self.quat_page.test_vector()))
         self.quat_page.show_quaternion(shown_q, float(quat.norm(shown_q)), axis, float(angle), rotated, stored_raw)
 
+    def _aim_angle_fields(self, oid: str, obj, order: str) -> None:
+        """Angle fields in the owner's own order edit its channels (I over one keys it, coloured by
+        its state); in another display order they edit the rotation as a whole."""
+        from animeditor.core.target import format_target
+        from animeditor.gui.keys.units import DEG_PER_RAD
+
+        object_id, bone = split_owner(oid)
+        for k, field in enumerate(self.euler_page.angle_fields):
+            if order == obj.rotation_mode:
+                target = format_target(object_id, "rotation_euler", k, bone)
+                field.set_target(self.editor_context, target, scale=DEG_PER_RAD,
+                                 label=property_title(self.document, target))
+                field.show_value(field.value(), field_state(self.editor_context, target))
+            else:
+                field.set_target(None, None, label=f"{order[k]} angle of {order_label(order)} (display only: "
+                                                   "written in the object's own mode)")
+                field.show_value(field.value(), "")
+
     # ------------------------------------------------------------------ writing
     def _push(self, patch, text: str, merge_id: int = -1) -> None:
         push_patch(self.undo_stack, self.document, patch, text, merge_id)
@@ -272,11 +302,25 @@ class RotationInspector(ContextView, QWidget):
         doc, t, order = self.document, self.document.time_s, self.display_order
         q = quat_from_euler(angles, order)
         self.state.remember(oid, angles, q)
-        if owner_value(doc, oid).rotation_mode == order:
-            patch = set_euler_patch(doc, oid, angles, t)
+        obj = owner_value(doc, oid)
+        mode = obj.rotation_mode
+        if mode == "quaternion":
+            self._push(set_orientation_patch(doc, oid, q, t), f"{text} of {obj.name}", merge_id)
+            self.refresh()
+            return
+        # Euler: only the channels that change are written (keyed with auto-key on, pending with it
+        # off where animated: gui.object_commands.edit_property), never all three for one angle.
+        current = self.state.euler_now(doc, oid)
+        if order == mode:
+            wanted = np.asarray(angles, dtype=np.float64)
+        elif float(quat.angle_between(quat_from_euler(current, mode), q)) < 1e-12:
+            wanted = current
         else:
-            patch = set_orientation_patch(doc, oid, q, t)
-        self._push(patch, f"{text} of {owner_value(doc, oid).name}", merge_id)
+            wanted = nearest_euler(quat_to_euler(q, mode), current, mode)
+        changed = {c: float(wanted[c]) for c in range(3) if abs(float(wanted[c]) - float(current[c])) > 1e-12}
+        if changed:
+            edit_property(self.editor_context, oid, "rotation_euler", changed, merge_id=merge_id,
+                          text=None if order == mode and len(changed) == 1 else f"{text} of {obj.name}")
         self.refresh()
 
     def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:

@@ -6,7 +6,9 @@
   a turn or flips at the lock;
 - an edited matrix that is not a rotation, and typed quaternion numbers (any norm), kept while they
   still describe the object's rotation;
-- the angles previewed during a ring drag.
+- the angles previewed during a ring drag;
+- pending values (auto-key off: an animated angle edited but not keyed, ``gui.fields.pending``),
+  read through ``pending``: shown until the frame changes, as the properties panel shows them.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ class RotationViewState:
         self.pending_quat: np.ndarray | None = None
         self.preview: tuple[int, np.ndarray] | None = None                  # (angle index, angles)
         self.drag_start = np.zeros(3)
+        self.pending = lambda: {}   # () -> {target: value} not keyed (the inspector sets it)
 
     def forget(self) -> None:
         """Drop everything typed (another object, another document)."""
@@ -43,8 +46,8 @@ class RotationViewState:
             return self.preview[1].copy()
         t, order = doc.time_s, self.display_order
         if order == owner_value(doc, oid).rotation_mode:
-            return euler_angles_at(doc, oid, t)
-        q = orientation_at(doc, oid, t)
+            return self.euler_now(doc, oid)
+        q = self.orientation_now(doc, oid)
         shown = self.shown
         if shown is not None and shown[0] == oid and shown[1] == order:
             if float(quat.angle_between(shown[3], q)) < SAME_ROTATION_RAD:
@@ -56,6 +59,28 @@ class RotationViewState:
         """The orientation (4,) unit as shown: the object's, or the previewed one during a drag."""
         if self.preview is not None:
             return quat_from_euler(self.preview[1], self.display_order)
+        return self.orientation_now(doc, oid)
+
+    def _pending_angles(self, doc: Document, oid: str) -> dict[int, float]:
+        values = self.pending()
+        if not values:
+            return {}
+        prefix = f"{oid}/rotation_euler["
+        return {int(k[len(prefix):-1]): v for k, v in values.items() if k.startswith(prefix) and k.endswith("]")}
+
+    def euler_now(self, doc: Document, oid: str) -> np.ndarray:
+        """The owner's Euler angles (3,) in its own mode now, pending (unkeyed) values included."""
+        angles = euler_angles_at(doc, oid, doc.time_s)
+        for c, v in self._pending_angles(doc, oid).items():
+            if 0 <= c < 3:
+                angles[c] = v
+        return angles
+
+    def orientation_now(self, doc: Document, oid: str) -> np.ndarray:
+        """The owner's orientation (4,) now, pending (unkeyed) Euler values included."""
+        mode = owner_value(doc, oid).rotation_mode
+        if mode != "quaternion" and self._pending_angles(doc, oid):
+            return quat_from_euler(self.euler_now(doc, oid), mode)
         return orientation_at(doc, oid, doc.time_s)
 
     def remember(self, oid: str, angles, q) -> None:

@@ -85,6 +85,9 @@ class Viewport(ContextView, QOpenGLWidget):
         self.header.settings_changed.connect(self.set_onion)
         self.header.move(0, 0)
         selection.changed.connect(self.update)
+        from animeditor.gui.fields.pending import pending_of
+
+        pending_of(context).changed.connect(self.update)
         self._links = DocumentLinks(self)
         self._connect(document)
 
@@ -167,15 +170,20 @@ class Viewport(ContextView, QOpenGLWidget):
         doc = self.document
         bones = self.selection.bones
         weights = self.selection.active_bone if self.weight_view else None
+        from animeditor.gui.fields.pending import displayed, pending_of
+
+        pending = pending_of(self.editor_context)   # edits not keyed (auto-key off) show until the frame changes
+        pending.values(doc)
         key = (id(doc), doc.revision, doc.time_s, tuple(self.selection.objects), paths, self.gimbal, bones, weights,
-               self.onion)
+               self.onion, pending.version)
         if self._last_frame is not None and self._last_key == key:
             if self._last_frame.camera != self.camera:
                 self._last_frame = dataclasses.replace(self._last_frame, camera=self.camera)
             return self._last_frame
         from animeditor.core.evaluate import evaluate
 
-        pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
+        with displayed(self.editor_context, doc):
+            pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
         gimbal_for, gimbal_order = self.gimbal or (None, None)
         frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
                             gimbal_for=gimbal_for, gimbal_order=gimbal_order, bone_selection=bones,

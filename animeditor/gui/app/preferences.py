@@ -13,10 +13,16 @@ from animeditor.gui.app.autosave import DEFAULT_INTERVAL_S
 
 @dataclass(frozen=True, slots=True)
 class Preferences:
-    """``autosave_interval_s`` 0 means autosave is off."""
+    """``autosave_interval_s`` 0 means autosave is off; ``auto_key_only_animated``: auto-key inserts
+    keys only on properties that already have keys (Blender's "Only Insert Available")."""
 
     autosave_interval_s: float = DEFAULT_INTERVAL_S
     loop_playback: bool = True
+    auto_key_only_animated: bool = False
+
+    def apply_to(self, context) -> None:
+        """Put the settings an editing action reads into the editor context (``EditorContext``)."""
+        context.auto_key_only_animated = bool(self.auto_key_only_animated)
 
     @staticmethod
     def load(settings: QSettings) -> "Preferences":
@@ -27,17 +33,23 @@ class Preferences:
                 return default  # a hand-edited settings file should not stop the editor
             return value if value >= 0 else default
 
-        loop = settings.value("playback/loop", True)
+        def flag(key: str, default: bool) -> bool:
+            value = settings.value(key, default)
+            return value not in (False, "false", "0", 0, None)
+
         return Preferences(autosave_interval_s=number("autosave/interval_s", DEFAULT_INTERVAL_S),
-                           loop_playback=loop not in (False, "false", "0", 0))
+                           loop_playback=flag("playback/loop", True),
+                           auto_key_only_animated=flag("keying/auto_key_only_animated", False))
 
     def store(self, settings: QSettings) -> None:
         settings.setValue("autosave/interval_s", float(self.autosave_interval_s))
         settings.setValue("playback/loop", bool(self.loop_playback))
+        settings.setValue("keying/auto_key_only_animated", bool(self.auto_key_only_animated))
 
 
 class PreferencesDialog(QDialog):
-    """Autosave on/off and its interval in minutes; loop playback by default."""
+    """Autosave on/off and its interval in minutes; loop playback by default; auto-key only on
+    animated channels."""
 
     def __init__(self, prefs: Preferences, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -57,6 +69,12 @@ class PreferencesDialog(QDialog):
         form.addRow(self.autosave_enabled)
         form.addRow("Autosave every", self.autosave_minutes)
         form.addRow(self.loop_playback)
+        self.auto_key_only_animated = QCheckBox("Auto-key only on animated channels")
+        self.auto_key_only_animated.setObjectName("auto_key_only_animated")
+        self.auto_key_only_animated.setToolTip("With auto-key on, an edit keys a property only if it already has "
+                                               "keys (Blender's 'Only Insert Available'); others just change")
+        self.auto_key_only_animated.setChecked(prefs.auto_key_only_animated)
+        form.addRow(self.auto_key_only_animated)
         buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
@@ -66,4 +84,5 @@ class PreferencesDialog(QDialog):
 
     def preferences(self) -> Preferences:
         interval = self.autosave_minutes.value() * 60.0 if self.autosave_enabled.isChecked() else 0.0
-        return Preferences(autosave_interval_s=interval, loop_playback=self.loop_playback.isChecked())
+        return Preferences(autosave_interval_s=interval, loop_playback=self.loop_playback.isChecked(),
+                           auto_key_only_animated=self.auto_key_only_animated.isChecked())

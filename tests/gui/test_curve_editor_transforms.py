@@ -27,6 +27,8 @@ from animeditor.io.project.save import dumps_project
 
 pytestmark = pytest.mark.gui
 
+from .editor_fixtures import editor_env, make_window  # noqa: E402,F401
+
 FPS = 24.0
 Left, Right = Qt.MouseButton.LeftButton, Qt.MouseButton.RightButton
 NoMod = Qt.KeyboardModifier.NoModifier
@@ -378,3 +380,95 @@ def test_h_hides_the_selected_curves_shift_h_the_others_alt_h_reveals(editor, qt
     qtbot.keyClick(widget.plot, Qt.Key.Key_H, Qt.KeyboardModifier.ShiftModifier)
     assert doc.curves["bx"].hide and not doc.curves["by"].hide and widget.displayed_ids() == ["by"]
     assert stack.count() == 3
+
+
+def test_in_the_window_g_y_typed_over_the_curve_editor_works_whatever_has_focus(make_window, qtbot):
+    """The key router sends G to the curve editor under the mouse (focus in the outliner); the grab
+    then takes every key (Y, digits, Enter), even X, which the editor's table binds to delete."""
+    from pathlib import Path
+
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication
+
+    from animeditor.io.project.load import load_project
+
+    window = make_window(load_project(Path(__file__).resolve().parents[2] / "examples" / "showcase.animproj"))
+    window.curve_editor_dock.raise_()
+    editor = window.curve_editor
+    qtbot.waitUntil(lambda: editor.isVisible())
+    doc = window.document
+    window.selection.select_objects(["gimbal_euler"])
+    qtbot.waitUntil(lambda: "gimbal_euler_rotx" in editor.displayed_ids())
+    cid = "gimbal_euler_rotx"
+    kid = doc.curves[cid].key_ids[1]
+    window.selection.select_keys([(cid, kid)])
+    before_t, before_v = doc.curves[cid].times.tolist(), doc.curves[cid].values.tolist()
+    window.outliner.tree.setFocus()
+    qtbot.waitUntil(lambda: window.outliner.tree.hasFocus())
+    steps = window.undo_stack.count()
+
+    def press(key):
+        qtbot.keyClick(QApplication.focusWidget() or QApplication.activeWindow(), key)
+
+    QTest.mouseMove(editor.plot.viewport(), editor.plot.viewport().rect().center())
+    qtbot.wait(20)
+    press(Qt.Key.Key_G)
+    assert editor.tool.modal()
+    for key in (Qt.Key.Key_X, Qt.Key.Key_X, Qt.Key.Key_Y, Qt.Key.Key_1, Qt.Key.Key_0):   # X on, off; Y
+        press(key)
+    assert "Δv +10°" in editor.readout.text()
+    press(Qt.Key.Key_Return)
+    assert not editor.tool.modal()
+    i = doc.curves[cid].index_of(kid)
+    assert doc.curves[cid].times.tolist() == before_t and len(doc.curves[cid]) == len(before_v)   # nothing deleted
+    assert math.degrees(doc.curves[cid].values[i]) == pytest.approx(math.degrees(before_v[i]) + 10.0, abs=1e-9)
+    assert window.undo_stack.count() == steps + 1
+    # Escape cancels a routed R as well, and the keyboard is given back
+    press(Qt.Key.Key_R)
+    assert editor.tool.modal()
+    press(Qt.Key.Key_4)
+    press(Qt.Key.Key_Escape)
+    assert not editor.tool.modal() and window.undo_stack.count() == steps + 1
+    from PySide6.QtWidgets import QWidget
+    assert QWidget.keyboardGrabber() is None
+
+
+def _move_with(widget, pos, modifiers):
+    """A real mouse move carrying keyboard modifiers (QTest's mouseMove has none)."""
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication
+
+    vp = widget.plot.viewport()
+    event = QMouseEvent(QMouseEvent.Type.MouseMove, QPointF(pos), QPointF(vp.mapToGlobal(pos)),
+                        Qt.MouseButton.NoButton, Qt.MouseButton.NoButton, modifiers)
+    QApplication.sendEvent(vp, event)
+
+
+def test_ctrl_snaps_rotation_to_5_degrees_and_a_move_to_frames_and_the_grid(editor, qtbot):
+    widget, doc, stack, sel = editor
+    sel.select_keys([("bx", "b")])
+    center = widget.key_pos("bx", "b")
+    start = center + QPoint(100, 0)
+    qtbot.mouseMove(widget.plot.viewport(), start)
+    press(qtbot, widget, Qt.Key.Key_R)
+    aim = center + QPoint(int(100 * math.cos(math.radians(33))), -int(100 * math.sin(math.radians(33))))
+    _move_with(widget, aim, NoMod)
+    free = widget.tool.transform.edit.angle_rad
+    assert math.degrees(free) == pytest.approx(33.0, abs=1.0) and abs(math.degrees(free) - 35.0) > 0.5
+    _move_with(widget, aim, Qt.KeyboardModifier.ControlModifier)
+    assert math.degrees(widget.tool.transform.edit.angle_rad) == pytest.approx(35.0, abs=1e-9)
+    press(qtbot, widget, Qt.Key.Key_Escape)
+    # G with Alt is free in time; Ctrl snaps the time to frames and the value to the grid's minor step
+    qtbot.mouseMove(widget.plot.viewport(), widget.key_pos("bx", "b"))
+    press(qtbot, widget, Qt.Key.Key_G)
+    target = widget.plot_pos(27.4, 1.13)
+    _move_with(widget, target, Qt.KeyboardModifier.AltModifier)
+    edit = widget.tool.transform.edit
+    assert abs(edit.dt_s * FPS - round(edit.dt_s * FPS)) > 0.05
+    _move_with(widget, target, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.AltModifier)
+    edit = widget.tool.transform.edit
+    step = widget.value_grid_step()
+    assert edit.dt_s * FPS == round(edit.dt_s * FPS)
+    assert edit.dvalue["bx"] / step == pytest.approx(round(edit.dvalue["bx"] / step), abs=1e-9)
+    press(qtbot, widget, Qt.Key.Key_Escape)
+    assert stack.count() == 0

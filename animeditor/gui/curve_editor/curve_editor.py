@@ -198,6 +198,12 @@ class CurveEditor(QWidget):
         return bar
 
     # ----------------------------------------------------------------- transforms' helpers
+    def transform_ended(self) -> None:
+        """A transform ended (committed, cancelled, abandoned): give the keyboard back."""
+        if getattr(self, "_keyboard_grabbed", False):
+            self._keyboard_grabbed = False
+            self.plot.releaseKeyboard()
+
     def set_readout(self, text: str) -> None:
         """The running transform's Δtime / Δvalue (factor, angle) over the plot; "" hides it."""
         self.readout.setText(text)
@@ -511,7 +517,14 @@ class CurveEditor(QWidget):
         scene_pos = self.plot.last_scene_pos
         if scene_pos is None or not viewport.rect().contains(self.plot.mapFromScene(scene_pos)):
             scene_pos = self.plot.mapToScene(viewport.mapFromGlobal(QCursor.pos()))
-        return self.tool.start_transform(kind, QPointF(scene_pos))
+        if not self.tool.start_transform(kind, QPointF(scene_pos)):
+            return False
+        # Blender's modal transform takes every key until it ends, wherever focus was: the plot
+        # grabs the keyboard (the window's key router leaves a grabbing widget its keys)
+        self.plot.setFocus()
+        self.plot.grabKeyboard()
+        self._keyboard_grabbed = True
+        return True
 
     def context_menu(self, screen_pos) -> None:
         self._menu = key_menus.key_context_menu(self, EditorContext(self.document, self.undo_stack, self.selection))

@@ -96,7 +96,7 @@ class CurveConversion:
         if typed is not None:  # an exact amount: frames along X (the default), display units along Y
             dx_frames, dy_display = (0.0, typed) if axis == "y" else (typed, 0.0)
         else:
-            if not modifiers & Qt.KeyboardModifier.AltModifier:
+            if not modifiers & Qt.KeyboardModifier.AltModifier or modifiers & Qt.KeyboardModifier.ControlModifier:
                 dx_frames = float(round(dx_frames))
             if modifiers & Qt.KeyboardModifier.ControlModifier:
                 step = editor.value_grid_step()
@@ -122,7 +122,7 @@ class CurveConversion:
                 factor = max(round(factor * 10.0) / 10.0, 0.1)
         time_factor = 1.0 if axis == "y" else max(factor, 0.01)  # time cannot be reversed
         value_factor = 1.0 if axis == "x" else factor
-        snap = not modifiers & Qt.KeyboardModifier.AltModifier
+        snap = not modifiers & Qt.KeyboardModifier.AltModifier or bool(modifiers & Qt.KeyboardModifier.ControlModifier)
         pivots = {c: float(editor.mapping(c).to_value(self.value_pivot)) for c in transform.keys}
         edit = retime.Scale(doc.time_s, time_factor, snap_fps=fps if snap else None, value_factor=value_factor,
                             value_pivot=pivots)
@@ -148,6 +148,8 @@ class CurveConversion:
     def show(self, transform: KeyTransform) -> None:
         self.editor.set_preview(transform.preview() if transform.running else {})
         self.editor.set_readout(self.readout if transform.running else "")
+        if not transform.running:
+            self.editor.transform_ended()
 
 
 def _signed(x: float) -> str:

@@ -274,3 +274,24 @@ def test_saved_import_loads_and_round_trips(tmp_path):
     assert len(again.curves) == 96 and again.fps == 120.0
     for name, m in _world(doc, 150).items():
         np.testing.assert_allclose(_world(again, 150)[name], m, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 50])
+def test_curves_built_at_once_are_the_curves_from_arrays_builds(n):
+    from animeditor.core.curves.curve import KEY_COLUMNS, SETTINGS, Curve
+    from animeditor.io.bvh.importer import _linear_curve, linear_curves
+
+    rng = np.random.default_rng(n)
+    times = np.cumsum(rng.uniform(0.01, 0.1, n))
+    values = rng.normal(size=(n, 4)) * 10
+    ids = tuple(f"f{i}" for i in range(n))
+    targets = [f"a/bones[b]/location[{i}]" for i in range(3)] + ["a/bones[c]/rotation_euler[0]"]
+    for i, curve in enumerate(linear_curves(targets, times, values, ids)):
+        want = _linear_curve(targets[i], times, values[:, i], ids)
+        assert isinstance(curve, Curve) and curve.target == want.target and curve.key_ids == want.key_ids
+        for name in KEY_COLUMNS:
+            got, exp = getattr(curve, name), getattr(want, name)
+            assert got.dtype == exp.dtype and not got.flags.writeable, name
+            np.testing.assert_allclose(got, exp, rtol=0, atol=1e-12, err_msg=name)
+        assert all(getattr(curve, s) == getattr(want, s) for s in SETTINGS if s != "target")
+        np.testing.assert_allclose(curve.sample(times[:-1] + 0.003), want.sample(times[:-1] + 0.003), atol=1e-12)

@@ -107,6 +107,46 @@ def _linear_curve(target: str, times: np.ndarray, values: np.ndarray, ids: tuple
                              handle_right_type=np.full(n, V.H_VECTOR, np.int8))
 
 
+def linear_curves(targets: list[str], times: np.ndarray, values: np.ndarray, ids: tuple[str, ...]) -> list[Curve]:
+    """One curve per column of ``values`` (frames, k): linear keys at ``times`` with vector handles,
+    exactly what :meth:`Curve.from_arrays` builds from them (``tests/io/test_bvh.py`` checks it), but
+    with the handles computed for all columns at once and the shared columns shared: a BVH file has
+    a key on every frame of every channel, and building 96 curves of 72,000 keys one by one costs
+    more than reading the file. The times are strictly increasing and the ids unique by construction."""
+    n, k = values.shape
+    if n < 2:
+        return [_linear_curve(t, times, values[:, i], ids) for i, t in enumerate(targets)]
+    # Blender's vector handles: a third of the way to each neighbour; the ends mirror their one neighbour.
+    dt = np.diff(times)
+    dv = np.diff(values, axis=0)
+    left_dt = np.concatenate([dt[:1], dt])
+    right_dt = np.concatenate([dt, dt[-1:]])
+    left_dv = np.concatenate([dv[:1], dv])
+    right_dv = np.concatenate([dv, dv[-1:]])
+    hl = np.empty((k, n, 2))
+    hr = np.empty((k, n, 2))
+    hl[:, :, 0] = times - left_dt / 3.0
+    hr[:, :, 0] = times + right_dt / 3.0
+    hl[:, :, 1] = (values - left_dv / 3.0).T
+    hr[:, :, 1] = (values + right_dv / 3.0).T
+    cols = values.T.copy()
+
+    def shared(fill, dtype):
+        a = np.full(n, fill, dtype=dtype)
+        a.setflags(write=False)
+        return a
+
+    t = np.array(times, dtype=np.float64)
+    vector, linear = shared(V.H_VECTOR, np.int8), shared(V.LINEAR, np.int8)
+    easing, back = shared(V.EASE_AUTO, np.int8), shared(V.DEFAULT_BACK, np.float64)
+    amplitude, period = shared(V.DEFAULT_AMPLITUDE, np.float64), shared(V.DEFAULT_PERIOD_S, np.float64)
+    t.setflags(write=False)
+    return [Curve(target=target, key_ids=ids, times=t, values=cols[i], handle_left=hl[i], handle_right=hr[i],
+                  handle_left_type=vector, handle_right_type=vector, interp=linear, easing=easing, back=back,
+                  amplitude=amplitude, period_s=period)
+            for i, target in enumerate(targets)]
+
+
 def _unique(wanted: str, taken) -> str:
     name, k = wanted, 1
     while name in taken:
@@ -137,6 +177,7 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
     tracks: dict[str, RotationTrack] = {}
     warnings: list[str] = []
     slerp = ROTATION_INTERP_CODE["slerp"]
+    pending: list[tuple[str, str, np.ndarray]] = []      # (curve id, target, values) built at once below
     for i, j in enumerate(bvh.joints):
         owner = f"{aid}/bones[{j.name}]"
         stem = f"{aid}_{j.name}"
@@ -155,9 +196,8 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
                 if col is None or frames == 0:
                     pose_loc[axis] = -float(offset[axis])    # a missing component is 0 (Blender)
                     continue
-                values = motion[:, col] * scale - offset[axis]
-                curves[_unique(f"{stem}_location_{axis}", curves)] = _linear_curve(
-                    f"{owner}/location[{axis}]", times, values, ids)
+                pending.append((f"{stem}_location_{axis}", f"{owner}/location[{axis}]",
+                                motion[:, col] * scale - offset[axis]))
             if any(pose_loc):
                 props["location"] = pose_loc
         rot = j.rotation_channels
@@ -167,8 +207,7 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
                 angles[:, k] = np.deg2rad(motion[:, j.column(c)])
             if rotations == "euler":
                 for k in range(len(rot)):
-                    curves[_unique(f"{stem}_rotation_euler_{k}", curves)] = _linear_curve(
-                        f"{owner}/rotation_euler[{k}]", times, angles[:, k], ids)
+                    pending.append((f"{stem}_rotation_euler_{k}", f"{owner}/rotation_euler[{k}]", angles[:, k]))
             else:
                 q = quat.align_hemisphere(quat_from_euler(angles, order))
                 tracks[_unique(f"{stem}_rotation", tracks)] = RotationTrack.from_arrays(
@@ -176,6 +215,12 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
         if props:
             bone["properties"] = props
         bones.append(bone)
+    if pending:
+        columns = np.empty((frames, len(pending)))
+        for i, (_, _, values) in enumerate(pending):
+            columns[:, i] = values
+        for (cid, _, _), curve in zip(pending, linear_curves([p[1] for p in pending], times, columns, ids)):
+            curves[_unique(cid, curves)] = curve
     action_id = aid
     armature = SceneObject(name=aid, kind="armature", parent=None,
                            rotation_mode="quaternion",

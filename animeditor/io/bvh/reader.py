@@ -5,12 +5,15 @@ naming the file and line of the first problem (missing or extra braces, an ``OFF
 numbers, a ``CHANNELS`` count that does not match the names after it, an unknown channel name, a
 channel named twice in a joint, a ``Frames:`` count the motion lines do not hold, a motion line
 with the wrong number of values, a value that is not a finite number). The motion block is parsed
-in one vectorised pass (``np.fromstring`` over the whole block, token counts per line from the
-bytes), not line by line; only a file that fails the checks is looked at line by line, to say where.
+in one pass by numpy's C text reader (``np.loadtxt`` over the whole block, which also refuses lines
+of different lengths), not line by line in Python; only a block that fails to read as exactly
+``Frames`` lines of the hierarchy's channel count of finite numbers is looked at line by line, to say
+where.
 """
 
 from __future__ import annotations
 
+import io
 import re
 import warnings
 from dataclasses import dataclass, field
@@ -316,17 +319,39 @@ _SPACE[[9, 10, 11, 12, 13, 32]] = True
 
 
 def _motion(body: str, first_line: int, frames: int, width: int, where: str) -> np.ndarray:
-    """The motion values (frames, width), checked line by line but parsed in one pass."""
+    """The motion values (frames, width): parsed in one pass by numpy's C reader; a block that does
+    not read as exactly ``frames`` lines of ``width`` finite numbers is looked at line by line to
+    say where it goes wrong."""
+    values = None
+    if frames and width:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                values = np.loadtxt(io.BytesIO(body.encode("utf-8", errors="replace")), dtype=np.float64,
+                                    comments=None, ndmin=2)
+        except ValueError:
+            values = None
+    if values is None or values.shape != (frames, width) or not np.all(np.abs(values) <= MAX_VALUE):
+        _explain(body, first_line, frames, width, where)
+        values = np.zeros((frames, width))
+    values.setflags(write=False)
+    return values
+
+
+def _explain(body: str, first_line: int, frames: int, width: int, where: str) -> None:
+    """Raise the error of a motion block that did not read (the slow path, for bad files only);
+    returns only for an empty block of zero frames or zero channels that is right as it is."""
     raw = np.frombuffer(body.encode("latin-1", errors="replace"), dtype=np.uint8)
     space = _SPACE[raw]
     starts = ~space
     if raw.size:
         starts[1:] &= space[:-1]
     newline = raw == 10
-    # line number (0-based from first_line) of every token start
     line_of = np.cumsum(newline)[starts] if raw.size else np.zeros(0, np.intp)
     per_line = np.bincount(line_of, minlength=1) if line_of.size else np.zeros(0, np.intp)
     used = np.flatnonzero(per_line)
+    if width == 0 and used.size == 0:
+        return
     if used.size != frames:
         if used.size < frames:
             last = first_line + (int(used[-1]) if used.size else -1)
@@ -339,19 +364,9 @@ def _motion(body: str, first_line: int, frames: int, width: int, where: str) -> 
         k = int(wrong[0])
         raise BvhFormatError(f"{where}:{first_line + k}: a motion line holds {int(per_line[k])} values; the "
                              f"hierarchy's CHANNELS add up to {width}")
-    if frames == 0 or width == 0:
-        return np.zeros((frames, width))
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            values = np.fromstring(body, dtype=np.float64, sep=" ")
-    except ValueError:        # numpy ≥ 2.3 refuses text it cannot read to the end
-        values = None
-    if values is None or values.size != frames * width or not np.all(np.abs(values) <= MAX_VALUE):
-        _locate_bad_value(body, first_line, where)
-    out = values.reshape(frames, width)
-    out.setflags(write=False)
-    return out
+    if frames == 0:
+        return
+    _locate_bad_value(body, first_line, where)
 
 
 def _locate_bad_value(body: str, first_line: int, where: str) -> None:

@@ -35,9 +35,10 @@ from animeditor.core.curves.curve import Curve
 from animeditor.core.target import parse_target
 
 _A_MIN, _A_MAX = 0.02, 0.9  # a handle's time extent, as a fraction of its segment's duration
-_FIT_ROUNDS = 3  # least-squares / re-parameterisation rounds per segment fit
-_NEWTON = 3  # Newton steps per re-parameterisation
-_CHUNK = 48  # the top-down split starts from segments of at most this many samples
+_FIT_ROUNDS = 1  # least-squares / re-parameterisation rounds per segment fit
+_NEWTON = 2  # Newton steps per re-parameterisation
+_FINAL_NEWTON = 3  # Newton steps before measuring the error
+_CHUNK = 16  # the top-down split starts from segments of at most this many samples
 _X_WEIGHT = 1.0  # weight of the time residual in the least-squares fit (normalised units)
 SNAP_FRAMES = 1e-4  # a grid time this close (in frames) to a span end is the end itself
 
@@ -179,7 +180,7 @@ class BezierSegmentFit:
             a1 = np.clip(s1, _A_MIN, _A_MAX)
             a2 = np.clip(s2, _A_MIN, _A_MAX)
             u = _reparameterise(u, a1[sid], a2[sid], xt, _NEWTON)
-        u = _reparameterise(u, a1[sid], a2[sid], xt, 2 * _NEWTON)
+        u = _reparameterise(u, a1[sid], a2[sid], xt, _FINAL_NEWTON)
         mu = 1.0 - u
         A1, A2 = a1[sid], a2[sid]
         y = A1 * m1 * 3.0 * u * mu * mu + (y3 - A2 * m2) * 3.0 * u * u * mu + y3 * u * u * u
@@ -190,18 +191,27 @@ class BezierSegmentFit:
 
 def _reparameterise(u, a1, a2, xt, steps: int) -> np.ndarray:
     """Newton steps towards x(u) = xt on x(u) = 3 a1 u (1-u)^2 + 3 (1-a2) u^2 (1-u) + u^3 (monotone:
-    with both handles at most 0.9 of the segment, x' >= 0.15 everywhere)."""
+    with both handles at most 0.9 of the segment, x' >= 0.15 everywhere). ``a1``/``a2`` per segment
+    are gathered per sample as the power-basis coefficients."""
+    c1 = 3.0 * a1
+    c2 = 3.0 * (1.0 - a2) - 2.0 * c1
+    c3 = c1 + 3.0 * a2 - 2.0
+    d2 = 2.0 * c2
+    d3 = 3.0 * c3
     for _ in range(steps):
-        mu = 1.0 - u
-        x = 3.0 * a1 * u * mu * mu + 3.0 * (1.0 - a2) * u * u * mu + u * u * u
-        d = 3.0 * (a1 * mu * mu + 2.0 * (1.0 - a2 - a1) * u * mu + a2 * u * u)
-        u = np.clip(u - (x - xt) / d, 0.0, 1.0)
+        x = ((c3 * u + c2) * u + c1) * u
+        x -= xt
+        d = (d3 * u + d2) * u
+        d += c1
+        x /= d
+        u = u - x
+        np.clip(u, 0.0, 1.0, out=u)
     return u
 
 
 # ----------------------------------------------------------------------------- the engine
 def reduce_segments(fit: SegmentFit, starts: np.ndarray, ends: np.ndarray, tolerance: np.ndarray,
-                    on_frame: np.ndarray, *, chunk: int = _CHUNK, merge: bool = True):
+                    on_frame: np.ndarray, *, chunk: int | None = None, merge: bool = True):
     """The fewest keys (flat sample indices) whose segments ``fit`` within ``tolerance``.
 
     ``starts``/``ends`` (C,) the first and last flat sample of each channel (both always keys);
@@ -211,6 +221,7 @@ def reduce_segments(fit: SegmentFit, starts: np.ndarray, ends: np.ndarray, toler
     """
     starts = np.asarray(starts, dtype=np.intp)
     ends = np.asarray(ends, dtype=np.intp)
+    chunk = _CHUNK if chunk is None else chunk
     # Top-down: chunks first, then split every segment that misses at its worst sample.
     a_list, b_list = [], []
     for s, e in zip(starts.tolist(), ends.tolist()):

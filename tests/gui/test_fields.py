@@ -1,0 +1,342 @@
+"""Number fields as Blender's (gui.fields) in the properties panel and the rotation inspector, driven
+with real mouse, key and wheel events; auto-key off and on."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QContextMenuEvent, QGuiApplication, QMouseEvent, QUndoStack, QWheelEvent
+from PySide6.QtWidgets import QApplication, QMenu
+
+from animeditor.core.curves.curve import Curve, Key
+from animeditor.core.evaluate import evaluate
+from animeditor.gui.context import EditorContext
+from animeditor.gui.fields.pending import displayed, pending_of
+from animeditor.gui.panels.properties_panel import PropertiesPanel
+from animeditor.gui.selection import Selection
+
+from .editor_fixtures import editor_env, make_window, scene_document  # noqa: F401 - fixtures
+
+pytestmark = pytest.mark.gui
+
+Left = Qt.MouseButton.LeftButton
+NoMod = Qt.KeyboardModifier.NoModifier
+
+
+def _animated_document():
+    """The scene with Ball's location X keyed at frames 0 and 24 (-2 → 2)."""
+    doc = scene_document()
+    doc.set_curve("ball_x", Curve.from_keys("ball/location[0]", [Key("a", 0.0, -2.0), Key("b", 1.0, 2.0)]))
+    return doc
+
+
+@pytest.fixture
+def make_panel(qtbot, qapp):
+    made = []
+
+    def make(doc=None):
+        doc = doc if doc is not None else scene_document()
+        ctx = EditorContext(doc, QUndoStack(), Selection())
+        ctx.selection.select_objects(["ball"])
+        panel = PropertiesPanel(ctx)
+        panel.resize(420, 700)
+        qtbot.addWidget(panel)
+        panel.show()
+        qtbot.waitExposed(panel)
+        panel.activateWindow()   # focus moves between its fields (a click elsewhere ends an edit)
+        qtbot.waitUntil(panel.isActiveWindow)
+        made.append(panel)
+        return panel, ctx
+
+    yield make
+    for panel in made:
+        panel.close()
+        panel.deleteLater()
+    qapp.processEvents()
+
+
+def type_into(qtbot, field, text):
+    """Click the field (a click without a drag starts typing, the value all selected), type, Enter."""
+    qtbot.mouseClick(field, Left)
+    assert field.is_editing()
+    qtbot.keyClicks(field, text)
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+
+
+def drag(qtbot, field, dx, modifier=NoMod, steps=8):
+    """Press on the field, move right by ``dx`` pixels in ``steps`` moves (with ``modifier`` held, as
+    the window system reports it on each move), release."""
+    start = QPoint(field.width() // 2, field.height() // 2)
+    qtbot.mousePress(field, Left, modifier, start)
+    for i in range(1, steps + 1):
+        pos = QPointF(start + QPoint(round(dx * i / steps), 0))
+        QApplication.sendEvent(field, QMouseEvent(QEvent.Type.MouseMove, pos, QPointF(field.mapToGlobal(pos)),
+                                                  Qt.MouseButton.NoButton, Left, modifier))
+    qtbot.mouseRelease(field, Left, modifier, start + QPoint(dx, 0))
+
+
+def ctrl_wheel(field, notches, modifiers=Qt.KeyboardModifier.ControlModifier):
+    pos = QPointF(field.width() / 2, field.height() / 2)
+    event = QWheelEvent(pos, QPointF(field.mapToGlobal(pos.toPoint())), QPoint(0, 0), QPoint(0, 120 * notches),
+                        Qt.MouseButton.NoButton, modifiers, Qt.ScrollPhase.NoScrollPhase, False)
+    QApplication.sendEvent(field, event)
+
+
+# ----------------------------------------------------------------------------- typing
+def test_an_expression_typed_and_entered_applies_its_value_as_one_step(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.location_spins[2]
+    type_into(qtbot, field, "1+1")
+    assert ctx.document.objects["ball"].value("location")[2] == 2.0
+    assert ctx.undo_stack.count() == 1 and ctx.undo_stack.undoText() == "Set Ball · Location Z"
+    assert not field.is_editing() and field.text() == "Z 2.000 m"
+    for text, expected in (("2*pi", 2 * math.pi), ("--1", 1.0), ("-(-3)", 3.0), ("sqrt(2)", math.sqrt(2)),
+                           ("tau/2", math.pi), ("e", math.e), ("20cm", 0.2), ("1m + 50 cm", 1.5)):
+        type_into(qtbot, field, text)
+        assert ctx.document.objects["ball"].value("location")[2] == pytest.approx(expected)
+
+
+def test_invalid_text_changes_nothing_and_says_why_in_red(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.location_spins[0]
+    before = ctx.document.objects["ball"].value("location")
+    type_into(qtbot, field, "abc")
+    assert ctx.document.objects["ball"].value("location") == before and ctx.undo_stack.count() == 0
+    assert field.invalid_reason() == "unknown name 'abc' (at column 1)"
+    assert "unknown name 'abc'" in field.toolTip()
+    assert field.palette().base().color().name() == "#8a2525"   # red
+    assert field.is_editing()   # the text stays for fixing; Escape restores the value
+    qtbot.keyClick(field, Qt.Key.Key_Escape)
+    assert not field.is_editing() and field.value() == -2.0 and not field.invalid_reason()
+    type_into(qtbot, field, "90deg")   # degrees are not a length
+    assert "unknown unit 'deg'" in field.invalid_reason() and ctx.undo_stack.count() == 0
+    qtbot.keyClick(field, Qt.Key.Key_Escape)
+
+
+def test_escape_restores_the_old_value_and_click_away_applies(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.location_spins[1]
+    qtbot.mouseClick(field, Left)
+    qtbot.keyClicks(field, "7")
+    qtbot.keyClick(field, Qt.Key.Key_Escape)
+    assert field.value() == 0.5 and ctx.undo_stack.count() == 0
+    qtbot.mouseDClick(field, Left)
+    assert field.is_editing()
+    qtbot.keyClick(field, Qt.Key.Key_A, Qt.KeyboardModifier.ControlModifier)
+    qtbot.keyClicks(field, "3*2")
+    qtbot.mouseClick(panel.location_spins[2], Left)   # click elsewhere: the edit applies
+    assert ctx.document.objects["ball"].value("location")[1] == 6.0 and ctx.undo_stack.count() == 1
+    assert panel.location_spins[2].is_editing()
+    qtbot.keyClick(panel.location_spins[2], Qt.Key.Key_Escape)
+
+
+def test_angle_fields_read_degrees_and_radians(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.euler_spins[0]
+    type_into(qtbot, field, "90deg")
+    assert ctx.document.objects["ball"].value("rotation_euler")[0] == pytest.approx(math.pi / 2)
+    assert field.text() == "X 90.00°"
+    type_into(qtbot, field, "45°")
+    assert ctx.document.objects["ball"].value("rotation_euler")[0] == pytest.approx(math.pi / 4)
+    type_into(qtbot, field, "pi rad")
+    assert ctx.document.objects["ball"].value("rotation_euler")[0] == pytest.approx(math.pi)
+    type_into(qtbot, field, "-30")
+    assert ctx.document.objects["ball"].value("rotation_euler")[0] == pytest.approx(-math.pi / 6)
+
+
+# ----------------------------------------------------------------------------- mouse and wheel
+def test_dragging_scrubs_the_value_in_one_undo_step(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.location_spins[0]
+    drag(qtbot, field, 50)
+    x = ctx.document.objects["ball"].value("location")[0]
+    assert x == pytest.approx(-2.0 + 50 * 0.2 * 0.1)   # 0.2 steps per pixel, step 0.1
+    assert not field.is_editing()   # a drag is not a click: no typing
+    assert ctx.undo_stack.count() == 1
+    ctx.undo_stack.undo()
+    assert ctx.document.objects["ball"].value("location")[0] == -2.0
+    drag(qtbot, field, 50, Qt.KeyboardModifier.ShiftModifier)   # fine
+    assert ctx.document.objects["ball"].value("location")[0] == pytest.approx(-2.0 + 0.1)
+    drag(qtbot, field, 23, Qt.KeyboardModifier.ControlModifier)   # snapped to the step
+    x = ctx.document.objects["ball"].value("location")[0]
+    assert x == pytest.approx(round((-1.9 + 23 * 0.02) / 0.1) * 0.1)
+    assert ctx.undo_stack.count() == 2
+
+
+def test_ctrl_wheel_steps_and_the_plain_wheel_does_nothing(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.location_spins[0]
+    ctrl_wheel(field, 1, Qt.KeyboardModifier.NoModifier)
+    assert ctx.document.objects["ball"].value("location")[0] == -2.0 and ctx.undo_stack.count() == 0
+    ctrl_wheel(field, 2)
+    assert ctx.document.objects["ball"].value("location")[0] == pytest.approx(-1.8)
+    ctrl_wheel(field, -1, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier)
+    assert ctx.document.objects["ball"].value("location")[0] == pytest.approx(-1.81)
+
+
+# ----------------------------------------------------------------------------- menu and tooltip
+def _menu_action(qtbot, field, name):
+    """Right-click the field and click the menu item ``name``; False (menu closed) if it is disabled."""
+    pos = QPoint(field.width() // 2, field.height() // 2)
+    qtbot.mouseClick(field, Qt.MouseButton.RightButton, pos=pos)
+    # what the window system sends after a right click (QTest's click does not make it)
+    QApplication.sendEvent(field, QContextMenuEvent(QContextMenuEvent.Reason.Mouse, pos, field.mapToGlobal(pos)))
+    qtbot.waitUntil(lambda: isinstance(QApplication.activePopupWidget(), QMenu))
+    menu = QApplication.activePopupWidget()
+    action = next(a for a in menu.actions() if a.objectName() == name)
+    if not action.isEnabled():
+        menu.close()
+        return False
+    qtbot.mouseClick(menu, Left, pos=menu.actionGeometry(action).center())
+    qtbot.waitUntil(lambda: QApplication.activePopupWidget() is None)
+    return True
+
+
+def test_right_click_menu_keys_and_copies(qtbot, make_panel):
+    panel, ctx = make_panel()
+    doc = ctx.document
+    field = panel.location_spins[2]
+    assert "Ball · Location Z" in field.toolTip() and "ball/location[2]" in field.toolTip()
+    assert "Insert Keyframe: I" in field.toolTip()
+    assert not _menu_action(qtbot, field, "delete_keyframe")   # nothing keyed yet
+    assert _menu_action(qtbot, field, "insert_keyframe")
+    assert [c.target for c in doc.curves.values()] == ["ball/location[2]"]   # only that property
+    assert field.anim == "keyed" and field.palette().base().color().name() == "#7a6a1c"
+    assert ctx.undo_stack.undoText() == "Insert Keyframe · Ball · Location Z"
+    doc.set_frame(12)
+    assert field.anim == "animated" and field.palette().base().color().name() == "#2f5a33"
+    assert _menu_action(qtbot, field, "insert_keyframe")
+    assert len(doc.curve_for("ball/location[2]")[1]) == 2
+    assert _menu_action(qtbot, field, "delete_keyframe")
+    assert len(doc.curve_for("ball/location[2]")[1]) == 1
+    assert _menu_action(qtbot, field, "copy_data_path")
+    assert QGuiApplication.clipboard().text() == "ball/location[2]"
+    type_into(qtbot, panel.location_spins[1], "1.25")
+    assert _menu_action(qtbot, panel.location_spins[1], "copy_value")
+    assert QGuiApplication.clipboard().text() == "1.25"
+    assert _menu_action(qtbot, panel.location_spins[0], "paste_value")
+    assert doc.objects["ball"].value("location")[0] == 1.25
+    assert _menu_action(qtbot, field, "clear_keyframes")
+    assert doc.curve_for("ball/location[2]") is None and doc.objects["ball"].value("location")[2] == 0.0
+    assert ctx.undo_stack.undoText() == "Clear Keyframes · Ball · Location Z"
+
+
+def test_I_with_the_field_focused_keys_that_property_only(qtbot, make_panel):
+    panel, ctx = make_panel()
+    field = panel.scale_spins[1]
+    qtbot.mouseClick(panel.location_spins[0], Left)
+    qtbot.keyClick(panel.location_spins[0], Qt.Key.Key_Escape)
+    field.setFocus()
+    qtbot.keyClick(field, Qt.Key.Key_I)
+    assert [c.target for c in ctx.document.curves.values()] == ["ball/scale[1]"]
+    qtbot.keyClick(field, Qt.Key.Key_I, Qt.KeyboardModifier.AltModifier)   # Alt+I deletes it again
+    assert ctx.document.curve_for("ball/scale[1]") is None
+
+
+# ----------------------------------------------------------------------------- auto-key
+def test_auto_key_off_edits_show_until_the_frame_changes_and_I_keys_them(qtbot, make_panel):
+    panel, ctx = make_panel(_animated_document())
+    doc = ctx.document
+    doc.set_frame(6)
+    field = panel.location_spins[0]
+    assert field.anim == "animated" and field.value() == pytest.approx(float(doc.curves["ball_x"].sample([0.25])[0]))
+    type_into(qtbot, field, "0")
+    assert len(doc.curves["ball_x"]) == 2 and ctx.undo_stack.count() == 0   # no key made silently
+    assert field.value() == 0.0 and field.anim == "changed"
+    assert field.palette().base().color().name() == "#8a5216"   # orange
+    with displayed(ctx, doc):   # what the viewport evaluates
+        assert evaluate(doc, doc.time_s).objects["ball"].location[0] == 0.0
+    assert evaluate(doc, doc.time_s).objects["ball"].location[0] != 0.0   # sampling/exports never see it
+    drag(qtbot, field, 10)   # scrubbing a pending value stays pending
+    assert ctx.undo_stack.count() == 0 and field.value() == pytest.approx(0.2)
+    doc.set_frame(7)   # the frame changes: the pending value is gone
+    assert field.anim == "animated" and field.value() == pytest.approx(float(doc.curves["ball_x"].sample([7 / 24])[0]))
+    doc.set_frame(6)
+    assert field.anim == "animated"
+    type_into(qtbot, field, "0.5")
+    field.setFocus()
+    qtbot.keyClick(field, Qt.Key.Key_I)
+    curve = doc.curves["ball_x"]
+    assert len(curve) == 3 and curve.sample([0.25])[0] == pytest.approx(0.5) and ctx.undo_stack.count() == 1
+    assert field.anim == "keyed"
+
+
+def test_auto_key_off_a_property_without_keys_just_changes(qtbot, make_panel):
+    panel, ctx = make_panel(_animated_document())
+    type_into(qtbot, panel.location_spins[1], "4")
+    assert ctx.document.objects["ball"].value("location")[1] == 4.0 and ctx.undo_stack.count() == 1
+    assert len(ctx.document.curves) == 1
+
+
+def test_auto_key_on_keys_only_the_edited_property(qtbot, make_panel):
+    panel, ctx = make_panel(_animated_document())
+    ctx.auto_key = True
+    doc = ctx.document
+    doc.set_frame(6)
+    type_into(qtbot, panel.location_spins[0], "0")
+    assert len(doc.curves["ball_x"]) == 3 and doc.curves["ball_x"].sample([0.25])[0] == 0.0
+    type_into(qtbot, panel.scale_spins[2], "2")
+    assert sorted(c.target for c in doc.curves.values()) == ["ball/location[0]", "ball/scale[2]"]
+    assert ctx.undo_stack.count() == 2 and ctx.undo_stack.undoText() == "Set Ball · Scale Z"
+    ctx.auto_key_only_animated = True   # the preference: only properties that have keys get keys
+    type_into(qtbot, panel.location_spins[1], "3")
+    assert sorted(c.target for c in doc.curves.values()) == ["ball/location[0]", "ball/scale[2]"]
+    assert doc.objects["ball"].value("location")[1] == 3.0
+
+
+def test_pending_values_show_in_the_window_viewport(make_window, qtbot):
+    window = make_window(_animated_document())
+    window.selection.select_objects(["ball"])
+    window.document.set_frame(6)
+    field = window.properties.location_spins[0]
+    qtbot.waitUntil(field.isVisible)
+    type_into(qtbot, field, "1.5")
+    assert window.undo_stack.count() == 0
+    pose = window.viewport._last_pose if window.viewport.build() is not None else None
+    assert pose.objects["ball"].location[0] == pytest.approx(1.5)
+    window.document.set_frame(7)
+    window.viewport.build()
+    assert window.viewport._last_pose.objects["ball"].location[0] == pytest.approx(
+        float(window.document.curves["ball_x"].sample([7 / 24])[0]))
+    assert not pending_of(window.editor_context).values(window.document)
+
+
+# ----------------------------------------------------------------------------- the rotation inspector
+def test_the_inspector_with_auto_key_keys_only_the_changed_channel(qtbot):
+    from animeditor.core.scene_object import SceneObject
+    from animeditor.gui.inspector.rotation_inspector import RotationInspector
+
+    doc = scene_document()
+    doc.set_object("plane", SceneObject("Airplane", kind="mesh", rotation_mode="xyz",
+                                        properties={"rotation_euler": (0.1, 0.2, 0.3)},
+                                        data={"mesh": {"primitive": "airplane"}}))
+    for k in range(3):
+        doc.set_curve(f"r{k}", Curve.from_keys(f"plane/rotation_euler[{k}]",
+                                               [Key("a", 0.0, 0.1 * (k + 1)), Key("b", 1.0, 0.5)]))
+    ctx = EditorContext(doc, QUndoStack(), Selection())
+    ctx.selection.select_objects(["plane"])
+    inspector = RotationInspector(ctx)
+    inspector.resize(360, 760)
+    qtbot.addWidget(inspector)
+    inspector.show()
+    qtbot.waitExposed(inspector)
+    assert inspector.display_order == "xyz"   # the object's own order, not XYZ
+    assert inspector.euler_page.order.currentText() == "xyz (extrinsic · Blender XYZ)"
+    doc.set_frame(12)
+    field = inspector.euler_page.angle_fields[1]
+    assert field.target == "plane/rotation_euler[1]" and field.anim == "animated"
+    # auto-key off: nothing keyed, the angle pending
+    type_into(qtbot, field, "40")
+    assert [len(doc.curves[f"r{k}"]) for k in range(3)] == [2, 2, 2] and ctx.undo_stack.count() == 0
+    assert field.value() == pytest.approx(40.0) and field.anim == "changed"
+    doc.set_frame(13)
+    doc.set_frame(12)
+    ctx.auto_key = True
+    type_into(qtbot, field, "40")
+    assert [len(doc.curves[f"r{k}"]) for k in range(3)] == [2, 3, 2]   # only Y keyed
+    assert doc.curves["r1"].sample([0.5])[0] == pytest.approx(math.radians(40))
+    assert ctx.undo_stack.count() == 1
+    inspector.close()

@@ -42,6 +42,7 @@ if TYPE_CHECKING:
 PROJECT_SUFFIX = ".animproj"
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")  # what io.media.meshes reads
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp")
+BVH_SUFFIX = ".bvh"      # motion capture: File ▸ Import BVH… and drops open it as a new document
 MAX_RECENT = 10
 _RECENT_KEY = "files/recent"
 _UNCHANGED = "Nothing was changed; the document you had open is still open."
@@ -490,12 +491,48 @@ class FileActions(QObject):
         w.selection.select_objects([object_id])
         return object_id
 
+    # ------------------------------------------------------------------ BVH (motion capture)
+    def ask_bvh_path(self) -> str | None:
+        path, _ = QFileDialog.getOpenFileName(self.window, "Import BVH", self._last_folder(),
+                                              f"BVH motion capture (*{BVH_SUFFIX});;All files (*)")
+        return path or None
+
+    def import_bvh(self, path: str | None = None) -> bool:
+        """File ▸ Import BVH…: a motion capture file as a new, unsaved document (an armature and one
+        action, ``io.bvh.importer`` with its defaults: Euler curves in each joint's channel order, the
+        file's units and Y up; the CLI has the options). A file that cannot be read is an error dialog
+        naming its line; the open document stays. False when nothing was imported."""
+        from animeditor.io.bvh.importer import import_bvh
+        from animeditor.io.bvh.reader import BvhFormatError
+
+        if not self.maybe_save():
+            return False
+        path = path or self.ask_bvh_path()
+        if not path:
+            return False
+        try:
+            document, report = import_bvh(path)
+        except BvhFormatError as exc:
+            self.show_error("Could not import BVH", f"{exc}\n\n{_UNCHANGED}")
+            return False
+        except Exception as exc:  # noqa: BLE001 - an OSError (a sentence), or a surprise (with its traceback)
+            self.show_failure("Could not import BVH", path, exc, "import", _UNCHANGED)
+            return False
+        if not self.switch_to(document, path):
+            return False
+        self.window.statusBar().showMessage(report.lines()[0], 12000)
+        return True
+
     def open_dropped(self, paths: list[str]) -> None:
-        """Files dropped on the window: a project opens, meshes and images are imported (each one
-        says why if it fails; the others still go in)."""
+        """Files dropped on the window: a project opens (else the first BVH file, as a new
+        document), meshes and images are imported (each one says why if it fails; the others still
+        go in)."""
         projects = [p for p in paths if Path(p).suffix.lower() == PROJECT_SUFFIX]
+        motions = [p for p in paths if Path(p).suffix.lower() == BVH_SUFFIX]
         if projects:
             self.open(projects[0])
+        elif motions:
+            self.import_bvh(motions[0])
         for p in paths:
             suffix = Path(p).suffix.lower()
             if suffix in MESH_SUFFIXES:
@@ -511,7 +548,7 @@ class FileActions(QObject):
     def accepts(path: str) -> bool:
         """Whether a dropped file is something the window can take."""
         suffix = Path(path).suffix.lower()
-        return suffix == PROJECT_SUFFIX or suffix in MESH_SUFFIXES or suffix in IMAGE_SUFFIXES
+        return suffix in (PROJECT_SUFFIX, BVH_SUFFIX) or suffix in MESH_SUFFIXES or suffix in IMAGE_SUFFIXES
 
     # ------------------------------------------------------------------ recent files
     def recent_files(self) -> list[str]:

@@ -91,6 +91,9 @@ class EditorActions:
                                           "(an OBJ sequence) as keyed mesh states")
         self.import_gltf = self._add(menu, "Import &glTF…", lambda: _import_gltf(self.w),
                                      tip="Make a project of a glTF 2.0 file (.glb, .gltf): nodes, meshes, animation")
+        self.import_bvh = self._add(menu, "Import &BVH…", lambda: fa.import_bvh(),
+                                    tip="Open a BVH motion capture file as a new document: its skeleton as an "
+                                        "armature, its motion as one action")
         self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
                                 "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4, "
                                 "or export it as glTF 2.0 (.glb, .gltf)")

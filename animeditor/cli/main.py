@@ -5,6 +5,8 @@
     animeditor sample PROJECT ...        print evaluated channel values (and object transforms)
     animeditor export PROJECT -o OUT.glb / import IN.glb -o PROJECT.animproj / render PROJECT -o OUT
                                          glTF out and in, frames to PNGs, GIF or MP4 (cli/export.py)
+    animeditor reduce PROJECT --error E -o OUT.animproj
+                                         dense keys to the fewest Bezier keys within E (cli/reduce.py)
 
 Errors go to stderr as one line, without a traceback: exit code 1 for bad input (a broken project,
 an unknown target), 2 for bad usage (unknown options, malformed --frames).
@@ -19,7 +21,7 @@ from pathlib import Path
 
 from animeditor.cli.common import InputError, Parser, UsageError
 
-SUBCOMMANDS = ("check", "sample", "export", "import", "render")
+SUBCOMMANDS = ("check", "sample", "export", "import", "render", "reduce")
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -30,6 +32,9 @@ def _build_parser() -> argparse.ArgumentParser:
     from animeditor.cli.export import add_subparsers  # export / import / render (glTF, frames)
 
     add_subparsers(sub)
+    from animeditor.cli.reduce import add_subparsers as add_reduce  # reduce (keyframe reduction)
+
+    add_reduce(sub)
     return parser
 
 

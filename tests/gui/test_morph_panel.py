@@ -129,11 +129,22 @@ def test_dragging_a_slider_is_one_undo_step(panel, qtbot):
     assert doc.objects["face"].value("morph_weight") == (0.0, 0.0, 0.0)
 
 
-def test_dragging_an_animated_weight_keys_the_playhead(panel, qtbot):
+def test_dragging_an_animated_weight_follows_auto_key(panel, qtbot):
     doc = _doc()
     doc.set_frame(24)
     morph, stack, _ = panel(doc)
     assert morph.row("puff").value_label.text() == "0.000"   # halfway along -1 → 1
+    # auto-key off: no key, the value shows (orange) until the frame changes
+    drag(qtbot, morph.row("puff").slider, 1.0)
+    curve = doc.curve_for("face/morph_weight[puff]")[1]
+    assert curve.times.tolist() == [0.0, 2.0] and stack.count() == 0
+    assert morph.row("puff").value_label.text() == "1.000"
+    assert morph.row("puff").value_label.styleSheet().endswith("#8a5216;")
+    doc.set_frame(23)
+    doc.set_frame(24)
+    assert morph.row("puff").value_label.text() == "0.000"
+    # auto-key on: the drag keys the playhead (one undo step)
+    morph.editor_context.auto_key = True
     drag(qtbot, morph.row("puff").slider, 1.0)
     curve = doc.curve_for("face/morph_weight[puff]")[1]
     assert curve.times.tolist() == [0.0, 1.0, 2.0] and curve.values[1] == pytest.approx(1.0)
@@ -151,7 +162,7 @@ def test_I_over_a_slider_keys_that_weight_at_the_playhead(panel, qtbot):
     curve = doc.curve_for("face/morph_weight[blink]")[1]
     assert curve.times.tolist() == [0.5] and curve.values[0] == pytest.approx(0.25, abs=0.03)
     assert stack.count() == 2 and doc.curve_for("face/morph_weight[smile]") is None
-    assert morph.row("blink").value_label.styleSheet().endswith("#6e5f22;")   # tinted: keyed here
+    assert morph.row("blink").value_label.styleSheet().endswith("#7a6a1c;")   # tinted: keyed here
 
 
 def test_the_state_slider_of_a_sequence_sets_and_keys_morph_state(panel, qtbot):

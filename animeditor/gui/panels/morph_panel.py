@@ -1,9 +1,10 @@
 """The morph panel: one slider per morph target (or the state of a keyed-state morph) of the active object.
 
 Shown by the properties panel for ``morph_mesh`` and ``morph_sequence`` objects. Each slider shows
-the weight at the playhead (tinted when a curve drives it) over its target's range; dragging it is one
-undo step (every change of the drag pushes with the drag's merge id), and sets the rest value, or keys
-the playhead when the weight is animated, exactly as typing into a property field does. ``I`` with the
+the weight at the playhead (tinted as a number field is: keyed, animated, changed but not keyed) over
+its target's range; dragging it is one undo step (every change of the drag pushes with the drag's
+merge id) and follows auto-key exactly as a property field does (``gui.object_commands.edit_property``:
+with auto-key off an animated weight shows the new value until the frame changes). ``I`` with the
 mouse over a slider keys that weight (or the state) at the playhead. The normals option of a blend-shape
 object (blend or recompute) is a combo box below the sliders.
 """
@@ -18,6 +19,7 @@ from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import (QApplication, QComboBox, QGridLayout, QGroupBox, QLabel, QSlider, QVBoxLayout,
                                QWidget)
 
+from animeditor.core.channel_flags import channel_name
 from animeditor.core.curves import edits
 from animeditor.core.document import Document
 from animeditor.core.mesh.morph import NORMAL_MODES
@@ -26,11 +28,14 @@ from animeditor.core.target import format_target
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
-from animeditor.gui.object_commands import set_property
+from animeditor.gui.fields.number_field import COLORS
+from animeditor.gui.fields.pending import pending_of
+from animeditor.gui.fields.state import field_state
+from animeditor.gui.object_commands import edit_property, shown_value
 
 STEPS = 1000                         # slider positions across a target's range
 _merge_ids = itertools.count(40_000)  # one per drag
-_TINT = {"keyed": "#6e5f22", "animated": "#2f5a33", "": "transparent"}
+_TINT = {**COLORS, "": "transparent"}   # the number fields' colours
 MORPH_KINDS = ("morph_mesh", "morph_sequence")
 
 
@@ -130,6 +135,7 @@ class MorphPanel(ContextView, QGroupBox):
         selection.changed.connect(self.refresh)
         self._links = DocumentLinks(self)
         self._links.link(document, [("changed", self.refresh), ("time_changed", self._on_time_changed)])
+        pending_of(context).changed.connect(self._on_pending_changed)
         self.refresh()
 
     def set_document(self, document: Document) -> None:
@@ -159,6 +165,10 @@ class MorphPanel(ContextView, QGroupBox):
 
     # ------------------------------------------------------------------ showing
     def _on_time_changed(self, _time_s: float) -> None:
+        if self.isVisible():
+            self.refresh()
+
+    def _on_pending_changed(self) -> None:
         if self.isVisible():
             self.refresh()
 
@@ -225,13 +235,9 @@ class MorphPanel(ContextView, QGroupBox):
     def _channel(self, oid: str, row: WeightRow) -> tuple[float, str]:
         """The value at the playhead and "keyed" / "animated" / "" as the properties panel tints."""
         rest = self.document.objects[oid].value(row.prop)[row.component]
-        found = self.document.curve_for(format_target(oid, row.prop, self._component(oid, row)))
-        if found is None or len(found[1]) == 0:
-            return rest, ""
-        curve = found[1]
-        t = self.document.time_s
-        keyed = float(min(abs(curve.times - t))) <= edits.TIME_EPSILON_S
-        return float(curve.sample([t], fps=self.document.fps)[0]), "keyed" if keyed else "animated"
+        target = format_target(oid, row.prop, self._component(oid, row))
+        state = field_state(self.editor_context, target)
+        return (shown_value(self.editor_context, target) if state else rest), state
 
     def _component(self, oid: str, row: WeightRow) -> int | str | None:
         # Weights are addressed by name ("face/morph_weight[smile]"); the state has one component.
@@ -244,18 +250,7 @@ class MorphPanel(ContextView, QGroupBox):
             return
         merge_id = row.merge_id if row.slider.isSliderDown() else next(_merge_ids)
         value = row.value_at(position)
-        found = self.document.curve_for(format_target(oid, row.prop, self._component(oid, row)))
-        if found is not None:
-            # set_property finds curves by component index; weights' curves are named: key them here.
-            curve_id, curve = found
-            t = self.document.time_s
-            near = [i for i in range(len(curve)) if abs(float(curve.times[i]) - t) <= edits.TIME_EPSILON_S]
-            new = (edits.set_values(curve, [curve.key_ids[near[0]]], [value]) if near
-                   else edits.insert_value(curve, self.document.time_s, value))
-            push_patch(self.undo_stack, self.document, {("curves", curve_id): new},
-                       f"Set {row.name} of {self.document.objects[oid].name}", merge_id)
-            return
-        set_property(self.editor_context, oid, row.prop, {row.component: value}, merge_id=merge_id)
+        edit_property(self.editor_context, oid, row.prop, {self._component(oid, row): value}, merge_id=merge_id)
 
     def key_row(self, row: WeightRow) -> None:
         """Key the row's weight (or state) at the playhead with the value it shows (one undo step)."""
@@ -270,7 +265,7 @@ class MorphPanel(ContextView, QGroupBox):
         else:
             curve_id, curve = found
         keyed = edits.insert_value(curve, self.document.time_s, value)
-        push_patch(self.undo_stack, self.document, {("curves", curve_id): keyed}, f"Insert key {target}")
+        push_patch(self.undo_stack, self.document, {("curves", curve_id): keyed}, f"Insert Key · {channel_name(self.document, target)}")
 
     def _on_normals_chosen(self, _index: int) -> None:
         oid = self.active_object()

@@ -20,6 +20,8 @@ Run ``python examples/make_showcase.py [OUT]``. Every feature of animeditor adds
   whose foot follows an animated target (``make_skinning_demo.py``);
 - ``act_character`` (front right of the stage): a skinned stick character with four actions (idle, walk,
   run, nod) whose clip layers cross-fade walk into run and add a nod on top (``make_actions_demo.py``);
+- ``mocap`` (back right): a CMU motion capture clip imported from BVH, its keys reduced and played at
+  half speed (``make_mocap_demo.py``);
 - ``ground``: a plane to stand on.
 Copy this script to make your own projects: it uses only the public model API.
 """
@@ -40,6 +42,7 @@ from animeditor.io.project.save import save_project
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling example scripts
 from make_gimbal_lock import add_gimbal_to_showcase  # noqa: E402
 from make_actions_demo import add_actions_to_showcase  # noqa: E402
+from make_mocap_demo import add_mocap_to_showcase  # noqa: E402
 from make_skinning_demo import add_skinning_to_showcase  # noqa: E402
 from make_texture_demo import add_texture_to_showcase  # noqa: E402
 
@@ -122,6 +125,7 @@ def build_showcase(project_dir: Path) -> Document:
     add_gimbal_to_showcase(doc)
     add_skinning_to_showcase(doc)
     add_actions_to_showcase(doc)
+    add_mocap_to_showcase(doc)
     doc.view = {"camera": {"target": [0.0, 1.2, -0.5], "distance": 10.0, "yaw_deg": 28.0, "pitch_deg": 20.0}}
     return doc
 

@@ -241,6 +241,10 @@ class EditorActions:
         if importlib.util.find_spec("animeditor.core.rotation.euler_filter") is None:
             self.euler_filter.setEnabled(False)
             self.euler_filter.setToolTip("Needs animeditor.core.rotation.euler_filter, which this installation lacks")
+        menu.addSeparator()
+        from animeditor.gui.keys.mocap_dialogs import MocapMenu  # Reduce, Smooth, Bake, Clean (motion capture)
+
+        self.mocap = MocapMenu(w, menu)
 
     def _choices(self, parent: QMenu, title: str, names: tuple[str, ...], apply: Callable[[str], None]) -> QMenu:
         menu = parent.addMenu(title)

@@ -33,7 +33,8 @@ from PySide6.QtGui import QAction, QColor, QContextMenuEvent, QGuiApplication, Q
     QWheelEvent
 from PySide6.QtWidgets import QApplication, QLineEdit, QMenu, QToolTip, QWidget
 
-from animeditor.core.expressions import ANGLE_UNITS, LENGTH_UNITS, ExpressionError, evaluate_expression, frame_units
+from animeditor.core.expressions import (ANGLE_UNITS, LENGTH_UNITS, ExpressionError, evaluate_expression, frame_units,
+                                         seconds_units)
 from animeditor.gui.context import EditorContext
 from animeditor.gui.fields.bindings import PROPERTIES
 
@@ -60,9 +61,10 @@ def new_merge_id() -> int:
 
 
 def units_for_suffix(suffix: str) -> str:
-    """The unit kind a suffix means: ``"angle"`` (°), ``"length"`` (m), ``"frames"`` (f), or ``""``."""
+    """The unit kind a suffix means: ``"angle"`` (°), ``"length"`` (m), ``"frames"`` (f),
+    ``"seconds"`` (s), or ``""``."""
     s = suffix.strip()
-    return {"°": "angle", "m": "length", "f": "frames", "frames": "frames"}.get(s, "")
+    return {"°": "angle", "m": "length", "f": "frames", "frames": "frames", "s": "seconds"}.get(s, "")
 
 
 def plain_text(value: float, decimals: int) -> str:
@@ -202,16 +204,16 @@ class NumberField(QLineEdit):
     def label(self) -> str:
         return self._label
 
-    def show_value(self, value: float, anim: str = "") -> None:
+    def show_value(self, value: float, anim: str | None = None) -> None:
         """Show ``value`` (display units) without emitting, in the colour of ``anim`` (``"keyed"``,
-        ``"animated"``, ``"changed"``, ``"locked"``, ``"driven"`` or ``""``); a field being typed
-        into keeps its text."""
+        ``"animated"``, ``"changed"``, ``"locked"``, ``"driven"`` or ``""``; None keeps the colour);
+        a field being typed into keeps its text."""
         if not self._editing and not self._dragging:
             v = float(value)
             if math.isfinite(v) and v != self._value:
                 self._value = v
                 self._show_text()
-        if anim != self._anim:
+        if anim is not None and anim != self._anim:
             self._anim = anim
             self.setProperty("anim", anim)
             self._apply_colour()
@@ -254,7 +256,7 @@ class NumberField(QLineEdit):
     def _update_tooltip(self) -> None:
         lines = []
         if self._invalid:
-            lines.append(f"<b style='color:#ff8080'>Not applied: {html.escape(self._invalid)}</b>")
+            lines.append(f"<b style='color:#ff8080'>Not applied: {html.escape(self._invalid, quote=False)}</b>")
         if self._label:
             lines.append(f"<b>{html.escape(self._label)}</b>")
         if self._target:
@@ -286,9 +288,9 @@ class NumberField(QLineEdit):
             return dict(ANGLE_UNITS)
         if self._unit == "length":
             return dict(LENGTH_UNITS)
-        if self._unit == "frames":
+        if self._unit in ("frames", "seconds"):
             fps = self._ctx.document.fps if self._ctx is not None else 24.0
-            return frame_units(fps)
+            return frame_units(fps) if self._unit == "frames" else seconds_units(fps)
         return {}
 
     def evaluate(self, text: str) -> float:

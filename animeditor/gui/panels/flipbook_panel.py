@@ -5,7 +5,7 @@ Shown by the properties panel for objects with ``data["texture"]`` (billboards, 
 The grid (rows, cols, frame count) and the filter belong to the image *asset*, so changing them
 changes every object that uses it; fps, start, loop, timing and frame blending belong to the
 object's flipbook; blend mode and wrap to its texture. Every change is one undo step (typing into
-one field merges until editing finishes). The preview cross-fades the two frames of the pair as
+one field merges until editing finishes); fps and start are ``gui.fields`` number fields. The preview cross-fades the two frames of the pair as
 the viewport does.
 """
 
@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QImage, QPixmap
-from PySide6.QtWidgets import (QAbstractSpinBox, QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
-                               QHBoxLayout, QLabel, QSpinBox, QWidget)
+from PySide6.QtWidgets import (QAbstractSpinBox, QCheckBox, QComboBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
+                               QSpinBox, QWidget)
 
 from animeditor.core.texture.billboard import BILLBOARD_MODES, BillboardSettings
 from animeditor.core.document import Document
@@ -32,6 +32,7 @@ from animeditor.core.texture.texture import BLEND_MODES, FILTERS, WRAP_MODES, At
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.commands import push_patch
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.fields import NumberField
 from animeditor.gui.panels.flipbook_import import is_animated_image
 from animeditor.io.media.meshes import AssetError
 from animeditor.render.texture_build import asset_texture
@@ -56,9 +57,12 @@ def _show_combo(box: QComboBox, value: str) -> None:
     box.blockSignals(False)
 
 
-def _show_spin(spin: QAbstractSpinBox, value: float) -> None:
+def _show_spin(spin: QAbstractSpinBox | NumberField, value: float) -> None:
+    if isinstance(spin, NumberField):
+        spin.show_value(value)   # a field being typed into keeps its text
+        return
     # A box already showing the value is left alone: rewriting it would reformat what is being typed.
-    tolerance = 0.5 * 10 ** -spin.decimals() if isinstance(spin, QDoubleSpinBox) else 0.5
+    tolerance = 0.5
     if abs(spin.value() - value) >= tolerance:
         spin.blockSignals(True)
         spin.setValue(value)
@@ -163,16 +167,14 @@ class FlipbookPanel(ContextView, QGroupBox):
         spin.setKeyboardTracking(False)   # one edit per value typed, not per digit
         return spin
 
-    def _float_spin(self, name: str, low: float, high: float, decimals: int, suffix: str) -> QDoubleSpinBox:
-        spin = QDoubleSpinBox()
+    def _float_spin(self, name: str, low: float, high: float, decimals: int, suffix: str) -> NumberField:
+        # A number field (gui.fields): drag to scrub, click to type an expression (the start takes
+        # s / ms / f units); one edit per typed value or drag, merged until that session ends.
+        spin = NumberField(decimals, 0.1 if decimals >= 2 else 1.0, suffix)
         spin.setObjectName(name)
         spin.setRange(low, high)
-        spin.setDecimals(decimals)
-        spin.setSuffix(suffix)
-        # One edit per value typed (on Enter or leaving the field), not one per digit; stepping with
-        # the arrows or the wheel edits at once and merges until editing finishes.
-        spin.setKeyboardTracking(False)
-        spin.editingFinished.connect(lambda n=name: self._merge.pop(n, None))
+        spin.edit_finished.connect(lambda n=name: self._merge.pop(n, None))
+        spin.set_target(self.editor_context, None)   # its units follow the document's fps
         return spin
 
     def set_document(self, document: Document) -> None:

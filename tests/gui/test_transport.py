@@ -18,6 +18,8 @@ from animeditor.gui.transport import glyphs
 from animeditor.gui.transport.playback import Playback
 from animeditor.gui.transport.transport_bar import TransportBar
 
+from .editor_fixtures import editor_env, make_window  # noqa: F401
+
 pytestmark = pytest.mark.gui
 
 FPS = 24.0
@@ -244,3 +246,21 @@ def test_the_bars_own_keys(bar, qtbot):
     assert widget.run_command("toggle_auto_key") and ctx.auto_key is True
     assert widget.run_command("toggle_loop") and pb.loop is False
     assert widget.run_command("no_such_command") is False
+
+
+def test_the_window_has_the_bar_along_its_bottom(make_window, qtbot):
+    from PySide6.QtCore import Qt as _Qt
+
+    window = make_window()
+    bar = window.transport
+    assert window.toolBarArea(window.transport_toolbar) == _Qt.ToolBarArea.BottomToolBarArea
+    assert bar.isVisible() and bar.mapTo(window, bar.rect().topLeft()).y() > window.height() // 2
+    _type(qtbot, bar.end_field, "120")
+    assert window.document.frame_end == 120 and window.undo_stack.count() == 1
+    assert "range 0–120" in window.time_label.text()
+    qtbot.mouseClick(bar.loop_button, Left)                    # the bar and the Playback menu agree
+    assert window.playback.loop is False and not window.actions_.loop.isChecked()
+    window.actions_.loop.trigger()
+    assert bar.loop_button.isChecked()
+    qtbot.mouseClick(bar.auto_key_button, Left)
+    assert window.editor_context.auto_key is True

@@ -5,6 +5,7 @@ extends, Ctrl toggles; dragging on empty space box-selects; dragging a key moves
 in time, snapped to whole frames unless Alt is held; ``G`` grabs and ``S`` scales the selected keys
 about the playhead (click or Enter confirms, Esc or right-click cancels); the ruler scrubs; the wheel
 zooms time about the cursor, Shift+wheel scrolls the rows, Ctrl+wheel and middle drag pan.
+Keys of locked channels do not move (they are greyed, and the status bar says which channel is locked).
 Drags, G and S run the editors' shared ``gui.keys.transform.KeyTransform``; :class:`DopeSheetConversion`
 turns mouse x into the edit (whole frames unless Alt) and previews it as ``view.preview`` (where the
 selected diamonds are drawn); the release, click or Enter pushes one undo command.
@@ -21,6 +22,8 @@ from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.dope_sheet.bindings import TABLE
 from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet.view import DopeSheetView
+from animeditor.core.channel_flags import locked_message
+from animeditor.gui.commands import locked_channel_listeners
 from animeditor.gui.context import EditorContext
 from animeditor.gui.keys.menus import key_context_menu
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
@@ -29,6 +32,16 @@ from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform
 _DRAG_START_PX = 3
 _HIT_PX = KEY_RADIUS_PX + 2.5
 _TOOL_KEYS = {Qt.Key.Key_Escape, Qt.Key.Key_Return, Qt.Key.Key_Enter}
+
+
+def tell_locked(document, channels) -> None:
+    """Say which channels are locked, as ``push_patch`` does (the main window's status bar listens)."""
+    message = locked_message(document, channels)
+    for listener in list(locked_channel_listeners):
+        try:
+            listener(message)
+        except RuntimeError:  # its window was closed
+            pass
 
 
 class DopeSheetConversion:
@@ -161,8 +174,14 @@ class DopeSheetCanvas(QWidget):
         """Begin moving (``"move"``) or scaling (``"scale"``) the selected keys with the mouse, from
         ``pos`` (default: where the mouse is); ``modal`` (G, S) until a click or Enter, else (a drag)
         until the button is released."""
+        if self.transform is not None:
+            return False
         keys = key_actions.selected_keys_by_curve(self.document, self.selection)
-        if not keys or self.transform is not None:
+        locked = [("curves", cid) for cid in keys if self.document.curves[cid].lock]
+        if locked:  # a locked channel's keys stay where they are (and say so)
+            tell_locked(self.document, locked)
+            keys = {cid: ids for cid, ids in keys.items() if not self.document.curves[cid].lock}
+        if not keys:
             return False
         if pos is None:
             pos = self._last_mouse

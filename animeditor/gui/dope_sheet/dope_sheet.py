@@ -31,7 +31,9 @@ from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 TOOLS_HELP = ("Click: select key · Shift: extend · Ctrl: toggle · drag empty space: box select\n"
               "Drag keys: move (whole frames; Alt: free) · G: grab · S: scale about the playhead · Esc: cancel\n"
               "Delete/X: delete · Ctrl+C/Ctrl+V: copy/paste at the playhead · I: insert keys · A / Alt+A: select all / none\n"
-              "Ruler: scrub · wheel: zoom · Shift+wheel: scroll rows · middle drag: pan · Home: frame all")
+              "Ruler: scrub · wheel: zoom · Shift+wheel: scroll rows · middle drag: pan · Home: frame all · "
+              ".: frame selected\n"
+              "Channel list: the checkbox mutes a channel (or an object's), the padlock locks its keys")
 
 
 class DopeSheet(QWidget):
@@ -65,7 +67,7 @@ class DopeSheet(QWidget):
         bar.addStretch(1)
         bar.addWidget(KeyLegend(header))
 
-        self.channels = ChannelList(self.view, self)
+        self.channels = ChannelList(self.view, undo_stack, self)
         self.canvas = DopeSheetCanvas(self.view, undo_stack, self)
         frame_all.clicked.connect(self.canvas.frame_all)
         self.scrollbar = QScrollBar(Qt.Orientation.Vertical, self)
@@ -83,6 +85,7 @@ class DopeSheet(QWidget):
         self.splitter.setSizes([190, 800])
         self.splitter.setHandleWidth(2)
         self.splitter.setStyleSheet(theme.SPLITTER_STYLE)
+        self.splitter.splitterMoved.connect(self._on_splitter_moved)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)
@@ -101,6 +104,7 @@ class DopeSheet(QWidget):
             ("curves_changed", self._on_layout_changed),
             ("objects_changed", self._on_layout_changed),
             ("curve_changed", self._on_curve_changed),
+            ("rotation_track_changed", self._on_rotation_track_changed),
             ("time_changed", self._on_time_changed),
             ("settings_changed", self._on_settings_changed),
         ])
@@ -118,6 +122,10 @@ class DopeSheet(QWidget):
         self.canvas.abandon_stale_transform()
         self.view.selection_changed()  # masks are per curve object; a new curve needs new ones
         self.canvas.update()
+        self.channels.update()   # its toggles show the curve's flags
+
+    def _on_rotation_track_changed(self, _track_id: str) -> None:
+        self.channels.update()   # a group's toggles include its rotation tracks
 
     def _on_time_changed(self, time_s: float) -> None:
         self.canvas.update()
@@ -189,6 +197,10 @@ class DopeSheet(QWidget):
     def _on_canvas_view_changed(self) -> None:
         self._auto_fit = False   # the user zoomed or panned: keep their view
         self._on_view_changed()
+
+    def _on_splitter_moved(self, *_args) -> None:
+        if self.isVisible() and self._still_auto_fit():
+            self.fit_frame_range()
 
     def showEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().showEvent(event)

@@ -2,7 +2,10 @@
 
 Only the rows and the time span in view are touched; each curve's key frames come from the view's
 cache, the diamonds are stamped from pixmaps (``key_diamonds``), and the keys are kept as two
-cached layers (unselected / selected), so a time change or a drag step mostly blits pixmaps.
+cached layers (unselected / selected), so a time change or a drag step mostly blits pixmaps: a
+time change repaints only the ruler and the playhead over them. Keys of locked channels are grey,
+of muted ones dim (a muted channel's selected keys stay orange; a locked one's are a greyed orange
+and stay in the still layer, since they do not move).
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QPainter, QPen, QPixmap
+from PySide6.QtGui import QColor, QPainter, QPen, QPixmap
 
 from animeditor.gui.keys import theme
 from animeditor.gui.dope_sheet.view import DopeSheetView
@@ -20,6 +23,10 @@ from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX, label_width, paint_r
 
 KEY_RADIUS_PX = 5.0
 SUMMARY_RADIUS_PX = 5.5
+LOCKED_KEY = QColor("#6c6c6c")            # a locked channel's keys: grey, they cannot be edited
+LOCKED_SELECTED_KEY = QColor("#9c7a4c")   # selected, but locked: a greyed orange
+MUTED_KEY = QColor("#4a4a4a")             # a muted channel's keys: dim, the channel does not play
+MUTED_OUTLINE = QColor("#303030")
 
 
 def paint_key_area(painter: QPainter, view: DopeSheetView, layers: "KeyLayers", width: int, height: int,
@@ -42,6 +49,11 @@ def paint_key_area(painter: QPainter, view: DopeSheetView, layers: "KeyLayers", 
     x_now = float(axis.frame_to_x(doc.frame))
     painter.fillRect(QRectF(x_now - 1, top, 2, height - top), theme.PLAYHEAD)
     paint_ruler(painter, 0.0, width, axis, frame_end=doc.frame_end, current_frame=doc.frame)
+    if not view.rows:
+        painter.setPen(QPen(theme.TEXT_DIM, 1))
+        painter.drawText(QRectF(12, top + 8, width - 24, height - top - 16),
+                         Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignHCenter | Qt.TextFlag.TextWordWrap,
+                         view.empty_message())
     if hint:
         metrics = painter.fontMetrics()
         rect = QRectF(6, top + 4, metrics.horizontalAdvance(hint) + 12, metrics.height() + 6)
@@ -142,6 +154,9 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
     preview = None if no_preview else view.preview
     by_class: list[list[tuple[float, np.ndarray]]] = [[] for _ in theme.INTERP_CLASSES]
     summary_rows: list[tuple[float, np.ndarray]] = []
+    muted_rows: list[tuple[float, np.ndarray]] = []
+    locked_rows: list[tuple[float, np.ndarray]] = []
+    locked_selected_rows: list[tuple[float, np.ndarray]] = []
 
     def shown(frames: np.ndarray) -> np.ndarray:
         lo, hi = np.searchsorted(frames, (f0, f1))
@@ -164,7 +179,7 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
         keys = view.cache.keys(row.curve_id, curve, doc.fps)
         has_selected = view.has_selected(row.curve_id)
         if part == "selected":
-            if has_selected:
+            if has_selected and not curve.lock:  # a locked channel's selected keys stay in the still layer
                 chosen = keys.frames[view.selected_mask(row.curve_id)]
                 if preview is not None:
                     chosen = np.sort(preview(chosen))
@@ -174,6 +189,14 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
         xs = axis.frame_to_x(keys.frames[lo:hi])
         classes = keys.classes[lo:hi]
         keep = ~view.selected_mask(row.curve_id)[lo:hi] if has_selected else None
+        if curve.lock:  # grey, its selected keys too (they stay put in a drag: the still layer)
+            locked_rows.append((y, xs if keep is None else xs[keep]))
+            if keep is not None:
+                locked_selected_rows.append((y, xs[~keep]))
+            continue
+        if curve.mute:  # dim: the channel does not play
+            muted_rows.append((y, xs if keep is None else xs[keep]))
+            continue
         if keep is None and not classes.any():  # all Bezier, nothing selected: the common case
             by_class[0].append((y, xs))
             continue
@@ -190,6 +213,9 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
         for c, rows in enumerate(by_class):
             draw_diamonds(painter, _chains(rows), KEY_RADIUS_PX, theme.KEY_FILL[c], theme.KEY_OUTLINE)
         draw_diamonds(painter, _chains(summary_rows), SUMMARY_RADIUS_PX, theme.SUMMARY_KEY, theme.KEY_OUTLINE)
+        draw_diamonds(painter, _chains(locked_rows), KEY_RADIUS_PX, LOCKED_KEY, theme.KEY_OUTLINE)
+        draw_diamonds(painter, _chains(locked_selected_rows), KEY_RADIUS_PX, LOCKED_SELECTED_KEY, theme.KEY_OUTLINE)
+        draw_diamonds(painter, _chains(muted_rows), KEY_RADIUS_PX, MUTED_KEY, MUTED_OUTLINE)
     painter.restore()
 
 

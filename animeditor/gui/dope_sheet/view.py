@@ -154,6 +154,20 @@ class DopeSheetView:
             out += [(cid, curve.key_ids[i]) for i in range(int(lo), int(hi))]
         return out
 
+    def empty_message(self) -> str:
+        """What the key area says when it has no rows."""
+        doc = self.document
+        if not self.filtered:
+            return "No animated channels yet: select an object and press I to key it"
+        names = [doc.objects[o].name or o for o in self.selection.objects if o in doc.objects]
+        who = names[0] if len(names) == 1 else "the selected objects"
+        owners = set(self.selection.objects)
+        tracks = any(t.target.split("/", 1)[0] in owners for t in doc.rotation_tracks.values())
+        if tracks:
+            return (f"{who}: only quaternion rotation keys, which the dope sheet does not list "
+                    "(untick Only Selected to see every channel)")
+        return f"{who}: no keyed channels (press I to key, or untick Only Selected to see every channel)"
+
     def row_curve_ids(self) -> list[str]:
         """The curves of the rows shown (every channel of a collapsed group too)."""
         return list(dict.fromkeys(c for r in self.rows for c in r.curve_ids))

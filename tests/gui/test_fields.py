@@ -108,12 +108,12 @@ def test_invalid_text_changes_nothing_and_says_why_in_red(qtbot, make_panel):
     assert field.invalid_reason() == "unknown name 'abc' (at column 1)"
     assert "unknown name 'abc'" in field.toolTip()
     assert field.palette().base().color().name() == "#8a2525"   # red
-    assert field.is_editing()   # the text stays for fixing; Escape restores the value
-    qtbot.keyClick(field, Qt.Key.Key_Escape)
-    assert not field.is_editing() and field.value() == -2.0 and not field.invalid_reason()
+    assert not field.is_editing() and field.value() == -2.0 and field.text() == "X -2.000 m"
     type_into(qtbot, field, "90deg")   # degrees are not a length
     assert "unknown unit 'deg'" in field.invalid_reason() and ctx.undo_stack.count() == 0
-    qtbot.keyClick(field, Qt.Key.Key_Escape)
+    type_into(qtbot, field, "-1.5")    # a good value: applied, no longer red
+    assert ctx.document.objects["ball"].value("location")[0] == -1.5 and not field.invalid_reason()
+    assert field.palette().base().color().name() != "#8a2525"
 
 
 def test_escape_restores_the_old_value_and_click_away_applies(qtbot, make_panel):

@@ -7,7 +7,8 @@
   ``(``) starts typing. The text is an expression (``core.expressions``: ``1+1``, ``2*pi``,
   ``90deg``, ``sqrt(2)``, ``--1``); units are those of the field (degrees in angle fields, metres,
   frames). Enter or a click elsewhere ends the edit and applies it, Escape restores the old value.
-  An invalid text changes nothing: the field turns red and its tooltip says why.
+  An invalid text changes nothing (the old value comes back, as in Blender): the field turns red
+  and its tooltip says why, until the next edit.
 - **Ctrl+wheel** steps the value (Shift: finer); the plain wheel is left to the panel (it scrolls).
 - **Right click**: Insert / Delete / Clear Keyframes, Copy / Paste Value, Copy Data Path, Reset.
   Keys over the field (``I``, ``Alt+I``, ...) are its ``"properties"`` table (``gui.fields.bindings``):
@@ -192,6 +193,9 @@ class NumberField(QLineEdit):
         """The property this field edits (``"ball/location[2]"``), the factor from its stored value
         to the shown one (degrees per radian for angles) and its label (``"Ball · Location Z"``)."""
         changed = (target, label) != (self._target, self._label)
+        if target != self._target and self._invalid:
+            self._invalid = ""   # another property now: the old refusal is not about it
+            self._apply_colour()
         self._ctx, self._target, self._scale, self._label = ctx, target, float(scale), label
         if changed:
             self._update_tooltip()
@@ -227,6 +231,10 @@ class NumberField(QLineEdit):
         """True while text is being typed (the field then keeps every key)."""
         return self._editing
 
+    def text_editing(self) -> bool:
+        """What the window's key router asks (``gui.app.key_router``): typing keeps every key."""
+        return self._editing
+
     def invalid_reason(self) -> str:
         """Why the last typed text was refused ('' when it was not)."""
         return self._invalid
@@ -256,7 +264,7 @@ class NumberField(QLineEdit):
     def _update_tooltip(self) -> None:
         lines = []
         if self._invalid:
-            lines.append(f"<b style='color:#ff8080'>Not applied: {html.escape(self._invalid, quote=False)}</b>")
+            lines.append(f"<b style='color:#c02020'>Not applied: {html.escape(self._invalid, quote=False)}</b>")
         if self._label:
             lines.append(f"<b>{html.escape(self._label)}</b>")
         if self._target:
@@ -271,7 +279,7 @@ class NumberField(QLineEdit):
             for command in ("insert_keyframe", "delete_keyframe"):
                 keys.append(f"{PROPERTIES.label(command)}: {PROPERTIES.shortcut_text(command)}")
         keys.append("drag to scrub (Shift fine, Ctrl snap), click to type, Ctrl+wheel steps")
-        lines.append("<span style='color:#a0a0a0'>" + html.escape(" · ".join(keys)) + "</span>")
+        lines.append("<small>" + html.escape(" · ".join(keys)) + "</small>")
         self.setToolTip("<br>".join(lines))
 
     def _set_invalid(self, reason: str) -> None:
@@ -325,13 +333,15 @@ class NumberField(QLineEdit):
         self._show_text()
 
     def commit_edit(self) -> bool:
-        """Apply the typed text (one undo step); an invalid text keeps the edit open, red, and
-        changes nothing. True when the edit ended."""
+        """Apply the typed text (one undo step). An invalid text changes nothing: the edit ends with
+        the old value, the field red and its tooltip saying why (as Blender reverts and reports).
+        True when the text was applied."""
         if not self._editing:
             return True
         try:
             value = self.evaluate(self.text())
         except ExpressionError as error:
+            self.cancel_edit()
             self._set_invalid(str(error))
             return False
         self._set_invalid("")
@@ -394,18 +404,19 @@ class NumberField(QLineEdit):
             return
         text = event.text()
         mods = event.modifiers() & ~(Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.KeypadModifier)
-        if text and text[0] in _TYPING_STARTS and mods == Qt.KeyboardModifier.NoModifier and not self._locked():
+        if text and text[0] in _TYPING_STARTS and mods == Qt.KeyboardModifier.NoModifier and self.hasFocus() \
+                and not self._locked():   # only a focused field: a digit over a field does not start typing
             self.start_edit(text)
             event.accept()
             return
         event.ignore()   # not ours: the panel and the window see it
 
     def focusOutEvent(self, event) -> None:  # noqa: N802 - Qt override
-        if self._editing and event.reason() != Qt.FocusReason.PopupFocusReason:
-            if not self.commit_edit():   # a click elsewhere with an invalid text: nothing changes
-                reason = self._invalid
-                self.cancel_edit()
-                self._set_invalid(reason)
+        # A menu or another window (a tooltip the window system activates, an alt-tab) leaves the
+        # edit open; a click elsewhere in the window, Tab or a programmatic focus change ends it.
+        if self._editing and event.reason() not in (Qt.FocusReason.PopupFocusReason,
+                                                    Qt.FocusReason.ActiveWindowFocusReason):
+            self.commit_edit()   # an invalid text: nothing changes, the field turns red
         super().focusOutEvent(event)
 
     def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 - Qt override

@@ -196,8 +196,8 @@ class PropertiesPanel(ContextView, QScrollArea):
         form.addRow("Rotation", self.quat_row)
         self.rotation_mode = QComboBox()
         for mode in ROTATION_MODES:
-            label = "Quaternion" if mode == "quaternion" else \
-                f"{mode}  ({'intrinsic' if mode.isupper() else 'extrinsic'})"
+            label = "Quaternion" if mode == "quaternion" else f"{mode}  (intrinsic)" if mode.isupper() else \
+                f"{mode}  (extrinsic{' · Blender ' + mode.upper() if len(set(mode)) == 3 else ''})"
             self.rotation_mode.addItem(label, mode)
         self.rotation_mode.setToolTip("Euler order (scipy convention: lowercase extrinsic, uppercase intrinsic) "
                                       "or quaternion")

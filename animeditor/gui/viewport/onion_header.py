@@ -64,6 +64,8 @@ class OnionHeader(QWidget):
         self.more.setMenu(self.menu)
         row.addWidget(self.more)
         self.setAutoFillBackground(False)
+        self.setStyleSheet("QToolButton#onion_toggle:checked { background: #3d6fb0; color: white; "
+                           "border: 1px solid #6f9ad6; border-radius: 3px; padding: 1px 6px; }")
         self.adjustSize()
 
     def _spin(self, name: str, low: int, high: int, value: int, field: str) -> QSpinBox:

@@ -39,6 +39,7 @@ _FIT_ROUNDS = 1  # least-squares / re-parameterisation rounds per segment fit
 _NEWTON = 2  # Newton steps per re-parameterisation
 _FINAL_NEWTON = 3  # Newton steps before measuring the error
 _CHUNK = 16  # the top-down split starts from segments of at most this many samples
+_GROUP_SAMPLES = 40_000  # samples of the channels reduced together
 _X_WEIGHT = 1.0  # weight of the time residual in the least-squares fit (normalised units)
 SNAP_FRAMES = 1e-4  # a grid time this close (in frames) to a span end is the end itself
 
@@ -372,8 +373,42 @@ def reduce_curves(curves: Mapping[str, Curve], error, *, fps: float,
         spans.append(_Span(cid, curve, first, last, e * unit, unit, times, on_frame))
     if not spans:
         return {}, NO_CHANGE
+    out: dict[str, Curve] = {}
+    stats = NO_CHANGE
+    # Channels go through the engine in groups of about _GROUP_SAMPLES samples: all of a group's
+    # segments at once, small enough for its arrays to stay in cache.
+    group: list[_Span] = []
+    size = 0
+    for span in spans + [None]:
+        if span is None or (group and size + span.times.shape[0] > _GROUP_SAMPLES):
+            part, part_stats = _reduce_group(group, fps, check)
+            out.update(part)
+            stats = stats.merged(part_stats) if stats.channels else part_stats
+            group, size = [], 0
+        if span is not None:
+            group.append(span)
+            size += span.times.shape[0]
+    return out, stats
+
+
+def _original_samples(curve: Curve, times: np.ndarray, fps: float) -> np.ndarray:
+    """``curve.sample(times, fps)``, evaluating only the times that are not on a key (a time within
+    1e-4 frames of a key inside the key range is that key's value, Blender's rule)."""
+    out = np.empty(times.shape[0])
+    pos = np.clip(np.searchsorted(curve.times, times), 0, len(curve) - 1)
+    lower = np.maximum(pos - 1, 0)
+    nearer = np.where(np.abs(curve.times[lower] - times) < np.abs(curve.times[pos] - times), lower, pos)
+    on_key = np.abs(curve.times[nearer] - times) <= 0.5 * SNAP_FRAMES / fps
+    out[on_key] = curve.values[nearer[on_key]]
+    rest = ~on_key
+    if rest.any():
+        out[rest] = curve.sample(times[rest], fps)
+    return out
+
+
+def _reduce_group(spans: list[_Span], fps: float, check: bool) -> tuple[dict[str, Curve], ReduceStats]:
     T = np.concatenate([s.times for s in spans])
-    D = np.concatenate([s.curve.sample(s.times, fps) for s in spans])
+    D = np.concatenate([_original_samples(s.curve, s.times, fps) for s in spans])
     sizes = np.array([s.times.shape[0] for s in spans])
     starts = np.cumsum(sizes) - sizes
     ends = starts + sizes - 1
@@ -413,7 +448,8 @@ def reduce_curves(curves: Mapping[str, Curve], error, *, fps: float,
             keys = np.concatenate([keys[:lo], nk, keys[hi + 1:]])
             params = np.concatenate([params[:lo], np_, params[hi + 1:]])
         out[span.curve_id] = new
-        stats = stats.merged(ReduceStats(span.last - span.first + 1, int(k.shape[0]), worst_err / span.unit))
+        one = ReduceStats(span.last - span.first + 1, int(k.shape[0]), worst_err / span.unit)
+        stats = stats.merged(one) if stats.channels else one
     return out, stats
 
 

@@ -155,8 +155,9 @@ def smooth_curves(curves: Mapping[str, Curve], method: str, *, fps: float,
                   key_ids: Mapping[str, Iterable[str]] | None = None, cutoff_hz: float | None = None,
                   order: int = 2, sigma_frames: float | None = None) -> dict[str, Curve]:
     """Every curve's span (its listed keys' first to last, or all keys) smoothed: new curves by id
-    (curves with fewer than three keys in the span are left out)."""
-    out: dict[str, Curve] = {}
+    (curves with fewer than three keys in the span are left out). Curves whose spans cover the same
+    frames (the channels of one clip) are filtered together, as the columns of one array."""
+    spans: dict[tuple[float, float], list[tuple[str, Curve, int, int]]] = {}
     for cid, curve in curves.items():
         if key_ids is not None:
             chosen = [curve.index_of(k) for k in key_ids.get(cid, ())]
@@ -167,12 +168,16 @@ def smooth_curves(curves: Mapping[str, Curve], method: str, *, fps: float,
             first, last = 0, len(curve) - 1
         if last - first < 2:
             continue
-        grid = frame_samples(float(curve.times[first]), float(curve.times[last]), fps)
-        filtered = smooth_samples(curve.sample(grid, fps)[:, None], method, fps=fps, cutoff_hz=cutoff_hz,
-                                  order=order, sigma_frames=sigma_frames)[:, 0]
-        span = slice(first, last + 1)
-        new_values = np.interp(curve.times[span], grid, filtered)
-        out[cid] = with_values(curve, first, new_values)
+        spans.setdefault((float(curve.times[first]), float(curve.times[last])), []).append((cid, curve, first, last))
+    out: dict[str, Curve] = {}
+    for (t_first, t_last), members in spans.items():
+        grid = frame_samples(t_first, t_last, fps)
+        samples = np.stack([curve.sample(grid, fps) for _, curve, _, _ in members], axis=1)
+        filtered = smooth_samples(samples, method, fps=fps, cutoff_hz=cutoff_hz, order=order,
+                                  sigma_frames=sigma_frames)
+        for j, (cid, curve, first, last) in enumerate(members):
+            new_values = np.interp(curve.times[first:last + 1], grid, filtered[:, j])
+            out[cid] = with_values(curve, first, new_values)
     return out
 
 

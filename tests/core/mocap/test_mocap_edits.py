@@ -206,3 +206,14 @@ def test_bake_then_reduce():
         bake_patch(doc, ["glider"], 10, 5)
     with pytest.raises(ValueError, match="step"):
         bake_patch(doc, ["glider"], 0, 5, step=0)
+
+
+def test_curves_smoothed_together_equal_each_alone():
+    a, _ = _noisy_curve(target="o/location[0]")
+    b = a.replace(target="o/location[1]", values=a.values[::-1].copy())
+    short = Curve.from_arrays("o/location[2]", key_ids=["x", "y", "z", "w"], times=[0.0, 0.1, 0.2, 0.3],
+                              values=[0.0, 1.0, 0.0, 1.0])
+    together = smooth_curves({"a": a, "b": b, "s": short}, "gaussian", fps=FPS, sigma_frames=2.0)
+    for cid, c in (("a", a), ("b", b), ("s", short)):
+        alone = smooth_curves({cid: c}, "gaussian", fps=FPS, sigma_frames=2.0)[cid]
+        np.testing.assert_allclose(together[cid].values, alone.values, rtol=0, atol=1e-12)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QContextMenuEvent, QGuiApplication, QMouseEvent, QUndoStack, QWheelEvent
+from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QMenu
 
 from animeditor.core.curves.curve import Curve, Key
@@ -340,3 +341,21 @@ def test_the_inspector_with_auto_key_keys_only_the_changed_channel(qtbot):
     assert doc.curves["r1"].sample([0.5])[0] == pytest.approx(math.radians(40))
     assert ctx.undo_stack.count() == 1
     inspector.close()
+
+
+def test_I_over_a_field_keys_that_property_whatever_has_focus(make_window, qtbot):
+    """The window's key router sends I to the number field under the mouse (its "properties" table)."""
+    window = make_window(scene_document())
+    window.selection.select_objects(["ball"])
+    field = window.properties.location_spins[2]
+    qtbot.waitUntil(field.isVisible)
+    screen = QGuiApplication.primaryScreen().availableGeometry()
+    window.setGeometry(screen.adjusted(0, 0, -10, -10))   # all of it on the test screen, under the pointer
+    qtbot.waitUntil(lambda: screen.contains(field.mapToGlobal(field.rect().center())))
+    window.viewport.setFocus()
+    QTest.mouseMove(field, field.rect().center())
+    qtbot.wait(20)
+    assert window.key_router.editor_under_mouse() is field
+    qtbot.keyClick(QApplication.focusWidget() or window, Qt.Key.Key_I)
+    assert [c.target for c in window.document.curves.values()] == ["ball/location[2]"]
+    assert window.undo_stack.undoText() == "Insert Keyframe · Ball · Location Z"

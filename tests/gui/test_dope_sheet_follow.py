@@ -288,3 +288,17 @@ def test_run_command_and_the_table(small, qtbot):
     assert abs(widget.canvas.frame_to_x(48) - widget.canvas.width() / 2) < 2
     assert widget.run_command("delete") and "k48" not in doc.curves["bx"].key_ids and stack.count() == 1
     assert widget.run_command("no_such_command") is False
+
+
+def test_with_the_filter_on_the_newest_selected_object_is_scrolled_into_view(qtbot):
+    widget, doc, stack, sel = _showcase_sheet(qtbot, height=200)
+    animated = [r.group for r in widget.view.rows if r.kind == "object" and r.bone is None]
+    sel.select_objects(animated[:4])
+    widget.view.scroll_px = 0
+    sel.select_objects([animated[-1]], extend=True)     # shown last, below the others
+    assert _groups(widget) == animated[:4] + [animated[-1]]
+    rows = [r for r in widget.view.rows if r.group == animated[-1]]
+    assert all(_visible(widget, r) for r in rows)
+    before = widget.view.index
+    sel.select_keys([(rows[1].curve_id, doc.curves[rows[1].curve_id].key_ids[0])])
+    assert widget.view.index is before                  # a key selection does not rebuild the rows

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QUndoStack
 
 from animeditor.core.curves.curve import Curve, Key
@@ -264,3 +264,48 @@ def test_the_window_has_the_bar_along_its_bottom(make_window, qtbot):
     assert bar.loop_button.isChecked()
     qtbot.mouseClick(bar.auto_key_button, Left)
     assert window.editor_context.auto_key is True
+
+
+def test_screenshot_of_the_dope_sheet_and_the_transport_bar(make_window, qapp, qtbot, tmp_path):
+    """docs/screenshots/dope_sheet_transport.png (with ANIMEDITOR_SCREENSHOTS=1): the bottom of the
+    window on the showcase, the Ball selected (Only Selected), Location X muted and Location Z locked,
+    auto-key on, playing."""
+    import os
+    from pathlib import Path
+
+    from PySide6.QtCore import QRect
+
+    from animeditor.core.channel_flags import set_channel_flags
+    from animeditor.gui.app.launch import apply_dark_theme
+    from animeditor.io.project.load import load_project
+
+    root = Path(__file__).resolve().parents[2]
+    apply_dark_theme(qapp)
+    doc = load_project(root / "examples" / "showcase.animproj")
+    window = make_window(doc, show=False)
+    window.resize(1400, 900)
+    window.show()
+    qtbot.waitExposed(window)
+    qtbot.wait(200)
+    window.selection.select_objects(["ball", "wobbler"])
+    by_target = {c.target: cid for cid, c in doc.curves.items()}
+    doc.apply_patch(set_channel_flags(doc, [("curves", by_target["ball/location[0]"])], mute=True))
+    locked = by_target.get("ball/location[2]") or by_target["ball/location[1]"]
+    doc.apply_patch(set_channel_flags(doc, [("curves", locked)], lock=True))
+    window.selection.select_keys([(locked, doc.curves[locked].key_ids[-1])])
+    window.transport.set_auto_key(True)
+    doc.set_frame(30)
+    window.playback._clock = lambda: 0.0     # "playing" but held still on frame 30 for the picture
+    window.playback.play()
+    qtbot.wait(100)
+    top = window.dope_sheet_dock.mapTo(window, window.dope_sheet_dock.rect().topLeft()).y()
+    bottom = window.transport_toolbar.mapTo(window, window.transport_toolbar.rect().bottomLeft()).y()
+    image = window.grab(QRect(0, top, window.width(), bottom - top + 1)).toImage()
+    window.playback.pause()
+    out = root / "docs" / "screenshots" if os.environ.get("ANIMEDITOR_SCREENSHOTS") == "1" else tmp_path
+    image.save(str(out / "dope_sheet_transport.png"))
+    channels = window.dope_sheet.channels
+    assert [r.group for r in window.dope_sheet.view.rows if r.kind == "object"] == ["ball", "wobbler"]
+    assert channels.flag_state(window.dope_sheet.view.index.find(locked), "lock") is True
+    red = image.pixelColor(window.transport.auto_key_button.mapTo(window, QPoint(3, 8)) - QPoint(0, top))
+    assert red.red() > 150 and red.red() > 2 * red.green()

@@ -108,6 +108,7 @@ class DopeSheet(QWidget):
             ("time_changed", self._on_time_changed),
             ("settings_changed", self._on_settings_changed),
         ])
+        self._owner_changed = False
         self._auto_fit = True   # fit the frame range on each resize until the user zooms or pans
         self._fitted_axis: tuple[float, float] | None = None
         self.view.rebuild()
@@ -137,24 +138,31 @@ class DopeSheet(QWidget):
 
     def _on_selection_changed(self) -> None:
         self.view.selection_changed()
-        if self.view.only_selected:
-            self.view.rebuild()
+        if self._owner_changed:  # objects or bones (not only keys): the filter's rows, then reveal
+            self._owner_changed = False
+            if self.view.only_selected:
+                self.view.rebuild()
+            self._reveal_selected()
             self._on_view_changed()
         self.canvas.update()
         self.channels.update()
 
     def _on_selected_owner_changed(self) -> None:
-        """Bring the newly selected object's (or bone's) rows into view, expanded."""
+        # Selection emits objects_changed / bones_changed before changed: act once, in changed.
+        self._owner_changed = True
+
+    def _reveal_selected(self) -> None:
+        """Bring the selected object's (or bone's) rows into view, expanded."""
         owner = self.selection.active_owner
-        if owner is None:
-            return
-        if self.view.reveal(owner, max(self.canvas.height() - RULER_HEIGHT_PX, 0)):
-            self._on_view_changed()
+        if owner is not None:
+            self.view.reveal(owner, max(self.canvas.height() - RULER_HEIGHT_PX, 0))
 
     def _on_only_selected_toggled(self, checked: bool) -> None:
         self.view.only_selected = checked
-        self._on_layout_changed()
-        self._on_selected_owner_changed()
+        self.canvas.abandon_stale_transform()
+        self.view.rebuild()
+        self._reveal_selected()
+        self._on_view_changed()
 
     # ----------------------------------------------------------------- keys
     def run_command(self, command: str) -> bool:

@@ -10,9 +10,10 @@ the current time (alpha ``opacity * (n - k + 1) / n`` for the k-th ghost of n on
 :func:`with_ghosts` adds them to a ``RenderFrame`` (its ``ghosts``; ``render.gl`` draws them in the
 transparent pass, depth-tested without depth writes). Exports and offline renders never call it.
 
-The ghosts of one time are built once per document revision and object and kept (an LRU of
-:data:`CACHE_SIZE` times), so playback re-evaluates only the times it has not seen: each frame
-moves the ghost times along, and after one loop every time is cached.
+The ghosts of one time are built once per document revision (one evaluation for every object
+that needs a ghost then) and kept in an LRU of at least :data:`CACHE_SIZE` times (two loops of the
+frame range if longer), so playback re-evaluates only the times it has not seen: each frame moves
+the ghost times along, and after one loop every time is cached.
 
 May import: ``render.build``, ``render.frame``, ``core``. Imported by ``gui.viewport``.
 """
@@ -113,7 +114,7 @@ def ghost_color(ghost: GhostTime, settings: OnionSettings) -> tuple[float, float
 
 # Per document (weakly), then (revision, object, time) -> the object's plain draws at that time.
 _CACHE: "weakref.WeakKeyDictionary[Document, OrderedDict]" = weakref.WeakKeyDictionary()
-stats = {"built": 0, "reused": 0}   # how many ghost times were evaluated / taken from the cache
+stats = {"built": 0, "reused": 0}   # how many (object, ghost time)s were built / taken from the cache
 
 
 def _plain(draw: MeshDraw, tag: str) -> MeshDraw:
@@ -132,23 +133,29 @@ def _plain(draw: MeshDraw, tag: str) -> MeshDraw:
                     flat_shading=draw.flat_shading, mesh_key=f"onion:{tag}")
 
 
-def _draws_at(document: Document, object_id: str, time_s: float, camera) -> tuple[MeshDraw, ...]:
+def _draws_at(document: Document, object_ids: tuple[str, ...], time_s: float, camera) -> dict[str, tuple]:
+    """The plain draws of each of ``object_ids`` at ``time_s``: one evaluation for all those not cached."""
     from animeditor.render.build import build_frame
 
     cache = _CACHE.setdefault(document, OrderedDict())
-    key = (document.revision, object_id, round(float(time_s), 9))
+    key = (document.revision, round(float(time_s), 9))
     got = cache.get(key)
-    if got is not None:
-        cache.move_to_end(key)
-        stats["reused"] += 1
-        return got
-    stats["built"] += 1
-    frame = build_frame(document, float(time_s), camera, only=(object_id,), show_bones=False,
-                        show_grid=False, show_axes=False)
-    tag = f"{object_id}@{key[2]!r}#{document.revision}"
-    got = tuple(_plain(d, f"{tag}/{i}") for i, d in enumerate(frame.meshes) if d.object_id == object_id)
-    cache[key] = got
-    while len(cache) > CACHE_SIZE:
+    if got is None:
+        got = cache[key] = {}
+    cache.move_to_end(key)
+    missing = tuple(oid for oid in object_ids if oid not in got)
+    stats["reused"] += len(object_ids) - len(missing)
+    if missing:
+        stats["built"] += len(missing)
+        frame = build_frame(document, float(time_s), camera, only=missing, show_bones=False,
+                            show_grid=False, show_axes=False)
+        tag = f"@{key[1]!r}#{document.revision}"
+        for oid in missing:
+            got[oid] = tuple(_plain(d, f"{oid}{tag}/{i}")
+                             for i, d in enumerate(d for d in frame.meshes if d.object_id == oid))
+    # Enough times for a whole loop of the frame range on both sides, so playback never thrashes the LRU.
+    limit = max(CACHE_SIZE, 2 * (document.frame_end - document.frame_start + 1))
+    while len(cache) > limit:
         cache.popitem(last=False)
     return got
 
@@ -156,16 +163,22 @@ def _draws_at(document: Document, object_id: str, time_s: float, camera) -> tupl
 def onion_ghosts(document: Document, object_ids: Iterable[str], time_s: float, settings: OnionSettings,
                  camera) -> tuple[MeshDraw, ...]:
     """The ghost draws of ``object_ids`` around ``time_s`` (see the module docstring)."""
-    out: list[MeshDraw] = []
     if not settings.enabled:
         return ()
-    for object_id in object_ids:
-        obj = document.objects.get(object_id)
-        if obj is None or not obj.visible:
-            continue
-        for ghost in ghost_times(document, object_id, time_s, settings):
+    wanted = [oid for oid in dict.fromkeys(object_ids)
+              if oid in document.objects and document.objects[oid].visible]
+    by_time: dict[float, list[tuple[str, GhostTime]]] = {}
+    for oid in wanted:
+        for ghost in ghost_times(document, oid, time_s, settings):
+            by_time.setdefault(ghost.time_s, []).append((oid, ghost))
+    out: list[MeshDraw] = []
+    for t, entries in by_time.items():
+        draws = _draws_at(document, tuple(oid for oid, _ in entries), t, camera)
+        for oid, ghost in entries:
             color = ghost_color(ghost, settings)
-            out += [replace(d, color=color, lit=True) for d in _draws_at(document, object_id, ghost.time_s, camera)]
+            out += [replace(d, color=color, lit=True) for d in draws[oid]]
+    order = {oid: i for i, oid in enumerate(wanted)}
+    out.sort(key=lambda d: order[d.object_id])   # each object's ghosts together, nearest first on each side
     return tuple(out)
 
 

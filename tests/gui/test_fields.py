@@ -339,7 +339,14 @@ def test_the_inspector_with_auto_key_keys_only_the_changed_channel(qtbot):
     type_into(qtbot, field, "40")
     assert [len(doc.curves[f"r{k}"]) for k in range(3)] == [2, 3, 2]   # only Y keyed
     assert doc.curves["r1"].sample([0.5])[0] == pytest.approx(math.radians(40))
-    assert ctx.undo_stack.count() == 1
+    assert ctx.undo_stack.count() == 1 and ctx.undo_stack.undoText() == "Set Airplane · Rotation Y"
+    # a quaternion typed for the Euler object, auto-key off: the animated angles are pending, no key
+    ctx.auto_key = False
+    doc.set_frame(18)
+    inspector.tabs.setCurrentWidget(inspector.quat_page)
+    type_into(qtbot, inspector.quat_page.fields[0], "0.5")
+    assert [len(doc.curves[f"r{k}"]) for k in range(3)] == [2, 3, 2] and ctx.undo_stack.count() == 1
+    assert all(f.anim == "changed" for f in inspector.euler_page.angle_fields)
     inspector.close()
 
 

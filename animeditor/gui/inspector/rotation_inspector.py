@@ -5,8 +5,10 @@ all edit the same orientation: Euler angles in a chosen display order, the 3×3 
 quaternion. An edit in one updates the others at once. Every edit is one undo step (typing into a
 field or turning a dial merges into one step per editing session; a ring drag previews in the
 inspector without touching the undo stack and pushes one step when it ends, Escape cancels it).
-Edits are written in the object's own rotation mode by ``core.rotation.edits`` (animated channels get
-a key at the playhead). ``I`` (while the inspector has focus) keys the rotation at the playhead.
+Edits are written in the object's own rotation mode, an Euler object's only in the channels that
+change, following auto-key (``gui.object_commands.edit_property``: with it on those channels are
+keyed at the playhead; off, animated ones are pending, shown until the frame changes). ``I`` (while
+the inspector has focus) keys the rotation at the playhead; over an angle field, that channel.
 
 What is written, and what stays in the inspector:
 - Euler: angles typed in the object's own order are written as typed; in another display order the
@@ -299,28 +301,35 @@ class RotationInspector(ContextView, QWidget):
     def _write_angles(self, angles: np.ndarray, merge_id: int, text: str) -> None:
         """Angles (3,) radians in the display order become the object's rotation at the playhead."""
         oid = self.active_object()
-        doc, t, order = self.document, self.document.time_s, self.display_order
+        order = self.display_order
         q = quat_from_euler(angles, order)
         self.state.remember(oid, angles, q)
+        own = order == owner_value(self.document, oid).rotation_mode
+        self._write_orientation(q, merge_id, text, np.asarray(angles, dtype=np.float64) if own else None)
+
+    def _write_orientation(self, q, merge_id: int, text: str, wanted: np.ndarray | None = None) -> None:
+        """Make the owner's orientation at the playhead q (4,): a quaternion-mode owner's rotation is
+        written whole; an Euler one's only in the channels that change (``wanted``: the angles in its
+        own order, else the triple nearest its current one), through ``edit_property``: keyed with
+        auto-key on, pending (shown until the frame changes) with it off where animated."""
+        oid = self.active_object()
+        doc, t = self.document, self.document.time_s
         obj = owner_value(doc, oid)
         mode = obj.rotation_mode
         if mode == "quaternion":
             self._push(set_orientation_patch(doc, oid, q, t), f"{text} of {obj.name}", merge_id)
             self.refresh()
             return
-        # Euler: only the channels that change are written (keyed with auto-key on, pending with it
-        # off where animated: gui.object_commands.edit_property), never all three for one angle.
         current = self.state.euler_now(doc, oid)
-        if order == mode:
-            wanted = np.asarray(angles, dtype=np.float64)
-        elif float(quat.angle_between(quat_from_euler(current, mode), q)) < 1e-12:
-            wanted = current
-        else:
-            wanted = nearest_euler(quat_to_euler(q, mode), current, mode)
+        if wanted is None:
+            if float(quat.angle_between(quat_from_euler(current, mode), q)) < 1e-12:
+                wanted = current
+            else:
+                wanted = nearest_euler(quat_to_euler(q, mode), current, mode)
         changed = {c: float(wanted[c]) for c in range(3) if abs(float(wanted[c]) - float(current[c])) > 1e-12}
         if changed:
             edit_property(self.editor_context, oid, "rotation_euler", changed, merge_id=merge_id,
-                          text=None if order == mode and len(changed) == 1 else f"{text} of {obj.name}")
+                          text=None if len(changed) == 1 else f"{text} of {obj.name}")
         self.refresh()
 
     def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:
@@ -340,14 +349,14 @@ class RotationInspector(ContextView, QWidget):
         oid = self.active_object()
         if oid is None:
             return
-        q_now = orientation_at(self.document, oid, self.document.time_s)
+        q_now = self.state.orientation_now(self.document, oid)
         base = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
         matrix = np.array(base)
         matrix[i, j] = value
         if float(orthonormality_error(matrix)) <= ROTATION_TOLERANCE and np.linalg.det(matrix) > 0:
             self.state.pending_matrix = None
-            self._push(set_orientation_patch(self.document, oid, quat.from_matrix(matrix), self.document.time_s),
-                       f"Set rotation matrix of {owner_value(self.document, oid).name}", merge_id)
+            self._write_orientation(quat.from_matrix(matrix), merge_id, "Set rotation matrix")
+            return
         else:
             self.state.pending_matrix = (matrix, q_now)
         self.refresh()
@@ -356,16 +365,14 @@ class RotationInspector(ContextView, QWidget):
         oid = self.active_object()
         if oid is None:
             return
-        q_now = orientation_at(self.document, oid, self.document.time_s)
+        q_now = self.state.orientation_now(self.document, oid)
         matrix = self.state.pending_matrix[0] if self.state.pending_matrix is not None else quat.to_matrix(q_now)
         if abs(np.linalg.det(matrix)) < 1e-12:
             self.status.setText("This matrix is singular: it has no nearest rotation. Revert, or edit it further.")
             return
         nearest = orthonormalize(matrix)
         self.state.pending_matrix = None
-        self._push(set_orientation_patch(self.document, oid, quat.from_matrix(nearest), self.document.time_s),
-                   f"Orthonormalise rotation of {owner_value(self.document, oid).name}")
-        self.refresh()
+        self._write_orientation(quat.from_matrix(nearest), -1, "Orthonormalise rotation")
 
     def _on_matrix_revert(self) -> None:
         self.state.pending_matrix = None
@@ -383,12 +390,11 @@ class RotationInspector(ContextView, QWidget):
             self.status.setText("q = 0 is not a rotation; nothing was changed.")
             return
         if obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
-            patch = set_quaternion_patch(doc, oid, q, t)
-        else:
-            self.state.pending_quat = q
-            patch = set_orientation_patch(doc, oid, quat.normalize(q), t)
-        self._push(patch, f"Set quaternion of {obj.name}", merge_id)
-        self.refresh()
+            self._push(set_quaternion_patch(doc, oid, q, t), f"Set quaternion of {obj.name}", merge_id)
+            self.refresh()
+            return
+        self.state.pending_quat = q
+        self._write_orientation(quat.normalize(q), merge_id, "Set quaternion")
 
     def _on_normalise(self) -> None:
         oid = self.active_object()

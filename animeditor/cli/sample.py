@@ -25,64 +25,119 @@ from animeditor.core.document import Document
 from animeditor.core.evaluate import evaluate, sample_channels
 
 
-def _bones_entry(doc: Document) -> dict[str, dict[str, dict[str, list]]]:
-    from animeditor.core.skeleton.armature import armature_of
-
-    out = {}
-    for oid, obj in doc.objects.items():
-        if obj.kind == "armature":
-            out[oid] = {b.name: {"location": [], "rotation_quaternion": [], "scale": [], "world_matrix": []}
-                        for b in armature_of(obj).bones}
-    return out
-
-
 def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: bool = False,
-                  vertices: tuple[str, ...] = ()) -> dict:
-    """The report as a JSON-ready dict."""
-    channels = sample_channels(doc, times_s, targets=set(targets) if targets else None)
-    report: dict = {"fps": doc.fps, "times": [float(t) for t in times_s],
-                    "channels": {k: v.tolist() for k, v in sorted(channels.items())}}
-    if objects:
-        per_object: dict[str, dict[str, list]] = {
-            oid: {"location": [], "rotation_quaternion": [], "scale": [], "world_matrix": []} for oid in doc.objects}
-        bones = _bones_entry(doc)
-        for oid, entry in bones.items():
-            per_object[oid]["bones"] = entry
-    per_vertices: dict[str, list] = {oid: [] for oid in vertices}
-    if objects or vertices:
-        from animeditor.render.skin_build import evaluated_vertices
+                  vertices: tuple[str, ...] = (), as_arrays: bool = False) -> dict:
+    """The report as a JSON-ready dict (numbers in lists), or with ``as_arrays`` its numbers in
+    numpy arrays of the same nesting (what :func:`write_json` writes fastest; the same JSON).
 
-        for t in times_s:
-            pose = evaluate(doc, float(t))
-            if objects:
-                for oid, op in pose.objects.items():
-                    entry = per_object[oid]
-                    entry["location"].append(op.location.tolist())
-                    entry["rotation_quaternion"].append(op.rotation_quaternion.tolist())
-                    entry["scale"].append(op.scale.tolist())
-                    entry["world_matrix"].append(op.world_matrix.tolist())
-                for oid, ap in pose.armatures.items():
-                    entry = per_object[oid]["bones"]
-                    loc, rot, scale, world = (ap.local_location.tolist(), ap.local_rotation.tolist(),
-                                              ap.local_scale.tolist(), ap.world_matrix.tolist())
-                    for i, name in enumerate(ap.names):
-                        b = entry[name]
-                        b["location"].append(loc[i])
-                        b["rotation_quaternion"].append(rot[i])
-                        b["scale"].append(scale[i])
-                        b["world_matrix"].append(world[i])
-            for oid in vertices:
-                per_vertices[oid].append(evaluated_vertices(doc, pose, oid).tolist())
+    Objects and bones are evaluated for all times at once (``core.evaluate_range``); vertices
+    need each time's whole pose and are evaluated time by time."""
+    times_s = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    out = (lambda a: a) if as_arrays else (lambda a: a.tolist())
+    channels = sample_channels(doc, times_s, targets=set(targets) if targets else None)
+    report: dict = {"fps": doc.fps, "times": out(times_s),
+                    "channels": {k: out(v) for k, v in sorted(channels.items())}}
     if objects:
+        from animeditor.core.evaluate_range import evaluate_range
+
+        poses = evaluate_range(doc, times_s)
+        index = {oid: i for i, oid in enumerate(poses.object_ids)}
+        per_object: dict[str, dict] = {}
+        for oid in doc.objects:
+            i = index[oid]
+            entry = per_object[oid] = {"location": out(poses.location[:, i]),
+                                       "rotation_quaternion": out(poses.rotation_quaternion[:, i]),
+                                       "scale": out(poses.scale[:, i]), "world_matrix": out(poses.world_matrix[:, i])}
+            bones = poses.armatures.get(oid)
+            if bones is not None:
+                at = {name: b for b, name in enumerate(bones.names)}
+                entry["bones"] = {name: {"location": out(bones.local_location[:, at[name]]),
+                                         "rotation_quaternion": out(bones.local_rotation[:, at[name]]),
+                                         "scale": out(bones.local_scale[:, at[name]]),
+                                         "world_matrix": out(bones.world_matrix[:, at[name]])}
+                                  for name in _bone_names(doc, oid)}
         report["objects"] = per_object
     if vertices:
+        from animeditor.render.skin_build import evaluated_vertices
+
+        per_vertices: dict[str, list] = {oid: [] for oid in vertices}
+        for t in times_s:
+            pose = evaluate(doc, float(t))
+            for oid in vertices:
+                per_vertices[oid].append(evaluated_vertices(doc, pose, oid).tolist())
         report["vertices"] = per_vertices
     return report
 
 
+def _bone_names(doc: Document, oid: str) -> list[str]:
+    """An armature's bones in the order of its data (how the report lists them)."""
+    from animeditor.core.skeleton.armature import armature_of
+
+    return [b.name for b in armature_of(doc.objects[oid]).bones]
+
+
 def write_json(report: dict, out: IO[str]) -> None:
-    json.dump(report, out, indent=1, allow_nan=False)
+    """``json.dump(report, out, indent=1, allow_nan=False)`` and a newline, the same bytes, with
+    numpy arrays in the report written as the nested lists they hold: their numbers formatted by
+    one ``repr`` of the whole array's list (C code), not one Python call per number."""
+    _write_value(report, 0, out)
     out.write("\n")
+
+
+def _write_value(value, level: int, out: IO[str]) -> None:
+    if isinstance(value, np.ndarray):
+        out.write(_array_json(value, level))
+    elif isinstance(value, dict):
+        if not value:
+            out.write("{}")
+            return
+        inner = "\n" + " " * (level + 1)
+        out.write("{")
+        first = True
+        for key, item in value.items():
+            out.write(("" if first else ",") + inner + json.dumps(key) + ": ")
+            first = False
+            _write_value(item, level + 1, out)
+        out.write("\n" + " " * level + "}")
+    elif isinstance(value, (list, tuple)) and value and all(type(v) is float for v in value):
+        out.write(_array_json(np.array(value, dtype=np.float64), level))
+    elif isinstance(value, (list, tuple)):
+        if not value:
+            out.write("[]")
+            return
+        inner = "\n" + " " * (level + 1)
+        out.write("[")
+        for i, item in enumerate(value):
+            out.write(("," if i else "") + inner)
+            _write_value(item, level + 1, out)
+        out.write("\n" + " " * level + "]")
+    else:
+        out.write(json.dumps(value, allow_nan=False))
+
+
+def _array_json(array: np.ndarray, level: int) -> str:
+    """A float array as ``json.dumps(array.tolist(), indent=1)`` writes it at nesting ``level``."""
+    a = np.asarray(array, dtype=np.float64)
+    if a.ndim == 0:
+        return json.dumps(float(a), allow_nan=False)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("Out of range float values are not JSON compliant")
+    # repr of a list of floats is float.__repr__ of each (what json writes), joined by ", ".
+    parts = repr(a.ravel().tolist())[1:-1].split(", ") if a.size else []
+    outer = 1
+    for axis in range(a.ndim - 1, -1, -1):
+        dim = a.shape[axis]
+        outer = int(np.prod(a.shape[:axis], dtype=np.int64))
+        if dim == 0:
+            parts = ["[]"] * outer
+            continue
+        pad = " " * (level + axis + 1)
+        sep, head, tail = ",\n" + pad, "[\n" + pad, "\n" + " " * (level + axis) + "]"
+        if dim == 1:
+            parts = [head + p + tail for p in parts]
+        else:
+            parts = [head + sep.join(parts[i:i + dim]) + tail for i in range(0, len(parts), dim)]
+    return parts[0]
 
 
 def write_csv(report: dict, out: IO[str]) -> None:
@@ -103,6 +158,15 @@ def write_csv(report: dict, out: IO[str]) -> None:
     writer.writerow(["time_s"] + [name for name, _ in columns])
     for j, t in enumerate(report["times"]):
         writer.writerow([repr(t)] + [repr(values[j]) for _, values in columns])
+
+
+def _as_lists(value):
+    """The report with its arrays as lists (what :func:`write_csv` reads)."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _as_lists(v) for k, v in value.items()}
+    return value
 
 
 def add_subparsers(sub) -> None:
@@ -204,11 +268,12 @@ def cmd_sample(args) -> int:
         if oid not in doc.objects:
             raise InputError(f"--vertices {oid!r}: no such object; the project has: {', '.join(sorted(doc.objects)) or 'none'}")
     try:
-        report = sample_report(doc, times, targets=args.target, objects=args.objects, vertices=vertices)
+        report = sample_report(doc, times, targets=args.target, objects=args.objects, vertices=vertices,
+                               as_arrays=True)
     except (ValueError, KeyError) as exc:  # AssetError and MorphTopologyError are ValueErrors
         raise InputError(str(exc)) from None
     if args.format == "csv":
-        write_csv(report, sys.stdout)
+        write_csv(_as_lists(report), sys.stdout)
     else:
         write_json(report, sys.stdout)
     return 0

@@ -212,7 +212,6 @@ class PackedCurves:
         self._has_solver_rows = bool(np.any((self._states == EASED) | (self._states == SOLVED)))
         self._has_searched_rows = bool(np.any(self._states == SEARCHED))
         self._search = None  # (keys, columns) of the pieces of SEARCHED rows, built on first need
-        self._pair_search = None  # every key as curve + 1j * time (sample_many's row search), on first need
         self._keys: _Keys | None = None
         key_start = _starts(sizes)
         self._key_of_row = np.repeat(key_start - self._first_row - 1, rows_per) + np.arange(n_rows)
@@ -411,14 +410,15 @@ class PackedCurves:
             self._tabulate(rows[j][pending[j]])
 
     def _locate_pairs(self, curve: np.ndarray, t: np.ndarray) -> np.ndarray:
-        """The row of each (curve, time) pair: the curve's first row plus its keys at or before t."""
-        if self._pair_search is None:
-            sizes = self.key_counts
-            key_times = (np.concatenate([c.times for c in self._curves if len(c)]) if sizes.sum()
-                         else np.zeros(0))
-            self._pair_search = np.repeat(np.arange(self._n_curves, dtype=np.float64), sizes) + 1j * key_times
-        found = np.searchsorted(self._pair_search, curve + 1j * t, side="right")
-        return self._first_row[curve] + found - _starts(self.key_counts)[curve]
+        """The row of each (curve, time) pair: the curve's first row plus its keys at or before t.
+        ``curve`` is ``tile(arange(c), k)`` and ``t`` the k times each repeated c times: one
+        ``searchsorted`` of the k times per curve with keys."""
+        c = self._n_curves
+        times = t[::c]
+        rows = np.repeat(self._first_row[None, :], times.shape[0], axis=0)
+        for i in np.flatnonzero(self.key_counts).tolist():
+            rows[:, i] += np.searchsorted(self._curves[i].times, times, side="right")
+        return rows.reshape(-1)
 
     def _rows_at_times(self, t, row: np.ndarray) -> np.ndarray:
         """Values of rows ``row`` at ``t`` (a number, or an array of row's shape): the frame's pass."""

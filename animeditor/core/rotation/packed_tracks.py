@@ -8,7 +8,8 @@ into one table; ``sample_at(t)`` finds every track's segment by one ``searchsort
 (the keys sorted by (track, time), searched as complex numbers track + i·time) and runs the
 per-sample kernel (``quaternion_keys.segment_values``: slerp, nlerp and squad segments, all
 vectorised) once for all tracks; ``sample_at(times)`` does the same for every (time, track) pair
-at once, so a range of frames costs one pass. A frame's cost grows with the log of the keys, not
+at once (each track's segments at all the times by one ``searchsorted`` of its keys), so a range of
+frames costs one pass. A frame's cost grows with the log of the keys, not
 with their number. Results equal ``RotationTrack.sample`` to the bit (same table, same kernel).
 """
 
@@ -64,14 +65,14 @@ class PackedTracks:
         start = self.offsets[track.astype(np.intp)]
         return np.maximum(found - 1, start)
 
-    def _evaluate(self, track: np.ndarray, t: np.ndarray, out: np.ndarray) -> None:
-        seg = self._segments(track, t)
+    def _evaluate(self, track: np.ndarray, t: np.ndarray, seg: np.ndarray, out: np.ndarray) -> np.ndarray:
         rows = self._table.take(seg, axis=0)
         segment_values(rows, t, seg, self._kernel, self.keys, self._controls, out)
         if self._single.any():   # a one-key track holds its key (also at non-finite times)
             one = self._single[track.astype(np.intp)]
             if one.any():
                 out[one] = self.keys[seg[one]]
+        return out
 
     def sample_at(self, time_s) -> np.ndarray:
         """Every track's orientation, in the order given (identity for a track without keys):
@@ -82,12 +83,23 @@ class PackedTracks:
         k, m = times.shape[0], len(self.tracks)
         result = np.empty((k, self.size, 4))
         result[:] = (1.0, 0.0, 0.0, 0.0)
-        if m and k:
-            out = np.empty((k * m, 4))
-            pairs = k * m
-            for start in range(0, pairs, _BLOCK):
-                stop = min(start + _BLOCK, pairs)
-                index = np.arange(start, stop)
-                self._evaluate(self._track_index[index % m], times[index // m], out[start:stop])
-            result[:, self.keyed] = out.reshape(k, m, 4)
-        return result if many else result[0]
+        if not (m and k):
+            return result if many else result[0]
+        if not many:
+            result[0, self.keyed] = self._evaluate(self._track_index, np.full(m, times[0]),
+                                                   self._segments(self._track_index, times[0]), np.empty((m, 4)))
+            return result[0]
+        # Many times: each track's segments at all the times by one searchsorted of its own keys.
+        seg = np.empty((k, m), dtype=np.intp)
+        for j, track in enumerate(self.tracks):
+            found = np.searchsorted(track.times, times, side="right") - 1
+            seg[:, j] = self.offsets[j] + np.maximum(found, 0)
+        seg = seg.reshape(-1)
+        t = np.repeat(times, m)
+        out = np.empty((k * m, 4))
+        for start in range(0, k * m, _BLOCK):
+            stop = min(start + _BLOCK, k * m)
+            self._evaluate(self._track_index[np.arange(start, stop) % m], t[start:stop], seg[start:stop],
+                           out[start:stop])
+        result[:, self.keyed] = out.reshape(k, m, 4)
+        return result

@@ -14,7 +14,9 @@ import inverts it exactly). World matrices follow the parent chain, one batched 
 then turn their chains towards their targets, blended with the FK rotation by ``ik_influence``.
 
 :class:`ArmatureLayout` (built once per document revision by ``core.evaluate``) holds the index
-arrays; :func:`pose_armature` runs per frame.
+arrays; :func:`pose_armature` runs per frame, :func:`pose_armature_range` for many times at once
+(one stack of (times, bones) arrays; an armature with IK is posed time by time, IK being a per-frame
+solve).
 """
 
 from __future__ import annotations
@@ -113,14 +115,25 @@ class ArmatureLayout:
     def _chain(self, local: np.ndarray) -> np.ndarray:
         out = local.copy()
         for rows, parents in self.levels:
-            out[rows] = out[parents] @ local[rows]
+            out[..., rows, :, :] = out[..., parents, :, :] @ local[..., rows, :, :]
         return out
 
     def _local(self, pose_loc, pose_rot, pose_scale):
         loc = self.rest_loc + quat.rotate_vectors(self.rest_rot, self.rest_scale * pose_loc)
         rot = quat.multiply(self.rest_rot, pose_rot)
         scale = self.rest_scale * pose_scale
-        return loc, rot, scale, compose_trs(loc, rot, scale)
+        return loc, rot, scale, compose_trs(loc, rot, scale) if loc.ndim == 2 else compose_each_time(loc, rot, scale)
+
+
+def compose_each_time(loc: np.ndarray, rot: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """``compose_trs`` of (k, n, ...) stacks, one time (row of n) per call: ``quaternion.to_matrix``
+    multiplies by a BLAS matrix product whose rounding depends on the number of rows, so composing
+    each time's n rows alone gives exactly the bits of a frame evaluated alone."""
+    out = np.empty(loc.shape[:-1] + (4, 4))
+    if loc.shape[1]:
+        for j in range(loc.shape[0]):
+            out[j] = compose_trs(loc[j], rot[j], scale[j])
+    return out
 
 
 def _rotation_of(matrix: np.ndarray) -> np.ndarray:
@@ -128,17 +141,23 @@ def _rotation_of(matrix: np.ndarray) -> np.ndarray:
     return quat.from_matrix(orthonormalize(matrix[..., :3, :3]))
 
 
+def _pose_rotations(layout: ArmatureLayout, flat: np.ndarray) -> np.ndarray:
+    """The bones' pose rotations from flat values (..., F) -> (..., n, 4)."""
+    pose_rot = np.empty(flat.shape[:-1] + (len(layout.names), 4))
+    for mode, rows, euler_idx in layout.rotation_groups:
+        if mode == "quaternion":
+            pose_rot[..., rows, :] = quat.normalize_or_identity(flat[..., layout.quat_idx[rows]])
+        else:
+            pose_rot[..., rows, :] = quat_from_euler(flat[..., euler_idx], mode)
+    return pose_rot
+
+
 def pose_armature(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.ndarray,
                   object_world: Callable[[str], np.ndarray | None]) -> ArmaturePose:
     """The armature's pose from the evaluated flat values; ``object_world(id)`` gives an object's
     world matrix (IK and pole targets), or None when there is no such object."""
     n = len(layout.names)
-    pose_rot = np.empty((n, 4))
-    for mode, rows, euler_idx in layout.rotation_groups:
-        if mode == "quaternion":
-            pose_rot[rows] = quat.normalize_or_identity(flat[layout.quat_idx[rows]])
-        else:
-            pose_rot[rows] = quat_from_euler(flat[euler_idx], mode)
+    pose_rot = _pose_rotations(layout, flat)
     pose_loc = flat[layout.loc_idx]
     pose_scale = flat[layout.scale_idx]
     loc, rot, scale, local = layout._local(pose_loc, pose_rot, pose_scale) if n else (
@@ -158,4 +177,41 @@ def pose_armature(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.n
                         rest_world, pose_rot, layout.lengths)
 
 
-__all__ = ["ArmatureLayout", "ArmaturePose", "pose_armature", "_rotation_of"]
+@dataclass(frozen=True, slots=True, eq=False)
+class ArmatureRange:
+    """One armature's bones at k times (``names`` order): ``local_location`` (k, n, 3),
+    ``local_rotation`` (k, n, 4), ``local_scale`` (k, n, 3) and ``world_matrix`` (k, n, 4, 4), each
+    time's rows what :func:`pose_armature` gives at that time."""
+
+    armature_id: str
+    names: tuple[str, ...]
+    local_location: np.ndarray
+    local_rotation: np.ndarray
+    local_scale: np.ndarray
+    world_matrix: np.ndarray
+
+
+def pose_armature_range(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.ndarray,
+                        object_world: Callable[[int], Callable[[str], np.ndarray | None]]) -> ArmatureRange:
+    """The armature at k times from the evaluated flat values (k, F) and the armature object's
+    world matrices (k, 4, 4); ``object_world(j)`` is the ``object_world`` of :func:`pose_armature`
+    at time j (IK targets). Without IK every step runs on the whole (k, bones) stack."""
+    k, n = flat.shape[0], len(layout.names)
+    if layout.iks or not n:
+        poses = [pose_armature(layout, flat[j], armature_world[j], object_world(j)) for j in range(k)]
+
+        def stack(name: str, shape: tuple[int, ...]) -> np.ndarray:
+            return np.stack([getattr(p, name) for p in poses]) if poses else np.zeros((0, n) + shape)
+
+        loc, rot, scale = stack("local_location", (3,)), stack("local_rotation", (4,)), stack("local_scale", (3,))
+        world = stack("world_matrix", (4, 4))
+    else:
+        pose_rot = _pose_rotations(layout, flat)
+        loc, rot, scale, local = layout._local(flat[:, layout.loc_idx], pose_rot, flat[:, layout.scale_idx])
+        world = armature_world[:, None] @ layout._chain(local)
+    for a in (loc, rot, scale, world):
+        a.setflags(write=False)
+    return ArmatureRange(layout.armature_id, layout.names, loc, rot, scale, world)
+
+
+__all__ = ["ArmatureLayout", "ArmaturePose", "ArmatureRange", "compose_each_time", "pose_armature", "pose_armature_range", "_rotation_of"]

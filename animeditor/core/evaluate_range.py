@@ -1,0 +1,109 @@
+"""Evaluation over many times at once: ``evaluate_range(document, times_s) -> RangePose``.
+
+What ``core.evaluate.evaluate`` does for one time, done for a whole column of times in one pass
+(the same layout, the same arithmetic, so every value equals the one ``evaluate`` gives at that
+time, to the bit): every curve at every time through ``PackedCurves.sample_many``, every rotation
+track through ``PackedTracks.sample_at(times)``, the values in one (times, values) array, rotations
+of all objects at all times converted together, local matrices composed as one stack and world
+matrices by one batched matmul per parent depth (the local matrices are composed time by time:
+``compose_trs`` turns quaternions into matrices with a matrix product whose rounding depends on how
+many rows it is given, and the same rows keep the same bits); bones through
+``core.skeleton.pose.pose_armature_range``. What is defined frame by frame runs frame by frame on
+its row of the array: clip-layer strips (``core.actions.layers``), the pose modifiers (follow-path
+and any registered one; skipped when no object can use them) and IK chains (the armature's bones
+posed per time by ``pose_armature``). ``sample --objects`` prints this.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from collections.abc import Mapping
+from types import MappingProxyType
+
+import numpy as np
+
+from animeditor.core.document import Document
+from animeditor.core.evaluate import _layout_for, _Values
+from animeditor.core.pose_modifiers import BUILTIN_POSE_MODIFIERS, apply_pose_modifiers, pose_modifiers
+from animeditor.core.skeleton.pose import ArmatureRange, compose_each_time, pose_armature_range
+
+
+@dataclass(frozen=True, slots=True)
+class RangePose:
+    """Object transforms at ``times_s`` (k,), objects in ``object_ids`` order (parents first):
+    ``location`` (k, n, 3), ``rotation_quaternion`` (k, n, 4) (w, x, y, z, whatever the rotation
+    mode), ``scale`` (k, n, 3), ``world_matrix`` (k, n, 4, 4); ``armatures`` by object id."""
+
+    times_s: np.ndarray
+    object_ids: tuple[str, ...]
+    location: np.ndarray
+    rotation_quaternion: np.ndarray
+    scale: np.ndarray
+    world_matrix: np.ndarray
+    armatures: Mapping[str, ArmatureRange]
+
+
+def _modifiers_may_act(document: Document) -> bool:
+    """Whether running the pose modifiers can change anything: a registered modifier may; the
+    built-in follow-path one only moves objects with ``data["follow_path"]``."""
+    if pose_modifiers() != BUILTIN_POSE_MODIFIERS:
+        return True
+    return any("follow_path" in obj.data for obj in document.objects.values())
+
+
+def evaluate_range(document: Document, times_s) -> RangePose:
+    """The document's object and bone transforms at every one of ``times_s`` ((k,) seconds)."""
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.quaternion import normalize_or_identity
+
+    times = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    k = times.shape[0]
+    layout = _layout_for(document)
+    curve_values = layout.packed.sample_many(times)
+    flat = np.repeat(layout.rest[None, :], k, axis=0)
+    valid = layout.curve_valid
+    slots = layout.curve_slots[valid]
+    if layout.strip_layers:   # clip layers blend under the document's own (live) channels, per time
+        from animeditor.core.actions.layers import apply_strip_layers
+
+        for j in range(k):
+            live = flat[j].copy()
+            live[slots] = curve_values[j, valid]
+            apply_strip_layers(layout.strip_layers, flat[j], live, float(times[j]))
+    flat[:, slots] = curve_values[:, valid]
+    if len(layout.tracks):
+        flat[:, layout.track_slots] = layout.tracks.sample_at(times)
+    if _modifiers_may_act(document):
+        for j in range(k):
+            apply_pose_modifiers(document, float(times[j]), _Values(layout, flat[j]))
+    finite = np.isfinite(flat)
+    if not finite.all():
+        rest = np.broadcast_to(layout.rest, flat.shape)
+        flat[~finite] = rest[~finite]
+
+    n = len(layout.order)
+    q = np.empty((k, n, 4))
+    for mode, rows, euler_idx in layout.rotation_groups:
+        if mode == "quaternion":
+            q[:, rows] = normalize_or_identity(flat[:, layout.quat_idx[rows]])
+        else:
+            q[:, rows] = quat_from_euler(flat[:, euler_idx], mode)
+    flat[:, layout.quat_idx] = q
+    loc, scale = flat[:, layout.loc_idx], flat[:, layout.scale_idx]
+    local = compose_each_time(loc, q, scale)
+    world = local.copy()
+    for rows, parents in layout.levels:
+        world[:, rows] = world[:, parents] @ local[:, rows]
+    armatures = {}
+    if layout.armatures:
+        def object_world(j: int):
+            def world_of(oid: str):
+                i = layout.index.get(oid)
+                return None if i is None else world[j, i]
+            return world_of
+
+        for oid, arm_layout in layout.armatures:
+            armatures[oid] = pose_armature_range(arm_layout, flat, world[:, layout.index[oid]], object_world)
+    for a in (loc, q, scale, world):
+        a.setflags(write=False)
+    return RangePose(times, tuple(layout.order), loc, q, scale, world, MappingProxyType(armatures))

@@ -87,25 +87,29 @@ def main(argv: list[str] | None = None) -> int:
     curves = build(channels, keys)
     errors = {cid: RELATIVE * float(np.ptp(c.values)) for cid, c in curves.items()}
     reduce_curves(dict(list(curves.items())[:2]), errors, fps=FPS)  # warm up
-    best = float("inf")
-    for _ in range(1 if quick else 2):
+    best = loop = float("inf")
+    for _ in range(1 if quick else 2):  # interleaved repeats, best of each
         start = time.perf_counter()
         reduced, stats = reduce_curves(curves, errors, fps=FPS)
         best = min(best, time.perf_counter() - start)
-    start = time.perf_counter()
-    loop_keys = 0
-    for cid, curve in curves.items():
-        one, s = reduce_curves({cid: curve}, errors[cid], fps=FPS)
-        loop_keys += s.keys_after
-    loop = time.perf_counter() - start
+        start = time.perf_counter()
+        loop_keys = 0
+        for cid, curve in curves.items():
+            loop_keys += reduce_curves({cid: curve}, errors[cid], fps=FPS)[1].keys_after
+        loop = min(loop, time.perf_counter() - start)
     assert loop_keys == stats.keys_after
-    print(f"{channels} channels x {keys:,} keys at {FPS:g} fps, error {RELATIVE:.1%} of each channel's range:")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{channels} channels x {keys:,} keys at {FPS:g} fps, error {RELATIVE:.1%} of each channel's range "
+          f"(load average {load:.1f} on {os.cpu_count()} CPUs):")
     print(f"  batched reduce_curves        {best:8.2f} s   {stats.keys_before:,} keys -> {stats.keys_after:,} "
           f"({stats.keys_after / stats.keys_before:.1%}), largest error / allowed "
           f"{max(float(np.abs(reduced[c].sample(np.arange(2 * keys - 1) / (2 * FPS), FPS) - curves[c].sample(np.arange(2 * keys - 1) / (2 * FPS), FPS)).max() / errors[c]) for c in list(curves)[:5]):.3f}")
     print(f"  per-channel loop (same algorithm) {loop:8.2f} s   loop / batched {loop / best:.2f}")
     code = 0 if best <= TARGET_S or quick else 1
-    print(f"batched: {best:.2f} s (target <= {TARGET_S:g} s): {'ok' if best <= TARGET_S else 'MISSED'}")
+    if quick:
+        print(f"batched: {best:.2f} s (quick run; the target, <= {TARGET_S:g} s, is for {CHANNELS} x {KEYS:,})")
+    else:
+        print(f"batched: {best:.2f} s (target <= {TARGET_S:g} s): {'ok' if best <= TARGET_S else 'MISSED'}")
     if "--no-blender" not in argv:
         subset = dict(list(curves.items())[:3 if quick else BLENDER_CHANNELS])
         results = blender_decimate(subset, errors)

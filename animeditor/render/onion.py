@@ -74,9 +74,15 @@ class GhostTime:
 
 
 def object_key_times(document: Document, object_id: str) -> np.ndarray:
-    """Sorted key times (k,) of the object's own curves and rotation tracks (its bones' included)."""
-    times = [c.times for c in document.curves.values() if target_object_id(c.target) == object_id]
-    times += [t.times for t in document.rotation_tracks.values() if target_object_id(t.target) == object_id]
+    """Sorted key times (k,) of the object's own curves and rotation tracks (its bones' included), and
+    of its armature's when it is skinned (what moves it)."""
+    owners = {object_id}
+    obj = document.objects.get(object_id)
+    skin = obj.data.get("skin") if obj is not None else None
+    if isinstance(skin, dict) and isinstance(skin.get("armature"), str):
+        owners.add(skin["armature"])
+    times = [c.times for c in document.curves.values() if target_object_id(c.target) in owners]
+    times += [t.times for t in document.rotation_tracks.values() if target_object_id(t.target) in owners]
     return np.unique(np.concatenate(times)) if times else np.zeros(0)
 
 
@@ -160,6 +166,24 @@ def _draws_at(document: Document, object_ids: tuple[str, ...], time_s: float, ca
     return got
 
 
+def ghosted_objects(document: Document, selected: Iterable[str]) -> list[str]:
+    """What onion skins show for a selection: the selected objects, an armature standing for the
+    meshes skinned to it (it has no mesh of its own)."""
+    out: dict[str, None] = {}
+    for oid in selected:
+        obj = document.objects.get(oid)
+        if obj is None:
+            continue
+        if obj.kind == "armature":
+            for mid, mesh in document.objects.items():
+                skin = mesh.data.get("skin")
+                if isinstance(skin, dict) and skin.get("armature") == oid:
+                    out[mid] = None
+        else:
+            out[oid] = None
+    return list(out)
+
+
 def onion_ghosts(document: Document, object_ids: Iterable[str], time_s: float, settings: OnionSettings,
                  camera) -> tuple[MeshDraw, ...]:
     """The ghost draws of ``object_ids`` around ``time_s`` (see the module docstring)."""
@@ -184,12 +208,14 @@ def onion_ghosts(document: Document, object_ids: Iterable[str], time_s: float, s
 
 def with_ghosts(frame: RenderFrame, document: Document, object_ids: Iterable[str], time_s: float,
                 settings: OnionSettings | None) -> RenderFrame:
-    """``frame`` with the onion-skin ghosts of ``object_ids`` (the frame itself when off or none)."""
+    """``frame`` with the onion-skin ghosts of ``object_ids`` (a selection: see :func:`ghosted_objects`;
+    the frame itself when off or none)."""
     if settings is None or not settings.enabled:
         return frame
-    ghosts = onion_ghosts(document, object_ids, time_s, settings, frame.camera)
+    ghosts = onion_ghosts(document, ghosted_objects(document, object_ids), time_s, settings, frame.camera)
     return replace(frame, ghosts=ghosts) if ghosts else frame
 
 
 __all__ = ["AFTER_TINT", "BEFORE_TINT", "GhostTime", "ONION_MODES", "OnionSettings", "ghost_color", "ghost_times",
+           "ghosted_objects",
            "object_key_times", "onion_ghosts", "stats", "with_ghosts"]

@@ -106,3 +106,35 @@ def test_ghost_pixels_appear_tinted_where_the_object_was(renderer, gl_context):
     assert ghost_px[0] > ghost_px[1] + 30 and ghost_px[0] > ghost_px[2] + 30      # red-ish
     ball_col = int((2.0 / 5 / (w / h) + 1) / 2 * w)
     assert np.abs(with_ghost[row, ball_col] - plain[row, ball_col]).max() <= 2    # the ball itself untouched
+
+
+def test_an_armature_selection_ghosts_the_meshes_skinned_to_it():
+    from pathlib import Path
+
+    from animeditor.io.project.load import load_project
+    from animeditor.render.onion import ghosted_objects
+
+    doc = load_project(Path(__file__).resolve().parents[2] / "examples" / "showcase.animproj")
+    assert ghosted_objects(doc, ["skin_arm_linear_rig", "ball", "nobody"]) == ["skin_arm_linear", "ball"]
+    t = 1.0
+    frame = build_frame(doc, t, CAMERA)
+    ghosted = with_ghosts(frame, doc, ["skin_arm_linear_rig"], t, OnionSettings(enabled=True, before=1, after=1))
+    arms = [g for g in ghosted.ghosts if g.object_id == "skin_arm_linear"]
+    assert len(arms) == 2 and all(g.skin is None and g.morph is None for g in arms)   # skinned on the CPU
+    from animeditor.render.skin_build import evaluated_vertices
+
+    for g, dt in zip(arms, (-2, 2)):
+        ghost_time = t + dt / doc.fps
+        expect = evaluated_vertices(doc, evaluate(doc, ghost_time), "skin_arm_linear")
+        got = g.mesh.positions @ g.world_matrix[:3, :3].T + g.world_matrix[:3, 3]
+        assert np.allclose(got, expect, atol=1e-6)
+    assert not np.allclose(arms[0].mesh.positions, arms[1].mesh.positions)
+    # keys mode: a skinned mesh's keys are its armature's
+    from animeditor.render.onion import object_key_times
+
+    rig_keys = np.unique(np.concatenate([c.times for c in doc.curves.values()
+                                         if c.target.startswith("skin_arm_linear_rig/")]))
+    assert np.array_equal(object_key_times(doc, "skin_arm_linear"), rig_keys) and len(rig_keys) >= 2
+    keys = ghost_times(doc, "skin_arm_linear", float(rig_keys[0] + rig_keys[1]) / 2,
+                       OnionSettings(enabled=True, mode="keys", before=1, after=1))
+    assert [g.time_s for g in keys] == [rig_keys[0], rig_keys[1]]

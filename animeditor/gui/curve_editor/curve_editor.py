@@ -106,10 +106,18 @@ class CurveEditor(QWidget):
 
         # the running transform's readout, over the plot's top left corner (outside any layout, so
         # its changing text never moves the plot under the mouse)
+        # (opaque: a translucent label would make every drag step repaint the plot under it)
         self.readout = QLabel("", self.plot)
         self.readout.setObjectName("transformReadout")
-        self.readout.setStyleSheet(f"QLabel {{ color: {theme.SELECTED.name()}; font-weight: bold; padding: 3px 8px; "
-                                   f"background: rgba(20, 20, 20, 200); border-radius: 3px; }}")
+        palette = self.readout.palette()
+        palette.setColor(palette.ColorRole.Window, QColor(22, 22, 22))
+        palette.setColor(palette.ColorRole.WindowText, theme.SELECTED)
+        self.readout.setPalette(palette)
+        self.readout.setAutoFillBackground(True)
+        font = self.readout.font()
+        font.setBold(True)
+        self.readout.setFont(font)
+        self.readout.setMargin(4)
         self.readout.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents, True)
         self.readout.hide()
 
@@ -206,14 +214,18 @@ class CurveEditor(QWidget):
 
     def set_readout(self, text: str) -> None:
         """The running transform's Δtime / Δvalue (factor, angle) over the plot; "" hides it."""
-        self.readout.setText(text)
-        if text:
-            self.readout.adjustSize()
-            self.readout.move(self.plot.getPlotItem().getAxis("left").width() + 8, 6)
+        if not text:
+            self.readout.hide()
+            return
+        if text != self.readout.text():
+            self.readout.setText(text)
+            hint = self.readout.sizeHint()
+            if hint.width() > self.readout.width() or hint.height() != self.readout.height():
+                self.readout.resize(hint.width() + 40, hint.height())  # room to grow: fewer resizes
+        if self.readout.isHidden():
+            self.readout.move(int(self.plot.getPlotItem().getAxis("left").width()) + 8, 6)
             self.readout.show()
             self.readout.raise_()
-        else:
-            self.readout.hide()
 
     def editable(self, curve_id: str) -> bool:
         """Whether the keys of this curve may be picked and moved (not locked, not hidden)."""

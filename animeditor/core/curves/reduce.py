@@ -339,6 +339,7 @@ class _Span:
     unit: float  # stored units per report unit (radians per degree for Euler curves)
     times: np.ndarray
     on_frame: np.ndarray
+    fps: float
 
 
 def reduce_curves(curves: Mapping[str, Curve], error, *, fps: float,
@@ -370,7 +371,7 @@ def reduce_curves(curves: Mapping[str, Curve], error, *, fps: float,
             continue
         unit = math.pi / 180.0 if is_angle_channel(curve.target) else 1.0
         times, on_frame = sample_grid(float(curve.times[first]), float(curve.times[last]), fps)
-        spans.append(_Span(cid, curve, first, last, e * unit, unit, times, on_frame))
+        spans.append(_Span(cid, curve, first, last, e * unit, unit, times, on_frame, fps))
     if not spans:
         return {}, NO_CHANGE
     out: dict[str, Curve] = {}
@@ -493,7 +494,7 @@ def _build(span: _Span, T, D, M, k: np.ndarray, p: np.ndarray) -> Curve:
     lower = np.clip(pos - 1, 0, old_t.shape[0] - 1)
     closer = np.abs(old_t[lower] - t) < np.abs(old_t[pos] - t)
     best[closer] = lower[closer]
-    close = np.abs(old_t[best] - t) <= 1e-6 * max(1.0, abs(float(t[-1])))
+    close = np.abs(old_t[best] - t) <= 0.5 * SNAP_FRAMES / span.fps
     taken = set(curve.key_ids)
     ids = []
     used: set[str] = set()

@@ -472,3 +472,23 @@ def test_ctrl_snaps_rotation_to_5_degrees_and_a_move_to_frames_and_the_grid(edit
     assert edit.dvalue["bx"] / step == pytest.approx(round(edit.dvalue["bx"] / step), abs=1e-9)
     press(qtbot, widget, Qt.Key.Key_Escape)
     assert stack.count() == 0
+
+
+def test_an_empty_plot_says_why(editor, qtbot):
+    widget, doc, stack, sel = editor
+    from animeditor.core.rotation.track import RotationTrack
+    doc.apply_patch({("objects", "quat"): SceneObject(name="Spinner"),
+                     ("rotation_tracks", "qt"): RotationTrack.from_arrays("quat/rotation_quaternion", ["a"], [0.0],
+                                                                          [[1.0, 0.0, 0.0, 0.0]], [V.LINEAR])})
+    assert widget.empty_hint() == "" and not widget.empty_label.isVisible()
+    sel.select_objects(["quat"])
+    assert widget.displayed_ids() == []
+    assert widget.empty_label.isVisible() and "No curves for Spinner" in widget.empty_label.text()
+    assert "quaternion" in widget.empty_label.text()
+    sel.select_objects(["ball"])
+    assert not widget.empty_label.isVisible()
+    press(qtbot, widget, Qt.Key.Key_A)
+    qtbot.mouseMove(widget.plot.viewport(), QPoint(300, 200))
+    qtbot.keyClick(widget.plot, Qt.Key.Key_H, Qt.KeyboardModifier.ShiftModifier)   # nothing unselected
+    press(qtbot, widget, Qt.Key.Key_H)
+    assert widget.displayed_ids() == [] and "hidden" in widget.empty_label.text()

@@ -121,6 +121,11 @@ class CurveEditor(QWidget):
         self.readout.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents, True)
         self.readout.hide()
 
+        self.empty_label = QLabel("", self.plot)  # why nothing is drawn (see empty_hint)
+        self.empty_label.setStyleSheet(f"color: {theme.TEXT_DIM.name()};")
+        self.empty_label.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents, True)
+        self.empty_label.hide()
+
         self.channel_list = CurveChannelList(self)
         self.channel_list.shown_changed.connect(self._update_displayed)
         self.channel_list.flag_toggled.connect(self.toggle_flag)
@@ -449,8 +454,36 @@ class CurveEditor(QWidget):
                 del cache[key]
         self._samples.forget(alive)
         self.refresh()
+        self._update_empty_hint()
         if was_empty and self._displayed and self.isVisible():
             self.frame_all()
+
+    def empty_hint(self) -> str:
+        """Why nothing is drawn ("" when something is): no curves for the selection (an object
+        rotating with a quaternion track has none), or every listed curve hidden."""
+        if self._displayed:
+            return ""
+        if self.channel_list.listed_ids():
+            return "Every listed curve is hidden (Alt+H shows them; the eye icons one by one)"
+        owners = [self.document.objects[o].name or o for o in self.selection.objects if o in self.document.objects]
+        if not owners:
+            return "No animation curves in this document"
+        names = ", ".join(owners[:3]) + ("…" if len(owners) > 3 else "")
+        selected = set(self.selection.objects)
+        tracks = any(t.target.split("/", 1)[0] in selected for t in self.document.rotation_tracks.values())
+        extra = (" · quaternion rotations are tracks, not curves: edit them in the dope sheet or the rotation inspector"
+                 if tracks else " · key a property with I to make one")
+        return f"No curves for {names}{extra}"
+
+    def _update_empty_hint(self) -> None:
+        text = self.empty_hint()
+        hint = self.empty_label
+        hint.setText(text)
+        hint.setVisible(bool(text))
+        if text:
+            hint.adjustSize()
+            hint.move(max((self.plot.width() - hint.width()) // 2, 0), max(self.plot.height() // 2 - 30, 0))
+            hint.raise_()
 
     def _on_curve_changed(self, curve_id: str) -> None:
         self.tool.abandon_if_stale()
@@ -505,6 +538,10 @@ class CurveEditor(QWidget):
         self.normalize = bool(on)
         self.refresh()
         self.frame_all()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        self._update_empty_hint()
 
     def showEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().showEvent(event)

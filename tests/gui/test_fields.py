@@ -366,3 +366,71 @@ def test_I_over_a_field_keys_that_property_whatever_has_focus(make_window, qtbot
     qtbot.keyClick(QApplication.focusWidget() or window, Qt.Key.Key_I)
     assert [c.target for c in window.document.curves.values()] == ["ball/location[2]"]
     assert window.undo_stack.undoText() == "Insert Keyframe · Ball · Location Z"
+
+
+# ----------------------------------------------------------------------------- the preference
+def test_the_only_animated_preference_is_stored_and_applied(make_window, qtbot, tmp_path):
+    from PySide6.QtCore import QSettings
+
+    from animeditor.gui.app.preferences import Preferences, PreferencesDialog
+
+    settings = QSettings(str(tmp_path / "prefs.ini"), QSettings.Format.IniFormat)
+    assert Preferences.load(settings).auto_key_only_animated is False   # Blender's default: key anything
+    dialog = PreferencesDialog(Preferences())
+    qtbot.addWidget(dialog)
+    dialog.show()
+    box = dialog.auto_key_only_animated
+    assert box.text() == "Auto-key only on animated channels" and not box.isChecked()
+    qtbot.mouseClick(box, Left, pos=QPoint(8, box.height() // 2))
+    prefs = dialog.preferences()
+    assert prefs.auto_key_only_animated is True
+    prefs.store(settings)
+    settings.sync()
+    again = QSettings(str(tmp_path / "prefs.ini"), QSettings.Format.IniFormat)
+    assert Preferences.load(again).auto_key_only_animated is True
+    window = make_window(scene_document())
+    assert window.editor_context.auto_key_only_animated is False
+    window.apply_preferences(prefs)
+    assert window.editor_context.auto_key_only_animated is True
+
+
+# ----------------------------------------------------------------------------- edit_property
+def test_edit_property_on_a_bone_follows_auto_key(qtbot):
+    from animeditor.core.scene_object import SceneObject
+    from animeditor.core.skeleton.armature import armature_of
+    from animeditor.gui.object_commands import clear_property_keys, delete_property_key, edit_property, key_property
+
+    doc = scene_document()
+    doc.set_object("rig", SceneObject("Rig", kind="armature", data={"armature": {"bones": [
+        {"name": "arm", "parent": None, "length": 1.0, "rotation_mode": "xyz"}]}}))
+    doc.set_curve("rz", Curve.from_keys("rig/bones[arm]/rotation_euler[2]", [Key("a", 0.0, 0.0), Key("b", 1.0, 1.0)]))
+    ctx = EditorContext(doc, QUndoStack(), Selection())
+    owner = "rig/bones[arm]"
+    doc.set_frame(12)
+    assert edit_property(ctx, owner, "rotation_euler", {2: 0.25}) == "pending"
+    assert len(doc.curves["rz"]) == 2 and ctx.undo_stack.count() == 0
+    assert pending_of(ctx).values(doc) == {"rig/bones[arm]/rotation_euler[2]": 0.25}
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.quaternion import angle_between
+
+    with displayed(ctx, doc):   # the viewport's evaluation shows the pending angle (rest rotation: identity)
+        shown = evaluate(doc, doc.time_s).armatures["rig"]
+    keyed = evaluate(doc, doc.time_s).armatures["rig"]
+    i = shown.index["arm"]
+    assert float(angle_between(shown.local_rotation[i], quat_from_euler(np.array([0, 0, 0.25]), "xyz"))) < 1e-9
+    assert float(angle_between(keyed.local_rotation[i], quat_from_euler(np.array([0, 0, 0.5]), "xyz"))) < 1e-6
+    assert edit_property(ctx, owner, "location", {0: 0.5}) == "set"   # not animated: the rest value, one step
+    assert armature_of(doc.objects["rig"]).bone("arm").value("location")[0] == 0.5 and ctx.undo_stack.count() == 1
+    assert pending_of(ctx).values(doc) == {"rig/bones[arm]/rotation_euler[2]": 0.25}   # kept across that edit
+    assert key_property(ctx, "rig/bones[arm]/rotation_euler[2]")   # I: the pending value
+    assert doc.curves["rz"].sample([0.5])[0] == pytest.approx(0.25) and not pending_of(ctx).values(doc)
+    assert ctx.undo_stack.undoText() == "Insert Keyframe · Rig ▸ arm · Rotation Z"
+    ctx.auto_key = True
+    assert edit_property(ctx, owner, "scale", {1: 2.0}) == "keyed"   # auto-key on: a new curve, one key
+    assert doc.curve_for("rig/bones[arm]/scale[1]")[1].values.tolist() == [2.0]
+    assert delete_property_key(ctx, "rig/bones[arm]/scale[1]")   # the last key: the curve goes, the value stays
+    assert doc.curve_for("rig/bones[arm]/scale[1]") is None
+    assert armature_of(doc.objects["rig"]).bone("arm").value("scale")[1] == 2.0
+    assert clear_property_keys(ctx, "rig/bones[arm]/rotation_euler[2]")
+    assert doc.curve_for("rig/bones[arm]/rotation_euler[2]") is None
+    assert armature_of(doc.objects["rig"]).bone("arm").value("rotation_euler")[2] == pytest.approx(0.25)

@@ -12,7 +12,8 @@ saved as ``"mute": true`` on the channel's object in the project file, absent wh
 
 A channel is named by its key in the document, ``("curves", id)`` or ``("rotation_tracks", id)``;
 :func:`resolve_channels` also takes a channel's target path (``"ball/location[2]"``) or an owner
-(``"ball"``, ``"rig/bones[arm]"``: all of its channels, the object group of the channel lists).
+(``"ball"``: the object's channels and its bones'; ``"rig/bones[arm]"``: that bone's; the group
+rows of the channel lists).
 :func:`set_channel_flags` is the one pure edit of the flags (one patch: one undo step).
 
 May import: ``core.document``, ``core.target``, ``core.properties``, ``core.curves``, ``core.rotation``,
@@ -22,6 +23,7 @@ May import: ``core.document``, ``core.target``, ``core.properties``, ``core.curv
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Iterable
 
 import numpy as np
@@ -55,11 +57,19 @@ def _owner(target: str) -> str | None:
         return None
 
 
+def _object(target: str) -> str | None:
+    try:
+        return parse_target(target).object_id
+    except ValueError:
+        return None
+
+
 def resolve_channels(document: Document, targets: Iterable) -> list[ChannelKey]:
     """The channel keys ``targets`` name, each once, in the order given.
 
     An item is a channel key (``("curves", id)``), a channel's target path (``"ball/location[2]"``,
-    ``"ball/rotation_quaternion"``) or an owner (``"ball"``, ``"rig/bones[arm]"``: all its channels).
+    ``"ball/rotation_quaternion"``) or an owner (``"ball"``: all its channels, its bones' too;
+    ``"rig/bones[arm]"``: the bone's).
     ValueError names an item that names nothing.
     """
     out: dict[ChannelKey, None] = {}
@@ -74,7 +84,7 @@ def resolve_channels(document: Document, targets: Iterable) -> list[ChannelKey]:
         found = [(c, cid) for c in _COLLECTIONS for cid, v in getattr(document, c).items() if v.target == item]
         if not found:
             found = [(c, cid) for c in _COLLECTIONS for cid, v in getattr(document, c).items()
-                     if _owner(v.target) == item]
+                     if _owner(v.target) == item or (item in document.objects and _object(v.target) == item)]
         if not found:
             raise ValueError(f"{item!r} names no curve, rotation track or animated object of the document")
         out.update(dict.fromkeys(found))
@@ -82,12 +92,9 @@ def resolve_channels(document: Document, targets: Iterable) -> list[ChannelKey]:
 
 
 def _with_flags(channel, flags: dict):
-    if isinstance(channel, Curve):
-        return channel.replace(**flags)
-    settings = channel.settings()
-    settings.update(flags)
-    return RotationTrack.from_arrays(channel.target, channel.key_ids, channel.times, channel.values,
-                                     channel.interp, **settings)
+    """The channel with these flags: the same key arrays (nothing is recomputed, so the keys and
+    handles stay bit for bit what they were)."""
+    return dataclasses.replace(channel, **flags)
 
 
 def set_channel_flags(document: Document, targets: Iterable, mute: bool | None = None, lock: bool | None = None,

@@ -146,13 +146,18 @@ def test_a_flag_that_is_not_a_boolean_is_a_problem_at_its_path():
         loads_project(json.dumps(data))
 
 
-@pytest.mark.parametrize("name", ["showcase", "gimbal_lock", "actions_demo"])
-def test_example_files_load_and_save_byte_identically(name, tmp_path):
-    path = EXAMPLES / f"{name}.animproj"
-    doc = load_project(path)
-    assert not any(c.mute or c.lock or c.hide for c in doc.curves.values())
-    save_project(doc, tmp_path / path.name)
-    assert (tmp_path / path.name).read_bytes() == dumps_project(load_project(tmp_path / path.name)).encode()
+@pytest.mark.parametrize("name", ["showcase", "gimbal_lock", "path_demo", "skinning_demo"])
+def test_example_files_load_without_flags_and_toggling_them_off_again_saves_the_same_bytes(name):
+    doc = load_project(EXAMPLES / f"{name}.animproj")
+    channels = list(doc.curves.values()) + list(doc.rotation_tracks.values())
+    assert channels and not any(c.mute or c.lock or c.hide for c in channels)
+    before = dumps_project(doc)
+    assert '"mute"' not in before and '"lock"' not in before and '"hide"' not in before
+    owners = sorted({c.target.split("/")[0] for c in channels})
+    doc.apply_patch(set_channel_flags(doc, owners, mute=True, lock=True, hide=True))
+    assert dumps_project(doc) != before
+    doc.apply_patch(set_channel_flags(doc, owners, mute=False, lock=False, hide=False))
+    assert dumps_project(doc) == before
 
 
 def test_sample_cli_honours_mute(tmp_path, capsys):
@@ -185,3 +190,24 @@ def test_gltf_export_leaves_muted_channels_out():
     assert without_muted(doc) is not doc and "r" not in without_muted(doc).rotation_tracks
     clean = _doc()
     assert without_muted(clean) is clean
+
+
+def test_channels_stored_in_actions_keep_their_flags_through_save_load_and_switching():
+    from animeditor.core.actions.edits import set_active_action
+
+    doc = load_project(EXAMPLES / "actions_demo.animproj")
+    walk = doc.actions["walk"]
+    cid = "character_walk_thigh_l"
+    muted = walk.with_stored({**walk.stored_curves, cid: walk.stored_curves[cid].replace(mute=True, lock=True)})
+    doc.apply_patch({("actions", "walk"): muted})
+    text = dumps_project(doc)
+    assert json.loads(text)["actions"]["walk"]["curves"][cid]["mute"] is True
+    back = loads_project(text)
+    stored = back.actions["walk"].stored_curves[cid]
+    assert stored.mute and stored.lock and not stored.hide
+    assert dumps_project(back) == text
+    # made active, the channel moves into the document's curves with its flags
+    owner = stored.target.split("/")[0]
+    back.apply_patch(set_active_action(back, owner, "walk"))
+    live = [c for c in back.curves.values() if c.target == stored.target]
+    assert len(live) == 1 and live[0].mute and live[0].lock

@@ -492,3 +492,21 @@ def test_an_empty_plot_says_why(editor, qtbot):
     qtbot.keyClick(widget.plot, Qt.Key.Key_H, Qt.KeyboardModifier.ShiftModifier)   # nothing unselected
     press(qtbot, widget, Qt.Key.Key_H)
     assert widget.displayed_ids() == [] and "hidden" in widget.empty_label.text()
+
+
+def test_free_g_and_s_take_a_time_and_a_value_amount_with_tab(editor, qtbot):
+    widget, doc, stack, sel = editor
+    sel.select_keys([("bx", "b")])
+    start_at(qtbot, widget)
+    press(qtbot, widget, Qt.Key.Key_G, Qt.Key.Key_4)
+    assert "Δt +4 frames   Δv +0" in widget.readout.text() and "Tab" in widget.readout.text()
+    press(qtbot, widget, Qt.Key.Key_Tab, Qt.Key.Key_0, Qt.Key.Key_Period, Qt.Key.Key_2, Qt.Key.Key_5)
+    assert "Δt +4 frames   Δv +0.25" in widget.readout.text() and "typed 4, 0.25◂" in widget.readout.text()
+    press(qtbot, widget, Qt.Key.Key_Return)
+    assert frames(doc, "bx") == [0, 28, 48] and values(doc, "bx") == [0.0, 1.25, 0.25]
+    doc.set_frame(28)
+    sel.select_keys([("bx", "b"), ("bx", "c")])
+    press(qtbot, widget, Qt.Key.Key_S, Qt.Key.Key_2, Qt.Key.Key_Tab, Qt.Key.Key_3, Qt.Key.Key_Return)
+    # time ×2 about frame 28 (28, 48 -> 28, 68), values ×3 about their middle 0.75 (1.25, 0.25 -> 2.25, -0.75)
+    assert frames(doc, "bx") == [0, 28, 68] and values(doc, "bx") == pytest.approx([0.0, 2.25, -0.75])
+    assert stack.count() == 2

@@ -36,5 +36,6 @@ TABLE = register(KeyTable("curve_editor", "Curve Editor", [
 ]))
 
 MODAL_HELP = ("While G, S or R runs: X / Y constrain to time / value (again: free) · digits, '.', '-' type an "
-              "exact amount (frames along X, values along Y, a factor for S, degrees for R) · Backspace edits it · "
+              "exact amount (frames along X, values along Y, a factor for S, degrees for R; free, Tab goes from the time "
+              "amount to the value amount: G 10 Tab 0.5) · Backspace edits it · "
               "Ctrl snaps · Enter or left click confirms · Esc or right click cancels")

@@ -91,6 +91,10 @@ class CurvePlotWidget(pg.PlotWidget):
                 and self.claims_key(event)):
             event.accept()
             return True
+        if (event.type() == QEvent.Type.KeyPress and event.key() in (Qt.Key.Key_Tab, Qt.Key.Key_Backtab)
+                and self.tool is not None and self.tool.modal()):
+            self.keyPressEvent(event)  # Tab is the running G's (next typed component), not focus traversal
+            return True
         return super().event(event)
 
     def mouseMoveEvent(self, event) -> None:  # noqa: N802 - Qt override

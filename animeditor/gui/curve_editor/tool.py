@@ -10,7 +10,7 @@ through the editor's *preview*, computed by the fast windowed ``preview.preview_
 R turns the selected keys' handles (:mod:`rotate`) by the on-screen angle the mouse sweeps about
 the keys' middle. G, S and R take Blender's modal keys (``gui.keys.transform.ModalInput``): X / Y
 constrain to time / value, a typed amount is exact (frames along X, display units along Y, a factor
-for S, degrees for R); Ctrl snaps (a move's value to the grid's minor step, a scale's factor to
+for S, degrees for R; while free, Tab goes from the time amount to the value amount); Ctrl snaps (a move's value to the grid's minor step, a scale's factor to
 0.1, R to 5°; time snaps to whole frames unless Alt). The conversion keeps a readout of the edit
 (Δtime / Δvalue, factor, angle) that the editor's header shows while any transform runs, a plain
 key drag included.
@@ -64,14 +64,17 @@ class CurveConversion:
 
     def edit_for(self, transform: KeyTransform, scene_pos: QPointF, modifiers):
         modal_input = transform.input
-        typed = modal_input.value() if modal_input is not None else None
         axis = modal_input.axis if modal_input is not None else None
+        typed = None  # (time, value) typed amounts, or None when the mouse decides
+        if modal_input is not None and modal_input.typed:
+            first, second = modal_input.pair()
+            typed = (first, second)
         if transform.kind == MOVE:
             edit, text = self._move(transform, scene_pos, modifiers, typed, axis)
         elif transform.kind == SCALE:
             edit, text = self._scale(transform, scene_pos, modifiers, typed, axis)
         else:
-            edit, text = self._rotate(transform, scene_pos, modifiers, typed)
+            edit, text = self._rotate(transform, scene_pos, modifiers, None if typed is None else typed[0] or 0.0)
         extra = modal_input.describe() if modal_input is not None else ""
         self.readout = text + (f"   [{extra}]" if extra else "")
         return edit
@@ -93,8 +96,9 @@ class CurveConversion:
             dy_display = 0.0
         elif axis == "y":
             dx_frames = 0.0
-        if typed is not None:  # an exact amount: frames along X (the default), display units along Y
-            dx_frames, dy_display = (0.0, typed) if axis == "y" else (typed, 0.0)
+        if typed is not None:  # exact amounts: frames along X, display units along Y (free: time Tab value)
+            first, second = (t or 0.0 for t in typed)
+            dx_frames, dy_display = {"x": (first, 0.0), "y": (0.0, first)}.get(axis, (first, second))
         else:
             if not modifiers & Qt.KeyboardModifier.AltModifier or modifiers & Qt.KeyboardModifier.ControlModifier:
                 dx_frames = float(round(dx_frames))
@@ -109,8 +113,11 @@ class CurveConversion:
         editor = self.editor
         doc = editor.document
         fps = doc.fps
-        if typed is not None:
-            factor = typed
+        value_factor = None
+        if typed is not None:  # a uniform factor, or time Tab value factors
+            factor = typed[0] if typed[0] is not None else 1.0
+            if axis is None and typed[1] is not None:
+                value_factor = typed[1]
         else:
             px, py = editor.data_to_scene(float(doc.frame), self.value_pivot)
             start = transform.start_pos
@@ -121,7 +128,7 @@ class CurveConversion:
             if modifiers & Qt.KeyboardModifier.ControlModifier:
                 factor = max(round(factor * 10.0) / 10.0, 0.1)
         time_factor = 1.0 if axis == "y" else max(factor, 0.01)  # time cannot be reversed
-        value_factor = 1.0 if axis == "x" else factor
+        value_factor = 1.0 if axis == "x" else (factor if value_factor is None else value_factor)
         snap = not modifiers & Qt.KeyboardModifier.AltModifier or bool(modifiers & Qt.KeyboardModifier.ControlModifier)
         pivots = {c: float(editor.mapping(c).to_value(self.value_pivot)) for c in transform.keys}
         edit = retime.Scale(doc.time_s, time_factor, snap_fps=fps if snap else None, value_factor=value_factor,

@@ -11,7 +11,8 @@ changed under it (an undo, a script), since its preview no longer matches the do
 
 Modal transforms of an editor that opts in (``typed_input=True``) also take Blender's modal keys
 (:class:`ModalInput`): ``X`` / ``Y`` constrain to the time or the value axis (pressing the same
-one again frees it), digits, ``.``, ``-`` and Backspace type an exact amount (``G Y 0.5 Enter``), and
+one again frees it), digits, ``.``, ``-`` and Backspace type an exact amount (``G Y 0.5 Enter``;
+free, Tab goes from the time to the value component: ``G 10 Tab 0.5``), and
 each key re-asks the conversion for the edit at the last mouse position, so the preview follows.
 Besides ``move`` and ``scale`` there is a third kind, ``rotate`` (the curve editor's R), whose edit
 is any object with ``is_identity``, ``map_times`` and ``apply(curve, key_ids, curve_id)``.
@@ -44,19 +45,35 @@ _DIGITS = {getattr(Qt.Key, f"Key_{d}"): str(d) for d in range(10)}
 class ModalInput:
     """The modal keys of a G / S / R (Blender's numeric input and axis constraints).
 
-    ``axis`` is None (free), ``"x"`` (time only) or ``"y"`` (value only); ``text`` the amount typed
-    so far (``""``: none, the mouse decides). :meth:`value` is the typed amount (None while nothing
-    or only ``-`` / ``.`` is typed)."""
+    ``axis`` is None (free), ``"x"`` (time only) or ``"y"`` (value only). Typed amounts: while free,
+    two components (time, value) with Tab going from one to the other (``G 10 Tab 0.5``); with an
+    axis, one. ``text`` is the active component's text; :meth:`value` the first component (what a
+    constrained move, a uniform scale or a rotation uses), :meth:`pair` both (None: not typed)."""
 
     def __init__(self) -> None:
         self.axis: str | None = None
-        self.text = ""
+        self._texts = ["", ""]
+        self.component = 0
+
+    @property
+    def text(self) -> str:
+        return self._texts[self.component]
+
+    @text.setter
+    def text(self, value: str) -> None:
+        self._texts[self.component] = value
 
     def key(self, key) -> bool:
         """Take a key; True if it was one of the modal keys (and so changed the input)."""
         if key in (Qt.Key.Key_X, Qt.Key.Key_Y):
             axis = "x" if key == Qt.Key.Key_X else "y"
             self.axis = None if self.axis == axis else axis
+            self.component = 0   # what was typed applies to the constrained axis
+            self._texts[1] = ""
+        elif key in (Qt.Key.Key_Tab, Qt.Key.Key_Backtab):
+            if self.axis is not None:
+                return True      # one component only: nothing to go to
+            self.component = 1 - self.component
         elif key in _DIGITS:
             self.text += _DIGITS[key]
         elif key in (Qt.Key.Key_Period, Qt.Key.Key_Comma):
@@ -70,22 +87,40 @@ class ModalInput:
             return False
         return True
 
-    def value(self) -> float | None:
+    @staticmethod
+    def _number(text: str) -> float | None:
         try:
-            return float(self.text)
+            return float(text)
         except ValueError:
             return None
 
+    def value(self) -> float | None:
+        """The first component's typed amount (None while nothing or only ``-`` / ``.`` is typed)."""
+        return self._number(self._texts[0])
+
+    def pair(self) -> tuple[float | None, float | None]:
+        """Both components' typed amounts (time, value); None for one not typed."""
+        return self._number(self._texts[0]), self._number(self._texts[1])
+
+    @property
+    def typed(self) -> bool:
+        return any(self._number(t) is not None for t in self._texts)
+
     def describe(self) -> str:
-        """``"along value (Y) · typed 0.5"``: a suffix for a readout (empty when nothing is constrained or typed)."""
+        """``"along value (Y) · typed 0.5"``: a suffix for a readout (empty when nothing is
+        constrained or typed); while free with two components, ``typed 10, 0.5◂`` (◂: the active one)."""
         parts = []
         if self.axis:
             parts.append(f"along {'time' if self.axis == 'x' else 'value'} ({self.axis.upper()})")
-        if self.text:
-            parts.append(f"typed {self.text}")
+            if self._texts[0]:
+                parts.append(f"typed {self._texts[0]}")
+        elif self.component == 1 or self._texts[1]:
+            first, second = (t or "0" for t in self._texts)
+            marks = ("◂", "") if self.component == 0 else ("", "◂")
+            parts.append(f"typed {first}{marks[0]}, {second}{marks[1]} (Tab: the other)")
+        elif self._texts[0]:
+            parts.append(f"typed {self._texts[0]} (Tab: the value)")
         return " · ".join(parts)
-
-Previewer = Callable[[Mapping[str, Curve], Mapping[str, list[str]], retime.Retime], dict[str, Curve]]
 
 
 class Conversion(Protocol):
@@ -218,7 +253,7 @@ class KeyTransform:
     # ----------------------------------------------------------------- the shared modal keys and buttons
     def key_press(self, key) -> bool:
         """Esc cancels; Enter/Return confirms a modal transform; with typed input, the modal keys
-        (X, Y, digits, ., -, Backspace) change the input and the preview. True if the key was used."""
+        (X, Y, Tab, digits, ., -, Backspace) change the input and the preview. True if the key was used."""
         if key == Qt.Key.Key_Escape:
             self.cancel()
             return True

@@ -6,7 +6,8 @@ copy buffer), ``menus`` (the Key menu's interpolation, easing, handle and extrap
 ``euler_filter_command`` (Key ▸ Euler Filter), ``channel_rows`` (the object and channel rows both
 editors list), ``transform`` (the one key-transform engine behind both editors' drags, G and S),
 ``units`` (Euler rotations shown in degrees: the curve editor and the properties panel),
-``channel_flags`` (mute / lock / hide toggles of channels and object groups as undo steps).
+``channel_flags`` (mute / lock / hide toggles of channels and object groups as undo steps),
+``mocap_commands`` / ``mocap_dialogs`` (Key ▸ Reduce…, Smooth…, Bake…, Clean Keys…, Clean Channels…).
 
 May import: ``gui``'s top-level modules (commands, selection), core. Imported by: ``gui.dope_sheet``,
 ``gui.curve_editor``, ``gui.app``.

@@ -510,3 +510,34 @@ def test_free_g_and_s_take_a_time_and_a_value_amount_with_tab(editor, qtbot):
     # time ×2 about frame 28 (28, 48 -> 28, 68), values ×3 about their middle 0.75 (1.25, 0.25 -> 2.25, -0.75)
     assert frames(doc, "bx") == [0, 28, 68] and values(doc, "bx") == pytest.approx([0.0, 2.25, -0.75])
     assert stack.count() == 2
+
+
+def test_selecting_a_bone_shows_and_frames_only_that_bones_channels(qtbot):
+    from animeditor.core.document import Document as Doc
+
+    bones = [{"name": "upper", "parent": None, "length": 1.0},
+             {"name": "lower", "parent": "upper", "rest": {"location": [0, 1, 0]}, "length": 1.0,
+              "rotation_mode": "xyz"}]
+    curves = {
+        "rig_x": Curve.from_keys("rig/location[0]", [k(0, 0.0, "a"), k(10, 1.0, "b")]),
+        "up_z": Curve.from_keys("rig/bones[upper]/location[2]", [k(0, 0.0, "a"), k(10, 0.1, "b")]),
+        "low_z": Curve.from_keys("rig/bones[lower]/rotation_euler[2]", [k(0, 0.0, "a"), k(40, math.radians(300), "b")]),
+    }
+    doc = Doc.from_parts(fps=FPS, frame_range=(0, 48), curves=curves, objects={
+        "rig": SceneObject(name="Rig", kind="armature", data={"armature": {"bones": bones}})})
+    stack, sel = QUndoStack(), Selection()
+    widget = CurveEditor(doc, stack, sel)
+    qtbot.addWidget(widget)
+    widget.resize(1000, 500)
+    widget.show()
+    qtbot.waitExposed(widget)
+    sel.select_objects(["rig"])
+    assert widget.displayed_ids() == ["rig_x", "up_z", "low_z"]
+    sel.select_bones([("rig", "lower")])
+    assert widget.displayed_ids() == ["low_z"]
+    assert widget.channel_list.item_for("rig/bones[lower]").text() == "Rig ▸ lower"
+    (x0, x1), (y0, y1) = widget.view_box.viewRange()
+    assert x0 <= 0 and 40 <= x1 < 60 and y0 <= 0 and 300 <= y1 < 400     # framed on the bone's curve (degrees)
+    sel.select_bones([("rig", "upper")])
+    assert widget.displayed_ids() == ["up_z"]
+    assert widget.view_box.viewRange()[1][1] < 5

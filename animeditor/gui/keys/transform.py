@@ -123,6 +123,9 @@ class ModalInput:
         return " · ".join(parts)
 
 
+Previewer = Callable[[Mapping[str, Curve], Mapping[str, list[str]], retime.Retime], dict[str, Curve]]
+
+
 class Conversion(Protocol):
     """What an editor supplies to a :class:`KeyTransform`."""
 

@@ -302,7 +302,12 @@ class PropertiesPanel(ContextView, QScrollArea):
         return (shown_value(self.editor_context, target) if state else rest), state
 
     def _aim(self, spin: FieldSpin, oid: str, prop: str, component: int) -> None:
+        """Tell ``spin`` which property it edits (its label only rebuilt when the document changed)."""
         target = format_target(oid, prop, component)
+        stamp = (target, id(self.document), self.document.revision)
+        if getattr(spin, "_aimed", None) == stamp:
+            return
+        spin._aimed = stamp
         spin.set_target(self.editor_context, target, scale=display_scale(prop),
                         label=property_title(self.document, target))
 

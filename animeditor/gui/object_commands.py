@@ -207,8 +207,12 @@ def _animated(document: Document, target: str):
 
 
 def _keyed_curve(curve, t: float, value: float):
+    """``curve`` with a key at ``t`` of ``value`` (the key there keeps its settings; the same curve
+    when it already holds exactly that)."""
     near = np.flatnonzero(np.abs(curve.times - t) <= TIME_EPSILON_S)
     if near.size:
+        if float(curve.values[int(near[0])]) == float(value):
+            return curve
         return set_values(curve, [curve.key_ids[int(near[0])]], [float(value)])
     return insert_value(curve, t, float(value))
 

@@ -434,3 +434,19 @@ def test_edit_property_on_a_bone_follows_auto_key(qtbot):
     assert clear_property_keys(ctx, "rig/bones[arm]/rotation_euler[2]")
     assert doc.curve_for("rig/bones[arm]/rotation_euler[2]") is None
     assert armature_of(doc.objects["rig"]).bone("arm").value("rotation_euler")[2] == pytest.approx(0.25)
+
+
+def test_a_locked_channel_is_grey_and_refuses_edits(qtbot, make_panel):
+    doc = _animated_document()
+    doc.set_curve("ball_x", doc.curves["ball_x"].replace(lock=True))
+    panel, ctx = make_panel(doc)
+    field = panel.location_spins[0]
+    assert field.anim == "locked" and field.palette().base().color().name() == "#3a3a3a"
+    assert "Locked channel" in field.toolTip()
+    qtbot.mouseClick(field, Left)
+    assert not field.is_editing()          # no typing
+    drag(qtbot, field, 40)
+    assert field.value() == -2.0 and ctx.undo_stack.count() == 0   # no scrubbing
+    field.setFocus()
+    qtbot.keyClick(field, Qt.Key.Key_I)   # and no key: the channel's keys are locked
+    assert len(doc.curves["ball_x"]) == 2 and ctx.undo_stack.count() == 0

@@ -4,8 +4,8 @@ The scene: 60 objects and a 60-bone armature (a chain), every one with a quatern
 and three location curves keyed on every frame at 30 fps for 60 s (1,801 keys each: 216k quaternion
 keys, 648k curve keys). Printed, all from the same run:
 
-* whole-range ``sample --objects`` evaluation (``cli.sample.sample_report`` over frames 0:1800: every
-  channel, object and bone transform) against a numpy floor: one vectorised slerp of every track at
+* whole-range ``sample --objects`` evaluation (``cli.sample.sample_report(..., as_arrays=True)`` over
+  frames 0:1800: every channel, object and bone transform of the report, in arrays) against a numpy floor: one vectorised slerp of every track at
   every time (one ``searchsorted`` per track, the slerp arithmetic on all samples) plus one linear
   interpolation of every location curve; target <= 2x;
 * the CLI end to end (``animeditor sample PROJECT --frames 0:1800 --objects`` in a subprocess: load,
@@ -112,7 +112,7 @@ def whole_range(doc: Document, times_s: np.ndarray) -> float:
     from animeditor.cli.sample import sample_report
 
     start = time.perf_counter()
-    sample_report(doc, times_s, objects=True)
+    sample_report(doc, times_s, objects=True, as_arrays=True)   # every number of the report, in arrays
     return time.perf_counter() - start
 
 

@@ -428,15 +428,15 @@ class PackedCurves:
             if untabulated.size:
                 self._tabulate(np.unique(untabulated))
                 states = self._states.take(row)
-        f = self._floats.take(row, axis=1)
-        ints = self._ints.take(row, axis=1)
+        f = self._floats[:, row]   # (indexing, not take(axis=1): numpy gathers columns far faster so)
+        ints = self._ints[:, row]
         where = (t - f[X0]) * f[SCALE]
         piece = np.minimum(where.astype(np.intp), ints[LAST_PIECE])
         column = ints[BASE] + piece
         u = 2.0 * (where - piece) - 1.0
         if self._has_searched_rows:
             self._search_pieces(t, row, states, column, u)
-        s = horner_u(self._store.array.take(column, axis=1), u)
+        s = horner_u(self._store.array[:, column], u)
         s = newton(f[C0] - t, f[C1], f[C2], f[C3], f[D1], f[D2], s)
         values = ((f[Y3] * s + f[Y2]) * s + f[Y1]) * s + f[Y0]
         values = np.where(f[X0] == t, f[Y0], values)  # exactly the key's value on a key

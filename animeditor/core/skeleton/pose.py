@@ -126,13 +126,34 @@ class ArmatureLayout:
 
 
 def compose_each_time(loc: np.ndarray, rot: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """``compose_trs`` of (k, n, ...) stacks, one time (row of n) per call: ``quaternion.to_matrix``
-    multiplies by a BLAS matrix product whose rounding depends on the number of rows, so composing
-    each time's n rows alone gives exactly the bits of a frame evaluated alone."""
-    out = np.empty(loc.shape[:-1] + (4, 4))
-    if loc.shape[1]:
-        for j in range(loc.shape[0]):
+    """``compose_trs`` of (k, n, ...) stacks with, at every time, the bits of ``compose_trs`` of
+    that time's n rows alone: ``quaternion.to_matrix`` finishes with a BLAS matrix product whose
+    rounding depends on how many rows it is given, so the same arithmetic runs here on a stack of
+    per-time products (numpy's ``matmul`` makes the very same BLAS call for each (n, 10) slice)."""
+    from animeditor.core.rotation.quaternion import _BLOCK, _MONOMIAL_PAIRS, _MONOMIAL_TO_MATRIX, _require_nonzero
+
+    k, n = loc.shape[0], loc.shape[1]
+    out = np.zeros((k, n, 4, 4))
+    if not (k and n):
+        return out
+    if n > _BLOCK:   # to_matrix would cut each time's rows in blocks: compose time by time
+        for j in range(k):
             out[j] = compose_trs(loc[j], rot[j], scale[j])
+        return out
+    q = np.asarray(rot, dtype=np.float64)
+    p = np.empty((k, len(_MONOMIAL_PAIRS), n))
+    for m, (i, j) in enumerate(_MONOMIAL_PAIRS):
+        np.multiply(q[..., i], q[..., j], out=p[:, m])
+    s = np.add(p[:, 0], p[:, 1])
+    s += p[:, 2]
+    s += p[:, 3]
+    _require_nonzero(s, "convert to a matrix")
+    np.divide(1.0, s, out=s)
+    p *= s[:, None, :]
+    matrices = np.matmul(p.transpose(0, 2, 1), _MONOMIAL_TO_MATRIX).reshape(k, n, 3, 3)
+    out[..., :3, :3] = matrices * np.asarray(scale, dtype=np.float64)[..., None, :]
+    out[..., :3, 3] = loc
+    out[..., 3, 3] = 1.0
     return out
 
 

@@ -157,7 +157,10 @@ def build_frame(
         world = object_pose.world_matrix
         is_selected = object_id in selected
         if obj.kind == "mesh":
-            color = object_pose.values.get("color")
+            try:   # (not .values: that builds a dict of every property, per object per frame)
+                color = object_pose.value("color")
+            except KeyError:
+                color = None
             # Curves may overshoot [0, 1] (Bezier, back/elastic easing); the GPU colour may not.
             rgba = (0.8, 0.8, 0.8, 1.0) if color is None else tuple(min(max(c, 0.0), 1.0) for c in color.tolist())
             try:

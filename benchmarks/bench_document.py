@@ -5,7 +5,11 @@
 Each figure is a ratio to a baseline measured in the same run:
 - evaluate one frame of a document with 1,000 curves (10 keys each, bezier/linear/constant mix, on
   ~111 objects) / a Python loop of ``numpy.interp`` over the same 1,000 curves — target ≤ 0.2;
-- project load of 100 curves × 10,000 keys / ``json.load`` of the same file — target ≤ 3.
+- project load of 100 curves × 10,000 keys (1M keys) / ``json.load`` of the same file — target ≤ 0.75
+  (msgspec decodes keys straight into rows: io/project/fast_load.py); the standard-library path the
+  loader falls back to for files the fast path leaves (older formats, problems) is printed too;
+- project save of the same document / ``json.dump`` of the same content (``json.load`` of the file)
+  — target ≤ 1 (the bytes are the format's: one key a line, fixed field order, shortest floats).
 """
 
 from __future__ import annotations
@@ -77,24 +81,48 @@ def bench_frame(rng) -> dict:
             "base_ms": base_s * 1e3, "ratio": ours_s / base_s, "target": 0.2}
 
 
-def bench_load(rng) -> dict:
+def bench_load_and_save(rng) -> list[dict]:
+    from animeditor.io.project import load as load_module
+
     doc = _document(100, 10_000, rng)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "big.animproj"
         save_project(doc, path)
+        size_mb = path.stat().st_size / 1e6
+        with open(path, "rb") as f:
+            raw = json.load(f)
 
-        def ours():
+        def load_ours():
             load_project(path)
 
-        def baseline():
+        def load_standard():
+            fast = load_module.fast_decode
+            load_module.fast_decode = lambda data: None
+            try:
+                load_project(path)
+            finally:
+                load_module.fast_decode = fast
+
+        def json_load():
             with open(path, "rb") as f:
                 json.load(f)
 
-        ours_s = best_of(ours, repeat=3)
-        base_s = best_of(baseline, repeat=3)
-        size_mb = path.stat().st_size / 1e6
-    return {"name": f"project load 100 curves x 10,000 keys ({size_mb:.0f} MB) / json.load", "ours_ms": ours_s * 1e3,
-            "base_ms": base_s * 1e3, "ratio": ours_s / base_s, "target": 3.0}
+        def save_ours():
+            save_project(doc, path)
+
+        def json_dump():
+            with open(Path(tmp) / "plain.json", "w", encoding="utf-8") as f:
+                json.dump(raw, f)
+
+        load_s, standard_s, base_s = (best_of(fn, repeat=3) for fn in (load_ours, load_standard, json_load))
+        save_s, dump_s = (best_of(fn, repeat=3) for fn in (save_ours, json_dump))
+    name = f"100 curves x 10,000 keys ({size_mb:.0f} MB)"
+    return [{"name": f"project load {name} / json.load", "ours_ms": load_s * 1e3, "base_ms": base_s * 1e3,
+             "ratio": load_s / base_s, "target": 0.75},
+            {"name": "  (standard-library fallback path) / json.load", "ours_ms": standard_s * 1e3,
+             "base_ms": base_s * 1e3, "ratio": standard_s / base_s, "target": 3.0},
+            {"name": f"project save {name} / json.dump", "ours_ms": save_s * 1e3, "base_ms": dump_s * 1e3,
+             "ratio": save_s / dump_s, "target": 1.0}]
 
 
 def report(rows: list[dict]) -> None:
@@ -106,7 +134,7 @@ def report(rows: list[dict]) -> None:
 
 def main() -> int:
     rng = np.random.default_rng(7)
-    rows = [bench_frame(rng), bench_load(rng)]
+    rows = [bench_frame(rng), *bench_load_and_save(rng)]
     report(rows)
     return 0
 

@@ -221,4 +221,5 @@ def test_the_schema_and_the_core_name_the_same_things():
     assert tuple(d["curve"]["properties"]["auto_smoothing"]["enum"]) == V.AUTO_SMOOTHINGS
     assert tuple(d["object"]["properties"]["rotation_mode"]["enum"]) == ROTATION_MODES
     assert tuple(d["mesh_ref"]["oneOf"][0]["properties"]["primitive"]["enum"]) == tuple(PRIMITIVES)
-    assert tuple(d["rotation_track"]["properties"]["keys"]["items"]["properties"]["interp"]["enum"]) == ROTATION_INTERPOLATIONS
+    assert d["rotation_track"]["properties"]["keys"]["items"] == {"$ref": "#/$defs/rotation_key"}
+    assert tuple(d["rotation_key"]["properties"]["interp"]["enum"]) == ROTATION_INTERPOLATIONS

@@ -230,10 +230,21 @@ def _local_handles(times, values, hl, hr, tl, tr, cycle: bool, smooth: bool, fps
         with np.errstate(over="ignore", under="ignore"):  # vanishing partners collapse onto the key
             ratio = la_safe / lb_safe
             follow_r = align & al_r & (la_safe > 1e-5)
-            hr[follow_r] = p2[follow_r] + (p2 - hl)[follow_r] / ratio[follow_r, None]
+            _settle(hr, follow_r, p2[follow_r] + (p2 - hl)[follow_r] / ratio[follow_r, None], p2)
             follow_l = align & al_l & (lb_safe > 1e-5)
-            hl[follow_l] = p2[follow_l] + (p2 - hr)[follow_l] * ratio[follow_l, None]
+            _settle(hl, follow_l, p2[follow_l] + (p2 - hr)[follow_l] * ratio[follow_l, None], p2)
     return locked
+
+
+def _settle(handles: np.ndarray, rows: np.ndarray, aligned: np.ndarray, keys: np.ndarray) -> None:
+    """Move ``handles[rows]`` to their ``aligned`` places, except those already there up to rounding
+    (a few ulps of the numbers involved): so aligning aligned handles changes no bit, and a curve
+    loaded and saved again gives the same bytes however often it goes round."""
+    current = handles[rows]
+    slack = 1e-12 * (np.abs(keys[rows]) + np.abs(current - keys[rows]) + np.abs(aligned))
+    moved = ~np.all(np.abs(aligned - current) <= slack, axis=1)
+    index = np.flatnonzero(rows)[moved]
+    handles[index] = aligned[moved]
 
 
 __all__ = ["end_extends_constant", "is_auto", "is_cyclic", "recalc_handles"]

@@ -4,7 +4,10 @@ Every problem (not JSON, wrong types, NaN/Inf, unknown names, equal key times, d
 missing asset files, a newer format_version) is collected into one :class:`ProjectError` naming each
 JSON path, what was expected and what was found; nothing half-loaded reaches the caller. Keys are
 validated column-wise (a fast path over whole arrays) and fall back to per-key schema checks only
-to name the exact problem, so a million keys load in a few times ``json.load``.
+to name the exact problem. Files of the current format are first decoded by msgspec straight into
+key rows (``io.project.fast_load``): a million keys load in less time than ``json.load`` alone
+takes; any file the fast path does not take, or finds a problem in, loads again through the
+standard library's parser, so what is accepted and every message are the standard path's.
 """
 
 from __future__ import annotations
@@ -27,6 +30,8 @@ from animeditor.core.scene_object import SceneObject
 from animeditor.core.target import target_object_id
 from animeditor.io.project.json_schema import Validator, join_path, project_schema
 from animeditor.io.project.errors import Problem, ProjectError, describe
+from animeditor.io.project.fast_load import KeyRows, QuaternionKeyRows
+from animeditor.io.project.fast_load import decode as fast_decode
 from animeditor.io.project.migrations import FORMAT, FORMAT_VERSION, migrate
 
 _KEY_FIELDS = frozenset(("id", "t", "value", "interp", "easing", "handle_left", "handle_right",
@@ -178,6 +183,37 @@ def _key_columns(keys: list) -> dict | None:
     return cols
 
 
+class _NotFast(Exception):
+    """The fast path met something it leaves to the standard path (which names the problem)."""
+
+
+def _bounded(*columns: np.ndarray) -> bool:
+    return all(c.size == 0 or bool(np.abs(c).max() <= MAX_MAGNITUDE) for c in columns)  # False for NaN too
+
+
+def _row_columns(keys: KeyRows) -> dict:
+    """Columns of decoded key rows (types, names and enums already checked by the decoder)."""
+    n = len(keys)
+    interp, easing, handle = V.INTERP_CODE, V.EASING_CODE, V.HANDLE_CODE
+    cols = dict(
+        key_ids=[k.id for k in keys], times=np.fromiter([k.t for k in keys], np.float64, n),
+        values=np.fromiter([k.value for k in keys], np.float64, n),
+        handle_left=np.array([k.handle_left for k in keys], dtype=np.float64).reshape(n, 2),
+        handle_right=np.array([k.handle_right for k in keys], dtype=np.float64).reshape(n, 2),
+        interp=np.fromiter([interp[k.interp] for k in keys], np.int8, n),
+        handle_left_type=np.fromiter([handle[k.handle_left_type] for k in keys], np.int8, n),
+        handle_right_type=np.fromiter([handle[k.handle_right_type] for k in keys], np.int8, n),
+        easing=np.fromiter([easing[k.easing] for k in keys], np.int8, n),
+        back=np.fromiter([k.back for k in keys], np.float64, n),
+        amplitude=np.fromiter([k.amplitude for k in keys], np.float64, n),
+        period_s=np.fromiter([k.period for k in keys], np.float64, n),
+    )
+    if not _bounded(cols["times"], cols["values"], cols["handle_left"], cols["handle_right"], cols["back"],
+                    cols["amplitude"], cols["period_s"]):
+        raise _NotFast
+    return cols
+
+
 def _flat_numbers(values: list, integer: bool) -> np.ndarray | None:
     """A long list of plain numbers as an array, or None when some item is not one (bools, strings,
     nested lists...: the validator then reports each)."""
@@ -194,6 +230,17 @@ def _joint_index_hook(values: list, path: str) -> bool:
 def _weight_hook(values: list, path: str) -> bool:
     a = _flat_numbers(values, False)
     return a is not None and (a.size == 0 or (bool(np.isfinite(a).all()) and a.min() >= 0 and a.max() <= 1e12))
+
+
+def _rotation_keys_hook(keys: list, path: str) -> bool:
+    # Decoded rows were checked against the schema's key type by the decoder; plain ones are walked.
+    if isinstance(keys, QuaternionKeyRows):
+        t = np.fromiter([k.t for k in keys], np.float64, len(keys))
+        v = np.array([k.value for k in keys], dtype=np.float64)
+        if not _bounded(t, v):
+            raise _NotFast
+        return True
+    return False
 
 
 def _with_strip_influences(o: dict) -> dict:
@@ -267,6 +314,9 @@ class _Loader:
         self.columns: dict[int, dict] = {}
 
     def _keys_hook(self, keys: list, path: str) -> bool:
+        if isinstance(keys, KeyRows):
+            self.columns[id(keys)] = _row_columns(keys)
+            return True
         cols = _key_columns(keys)
         if cols is None:
             return False
@@ -278,6 +328,7 @@ class _Loader:
             raise ProjectError(self.problems)
         raw = self._check_format(raw)
         validator = Validator(project_schema(), array_hooks={"#/$defs/key": self._keys_hook,
+                                                             "#/$defs/rotation_key": _rotation_keys_hook,
                                                              "#/$defs/joint_index": _joint_index_hook,
                                                              "#/$defs/weight": _weight_hook})
         self.problems += validator.validate(raw)
@@ -359,7 +410,8 @@ class _Loader:
                 tracks[tid] = track
         view = dict(raw.get("view", {}))
         time_s = view.get("time_s")
-        if not (isinstance(time_s, (int, float)) and not isinstance(time_s, bool) and math.isfinite(time_s)):
+        if not (isinstance(time_s, (int, float)) and not isinstance(time_s, bool) and math.isfinite(time_s)
+                and abs(time_s) <= MAX_MAGNITUDE):
             time_s = None
         preview = raw.get("preview_range")
         doc = Document.from_parts(fps=fps, frame_range=(int(start), int(end)), objects=objects, curves=curves,
@@ -505,11 +557,21 @@ class _Loader:
     def _build_track(self, tid: str, t: dict, path: str | None = None) -> RotationTrack | None:
         path = path or f"rotation_tracks.{tid}"
         keys = t["keys"]
-        for i, k in enumerate(keys):
-            if math.fsum(x * x for x in k["value"]) < 1e-24:
-                self.problems.append(Problem(f"{path}.keys[{i}].value", "a non-zero quaternion (w, x, y, z)",
-                                             str(k["value"])))
-        times = np.array([float(k["t"]) for k in keys])
+        n = len(keys)
+        if isinstance(keys, QuaternionKeyRows):
+            ids = [k.id for k in keys]
+            times = np.fromiter([k.t for k in keys], np.float64, n)
+            values = np.array([k.value for k in keys], dtype=np.float64).reshape(n, 4)
+            interp = [k.interp for k in keys]
+        else:
+            ids = [k["id"] for k in keys]
+            times = np.array([float(k["t"]) for k in keys], dtype=np.float64).reshape(n)
+            values = np.array([k["value"] for k in keys], dtype=np.float64).reshape(n, 4)
+            interp = [k["interp"] for k in keys]
+        for i in np.flatnonzero(np.einsum("ij,ij->i", values, values) < 1e-24)[:20]:
+            shown = values[i].tolist() if isinstance(keys, QuaternionKeyRows) else keys[int(i)]["value"]
+            self.problems.append(Problem(f"{path}.keys[{int(i)}].value", "a non-zero quaternion (w, x, y, z)",
+                                         str(shown)))
         order = np.argsort(times, kind="stable")
         for j in np.flatnonzero(np.diff(times[order]) <= TIME_EPSILON_S)[:20]:
             a, b = int(order[j]), int(order[j + 1])
@@ -520,14 +582,15 @@ class _Loader:
                 self.problems.append(Problem(f"{path}.keys[{b}].t", f"a time at least {TIME_EPSILON_S:g} s from "
                                              f"keys[{a}].t ({times[a]!r}; closer keys are one key to the editor)",
                                              repr(float(times[b]))))
-        ids = [k["id"] for k in keys]
         if len(set(ids)) != len(ids):
             self.problems.append(Problem(f"{path}.keys", "ids unique in the track", "a repeated id"))
         if self.problems:
             return None
-        return RotationTrack.from_keys(t["target"], [(k["id"], k["t"], k["value"], k["interp"]) for k in keys],
-                                       shortest_arc=t.get("shortest_arc", True), mute=t.get("mute", False),
-                                       lock=t.get("lock", False), hide=t.get("hide", False))
+        code = ROTATION_INTERP_CODE
+        return RotationTrack.from_arrays(t["target"], [ids[i] for i in order], times[order], values[order],
+                                         np.array([code[interp[i]] for i in order], dtype=np.int8),
+                                         shortest_arc=t.get("shortest_arc", True), mute=t.get("mute", False),
+                                         lock=t.get("lock", False), hide=t.get("hide", False))
 
 
 def loads_project(data: bytes | str, *, base_dir: str | Path | None = None, path: Path | None = None,
@@ -537,12 +600,22 @@ def loads_project(data: bytes | str, *, base_dir: str | Path | None = None, path
     Problems raise :class:`ProjectError`; warnings (an asset outside the project's folder: read, since
     the project names it, but worth a word) are appended to ``warnings`` when a list is given.
     """
-    loader = _Loader(Path(base_dir) if base_dir is not None else None)
-    raw = parse_json(data, loader.problems)
-    try:
-        doc = loader.load(raw)
-    except ProjectError as exc:
-        raise ProjectError(exc.problems, source=str(path) if path else None) from None
+    base = Path(base_dir) if base_dir is not None else None
+    doc = None
+    raw = fast_decode(data)
+    if raw is not None:
+        loader = _Loader(base)
+        try:
+            doc = loader.load(raw)
+        except (ProjectError, _NotFast):
+            doc = None  # the standard path loads it again and names every problem as it always has
+    if doc is None:
+        loader = _Loader(base)
+        raw = parse_json(data, loader.problems)
+        try:
+            doc = loader.load(raw)
+        except ProjectError as exc:
+            raise ProjectError(exc.problems, source=str(path) if path else None) from None
     if warnings is not None:
         warnings.extend(loader.warnings)
     doc.path = path

@@ -9,6 +9,13 @@ space clears the selection. The weight view (``set_weight_view``) colours the sk
 active bone's weights. Escape during a drag puts the camera back. The header over the top-left
 corner (``gui.viewport.onion_header``) toggles onion skinning: ghosts of the selected objects at
 other times (``render.onion``), in the viewport only.
+
+Quality: the widget's own framebuffer has no samples; the renderer draws into a
+``render.gl.render_target.RenderTarget`` with ``MSAA_SAMPLES`` and resolves it into the widget. While
+playing (``set_playing``: the window's playback, found as ``window().playback`` when the viewport is
+first shown) with ``fast_playback`` on — ``"auto"``: on when the GL renderer is a software one
+(llvmpipe...) — it draws without MSAA at ``FAST_PLAYBACK_SCALE`` of the size and scales up;
+stopping paints one frame at full quality. ``render_quality`` is what the next paint uses.
 """
 
 from __future__ import annotations
@@ -35,19 +42,23 @@ WHEEL_DOLLY_PER_NOTCH = 0.88      # one wheel notch moves 12 % closer
 CLICK_SLOP_PX = 4                 # a press that moves less than this is a click, not a drag
 EMPTY_PICK_HALF_SIZE = 0.25       # empties have no mesh: click within this box around their origin
 BONE_PICK_PX = 8                  # a click this close to a bone's segment on the screen selects the bone
+MSAA_SAMPLES = 4                  # the still picture's multisampling (the render target's)
+FAST_PLAYBACK_SCALE = 0.5         # while playing with fast_playback on: this fraction of the size, no MSAA
+SOFTWARE_GL = ("llvmpipe", "softpipe", "swiftshader", "software rasterizer", "swrast")
 DEFAULT_CAMERA = Camera(target=(0.0, 0.5, 0.0), distance=9.0, yaw_rad=math.radians(35.0),
                         pitch_rad=math.radians(24.0))
 
 
 def surface_format() -> QSurfaceFormat:
-    """OpenGL 3.3 core with depth and 4x multisampling: what the renderer's shaders need."""
+    """OpenGL 3.3 core with depth, without samples: the viewport multisamples in its own render
+    target (``MSAA_SAMPLES``), so it can draw without them while playing."""
     fmt = QSurfaceFormat()
     fmt.setRenderableType(QSurfaceFormat.RenderableType.OpenGL)
     fmt.setVersion(3, 3)
     fmt.setProfile(QSurfaceFormat.OpenGLContextProfile.CoreProfile)
     fmt.setDepthBufferSize(24)
     fmt.setStencilBufferSize(8)
-    fmt.setSamples(4)
+    fmt.setSamples(0)
     return fmt
 
 
@@ -79,6 +90,11 @@ class Viewport(ContextView, QOpenGLWidget):
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
+        self.fast_playback = "auto"       # "auto" (on for software GL), "on", "off": a preference
+        self.software_gl = False          # the GL renderer is a software rasteriser (set in initializeGL)
+        self.playing = False
+        self._target = None               # render.gl.render_target.RenderTarget, made in initializeGL
+        self._playback_source = None
         # Onion skinning (render.onion): ghosts of the selected objects, toggled in the header.
         self.onion = OnionSettings()
         self.header = OnionHeader(self, self.onion)
@@ -127,6 +143,49 @@ class Viewport(ContextView, QOpenGLWidget):
             if self.header.settings != settings:
                 self.header.set_settings(settings)
             self.update()
+
+    # ------------------------------------------------------------------ quality while playing
+    def set_fast_playback(self, mode: str) -> None:
+        """``"auto"`` (fast while playing on software GL), ``"on"`` or ``"off"`` (always full quality)."""
+        if mode not in ("auto", "on", "off"):
+            raise ValueError(f"fast playback is 'auto', 'on' or 'off'; got {mode!r}")
+        self.fast_playback = mode
+        self.update()
+
+    def set_playing(self, playing: bool) -> None:
+        """Playback started or stopped; on stop the next paint is at full quality again."""
+        if bool(playing) != self.playing:
+            self.playing = bool(playing)
+            self.update()
+
+    @property
+    def render_quality(self) -> tuple[float, int]:
+        """(scale of the widget's size, MSAA samples) the next paint draws with."""
+        fast = self.fast_playback == "on" or (self.fast_playback == "auto" and self.software_gl)
+        return self.playback_quality if self.playing and fast else (1.0, MSAA_SAMPLES)
+
+    @property
+    def playback_quality(self) -> tuple[float, int]:
+        """(scale, samples) while playing with fast playback on."""
+        return FAST_PLAYBACK_SCALE, 0
+
+    @property
+    def last_render(self) -> tuple[int, int, int] | None:
+        """(width, height, samples) the last paint rendered at, in device pixels (None before one)."""
+        if self._target is None or self._target.last_size == (0, 0):
+            return None
+        return (*self._target.last_size, self._target.last_samples)
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        # The window's playback (gui.transport.Playback, which this package does not import): follow
+        # its playing state. Duck-typed so the viewport works in any window, or none.
+        playback = getattr(self.window(), "playback", None)
+        signal = getattr(playback, "playing_changed", None)
+        if signal is not None and playback is not self._playback_source:
+            signal.connect(self.set_playing)
+            self._playback_source = playback
+            self.set_playing(bool(getattr(playback, "playing", False)))
 
     def set_show_motion_path(self, on: bool) -> None:
         self.show_motion_path = bool(on)
@@ -193,7 +252,8 @@ class Viewport(ContextView, QOpenGLWidget):
         return frame
 
     def initializeGL(self) -> None:  # noqa: N802 - Qt override
-        from animeditor.render.gl.renderer import Renderer
+        from animeditor.render.gl.render_target import RenderTarget
+        from animeditor.render.gl.renderer import Renderer, gl_info
 
         renderer = Renderer()
         try:
@@ -202,12 +262,15 @@ class Viewport(ContextView, QOpenGLWidget):
             self.gl_error = f"OpenGL 3.3 is not available: {exc}"
             return
         self.renderer = renderer
+        self._target = RenderTarget()
+        self.software_gl = any(name in gl_info()["renderer"].lower() for name in SOFTWARE_GL)
         self.context().aboutToBeDestroyed.connect(self._release_gl)
 
     def _release_gl(self) -> None:
         if self.renderer is not None:
             self.makeCurrent()
             self.renderer.release()
+            self._target.release()
             self.renderer = None
             self.doneCurrent()
 
@@ -223,7 +286,8 @@ class Viewport(ContextView, QOpenGLWidget):
             return
         ratio = self.devicePixelRatioF()
         w, h = max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio))
-        self.renderer.draw(self.build(), w, h, framebuffer=self.defaultFramebufferObject())
+        scale, samples = self.render_quality
+        self._target.draw(self.renderer, self.build(), w, h, self.defaultFramebufferObject(), scale, samples)
         self.paint_count += 1
         self.frame_drawn.emit()
 

@@ -89,7 +89,8 @@ def cmd_export(args) -> int:
     if args.armature is not None or args.action is not None:
         raise usage_error("animeditor export: --armature and --action are for BVH output (-o OUT.bvh)")
     if Path(args.output).suffix.lower() not in SUFFIXES:
-        raise usage_error(f"animeditor export: -o expects a .glb, .gltf or .bvh file; got {args.output!r}")
+        raise usage_error(f"animeditor export: -o expects a .glb or .gltf file (or .bvh: an armature's motion); "
+                          f"got {args.output!r}")
     doc = _load(args.project)
     check_output_folder(args.output, input_error)
     refuse_asset_problems(doc, args.project, input_error)

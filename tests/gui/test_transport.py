@@ -309,3 +309,35 @@ def test_screenshot_of_the_dope_sheet_and_the_transport_bar(make_window, qapp, q
     assert channels.flag_state(window.dope_sheet.view.index.find(locked), "lock") is True
     red = image.pixelColor(window.transport.auto_key_button.mapTo(window, QPoint(3, 8)) - QPoint(0, top))
     assert red.red() > 150 and red.red() > 2 * red.green()
+
+
+def _drag_field(qtbot, field, dx, steps=5):
+    start = field.rect().center()
+    qtbot.mousePress(field, Left, Qt.KeyboardModifier.NoModifier, start)
+    for i in range(1, steps + 1):
+        qtbot.mouseMove(field, start + QPoint(round(dx * i / steps), 0))
+    qtbot.mouseRelease(field, Left, Qt.KeyboardModifier.NoModifier, start + QPoint(dx, 0))
+
+
+def test_dragging_the_frame_fields_scrubs_and_a_range_drag_is_one_undo_step(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    doc, stack = ctx.document, ctx.undo_stack
+    doc.set_frame(20)
+    _drag_field(qtbot, widget.frame_field, 50)            # 5 px a frame, as Blender's fields
+    assert doc.frame > 25 and doc.frame == widget.frame_field.value()
+    assert stack.count() == 0
+    _drag_field(qtbot, widget.end_field, -40)
+    assert doc.frame_end < 96
+    assert stack.count() == 1 and stack.text(0) == f"Frame range 0–{doc.frame_end}"   # says where it ended
+    stack.undo()
+    assert doc.frame_end == 96 and widget.end_field.value() == 96
+    _type(qtbot, widget.start_field, "2*12")              # an expression
+    assert doc.frame_start == 24
+
+
+def test_a_frame_field_refuses_text_that_is_not_a_frame(bar, qtbot):
+    widget, ctx, pb, clock = bar
+    _type(qtbot, widget.end_field, "abc")
+    assert ctx.document.frame_end == 96 and ctx.undo_stack.count() == 0
+    assert widget.end_field.invalid_reason()                         # red, with the reason in its tooltip
+    assert "abc" in widget.end_field.toolTip() or widget.end_field.invalid_reason() in widget.end_field.toolTip()

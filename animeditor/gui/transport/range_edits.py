@@ -17,9 +17,11 @@ MAX_FRAME = 1_000_000
 MAX_FPS = 1000.0
 
 
-def set_frame_range(stack, document: Document, start: int | None = None, end: int | None = None) -> bool:
-    """Set the first and/or last frame (one undo step); a start past the end pushes the end along and
-    an end before the start the start, as Blender's fields do. Returns whether anything changed."""
+def set_frame_range(stack, document: Document, start: int | None = None, end: int | None = None,
+                    merge_id: int = -1) -> bool:
+    """Set the first and/or last frame (one undo step; the steps of one field drag, which share a
+    ``merge_id``, merge into one); a start past the end pushes the end along and an end before the
+    start the start, as Blender's fields do. Returns whether anything changed."""
     new_start = document.frame_start if start is None else int(start)
     new_end = document.frame_end if end is None else int(end)
     for name, value in (("start", new_start), ("end", new_end)):
@@ -37,7 +39,11 @@ def set_frame_range(stack, document: Document, start: int | None = None, end: in
         patch[("settings", "frame_end")] = new_end
     if not patch:
         return False
-    push_patch(stack, document, patch, f"Frame range {new_start}–{new_end}")
+    text = f"Frame range {new_start}–{new_end}"
+    push_patch(stack, document, patch, text, merge_id)
+    top = stack.command(stack.index() - 1) if stack.index() > 0 else None
+    if merge_id != -1 and top is not None and top.id() == merge_id:
+        top.setText(text)   # a merged drag says where it ended
     return True
 
 

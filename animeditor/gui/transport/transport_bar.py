@@ -6,8 +6,9 @@ toggle. Play and play reverse show a pause glyph while playing their way and pau
 again; stop pauses and puts the playhead back where playback started (Blender's Esc). Previous/next
 key jump to the keys of the selected objects, or of every object when none is selected.
 
-Typing a frame in the current-frame field and pressing Enter jumps there; the start and end fields
-change the document's frame range, one undo step each ("Frame range 0–96"); the fps field takes a
+The frame fields are Blender's number fields (``gui.fields``): drag one sideways to scrub, click to
+type a frame or an expression ("48+12", "2s"). The current-frame field moves the playhead; the start
+and end fields change the document's frame range, one undo step per edit or drag ("Frame range 0–96"); the fps field takes a
 typed rate ("29.97", "30 fps") or one from its list, one undo step. A value that cannot be used turns
 the field red with the reason in its tooltip and changes nothing.
 
@@ -17,11 +18,13 @@ The record toggle is ``EditorContext.auto_key`` (off by default, as in Blender);
 from __future__ import annotations
 
 from PySide6.QtCore import QSize, Qt, Signal
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QSpinBox, QToolButton, QWidget
+from PySide6.QtGui import QColor, QPalette
+from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QToolButton, QWidget
 
 from animeditor.core.document import Document
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.fields import NumberField
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.keys import theme
 from animeditor.gui.transport import glyphs
@@ -30,16 +33,23 @@ from animeditor.gui.transport.range_edits import MAX_FRAME, format_fps, parse_fp
 
 FPS_CHOICES: tuple[float, ...] = (12.0, 15.0, 23.976, 24.0, 25.0, 29.97, 30.0, 48.0, 50.0, 60.0, 120.0)
 
-_STYLE = theme.HEADER_STYLE + f"""
-#editorHeader QToolButton {{ padding: 1px 3px; }}
-#editorHeader QToolButton#autoKeyButton:checked {{ background: #b52f2f; border: 1px solid #ff7a7a; }}
-#editorHeader QToolButton#autoKeyButton:checked:hover {{ background: #c83a3a; }}
-#editorHeader QSpinBox, #editorHeader QComboBox {{ color: {theme.TEXT.name()}; background: #3a3a3a;
-    border: 1px solid #1c1c1c; border-radius: 3px; padding: 0px 4px; selection-background-color: #4f6d9a; }}
-#editorHeader QSpinBox[invalid="true"], #editorHeader QComboBox[invalid="true"] {{ background: #7a2626;
-    border: 1px solid #ff6a6a; }}
-#editorHeader QComboBox QAbstractItemView {{ color: {theme.TEXT.name()}; background: #2e2e2e; }}
+# Styles set on the buttons and the fps box themselves, not on the bar: a style sheet on the bar would
+# reach the frame fields too, whose colours (Blender's red for a refused entry) are their palette's.
+_BUTTON_STYLE = f"""
+QToolButton {{ color: {theme.TEXT.name()}; background: #3a3a3a; border: 1px solid #1c1c1c; border-radius: 3px;
+               padding: 1px 3px; }}
+QToolButton:hover {{ background: #474747; }}
+QToolButton:checked {{ background: #4f6d9a; }}
+QToolButton#autoKeyButton:checked {{ background: #b52f2f; border: 1px solid #ff7a7a; }}
+QToolButton#autoKeyButton:checked:hover {{ background: #c83a3a; }}
 """
+_COMBO_STYLE = f"""
+QComboBox {{ color: {theme.TEXT.name()}; background: #3a3a3a; border: 1px solid #1c1c1c; border-radius: 3px;
+             padding: 0px 4px; selection-background-color: #4f6d9a; }}
+QComboBox[invalid="true"] {{ background: #7a2626; border: 1px solid #ff6a6a; }}
+QComboBox QAbstractItemView {{ color: {theme.TEXT.name()}; background: #2e2e2e; }}
+"""
+FIELD_BASE = QColor("#3a3a3a")
 
 
 class TransportBar(ContextView, QWidget):
@@ -53,9 +63,14 @@ class TransportBar(ContextView, QWidget):
         self.editor_context = editor_context
         QWidget.__init__(self, parent)
         self.playback = playback
-        self.setObjectName("editorHeader")
-        self.setAttribute(Qt.WidgetAttribute.WA_StyledBackground, True)
-        self.setStyleSheet(_STYLE)
+        self.setObjectName("transportBar")
+        palette = self.palette()   # the header's colours; the frame fields built below take theirs from here
+        palette.setColor(QPalette.ColorRole.Window, theme.RULER)
+        palette.setColor(QPalette.ColorRole.WindowText, theme.TEXT_DIM)
+        palette.setColor(QPalette.ColorRole.Base, FIELD_BASE)
+        palette.setColor(QPalette.ColorRole.Text, theme.TEXT)
+        self.setPalette(palette)
+        self.setAutoFillBackground(True)
         row = QHBoxLayout(self)
         row.setContentsMargins(6, 2, 6, 2)
         row.setSpacing(2)
@@ -100,6 +115,7 @@ class TransportBar(ContextView, QWidget):
         row.addSpacing(10)
         self.fps_field = QComboBox(self)
         self.fps_field.setEditable(True)
+        self.fps_field.setStyleSheet(_COMBO_STYLE)
         self.fps_field.setInsertPolicy(QComboBox.InsertPolicy.NoInsert)
         for fps in FPS_CHOICES:
             self.fps_field.addItem(format_fps(fps), fps)
@@ -117,8 +133,8 @@ class TransportBar(ContextView, QWidget):
         row.addStretch(1)
 
         self.frame_field.valueChanged.connect(self._on_frame_typed)
-        self.start_field.valueChanged.connect(lambda v: self._on_range_typed(self.start_field, start=v))
-        self.end_field.valueChanged.connect(lambda v: self._on_range_typed(self.end_field, end=v))
+        self.start_field.valueChanged.connect(lambda v: self._on_range_typed(self.start_field, start=round(v)))
+        self.end_field.valueChanged.connect(lambda v: self._on_range_typed(self.end_field, end=round(v)))
         self.playback.playing_changed.connect(self._on_playing_changed)
         self.playback.loop_changed.connect(self._on_loop_changed)
         self._links = DocumentLinks(self)
@@ -136,19 +152,18 @@ class TransportBar(ContextView, QWidget):
         button.setCheckable(checkable)
         button.setAutoRaise(False)
         button.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # the keys stay with the editors
+        button.setStyleSheet(_BUTTON_STYLE)
         return button
 
-    def _spin(self, tip: str) -> QSpinBox:
-        spin = QSpinBox(self)
-        spin.setRange(-MAX_FRAME, MAX_FRAME)
-        spin.setKeyboardTracking(False)   # Enter (or leaving the field) applies what was typed
-        spin.setButtonSymbols(QSpinBox.ButtonSymbols.NoButtons)
-        spin.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        spin.setMinimumWidth(56)
-        spin.setToolTip(tip)
-        spin.setProperty("tip", tip)
-        spin.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
-        return spin
+    def _spin(self, tip: str) -> NumberField:
+        """A frame field as Blender's (``gui.fields.NumberField``): drag to scrub, click to type a
+        frame or an expression ("48+12", "2s")."""
+        field = NumberField(0, 1.0, limit=MAX_FRAME, unit="frames", parent=self)
+        field.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        field.setMinimumWidth(56)
+        field.setMaximumWidth(80)
+        field.setToolTip(tip)
+        return field
 
     # ------------------------------------------------------------------ the document
     def set_document(self, document: Document) -> None:
@@ -165,8 +180,6 @@ class TransportBar(ContextView, QWidget):
         doc = self.document
         _set_quietly(self.start_field, doc.frame_start)
         _set_quietly(self.end_field, doc.frame_end)
-        for field in (self.start_field, self.end_field):
-            _mark_invalid(field, None)
         self._show_fps(doc.fps)
         self._on_time_changed(doc.time_s)
 
@@ -182,17 +195,15 @@ class TransportBar(ContextView, QWidget):
         _mark_invalid(self.fps_field, None, "Frames per second (one undo step; key times stay in seconds)")
 
     # ------------------------------------------------------------------ fields
-    def _on_frame_typed(self, frame: int) -> None:
+    def _on_frame_typed(self, frame: float) -> None:
         self.playback.pause()
-        self.document.set_frame(int(frame))
+        self.document.set_frame(round(frame))
 
-    def _on_range_typed(self, field: QSpinBox, *, start: int | None = None, end: int | None = None) -> None:
+    def _on_range_typed(self, field: NumberField, *, start: int | None = None, end: int | None = None) -> None:
         try:
-            set_frame_range(self.undo_stack, self.document, start=start, end=end)
+            set_frame_range(self.undo_stack, self.document, start=start, end=end, merge_id=field.merge_id)
         except ValueError as exc:
-            _mark_invalid(field, str(exc))
             self.status_message.emit(f"Frame range not changed: {exc}")
-            return
         self._on_settings_changed()  # shows a pushed-along other end, or the old value if nothing changed
 
     def _on_fps_chosen(self, index: int) -> None:
@@ -297,10 +308,10 @@ class TransportBar(ContextView, QWidget):
         self.sync_auto_key()
 
 
-def _set_quietly(spin: QSpinBox, value: int) -> None:
+def _set_quietly(spin: NumberField, value: int) -> None:
     if spin.value() != value:
         spin.blockSignals(True)
-        spin.setValue(int(value))
+        spin.setValue(float(value))
         spin.blockSignals(False)
 
 

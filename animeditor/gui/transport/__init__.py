@@ -6,6 +6,7 @@ stop, the current-frame, start and end fields, fps, loop and the auto-key record
 ``glyphs`` (the buttons' painted icons), ``range_edits`` (the undoable frame-range and fps edits the
 fields push).
 
-May import: ``gui.keys``, ``gui``'s top-level modules, core. Imported by: ``gui.app`` (the main window
+May import: ``gui.keys``, ``gui.fields`` (the frame fields are its number fields), ``gui``'s top-level
+modules, core. Imported by: ``gui.app`` (the main window
 owns the Playback and puts the bar along its bottom).
 """

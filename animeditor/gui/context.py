@@ -30,7 +30,7 @@ class EditorContext:
     """``EditorContext(document, undo_stack, selection)``; ``set_document`` swaps the document."""
 
     __slots__ = ("document", "undo_stack", "selection", "key_bindings", "auto_key", "auto_key_only_animated",
-                 "pending_values")
+                 "pending_values", "fast_playback")
     _clipboard: "KeyClipboard | None" = None  # the process's (see the module docstring)
 
     def __init__(self, document: "Document", undo_stack: "QUndoStack", selection: "Selection") -> None:
@@ -46,6 +46,9 @@ class EditorContext:
         # Edits to animated properties with auto-key off, shown but not keyed until the frame changes
         # (a ``gui.fields.pending.PendingValues``, made by ``gui.fields.pending.pending_of``).
         self.pending_values = None
+        # While playing, the viewport draws without MSAA at half size: "auto" (on software GL), "on",
+        # "off" (a preference; read by gui.viewport at every paint).
+        self.fast_playback = "auto"
 
     @property
     def clipboard(self) -> "KeyClipboard | None":

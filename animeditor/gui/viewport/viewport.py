@@ -13,7 +13,7 @@ other times (``render.onion``), in the viewport only.
 Quality: the widget's own framebuffer has no samples; the renderer draws into a
 ``render.gl.render_target.RenderTarget`` with ``MSAA_SAMPLES`` and resolves it into the widget. While
 playing (``set_playing``: the window's playback, found as ``window().playback`` when the viewport is
-first shown) with ``fast_playback`` on — ``"auto"``: on when the GL renderer is a software one
+first shown) with ``fast_playback`` on (``EditorContext.fast_playback``, a preference) — ``"auto"``: on when the GL renderer is a software one
 (llvmpipe...) — it draws without MSAA at ``FAST_PLAYBACK_SCALE`` of the size and scales up;
 stopping paints one frame at full quality. ``render_quality`` is what the next paint uses.
 """
@@ -44,6 +44,7 @@ EMPTY_PICK_HALF_SIZE = 0.25       # empties have no mesh: click within this box 
 BONE_PICK_PX = 8                  # a click this close to a bone's segment on the screen selects the bone
 MSAA_SAMPLES = 4                  # the still picture's multisampling (the render target's)
 FAST_PLAYBACK_SCALE = 0.5         # while playing with fast_playback on: this fraction of the size, no MSAA
+FAST_PLAYBACK_MODES = ("auto", "on", "off")
 SOFTWARE_GL = ("llvmpipe", "softpipe", "swiftshader", "software rasterizer", "swrast")
 DEFAULT_CAMERA = Camera(target=(0.0, 0.5, 0.0), distance=9.0, yaw_rad=math.radians(35.0),
                         pitch_rad=math.radians(24.0))
@@ -90,7 +91,6 @@ class Viewport(ContextView, QOpenGLWidget):
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
-        self.fast_playback = "auto"       # "auto" (on for software GL), "on", "off": a preference
         self.software_gl = False          # the GL renderer is a software rasteriser (set in initializeGL)
         self.playing = False
         self._target = None               # render.gl.render_target.RenderTarget, made in initializeGL
@@ -145,11 +145,15 @@ class Viewport(ContextView, QOpenGLWidget):
             self.update()
 
     # ------------------------------------------------------------------ quality while playing
+    @property
+    def fast_playback(self) -> str:
+        """The editor context's preference: ``"auto"`` (fast while playing on software GL), ``"on"``, ``"off"``."""
+        return getattr(self.editor_context, "fast_playback", "auto")
+
     def set_fast_playback(self, mode: str) -> None:
-        """``"auto"`` (fast while playing on software GL), ``"on"`` or ``"off"`` (always full quality)."""
-        if mode not in ("auto", "on", "off"):
+        if mode not in FAST_PLAYBACK_MODES:
             raise ValueError(f"fast playback is 'auto', 'on' or 'off'; got {mode!r}")
-        self.fast_playback = mode
+        self.editor_context.fast_playback = mode
         self.update()
 
     def set_playing(self, playing: bool) -> None:

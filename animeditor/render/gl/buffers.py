@@ -2,7 +2,10 @@
 
 A buffer is re-uploaded only when the numpy array feeding it is a different object from the one
 last uploaded. Arrays in meshes and draw lists are read-only, so "same object" means "same data";
-holding a reference to the last source keeps its id from being recycled.
+holding a reference to the last source keeps its id from being recycled. A new array of at most
+``COMPARE_MAX_BYTES`` (an overlay's colours, a rebuilt small mesh's faces) is first compared with what
+the buffer holds, and not uploaded when equal: comparing a few kilobytes costs less than an upload,
+while a big array that is new is nearly always new data (a morph, skinned positions).
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ from OpenGL import GL
 from OpenGL.raw.GL.VERSION.GL_2_0 import glVertexAttribPointer as _raw_vertex_attrib_pointer
 
 from animeditor.core.mesh.mesh import Mesh
+
+COMPARE_MAX_BYTES = 64 * 1024
 
 
 class UploadStats:
@@ -39,12 +44,21 @@ class UploadStats:
 class _Slot:
     """One GL buffer object and the array it last received."""
 
-    __slots__ = ("handle", "source", "capacity")
+    __slots__ = ("handle", "source", "capacity", "held")
 
     def __init__(self) -> None:
         self.handle = int(GL.glGenBuffers(1))
         self.source: np.ndarray | None = None
         self.capacity = 0
+        self.held: np.ndarray | None = None   # a copy of the small data last uploaded, to compare with
+
+    def unchanged(self, source: np.ndarray, data: np.ndarray) -> bool:
+        """Whether ``data`` (from a new ``source`` array) equals what the buffer holds; if so, adopts it."""
+        held = self.held
+        if held is None or held.shape != data.shape or held.dtype != data.dtype or not np.array_equal(held, data):
+            return False
+        self.source = source
+        return True
 
     def upload(self, target: int, source: np.ndarray, data: np.ndarray, stats: UploadStats) -> None:
         GL.glBindBuffer(target, self.handle)
@@ -56,11 +70,12 @@ class _Slot:
             GL.glBufferData(target, data.nbytes, data if data.nbytes else None, usage)
             self.capacity = data.nbytes
         self.source = source
+        self.held = data.copy() if data.nbytes <= COMPARE_MAX_BYTES else None
         stats.count(data.nbytes)
 
     def release(self) -> None:
         GL.glDeleteBuffers(1, [self.handle])
-        self.source = None
+        self.source = self.held = None
 
 
 def _attribute(location: int, components: int) -> None:
@@ -94,13 +109,17 @@ class MeshBuffers:
                 GL.glDisableVertexAttribArray(location)
                 slot.source = None
                 continue
-            slot.upload(GL.GL_ARRAY_BUFFER, source, np.ascontiguousarray(source, dtype=np.float32), stats)
+            data = np.ascontiguousarray(source, dtype=np.float32)
+            if slot.source is not None and slot.unchanged(source, data):
+                continue
+            slot.upload(GL.GL_ARRAY_BUFFER, source, data, stats)
             _attribute(location, source.shape[1])
         faces = self._slots[3]
         if mesh.faces is not faces.source:
-            # The element buffer binding is VAO state: bind it while this VAO is bound.
-            faces.upload(GL.GL_ELEMENT_ARRAY_BUFFER, mesh.faces,
-                         np.ascontiguousarray(mesh.faces, dtype=np.uint32), stats)
+            data = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
+            if not faces.unchanged(mesh.faces, data):
+                # The element buffer binding is VAO state: bind it while this VAO is bound.
+                faces.upload(GL.GL_ELEMENT_ARRAY_BUFFER, mesh.faces, data, stats)
             self.index_count = mesh.faces.size
 
     def draw(self) -> None:
@@ -125,7 +144,10 @@ class PointBuffers:
         GL.glBindVertexArray(self.vao)
         for location, (slot, source) in enumerate(zip(self._slots, (positions, colors))):
             if source is not slot.source:
-                slot.upload(GL.GL_ARRAY_BUFFER, source, np.ascontiguousarray(source, dtype=np.float32), stats)
+                data = np.ascontiguousarray(source, dtype=np.float32)
+                if slot.unchanged(source, data):
+                    continue
+                slot.upload(GL.GL_ARRAY_BUFFER, source, data, stats)
                 _attribute(location, source.shape[1])
         self.count = len(positions)
 

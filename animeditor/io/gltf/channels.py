@@ -145,6 +145,33 @@ def _grid_samples(a: np.ndarray, b: np.ndarray, rate: float, gap: float) -> tupl
     return (np.repeat(first, counts) + offsets) / rate, piece
 
 
+def _level_keys(a: np.ndarray, b: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The grid samples of pieces (a, b) at ``rate`` (times, piece index) and the check points of
+    the intervals between each piece's start, its samples and its end, as ``_sample_pieces``
+    computes them (the same floating-point operations, so the same times)."""
+    st, sp = _grid_samples(a, b, rate, 0.25 / rate)
+    n = a.shape[0]
+    kt = np.concatenate([a, st, b])
+    kp = np.concatenate([np.arange(n), sp, np.arange(n)])
+    rank = np.concatenate([np.zeros(n), np.ones(st.size), np.full(n, 2.0)])
+    order = np.lexsort((kt, rank, kp))
+    kt, kp = kt[order], kp[order]
+    lo = np.flatnonzero(kp[1:] == kp[:-1])
+    hi = lo + 1
+    ct = (kt[lo][:, None] + (kt[hi] - kt[lo])[:, None] * _CHECK_FRACTIONS[None, :]).reshape(-1)
+    return st, sp, ct
+
+
+def refinement_times(a: np.ndarray, b: np.ndarray, fps: float, levels: int) -> np.ndarray:
+    """Every time the sampling of pieces (a, b) asks its model for in its first ``levels`` levels
+    (grid samples and check points), sorted: what a caller evaluates in one pass up front."""
+    parts = [a, b]
+    for level in range(levels):
+        st, _, ct = _level_keys(a, b, fps * 2.0 ** level)
+        parts += [st, ct]
+    return np.unique(np.concatenate(parts))
+
+
 def _distance(a: np.ndarray, b: np.ndarray, rotation: bool) -> np.ndarray:
     return _errors(a, b, rotation)
 
@@ -181,7 +208,8 @@ def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol
         a, b = p.breaks[pending], p.breaks[pending + 1]
         st, sp = _grid_samples(a, b, rate, 0.25 / rate)
         sv = p.truth(st) if st.size else np.zeros((0, p.width))
-        # Keys per piece: its start, the samples, its end (the samples are sorted within a piece).
+        # Keys per piece: its start, the samples, its end (the samples are sorted within a piece);
+        # the check points as _level_keys computes them (refinement_times asks for the same times).
         kt = np.concatenate([a, st, b])
         kp = np.concatenate([np.arange(pending.size), sp, np.arange(pending.size)])
         rank = np.concatenate([np.zeros(pending.size), np.ones(st.size), np.full(pending.size, 2.0)])
@@ -385,4 +413,5 @@ def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> fl
 
 
 __all__ = ["CUBICSPLINE", "JUMP_WIDTH_S", "LINEAR", "MAX_REFINEMENT", "SAMPLE_TOLERANCE", "STEP", "ChannelFit",
-           "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys", "measure"]
+           "MemoTruth", "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys", "measure",
+           "refinement_times"]

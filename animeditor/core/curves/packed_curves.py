@@ -57,7 +57,7 @@ _GRID_CELLS_PER_KEY = 4
 _TABULATE_LOCK = threading.Lock()
 _GRID_MAX_CELLS = 4096
 _GRID_MAX_ENTRIES = 2_000_000
-_PAIR_BLOCK = 262_144  # (time, curve) pairs per pass of sample_many
+_PAIR_BLOCK = 65_536  # (time, curve) pairs per pass of sample_many (temporaries near cache size)
 
 
 def _starts(counts: np.ndarray) -> np.ndarray:

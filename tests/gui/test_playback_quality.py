@@ -148,3 +148,60 @@ def test_one_playback_tick_evaluates_the_document_once_per_time(make_window, qtb
     assert len(shown) == 5
     evaluated = {t: n for (doc_id, t), n in calls.items() if t in shown}
     assert evaluated == {t: 1 for t in shown}, f"evaluations per time shown: {evaluated}"
+
+
+def test_a_second_loop_of_playback_evaluates_nothing_and_an_edit_evaluates_again(make_window, qtbot, monkeypatch):
+    import animeditor.core.evaluate as evaluate_module
+
+    doc = animated_document()
+    doc.apply_patch({("settings", "frame_end"): 4})   # frames 0..4, looping
+    window = make_window(doc)
+    calls = collections.Counter()
+    evaluate = evaluate_module.evaluate
+
+    def counting(document, time_s, *args, **kwargs):
+        calls[float(time_s)] += 1
+        return evaluate(document, time_s, *args, **kwargs)
+
+    monkeypatch.setattr(evaluate_module, "evaluate", counting)
+    clock = [100.0]
+    window.playback._clock = lambda: clock[0]
+    vp = window.viewport
+    _space(window, qtbot)
+    for step in range(1, 11):   # two loops: 1 2 3 4 0 1 2 3 4 0
+        looked_up = vp.poses.hits + vp.poses.misses
+        clock[0] += 1.0 / doc.fps
+        qtbot.waitUntil(lambda: doc.frame == step % 5 and vp.poses.hits + vp.poses.misses > looked_up, timeout=5000)
+    _space(window, qtbot)
+    assert vp.poses.hits >= 5
+    # Frame 0 was drawn (evaluated) before counting began; frames 1-4 once each, however many loops.
+    assert all(n == 1 for n in calls.values()) and set(calls) >= {f / doc.fps for f in range(1, 5)}, calls
+    # An edit bumps the revision: the frame shown is evaluated again.
+    target = format_target("ball", "location", 1)
+    before = calls[doc.time_s]
+    doc.apply_patch({("curves", target): Curve.from_arrays(target, key_ids=["a"], times=[0.0], values=[7.0])})
+    count = vp.paint_count
+    qtbot.waitUntil(lambda: vp.paint_count > count, timeout=5000)
+    assert calls[doc.time_s] == before + 1
+
+
+def test_the_pose_cache_keeps_the_newest_poses_of_one_document():
+    from animeditor.core.document import Document
+    from animeditor.gui.viewport.pose_cache import PoseCache
+
+    cache = PoseCache(size=2)
+    doc, other = Document(), Document()
+    made = []
+
+    def make(label):
+        return lambda: made.append(label) or label
+
+    assert cache.get(doc, 0.0, 0, make("a")) == "a"
+    assert cache.get(doc, 0.0, 0, make("again")) == "a"
+    assert cache.get(doc, 0.0, 1, make("pending changed")) == "pending changed"
+    assert cache.get(doc, 1.0, 0, make("b")) == "b"          # the oldest ("a") goes
+    assert cache.get(doc, 0.0, 0, make("a2")) == "a2"
+    assert cache.get(other, 1.0, 0, make("other")) == "other" and len(cache) == 1
+    assert made == ["a", "pending changed", "b", "a2", "other"]
+    with pytest.raises(ValueError):
+        PoseCache(size=0)

@@ -34,6 +34,7 @@ from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
 from animeditor.gui.viewport.picking import PickTarget, pick, pick_segment, project_points, world_bounds
 from animeditor.gui.viewport.onion_header import OnionHeader
+from animeditor.gui.viewport.pose_cache import PoseCache
 from animeditor.render.camera import Camera
 from animeditor.render.onion import OnionSettings, with_ghosts
 
@@ -88,6 +89,7 @@ class Viewport(ContextView, QOpenGLWidget):
         self._last_frame = None
         self._last_key: tuple | None = None
         self._last_pose = None
+        self.poses = PoseCache()          # poses by (revision, time, pending version): loops evaluate once
         self._press: tuple[QPointF, Qt.MouseButton, str] | None = None  # (position, button, mode)
         self._drag_start_camera: Camera | None = None
         self._dragging = False
@@ -245,8 +247,12 @@ class Viewport(ContextView, QOpenGLWidget):
             return self._last_frame
         from animeditor.core.evaluate import evaluate
 
-        with displayed(self.editor_context, doc):
-            pose = evaluate(doc, doc.time_s)  # kept: picking needs the poses of objects without meshes
+        def evaluate_shown():
+            with displayed(self.editor_context, doc):
+                return evaluate(doc, doc.time_s)
+
+        # kept: picking needs the poses of objects without meshes; a loop of playback reuses them
+        pose = self.poses.get(doc, doc.time_s, pending.version, evaluate_shown)
         gimbal_for, gimbal_order = self.gimbal or (None, None)
         frame = build_frame(doc, doc.time_s, self.camera, selection=key[3], motion_paths=paths, pose=pose,
                             gimbal_for=gimbal_for, gimbal_order=gimbal_order, bone_selection=bones,

@@ -10,10 +10,16 @@ when DISPLAY is unset; Qt on xcb with EGL, llvmpipe on this machine).
 2. The same again with timers: every event Qt delivers (``QApplication.notify``, self time, by kind
    and by the editor area its widget is in), the document's signal handlers (by receiver), and
    inside the viewport's paint ``evaluate``, ``build_frame``, onion ghosts and ``Renderer.draw``.
-   Printed as milliseconds per shown frame and shares of the wall time.
+   Printed as milliseconds per shown frame and shares of the wall time. The viewport's pose cache is
+   emptied before each run (the showcase's 97 frames loop after ~4 s: the rest of a run reuses poses).
+   The viewport alone (the editor's own viewport redrawing the recorded frames, nothing else in the
+   window changing) separates Qt's composition of the whole window from the other views' work.
 3. The floor: a bare ``QOpenGLWidget`` window of the viewport's size and surface format, drawing the
    RenderFrames the viewport drew in run 1 with the same ``Renderer`` and the same playback quality
    (``gui.viewport.render_target``), as fast as the event loop lets it (one ``update`` per frame swapped).
+
+Each of the ``--modes`` (default ``off,auto``: full quality while playing, as before the preference,
+then the default preference: on llvmpipe no MSAA at half size) is measured in the same run.
 
 Target (issue 18): achieved fps >= the document's fps (24), or, where the bare widget itself is slower
 than that, achieved fps within 1.15x of the bare widget's. The load average is printed: on a loaded
@@ -180,6 +186,7 @@ def _play(app, window, seconds: float, recorded: list | None):
     from PySide6.QtTest import QTest
 
     viewport = window.viewport
+    viewport.poses.clear()   # every run evaluates its first loop afresh (a loop's second round reuses poses)
     build = type(viewport).build
     if recorded is not None:
         def recording(self):
@@ -326,6 +333,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--no-select", action="store_true", help="play with nothing selected")
+    parser.add_argument("--curve-editor", action="store_true",
+                        help="the curve editor's tab in front instead of the dope sheet's")
+    parser.add_argument("--modes", default="off,auto",
+                        help="fast_playback modes to measure, comma-separated (off: full quality, as before)")
     args = parser.parse_args(argv if argv is not None else [])
     display = _ensure_display()
     os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
@@ -352,17 +363,20 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_select and "ball" in document.objects:
             window.selection.select_objects(["ball"])
             _wait(app, 0.5)
+        if args.curve_editor:
+            window.curve_editor_dock.raise_()
+            _wait(app, 1.0)
         from animeditor.render.gl.renderer import gl_info
 
         window.viewport.makeCurrent()
         info = gl_info()
         window.viewport.doneCurrent()
         vp = window.viewport
-        print(f"showcase, window {window.width()}x{window.height()}, viewport {vp.width()}x{vp.height()}, "
+        print(f"showcase, window {window.width()}x{window.height()}, {'curve editor' if args.curve_editor else 'dope sheet'} in front, viewport {vp.width()}x{vp.height()}, "
               f"GL: {info['renderer']}; selected: {', '.join(window.selection.objects) or 'nothing'}; "
               f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         results = {}
-        for mode in ("off", "auto"):
+        for mode in args.modes.split(","):
             vp.set_fast_playback(mode)
             results[mode] = _measure(app, window, args.seconds, mode)
         print(f"\n{'summary':<44} {'editor fps':>10} {'bare fps':>9} {'bare/editor':>12}")
@@ -371,11 +385,13 @@ def main(argv: list[str] | None = None) -> int:
             ratio = bare_fps / fps if fps else float("inf")
             label = f"fast_playback={mode} (scale {quality[0]:g}, {quality[1]} samples)"
             print(f"{label:<44} {fps:10.1f} {bare_fps:9.1f} {ratio:12.2f}")
-        fps, bare_fps, _quality = results["auto"]
+        last = list(results)[-1]
+        fps, bare_fps, _quality = results[last]
         ratio = bare_fps / fps if fps else float("inf")
         met = fps >= document.fps - 0.5 or (bare_fps < document.fps and ratio <= TARGET_RATIO)
-        print(f"default preference: achieved {fps:.1f} fps, {results['auto'][0] / max(results['off'][0], 1e-9):.2f}x "
-              f"full quality's; bare widget / editor = {ratio:.2f}x (target: >= {document.fps:g} fps, or <= "
+        gain = (f", {fps / max(results['off'][0], 1e-9):.2f}x full quality's" if "off" in results and last != "off"
+                else "")
+        print(f"fast_playback={last}: achieved {fps:.1f} fps{gain}; bare widget / editor = {ratio:.2f}x (target: >= {document.fps:g} fps, or <= "
               f"{TARGET_RATIO}x where the bare widget is slower than that): {'met' if met else 'MISSED'}")
         window.close()
         return 0 if met else 1

@@ -3,7 +3,9 @@
 ``Renderer`` (``render.gl.renderer``) draws into whatever GL 3.3 core context is current — a Qt
 ``QOpenGLWidget`` or the headless EGL context of ``render.gl.context``. Skinned meshes (and meshes
 with per-vertex colours: the weight view, bones) go through ``render.gl.skin_renderer`` (skinning in
-the vertex shader, ``skinned_mesh.vert``).
+the vertex shader, ``skinned_mesh.vert``). ``render.gl.render_target`` is the viewport's offscreen
+framebuffer (any scale and sample count, blitted into the widget's): full quality when still, cheaper
+while playing.
 
 PyOpenGL picks its platform (GLX, EGL, ...) once, when ``OpenGL`` is first imported, from
 ``PYOPENGL_PLATFORM``. We default it to EGL here, before any submodule imports OpenGL, because the

@@ -36,8 +36,8 @@ from animeditor.core.target import parse_target
 
 _A_MIN, _A_MAX = 0.02, 0.9  # a handle's time extent, as a fraction of its segment's duration
 _FIT_ROUNDS = 1  # least-squares / re-parameterisation rounds per segment fit
-_NEWTON = 2  # Newton steps per re-parameterisation
-_FINAL_NEWTON = 3  # Newton steps before measuring the error
+_NEWTON = 1  # Newton steps per re-parameterisation
+_FINAL_NEWTON = 2  # Newton steps before measuring the error (more change no key count: the final check decides)
 _CHUNK = 16  # the top-down split starts from segments of at most this many samples
 _GROUP_SAMPLES = 40_000  # samples of the channels reduced together
 _X_WEIGHT = 1.0  # weight of the time residual in the least-squares fit (normalised units)
@@ -145,32 +145,55 @@ class BezierSegmentFit:
 
     def __call__(self, a: np.ndarray, b: np.ndarray):
         count = a.shape[0]
+        if count == 0:
+            return np.zeros((0, 2)), np.zeros(0), np.zeros(0, dtype=np.intp)
         idx, sid, first = segment_layout(a, b)
         T, D = self.times, self.values
-        t0, dt = T[a], T[b] - T[a]
+        t0 = T[a]
+        dt = T[b] - t0
         y0 = D[a]
         Y = self.scale[a]  # normalising value scale (the channel's error): residuals are O(1)
-        xt = (T[idx] - t0[sid]) / dt[sid]
-        yt = (D[idx] - y0[sid]) / Y[sid]
-        m1 = (self.slopes[a] * dt / Y)[sid]
-        m2 = (self.slopes[b] * dt / Y)[sid]
-        y3 = ((D[b] - y0) / Y)[sid]
+        # Per-sample work uses gathers of per-segment constants (np.take) and in-place arithmetic.
+        xt = np.take(T, idx)
+        xt -= np.take(t0, sid)
+        xt /= np.take(dt, sid)
+        yt = np.take(D, idx)
+        yt -= np.take(y0, sid)
+        yt /= np.take(Y, sid)
+        m1 = self.slopes[a] * dt / Y  # per segment: the handles' slopes and the end value, normalised
+        m2 = self.slopes[b] * dt / Y
+        y3 = (D[b] - y0) / Y
+        y3s = np.take(y3, sid)
         u = xt.copy()
         w = _X_WEIGHT
         a1 = np.full(count, 1.0 / 3.0)
         a2 = np.full(count, 1.0 / 3.0)
         for _ in range(_FIT_ROUNDS):
             mu = 1.0 - u
-            b1 = 3.0 * u * mu * mu
-            b2 = 3.0 * u * u * mu
-            b23 = b2 + u * u * u
+            b1 = u * mu
+            b2 = b1 * u
+            b1 *= mu
+            b1 *= 3.0
+            b2 *= 3.0  # b1 = 3 u (1-u)^2, b2 = 3 u^2 (1-u)
+            b23 = u * u
+            b23 *= u
+            b23 += b2
             rx = xt - b23
-            ry = yt - y3 * b23
-            c11 = np.bincount(sid, b1 * b1 * (w + m1 * m1), count)
-            c12 = np.bincount(sid, -b1 * b2 * (w + m1 * m2), count)
-            c22 = np.bincount(sid, b2 * b2 * (w + m2 * m2), count)
-            x1 = np.bincount(sid, b1 * (w * rx + m1 * ry), count)
-            x2 = np.bincount(sid, -b2 * (w * rx + m2 * ry), count)
+            ry = y3s * b23
+            np.subtract(yt, ry, out=ry)
+            # m1, m2 are constant per segment: the weighted normal equations from plain sums.
+            s11 = np.bincount(sid, b1 * b1, count)
+            s12 = np.bincount(sid, b1 * b2, count)
+            s22 = np.bincount(sid, b2 * b2, count)
+            s1x = np.bincount(sid, b1 * rx, count)
+            s1y = np.bincount(sid, b1 * ry, count)
+            s2x = np.bincount(sid, b2 * rx, count)
+            s2y = np.bincount(sid, b2 * ry, count)
+            c11 = s11 * (w + m1 * m1)
+            c12 = -s12 * (w + m1 * m2)
+            c22 = s22 * (w + m2 * m2)
+            x1 = w * s1x + m1 * s1y
+            x2 = -(w * s2x + m2 * s2y)
             det = c11 * c22 - c12 * c12
             with np.errstate(divide="ignore", invalid="ignore"):
                 s1 = (c22 * x1 - c12 * x2) / det
@@ -180,33 +203,63 @@ class BezierSegmentFit:
             s2[bad] = 1.0 / 3.0
             a1 = np.clip(s1, _A_MIN, _A_MAX)
             a2 = np.clip(s2, _A_MIN, _A_MAX)
-            u = _reparameterise(u, a1[sid], a2[sid], xt, _NEWTON)
-        u = _reparameterise(u, a1[sid], a2[sid], xt, _FINAL_NEWTON)
+            final = _ == _FIT_ROUNDS - 1
+            u = _reparameterise(u, a1, a2, xt, _NEWTON + (_FINAL_NEWTON if final else 0), sid=sid,
+                                converge=final)
+        if _FIT_ROUNDS == 0:
+            u = _reparameterise(u, a1, a2, xt, _FINAL_NEWTON, sid=sid, converge=True)
+        # y(u) = a1 m1 b1 + (y3 - a2 m2) b2 + y3 u^3, the error in normalised units (scaled per segment).
         mu = 1.0 - u
-        A1, A2 = a1[sid], a2[sid]
-        y = A1 * m1 * 3.0 * u * mu * mu + (y3 - A2 * m2) * 3.0 * u * u * mu + y3 * u * u * u
-        err = np.abs(y - yt) * Y[sid]
+        b1 = u * mu
+        b2 = b1 * u
+        b1 *= mu
+        b1 *= 3.0 * np.take(a1 * m1, sid)
+        b2 *= 3.0 * np.take(y3 - a2 * m2, sid)
+        y = u * u
+        y *= u
+        y *= y3s
+        y += b1
+        y += b2
+        y -= yt
+        err = np.abs(y, out=y)
         top, worst = worst_of(err, sid, first, idx, count)
-        return np.stack([a1, a2], axis=1), top, worst
+        return np.stack([a1, a2], axis=1), top * Y, worst
 
 
-def _reparameterise(u, a1, a2, xt, steps: int) -> np.ndarray:
+def _reparameterise(u, a1, a2, xt, steps: int, *, sid: np.ndarray | None = None,
+                    converge: bool = False) -> np.ndarray:
     """Newton steps towards x(u) = xt on x(u) = 3 a1 u (1-u)^2 + 3 (1-a2) u^2 (1-u) + u^3 (monotone:
-    with both handles at most 0.9 of the segment, x' >= 0.15 everywhere). ``a1``/``a2`` per segment
-    are gathered per sample as the power-basis coefficients."""
+    with both handles at most 0.9 of the segment, x' >= 0.15 everywhere). ``a1``/``a2`` are per
+    sample, or per segment with ``sid`` (each sample's segment) given: the power-basis coefficients
+    are then computed per segment and gathered. With ``converge`` the steps stop early once no
+    sample moves by more than 1e-13 (Newton's convergence is quadratic: the next step would change
+    nothing a float64 error measurement sees)."""
     c1 = 3.0 * a1
     c2 = 3.0 * (1.0 - a2) - 2.0 * c1
     c3 = c1 + 3.0 * a2 - 2.0
     d2 = 2.0 * c2
     d3 = 3.0 * c3
+    if sid is not None:
+        c1, c2, c3, d2, d3 = (np.take(c, sid) for c in (c1, c2, c3, d2, d3))
+    u = np.array(u, dtype=float, copy=True)
+    x = np.empty_like(u)
+    d = np.empty_like(u)
     for _ in range(steps):
-        x = ((c3 * u + c2) * u + c1) * u
+        np.multiply(c3, u, out=x)
+        x += c2
+        x *= u
+        x += c1
+        x *= u
         x -= xt
-        d = (d3 * u + d2) * u
+        np.multiply(d3, u, out=d)
+        d += d2
+        d *= u
         d += c1
         x /= d
-        u = u - x
+        u -= x
         np.clip(u, 0.0, 1.0, out=u)
+        if converge and x.shape[0] and float(np.abs(x).max()) < 1e-13:
+            break
     return u
 
 
@@ -237,12 +290,59 @@ def reduce_segments(fit: SegmentFit, starts: np.ndarray, ends: np.ndarray, toler
         return np.unique(np.concatenate([starts, ends])), np.zeros((0, 0))
     a = np.concatenate(a_list)
     b = np.concatenate(b_list)
+    fit = _MemoFit(fit, tolerance.shape[0])  # the merge re-tries many segments already fitted
     keys_a, keys_b, keys_p = _top_down(fit, a, b, tolerance, on_frame)
     order = np.argsort(keys_a, kind="stable")
     keys_a, keys_b, keys_p = keys_a[order], keys_b[order], keys_p[order]
     if merge:
         keys_a, keys_b, keys_p = _merge(fit, keys_a, keys_b, keys_p, tolerance)
     return _as_keys(keys_a, keys_b, keys_p, starts, ends)
+
+
+class _MemoFit:
+    """A segment fit remembering its results by (a, b): a fit depends on its two ends only, and the
+    bottom-up pass asks again for segments the top-down pass split (known misses) and for
+    candidates whose neighbourhood did not change since the last round."""
+
+    def __init__(self, fit: SegmentFit, n: int):
+        self.fit, self.n = fit, np.int64(n + 1)
+        self.codes = np.zeros(0, dtype=np.int64)
+        self.params: np.ndarray | None = None
+        self.err = np.zeros(0)
+        self.worst = np.zeros(0, dtype=np.intp)
+
+    def __call__(self, a: np.ndarray, b: np.ndarray):
+        if self.params is None or a.shape[0] == 0:
+            params, err, worst = self.fit(a, b)
+            if a.shape[0]:
+                self._remember(a, b, params, err, worst)
+            return params, err, worst
+        code = a.astype(np.int64) * self.n + b
+        pos = np.minimum(np.searchsorted(self.codes, code), self.codes.shape[0] - 1)
+        hit = self.codes[pos] == code
+        if hit.all():
+            return self.params[pos], self.err[pos], self.worst[pos]
+        miss = np.flatnonzero(~hit)
+        p_new, e_new, w_new = self.fit(a[miss], b[miss])
+        params = self.params[pos]
+        err = self.err[pos]
+        worst = self.worst[pos]
+        params[miss], err[miss], worst[miss] = p_new, e_new, w_new
+        self._remember(a[miss], b[miss], p_new, e_new, w_new)
+        return params, err, worst
+
+    def _remember(self, a, b, params, err, worst):
+        code = a.astype(np.int64) * self.n + b
+        if self.params is None:
+            codes, params_all, err_all, worst_all = code, params, err, worst
+        else:
+            codes = np.concatenate([self.codes, code])
+            params_all = np.concatenate([self.params, params])
+            err_all = np.concatenate([self.err, err])
+            worst_all = np.concatenate([self.worst, worst])
+        order = np.argsort(codes, kind="stable")
+        self.codes, self.params = codes[order], params_all[order]
+        self.err, self.worst = err_all[order], worst_all[order]
 
 
 def split_segments(fit: SegmentFit, a: np.ndarray, b: np.ndarray, tolerance: np.ndarray, on_frame: np.ndarray):

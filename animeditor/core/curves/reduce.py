@@ -159,7 +159,7 @@ class BezierSegmentFit:
         xt /= np.take(dt, sid)
         yt = np.take(D, idx)
         yt -= np.take(y0, sid)
-        yt /= np.take(Y, sid)
+        yt *= np.take(1.0 / Y, sid)
         m1 = self.slopes[a] * dt / Y  # per segment: the handles' slopes and the end value, normalised
         m2 = self.slopes[b] * dt / Y
         y3 = (D[b] - y0) / Y
@@ -257,7 +257,8 @@ def _reparameterise(u, a1, a2, xt, steps: int, *, sid: np.ndarray | None = None,
         d += c1
         x /= d
         u -= x
-        np.clip(u, 0.0, 1.0, out=u)
+        np.maximum(u, 0.0, out=u)
+        np.minimum(u, 1.0, out=u)
         if converge and x.shape[0] and float(np.abs(x).max()) < 1e-13:
             break
     return u
@@ -290,59 +291,16 @@ def reduce_segments(fit: SegmentFit, starts: np.ndarray, ends: np.ndarray, toler
         return np.unique(np.concatenate([starts, ends])), np.zeros((0, 0))
     a = np.concatenate(a_list)
     b = np.concatenate(b_list)
-    fit = _MemoFit(fit, tolerance.shape[0])  # the merge re-tries many segments already fitted
-    keys_a, keys_b, keys_p = _top_down(fit, a, b, tolerance, on_frame)
+    missed: list[np.ndarray] = []
+    keys_a, keys_b, keys_p = _top_down(fit, a, b, tolerance, on_frame, missed)
     order = np.argsort(keys_a, kind="stable")
     keys_a, keys_b, keys_p = keys_a[order], keys_b[order], keys_p[order]
     if merge:
-        keys_a, keys_b, keys_p = _merge(fit, keys_a, keys_b, keys_p, tolerance)
+        # A merge candidate the top-down pass split is a known miss: its fit is not repeated.
+        n = np.int64(tolerance.shape[0] + 1)
+        known = np.sort(np.concatenate([m.astype(np.int64) for m in missed] + [np.zeros(0, np.int64)]))
+        keys_a, keys_b, keys_p = _merge(fit, keys_a, keys_b, keys_p, tolerance, known, n)
     return _as_keys(keys_a, keys_b, keys_p, starts, ends)
-
-
-class _MemoFit:
-    """A segment fit remembering its results by (a, b): a fit depends on its two ends only, and the
-    bottom-up pass asks again for segments the top-down pass split (known misses) and for
-    candidates whose neighbourhood did not change since the last round."""
-
-    def __init__(self, fit: SegmentFit, n: int):
-        self.fit, self.n = fit, np.int64(n + 1)
-        self.codes = np.zeros(0, dtype=np.int64)
-        self.params: np.ndarray | None = None
-        self.err = np.zeros(0)
-        self.worst = np.zeros(0, dtype=np.intp)
-
-    def __call__(self, a: np.ndarray, b: np.ndarray):
-        if self.params is None or a.shape[0] == 0:
-            params, err, worst = self.fit(a, b)
-            if a.shape[0]:
-                self._remember(a, b, params, err, worst)
-            return params, err, worst
-        code = a.astype(np.int64) * self.n + b
-        pos = np.minimum(np.searchsorted(self.codes, code), self.codes.shape[0] - 1)
-        hit = self.codes[pos] == code
-        if hit.all():
-            return self.params[pos], self.err[pos], self.worst[pos]
-        miss = np.flatnonzero(~hit)
-        p_new, e_new, w_new = self.fit(a[miss], b[miss])
-        params = self.params[pos]
-        err = self.err[pos]
-        worst = self.worst[pos]
-        params[miss], err[miss], worst[miss] = p_new, e_new, w_new
-        self._remember(a[miss], b[miss], p_new, e_new, w_new)
-        return params, err, worst
-
-    def _remember(self, a, b, params, err, worst):
-        code = a.astype(np.int64) * self.n + b
-        if self.params is None:
-            codes, params_all, err_all, worst_all = code, params, err, worst
-        else:
-            codes = np.concatenate([self.codes, code])
-            params_all = np.concatenate([self.params, params])
-            err_all = np.concatenate([self.err, err])
-            worst_all = np.concatenate([self.worst, worst])
-        order = np.argsort(codes, kind="stable")
-        self.codes, self.params = codes[order], params_all[order]
-        self.err, self.worst = err_all[order], worst_all[order]
 
 
 def split_segments(fit: SegmentFit, a: np.ndarray, b: np.ndarray, tolerance: np.ndarray, on_frame: np.ndarray):
@@ -360,7 +318,9 @@ def _to_frames(cuts: np.ndarray, on_frame: np.ndarray, s: int, e: int) -> np.nda
     return np.unique(cuts)
 
 
-def _top_down(fit, a, b, tolerance, on_frame):
+def _top_down(fit, a, b, tolerance, on_frame, missed: list | None = None):
+    """Split every segment that misses at (next to) its worst sample until all fit; ``missed``
+    collects the codes a·(n+1)+b of the segments that missed."""
     done_a, done_b, done_p = [], [], []
     while a.shape[0]:
         params, err, worst = fit(a, b)
@@ -369,6 +329,8 @@ def _top_down(fit, a, b, tolerance, on_frame):
         done_b.append(b[ok])
         done_p.append(params[ok])
         a, b, worst = a[~ok], b[~ok], worst[~ok]
+        if missed is not None:
+            missed.append(a.astype(np.int64) * (tolerance.shape[0] + 1) + b)
         split = worst.copy()
         off = ~on_frame[split]
         left = np.minimum(split - 1, b - 1)
@@ -382,18 +344,43 @@ def _top_down(fit, a, b, tolerance, on_frame):
     return np.concatenate(done_a), np.concatenate(done_b), np.concatenate(done_p)
 
 
-def _merge(fit, sa, sb, sp, tolerance):
-    """Bottom-up: remove keys whose two segments one refitted segment replaces within the error."""
+def _merge(fit, sa, sb, sp, tolerance, known_miss=None, code_base=None):
+    """Bottom-up: remove keys whose two segments one refitted segment replaces within the error.
+
+    A candidate's fit is kept while both its segments stay as they were (a key not removed only
+    because a neighbour was cheaper is tried again next round from the kept fit); ``known_miss``
+    (sorted codes a·code_base+b) are segments known not to fit."""
     # Segment i runs sa[i]..sb[i]; key between segments i and i+1 is removable when they touch.
-    dirty = np.ones(sa.shape[0], dtype=bool)  # dirty[i]: the key ending segment i needs a try
+    count = sa.shape[0]
+    dirty = np.ones(count, dtype=bool)  # dirty[i]: the key ending segment i needs a try
+    have = np.zeros(count, dtype=bool)  # have[i]: c_err/c_par hold the fit of sa[i]..sb[i + 1]
+    c_err = np.full(count, np.inf)
+    c_par = np.zeros((count, sp.shape[1] if sp.ndim == 2 else 0))
+    first_round = True
     while True:
         touching = sb[:-1] == sa[1:]
         cand = np.flatnonzero(touching & dirty[:-1])
         if cand.shape[0] == 0:
             break
-        params, err, _ = fit(sa[cand], sb[cand + 1])
+        todo = cand[~have[cand]]
+        if first_round and known_miss is not None and known_miss.shape[0] and todo.shape[0]:
+            code = sa[todo].astype(np.int64) * code_base + sb[todo + 1]
+            pos = np.minimum(np.searchsorted(known_miss, code), known_miss.shape[0] - 1)
+            miss = known_miss[pos] == code
+            c_err[todo[miss]] = np.inf
+            have[todo[miss]] = True
+            todo = todo[~miss]
+        first_round = False
+        if todo.shape[0]:
+            p_new, e_new, _ = fit(sa[todo], sb[todo + 1])
+            if c_par.shape[1] != p_new.shape[1]:
+                c_par = np.zeros((count, p_new.shape[1]))
+            c_par[todo] = p_new
+            c_err[todo] = e_new
+            have[todo] = True
+        err = c_err[cand]
         ok = err <= tolerance[sa[cand]]
-        cost = np.full(sa.shape[0] + 1, np.inf)
+        cost = np.full(count + 1, np.inf)
         cost[cand[ok]] = err[ok]
         # Accept local minima of the cost among the tried keys: never two neighbours at once.
         prev = np.concatenate([[np.inf], cost[:-1]])
@@ -401,22 +388,25 @@ def _merge(fit, sa, sb, sp, tolerance):
         mine = cost[:-1]
         accept_all = np.isfinite(mine) & (mine < prev[:-1]) & (mine <= nxt)
         acc = np.flatnonzero(accept_all)
-        new_dirty = np.zeros(sa.shape[0], dtype=bool)
+        new_dirty = np.zeros(count, dtype=bool)
         new_dirty[cand[ok]] = True
         new_dirty[acc] = False
         # The keys next to a removed one see a new neighbour.
         neighbours = np.concatenate([acc - 1, acc + 1])
-        neighbours = neighbours[(neighbours >= 0) & (neighbours < sa.shape[0])]
+        neighbours = neighbours[(neighbours >= 0) & (neighbours < count)]
         new_dirty[neighbours] = True
-        pos = np.searchsorted(cand, acc)
+        have[neighbours] = False
         sb = sb.copy()
         sp = sp.copy()
         sb[acc] = sb[acc + 1]
-        sp[acc] = params[pos]
+        sp[acc] = c_par[acc]
         new_dirty[acc] = new_dirty[acc] | new_dirty[acc + 1]
-        keep = np.ones(sa.shape[0], dtype=bool)
+        have[acc] = False
+        keep = np.ones(count, dtype=bool)
         keep[acc + 1] = False
         sa, sb, sp, dirty = sa[keep], sb[keep], sp[keep], new_dirty[keep]
+        have, c_err, c_par = have[keep], c_err[keep], c_par[keep]
+        count = sa.shape[0]
     return sa, sb, sp
 
 
@@ -595,19 +585,22 @@ def _build(span: _Span, T, D, M, k: np.ndarray, p: np.ndarray) -> Curve:
     closer = np.abs(old_t[lower] - t) < np.abs(old_t[pos] - t)
     best[closer] = lower[closer]
     close = np.abs(old_t[best] - t) <= 0.5 * SNAP_FRAMES / span.fps
-    taken = set(curve.key_ids)
-    ids = []
-    used: set[str] = set()
-    counter = 0
-    for j in range(n):
-        if close[j] and old_ids[best[j]] not in used:
-            ids.append(old_ids[best[j]])
-        else:
+    # ``best`` never decreases along the keys: of several keys near one old key the first takes its id.
+    close_at = np.flatnonzero(close)
+    takes = np.zeros(n, dtype=bool)
+    takes[close_at[np.concatenate([[True], best[close_at[1:]] != best[close_at[:-1]]])] if close_at.size else close_at] = True
+    ids = [None] * n
+    for j in np.flatnonzero(takes).tolist():
+        ids[j] = old_ids[best[j]]
+    fresh = np.flatnonzero(~takes).tolist()
+    if fresh:
+        taken = set(curve.key_ids)
+        counter = 0
+        for j in fresh:
             while f"r{counter}" in taken:
                 counter += 1
-            ids.append(f"r{counter}")
-            taken.add(f"r{counter}")
-        used.add(ids[-1])
+            ids[j] = f"r{counter}"
+            taken.add(ids[j])
     # The end keys are the span's own (same times and values).
     ids[0], ids[-1] = curve.key_ids[first], curve.key_ids[last]
     t[close] = old_t[best[close]]

@@ -65,12 +65,21 @@ def bone_segments(document: Document, pose: Pose) -> list[tuple[str, str, np.nda
     return out
 
 
-def octahedra(matrices: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """(b, 6, 3) octahedron corners of bones with scene-space matrices (b, 4, 4) and lengths (b,)."""
+def octahedra(matrices: np.ndarray, lengths: np.ndarray, tails: np.ndarray | None = None) -> np.ndarray:
+    """(b, 6, 3) octahedron corners of bones with scene-space matrices (b, 4, 4) and lengths (b,),
+    from head to ``tails`` (b, 3) when given (a bone's ``tail``), else ``length`` along local +Y; the
+    waist's axes are the bone's X and Z made square to the head-to-tail direction."""
     head = matrices[:, :3, 3]
-    y = matrices[:, :3, 1] * lengths[:, None]
+    y = matrices[:, :3, 1] * lengths[:, None] if tails is None else tails - head
     size = np.linalg.norm(y, axis=1, keepdims=True) * WAIST
+    along = y / np.maximum(np.linalg.norm(y, axis=1, keepdims=True), MIN_LENGTH)
     x, z = (matrices[:, :3, c] for c in (0, 2))
+    if tails is not None:   # square to the bone's direction (X first, then Z from both)
+        x = x - np.sum(x * along, axis=1, keepdims=True) * along
+        small = np.linalg.norm(x, axis=1) < 1e-6 * np.maximum(np.linalg.norm(matrices[:, :3, 0], axis=1), MIN_LENGTH)
+        x[small] = (matrices[small, :3, 2] - np.sum(matrices[small, :3, 2] * along[small], axis=1, keepdims=True)
+                    * along[small])
+        z = np.cross(x, along)
     x = x / np.maximum(np.linalg.norm(x, axis=1, keepdims=True), MIN_LENGTH) * size
     z = z / np.maximum(np.linalg.norm(z, axis=1, keepdims=True), MIN_LENGTH) * size
     waist = head + WAIST * y
@@ -126,8 +135,8 @@ def bone_draws(document: Document, pose: Pose, selection: Collection[str] = (),
         outline_base = OBJECT_SELECTED_COLOR if is_selected else tuple(0.35 * c for c in base[:3]) + (1.0,)
         outline = np.where(picked[:, None], BONE_SELECTED_COLOR, outline_base)[keep]
         outline[:, 3] = OUTLINE_ALPHA
-        mesh, line = _octahedral_draws(armature_id, octahedra(matrices[keep], lengths[keep]), colors[keep], outline,
-                                       is_selected)
+        mesh, line = _octahedral_draws(armature_id, octahedra(matrices[keep], lengths[keep], tails[keep]),
+                                       colors[keep], outline, is_selected)
         meshes.append(mesh)
         lines.append(line)
     return meshes, lines, points

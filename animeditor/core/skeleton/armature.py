@@ -87,6 +87,10 @@ class Bone:
     rotation_mode: str = "quaternion"
     properties: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
     ik: IKSettings | None = None
+    # Where the bone is drawn to, in its own rest space (None: ``length`` along +Y). Display only
+    # (and automatic weights): a BVH joint has no rest rotation, so its bone is drawn towards its
+    # child instead of along +Y; IK still reaches with ``length`` along +Y.
+    tail: tuple[float, float, float] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name or any(c in self.name for c in "/[]"):
@@ -114,6 +118,15 @@ class Bone:
         object.__setattr__(self, "rest_scale", tuple(float(v) for v in self.rest_scale))
         if not (math.isfinite(self.length) and self.length >= 0.0):
             raise ValueError(f"bone {self.name!r}: length {self.length!r} must be a finite number ≥ 0")
+        if self.tail is not None:
+            tail = tuple(float(v) for v in self.tail)
+            if len(tail) != 3 or not all(math.isfinite(v) for v in tail):
+                raise ValueError(f"bone {self.name!r}: tail {list(self.tail)} must be three finite numbers")
+            object.__setattr__(self, "tail", tail)
+
+    def tail_offset(self) -> tuple[float, float, float]:
+        """The tail in the bone's own space: ``tail``, or ``length`` along +Y."""
+        return self.tail if self.tail is not None else (0.0, self.length, 0.0)
 
     # the SceneObject-like readers the channel code uses
     def value(self, prop: str) -> tuple[float, ...]:
@@ -147,6 +160,8 @@ class Bone:
             out["properties"] = {k: list(v) for k, v in self.properties.items()}
         if self.ik is not None:
             out["ik"] = self.ik.to_json()
+        if self.tail is not None:
+            out["tail"] = list(self.tail)
         return out
 
 
@@ -241,7 +256,8 @@ def bone_from_json(raw: Mapping) -> Bone:
                 rest_scale=tuple(rest.get("scale", (1.0, 1.0, 1.0))),
                 length=float(raw.get("length", DEFAULT_BONE_LENGTH)),
                 rotation_mode=raw.get("rotation_mode", "quaternion"),
-                properties=raw.get("properties") or {}, ik=ik)
+                properties=raw.get("properties") or {}, ik=ik,
+                tail=None if raw.get("tail") is None else tuple(raw["tail"]))
 
 
 def armature_from_json(raw: Mapping) -> Armature:

@@ -54,6 +54,7 @@ class ArmaturePose:
     rest_world_matrix: np.ndarray
     pose_rotation: np.ndarray
     lengths: np.ndarray
+    tail_offsets: np.ndarray | None = None   # (n, 3) each bone's tail in its own space (Bone.tail_offset)
 
     def heads(self, rest: bool = False) -> np.ndarray:
         """(n, 3) scene-space head of every bone."""
@@ -61,9 +62,11 @@ class ArmaturePose:
         return m[:, :3, 3].copy()
 
     def tails(self, rest: bool = False) -> np.ndarray:
-        """(n, 3) scene-space tail of every bone (``length`` along its local +Y)."""
+        """(n, 3) scene-space tail of every bone (its ``tail``, else ``length`` along its local +Y)."""
         m = self.rest_world_matrix if rest else self.world_matrix
-        return m[:, :3, 3] + m[:, :3, 1] * self.lengths[:, None]
+        if self.tail_offsets is None:
+            return m[:, :3, 3] + m[:, :3, 1] * self.lengths[:, None]
+        return m[:, :3, 3] + np.einsum("nij,nj->ni", m[:, :3, :3], self.tail_offsets)
 
 
 class ArmatureLayout:
@@ -99,6 +102,8 @@ class ArmatureLayout:
         self.rest_rot = np.array([b.rest_rotation for b in bones], np.float64).reshape(n, 4)
         self.rest_scale = np.array([b.rest_scale for b in bones], np.float64).reshape(n, 3)
         self.lengths = np.array([b.length for b in bones], np.float64).reshape(n)
+        self.tail_offsets = (None if all(b.tail is None for b in bones)
+                             else np.array([b.tail_offset() for b in bones], np.float64).reshape(n, 3))
         self.parent = np.array([self.index[b.parent] if b.parent is not None else -1 for b in bones], np.intp)
         depth = np.zeros(n, np.intp)
         for i in range(n):
@@ -195,7 +200,7 @@ def pose_armature(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.n
     for a in (loc, rot, scale, local, world, rest_world, pose_rot):
         a.setflags(write=False)
     return ArmaturePose(layout.armature_id, layout.names, layout.index, loc, rot, scale, local, world,
-                        rest_world, pose_rot, layout.lengths)
+                        rest_world, pose_rot, layout.lengths, layout.tail_offsets)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -80,23 +80,27 @@ def euler_order(channels: tuple[str, ...]) -> str:
     return "".join(axes)
 
 
-def _lengths(bvh: BvhFile, scale: float) -> np.ndarray:
+def _tails(bvh: BvhFile, scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """Each joint's bone length and tail (n, 3) in its own space: towards its End Site, else the mean
+    of its children's offsets (Blender's BVH importer draws bones so); a joint with neither, or whose
+    children all sit on it, gets a tenth of the mean length along +Y."""
     n = len(bvh.joints)
-    out = np.zeros(n)
+    tails = np.zeros((n, 3))
     for i, j in enumerate(bvh.joints):
         kids = bvh.children.get(i, [])
         if j.end_site is not None and not kids:
-            tail = np.array(j.end_site)
+            tails[i] = j.end_site
         elif kids:
-            tail = np.mean([bvh.joints[k].offset for k in kids], axis=0)
+            tails[i] = np.mean([bvh.joints[k].offset for k in kids], axis=0)
         elif j.end_site is not None:
-            tail = np.array(j.end_site)
-        else:
-            tail = np.zeros(3)
-        out[i] = float(np.linalg.norm(tail)) * scale
+            tails[i] = j.end_site
+    tails *= scale
+    out = np.linalg.norm(tails, axis=1)
     positive = out[out > 1e-9]
     fallback = 0.1 * float(positive.mean()) if positive.size else 0.1 * max(scale, 1e-9)
-    return np.where(out > 1e-9, out, fallback)
+    short = ~(out > 1e-9)
+    tails[short] = (0.0, fallback, 0.0)
+    return np.where(short, fallback, out), tails
 
 
 def _linear_curve(target: str, times: np.ndarray, values: np.ndarray, ids: tuple[str, ...]) -> Curve:
@@ -171,7 +175,7 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
     times = np.arange(frames, dtype=np.float64) / fps
     ids = tuple(f"f{i}" for i in range(frames))
     motion = bvh.motion
-    lengths = _lengths(bvh, scale)
+    lengths, tails = _tails(bvh, scale)
     bones: list[dict] = []
     curves: dict[str, Curve] = {}
     tracks: dict[str, RotationTrack] = {}
@@ -186,7 +190,7 @@ def bvh_document(bvh: BvhFile, name: str, *, rotations: str = "euler", scale: fl
         bone: dict = {"name": j.name, "parent": None if j.parent is None else bvh.joints[j.parent].name,
                       "rest": {"location": [float(v) for v in offset], "rotation_quaternion": [1.0, 0.0, 0.0, 0.0],
                                "scale": [1.0, 1.0, 1.0]},
-                      "length": float(lengths[i]),
+                      "length": float(lengths[i]), "tail": [float(v) for v in tails[i]],
                       "rotation_mode": order if rotations == "euler" else "quaternion"}
         props: dict[str, list[float]] = {}
         if j.position_channels:

@@ -16,7 +16,7 @@ its bone:
 - non-root joints get position channels only when their location moves; their values are the
   joint's translation in the parent's frame (as Blender reads them; three.js adds them to the
   ``OFFSET``);
-- a leaf bone's tail is its ``End Site`` (``length`` along its +Y). BVH has no scale: a bone whose
+- a leaf bone's tail is its ``End Site`` (its ``tail``, else ``length`` along its +Y). BVH has no scale: a bone whose
   scale is not 1 is written without it, with a warning.
 """
 
@@ -207,7 +207,9 @@ def export_bvh(document, path: str | Path, *, armature: str | None = None, actio
         for k in kids:
             joint(k, depth + 1)
         if not kids:
-            out.write(f"{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 {_num(bone.length)} 0\n{pad}\t}}\n")
+            tail = bone.tail_offset()   # in the bone's own space, as the joint's channels rotate it
+            out.write(f"{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {_num(tail[0])} {_num(tail[1])} {_num(tail[2])}\n"
+                      f"{pad}\t}}\n")
         out.write(f"{pad}}}\n")
 
     for r in children.get(None, []):

@@ -37,7 +37,7 @@ from animeditor.core.rotation.gimbal import lock_closeness
 from animeditor.gui.rotation_mode_command import convert_rotation, status_listeners
 from animeditor.gui.rotation_mode_command import preferences as rotation_mode_preferences
 from animeditor.core.rotation.edits import (
-    insert_rotation_keys_patch, nearest_euler, orientation_at, rotation_track_of, set_orientation_patch,
+    insert_rotation_keys_patch, nearest_euler, rotation_track_of, set_orientation_patch,
     set_quaternion_patch,
 )
 from animeditor.core.rotation.matrix import orthonormality_error, orthonormalize

@@ -44,7 +44,7 @@ class RotationViewState:
         """Euler angles (3,) radians in the display order, as to be shown."""
         if self.preview is not None:
             return self.preview[1].copy()
-        t, order = doc.time_s, self.display_order
+        order = self.display_order
         if order == owner_value(doc, oid).rotation_mode:
             return self.euler_now(doc, oid)
         q = self.orientation_now(doc, oid)

@@ -4,7 +4,8 @@
 fast move now and then, sensor jitter), each keyed on every frame with auto-clamped Bezier
 handles, reduced at an error of 0.1 % of each channel's range by ``core.curves.reduce.reduce_curves``
 (all channels in one vectorised call). Measured in the same run: the same algorithm run channel by
-channel (one call per channel: the per-channel Python loop). Target: the batched reduction <= 2 s.
+channel (one call per channel: the per-channel Python loop). Target: the batched reduction <= 2 s
+(wall; the CPU time of the process is printed too, as a loaded machine stretches the wall time).
 
 With Blender 3.4 on PATH, the key counts against its Decimate (``graph.decimate(mode='ERROR',
 remove_error_margin=E)``, tests/interop/blender_decimate.py) on a subset of the channels: Blender's
@@ -87,16 +88,18 @@ def main(argv: list[str] | None = None) -> int:
     curves = build(channels, keys)
     errors = {cid: RELATIVE * float(np.ptp(c.values)) for cid, c in curves.items()}
     reduce_curves(dict(list(curves.items())[:2]), errors, fps=FPS)  # warm up
-    best = loop = float("inf")
-    for _ in range(1 if quick else 2):  # interleaved repeats, best of each
-        start = time.perf_counter()
+    best = loop = best_cpu = loop_cpu = float("inf")
+    for _ in range(1 if quick else 2):  # interleaved repeats, best of each (wall and this process's CPU time)
+        start, cpu = time.perf_counter(), time.process_time()
         reduced, stats = reduce_curves(curves, errors, fps=FPS)
         best = min(best, time.perf_counter() - start)
-        start = time.perf_counter()
+        best_cpu = min(best_cpu, time.process_time() - cpu)
+        start, cpu = time.perf_counter(), time.process_time()
         loop_keys = 0
         for cid, curve in curves.items():
             loop_keys += reduce_curves({cid: curve}, errors[cid], fps=FPS)[1].keys_after
         loop = min(loop, time.perf_counter() - start)
+        loop_cpu = min(loop_cpu, time.process_time() - cpu)
     assert loop_keys == stats.keys_after
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{channels} channels x {keys:,} keys at {FPS:g} fps, error {RELATIVE:.1%} of each channel's range "
@@ -105,6 +108,8 @@ def main(argv: list[str] | None = None) -> int:
           f"({stats.keys_after / stats.keys_before:.1%}), largest error / allowed "
           f"{max(float(np.abs(reduced[c].sample(np.arange(2 * keys - 1) / (2 * FPS), FPS) - curves[c].sample(np.arange(2 * keys - 1) / (2 * FPS), FPS)).max() / errors[c]) for c in list(curves)[:5]):.3f}")
     print(f"  per-channel loop (same algorithm) {loop:8.2f} s   loop / batched {loop / best:.2f}")
+    print(f"  CPU time (this process; less disturbed by other load): batched {best_cpu:.2f} s, "
+          f"loop {loop_cpu:.2f} s, loop / batched {loop_cpu / best_cpu:.2f}")
     code = 0 if best <= TARGET_S or quick else 1
     if quick:
         print(f"batched: {best:.2f} s (quick run; the target, <= {TARGET_S:g} s, is for {CHANNELS} x {KEYS:,})")

@@ -520,7 +520,7 @@ def _reduce_group(spans: list[_Span], fps: float, check: bool) -> tuple[dict[str
             worst_err = 0.0
             if not check:
                 break
-            got = new.sample(span.times, fps)
+            got = _original_samples(new, span.times, fps)  # Curve.sample, skipping the times on keys
             miss = np.abs(got - D[starts[c]:ends[c] + 1])
             worst_err = float(miss.max()) if miss.size else 0.0
             if worst_err <= span.tol * (1 + 1e-9) + 1e-12:

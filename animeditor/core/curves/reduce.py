@@ -18,7 +18,9 @@ removed (the cheapest first, never two neighbours in one round). Handles stay in
 monotone; the result is checked with :meth:`Curve.sample` (any segment that misses is split again).
 
 Everything is vectorised over all segments of all curves at once (flat sample arrays, ``bincount``
-sums); :func:`reduce_segments` is the generic engine (the rotation tracks' slerp reduction in
+sums, per-segment constants gathered with ``np.take``); the bottom-up pass never refits a candidate
+whose two segments are unchanged, nor one the top-down pass split. :func:`reduce_segments` is the
+generic engine (the rotation tracks' slerp reduction in
 ``core.mocap`` uses it with its own segment fit).
 """
 
@@ -127,7 +129,7 @@ def worst_of(err: np.ndarray, sid: np.ndarray, first: np.ndarray, idx: np.ndarra
     if err.shape[0] == 0:
         return np.zeros(count), np.zeros(count, dtype=np.intp)
     top = np.maximum.reduceat(err, first)
-    hits = np.flatnonzero(err >= top[sid])
+    hits = np.flatnonzero(err >= np.take(top, sid))
     at = hits[np.searchsorted(sid[hits], np.arange(count))]
     return top, idx[at]
 

@@ -140,8 +140,11 @@ def set_bone_property(ctx: EditorContext, armature_id: str, bone: str, prop: str
             insert_value(curve, t, float(value))
     if tuple(rest) != b.value(prop):
         patch.update(edits.set_bone_property(document, armature_id, bone, prop, rest))
-    which = ", ".join(str(c) for c in components)
-    push_patch(ctx.undo_stack, document, patch, f"Set {bone} {prop}[{which}]", merge_id)
+    from animeditor.core.channel_flags import channel_name
+
+    names = [channel_name(document, format_target(armature_id, prop, c, bone)) for c in components]
+    which = names[0] if len(names) == 1 else f"{names[0]} and {len(names) - 1} more"
+    push_patch(ctx.undo_stack, document, patch, f"Set {which}", merge_id)   # "Set Rig ▸ forearm · Location X"
 
 
 def bind_mesh(ctx: EditorContext, mesh_object_id: str, armature_id: str) -> bool:

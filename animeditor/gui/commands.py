@@ -81,12 +81,55 @@ def _current(document: Document, key: tuple[str, str]) -> Any:
 locked_channel_listeners: list[Callable[[str], None]] = []
 
 
+# Told what an action did ("Pasted 6 keys on Ball · Location X"): callbacks ``(undo_stack, text)``; the
+# main window shows the text in its status bar when the stack is its own.
+status_listeners: list[Callable[[QUndoStack, str], None]] = []
+
+
+def tell(stack: QUndoStack, text: str) -> None:
+    """Say ``text`` to the window editing with ``stack`` (its status bar)."""
+    for listener in list(status_listeners):
+        try:
+            listener(stack, text)
+        except RuntimeError:  # its window was closed (the Qt object is gone)
+            status_listeners.remove(listener)
+
+
+class SelectingCommand(PatchCommand):
+    """A :class:`PatchCommand` that also puts the key selection back: undo selects ``keys_before``
+    (those that exist again), redo selects ``keys_after`` (a delete: none)."""
+
+    def __init__(self, document: Document, patch, text: str, selection, keys_before, keys_after=(),
+                 merge_id: int = -1) -> None:
+        super().__init__(document, patch, text, merge_id)
+        self.selection = selection
+        self.keys_before = list(keys_before)
+        self.keys_after = list(keys_after)
+
+    def _select(self, keys) -> None:
+        curves = self.document.curves
+        try:
+            self.selection.select_keys([(c, k) for c, k in keys if c in curves and k in curves[c].key_ids])
+        except RuntimeError:  # the selection's window is gone
+            pass
+
+    def redo(self) -> None:
+        super().redo()
+        self._select(self.keys_after)
+
+    def undo(self) -> None:
+        super().undo()
+        self._select(self.keys_before)
+
+
 def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, str], Any], text: str,
-               merge_id: int = -1) -> list[tuple[str, str]]:
+               merge_id: int = -1, *, reselect: tuple | None = None) -> list[tuple[str, str]]:
     """Push one undoable change (nothing is pushed for an empty patch or one that changes nothing).
 
     Changes to the keys of locked channels (``core.channel_flags.skip_locked``) are left out, the
-    listeners in :data:`locked_channel_listeners` are told which, and their keys are returned."""
+    listeners in :data:`locked_channel_listeners` are told which, and their keys are returned.
+    ``reselect=(selection, keys_before, keys_after)`` makes undo select ``keys_before`` again and
+    redo select ``keys_after`` (:class:`SelectingCommand`)."""
     if not patch:
         return []
     patch, skipped = skip_locked(document, patch)
@@ -99,7 +142,10 @@ def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, 
                 locked_channel_listeners.remove(listener)
     if not patch:
         return skipped
-    command = PatchCommand(document, patch, text, merge_id)
+    if reselect is not None:
+        command = SelectingCommand(document, patch, text, *reselect, merge_id=merge_id)
+    else:
+        command = PatchCommand(document, patch, text, merge_id)
     if all(command.before.get(k) is v for k, v in command.after.items()):
         return skipped
     stack.push(command)

@@ -270,9 +270,11 @@ def test_cross_fade_from_the_menu_builds_two_overlapping_strips(window, qtbot):
 
 
 def test_the_shortcuts_help_lists_the_clip_keys(window):
-    rows = window.actions_.shortcut_rows()
-    assert ("Animation", "Cross-fade to…", "Ctrl+Shift+F") in rows
-    assert ("Actions", "Rename", "F2") in rows
+    rows = window.actions_.shortcut_rows()   # generated from the key-binding tables (gui.keymap)
+    clips = [(label, keys) for editor, label, keys in rows if editor == "Actions and Clip Editor"]
+    assert ("Cross-fade the selected object to another action", "Ctrl+Shift+F") in clips
+    assert ("Rename the chosen action (action list)", "F2") in clips
+    assert window.actions_.cross_fade.shortcuts()[0].toString() == "Ctrl+Shift+F"
     assert window.editor_context.key_bindings["clips"]["cross_fade"] == "Ctrl+Shift+F"
 
 

@@ -160,18 +160,23 @@ def test_layout_is_saved_restored_and_reset(make_window, editor_env, qtbot):
 
 
 def test_shortcuts_dialog_lists_every_action_shortcut(make_window):
+    # Every menu shortcut is a binding of a key table, and Help lists every table's bindings
+    # (tests/gui/test_key_routing.py checks the dialog itself).
     window = make_window(Document())
     rows = window.actions_.shortcut_rows()
-    listed = {(command, keys) for _menu, command, keys in rows}
+    listed = {keys for _editor, _label, keys in rows}
     for menu in window.menuBar().findChildren(QMenu):
         for action in menu.actions():
             if action.shortcuts() and action.menu() is None:
                 keys = ", ".join(s.toString(QKeySequence.SequenceFormat.NativeText) for s in action.shortcuts())
-                assert (action.text().replace("&", ""), keys) in listed
-    commands = {command: keys for _m, command, keys in rows}
-    assert commands["Insert Key"] == "I" and commands["Frame All"] == "Home"
-    assert ("Outliner", "Rename", "F2") in rows and ("Outliner", "Duplicate", "Shift+D") in rows
-    assert "Ctrl+Y" in commands["Redo"] and "Ctrl+Shift+Z" in commands["Redo"]
+                assert keys in listed, action.text()
+    by_editor = {(editor, label): keys for editor, label, keys in rows}
+    assert by_editor[("Window (everywhere)", "Insert keys on the selected objects at the playhead")] == "I"
+    assert by_editor[("3D Viewport", "Frame all objects")] == "Home"
+    assert by_editor[("Outliner", "Rename the active object or bone")] == "F2"
+    assert by_editor[("Outliner", "Duplicate the selected objects with their animation")] == "Shift+D"
+    redo = by_editor[("Window (everywhere)", "Redo")]
+    assert "Ctrl+Y" in redo and "Ctrl+Shift+Z" in redo
 
 
 def test_space_plays_and_pauses(make_window, qtbot):
@@ -225,7 +230,7 @@ def test_keys_copied_in_a_key_editor_paste_from_the_edit_menu(make_window, qtbot
     focused = _focus_key_editor(qtbot, window, which)
     window.statusBar().clearMessage()
     qtbot.keyClick(focused, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
-    assert window.statusBar().currentMessage() == ""  # the editor took Ctrl+C, not Edit ▸ Copy
+    assert window.statusBar().currentMessage() == "Copied 2 keys of Ball · Location X"  # copying says so
     window.document.set_frame(24)
     _menu_action(window, "&Edit", "&Paste").trigger()
     curve = window.document.curves["x"]
@@ -240,7 +245,7 @@ def test_keys_copied_from_the_edit_menu_paste_in_a_key_editor(make_window, qtbot
     window = make_window(doc)
     window.selection.select_keys([("x", "a"), ("x", "b")])
     _menu_action(window, "&Edit", "&Copy").trigger()
-    assert window.statusBar().currentMessage() == "Copied 2 keys"
+    assert window.statusBar().currentMessage() == "Copied 2 keys of Ball · Location X"
     window.document.set_frame(48)
     focused = _focus_key_editor(qtbot, window, which)
     qtbot.keyClick(focused, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)

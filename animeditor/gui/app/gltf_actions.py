@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox, QProgressDialog
+from PySide6.QtWidgets import QApplication, QFileDialog, QProgressDialog
 
-from animeditor.gui.app.background_task import run_with_progress
+from animeditor.gui.app.background_task import run_with_progress, show_done
 
 if TYPE_CHECKING:
     from animeditor.gui.app.window import EditorWindow
@@ -57,14 +57,14 @@ def export_gltf_with_progress(window: "EditorWindow", path: str, show_report: bo
         return None
     window.statusBar().showMessage(f"Exported {path} ({report.channel_count} animation channels, "
                                    f"{len(report.approximations)} approximations)", 8000)
-    if show_report and (report.approximations or report.warnings or report.notes):
-        box = QMessageBox(QMessageBox.Icon.Information, "glTF export", report.lines()[0], parent=window)
-        box.setDetailedText("\n".join(report.lines()[1:]))
-        box.setInformativeText(f"{len(report.approximations)} channels approximated (largest error "
-                               f"{report.max_error:.2g}), {len(report.warnings)} warnings, {len(report.notes)} notes.")
-        box.setObjectName("gltf_export_report")
-        box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
-        box.open()   # window-modal, without blocking the caller
+    if show_report:   # what was written, the report's details, and "Open Folder" (window-modal, not blocking)
+        lines = report.lines()
+        size = Path(path).stat().st_size if Path(path).exists() else 0
+        informative = (f"{len(report.approximations)} channels approximated (largest error {report.max_error:.2g}), "
+                       f"{len(report.warnings)} warnings, {len(report.notes)} notes."
+                       if report.approximations or report.warnings or report.notes else "")
+        show_done(window, "glTF export", f"Wrote {path} ({size / 1e6:.2f} MB). {lines[0]}", Path(path).parent,
+                  details="\n".join(lines[1:]), informative=informative, name="gltf_export_report")
     return report
 
 

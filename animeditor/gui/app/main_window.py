@@ -12,7 +12,8 @@ from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDropEvent, QUndoStack
-from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QMessageBox, QWidget
+from PySide6.QtWidgets import (QApplication, QDockWidget, QLabel, QMainWindow, QMessageBox, QUndoView,
+                               QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
 from animeditor.gui.app.autosave import Autosave
@@ -26,10 +27,39 @@ from animeditor.gui.app.preferences import Preferences
 from animeditor.gui.app.rebuilt_view import RebuiltView
 from animeditor.gui.panels.properties_panel import PropertiesPanel
 from animeditor.gui.selection import Selection
-from animeditor.gui.app.undo_history import UndoHistory
+from animeditor.gui.app.key_router import KeyRouter, attach
 
 _LAYOUT_VERSION = 1
 APP_TITLE = "animeditor"
+# Every editor package's key-binding table, imported in the order Help lists them (gui.keymap).
+_BINDING_MODULES = ("animeditor.gui.app.bindings", "animeditor.gui.viewport.bindings",
+                    "animeditor.gui.panels.outliner", "animeditor.gui.panels.bindings",
+                    "animeditor.gui.fields.bindings", "animeditor.gui.inspector.bindings",
+                    "animeditor.gui.dope_sheet.bindings", "animeditor.gui.curve_editor.bindings",
+                    "animeditor.gui.clips.commands", "animeditor.gui.transport.bindings")
+
+
+def import_binding_tables() -> None:
+    """Import every editor's ``bindings`` (those this installation has), registering its table."""
+    import importlib
+    import importlib.util
+
+    for name in _BINDING_MODULES:
+        if importlib.util.find_spec(name) is not None:
+            importlib.import_module(name)
+
+
+class UndoHistory(QWidget):
+    """Edit ▸ Undo History: every undo step of ``stack`` by name (a QUndoView), the current one
+    highlighted, ``<original>`` on top; clicking a row goes back to it."""
+
+    def __init__(self, stack: QUndoStack, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.view = QUndoView(stack)
+        self.view.setEmptyLabel("<original>")
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.view)
 
 
 class MainWindow(QMainWindow):
@@ -43,6 +73,7 @@ class MainWindow(QMainWindow):
         self.prefs = Preferences.load(self.settings)
         self.editor_context = EditorContext(document if document is not None else new_document(), QUndoStack(self),
                                      Selection(self))
+        self.prefs.apply_to(self.editor_context)
         self.file_actions = FileActions(self, self.settings)
         self.playback = Playback(self.document, self)
         self.playback.loop = self.prefs.loop_playback
@@ -54,6 +85,7 @@ class MainWindow(QMainWindow):
         self._build_views()
         self._build_docks()
         self.actions_ = EditorActions(self)
+        self._install_key_router()
         self._build_transport()
         self._build_status_bar()
         self._links = DocumentLinks(self)
@@ -115,6 +147,62 @@ class MainWindow(QMainWindow):
 
         self.action_list = ActionList(ctx)
         self.clip_editor = ClipEditor(ctx)
+
+    def _install_key_router(self) -> None:
+        """Keys go to the editor under the mouse (``gui.app.key_router``); the viewport, the inspector
+        and the clip views get their tables' commands here."""
+        from animeditor.gui.clips.commands import TABLE as CLIPS
+        from animeditor.gui.inspector import bindings as inspector_bindings
+        from animeditor.gui.viewport import bindings as viewport_bindings
+
+        import_binding_tables()
+        attach(self.viewport, viewport_bindings.TABLE, lambda c: viewport_bindings.run_command(self.viewport, c))
+        attach(self.rotation_inspector, inspector_bindings.TABLE,
+               lambda c: inspector_bindings.run_command(self.rotation_inspector, c))
+        attach(self.action_list, CLIPS, self._run_action_list_command)
+        attach(self.clip_editor, CLIPS, self._run_clip_editor_command)
+        self.key_router = KeyRouter(self, self.actions_.run_window_command)
+        self.key_router.install()
+        from animeditor.gui.commands import status_listeners
+
+        status_listeners.append(self._on_action_status)
+
+    def _on_action_status(self, stack, text: str) -> None:
+        """What a key action did ("Pasted 6 keys on Ball · Location X"), for this window's edits."""
+        if stack is self.undo_stack:
+            self.statusBar().showMessage(text, 5000)
+
+    def _run_action_list_command(self, command: str) -> bool:
+        listing = self.action_list
+        if command == "rename_action":
+            listing.rename_current()
+        elif command == "duplicate_action":
+            listing.duplicate_current()
+        elif command == "delete":
+            listing.delete_current()
+        elif command == "cross_fade":
+            self.actions_.cross_fade.trigger()
+        else:
+            return False
+        return True
+
+    def _run_clip_editor_command(self, command: str) -> bool:
+        editor = self.clip_editor
+        if command == "delete":
+            editor.delete_strip()
+        elif command == "frame_all":
+            editor.canvas.fit()
+        elif command == "cross_fade":
+            self.actions_.cross_fade.trigger()
+        elif command == "key_influence":
+            under = self.key_router.widget_under_mouse()
+            field = editor.influence
+            if under is None or not (under is field or field.isAncestorOf(under)) or not field.isEnabled():
+                return False   # elsewhere over the clip editor: the window's I (insert keys)
+            editor.key_influence()
+        else:
+            return False
+        return True
 
     def _dock(self, title: str, name: str, widget: QWidget) -> QDockWidget:
         dock = QDockWidget(title, self)
@@ -346,6 +434,7 @@ class MainWindow(QMainWindow):
     def apply_preferences(self, prefs: Preferences) -> None:
         self.prefs = prefs
         prefs.store(self.settings)
+        prefs.apply_to(self.editor_context)
         self.autosave.set_interval(prefs.autosave_interval_s)
         self.playback.loop = prefs.loop_playback
         self.actions_.loop.setChecked(prefs.loop_playback)

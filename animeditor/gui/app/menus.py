@@ -1,8 +1,12 @@
 """The main window's menus, actions and shortcuts (File, Edit, View, Key, Animation, Armature, Playback, Help).
 
-Actions live on the window (``Qt.WindowShortcut``), so their keys work wherever focus is, except
-in text fields, which take their own keys first. Edit ▸ Delete / Select All act on objects when
-the outliner or the viewport has focus and on keys otherwise.
+Every shortcut comes from a ``gui.keymap`` table: ``_add`` takes ``(table, command)`` and gives the
+action that table's keys, so a menu's label and the key that runs it cannot disagree. The window
+table's actions (``gui.app.bindings``) live on the window (``Qt.WindowShortcut``) and are what
+:meth:`EditorActions.run_window_command` triggers for the key router; an editor's command in a menu
+(View ▸ Frame All is the viewport's Home) has its keys only while that editor has focus (over it,
+the key router runs it). Edit ▸ Delete / Select All act on objects when the outliner or the
+viewport has focus and on keys otherwise.
 """
 
 from __future__ import annotations
@@ -10,14 +14,18 @@ from __future__ import annotations
 import importlib.util
 from typing import TYPE_CHECKING, Callable
 
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QActionGroup
+from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox, QWidget
 
 from animeditor.core import vocabulary as V
 from animeditor.gui.keys import actions as key_actions
 from animeditor.gui.commands import push_patch
 from animeditor.gui.app.preferences import PreferencesDialog
-from animeditor.gui.app.shortcuts_help import ShortcutsDialog, panel_shortcut_rows, shortcut_rows
+from animeditor.gui.app import bindings as window_bindings
+from animeditor.gui.app.shortcuts_help import ShortcutsDialog, table_rows
+from animeditor.gui.keymap import KeyTable
+from animeditor.gui.viewport import bindings as viewport_bindings
 
 if TYPE_CHECKING:
     from animeditor.gui.app.window import EditorWindow
@@ -40,6 +48,7 @@ class EditorActions:
 
     def __init__(self, window: "EditorWindow") -> None:
         self.w = window
+        self.window_commands: dict[str, QAction] = {}   # "window" table command -> its action
         bar = window.menuBar()
         self._file_menu(bar.addMenu("&File"))
         self._edit_menu(bar.addMenu("&Edit"))
@@ -52,12 +61,14 @@ class EditorActions:
         for menu in bar.findChildren(QMenu):
             menu.setToolTipsVisible(True)
 
-    def _add(self, menu: QMenu, text: str, slot: Callable | None, shortcut=None, tip: str = "",
-             checkable: bool = False) -> QAction:
+    def _add(self, menu: QMenu, text: str, slot: Callable | None, keys: tuple[KeyTable, str] | None = None,
+             tip: str = "", checkable: bool = False, scope: QWidget | None = None) -> QAction:
+        """A menu action; ``keys`` is ``(table, command)``: the action gets that table's keys. A window
+        table command is registered for :meth:`run_window_command`; another table's keys work only
+        while ``scope`` (the editor) has focus, the key router running them over it."""
         action = QAction(text, self.w)
-        if shortcut is not None:
-            shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
-            action.setShortcuts([QKeySequence(s) for s in shortcuts])
+        if keys is not None:
+            self._bind(action, *keys, scope=scope)
         if tip:
             action.setToolTip(tip)
             action.setStatusTip(tip)
@@ -67,18 +78,35 @@ class EditorActions:
         menu.addAction(action)
         return action
 
+    def _bind(self, action: QAction, table: KeyTable, command: str, scope: QWidget | None = None) -> None:
+        action.setShortcuts(table.sequences(command))
+        if table is window_bindings.TABLE:
+            self.window_commands[command] = action
+        elif scope is not None:
+            action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            scope.addAction(action)
+
+    def run_window_command(self, command: str) -> bool:
+        """Trigger the action of a ``"window"`` table command (the key router's fallback); False if
+        there is none or it is disabled."""
+        action = self.window_commands.get(command)
+        if action is None or not action.isEnabled():
+            return False
+        action.trigger()
+        return True
+
     # ------------------------------------------------------------------ File
     def _file_menu(self, menu: QMenu) -> None:
         fa = self.w.file_actions
-        S = QKeySequence.StandardKey
-        self.new = self._add(menu, "&New", fa.new, S.New)
-        self.open = self._add(menu, "&Open…", fa.open, S.Open)
+        W = window_bindings.TABLE
+        self.new = self._add(menu, "&New", fa.new, (W, "new"))
+        self.open = self._add(menu, "&Open…", fa.open, (W, "open"))
         self.recent_menu = menu.addMenu("Open &Recent")
         fa.recent_changed.connect(self._rebuild_recent)
         self._rebuild_recent()
         menu.addSeparator()
-        self.save = self._add(menu, "&Save", fa.save, S.Save)
-        self.save_as = self._add(menu, "Save &As…", fa.save_as, "Ctrl+Shift+S")
+        self.save = self._add(menu, "&Save", fa.save, (W, "save"))
+        self.save_as = self._add(menu, "Save &As…", fa.save_as, (W, "save_as"))
         menu.addSeparator()
         self.import_mesh = self._add(menu, "Import &Mesh…", fa.import_mesh,
                                      tip="Add a mesh file (.obj .ply .stl .off .glb .gltf) as a new object")
@@ -94,11 +122,11 @@ class EditorActions:
         self.import_bvh = self._add(menu, "Import &BVH…", lambda: fa.import_bvh(),
                                     tip="Open a BVH motion capture file as a new document: its skeleton as an "
                                         "armature, its motion as one action")
-        self.export = self._add(menu, "&Export…", self.export_animation, "Ctrl+E",
+        self.export = self._add(menu, "&Export…", self.export_animation, (W, "export"),
                                 "Render the animation, as the viewport shows it, to PNG frames, a GIF or an MP4, "
                                 "or export it as glTF 2.0 (.glb, .gltf)")
         menu.addSeparator()
-        self.quit = self._add(menu, "&Quit", self.w.close, "Ctrl+Q")
+        self.quit = self._add(menu, "&Quit", self.w.close, (W, "quit"))
 
     def export_animation(self) -> int | None:
         from animeditor.gui.app.export_dialog import ask_export_settings, run_export
@@ -121,20 +149,20 @@ class EditorActions:
     # ------------------------------------------------------------------ Edit
     def _edit_menu(self, menu: QMenu) -> None:
         w = self.w
+        W = window_bindings.TABLE
         self.undo = w.undo_stack.createUndoAction(w, "&Undo")
-        self.undo.setShortcut(QKeySequence.StandardKey.Undo)
+        self._bind(self.undo, W, "undo")
         menu.addAction(self.undo)
         self.redo = w.undo_stack.createRedoAction(w, "&Redo")
-        self.redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        self._bind(self.redo, W, "redo")
         menu.addAction(self.redo)
         menu.addSeparator()
-        self.cut = self._add(menu, "Cu&t", self.cut_keys, QKeySequence.StandardKey.Cut, "Cut the selected keys")
-        self.copy = self._add(menu, "&Copy", self.copy_keys, QKeySequence.StandardKey.Copy, "Copy the selected keys")
-        self.paste = self._add(menu, "&Paste", self.paste_keys, QKeySequence.StandardKey.Paste,
-                               "Paste copied keys at the current frame")
-        self.delete = self._add(menu, "&Delete", self.delete_selected, QKeySequence.StandardKey.Delete,
+        self.cut = self._add(menu, "Cu&t", self.cut_keys, (W, "cut"), "Cut the selected keys")
+        self.copy = self._add(menu, "&Copy", self.copy_keys, (W, "copy"), "Copy the selected keys")
+        self.paste = self._add(menu, "&Paste", self.paste_keys, (W, "paste"), "Paste copied keys at the current frame")
+        self.delete = self._add(menu, "&Delete", self.delete_selected, (W, "delete"),
                                 "Delete the selected keys (objects, when the outliner or viewport has focus)")
-        self.select_all = self._add(menu, "Select &All", self.select_all_items, QKeySequence.StandardKey.SelectAll)
+        self.select_all = self._add(menu, "Select &All", self.select_all_items, (W, "select_all"))
         menu.addSeparator()
         self.undo_history = w.undo_dock.toggleViewAction()
         self.undo_history.setText("Undo &History")
@@ -142,10 +170,8 @@ class EditorActions:
         self.preferences = self._add(menu, "Pre&ferences…", self.edit_preferences)
 
     def copy_keys(self) -> int:
-        n = key_actions.copy_selected_keys(self.w.editor_context).key_count
-        self.w.statusBar().showMessage(f"Copied {n} key{'s' * (n != 1)}" if n else "Nothing copied: select keys",
-                                       3000)
-        return n
+        """Edit ▸ Copy (the status bar says what was copied: ``gui.keys.actions``)."""
+        return key_actions.copy_selected_keys(self.w.editor_context).key_count
 
     def cut_keys(self) -> int:
         n = self.copy_keys()
@@ -154,9 +180,8 @@ class EditorActions:
         return n
 
     def paste_keys(self) -> int:
-        if not self.w.editor_context.clipboard:  # the one the dope sheet and the curve editor use too
-            self.w.statusBar().showMessage("Nothing to paste: copy keys first", 3000)
-            return 0
+        """Edit ▸ Paste: the clipboard the dope sheet and the curve editor use too (the status bar
+        says what was pasted, or that there is nothing to paste)."""
         return key_actions.paste_keys(self.w.editor_context)
 
     def delete_selected(self) -> int:
@@ -185,10 +210,12 @@ class EditorActions:
     # ------------------------------------------------------------------ View
     def _view_menu(self, menu: QMenu) -> None:
         w = self.w
-        self.frame_all = self._add(menu, "Frame &All", lambda: w.viewport.frame_all(), "Home",
-                                   "Fit every object into the viewport")
-        self.frame_selected = self._add(menu, "Frame &Selected", lambda: w.viewport.frame_selected(), "F",
-                                        "Fit the selected objects into the viewport")
+        V3 = viewport_bindings.TABLE
+        self.frame_all = self._add(menu, "Frame &All", lambda: w.viewport.frame_all(), (V3, "frame_all"),
+                                   "Fit every object into the viewport", scope=w.viewport)
+        self.frame_selected = self._add(menu, "Frame &Selected", lambda: w.viewport.frame_selected(),
+                                        (V3, "frame_selected"), "Fit the selected objects into the viewport",
+                                        scope=w.viewport)
         self.motion_path = self._add(menu, "Show &Motion Path", lambda on: w.viewport.set_show_motion_path(on),
                                      tip="Draw the selected object's trajectory over the frame range",
                                      checkable=True)
@@ -222,9 +249,11 @@ class EditorActions:
     # ------------------------------------------------------------------ Key
     def _key_menu(self, menu: QMenu) -> None:
         w = self.w
-        self.insert_key = self._add(menu, "&Insert Key", self.insert_keys, "I",
+        W = window_bindings.TABLE
+        self.insert_key = self._add(menu, "&Insert Key", self.insert_keys, (W, "insert_key"),
                                     "Key location, rotation and scale of the selected objects at the current frame")
-        self.delete_key = self._add(menu, "&Delete Key", self.delete_keys, "Alt+I", "Delete the selected keys")
+        self.delete_key = self._add(menu, "&Delete Key", self.delete_keys, (W, "delete_key"),
+                                    "Delete the selected keys")
         menu.addSeparator()
         self.interpolation_menu = self._choices(menu, "I&nterpolation", V.INTERPOLATIONS,
                                                 lambda n: key_actions.set_interpolation(w.editor_context, n))
@@ -274,7 +303,7 @@ class EditorActions:
 
     # ------------------------------------------------------------------ Animation (actions and clip layers)
     def _animation_menu(self, menu: QMenu) -> None:
-        from animeditor.gui.clips.commands import binding
+        from animeditor.gui.clips.commands import TABLE as CLIPS
 
         w = self.w
         self.new_action = self._add(menu, "&New Action", lambda: w.action_list.new(),
@@ -282,8 +311,7 @@ class EditorActions:
                                         "plays none)")
         self.push_down = self._add(menu, "&Push Down", lambda: w.action_list.push_down(),
                                    tip="Turn the selected object's active action into a strip on top of its layers")
-        self.cross_fade = self._add(menu, "&Cross-fade to…", self.cross_fade_selected,
-                                    binding(w.editor_context, "cross_fade"),
+        self.cross_fade = self._add(menu, "&Cross-fade to…", self.cross_fade_selected, (CLIPS, "cross_fade"),
                                     "Fade the selected object from what it plays to another action, at the "
                                     "playhead (two overlapping strips with blend in/out)")
         menu.addSeparator()
@@ -306,21 +334,22 @@ class EditorActions:
 
     # ------------------------------------------------------------------ Armature
     def _armature_menu(self, menu: QMenu) -> None:
+        W = window_bindings.TABLE
         self.add_armature = self._add(menu, "Add &Armature", self.add_armature_object,
                                       tip="Add an armature object with one bone at the origin")
-        self.add_bone = self._add(menu, "Add &Bone", self.add_bone_to_armature, "Shift+E",
+        self.add_bone = self._add(menu, "Add &Bone", self.add_bone_to_armature, (W, "add_bone"),
                                   "Add a bone to the selected armature, starting at the active bone's tail")
         self.delete_bone = self._add(menu, "&Delete Bone", self.delete_selected_bones,
                                      tip="Delete the selected bones with their channels; children keep their place")
         menu.addSeparator()
         self.bind_mesh = self._add(menu, "B&ind Mesh to Armature (Automatic Weights)", self.bind_selected_meshes,
-                                   "Ctrl+P", "Skin the selected mesh objects to every bone of the armature, "
+                                   (W, "bind_mesh"), "Skin the selected mesh objects to every bone of the armature, "
                                              "weighted by distance to the bones")
         self.bake_ik = self._add(menu, "Bake &IK to Keys", self.bake_selected_ik,
                                  tip="Key the IK chains' rotations at every frame of the scene and switch IK "
                                      "off (ik_influence 0), so the animation plays and exports without IK")
         menu.addSeparator()
-        self.weight_view = self._add(menu, "&Weight View", self.set_weight_view, "Alt+W",
+        self.weight_view = self._add(menu, "&Weight View", self.set_weight_view, (W, "weight_view"),
                                      "Colour the skinned meshes by the active bone's weights", checkable=True)
 
     def add_armature_object(self) -> str:
@@ -376,14 +405,16 @@ class EditorActions:
     def _playback_menu(self, menu: QMenu) -> None:
         w = self.w
         pb = w.playback
-        self.play = self._add(menu, "&Play / Pause", pb.toggle, "Space")
+        W = window_bindings.TABLE
+        self.play = self._add(menu, "&Play / Pause", pb.toggle, (W, "play"))
+        self.play_reverse = self._add(menu, "Play &Reverse", pb.toggle_reverse, (W, "play_reverse"))
         menu.addSeparator()
-        self.prev_frame = self._add(menu, "Previous &Frame", lambda: pb.step(-1), "Left")
-        self.next_frame = self._add(menu, "&Next Frame", lambda: pb.step(1), "Right")
-        self.prev_key = self._add(menu, "Pre&vious Key", lambda: self._jump_key(-1), "Down")
-        self.next_key = self._add(menu, "Next &Key", lambda: self._jump_key(1), "Up")
-        self.jump_start = self._add(menu, "Jump to &Start", pb.jump_to_start, "Shift+Left")
-        self.jump_end = self._add(menu, "Jump to &End", pb.jump_to_end, "Shift+Right")
+        self.prev_frame = self._add(menu, "Previous &Frame", lambda: pb.step(-1), (W, "prev_frame"))
+        self.next_frame = self._add(menu, "&Next Frame", lambda: pb.step(1), (W, "next_frame"))
+        self.prev_key = self._add(menu, "Pre&vious Key", lambda: self._jump_key(-1), (W, "prev_key"))
+        self.next_key = self._add(menu, "Next &Key", lambda: self._jump_key(1), (W, "next_key"))
+        self.jump_start = self._add(menu, "Jump to &Start", pb.jump_to_start, (W, "jump_start"))
+        self.jump_end = self._add(menu, "Jump to &End", pb.jump_to_end, (W, "jump_end"))
         menu.addSeparator()
         self.loop = self._add(menu, "&Loop", self._set_loop, checkable=True,
                               tip="Loop over the frame range (or the preview range); off: stop at the end")
@@ -425,19 +456,17 @@ class EditorActions:
 
     # ------------------------------------------------------------------ Help
     def _help_menu(self, menu: QMenu) -> None:
-        self.shortcuts = self._add(menu, "&Keyboard Shortcuts", self.show_shortcuts, "Ctrl+F1")
+        self.shortcuts = self._add(menu, "&Keyboard Shortcuts", self.show_shortcuts,
+                                   (window_bindings.TABLE, "shortcuts"))
         self.about = self._add(menu, "&About animeditor", self.show_about)
 
     def shortcut_rows(self) -> list[tuple[str, str, str]]:
-        """Every shortcut of the window, read from its actions: the menus', then each panel's own."""
-        rows = shortcut_rows(self.w.menuBar())
-        in_menus = {a for m in self.w.menuBar().findChildren(QMenu) for a in m.actions()}
-        for dock in self.w.docks():
-            rows += panel_shortcut_rows(dock.windowTitle(), dock.widget(), in_menus)
-        return rows
+        """(editor, command label, keys) for every binding of every registered table."""
+        return table_rows()
 
     def show_shortcuts(self) -> None:
-        ShortcutsDialog(self.shortcut_rows(), self.w).exec()
+        self.shortcuts_dialog = ShortcutsDialog(self.w)
+        self.shortcuts_dialog.exec()
 
     def show_about(self) -> None:
         from animeditor import __version__

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, Protocol
 
 if TYPE_CHECKING:
+    from PySide6.QtCore import QSettings
     from PySide6.QtGui import QUndoStack
     from PySide6.QtWidgets import QDockWidget, QMenuBar, QStatusBar
 
@@ -30,6 +31,7 @@ class EditorWindow(Protocol):
     playback: Playback
     autosave: Autosave
     prefs: Preferences
+    settings: QSettings   # the user's (tests: their own ini file); exports remember their choices there
     viewport: Viewport
     outliner: Outliner
     undo_dock: QDockWidget

@@ -1,8 +1,10 @@
 """Action and strip edits for the editor, each one undo step (``core.actions.edits`` does the work).
 
 Every function takes the :class:`gui.context.EditorContext` and pushes one command (a macro where an
-edit is two patches). ``BINDINGS`` is this package's key-binding table, registered in
-``EditorContext.key_bindings["clips"]`` by the views and read by them and by the window's menus.
+edit is two patches). :data:`TABLE` is this package's key-binding table (``gui.keymap``, editor
+``"clips"``: the action list's and the clip editor's keys, which the window's key router sends to
+them while the mouse is over them, and Animation ▸ Cross-fade to…); ``BINDINGS`` and
+:func:`binding` are the same keys as command -> first key, for the callers that want text.
 """
 
 from __future__ import annotations
@@ -12,23 +14,28 @@ from typing import Any
 from animeditor.core.actions import edits
 from animeditor.core.actions.action import active_action_of
 from animeditor.core.actions.strips import strips_of
+from animeditor.core.channel_flags import channel_name
 from animeditor.core.curves import edits as curve_edits
 from animeditor.core.target import format_target
 from animeditor.gui.commands import push_patch
 from animeditor.gui.context import EditorContext
+from animeditor.gui.keymap import Binding, KeyTable, register
 
-# command -> key sequence (Qt's portable text); the widgets and menus take their shortcuts from here
-BINDINGS: dict[str, str] = {
-    "rename_action": "F2",               # in the action list
-    "duplicate_action": "Shift+D",       # in the action list
-    "delete": "Delete",                  # the window's Delete: the action or strip of the focused list
-    "cross_fade": "Ctrl+Shift+F",        # Animation ▸ Cross-fade to…
-    "key_influence": "I",                # with the mouse over the influence field
-}
+TABLE = register(KeyTable("clips", "Actions and Clip Editor", [
+    Binding("rename_action", ("F2",), "Rename the chosen action (action list)"),
+    Binding("duplicate_action", ("Shift+D",), "Duplicate the chosen action (action list)"),
+    Binding("delete", ("X", "Delete"), "Delete the chosen action (action list) or strip (clip editor)"),
+    Binding("frame_all", ("Home",), "Frame all strips (clip editor)"),
+    Binding("cross_fade", ("Ctrl+Shift+F",), "Cross-fade the selected object to another action"),
+    Binding("key_influence", ("I",), "Key the strip influence (mouse over its field; elsewhere: insert keys)"),
+]))
+
+# command -> key sequence (Qt's portable text), read from TABLE
+BINDINGS: dict[str, str] = {b.command: b.keys[0] for b in TABLE}
 
 
 def register_bindings(ctx: EditorContext) -> dict[str, str]:
-    """This package's table in ``ctx.key_bindings`` (kept if already there, so a user's overrides win)."""
+    """This package's keys in ``ctx.key_bindings`` (kept if already there, so a user's overrides win)."""
     return ctx.key_bindings.setdefault("clips", dict(BINDINGS))
 
 
@@ -191,5 +198,5 @@ def key_strip_influence(ctx: EditorContext, object_id: str, name: str) -> str:
     else:
         cid, curve = found
     push_patch(ctx.undo_stack, doc, {("curves", cid): curve_edits.insert_value(curve, doc.time_s, value)},
-               f"Insert key {target}")
+               f"Insert Key · {channel_name(doc, target)}")
     return cid

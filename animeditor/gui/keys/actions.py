@@ -7,6 +7,11 @@ command through ``gui.commands.push_patch`` (nothing when there is nothing to do
 channels (``core.channel_flags``) are left alone: ``push_patch`` drops those changes and says which. The ``*_patch``
 functions compute the same patches without pushing them, so a drag can preview exactly what its
 release will commit.
+
+Undo entries and status messages name channels as a person reads them (:func:`channels_phrase`:
+"Ball · Location X", "Ball (3 channels)"; ``core.channel_flags.channel_name``), never target paths;
+copy, paste and delete say what they did through ``gui.commands.tell`` (the window's status bar),
+and undoing a delete selects the deleted keys again.
 """
 
 from __future__ import annotations
@@ -15,13 +20,14 @@ from typing import Iterable, Mapping
 
 import numpy as np
 
+from animeditor.core.channel_flags import channel_name, owner_name
 from animeditor.core.curves import edits, retime
 from animeditor.core import vocabulary as V
 from animeditor.core.document import Document
 from animeditor.core.curves.edits import TIME_EPSILON_S
 from animeditor.core.curves.retime import land_on_frames, snap_time
-from animeditor.core.target import format_target, target_object_id
-from animeditor.gui.commands import push_patch
+from animeditor.core.target import format_target, parse_target, target_object_id
+from animeditor.gui.commands import push_patch, tell
 from animeditor.gui.context import EditorContext
 from animeditor.gui.keys import clipboard as key_clipboard
 from animeditor.gui.keys.clipboard import KeyClipboard, merge_keys, paste_targets, shift_key
@@ -33,6 +39,35 @@ KeysByCurve = Mapping[str, Iterable[str]]
 
 
 # ----------------------------------------------------------------------------- helpers
+def _keys(n: int) -> str:
+    return f"{n} key{'s' * (n != 1)}"
+
+
+def channels_phrase(document: Document, targets: Iterable[str]) -> str:
+    """The channels ``targets`` (target paths) name, as a person reads them: "Ball · Location X" (one),
+    "Ball (3 channels)" (several of one owner), "Ball · Location X and 4 other channels" (several
+    owners)."""
+    targets = list(dict.fromkeys(targets))
+    if not targets:
+        return "no channel"
+    if len(targets) == 1:
+        return channel_name(document, targets[0])
+    owners = []
+    for target in targets:
+        try:
+            owners.append(parse_target(target).owner)
+        except ValueError:
+            owners.append(target)
+    if len(set(owners)) == 1:
+        return f"{owner_name(document, owners[0])} ({len(targets)} channels)"
+    return f"{channel_name(document, targets[0])} and {len(targets) - 1} other channels"
+
+
+def _curve_targets(document: Document, curve_ids: Iterable[str], curves=None) -> list[str]:
+    curves = document.curves if curves is None else curves
+    return [curves[cid].target for cid in curve_ids if cid in curves]
+
+
 def selected_keys_by_curve(document: Document, selection) -> dict[str, list[str]]:
     """The selected keys that exist, as ``{curve_id: [key_id, ...]}`` (key ids in time order)."""
     out: dict[str, set[str]] = {}
@@ -109,7 +144,9 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                 patch[("curves", cid)] = edits.insert_value(curve, t, value)
     for armature_id, bone in selection.bones:
         _bone_key_patch(document, armature_id, bone, t, patch)
-    skipped = push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)}")
+    targets = [value.target for key, value in patch.items() if key[0] == "curves" and value is not None]
+    where = channels_phrase(document, targets) if targets else "rotation"
+    skipped = push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)} · {where}")
     return len(patch) - len(skipped)
 
 
@@ -150,17 +187,26 @@ def delete_selected_keys(ctx: EditorContext) -> int:
     keys = selected_keys_by_curve(document, selection)
     patch = {}
     count = 0
+    deleted: list[str] = []
     for cid, ids in keys.items():
         curve = document.curves[cid]
         if curve.lock:  # push_patch says which channels were locked
             patch[("curves", cid)] = None
             continue
         count += len(ids)
+        deleted.append(curve.target)
         patch[("curves", cid)] = None if len(ids) == len(curve) else edits.delete_keys(curve, ids)
+    if not count and not patch:
+        tell(ctx.undo_stack, "Nothing deleted: select keys")
+        return 0
+    where = channels_phrase(document, deleted)
     if patch:
-        push_patch(ctx.undo_stack, document, patch, f"Delete {count} Key{'s' * (count != 1)}")
+        before = [(cid, kid) for cid, ids in keys.items() for kid in ids]
+        push_patch(ctx.undo_stack, document, patch, f"Delete {count} Key{'s' * (count != 1)} · {where}",
+                   reselect=(selection, before, ()))
     if count:
         selection.select_keys([])
+        tell(ctx.undo_stack, f"Deleted {_keys(count)} on {where}")
     return count
 
 
@@ -228,8 +274,16 @@ def scale_selected_keys(document: Document, stack, selection, pivot_s: float, fa
 
 
 def copy_selected_keys(ctx: EditorContext) -> KeyClipboard:
-    """Copy the selected keys into the context's (the process's one) key clipboard; returns it."""
-    ctx.clipboard = key_clipboard.copy_selected_keys(ctx.document, ctx.selection)
+    """Copy the selected keys into the context's (the process's one) key clipboard; returns it.
+    Says what it copied ("Copied 6 keys of Ball · Location X"), or that nothing was selected."""
+    document = ctx.document
+    keys = selected_keys_by_curve(document, ctx.selection)
+    ctx.clipboard = key_clipboard.copy_selected_keys(document, ctx.selection)
+    n = sum(len(ids) for ids in keys.values())
+    if n:
+        tell(ctx.undo_stack, f"Copied {_keys(n)} of {channels_phrase(document, _curve_targets(document, keys))}")
+    else:
+        tell(ctx.undo_stack, "Nothing copied: select keys")
     return ctx.clipboard
 
 
@@ -242,6 +296,7 @@ def paste_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     time_s = document.time_s if time_s is None else float(time_s)
     clipboard = ctx.clipboard
     if not clipboard:
+        tell(ctx.undo_stack, "Nothing to paste: copy keys first")
         return 0
     placements = paste_targets(document, clipboard, selection.objects)
     incoming: dict[str, list] = {}
@@ -260,9 +315,18 @@ def paste_keys(ctx: EditorContext, time_s: float | None = None) -> int:
         patch[("curves", cid)] = merged
         pasted += [(cid, kid) for kid in ids]
     if not pasted:
+        tell(ctx.undo_stack, "Nothing pasted: the copied channels' objects are gone (select objects to paste onto)")
         return 0
-    push_patch(ctx.undo_stack, document, patch, f"Paste {len(pasted)} Key{'s' * (len(pasted) != 1)}")
+    where = channels_phrase(document, list(incoming))
+    frame = time_s * document.fps
+    skipped = push_patch(ctx.undo_stack, document, patch,
+                         f"Paste {len(pasted)} Key{'s' * (len(pasted) != 1)} · {where}")
+    if skipped:
+        locked = {k[1] for k in skipped}
+        pasted = [(c, k) for c, k in pasted if c not in locked]
     selection.select_keys(pasted)
+    if pasted:
+        tell(ctx.undo_stack, f"Pasted {_keys(len(pasted))} on {where} at frame {frame:g}")
     return len(pasted)
 
 

@@ -5,18 +5,22 @@ deletes it with its channels).
 Clicking selects (Ctrl/Shift extend), double-click or F2 renames in place; the tool bar and the
 context menu add primitives, an empty or a mesh file, duplicate and delete (the menu renames too). Every change goes through
 ``object_commands`` (one undo step each); the tree is rebuilt from the document's signals.
+
+Its keys are :data:`TABLE` (``gui.keymap``): the window's key router sends a key pressed over the
+outliner to :meth:`Outliner.run_command` (F2, X/Delete, A, Alt+A, Shift+D), wherever focus is.
 """
 
 from __future__ import annotations
 
 from PySide6.QtCore import QItemSelectionModel, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QAction
 from PySide6.QtWidgets import (QAbstractItemView, QHeaderView, QMenu, QToolBar, QToolButton, QTreeWidget, QTreeWidgetItem,
                                QVBoxLayout, QWidget)
 
 from animeditor.core.document import Document
 from animeditor.gui.context import ContextView, EditorContext
 from animeditor.gui.document_links import DocumentLinks
+from animeditor.gui.keymap import Binding, KeyTable, register
 from animeditor.core.skeleton.armature import armature_of
 from animeditor.gui.bone_commands import add_armature, delete_bones, rename_bone
 from animeditor.gui.object_commands import ADDABLE, add_object, delete_objects, duplicate_objects, rename_object
@@ -25,11 +29,20 @@ _ID_ROLE = Qt.ItemDataRole.UserRole
 _BONE_ROLE = Qt.ItemDataRole.UserRole + 1   # the bone's name on a bone's item (its _ID_ROLE is the armature)
 _KIND_LABEL = {"morph_mesh": "morph", "morph_sequence": "morph states"}  # others show their kind
 
+TABLE = register(KeyTable("outliner", "Outliner", [
+    Binding("rename", ("F2",), "Rename the active object or bone"),
+    Binding("delete", ("X", "Delete"), "Delete the selected objects (or bones) with their animation"),
+    Binding("select_all", ("A",), "Select all objects"),
+    Binding("select_none", ("Alt+A",), "Deselect all objects"),
+    Binding("duplicate", ("Shift+D",), "Duplicate the selected objects with their animation"),
+]))
+
 
 class Outliner(ContextView, QWidget):
     """Object list with add / import / duplicate / rename / delete."""
 
     import_mesh_requested = Signal()
+    keymap_editor = TABLE.editor
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -71,12 +84,12 @@ class Outliner(ContextView, QWidget):
         add_button.setMenu(self.add_menu)
         self.tool_bar.addWidget(add_button)
         self.duplicate_action = self._tool("Duplicate", "Duplicate the selected objects with their animation",
-                                           self.duplicate_selected, QKeySequence("Shift+D"))
+                                           self.duplicate_selected, "duplicate")
         # Not on the tool bar (double-click or F2 renames in place; the context menu has it).
         self.rename_action = QAction("Rename", self)
         self.rename_action.setToolTip("Rename the active object (F2)")
         self.rename_action.triggered.connect(self.rename_active)
-        self.rename_action.setShortcut(QKeySequence(Qt.Key.Key_F2))
+        self.rename_action.setShortcuts(TABLE.sequences("rename"))
         self.rename_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
         self.addAction(self.rename_action)
         # No shortcut of its own: the window's Delete acts here when the tree has focus.
@@ -96,14 +109,30 @@ class Outliner(ContextView, QWidget):
         self._links.link(document, [("objects_changed", self.rebuild)])
         self.rebuild()
 
-    def _tool(self, text: str, tip: str, slot, key: QKeySequence | None) -> QAction:
+    def _tool(self, text: str, tip: str, slot, command: str | None) -> QAction:
         action = self.tool_bar.addAction(text, slot)
         action.setToolTip(tip)
-        if key is not None:  # only while the outliner has focus
-            action.setShortcut(key)
+        if command is not None:  # only while the outliner has focus (over it, the key router runs it)
+            action.setShortcuts(TABLE.sequences(command))
             action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
             self.addAction(action)
         return action
+
+    def run_command(self, command: str) -> bool:
+        """Run a command of :data:`TABLE` (the key router calls this for keys pressed over the outliner)."""
+        if command == "rename":
+            self.rename_active()
+        elif command == "delete":
+            self.delete_selected()
+        elif command == "select_all":
+            self.selection.select_objects(list(self.document.objects))
+        elif command == "select_none":
+            self.selection.select_objects([])
+        elif command == "duplicate":
+            self.duplicate_selected()
+        else:
+            return False
+        return True
 
     # ------------------------------------------------------------------ document
     def set_document(self, document: Document) -> None:

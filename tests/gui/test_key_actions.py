@@ -94,6 +94,11 @@ def test_delete_selected_keys(env):
     assert sel.keys == frozenset()
     stack.undo()
     assert dumps_project(doc) == before
+    assert sel.keys == {("bx", "k1"), ("bz", "k0")}   # undoing a delete selects the keys again
+    stack.redo()
+    assert sel.keys == frozenset()
+    stack.undo()
+    sel.select_keys([])
     assert key_actions.delete_selected_keys(ctx) == 0
     assert stack.count() == 1
 

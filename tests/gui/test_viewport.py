@@ -186,3 +186,27 @@ def test_the_header_toggles_onion_skins_of_the_selected_object(window, qtbot):
     qtbot.waitUntil(lambda: vp.paint_count > 2, timeout=5000)
     qtbot.mouseClick(header.toggle, LEFT)
     assert not vp.onion.enabled and vp.build().ghosts == ()
+
+
+def test_the_gl_surface_is_a_window_of_its_own_that_forwards_input_and_grabs(window, qtbot):
+    # A QOpenGLWidget would make Qt compose the whole main window through GL on every viewport frame.
+    from PySide6.QtGui import QImage, QSurface
+    from PySide6.QtTest import QTest
+
+    from animeditor.gui.app.key_router import editor_of
+
+    vp = window.viewport
+    assert window.windowHandle().surfaceType() == QSurface.SurfaceType.RasterSurface
+    assert vp.gl_window.surfaceType() == QSurface.SurfaceType.OpenGLSurface
+    QTest.mouseClick(vp.gl_window, LEFT, NO_MOD, _projected(vp, np.array([2.0, 0.5, 0.0])))  # on the GL window
+    assert window.selection.objects == ("box",) and vp.hasFocus()
+    QTest.mouseClick(vp.gl_window, LEFT, NO_MOD, QPoint(3, 3))  # the sky
+    assert window.selection.objects == ()
+    # the key router walks up from the widget under the mouse (the window container) to the viewport
+    assert editor_of(QApplication.widgetAt(vp.mapToGlobal(vp.rect().center()))) is vp
+    # a widget grab (screenshots) has the picture although the GL window is native
+    shot = window.grab().toImage().convertToFormat(QImage.Format.Format_RGB888)
+    raw = np.frombuffer(shot.constBits(), np.uint8).reshape(shot.height(), shot.bytesPerLine())
+    corner = vp.mapTo(window, QPoint(0, 0))
+    area = raw[corner.y() + 40: corner.y() + vp.height(), corner.x() * 3: (corner.x() + vp.width()) * 3]
+    assert area.std() > 5.0

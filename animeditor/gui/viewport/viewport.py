@@ -1,4 +1,9 @@
-"""The 3-D viewport: a QOpenGLWidget hosting ``render.gl.Renderer``.
+"""The 3-D viewport: a widget around a QOpenGLWindow hosting ``render.gl.Renderer``.
+
+The GL surface is a ``QOpenGLWindow`` in a window container (a ``QOpenGLWidget`` would make Qt
+compose the whole main window through GL on every viewport frame); ``Viewport`` keeps the widget's
+calls (``update``, ``makeCurrent``, ``grabFramebuffer``, ``frameSwapped``), gets the GL window's mouse
+events, and paints ``grabFramebuffer()`` for ``grab()``; the header is a native child above it.
 
 ``paintGL`` draws the RenderFrame that ``render.build.build_frame`` made for the current time and
 camera; the widget holds no drawing or camera math (``render/camera.py`` has it). Navigation:
@@ -20,13 +25,15 @@ stopping paints one frame at full quality. ``render_quality`` is what the next p
 
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import math
+import weakref
 
 import numpy as np
-from PySide6.QtCore import QPointF, Qt, Signal
-from PySide6.QtGui import QColor, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QWheelEvent
-from PySide6.QtOpenGLWidgets import QOpenGLWidget
+from PySide6.QtCore import QCoreApplication, QEvent, QPointF, Qt, Signal
+from PySide6.QtGui import QColor, QImage, QKeyEvent, QMouseEvent, QPainter, QSurfaceFormat, QWheelEvent
+from PySide6.QtOpenGL import QOpenGLWindow
 from PySide6.QtWidgets import QWidget
 
 from animeditor.core.document import Document
@@ -64,18 +71,78 @@ def surface_format() -> QSurfaceFormat:
     return fmt
 
 
-class Viewport(ContextView, QOpenGLWidget):
-    """Draws the document at its current time; ``frame_drawn`` after every paint."""
+_LIVE: "weakref.WeakSet[Viewport]" = weakref.WeakSet()   # viewports whose GL window may still exist
+
+
+@atexit.register   # after PySide's own exit handler was registered: runs before it destroys the application
+def _delete_gl_windows() -> None:
+    """Delete the GL windows of viewports still alive at exit (a window closed but never deleted):
+    a QOpenGLWindow deleted after the application (in Python's teardown) crashes the platform plugin."""
+    import shiboken6
+
+    for viewport in list(_LIVE):
+        try:
+            if shiboken6.isValid(viewport._container):
+                shiboken6.delete(viewport._container)   # deletes the GL window it owns
+        except RuntimeError:   # the viewport itself is gone already
+            pass
+
+
+_FORWARDED = (QEvent.Type.MouseButtonPress, QEvent.Type.MouseButtonRelease, QEvent.Type.MouseButtonDblClick,
+              QEvent.Type.MouseMove, QEvent.Type.Wheel, QEvent.Type.KeyPress, QEvent.Type.KeyRelease)
+
+
+class _GLWindow(QOpenGLWindow):
+    """The viewport's GL surface: a window of its own inside the widget (``createWindowContainer``),
+    so the main window stays a raster window (a ``QOpenGLWidget`` makes Qt compose the whole top
+    level through GL on every viewport frame). GL work and input go to the ``Viewport``."""
+
+    def __init__(self, viewport: "Viewport") -> None:
+        super().__init__(QOpenGLWindow.UpdateBehavior.NoPartialUpdate)
+        self._viewport = viewport
+        self.setFormat(surface_format())
+        self.setFlag(Qt.WindowType.WindowDoesNotAcceptFocus)  # keys stay with the main window's focus widget
+
+    def initializeGL(self) -> None:  # noqa: N802 - Qt override
+        self._viewport.initializeGL()
+
+    def paintGL(self) -> None:  # noqa: N802 - Qt override
+        self._viewport.paintGL()
+
+    def event(self, event: QEvent) -> bool:
+        if event.type() in _FORWARDED:   # same coordinates: the container fills the viewport
+            QCoreApplication.sendEvent(self._viewport, event.clone())
+            return True
+        return super().event(event)
+
+
+class Viewport(ContextView, QWidget):
+    """Draws the document at its current time; ``frame_drawn`` after every paint.
+
+    A widget holding the GL window (``_GLWindow`` in a window container filling it) and the header;
+    it keeps ``QOpenGLWidget``'s calls (``update``, ``makeCurrent``, ``grabFramebuffer``,
+    ``frameSwapped``...). ``grab()`` of it or of the main window shows the picture: ``paintEvent``
+    paints ``grabFramebuffer()`` under the container (a native window is not in widget grabs).
+    """
 
     frame_drawn = Signal()
     camera_changed = Signal()
+    frameSwapped = Signal()  # noqa: N815 - QOpenGLWidget's name
 
     def __init__(self, context: EditorContext, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("viewport")
-        self.setFormat(surface_format())
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMouseTracking(True)  # hover moves forwarded from the GL window reach the key router
         self.setMinimumSize(200, 150)
+        self._gl = _GLWindow(self)
+        self._gl.frameSwapped.connect(self.frameSwapped)
+        self._container = QWidget.createWindowContainer(self._gl, self)
+        self._container.setObjectName("viewport_gl")
+        self._container.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self._container.setAttribute(Qt.WidgetAttribute.WA_DontCreateNativeAncestors)
+        self._container.setAttribute(Qt.WidgetAttribute.WA_NativeWindow)
+        _LIVE.add(self)
         self.editor_context = context
         document = context.document
         selection = context.selection
@@ -102,6 +169,11 @@ class Viewport(ContextView, QOpenGLWidget):
         self.header = OnionHeader(self, self.onion)
         self.header.settings_changed.connect(self.set_onion)
         self.header.move(0, 0)
+        # over the GL window only as a native window of its own, stacked above the container's
+        self.header.setAutoFillBackground(True)
+        self.header.setAttribute(Qt.WidgetAttribute.WA_DontCreateNativeAncestors)
+        self.header.setAttribute(Qt.WidgetAttribute.WA_NativeWindow)
+        self.header.raise_()
         selection.changed.connect(self.update)
         from animeditor.gui.fields.pending import pending_of
 
@@ -261,6 +333,72 @@ class Viewport(ContextView, QOpenGLWidget):
         self._last_frame, self._last_key, self._last_pose = frame, key, pose
         return frame
 
+    # ------------------------------------------------------------------ the GL window (QOpenGLWidget's calls)
+    @property
+    def gl_window(self) -> QOpenGLWindow:
+        """The QOpenGLWindow the picture is drawn in (inside this widget's window container)."""
+        return self._gl
+
+    def update(self, *args) -> None:
+        """Schedule a repaint of the picture (with arguments: QWidget's update of a region)."""
+        if args:
+            QWidget.update(self, *args)
+        else:
+            self._gl.update()
+
+    def makeCurrent(self) -> None:  # noqa: N802 - QOpenGLWidget's name
+        self._gl.makeCurrent()
+
+    def doneCurrent(self) -> None:  # noqa: N802 - QOpenGLWidget's name
+        self._gl.doneCurrent()
+
+    def context(self):
+        return self._gl.context()
+
+    def isValid(self) -> bool:  # noqa: N802 - QOpenGLWidget's name
+        return self._gl.isValid()
+
+    def defaultFramebufferObject(self) -> int:  # noqa: N802 - QOpenGLWidget's name
+        return self._gl.defaultFramebufferObject()
+
+    def _device_size(self) -> tuple[int, int]:
+        ratio = self._gl.devicePixelRatio()
+        return max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio))
+
+    def grabFramebuffer(self) -> QImage:  # noqa: N802 - QOpenGLWidget's name
+        """The picture as the next paint draws it (``render_quality``), rendered offscreen; a null
+        image before the GL window is initialised or without GL 3.3."""
+        if self.renderer is None or not self._gl.isValid():
+            return QImage()
+        self.makeCurrent()
+        try:
+            w, h = self._device_size()
+            scale, samples = self.render_quality
+            pixels = self._target.read(self.renderer, self.build(), w, h, scale, samples)
+        finally:
+            self.doneCurrent()
+        self.paint_count += 1
+        self.frame_drawn.emit()
+        image = QImage(pixels.data, w, h, 4 * w, QImage.Format.Format_RGBA8888).copy()
+        image.setDevicePixelRatio(self._gl.devicePixelRatio())
+        return image.convertToFormat(QImage.Format.Format_RGB32)
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        self._container.setGeometry(self.rect())
+        self.header.raise_()
+
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
+        # On screen the GL window covers this; in grab()/render() (of this or of the main window)
+        # this is the picture, since a native window's pixels are not in a widget grab.
+        image = self.grabFramebuffer() if self.renderer is not None else QImage()
+        painter = QPainter(self)
+        if image.isNull():
+            painter.fillRect(self.rect(), QColor("#202020"))
+        else:
+            painter.drawImage(self.rect(), image)
+        painter.end()
+
     def initializeGL(self) -> None:  # noqa: N802 - Qt override
         from animeditor.render.gl.render_target import RenderTarget
         from animeditor.render.gl.renderer import Renderer, gl_info
@@ -274,28 +412,27 @@ class Viewport(ContextView, QOpenGLWidget):
         self.renderer = renderer
         self._target = RenderTarget()
         self.software_gl = any(name in gl_info()["renderer"].lower() for name in SOFTWARE_GL)
-        self.context().aboutToBeDestroyed.connect(self._release_gl)
+        # The GL window's destructor makes its context current, then deletes it: release there. A
+        # function of the GL objects, not a method of the viewport (which is being destroyed then).
+        target = self._target
 
-    def _release_gl(self) -> None:
-        if self.renderer is not None:
-            self.makeCurrent()
-            self.renderer.release()
-            self._target.release()
-            self.renderer = None
-            self.doneCurrent()
+        def release_gl() -> None:
+            renderer.release()
+            target.release()
+
+        self.context().aboutToBeDestroyed.connect(release_gl)
 
     def paintGL(self) -> None:  # noqa: N802 - Qt override
         if self.renderer is None:
             if self.gl_error:  # say why there is no picture rather than show a black rectangle
-                painter = QPainter(self)
+                painter = QPainter(self._gl)
                 painter.fillRect(self.rect(), QColor("#202020"))
                 painter.setPen(QColor("#e08080"))
                 painter.drawText(self.rect().adjusted(20, 20, -20, -20), Qt.TextFlag.TextWordWrap
                                  | Qt.AlignmentFlag.AlignCenter, self.gl_error)
                 painter.end()
             return
-        ratio = self.devicePixelRatioF()
-        w, h = max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio))
+        w, h = self._device_size()
         scale, samples = self.render_quality
         self._target.draw(self.renderer, self.build(), w, h, self.defaultFramebufferObject(), scale, samples)
         self.paint_count += 1

@@ -7,7 +7,8 @@ sample and each pixel costs CPU time there). ``draw`` renders the frame into the
 and blits it into the destination framebuffer (resolving the samples; scaling with linear filtering
 when the size differs: a multisampled source is first resolved at its own size, since GL does not
 scale and resolve in one blit). At full size without multisampling it draws straight into the
-destination. The context must be current; ``release`` before it goes away.
+destination. ``read`` draws the same into a framebuffer of its own and reads it back (the
+viewport's ``grabFramebuffer``). The context must be current; ``release`` before it goes away.
 """
 
 from __future__ import annotations
@@ -84,6 +85,33 @@ class RenderTarget:
             raise RuntimeError(f"viewport render target {w}x{h} ({samples} samples) is incomplete "
                                f"(status 0x{int(status):04x})")
         return fbo
+
+    def read(self, renderer, frame, width_px: int, height_px: int, scale: float = 1.0, samples: int = 0):
+        """``draw`` into a framebuffer of its own of (width_px x height_px) and read it back:
+        (height, width, 4) uint8 RGBA, top row first (a grab of what ``draw`` puts on the screen)."""
+        import numpy as np
+
+        fbo = int(GL.glGenFramebuffers(1))
+        rbos = [int(GL.glGenRenderbuffers(1)) for _ in range(2)]
+        try:
+            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
+            attachments = [(GL.GL_RGBA8, GL.GL_COLOR_ATTACHMENT0),
+                           (GL.GL_DEPTH24_STENCIL8, GL.GL_DEPTH_STENCIL_ATTACHMENT)]
+            for rbo, (internal_format, attachment) in zip(rbos, attachments):
+                GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rbo)
+                GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, internal_format, width_px, height_px)
+                GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, attachment, GL.GL_RENDERBUFFER, rbo)
+            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
+            self.draw(renderer, frame, width_px, height_px, fbo, scale, samples)
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fbo)
+            GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+            raw = GL.glReadPixels(0, 0, width_px, height_px, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
+            pixels = np.frombuffer(raw, np.uint8).reshape(height_px, width_px, 4)[::-1].copy()
+        finally:
+            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
+            GL.glDeleteFramebuffers(1, [fbo])
+            GL.glDeleteRenderbuffers(2, rbos)
+        return pixels
 
     def release(self) -> None:
         """Delete the framebuffers (the context must be current); the next ``draw`` makes new ones."""

@@ -10,7 +10,7 @@ with it, through the same functions the CLI and the editor call:
    channel order, hip positions), one action named after the file;
 2. **reduce** (``core.curves.reduce.reduce_curves``, as ``animeditor reduce``): every curve to the
    fewest Bezier keys within 0.5° (angles) and 2 mm (positions) of the capture at every frame and
-   half-frame: 19,200 keys before, 2,621 after (largest error 0.5°);
+   half-frame: 19,200 keys before, 2,622 after (largest error 0.5°);
 3. **retime** (``core.curves.retime``, a key scale about 0 s): played at half speed, 3.33 s at the
    editor's 24 fps.
 
@@ -20,6 +20,8 @@ Copy this script to make your own: it uses only the public API.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import math
 import sys
@@ -79,6 +81,9 @@ def build_mocap_demo() -> tuple[Document, object]:
 def add_mocap_to_showcase(doc: Document) -> None:
     """The clip at the back right of the showcase's stage, under its own ids (``mocap`` ...)."""
     curves, arm, action, _ = mocap_clip("mocap")
+    # The action spans the showcase's range (its last pose held to the end, as the editor plays it),
+    # so a viewer playing the exported clip once holds that pose too instead of ending before the scene.
+    action = dataclasses.replace(action, frame_range=(doc.frame_start, doc.frame_end))
     x, y, z = arm.value("location")
     arm = with_property(arm, "location", (x + 3.0, y, z - 1.2))
     patch = {("objects", "mocap"): arm, ("actions", "mocap"): action}

@@ -235,8 +235,10 @@ def _layout_for(document: Document) -> _Layout:
     return layout
 
 
-def evaluate(document: Document, time_s: float) -> Pose:
-    """The document's state at ``time_s`` seconds."""
+def evaluate(document: Document, time_s: float, *, armatures: "frozenset[str] | None" = None) -> Pose:
+    """The document's state at ``time_s`` seconds. ``armatures``: pose only these armatures' bones
+    (the others' ``Pose.armatures`` entries are left out): for callers that sample one armature at
+    many times, such as the glTF export baking a clip-layered rig."""
     from animeditor.core.rotation.euler import quat_from_euler
     from animeditor.core.rotation.quaternion import normalize_or_identity
     from animeditor.core.rotation.matrix import compose_trs
@@ -271,14 +273,16 @@ def evaluate(document: Document, time_s: float) -> Pose:
     world = local.copy()
     for rows, parents in layout.levels:
         world[rows] = world[parents] @ local[rows]
-    armatures = {}
+    armatures_out: dict = {}
     if layout.armatures:
         def object_world(oid: str):
             i = layout.index.get(oid)
             return None if i is None else world[i]
 
         for oid, arm_layout in layout.armatures:
-            armatures[oid] = pose_armature(arm_layout, flat, world[layout.index[oid]], object_world)
+            if armatures is not None and oid not in armatures:
+                continue
+            armatures_out[oid] = pose_armature(arm_layout, flat, world[layout.index[oid]], object_world)
     for a in (flat, q, local, world):
         a.setflags(write=False)
     objects = {oid: ObjectPose(oid, flat, layout.slots[oid], q[i], local[i], world[i])
@@ -288,4 +292,4 @@ def evaluate(document: Document, time_s: float) -> Pose:
         muted = np.flatnonzero(layout.curve_muted & (layout.curve_slots >= 0))
         curve_values[muted] = layout.rest[layout.curve_slots[muted]]
     channels = dict(zip(layout.packed.targets, curve_values.tolist()))
-    return Pose(float(time_s), channels, objects, MappingProxyType(armatures))
+    return Pose(float(time_s), channels, objects, MappingProxyType(armatures_out))

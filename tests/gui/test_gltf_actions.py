@@ -86,16 +86,16 @@ def test_import_makes_a_project_beside_its_meshes_and_opens_it(make_window, tmp_
     from animeditor.io.gltf.export import export_gltf
 
     source = tmp_path / "in.glb"
-    export_gltf(load_project(EXAMPLES / "showcase.animproj"), source)
+    export_gltf(load_project(EXAMPLES / "actions_demo.animproj"), source)
     window = make_window(scene_document())
     window.file_actions.ask_unsaved = lambda: "discard"
-    project = tmp_path / "made" / "showcase.animproj"
+    project = tmp_path / "made" / "actions_demo.animproj"
     project.parent.mkdir()
     assert import_gltf_dialog(window, str(source), str(project))
     doc = window.document
     assert doc.path == project.resolve()
-    assert set(doc.objects) == set(load_project(EXAMPLES / "showcase.animproj").objects)
-    assert (project.parent / "showcase_meshes").is_dir()
+    assert set(doc.objects) == set(load_project(EXAMPLES / "actions_demo.animproj").objects)
+    assert (project.parent / "actions_demo_meshes").is_dir()
     assert doc.rotation_tracks and doc.curves
 
 

@@ -1,5 +1,6 @@
-"""Fixtures of the interoperability tests: every example exported once per session, and the outside
-tools (node with the npm packages of ``package.json``, Blender 3.4) they are checked with."""
+"""Fixtures of the interoperability tests: every example exported once per session (as .glb and
+.gltf from one build: the showcase takes a minute to export), and the outside tools (node with the
+npm packages of ``package.json``, Blender 3.4) they are checked with."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from animeditor.io.gltf.export import export_gltf
+from animeditor.io.atomic_write import write_atomic
+from animeditor.io.gltf.buffer import glb_bytes, gltf_text
+from animeditor.io.gltf.export import build_gltf
 from animeditor.io.project.load import load_project
 
 HERE = Path(__file__).resolve().parent
@@ -29,12 +32,21 @@ def node_or_skip() -> str:
 
 
 @pytest.fixture(scope="session")
-def exported(tmp_path_factory) -> dict[str, tuple[Path, Path]]:
-    """``{example name: (project path, exported .glb path)}`` for every bundled example."""
+def exported_both(tmp_path_factory) -> dict[str, tuple[Path, Path, Path]]:
+    """``{example name: (project path, exported .glb, exported .gltf)}``: both files written from one
+    build of each bundled example, exactly as ``export_gltf`` writes them."""
     out_dir = tmp_path_factory.mktemp("gltf_examples")
     out = {}
     for project in PROJECTS:
-        glb = out_dir / (project.stem + ".glb")
-        export_gltf(load_project(project), glb)
-        out[project.stem] = (project, glb)
+        gltf, binary, _ = build_gltf(load_project(project))
+        glb, text = out_dir / (project.stem + ".glb"), out_dir / (project.stem + ".gltf")
+        write_atomic(glb, glb_bytes(gltf, binary))
+        write_atomic(text, gltf_text(gltf, binary))
+        out[project.stem] = (project, glb, text)
     return out
+
+
+@pytest.fixture(scope="session")
+def exported(exported_both) -> dict[str, tuple[Path, Path]]:
+    """``{example name: (project path, exported .glb path)}`` for every bundled example."""
+    return {name: (project, glb) for name, (project, glb, _) in exported_both.items()}

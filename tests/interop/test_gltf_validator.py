@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import subprocess
 
-from animeditor.io.gltf.export import export_gltf
 from animeditor.io.project.load import load_project
 from tests.interop.conftest import HERE, node_or_skip
 
@@ -18,14 +17,11 @@ def _validate(node: str, files) -> dict:
     return json.loads(result.stdout)
 
 
-def test_every_exported_example_validates_without_errors_or_warnings(exported, tmp_path):
+def test_every_exported_example_validates_without_errors_or_warnings(exported_both, tmp_path):
     node = node_or_skip()
     files = []
-    for name, (project, glb) in exported.items():
-        files.append(glb)
-        gltf = tmp_path / f"{name}.gltf"
-        export_gltf(load_project(project), gltf)
-        files.append(gltf)
+    for name, (project, glb, gltf) in exported_both.items():
+        files += [glb, gltf]
     reports = _validate(node, files)
     assert len(reports) == len(files)
     for path, report in reports.items():

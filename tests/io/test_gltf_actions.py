@@ -109,11 +109,12 @@ def test_every_action_exports_as_its_own_animation_over_its_own_range():
     gltf, _, report = build_gltf(doc)
     names = [a["name"] for a in gltf["animations"]]
     # what plays comes first (viewers start each object on the first animation that moves it): the
-    # active Walk, the scene's own animation, then the actions waiting to be assigned
-    assert names == ["Walk", "Animation", "Run", "Nod"]
+    # the scene's own animation (Blender 3.4 leaves what the first animation does not move at rest),
+    # active Walk, then the actions waiting to be assigned
+    assert names == ["Animation", "Walk", "Run", "Nod"]
     extras = [a["extras"]["animeditor"] for a in gltf["animations"]]
-    assert extras[0] == {"id": "walk", "frame_range": [0, 24], "active": ["kid", "root"]}
-    assert extras[2]["active"] == [] and extras[1] == {"role": "scene"}
+    assert extras[1] == {"id": "walk", "frame_range": [0, 24], "active": ["kid", "root"]}
+    assert extras[2]["active"] == [] and extras[0] == {"role": "scene"}
     accessors = gltf["accessors"]
     by_name = {a["name"]: a for a in gltf["animations"]}
     for animation, (f0, f1) in zip([by_name["Walk"], by_name["Run"], by_name["Nod"]], [(0, 24), (0, 12), (10, 20)]):
@@ -190,7 +191,8 @@ def test_clip_layers_export_as_one_more_baked_animation_with_a_report_line():
     assert "Kid layers" in names and names.index("Kid layers") < min(names.index(n) for n in ("Run", "Nod")), names
     assert gltf["animations"][names.index("Kid layers")]["extras"]["animeditor"]["role"] == "layers"
     assert any("Kid layers" in n and "no blending" in n for n in report.notes), report.notes
-    assert "kid" not in gltf["animations"][0]["extras"]["animeditor"]["active"]
+    first_action = next(a for a in gltf["animations"] if "active" in a["extras"]["animeditor"])
+    assert "kid" not in first_action["extras"]["animeditor"]["active"]
 
 
 def test_fox_imports_with_survey_playing_and_round_trips_every_action(tmp_path):

@@ -391,10 +391,12 @@ def _animation_jobs(document: Document, notes: list[str]) -> list[_Job]:
         jobs.append(_Job(name, document, {"role": "layers", "object": oid, "active": [oid],
                                           "frame_range": [document.frame_start, document.frame_end]},
                          "layers", oid))
-    # Viewers (Blender's importer, three.js loaders) start each object on the first animation that moves
-    # it: what plays in the editor comes first (actions active somewhere, the scene's own animation,
-    # the clip layers), the actions waiting to be assigned after.
-    playing = [j for j in jobs if j.role != "action" or j.extras["active"]]
+    # Viewers (Blender's importer, three.js loaders) start on the first animation: what plays in the
+    # editor comes first — the scene's own animation (which moves most objects; Blender 3.4 leaves an
+    # object it does not move at rest when an action's animation comes first), then the actions active
+    # somewhere and the clip layers — and the actions waiting to be assigned after.
+    playing = ([j for j in jobs if j.role == "scene"] +
+               [j for j in jobs if j.role != "scene" and (j.role != "action" or j.extras["active"])])
     return playing + [j for j in jobs if j not in playing]
 
 
@@ -405,11 +407,13 @@ def _layer_plans(document: Document, oid: str, t0: float, t1: float) -> list[Cha
     if document.objects[oid].kind == "armature":
         poses: dict[float, object] = {}
 
+        only = frozenset({oid})   # the other armatures' bones are not this plan's
+
         def pose_at(times):
             out = []
             for t in times:
                 if float(t) not in poses:
-                    poses[float(t)] = evaluate(document, float(t))
+                    poses[float(t)] = evaluate(document, float(t), armatures=only)
                 out.append(poses[float(t)])
             return out
 
@@ -461,7 +465,7 @@ def build_gltf(document: Document, *, progress: Progress | None = None,
 
     roots = add_nodes(parts, node_doc, trs0, colors, weights0, texture_transform)
     add_joint_nodes(parts, node_doc, pose0)
-    add_skins(parts, node_doc, roots)
+    add_skins(parts, node_doc, roots, pose0)
     step(0.1)
 
     animations: list[dict] = []

@@ -189,6 +189,11 @@ class SkinImport:
                     for i, (path, (prop, _)) in enumerate(_CHANNEL_PROP.items())}
                 if isinstance(mine.get("length"), (int, float)):
                     arm.bone_json[b]["length"] = float(mine["length"])
+                tail = mine.get("tail")
+                if (isinstance(tail, list) and len(tail) == 3
+                        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) <= 1e12
+                                for v in tail)):
+                    arm.bone_json[b]["tail"] = [float(v) for v in tail]
         for b in sorted(arm.bones, key=lambda n: len(self._chain(n))):
             if "length" in arm.bone_json[b]:
                 continue
@@ -328,6 +333,8 @@ def add_joint_nodes(parts, document, pose) -> None:
                                              "rest": {"location": list(bone.rest_location),
                                                       "rotation_quaternion": list(bone.rest_rotation),
                                                       "scale": list(bone.rest_scale)}}}
+            if bone.tail is not None:
+                node["extras"]["animeditor"]["tail"] = list(bone.tail)
             owner = bone_owner_of(aid, bone.name)
             parts.node_of[owner] = len(parts.nodes)
             parts.nodes.append(node)
@@ -335,9 +342,12 @@ def add_joint_nodes(parts, document, pose) -> None:
             parts.nodes[up].setdefault("children", []).append(parts.node_of[owner])
 
 
-def add_skins(parts, document, roots: list[int]) -> None:
+def add_skins(parts, document, roots: list[int], pose=None) -> None:
     """JOINTS/WEIGHTS of skinned meshes, their ``skins`` (the stored inverse bind matrices), and their
-    nodes at identity and at the root (glTF ignores a skinned mesh node's transform and parents)."""
+    nodes at identity and at the root (glTF ignores a skinned mesh node's transform and parents).
+    An armature no mesh is skinned to (a motion capture rig) still gets a skin of all its bones, its
+    inverse bind matrices those of the rest pose in ``pose`` (the first frame's): importers (ours,
+    Blender's) make armatures of skins, and would read its joints as plain nodes otherwise."""
     from animeditor.core.skeleton.skin import skin_of
     from animeditor.io.gltf.buffer import ARRAY_BUFFER, FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT
 
@@ -394,6 +404,18 @@ def add_skins(parts, document, roots: list[int]) -> None:
         if skin.method == "dual_quaternion":
             parts.notes.append(f"{oid}: dual-quaternion skinning has no glTF equivalent; exported as linear "
                                f"blend skinning (viewers show linear skinning)")
+    if pose is None:
+        return
+    used = {j for skin in parts.skins for j in skin["joints"]}
+    for aid, ap in pose.armatures.items():
+        nodes = [parts.node_of.get(bone_owner_of(aid, name)) for name in ap.names]
+        if not nodes or None in nodes or used.intersection(nodes):
+            continue
+        ibm = np.linalg.inv(ap.rest_world_matrix)
+        ibm = np.ascontiguousarray(ibm.transpose(0, 2, 1), dtype="<f4")   # column-major
+        view = b.add_view(ibm.tobytes())
+        b.accessors.append({"bufferView": view, "componentType": FLOAT, "count": len(nodes), "type": "MAT4"})
+        parts.skins.append({"name": aid, "joints": nodes, "inverseBindMatrices": len(b.accessors) - 1})
 
 
 def bone_plans(document, aid: str, curves: dict, t0: float, t1: float, pose_at, *, keep_constant: bool = False,

@@ -24,6 +24,19 @@ from animeditor.core.rotation import quaternion as quat
 from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
 
 
+
+def _key_span(track: RotationTrack, key_ids: Iterable[str] | None) -> tuple[int, int] | None:
+    """The first and last key index a reduction or smoothing works on: the chosen keys' span (all
+    keys when ``key_ids`` is None), or None when it holds fewer than three keys."""
+    if key_ids is not None:
+        chosen = [track.index_of(k) for k in key_ids]
+        if not chosen:
+            return None
+        first, last = min(chosen), max(chosen)
+    else:
+        first, last = 0, len(track) - 1
+    return None if last - first < 2 else (first, last)
+
 def rotation_angle(q: np.ndarray, p: np.ndarray) -> np.ndarray:
     """(m,) angle in radians of the rotation between (m, 4) unit quaternions q and p (either sign)."""
     s = np.where(np.einsum("ij,ij->i", q, p) < 0.0, -1.0, 1.0)
@@ -71,15 +84,10 @@ def reduce_tracks(tracks: Mapping[str, RotationTrack], angle_deg, *, fps: float,
         e = float(angle_deg[tid] if isinstance(angle_deg, Mapping) else angle_deg)
         if not (e >= 0 and math.isfinite(e)):
             raise ValueError(f"rotation track {track.target!r}: the angle must be a finite number >= 0; got {e!r}")
-        if key_ids is not None:
-            chosen = [track.index_of(k) for k in key_ids.get(tid, ())]
-            if not chosen:
-                continue
-            first, last = min(chosen), max(chosen)
-        else:
-            first, last = 0, len(track) - 1
-        if last - first < 2:
+        span = _key_span(track, None if key_ids is None else key_ids.get(tid, ()))
+        if span is None:
             continue
+        first, last = span
         times, on_frame = sample_grid(float(track.times[first]), float(track.times[last]), fps)
         spans.append((tid, track, first, last, math.radians(e), times, on_frame))
     if not spans:
@@ -158,15 +166,10 @@ def smooth_tracks(tracks: Mapping[str, RotationTrack], method: str, *, fps: floa
     each key takes the filtered orientation at its time)."""
     out = {}
     for tid, track in tracks.items():
-        if key_ids is not None:
-            chosen = [track.index_of(k) for k in key_ids.get(tid, ())]
-            if not chosen:
-                continue
-            first, last = min(chosen), max(chosen)
-        else:
-            first, last = 0, len(track) - 1
-        if last - first < 2:
+        span = _key_span(track, None if key_ids is None else key_ids.get(tid, ()))
+        if span is None:
             continue
+        first, last = span
         grid = frame_samples(float(track.times[first]), float(track.times[last]), fps)
         q = quat.align_hemisphere(track.sample(grid))
         filtered = smooth_samples(q, method, fps=fps, **filter_args)

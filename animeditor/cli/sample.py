@@ -34,13 +34,16 @@ def sample_report(doc: Document, times_s: np.ndarray, *, targets=None, objects: 
     need each time's whole pose and are evaluated time by time."""
     times_s = np.asarray(times_s, dtype=np.float64).reshape(-1)
     out = (lambda a: a) if as_arrays else (lambda a: a.tolist())
-    channels = sample_channels(doc, times_s, targets=set(targets) if targets else None)
-    report: dict = {"fps": doc.fps, "times": out(times_s),
-                    "channels": {k: out(v) for k, v in sorted(channels.items())}}
+    poses = None
     if objects:
         from animeditor.core.evaluate_range import evaluate_range
 
         poses = evaluate_range(doc, times_s)
+    channels = sample_channels(doc, times_s, targets=set(targets) if targets else None,
+                               values=None if poses is None else poses.curve_values)
+    report: dict = {"fps": doc.fps, "times": out(times_s),
+                    "channels": {k: out(v) for k, v in sorted(channels.items())}}
+    if poses is not None:
         index = {oid: i for i, oid in enumerate(poses.object_ids)}
         per_object: dict[str, dict] = {}
         for oid in doc.objects:

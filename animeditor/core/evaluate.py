@@ -71,22 +71,24 @@ class Pose:
     armatures: Mapping[str, ArmaturePose] = field(default_factory=lambda: MappingProxyType({}))
 
 
-def sample_channels(document: Document, times_s, targets=None) -> dict[str, np.ndarray]:
+def sample_channels(document: Document, times_s, targets=None, values=None) -> dict[str, np.ndarray]:
     """Each curve's values at ``times_s`` ((m,) seconds), by target path, at the document's fps
-    (Blender's 1e-4-frame key snap); a muted curve gives its property's rest value. Returns (m,) arrays."""
+    (Blender's 1e-4-frame key snap): the values the evaluator gives (its packed curves sampled at
+    all the times at once); a muted curve gives its property's rest value. ``values``: those
+    samples if already made ((m, curves) in document order, as ``RangePose.curve_values``).
+    Returns (m,) arrays."""
     t = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    layout = _layout_for(document)
+    if values is None:
+        values = layout.packed.sample_many(t)
     out = {}
-    layout = None
-    for curve in document.curves.values():
+    for i, curve in enumerate(document.curves.values()):
         if targets is None or curve.target in targets:
-            slot = -1
-            if curve.mute:  # not evaluated: the property's rest value
-                layout = layout or _layout_for(document)
-                slot = layout._flat_index(document, curve.target)
-            if slot >= 0:
+            slot = int(layout.curve_slots[i])
+            if curve.mute and slot >= 0:  # not evaluated: the property's rest value
                 out[curve.target] = np.full(t.shape, layout.rest[slot])
             else:
-                out[curve.target] = curve.sample(t, document.fps)
+                out[curve.target] = values[:, i]
     return out
 
 

@@ -41,6 +41,7 @@ class RangePose:
     scale: np.ndarray
     world_matrix: np.ndarray
     armatures: Mapping[str, ArmatureRange]
+    curve_values: np.ndarray
 
 
 def _modifiers_may_act(document: Document) -> bool:
@@ -51,14 +52,50 @@ def _modifiers_may_act(document: Document) -> bool:
     return any("follow_path" in obj.data for obj in document.objects.values())
 
 
-def evaluate_range(document: Document, times_s) -> RangePose:
-    """The document's object and bone transforms at every one of ``times_s`` ((k,) seconds)."""
-    from animeditor.core.rotation.euler import quat_from_euler
-    from animeditor.core.rotation.quaternion import normalize_or_identity
+_BLOCK_FLOATS = 1 << 19   # times per block: about this many floats of flat values (4 MiB)
 
+
+def evaluate_range(document: Document, times_s) -> RangePose:
+    """The document's object and bone transforms at every one of ``times_s`` ((k,) seconds).
+
+    Evaluated in blocks of consecutive times, each block's results written into the whole range's
+    arrays: a block's temporaries stay a few MiB, so their memory is reused block after block
+    (first touches of fresh pages cost more than the arithmetic)."""
     times = np.asarray(times_s, dtype=np.float64).reshape(-1)
     k = times.shape[0]
     layout = _layout_for(document)
+    step = max(16, _BLOCK_FLOATS // max(1, layout.rest.shape[0] + layout.packed._n_curves))
+    if k <= step:
+        return _evaluate_block(document, layout, times)
+    first = _evaluate_block(document, layout, times[:step])
+    whole = {name: np.empty((k,) + getattr(first, name).shape[1:])
+             for name in ("location", "rotation_quaternion", "scale", "world_matrix", "curve_values")}
+    bones = {oid: {name: np.empty((k,) + getattr(arm, name).shape[1:]) for name in _BONE_FIELDS}
+             for oid, arm in first.armatures.items()}
+    for start in range(0, k, step):
+        block = first if start == 0 else _evaluate_block(document, layout, times[start:start + step])
+        stop = start + block.times_s.shape[0]
+        for name, array in whole.items():
+            array[start:stop] = getattr(block, name)
+        for oid, arrays in bones.items():
+            for name, array in arrays.items():
+                array[start:stop] = getattr(block.armatures[oid], name)
+    for array in [*whole.values(), *(a for arrays in bones.values() for a in arrays.values())]:
+        array.setflags(write=False)
+    armatures = {oid: ArmatureRange(first.armatures[oid].armature_id, first.armatures[oid].names, **arrays)
+                 for oid, arrays in bones.items()}
+    return RangePose(times, first.object_ids, whole["location"], whole["rotation_quaternion"], whole["scale"],
+                     whole["world_matrix"], MappingProxyType(armatures), whole["curve_values"])
+
+
+_BONE_FIELDS = ("local_location", "local_rotation", "local_scale", "world_matrix")
+
+
+def _evaluate_block(document: Document, layout, times: np.ndarray) -> RangePose:
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.quaternion import normalize_or_identity
+
+    k = times.shape[0]
     curve_values = layout.packed.sample_many(times)
     flat = np.repeat(layout.rest[None, :], k, axis=0)
     valid = layout.curve_valid
@@ -90,10 +127,9 @@ def evaluate_range(document: Document, times_s) -> RangePose:
             q[:, rows] = quat_from_euler(flat[:, euler_idx], mode)
     flat[:, layout.quat_idx] = q
     loc, scale = flat[:, layout.loc_idx], flat[:, layout.scale_idx]
-    local = compose_each_time(loc, q, scale)
-    world = local.copy()
+    world = compose_each_time(loc, q, scale)   # local matrices, made world in place depth by depth
     for rows, parents in layout.levels:
-        world[:, rows] = world[:, parents] @ local[:, rows]
+        world[:, rows] = world[:, parents] @ world[:, rows]
     armatures = {}
     if layout.armatures:
         def object_world(j: int):
@@ -104,6 +140,6 @@ def evaluate_range(document: Document, times_s) -> RangePose:
 
         for oid, arm_layout in layout.armatures:
             armatures[oid] = pose_armature_range(arm_layout, flat, world[:, layout.index[oid]], object_world)
-    for a in (loc, q, scale, world):
+    for a in (loc, q, scale, world, curve_values):
         a.setflags(write=False)
-    return RangePose(times, tuple(layout.order), loc, q, scale, world, MappingProxyType(armatures))
+    return RangePose(times, tuple(layout.order), loc, q, scale, world, MappingProxyType(armatures), curve_values)

@@ -161,3 +161,26 @@ def test_sample_many_covers_every_row_kind_and_non_finite_times():
     held = cs[:3]      # non-finite times go through sample_at (each curve's own code)
     odd = [np.inf, 0.5, -np.inf]
     assert np.array_equal(PackedCurves(held).sample_many(odd), np.stack([PackedCurves(held).sample_at(t) for t in odd]))
+
+
+def test_sample_many_takes_linear_curves_on_shared_key_times_together_to_the_bit():
+    """Dense, baked clips key every channel on the same frames: sample_many samples such linear
+    curves as one group (one search per time), with sample_at's values to the bit."""
+    rng = np.random.default_rng(4)
+    times = np.arange(40) / 24.0
+    columns = np.cumsum(rng.normal(0, 1, (3, 40)), axis=1)
+    columns[1, ::5] = -0.0   # signed zeros come out the same way on both paths
+    shared = [Curve.from_arrays(f"o/location[{i}]", key_ids=[f"k{j}" for j in range(40)], times=times,
+                                values=columns[i], interp=np.full(40, V.LINEAR, np.int8)) for i in range(3)]
+    other = _bezier(0.3, 0.7)
+    cs = [shared[0], other, shared[1], shared[2]]
+    probe = np.concatenate([np.linspace(-0.3, 2.0, 97), times, times + 0.5e-4 / 24, times - 0.2e-4 / 24])
+    pack = PackedCurves(cs, fps=24.0)
+    many = pack.sample_many(probe)
+    assert len(pack._linear_groups()) == 1 and list(pack._linear_groups()[0].columns) == [0, 2, 3]
+    single = PackedCurves(cs, fps=24.0)
+    for j, t in enumerate(probe):
+        assert np.array_equal(many[j], single.sample_at(float(t))), t
+        assert all(np.signbit(many[j]) == np.signbit(single.sample_at(float(t))))
+    for i in (0, 2, 3):   # and the curve's own code agrees
+        np.testing.assert_allclose(many[:, i], cs[i].sample(probe, 24.0), rtol=0, atol=1e-12)

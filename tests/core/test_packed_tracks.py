@@ -81,3 +81,34 @@ def test_one_key_and_long_tracks_mixed():
     got = packed.sample_at(0.7)
     assert np.array_equal(got, np.array([tr.sample([0.7])[0] for tr in tracks]))
     assert packed.sample_at(np.zeros(0)).shape == (0, 4, 4)
+
+
+def test_tracks_keyed_at_the_same_times_sample_as_a_group_to_the_bit():
+    """A dense clip keys every joint on the same frames: such tracks are sampled as a group (one
+    search per time), slerp, nlerp, squad and constant segments alike, with the values of the
+    per-pair path and of each track alone, to the bit."""
+    rng = np.random.default_rng(0)
+    times = np.arange(30) / 24.0
+    ids = [f"k{i}" for i in range(30)]
+
+    def walk(n, step):
+        q = np.empty((n, 4))
+        q[:, 0] = 1.0
+        q[:, 1:] = np.cumsum(rng.normal(0, step, (n, 3)), axis=0)
+        return q / np.linalg.norm(q, axis=1)[:, None]
+
+    tracks = [RotationTrack.from_arrays(f"o{i}/rotation_quaternion", ids, times, walk(30, step), np.full(30, code, np.int8))
+              for i, (code, step) in enumerate([(1, 0.3), (1, 1e-9), (3, 0.4), (2, 0.3), (1, 0.5), (0, 0.2)])]
+    tracks.append(RotationTrack.from_arrays("x/rotation_quaternion", ids[:5], times[:5] * 3, walk(5, 0.3),
+                                            np.full(5, 1, np.int8)))
+    tracks.append(RotationTrack.from_arrays("y/rotation_quaternion", ids[:1], times[:1], walk(1, 0.3), np.ones(1, np.int8)))
+    probe = np.concatenate([np.linspace(-0.2, 1.5, 301), times])
+    pack = PackedTracks(tracks)
+    many = pack.sample_at(probe)
+    groups, alone = pack._time_groups()
+    assert [list(g.tracks) for g in groups] == [[0, 1, 2, 3, 4, 5]] and list(alone) == [6, 7]
+    single = PackedTracks(tracks)
+    for j, t in enumerate(probe):
+        assert np.array_equal(many[j], single.sample_at(float(t))), t
+    for i, track in enumerate(tracks):
+        assert np.array_equal(many[:, i], track.sample(probe)), i

@@ -58,6 +58,7 @@ _TABULATE_LOCK = threading.Lock()
 _GRID_MAX_CELLS = 4096
 _GRID_MAX_ENTRIES = 2_000_000
 _PAIR_BLOCK = 65_536  # (time, curve) pairs per pass of sample_many (temporaries near cache size)
+_GROUP_MIN_CURVES = 2  # linear curves sharing their key times that sample_many takes together
 
 
 def _starts(counts: np.ndarray) -> np.ndarray:
@@ -212,6 +213,8 @@ class PackedCurves:
         self._has_solver_rows = bool(np.any((self._states == EASED) | (self._states == SOLVED)))
         self._has_searched_rows = bool(np.any(self._states == SEARCHED))
         self._search = None  # (keys, columns) of the pieces of SEARCHED rows, built on first need
+        self._groups: "list[_LinearGroup] | None" = None   # sample_many's linear groups, built on first need
+        self._general = np.ones(len(curves), dtype=bool)
         self._keys: _Keys | None = None
         key_start = _starts(sizes)
         self._key_of_row = np.repeat(key_start - self._first_row - 1, rows_per) + np.arange(n_rows)
@@ -386,12 +389,46 @@ class PackedCurves:
         if not np.all(np.isfinite(times)):
             return np.stack([self.sample_at(float(t)) for t in times])
         out = np.empty((k, c))
+        rest = np.arange(c)
+        groups = self._linear_groups()
+        if groups:
+            for group in groups:
+                out[:, group.columns] = group.sample(times, self._snap)
+            rest = np.flatnonzero(self._general)
+        if rest.size:
+            out[:, rest] = self._sample_many_general(times, rest)
+        return out
+
+    def _linear_groups(self) -> "list[_LinearGroup]":
+        """Curves whose every interval is linear, held constant beyond their keys, grouped by their
+        key times (dense and baked clips: every channel keyed on the same frames). Built on first
+        use; curves not in a group are marked in ``_general``."""
+        if self._groups is None:
+            by_times: dict[bytes, list[int]] = {}
+            for i, curve in enumerate(self._curves):
+                n = len(curve)
+                if (n >= 2 and curve.extrapolation_before == "constant" and curve.extrapolation_after == "constant"
+                        and bool(np.all(self._ints[BASE, self._first_row[i] + 1:self._first_row[i] + n]
+                                        == _LINEAR_PIECE))):
+                    by_times.setdefault(np.asarray(curve.times, np.float64).tobytes(), []).append(i)
+            self._general = np.ones(self._n_curves, dtype=bool)
+            self._groups = []
+            for columns in by_times.values():
+                if len(columns) >= _GROUP_MIN_CURVES:
+                    self._groups.append(_LinearGroup(self, np.array(columns, dtype=np.intp)))
+                    self._general[columns] = False
+        return self._groups
+
+    def _sample_many_general(self, times: np.ndarray, columns: np.ndarray) -> np.ndarray:
+        """``sample_many`` of the curves ``columns`` by the per-row pass over (time, curve) pairs."""
+        k, c = times.shape[0], columns.shape[0]
+        out = np.empty((k, c))
         block = max(1, _PAIR_BLOCK // c)
         for start in range(0, k, block):
             tb = times[start:start + block]
             t = np.repeat(tb, c)
-            curve = np.tile(np.arange(c), tb.shape[0])
-            row = self._locate_pairs(curve, t)
+            curve = np.tile(columns, tb.shape[0])
+            row = self._locate_pairs(curve, t, columns)
             self._tabulate_in_time_order(row.reshape(tb.shape[0], c))
             values = self._rows_at_times(t, row)
             self._extrapolate_pairs(t, curve, values)
@@ -409,15 +446,16 @@ class PackedCurves:
         for j in np.flatnonzero(pending.any(axis=1)).tolist():
             self._tabulate(rows[j][pending[j]])
 
-    def _locate_pairs(self, curve: np.ndarray, t: np.ndarray) -> np.ndarray:
+    def _locate_pairs(self, curve: np.ndarray, t: np.ndarray, columns: np.ndarray) -> np.ndarray:
         """The row of each (curve, time) pair: the curve's first row plus its keys at or before t.
-        ``curve`` is ``tile(arange(c), k)`` and ``t`` the k times each repeated c times: one
-        ``searchsorted`` of the k times per curve with keys."""
-        c = self._n_curves
+        ``curve`` is ``tile(columns, k)`` and ``t`` the k times each repeated ``len(columns)``
+        times: one ``searchsorted`` of the k times per curve with keys."""
+        c = columns.shape[0]
         times = t[::c]
-        rows = np.repeat(self._first_row[None, :], times.shape[0], axis=0)
-        for i in np.flatnonzero(self.key_counts).tolist():
-            rows[:, i] += np.searchsorted(self._curves[i].times, times, side="right")
+        rows = np.repeat(self._first_row[columns][None, :], times.shape[0], axis=0)
+        for j, i in enumerate(columns.tolist()):
+            if self.key_counts[i]:
+                rows[:, j] += np.searchsorted(self._curves[i].times, times, side="right")
         return rows.reshape(-1)
 
     def _rows_at_times(self, t, row: np.ndarray) -> np.ndarray:
@@ -439,11 +477,14 @@ class PackedCurves:
         s = horner_u(self._store.array[:, column], u)
         s = newton(f[C0] - t, f[C1], f[C2], f[C3], f[D1], f[D2], s)
         values = ((f[Y3] * s + f[Y2]) * s + f[Y1]) * s + f[Y0]
+        linear = ints[BASE] == _LINEAR_PIECE   # a linear row: y0 + (y1 - y0) (t - x0) / (x1 - x0)
+        values = np.where(linear, f[Y0] + f[Y1] * where, values)
         values = np.where(f[X0] == t, f[Y0], values)  # exactly the key's value on a key
         if self._has_solver_rows:
             self._solve(t, row, states, f, values)
         if self._has_inner_rows:
             self._snap_to_keys(t, row, values)
+        values += 0.0   # one zero: -0.0 becomes 0.0 whichever way a value was reached
         return values
 
     def _search_pieces(self, t, row, states, column, u) -> None:
@@ -511,6 +552,42 @@ class PackedCurves:
         special = ((self._before & (t < self._first_time)) | (self._after & (t > self._last_time)))
         for i in self._with_keys[special]:
             values[i] = self._curves[i].sample(np.array([t]), self.fps)[0]
+
+
+class _LinearGroup:
+    """Linear curves with the same key times, sampled together: at each time one row (the same for
+    every curve of the group), so finding it, the fraction into it and the key snap are per time,
+    and only ``y0 + (y1 - y0) w`` is per (time, curve). The arithmetic is the per-row pass's for a
+    linear row, so the values equal ``sample_at``'s to the bit."""
+
+    def __init__(self, pack: "PackedCurves", columns: np.ndarray) -> None:
+        self.columns = columns
+        n = int(pack.key_counts[columns[0]])
+        rows = pack._first_row[columns][None, :] + np.arange(n + 1)[:, None]   # (n + 1, g): every row
+        self.times = np.asarray(pack._curves[int(columns[0])].times, np.float64)
+        lead = rows[:, 0]
+        self.x0 = pack._floats[X0, lead]
+        self.scale = pack._floats[SCALE, lead]
+        self.scale[[0, n]] = 0.0                     # the constant rows outside the keys
+        self.y0 = pack._floats[Y0][rows]             # (n + 1, g)
+        self.y1 = pack._floats[Y1][rows]
+        self.y1[[0, n]] = 0.0
+        self.row_start, self.row_end = pack._row_start[lead], pack._row_end[lead]
+
+    def sample(self, times: np.ndarray, snap: float) -> np.ndarray:
+        at = np.searchsorted(self.times, times, side="right")   # (k,) the row: keys at or before t
+        where = (times - self.x0[at]) * self.scale[at]
+        values = self.y0[at] + self.y1[at] * where[:, None]
+        since, until = times - self.row_start[at], self.row_end[at] - times
+        near = np.flatnonzero(np.minimum(since, until) <= snap)   # Blender's key snap
+        if near.size:
+            r = at[near]
+            values[near] = np.where((since[near] <= until[near])[:, None], self.y0[r], self.y0[r + 1])
+        on = np.flatnonzero(self.x0[at] == times)   # exactly the key's value on a key
+        if on.size:
+            values[on] = self.y0[at[on]]
+        values += 0.0
+        return values
 
 
 _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()

@@ -7,6 +7,8 @@ All functions broadcast over leading dimensions and return float64.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from animeditor.core.rotation import quaternion as quat
@@ -159,14 +161,19 @@ def compose_trs(location, quaternion, scale) -> np.ndarray:
         s = np.full(3, float(s))
     if s.shape[-1] != 3:
         raise ValueError(f"scale must be a scalar or have shape (..., 3); got shape {s.shape}")
-    rot = quat.to_matrix(quaternion)
-    lead = np.broadcast_shapes(loc.shape[:-1], rot.shape[:-2], s.shape[:-1])
-    out = np.zeros(lead + (4, 4))
-    # R @ diag(s) scales the columns of R.
-    out[..., :3, :3] = rot * s[..., None, :]
-    out[..., :3, 3] = loc
-    out[..., 3, 3] = 1.0
-    return out
+    q = quat.as_quaternions(quaternion)
+    lead = np.broadcast_shapes(loc.shape[:-1], q.shape[:-1], s.shape[:-1])
+    n = math.prod(lead)
+    rows = quat.matrix_rows(np.broadcast_to(q, lead + (4,)).reshape(n, 4))   # (9, n)
+    scale_rows = np.ascontiguousarray(np.broadcast_to(s, lead + (3,)).reshape(n, 3).T)
+    out = np.empty((n, 16))
+    for i in range(3):   # R @ diag(s) scales the columns of R; the translation is the last column
+        for j in range(3):
+            np.multiply(rows[3 * i + j], scale_rows[j], out=out[:, 4 * i + j])
+    out[:, 3:12:4] = np.broadcast_to(loc, lead + (3,)).reshape(n, 3)
+    out[:, 12:15] = 0.0
+    out[:, 15] = 1.0
+    return out.reshape(lead + (4, 4))
 
 
 def decompose_trs(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from animeditor.core.rotation.quaternion_keys import _TABLE_WIDTH, segment_values
+from animeditor.core.rotation.interpolation import nlerp, squad
+from animeditor.core.rotation.quaternion_keys import QUAT_NLERP, QUAT_SQUAD, _TABLE_WIDTH, segment_values
 
 # Pairs (time, track) are evaluated in blocks of this many so temporaries stay small.
 _BLOCK = 65536
@@ -55,6 +56,22 @@ class PackedTracks:
             self._controls = np.concatenate([s.controls if s.needs_squad else s.keys for s in samplers])
         self._track_index = np.arange(m, dtype=np.float64)
         self._single = np.array([len(s) == 1 for s in samplers], dtype=bool)
+        self._groups: "tuple[list[_TimeGroup], np.ndarray] | None" = None
+
+    def _time_groups(self) -> "tuple[list[_TimeGroup], np.ndarray]":
+        """The packed tracks of two or more keys grouped by their key times (a dense clip keys every
+        joint on the same frames), and the indices of the tracks in no group; built on first use."""
+        if self._groups is None:
+            by_times: dict[bytes, list[int]] = {}
+            for j, track in enumerate(self.tracks):
+                if len(track) >= 2:
+                    by_times.setdefault(np.asarray(track.times, np.float64).tobytes(), []).append(j)
+            groups = [np.array(g, dtype=np.intp) for g in by_times.values() if len(g) >= 2]
+            alone = np.ones(len(self.tracks), dtype=bool)
+            for g in groups:
+                alone[g] = False
+            self._groups = ([_TimeGroup(self, g) for g in groups], np.flatnonzero(alone))
+        return self._groups
 
     def __len__(self) -> int:
         return self.size
@@ -89,17 +106,71 @@ class PackedTracks:
             result[0, self.keyed] = self._evaluate(self._track_index, np.full(m, times[0]),
                                                    self._segments(self._track_index, times[0]), np.empty((m, 4)))
             return result[0]
-        # Many times: each track's segments at all the times by one searchsorted of its own keys.
-        seg = np.empty((k, m), dtype=np.intp)
-        for j, track in enumerate(self.tracks):
-            found = np.searchsorted(track.times, times, side="right") - 1
-            seg[:, j] = self.offsets[j] + np.maximum(found, 0)
+        # Many times: tracks keyed at the same times (two or more keys) as groups, each group's
+        # segment and fraction found once per time; the others by (time, track) pairs, each track's
+        # segments at all the times by one searchsorted of its keys.
+        grouped, rest = self._time_groups()
+        for group in grouped:
+            result[:, self.keyed[group.tracks]] = group.sample(times, self)
+        if not rest.size:
+            return result
+        r = rest.shape[0]
+        seg = np.empty((k, r), dtype=np.intp)
+        for j, i in enumerate(rest.tolist()):
+            found = np.searchsorted(self.tracks[i].times, times, side="right") - 1
+            seg[:, j] = self.offsets[i] + np.maximum(found, 0)
         seg = seg.reshape(-1)
-        t = np.repeat(times, m)
-        out = np.empty((k * m, 4))
-        for start in range(0, k * m, _BLOCK):
-            stop = min(start + _BLOCK, k * m)
-            self._evaluate(self._track_index[np.arange(start, stop) % m], t[start:stop], seg[start:stop],
-                           out[start:stop])
-        result[:, self.keyed] = out.reshape(k, m, 4)
+        t = np.repeat(times, r)
+        track = np.tile(self._track_index[rest], k)
+        out = np.empty((k * r, 4))
+        for start in range(0, k * r, _BLOCK):
+            stop = min(start + _BLOCK, k * r)
+            self._evaluate(track[start:stop], t[start:stop], seg[start:stop], out[start:stop])
+        result[:, self.keyed[rest]] = out.reshape(k, r, 4)
         return result
+
+
+class _TimeGroup:
+    """Tracks with the same key times, sampled together: at each time their segment (the same key
+    index in each) and the fraction into it are found once; the slerp is per (time, track), with
+    the per-sample kernel's arithmetic (``segment_values``), so the values equal ``sample_at``'s
+    to the bit."""
+
+    def __init__(self, pack: PackedTracks, tracks: np.ndarray) -> None:
+        self.tracks = tracks
+        samplers = [pack.tracks[j].sampler() for j in tracks.tolist()]
+        self.times = np.asarray(pack.tracks[int(tracks[0])].times, np.float64)
+        table = np.stack([sm._table for sm in samplers], axis=1)   # (keys, tracks, 11)
+        self.t0, self.inv_dt = table[:, 0, 9].copy(), table[:, 0, 10].copy()
+        self.q0 = np.ascontiguousarray(table[:, :, 0:4])
+        self.tangent = np.ascontiguousarray(table[:, :, 4:8])
+        self.omega = np.ascontiguousarray(table[:, :, 8])
+        special = any(sm.needs_nlerp or sm.needs_squad for sm in samplers)
+        self.kernel = np.stack([sm.kernel for sm in samplers], axis=1) if special else None
+        self.offsets = pack.offsets[tracks]
+
+    def sample(self, times: np.ndarray, pack: PackedTracks) -> np.ndarray:
+        j = np.maximum(np.searchsorted(self.times, times, side="right") - 1, 0)
+        u = np.subtract(times, self.t0[j])
+        u *= self.inv_dt[j]
+        np.clip(u, 0.0, 1.0, out=u)
+        angle = np.multiply(u[:, None], self.omega[j])   # (k, tracks)
+        sin_angle = np.sin(angle)
+        np.cos(angle, out=angle)
+        out = np.multiply(self.q0[j], angle[..., None])
+        tangent = self.tangent[j]
+        tangent *= sin_angle[..., None]
+        out += tangent
+        if self.kernel is not None:
+            kinds = self.kernel[j]
+            for code in (QUAT_NLERP, QUAT_SQUAD):
+                at, which = np.nonzero(kinds == code)
+                if not at.size:
+                    continue
+                i = self.offsets[which] + j[at]
+                if code == QUAT_NLERP:
+                    out[at, which] = nlerp(pack.keys[i], pack.keys[i + 1], u[at], shortest=False)
+                else:
+                    c = pack._controls
+                    out[at, which] = squad(pack.keys[i], pack.keys[i + 1], c[i], c[i + 1], u[at])
+        return out

@@ -13,26 +13,9 @@ import numpy as np
 # Conversions to matrices work on blocks of this many quaternions so their temporaries stay in cache.
 _BLOCK = 32768
 
-# The rotation matrix of q is homogeneous quadratic in q: R = (p @ _MONOMIAL_TO_MATRIX) / |q|², with the
-# ten monomials p = (ww, xx, yy, zz, xy, xz, yz, wx, wy, wz). One small BLAS product per block beats
-# nine separate strided element-wise writes.
+# The rotation matrix of q is homogeneous quadratic in q: sums of the ten monomials
+# (ww, xx, yy, zz, xy, xz, yz, wx, wy, wz) over |q|² (see to_matrix).
 _MONOMIAL_PAIRS = ((0, 0), (1, 1), (2, 2), (3, 3), (1, 2), (1, 3), (2, 3), (0, 1), (0, 2), (0, 3))
-_MONOMIAL_TO_MATRIX = np.array(
-    #  R00 R01 R02 R10 R11 R12 R20 R21 R22
-    [
-        [1, 0, 0, 0, 1, 0, 0, 0, 1],  # ww
-        [1, 0, 0, 0, -1, 0, 0, 0, -1],  # xx
-        [-1, 0, 0, 0, 1, 0, 0, 0, -1],  # yy
-        [-1, 0, 0, 0, -1, 0, 0, 0, 1],  # zz
-        [0, 2, 0, 2, 0, 0, 0, 0, 0],  # xy
-        [0, 0, 2, 0, 0, 0, 2, 0, 0],  # xz
-        [0, 0, 0, 0, 0, 2, 0, 2, 0],  # yz
-        [0, 0, 0, 0, 0, -2, 0, 2, 0],  # wx
-        [0, 0, 2, 0, 0, 0, -2, 0, 0],  # wy
-        [0, -2, 0, 2, 0, 0, 0, 0, 0],  # wz
-    ],
-    dtype=np.float64,
-)
 
 
 def as_quaternions(q, name: str = "q") -> np.ndarray:
@@ -250,29 +233,47 @@ def rotate_vectors(q, v) -> np.ndarray:
 
 
 def to_matrix(q) -> np.ndarray:
-    """Rotation matrix of q (normalised first); (..., 4) -> (..., 3, 3) acting on column vectors."""
+    """Rotation matrix of q (normalised first); (..., 4) -> (..., 3, 3) acting on column vectors.
+
+    Element-wise on contiguous component rows: every matrix gets the same bits however many are
+    converted together (a BLAS product's rounding depends on how many rows it is given), so a
+    pose evaluated for a whole range of times equals the pose of each time alone."""
     q = as_quaternions(q)
-    flat = q.reshape(-1, 4)
+    return matrix_rows(q.reshape(-1, 4)).T.reshape(q.shape[:-1] + (3, 3))
+
+
+def matrix_rows(flat: np.ndarray) -> np.ndarray:
+    """The rotation matrices of (n, 4) quaternions as (9, n) rows: R00, R01, R02, R10, ... R22."""
     n = flat.shape[0]
-    out = np.empty((n, 9))
+    out = np.empty((9, n))
     block = min(n, _BLOCK)
-    monomials = np.empty((10, block))
-    scale = np.empty(block)
+    p = np.empty((10, block))
     for start in range(0, n, _BLOCK):
         stop = min(start + _BLOCK, n)
-        rows = flat[start:stop]
-        p = monomials[:, : stop - start]
+        size = stop - start
+        rows = np.ascontiguousarray(flat[start:stop].T)
+        m = p[:, :size]
         for k, (i, j) in enumerate(_MONOMIAL_PAIRS):
-            np.multiply(rows[:, i], rows[:, j], out=p[k])
-        s = scale[: stop - start]
-        np.add(p[0], p[1], out=s)
-        s += p[2]
-        s += p[3]
+            np.multiply(rows[i], rows[j], out=m[k])
+        ww, xx, yy, zz, xy, xz, yz, wx, wy, wz = m
+        s = ww + xx
+        s += yy
+        s += zz
         _require_nonzero(s, "convert to a matrix")
-        np.divide(1.0, s, out=s)
-        p *= s
-        np.matmul(p.T, _MONOMIAL_TO_MATRIX, out=out[start:stop])
-    return out.reshape(q.shape[:-1] + (3, 3))
+        r = np.divide(1.0, s, out=s)
+        o = out[:, start:stop]
+        np.add(ww, xx, out=o[0]); o[0] -= yy; o[0] -= zz      # R00 = ww + xx - yy - zz
+        np.subtract(ww, xx, out=o[4]); o[4] += yy; o[4] -= zz  # R11 = ww - xx + yy - zz
+        np.subtract(ww, xx, out=o[8]); o[8] -= yy; o[8] += zz  # R22 = ww - xx - yy + zz
+        for k in (0, 4, 8):
+            o[k] *= r
+        r *= 2.0
+        np.subtract(xy, wz, out=o[1]); np.add(xy, wz, out=o[3])   # R01, R10 = 2 (xy -+ wz)
+        np.add(xz, wy, out=o[2]); np.subtract(xz, wy, out=o[6])   # R02, R20 = 2 (xz +- wy)
+        np.subtract(yz, wx, out=o[5]); np.add(yz, wx, out=o[7])   # R12, R21 = 2 (yz -+ wx)
+        for k in (1, 2, 3, 5, 6, 7):
+            o[k] *= r
+    return out
 
 
 def to_matrix4(q) -> np.ndarray:

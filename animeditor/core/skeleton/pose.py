@@ -117,10 +117,16 @@ class ArmatureLayout:
         rest_local = compose_trs(self.rest_loc, self.rest_rot, self.rest_scale) if n else np.zeros((0, 4, 4))
         self.rest_armature_space = self._chain(rest_local)
 
-    def _chain(self, local: np.ndarray) -> np.ndarray:
-        out = local.copy()
+    def _chain(self, local: np.ndarray, in_place: bool = False) -> np.ndarray:
+        """Armature-space matrices from the bones' local ones (..., n, 4, 4); ``in_place``
+        overwrites ``local`` with them."""
+        out = local if in_place else local.copy()
         for rows, parents in self.levels:
-            out[..., rows, :, :] = out[..., parents, :, :] @ local[..., rows, :, :]
+            if rows.shape[0] <= _FEW:   # a chain's level: views, no gathers (the same products)
+                for r, p in zip(rows.tolist(), parents.tolist()):
+                    np.matmul(out[..., p, :, :], local[..., r, :, :], out=out[..., r, :, :])
+            else:
+                out[..., rows, :, :] = out[..., parents, :, :] @ local[..., rows, :, :]
         return out
 
     def _local(self, pose_loc, pose_rot, pose_scale):
@@ -130,36 +136,26 @@ class ArmatureLayout:
         return loc, rot, scale, compose_trs(loc, rot, scale) if loc.ndim == 2 else compose_each_time(loc, rot, scale)
 
 
-def compose_each_time(loc: np.ndarray, rot: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """``compose_trs`` of (k, n, ...) stacks with, at every time, the bits of ``compose_trs`` of
-    that time's n rows alone: ``quaternion.to_matrix`` finishes with a BLAS matrix product whose
-    rounding depends on how many rows it is given, so the same arithmetic runs here on a stack of
-    per-time products (numpy's ``matmul`` makes the very same BLAS call for each (n, 10) slice)."""
-    from animeditor.core.rotation.quaternion import _BLOCK, _MONOMIAL_PAIRS, _MONOMIAL_TO_MATRIX, _require_nonzero
+_FEW = 4   # bones on one level of the hierarchy composed one by one
+_IDENTITY = np.eye(4)
 
+
+def in_world(armature_world: np.ndarray, space: np.ndarray) -> np.ndarray:
+    """``armature_world @ space`` for armature-space matrices ``space`` (..., n, 4, 4) and the
+    armature's world matrix (..., 4, 4); an armature at the origin (identity everywhere) skips the
+    product and returns ``space`` itself."""
+    if np.array_equal(armature_world, np.broadcast_to(_IDENTITY, armature_world.shape)):
+        return space
+    return armature_world[..., None, :, :] @ space
+
+
+def compose_each_time(loc: np.ndarray, rot: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """``compose_trs`` of (k, n, ...) stacks: at every time the bits of ``compose_trs`` of that
+    time's n rows alone (its arithmetic is element-wise, whatever the number of rows)."""
     k, n = loc.shape[0], loc.shape[1]
-    out = np.zeros((k, n, 4, 4))
     if not (k and n):
-        return out
-    if n > _BLOCK:   # to_matrix would cut each time's rows in blocks: compose time by time
-        for j in range(k):
-            out[j] = compose_trs(loc[j], rot[j], scale[j])
-        return out
-    q = np.asarray(rot, dtype=np.float64)
-    p = np.empty((k, len(_MONOMIAL_PAIRS), n))
-    for m, (i, j) in enumerate(_MONOMIAL_PAIRS):
-        np.multiply(q[..., i], q[..., j], out=p[:, m])
-    s = np.add(p[:, 0], p[:, 1])
-    s += p[:, 2]
-    s += p[:, 3]
-    _require_nonzero(s, "convert to a matrix")
-    np.divide(1.0, s, out=s)
-    p *= s[:, None, :]
-    matrices = np.matmul(p.transpose(0, 2, 1), _MONOMIAL_TO_MATRIX).reshape(k, n, 3, 3)
-    out[..., :3, :3] = matrices * np.asarray(scale, dtype=np.float64)[..., None, :]
-    out[..., :3, 3] = loc
-    out[..., 3, 3] = 1.0
-    return out
+        return np.zeros((k, n, 4, 4))
+    return compose_trs(loc, rot, scale)
 
 
 def _rotation_of(matrix: np.ndarray) -> np.ndarray:
@@ -195,8 +191,8 @@ def pose_armature(layout: ArmatureLayout, flat: np.ndarray, armature_world: np.n
         pose_rot = apply_ik(layout, flat, armature_world, object_world, pose_loc, pose_rot, pose_scale, space)
         loc, rot, scale, local = layout._local(pose_loc, pose_rot, pose_scale)
         space = layout._chain(local)
-    world = armature_world @ space
-    rest_world = armature_world @ layout.rest_armature_space
+    world = in_world(armature_world, space)
+    rest_world = in_world(armature_world, layout.rest_armature_space)
     for a in (loc, rot, scale, local, world, rest_world, pose_rot):
         a.setflags(write=False)
     return ArmaturePose(layout.armature_id, layout.names, layout.index, loc, rot, scale, local, world,
@@ -234,7 +230,7 @@ def pose_armature_range(layout: ArmatureLayout, flat: np.ndarray, armature_world
     else:
         pose_rot = _pose_rotations(layout, flat)
         loc, rot, scale, local = layout._local(flat[:, layout.loc_idx], pose_rot, flat[:, layout.scale_idx])
-        world = armature_world[:, None] @ layout._chain(local)
+        world = in_world(armature_world, layout._chain(local, in_place=True))
     for a in (loc, rot, scale, world):
         a.setflags(write=False)
     return ArmatureRange(layout.armature_id, layout.names, loc, rot, scale, world)

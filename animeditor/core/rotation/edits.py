@@ -17,6 +17,14 @@ object's own rotation mode, as typing into a property field would:
 
 Locked channels (``core.channel_flags``) are never changed: each patch function leaves them out and,
 given a ``skipped`` list, appends their channel keys to it, so the editor can say which were locked.
+
+Key edits of one rotation track, as the dope sheet makes them on curve keys (pure: each returns a new
+track, the track itself when nothing changes): :func:`delete_track_keys`, :func:`retime_track_keys`
+(a ``core.curves.retime`` ``Move`` or ``Scale`` in time, with the curves' frame rules and collision
+rule: the moved key wins, of two moved keys the later), :func:`retime_tracks` (many tracks, as
+``retime.retime``) and :func:`merge_track_keys` (paste: a key on an existing key's time replaces it
+and takes its id). Keys stay sorted with unique times; a key's quaternion and interpolation move
+with it.
 """
 
 from __future__ import annotations
@@ -27,6 +35,7 @@ from animeditor.core.rotation import quaternion as quat
 from animeditor.core.channel_flags import skip_locked
 from animeditor.core.curves.curve import Curve
 from animeditor.core.document import Document, Patch
+from animeditor.core.curves import retime as curve_retime
 from animeditor.core.curves.edits import TIME_EPSILON_S, empty_curve, insert_value, set_values
 from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.euler_filter import filter_euler
@@ -253,6 +262,130 @@ def keys_around(document: Document, object_id: str, time_s: float):
     return float(times[i]), float(times[i + 1]), q0, q1, before, after
 
 
-__all__ = ["euler_angles_at", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler",
+# ----------------------------------------------------------------------------- key edits of one track
+def _track_key_indices(track: RotationTrack, key_ids) -> np.ndarray:
+    """Row indices of ``key_ids`` (ids not in the track are ignored), sorted, unique."""
+    index = {kid: i for i, kid in enumerate(track.key_ids)}
+    return np.unique(np.array([index[k] for k in key_ids if k in index], dtype=np.intp))
+
+
+def _track_rows(track: RotationTrack, order: np.ndarray, times: np.ndarray | None = None) -> RotationTrack:
+    """The track made of rows ``order`` of ``track`` (``times`` replacing its times first)."""
+    times = np.asarray(track.times if times is None else times)
+    return RotationTrack.from_arrays(track.target, [track.key_ids[i] for i in order], times[order],
+                                     np.asarray(track.values)[order], np.asarray(track.interp)[order],
+                                     **track.settings())
+
+
+def delete_track_keys(track: RotationTrack, key_ids) -> RotationTrack:
+    """``track`` without the keys ``key_ids`` (ids it does not have are ignored)."""
+    gone = _track_key_indices(track, key_ids)
+    if not gone.size:
+        return track
+    keep = np.ones(len(track), dtype=bool)
+    keep[gone] = False
+    return _track_rows(track, np.flatnonzero(keep))
+
+
+def retime_track_keys(track: RotationTrack, key_ids, edit: "curve_retime.Retime") -> RotationTrack:
+    """``track`` with the keys ``key_ids`` moved in time by a ``core.curves.retime`` edit, as the curve
+    keys of the same edit move: a ``Move`` by whole frames lands keys that were on frames exactly on
+    frames, a ``Scale`` with ``snap_fps`` puts each scaled key on its nearest frame (``map_times``).
+    Keys re-sort when they pass others; keys meeting on one time (within ``TIME_EPSILON_S``) merge,
+    the moved key winning over an unmoved one and the later of two moved ones (``core.curves.edits``'
+    rule). A value part of the edit (``dvalue``, ``value_factor``) has nothing to act on here."""
+    idx = _track_key_indices(track, key_ids)
+    if not idx.size or edit.is_identity:
+        return track
+    times = np.array(track.times)
+    new = np.array(edit.map_times(times[idx]), dtype=np.float64).reshape(idx.shape)
+    if isinstance(edit, curve_retime.Move) and edit.fps is not None and edit.dt_s != 0.0 \
+            and curve_retime.is_whole_frames(edit.dt_s, edit.fps):
+        frames = new * edit.fps
+        whole = np.round(frames)
+        near = np.abs(frames - whole) < 1e-6
+        new[near] = whole[near] / edit.fps
+    times[idx] = new
+    if not np.all(np.isfinite(times)):
+        raise ValueError(f"rotation track {track.target!r}: the edit moves keys to non-finite times")
+    if np.array_equal(times, track.times):
+        return track
+    moved = np.zeros(len(track), dtype=np.int8)
+    moved[idx] = 1
+    order = np.lexsort((moved, times))  # by time; at one time the unmoved first, the moved last
+    if len(order) > 1:
+        keep = np.ones(len(order), dtype=bool)
+        keep[:-1] = np.abs(np.diff(times[order])) > TIME_EPSILON_S  # the last of each equal-time run
+        order = order[keep]
+    return _track_rows(track, order, times)
+
+
+def retime_tracks(tracks, keys, edit: "curve_retime.Retime") -> dict[str, RotationTrack]:
+    """``{track_id: new track}`` for the tracks in ``keys`` (``{track_id: key ids}``) with ``edit``
+    applied to those keys (:func:`retime_track_keys`); tracks the edit leaves as they were are left out."""
+    out = {}
+    for tid, ids in keys.items():
+        ids = list(ids)
+        if ids:
+            moved = retime_track_keys(tracks[tid], ids, edit)
+            if moved is not tracks[tid]:
+                out[tid] = moved
+    return out
+
+
+def merge_track_keys(track: RotationTrack, times, values, interp, key_ids=None) -> tuple[RotationTrack, list[str]]:
+    """Insert keys (``times`` (m,) seconds, ``values`` (m, 4) quaternions, ``interp`` (m,) codes,
+    ``key_ids`` their wished ids) with one rebuild: a key at an existing key's time (within
+    ``TIME_EPSILON_S``) replaces that key's quaternion and interpolation and takes its id, a wished id
+    already taken becomes a fresh ``k<n>``; of two inserted keys on one time the later wins. Returns
+    the new track and the ids the inserted keys ended up with (in time order, each once)."""
+    times = np.asarray(times, dtype=np.float64).reshape(-1)
+    m = times.shape[0]
+    values = np.asarray(values, dtype=np.float64).reshape(m, 4)
+    interp = np.asarray(interp, dtype=np.int64).reshape(m)
+    if np.any((interp < 0) | (interp >= len(ROTATION_INTERP_CODE))):
+        raise ValueError(f"rotation track {track.target!r}: interpolation codes must be 0..{len(ROTATION_INTERP_CODE) - 1}")
+    wished = [f"k{i}" for i in range(m)] if key_ids is None else list(key_ids)
+    if len(wished) != m:
+        raise ValueError(f"rotation track {track.target!r}: {m} keys to insert but {len(wished)} key ids")
+    rows_t = list(np.asarray(track.times, dtype=np.float64))
+    rows_v = [np.asarray(v) for v in track.values]
+    rows_i = [int(c) for c in track.interp]
+    rows_id = list(track.key_ids)
+    taken = set(rows_id)
+    ids: list[str] = []
+    previous: int | None = None  # row of the last key added here (keys arrive sorted by time)
+    for j in np.argsort(times, kind="stable"):
+        t = float(times[j])
+        k = int(np.searchsorted(track.times, t))
+        hit = next((i for i in (k - 1, k) if 0 <= i < len(track) and abs(float(track.times[i]) - t) <= TIME_EPSILON_S),
+                   None)
+        if hit is None and previous is not None and abs(rows_t[previous] - t) <= TIME_EPSILON_S:
+            hit = previous
+        if hit is not None:
+            rows_v[hit], rows_i[hit] = values[j], int(interp[j])
+            ids.append(rows_id[hit])
+            continue
+        kid = wished[j]
+        if kid in taken:
+            n = len(taken)
+            while f"k{n}" in taken:
+                n += 1
+            kid = f"k{n}"
+        taken.add(kid)
+        rows_t.append(t)
+        rows_v.append(values[j])
+        rows_i.append(int(interp[j]))
+        rows_id.append(kid)
+        previous = len(rows_t) - 1
+        ids.append(kid)
+    order = np.argsort(np.array(rows_t), kind="stable")
+    merged = RotationTrack.from_arrays(track.target, [rows_id[i] for i in order], np.array(rows_t)[order],
+                                       np.array(rows_v).reshape(-1, 4)[order], np.array(rows_i)[order],
+                                       **track.settings())
+    return merged, list(dict.fromkeys(ids))
+
+
+__all__ = ["delete_track_keys", "euler_angles_at", "merge_track_keys", "retime_track_keys", "retime_tracks", "keys_around", "rotation_key_times", "insert_rotation_keys_patch", "nearest_euler",
            "orientation_at", "quaternion_at",
            "rotation_track_of", "set_euler_patch", "set_orientation_patch", "set_quaternion_patch"]

@@ -7,8 +7,11 @@ field or turning a dial merges into one step per editing session; a ring drag pr
 inspector without touching the undo stack and pushes one step when it ends, Escape cancels it).
 Edits are written in the object's own rotation mode, an Euler object's only in the channels that
 change, following auto-key (``gui.object_commands.edit_property``: with it on those channels are
-keyed at the playhead; off, animated ones are pending, shown until the frame changes). ``I`` (while
-the inspector has focus) keys the rotation at the playhead; over an angle field, that channel.
+keyed at the playhead; off, animated ones are pending, shown until the frame changes). A
+quaternion-mode owner with a keyed rotation track follows it the same way: auto-key on keys the
+track (one undo step); off, the orientation is pending in ``<owner>/rotation_quaternion[0..3]``
+(shown by the inspector, its w x y z fields orange, and the viewport). ``I`` (over the inspector)
+keys the rotation shown at the playhead, a pending one included; over an angle field, that channel.
 
 What is written, and what stays in the inspector:
 - Euler: angles typed in the object's own order are written as typed; in another display order the
@@ -274,7 +277,34 @@ class RotationInspector(ContextView, QWidget):
         shown_q = self.state.quaternion(doc, oid, q, stored_raw)
         axis, angle = quat.to_axis_angle(shown_q)
         rotated = quat.rotate_vectors_sandwich(quat.normalize(shown_q), np.array(self.quat_page.test_vector()))
-        self.quat_page.show_quaternion(shown_q, float(quat.norm(shown_q)), axis, float(angle), rotated, stored_raw)
+        self.quat_page.show_quaternion(shown_q, float(quat.norm(shown_q)), axis, float(angle), rotated, stored_raw,
+                                       self._quaternion_states(oid, obj))
+
+    def _quaternion_states(self, oid: str, obj) -> list[str]:
+        """The w, x, y, z fields' colours for a quaternion-mode owner: ``"changed"`` where pending,
+        else its rotation track's state at the playhead (keyed, animated, locked), else its
+        ``rotation_quaternion[k]`` curves'."""
+        from animeditor.core.curves.edits import TIME_EPSILON_S
+        from animeditor.core.target import format_target
+
+        if obj.rotation_mode != "quaternion":
+            return [""] * 4
+        doc = self.document
+        object_id, bone = split_owner(oid)
+        pending = pending_of(self.editor_context).values(doc)
+        found = rotation_track_of(doc, oid)
+        track = found[1] if found is not None and len(found[1]) else None
+        out = []
+        for k in range(4):
+            target = format_target(object_id, "rotation_quaternion", k, bone)
+            if target in pending:
+                out.append("changed")
+            elif track is not None:
+                near = float(np.min(np.abs(track.times - doc.time_s))) <= TIME_EPSILON_S
+                out.append("locked" if track.lock else "keyed" if near else "animated")
+            else:
+                out.append(field_state(self.editor_context, target))
+        return out
 
     def _aim_angle_fields(self, oid: str, obj, order: str) -> None:
         """Angle fields in the owner's own order edit its channels (I over one keys it, coloured by
@@ -309,16 +339,16 @@ class RotationInspector(ContextView, QWidget):
 
     def _write_orientation(self, q, merge_id: int, text: str, wanted: np.ndarray | None = None) -> None:
         """Make the owner's orientation at the playhead q (4,): a quaternion-mode owner's rotation is
-        written whole; an Euler one's only in the channels that change (``wanted``: the angles in its
-        own order, else the triple nearest its current one), through ``edit_property``: keyed with
-        auto-key on, pending (shown until the frame changes) with it off where animated."""
+        written whole (:meth:`_write_quaternion`); an Euler one's only in the channels that change
+        (``wanted``: the angles in its own order, else the triple nearest its current one), through
+        ``edit_property``: keyed with auto-key on, pending (shown until the frame changes) with it
+        off where animated."""
         oid = self.active_object()
-        doc, t = self.document, self.document.time_s
+        doc = self.document
         obj = owner_value(doc, oid)
         mode = obj.rotation_mode
         if mode == "quaternion":
-            self._push(set_orientation_patch(doc, oid, q, t), f"{text} of {obj.name}", merge_id)
-            self.refresh()
+            self._write_quaternion(q, merge_id, text)
             return
         current = self.state.euler_now(doc, oid)
         if wanted is None:
@@ -330,6 +360,67 @@ class RotationInspector(ContextView, QWidget):
         if changed:
             edit_property(self.editor_context, oid, "rotation_euler", changed, merge_id=merge_id,
                           text=None if len(changed) == 1 else f"{text} of {obj.name}")
+        self.refresh()
+
+    def _write_quaternion(self, q, merge_id: int, text: str) -> None:
+        """Make a quaternion-mode owner's rotation at the playhead q (4,), following auto-key as a
+        field edit does:
+
+        - a rotation track with keys: auto-key on keys the track at the playhead (one undo step);
+          off, q/|q| is pending in ``<owner>/rotation_quaternion[0..3]`` (shown by the inspector and
+          the viewport until the frame changes; ``I`` keys it), nothing is keyed;
+        - ``rotation_quaternion[k]`` curves with keys: per component through ``edit_property``;
+        - not animated: the rest rotation takes q as given (any norm; evaluation uses q/|q|), and
+          with auto-key on (unless only animated channels are keyed) a rotation track is made with
+          one key at the playhead, in the same undo step.
+        """
+        from animeditor.core.rotation.track import ROTATION_INTERP_CODE, RotationTrack
+        from animeditor.core.target import format_target
+
+        ctx = self.editor_context
+        oid = self.active_object()
+        doc, t = self.document, self.document.time_s
+        obj = owner_value(doc, oid)
+        object_id, bone = split_owner(oid)
+        targets = [format_target(object_id, "rotation_quaternion", k, bone) for k in range(4)]
+        q = np.asarray(q, dtype=np.float64).reshape(4)
+        current = self.state.stored_quaternion(doc, oid)
+        if float(np.dot(q, current)) < 0.0:
+            q = -q   # the same rotation, on the stored side: the four numbers do not jump sign
+        found = rotation_track_of(doc, oid)
+        label = f"{text} of {obj.name}"
+        if found is not None and len(found[1]):
+            if ctx.auto_key:
+                self._push(set_orientation_patch(doc, oid, q, t), label, merge_id)
+            else:
+                pending = pending_of(ctx)
+                values = pending.values(doc)
+                values.update(zip(targets, (float(c) for c in quat.normalize(q))))
+                pending.restamp(doc, values)
+                self.status.setText("Not keyed (auto-key is off): shown until the frame changes; I keys it.")
+            self.refresh()
+            return
+        animated = [k for k, target in enumerate(targets)
+                    if (c := doc.curve_for(target)) is not None and len(c[1])]
+        if animated:
+            if float(np.max(np.abs(q - current))) > 1e-12:   # the four components together: one rotation
+                edit_property(ctx, oid, "rotation_quaternion", {k: float(q[k]) for k in range(4)},
+                              merge_id=merge_id, text=label)
+            self.refresh()
+            return
+        patch = dict(set_quaternion_patch(doc, oid, q, t))
+        if ctx.auto_key and not ctx.auto_key_only_animated:
+            unit = tuple(float(c) for c in quat.normalize(q))
+            if found is not None:
+                track = RotationTrack.from_arrays(found[1].target, ["k0"], [t], [unit],
+                                                  [ROTATION_INTERP_CODE["slerp"]], **found[1].settings())
+                patch[("rotation_tracks", found[0])] = track
+            else:
+                tid = doc.new_id("rotation_tracks", f"{oid}_rotation")   # as Insert Key names it
+                patch[("rotation_tracks", tid)] = RotationTrack.from_arrays(
+                    format_target(object_id, "rotation_quaternion", None, bone), ["k0"], [t], [unit],
+                    [ROTATION_INTERP_CODE["slerp"]])
+        self._push(patch, label, merge_id)
         self.refresh()
 
     def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:
@@ -382,16 +473,17 @@ class RotationInspector(ContextView, QWidget):
         oid = self.active_object()
         if oid is None:
             return
-        doc, t = self.document, self.document.time_s
+        doc = self.document
         obj = owner_value(doc, oid)
         q = np.array([field.value() for field in self.quat_page.fields])
         q[k] = value
         if float(quat.norm(q)) < 1e-12:
             self.status.setText("q = 0 is not a rotation; nothing was changed.")
             return
-        if obj.rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
-            self._push(set_quaternion_patch(doc, oid, q, t), f"Set quaternion of {obj.name}", merge_id)
-            self.refresh()
+        if obj.rotation_mode == "quaternion":   # written as typed where stored raw (no track)
+            if rotation_track_of(doc, oid) is not None:
+                self.state.pending_quat = q
+            self._write_quaternion(q, merge_id, "Set quaternion")
             return
         self.state.pending_quat = q
         self._write_orientation(quat.normalize(q), merge_id, "Set quaternion")
@@ -400,13 +492,12 @@ class RotationInspector(ContextView, QWidget):
         oid = self.active_object()
         if oid is None:
             return
-        doc, t = self.document, self.document.time_s
+        doc = self.document
         q = np.array([f.value() for f in self.quat_page.fields])
         if float(quat.norm(q)) < 1e-12:
             return
         if owner_value(doc, oid).rotation_mode == "quaternion" and rotation_track_of(doc, oid) is None:
-            self._push(set_quaternion_patch(doc, oid, quat.normalize(q), t), f"Normalise quaternion of "
-                       f"{owner_value(doc, oid).name}")
+            self._write_quaternion(quat.normalize(q), -1, "Normalise quaternion")
         self.state.pending_quat = None  # elsewhere the object already stores this rotation as a unit value
         self.refresh()
 
@@ -431,14 +522,29 @@ class RotationInspector(ContextView, QWidget):
         self.refresh()
 
     def insert_rotation_keys(self) -> None:
-        """Key the active object's rotation at the playhead, in its rotation mode (one undo step)."""
+        """Key the active object's rotation at the playhead, in its rotation mode (one undo step),
+        with the rotation shown: a pending (unkeyed) edit is what gets keyed."""
+        from animeditor.core.rotation.edits import set_euler_patch
+
         oid = self.active_object()
         if oid is None:
             self.status_message.emit("Nothing keyed: select an object first")
             return
-        obj = owner_value(self.document, oid)
-        self._push(insert_rotation_keys_patch(self.document, oid, self.document.time_s),
-                   f"Key rotation of {obj.name}")
+        doc, t = self.document, self.document.time_s
+        obj = owner_value(doc, oid)
+        pending = pending_of(self.editor_context)
+        before = pending.values(doc)
+        mine = f"{oid}/rotation_"
+        patch = dict(insert_rotation_keys_patch(doc, oid, t))
+        shown_q = self.state.pending_quaternion(doc, oid) if obj.rotation_mode == "quaternion" else None
+        if shown_q is not None and float(quat.norm(shown_q)) > 1e-12:
+            patch.update(set_quaternion_patch(doc, oid, quat.normalize(shown_q), t))
+        elif obj.rotation_mode != "quaternion" and any(k.startswith(mine + "euler[") for k in before):
+            patch.update(set_euler_patch(doc, oid, self.state.euler_now(doc, oid), t))
+        revision = doc.revision
+        self._push(patch, f"Key rotation of {obj.name}")
+        if doc.revision != revision and before:   # the other owners' pending values stay shown
+            pending.restamp(doc, {k: v for k, v in before.items() if not k.startswith(mine)})
         message = (f"Keyed the rotation of {obj.name} ({order_label(obj.rotation_mode)}) "
                    f"at frame {self.document.frame:g}")
         self.status.setText(message)

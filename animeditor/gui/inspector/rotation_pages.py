@@ -302,9 +302,12 @@ class QuaternionPage(QWidget):
     def test_vector(self) -> tuple[float, float, float]:
         return tuple(f.value() for f in self.vector_fields)  # type: ignore[return-value]
 
-    def show_quaternion(self, q, norm: float, axis, angle_rad: float, rotated, stored_raw: bool) -> None:
+    def show_quaternion(self, q, norm: float, axis, angle_rad: float, rotated, stored_raw: bool,
+                        states=None) -> None:
+        """Show q (4,); ``states``: each field's colour (``gui.fields.state`` names: "changed" for a
+        pending edit, "keyed", "animated", ...), default none."""
         for k in range(4):
-            self.fields[k].show_value(float(q[k]))
+            self.fields[k].show_value(float(q[k]), states[k] if states is not None else "")
         unit = abs(norm - 1.0) < 1e-9
         self.norm_label.setText(f"|q| = {norm:.6f}")
         restyle(self.norm_label, "font-family: monospace;" + ("" if unit else WARN_STYLE))

@@ -7,8 +7,10 @@
 - an edited matrix that is not a rotation, and typed quaternion numbers (any norm), kept while they
   still describe the object's rotation;
 - the angles previewed during a ring drag;
-- pending values (auto-key off: an animated angle edited but not keyed, ``gui.fields.pending``),
-  read through ``pending``: shown until the frame changes, as the properties panel shows them.
+- pending values (auto-key off: an animated angle, or an animated quaternion-mode owner's
+  orientation as its four ``rotation_quaternion[k]`` components, edited but not keyed,
+  ``gui.fields.pending``), read through ``pending``: shown until the frame changes, as the
+  properties panel and the viewport show them.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ from animeditor.core.rotation import quaternion as quat
 from animeditor.core.document import Document
 from animeditor.core.rotation.euler import quat_from_euler, quat_to_euler
 from animeditor.core.rotation.edits import euler_angles_at, nearest_euler, orientation_at, quaternion_at
-from animeditor.core.skeleton.edits import owner_value
+from animeditor.core.skeleton.edits import owner_value, split_owner
+from animeditor.core.target import format_target
 
 SAME_ROTATION_RAD = 1e-9      # typed values still describe the object's rotation within this
 
@@ -68,6 +71,27 @@ class RotationViewState:
         prefix = f"{oid}/rotation_euler["
         return {int(k[len(prefix):-1]): v for k, v in values.items() if k.startswith(prefix) and k.endswith("]")}
 
+    def pending_quaternion(self, doc: Document, oid: str) -> np.ndarray | None:
+        """The owner's quaternion (4,) as stored with its pending (unkeyed) components over it, or
+        None when none is pending."""
+        values = self.pending()
+        if not values:
+            return None
+        object_id, bone = split_owner(oid)
+        got = {k: values[t] for k in range(4)
+               if (t := format_target(object_id, "rotation_quaternion", k, bone)) in values}
+        if not got:
+            return None
+        q = np.array(quaternion_at(doc, oid, doc.time_s), dtype=np.float64)
+        for k, v in got.items():
+            q[k] = v
+        return q
+
+    def stored_quaternion(self, doc: Document, oid: str) -> np.ndarray:
+        """The quaternion (4,) as stored now, pending (unkeyed) components included (any norm)."""
+        pending = self.pending_quaternion(doc, oid)
+        return pending if pending is not None else quaternion_at(doc, oid, doc.time_s)
+
     def euler_now(self, doc: Document, oid: str) -> np.ndarray:
         """The owner's Euler angles (3,) in its own mode now, pending (unkeyed) values included."""
         angles = euler_angles_at(doc, oid, doc.time_s)
@@ -77,10 +101,14 @@ class RotationViewState:
         return angles
 
     def orientation_now(self, doc: Document, oid: str) -> np.ndarray:
-        """The owner's orientation (4,) now, pending (unkeyed) Euler values included."""
+        """The owner's orientation (4,) now, pending (unkeyed) Euler or quaternion values included."""
         mode = owner_value(doc, oid).rotation_mode
         if mode != "quaternion" and self._pending_angles(doc, oid):
             return quat_from_euler(self.euler_now(doc, oid), mode)
+        if mode == "quaternion":
+            pending = self.pending_quaternion(doc, oid)
+            if pending is not None and float(quat.norm(pending)) > 1e-12:
+                return quat.normalize(pending)
         return orientation_at(doc, oid, doc.time_s)
 
     def remember(self, oid: str, angles, q) -> None:
@@ -99,14 +127,14 @@ class RotationViewState:
         if self.preview is not None:
             return quat.canonical(q)
         if stored_raw:
-            return quaternion_at(doc, oid, doc.time_s)
+            return self.stored_quaternion(doc, oid)
         typed = self.pending_quat
         if typed is not None and float(quat.norm(typed)) > 0 and \
                 float(quat.angle_between(quat.normalize(typed), q)) < SAME_ROTATION_RAD:
             return typed
         self.pending_quat = None
         if owner_value(doc, oid).rotation_mode == "quaternion":
-            return quat.normalize(quaternion_at(doc, oid, doc.time_s))
+            return quat.normalize(self.stored_quaternion(doc, oid))
         return quat.canonical(q)
 
 

@@ -121,10 +121,15 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     selected bones' location, rotation (in each bone's rotation mode) and scale.
 
     Objects in quaternion rotation mode key location and scale: their rotation lives in a rotation
-    track, not in ``rotation_euler``. Returns the number of keys inserted (or replaced)."""
+    track, not in ``rotation_euler``; a pending orientation (auto-key off, ``gui.fields.pending``)
+    is keyed into it. At the playhead a pending value is the value keyed, as ``I`` over its field
+    keys it. Returns the number of keys inserted (or replaced)."""
     document, selection = ctx.document, ctx.selection
     t = document.time_s if time_s is None else float(time_s)
     patch = {}
+    # (auto-key off edits shown, not keyed: read from the window's PendingValues without importing
+    # gui.fields, which sits above this package)
+    shown = ctx.pending_values.values(document) if ctx.pending_values is not None and time_s is None else {}
     posed = {armature_id for armature_id, _ in selection.bones}  # pose mode: the bones are keyed, not the armature
     for object_id in selection.objects:
         obj = document.objects.get(object_id)
@@ -141,13 +146,32 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                 else:
                     cid, curve = found
                     value = float(curve.sample(np.array([t]), fps=document.fps)[0]) if len(curve) else rest
-                patch[("curves", cid)] = edits.insert_value(curve, t, value)
+                patch[("curves", cid)] = edits.insert_value(curve, t, shown.get(target, value))
+        if obj.rotation_mode == "quaternion":
+            _pending_rotation_key_patch(document, object_id, shown, t, patch)
     for armature_id, bone in selection.bones:
         _bone_key_patch(document, armature_id, bone, t, patch)
+        _pending_rotation_key_patch(document, f"{armature_id}/bones[{bone}]", shown, t, patch)
     targets = [value.target for key, value in patch.items() if key[0] == "curves" and value is not None]
     where = channels_phrase(document, targets) if targets else "rotation"
     skipped = push_patch(ctx.undo_stack, document, patch, f"Insert {len(patch)} Key{'s' * (len(patch) != 1)} · {where}")
     return len(patch) - len(skipped)
+
+
+def _pending_rotation_key_patch(document: Document, owner: str, shown: Mapping, t: float, patch: dict) -> None:
+    """Key a quaternion-mode owner's pending orientation (``<owner>/rotation_quaternion[k]`` in
+    ``shown``, the rest from its track) at ``t`` into ``patch``; nothing when none is pending."""
+    from animeditor.core.rotation.edits import quaternion_at, set_quaternion_patch
+    from animeditor.core.skeleton.edits import owner_value
+
+    prefix = f"{owner}/rotation_quaternion["
+    if not any(k.startswith(prefix) for k in shown) or owner_value(document, owner).rotation_mode != "quaternion":
+        return
+    q = np.array(quaternion_at(document, owner, t), dtype=np.float64)
+    for k in range(4):
+        q[k] = shown.get(f"{prefix}{k}]", q[k])
+    if float(np.linalg.norm(q)) > 1e-12:
+        patch.update(set_quaternion_patch(document, owner, q / np.linalg.norm(q), t))
 
 
 def _bone_key_patch(document: Document, armature_id: str, bone_name: str, t: float, patch: dict) -> None:

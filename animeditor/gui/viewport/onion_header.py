@@ -5,16 +5,65 @@
 neighbouring keys" (ghosts at the object's keys instead of every ``step`` frames). It emits
 ``settings_changed(OnionSettings)``; the viewport draws accordingly (view state: neither saved in
 the document nor undoable).
+
+The choices are remembered across launches in the window's QSettings (``onion/...``, as the export
+dialog keeps its own under ``export/``): :meth:`OnionHeader.bind_settings` restores them and
+stores every change; the header binds to its window's ``settings`` when first shown, unless bound
+already. A stored value that is unreadable or out of range is ignored (that setting's default).
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QSettings, Signal
 from PySide6.QtWidgets import (QFormLayout, QHBoxLayout, QMenu, QSpinBox, QToolButton, QWidget, QWidgetAction)
 
 from animeditor.render.onion import OnionSettings
+
+SETTINGS_GROUP = "onion/"   # QSettings keys: onion/enabled, onion/before, ... (OnionSettings' fields)
+
+
+def _as_bool(value) -> bool:
+    if isinstance(value, str):   # ini files give strings back
+        if value.lower() in ("true", "1"):
+            return True
+        if value.lower() in ("false", "0"):
+            return False
+        raise ValueError(value)
+    return bool(value)
+
+
+def _as_int(value) -> int:
+    number = float(value)
+    if number != int(number):
+        raise ValueError(value)
+    return int(number)
+
+
+_READERS = {"enabled": _as_bool, "before": _as_int, "after": _as_int, "step": _as_int, "mode": str,
+            "opacity": float}
+
+
+def load_onion_settings(stored: QSettings) -> OnionSettings:
+    """The onion-skin settings kept in ``stored``; each missing, unreadable or out-of-range value
+    is that field's default."""
+    settings = OnionSettings()
+    for field in fields(OnionSettings):
+        value = stored.value(SETTINGS_GROUP + field.name)
+        if value is None:
+            continue
+        try:
+            settings = replace(settings, **{field.name: _READERS[field.name](value)})
+        except (TypeError, ValueError):
+            continue   # a hand-edited or older value: keep the default
+    return settings
+
+
+def store_onion_settings(stored: QSettings, settings: OnionSettings) -> None:
+    """Keep ``settings`` in ``stored`` for the next launch."""
+    for field in fields(OnionSettings):
+        stored.setValue(SETTINGS_GROUP + field.name, getattr(settings, field.name))
 
 
 class OnionHeader(QWidget):
@@ -26,6 +75,7 @@ class OnionHeader(QWidget):
         super().__init__(parent)
         self.setObjectName("viewport_header")
         self.settings = settings or OnionSettings()
+        self._stored: QSettings | None = None   # where the choices are remembered (bind_settings)
         row = QHBoxLayout(self)
         row.setContentsMargins(4, 4, 4, 4)
         row.setSpacing(2)
@@ -80,7 +130,23 @@ class OnionHeader(QWidget):
         settings = replace(self.settings, **changes)
         if settings != self.settings:
             self.settings = settings
+            if self._stored is not None:
+                store_onion_settings(self._stored, settings)
             self.settings_changed.emit(settings)
+
+    def bind_settings(self, stored: QSettings) -> None:
+        """Show the choices remembered in ``stored`` (emitting ``settings_changed`` if they differ)
+        and remember every later change there."""
+        self._stored = None   # restoring is not a change to store back
+        self.set_settings(load_onion_settings(stored))
+        self._stored = stored
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().showEvent(event)
+        if self._stored is None:   # the window's QSettings, as the export dialog finds them
+            stored = getattr(self.window(), "settings", None)
+            if isinstance(stored, QSettings):
+                self.bind_settings(stored)
 
     def set_settings(self, settings: OnionSettings) -> None:
         """Show ``settings`` (and emit ``settings_changed`` if they differ)."""
@@ -90,6 +156,7 @@ class OnionHeader(QWidget):
         self.step.setValue(settings.step)
         self.keys_mode.setChecked(settings.mode == "keys")
         self._change(opacity=settings.opacity)
+        self.adjustSize()
 
 
-__all__ = ["OnionHeader"]
+__all__ = ["OnionHeader", "SETTINGS_GROUP", "load_onion_settings", "store_onion_settings"]

@@ -124,3 +124,17 @@ def test_curve_edits_rule_is_what_the_track_follows():
     # the reference the collision tests compare against: moved keys win, unmoved ones go
     c = curve_like(track([0, 10, 20]))
     assert curve_edits.move_keys(c, ["k0"], 10 / FPS).key_ids == ("k0", "k2")
+
+
+def test_edits_keep_the_stored_quaternions_bit_for_bit():
+    # a quaternion a conversion stored may be unit only to an ulp; normalising again on every edit drifts
+    q = quats(3) * (1 + 2e-16)
+    t = RotationTrack(track([0, 10, 20]).target, ("k0", "k1", "k2"), np.array([0, 10, 20]) / FPS, q,
+                      np.full(3, SLERP, dtype=np.int8))
+    moved = retime_track_keys(t, ["k1"], retime.Move(2 / FPS, fps=FPS))
+    np.testing.assert_array_equal(moved.values, q)
+    np.testing.assert_array_equal(delete_track_keys(t, ["k0"]).values, q[1:])
+    merged, _ = merge_track_keys(t, [5 / FPS], [[2.0, 0.0, 0.0, 0.0]], [SLERP])
+    np.testing.assert_array_equal(merged.values[[0, 2, 3]], q)
+    np.testing.assert_array_equal(merged.values[1], [1.0, 0.0, 0.0, 0.0])  # a new key is normalised
+    assert not moved.values.flags.writeable and moved.sample([1 / FPS]).shape == (1, 4)

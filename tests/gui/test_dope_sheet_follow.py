@@ -141,10 +141,10 @@ def test_selected_bones_show_only_their_groups(qtbot):
 
 def test_an_object_without_listed_channels_says_so(qtbot):
     widget, doc, stack, sel = _showcase_sheet(qtbot)
-    sel.select_objects(["plane"])   # the Airplane: a quaternion rotation track only
-    assert widget.view.rows == []
-    assert "quaternion" in widget.view.empty_message() and "Airplane" in widget.view.empty_message()
+    sel.select_objects(["plane"])   # the Airplane: a quaternion rotation track only, listed as its row
+    assert [(r.kind, r.label) for r in widget.view.rows] == [("object", "Airplane"), ("track", "Rotation (Quaternion)")]
     sel.select_objects(["ground"])
+    assert widget.view.rows == []
     assert "no keyed channels" in widget.view.empty_message()
 
 

@@ -29,6 +29,8 @@ with it.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from animeditor.core.rotation import quaternion as quat
@@ -269,12 +271,28 @@ def _track_key_indices(track: RotationTrack, key_ids) -> np.ndarray:
     return np.unique(np.array([index[k] for k in key_ids if k in index], dtype=np.intp))
 
 
+def _with_rows(track: RotationTrack, key_ids, times, values, interp) -> RotationTrack:
+    """``track`` with these key columns, the stored quaternions kept bit for bit (``from_arrays``
+    would normalise them again: an ulp of drift per edit); times must increase strictly, ids differ."""
+    times = np.array(times, dtype=np.float64).reshape(-1)
+    n = times.shape[0]
+    values = np.array(values, dtype=np.float64).reshape(n, 4)
+    interp = np.array(interp, dtype=np.int8).reshape(n)
+    key_ids = tuple(key_ids)
+    if len(key_ids) != n or len(set(key_ids)) != n:
+        raise ValueError(f"rotation track {track.target!r}: expected {n} unique key ids")
+    if n > 1 and not np.all(np.diff(times) > 0):
+        raise ValueError(f"rotation track {track.target!r}: key times must be strictly increasing")
+    for a in (times, values, interp):
+        a.setflags(write=False)
+    return dataclasses.replace(track, key_ids=key_ids, times=times, values=values, interp=interp)
+
+
 def _track_rows(track: RotationTrack, order: np.ndarray, times: np.ndarray | None = None) -> RotationTrack:
     """The track made of rows ``order`` of ``track`` (``times`` replacing its times first)."""
     times = np.asarray(track.times if times is None else times)
-    return RotationTrack.from_arrays(track.target, [track.key_ids[i] for i in order], times[order],
-                                     np.asarray(track.values)[order], np.asarray(track.interp)[order],
-                                     **track.settings())
+    return _with_rows(track, [track.key_ids[i] for i in order], times[order], np.asarray(track.values)[order],
+                      np.asarray(track.interp)[order])
 
 
 def delete_track_keys(track: RotationTrack, key_ids) -> RotationTrack:
@@ -342,6 +360,11 @@ def merge_track_keys(track: RotationTrack, times, values, interp, key_ids=None) 
     times = np.asarray(times, dtype=np.float64).reshape(-1)
     m = times.shape[0]
     values = np.asarray(values, dtype=np.float64).reshape(m, 4)
+    norms = np.linalg.norm(values, axis=1)
+    if np.any(norms < 1e-12) or not np.all(np.isfinite(values)) or not np.all(np.isfinite(times)):
+        raise ValueError(f"rotation track {track.target!r}: every key needs a finite time and a finite non-zero "
+                         "quaternion")
+    values = np.where(np.abs(norms - 1.0)[:, None] > 0.0, values / norms[:, None], values)  # unit ones as they are
     interp = np.asarray(interp, dtype=np.int64).reshape(m)
     if np.any((interp < 0) | (interp >= len(ROTATION_INTERP_CODE))):
         raise ValueError(f"rotation track {track.target!r}: interpolation codes must be 0..{len(ROTATION_INTERP_CODE) - 1}")
@@ -380,9 +403,8 @@ def merge_track_keys(track: RotationTrack, times, values, interp, key_ids=None) 
         previous = len(rows_t) - 1
         ids.append(kid)
     order = np.argsort(np.array(rows_t), kind="stable")
-    merged = RotationTrack.from_arrays(track.target, [rows_id[i] for i in order], np.array(rows_t)[order],
-                                       np.array(rows_v).reshape(-1, 4)[order], np.array(rows_i)[order],
-                                       **track.settings())
+    merged = _with_rows(track, [rows_id[i] for i in order], np.array(rows_t)[order],
+                        np.array(rows_v).reshape(-1, 4)[order], np.array(rows_i)[order])
     return merged, list(dict.fromkeys(ids))
 
 

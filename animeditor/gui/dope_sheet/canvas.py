@@ -6,7 +6,10 @@ in time, snapped to whole frames unless Alt is held; ``G`` grabs and ``S`` scale
 about the playhead (click or Enter confirms, Esc or right-click cancels); the ruler scrubs; the wheel
 zooms time about the cursor, Shift+wheel scrolls the rows, Ctrl+wheel and middle drag pan.
 Keys of locked channels do not move (they are greyed, and the status bar says which channel is locked).
-Drags, G and S run the editors' shared ``gui.keys.transform.KeyTransform``; :class:`DopeSheetConversion`
+Rotation tracks' keys (their own rows, and in their group's summary) take every one of these tools
+with the curve keys (``track_keys``).
+Drags, G and S run the editors' shared ``gui.keys.transform.KeyTransform`` (``track_keys.SheetTransform``:
+the track keys too); :class:`DopeSheetConversion`
 turns mouse x into the edit (whole frames unless Alt) and previews it as ``view.preview`` (where the
 selected diamonds are drawn); the release, click or Enter pushes one undo command.
 """
@@ -19,6 +22,7 @@ from PySide6.QtWidgets import QWidget
 
 from animeditor.core.curves import retime
 from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.dope_sheet import track_keys
 from animeditor.gui.dope_sheet.bindings import TABLE
 from animeditor.gui.dope_sheet.paint import KEY_RADIUS_PX, KeyLayers, paint_key_area
 from animeditor.gui.dope_sheet.view import DopeSheetView
@@ -110,17 +114,20 @@ class DopeSheetCanvas(QWidget):
         return float(self.view.axis.x_to_frame(x))
 
     def row_y(self, curve_id: str, kind: str = "channel") -> float:
-        """Widget y of the centre of the channel row of ``curve_id`` (or of the group row holding it)."""
+        """Widget y of the centre of the channel row of ``curve_id`` (``kind="track"``: of the rotation
+        track ``curve_id``'s row; ``"object"``: of the group row holding it)."""
         row = self.view.index.find(curve_id, kind)
         if row is None:
-            raise KeyError(f"no {kind} row shows curve {curve_id!r} (collapsed or filtered out?)")
+            raise KeyError(f"no {kind} row shows channel {curve_id!r} (collapsed or filtered out?)")
         return RULER_HEIGHT_PX + row.center_px - self.view.scroll_px
 
     def key_pos(self, curve_id: str, key_id: str) -> QPoint:
-        """Widget position of a key's diamond in its channel row."""
-        curve = self.document.curves[curve_id]
-        frame = float(curve.times[curve.index_of(key_id)]) * self.document.fps
-        return QPoint(round(self.frame_to_x(frame)), round(self.row_y(curve_id)))
+        """Widget position of a key's diamond in its channel row (a rotation track's key in the
+        track's row when ``curve_id`` is a track's id)."""
+        track = curve_id not in self.document.curves
+        channel = self.document.rotation_tracks[curve_id] if track else self.document.curves[curve_id]
+        frame = float(channel.times[channel.index_of(key_id)]) * self.document.fps
+        return QPoint(round(self.frame_to_x(frame)), round(self.row_y(curve_id, "track" if track else "channel")))
 
     # ----------------------------------------------------------------- hit tests
     def keys_at(self, pos: QPointF) -> list[tuple[str, str]]:
@@ -131,20 +138,14 @@ class DopeSheetCanvas(QWidget):
         row = self.view.rows[i]
         tol = _HIT_PX / self.view.axis.px_per_frame
         frame = self.x_to_frame(pos.x())
-        hits = self.view.keys_in_frames(row, frame - tol, frame + tol)
+        hits = self.view.keys_and_frames(row, frame - tol, frame + tol)
         if not hits:
             return []
-        fps = self.document.fps
-
-        def distance(pair):
-            curve = self.document.curves[pair[0]]
-            return abs(float(curve.times[curve.index_of(pair[1])]) * fps - frame)
-
-        nearest = min(hits, key=distance)
-        if row.kind == "channel":
-            return [nearest]
-        best = distance(nearest)
-        return [p for p in hits if abs(distance(p) - best) < 1e-6]
+        nearest = min(hits, key=lambda hit: abs(hit[1] - frame))
+        if row.kind != "object":
+            return [nearest[0]]
+        best = abs(nearest[1] - frame)
+        return [pair for pair, f in hits if abs(abs(f - frame) - best) < 1e-6]
 
     def keys_in_rect(self, rect: QRectF) -> list[tuple[str, str]]:
         """Keys whose diamonds' centres lie in ``rect`` (widget coordinates)."""
@@ -176,19 +177,16 @@ class DopeSheetCanvas(QWidget):
         until the button is released."""
         if self.transform is not None:
             return False
-        keys = key_actions.selected_keys_by_curve(self.document, self.selection)
-        locked = [("curves", cid) for cid in keys if self.document.curves[cid].lock]
-        if locked:  # a locked channel's keys stay where they are (and say so)
-            tell_locked(self.document, locked)
-            keys = {cid: ids for cid, ids in keys.items() if not self.document.curves[cid].lock}
-        if not keys:
-            return False
         if pos is None:
             pos = self._last_mouse
             if pos is None or not self.rect().contains(pos.toPoint()):
                 pos = QPointF(self.mapFromGlobal(QCursor.pos()))
-        self.transform = KeyTransform(self.document, self.stack, keys, kind, DopeSheetConversion(self), pos,
-                                      modal=modal)
+        transform = track_keys.start_sheet_transform(
+            self.document, self.stack, self.selection, kind, DopeSheetConversion(self), pos, modal=modal,
+            on_locked=lambda locked: tell_locked(self.document, locked))
+        if transform is None:
+            return False
+        self.transform = transform
         self.transform.follow(pos)
         return True
 
@@ -381,11 +379,11 @@ class DopeSheetCanvas(QWidget):
         if command == "scale":
             return self._start_modal(SCALE)
         if command == "delete":
-            key_actions.delete_selected_keys(ctx)
+            track_keys.delete_selected(ctx)
         elif command == "insert_key":
             key_actions.insert_keys(ctx)
         elif command == "select_all":
-            key_actions.select_all_keys(ctx, {r.object_id for r in self.view.rows})
+            track_keys.select_all(ctx, {r.object_id for r in self.view.rows})
         elif command == "select_none":
             self.selection.select_keys([])
         elif command == "frame_all":
@@ -393,9 +391,9 @@ class DopeSheetCanvas(QWidget):
         elif command == "frame_selected":
             self.frame_selected()
         elif command == "copy":
-            key_actions.copy_selected_keys(ctx)
+            track_keys.copy_selected(ctx)
         elif command == "paste":
-            key_actions.paste_keys(ctx)
+            track_keys.paste(ctx)
         else:
             return False
         return True
@@ -415,10 +413,12 @@ class DopeSheetCanvas(QWidget):
 
     def frame_selected(self) -> None:
         """Fit the time axis to the selected keys (all keys shown when none is selected)."""
-        fps = self.document.fps
-        frames = [float(self.document.curves[c].times[self.document.curves[c].index_of(k)]) * fps
-                  for c, k in self.selection.keys if c in self.document.curves
-                  and k in self.document.curves[c].key_ids]
+        doc = self.document
+        fps = doc.fps
+        frames = [float(doc.curves[c].times[doc.curves[c].index_of(k)]) * fps
+                  for c, ids in key_actions.selected_keys_by_curve(doc, self.selection).items() for k in ids]
+        frames += [float(doc.rotation_tracks[t].times[doc.rotation_tracks[t].index_of(k)]) * fps
+                   for t, ids in track_keys.selected_track_keys(doc, self.selection).items() for k in ids]
         if not frames:
             self.frame_all()
             return

@@ -1,7 +1,8 @@
 """The channel list left of the dope sheet's keys: object groups (collapsible), channel names, toggles.
 
 Clicking a group selects its object (Shift extends), clicking its triangle or double-clicking it
-collapses it; clicking a channel selects all of its keys (Shift extends, Ctrl toggles). Names too
+collapses it; clicking a channel (a curve or a rotation track, "Rotation (Quaternion)") selects all
+of its keys (Shift extends, Ctrl toggles). Names too
 long for the column are elided in the middle ("Airplane (Eu…ernion)"); hovering a row shows its
 full name.
 
@@ -19,12 +20,12 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QPainter, QPainterPath, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QToolTip, QWidget
 
-from animeditor.core.target import parse_target
+from animeditor.core.channel_flags import channel_name
 from animeditor.gui.context import EditorContext
+from animeditor.gui.dope_sheet.rows import SheetRow
 from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.gui.keys import theme
 from animeditor.gui.keys.channel_flags import toggle_channel_flag
-from animeditor.gui.keys.channel_rows import ChannelRow
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 
 _TRIANGLE_PX = 20
@@ -56,12 +57,12 @@ class ChannelList(QWidget):
         self._bold = QFont(self.font())
         self._bold.setBold(True)
 
-    def row_at(self, y: float) -> ChannelRow | None:
+    def row_at(self, y: float) -> SheetRow | None:
         i = self.view.index.row_at(y - RULER_HEIGHT_PX + self.view.scroll_px)
         return None if i is None else self.view.rows[i]
 
     # ----------------------------------------------------------------- toggles
-    def toggle_rect(self, row: ChannelRow, flag: str) -> QRectF:
+    def toggle_rect(self, row: SheetRow, flag: str) -> QRectF:
         """Where the ``flag`` toggle of ``row`` is (widget coordinates)."""
         n = len(TOGGLES)
         i = TOGGLES.index(flag)
@@ -69,7 +70,7 @@ class ChannelList(QWidget):
         y = RULER_HEIGHT_PX + row.top_px - self.view.scroll_px + (row.height_px - TOGGLE_PX) / 2
         return QRectF(x, y, TOGGLE_PX, TOGGLE_PX)
 
-    def toggle_at(self, pos: QPointF) -> tuple[ChannelRow, str] | None:
+    def toggle_at(self, pos: QPointF) -> tuple[SheetRow, str] | None:
         row = self.row_at(pos.y())
         if row is None:
             return None
@@ -78,21 +79,13 @@ class ChannelList(QWidget):
                 return row, flag
         return None
 
-    def row_channels(self, row: ChannelRow) -> list[tuple[str, str]]:
-        """The channels a row's toggles act on: its curve, or every channel of its group (the owner's
-        rotation tracks too)."""
-        if row.kind == "channel":
-            return [("curves", row.curve_id)]
-        keys = [("curves", c) for c in row.curve_ids if c in self.view.document.curves]
-        for tid, track in self.view.document.rotation_tracks.items():
-            try:
-                if parse_target(track.target).owner == row.group:
-                    keys.append(("rotation_tracks", tid))
-            except ValueError:
-                continue
-        return keys
+    def row_channels(self, row: SheetRow) -> list[tuple[str, str]]:
+        """The channels a row's toggles act on: its curve or rotation track, or every channel of its
+        group (the owner's curves and rotation tracks)."""
+        doc = self.view.document
+        return [(collection, cid) for collection, cid in row.channels() if cid in getattr(doc, collection)]
 
-    def flag_state(self, row: ChannelRow, flag: str) -> bool | None:
+    def flag_state(self, row: SheetRow, flag: str) -> bool | None:
         """True when every channel of the row has ``flag`` on, False when none, None when mixed."""
         doc = self.view.document
         states = set()
@@ -102,7 +95,7 @@ class ChannelList(QWidget):
                 states.add(bool(getattr(channel, flag, False)))
         return states.pop() if len(states) == 1 else (None if states else False)
 
-    def toggle(self, row: ChannelRow, flag: str) -> bool:
+    def toggle(self, row: SheetRow, flag: str) -> bool:
         """Click on a toggle: flip ``flag`` of the row's channels, one undo step; returns the new state."""
         view = self.view
         ctx = EditorContext(view.document, self.stack, view.selection)
@@ -141,11 +134,10 @@ class ChannelList(QWidget):
                 p.setPen(QPen(theme.TEXT_DIM if states["mute"] else theme.TEXT, 1))
             else:
                 p.fillRect(rect, theme.ROW_EVEN if i % 2 == 0 else theme.ROW_ODD)
-                p.fillRect(QRectF(_INDENT_PX - 12, y + 5, 4, row.height_px - 10),
-                           theme.curve_color(doc, row.curve_id))
+                p.fillRect(QRectF(_INDENT_PX - 12, y + 5, 4, row.height_px - 10), self._row_color(row))
                 p.setFont(self.font())
                 text_rect = rect.adjusted(_INDENT_PX, 0, -toggles_px - 2, 0)
-                dim = states["mute"] or not view.has_selected(row.curve_id)
+                dim = states["mute"] or not view.has_selected(row.channel_id)
                 p.setPen(QPen(theme.TEXT_DIM if dim else theme.TEXT, 1))
             if states["mute"]:
                 p.setPen(QPen(QColor(theme.TEXT_DIM).darker(140), 1))
@@ -157,6 +149,14 @@ class ChannelList(QWidget):
         p.restore()
         self._paint_header(p, w, h)
         p.end()
+
+    def _row_color(self, row: SheetRow) -> QColor:
+        """The colour strip of a channel row: the curve's colour, a rotation track's own shade."""
+        doc = self.view.document
+        if row.kind != "track":
+            return theme.curve_color(doc, row.curve_id)
+        objects = list(doc.objects)
+        return theme.channel_color("rotation_quaternion", 0, objects.index(row.object_id) if row.object_id in objects else 0)
 
     def _paint_header(self, p: QPainter, w: int, h: int) -> None:
         doc = self.view.document
@@ -201,10 +201,10 @@ class ChannelList(QWidget):
             elif row.object_id in self.view.document.objects:
                 sel.select_objects([row.object_id], extend=bool(mods & Qt.KeyboardModifier.ShiftModifier))
             return
-        curve = self.view.document.curves.get(row.curve_id)
-        if curve is None:
+        channel = self.view.row_channel(row)
+        if channel is None:
             return
-        pairs = [(row.curve_id, kid) for kid in curve.key_ids]
+        pairs = [(row.channel_id, kid) for kid in channel.key_ids]
         if mods & Qt.KeyboardModifier.ControlModifier:
             sel.select_keys(pairs, toggle=True)
         else:
@@ -242,7 +242,12 @@ class ChannelList(QWidget):
         if row is None:
             return ""
         if row.kind == "object":
-            return f"{row.label} — {len(row.curve_ids)} channel{'s' * (len(row.curve_ids) != 1)}"
+            n = len(row.channel_ids)
+            return f"{row.label} — {n} channel{'s' * (n != 1)}"
+        if row.kind == "track":
+            track = self.view.row_channel(row)
+            name = channel_name(self.view.document, track.target) if track is not None else row.label
+            return f"{name} — {len(track) if track is not None else 0} keys (a rotation track: W X Y Z together)"
         group = next((r for r in self.view.rows if r.kind == "object" and r.group == row.group), None)
         return f"{group.label} · {row.label}" if group is not None else row.label
 

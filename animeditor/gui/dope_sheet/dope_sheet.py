@@ -5,7 +5,8 @@ key-colour legend), the channel list (:mod:`channels`, with the mute and lock to
 canvas with its ruler and tools (:mod:`canvas`) and a vertical scroll bar. It listens to the model:
 the row layout is rebuilt only when curves or objects are added or removed (or a group collapses,
 or the filter's selection changes); a changed curve or a time change only repaints, and painting
-reuses per-curve caches and, on a time change, the cached key layers.
+reuses per-curve caches and, on a time change, the cached key layers. Rotation tracks (quaternion
+rotations) have rows too, and every key tool works on their keys (``track_keys``).
 
 It follows the selection: selecting an object (or a bone) expands its group and scrolls it into
 view; "Only Selected" (on by default, as Blender's) hides the other objects' rows. Its first view
@@ -126,7 +127,13 @@ class DopeSheet(QWidget):
         self.channels.update()   # its toggles show the curve's flags
 
     def _on_rotation_track_changed(self, _track_id: str) -> None:
-        self.channels.update()   # a group's toggles include its rotation tracks
+        self.canvas.abandon_stale_transform()
+        if frozenset(self.document.rotation_tracks) != self.view.track_ids_laid_out:
+            self._on_layout_changed()    # a track added or removed: its row comes or goes
+            return
+        self.view.selection_changed()  # masks are per track object, as per curve
+        self.canvas.update()
+        self.channels.update()   # the track's row and its group's toggles
 
     def _on_time_changed(self, time_s: float) -> None:
         self.canvas.update()

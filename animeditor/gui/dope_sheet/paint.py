@@ -5,7 +5,8 @@ cache, the diamonds are stamped from pixmaps (``key_diamonds``), and the keys ar
 cached layers (unselected / selected), so a time change or a drag step mostly blits pixmaps: a
 time change repaints only the ruler and the playhead over them. Keys of locked channels are grey,
 of muted ones dim (a muted channel's selected keys stay orange; a locked one's are a greyed orange
-and stay in the still layer, since they do not move).
+and stay in the still layer, since they do not move). A rotation track's row is painted as a curve's
+(its keys coloured by ``rows.track_classes``), and its keys are in its group's summary.
 """
 
 from __future__ import annotations
@@ -106,7 +107,8 @@ class KeyLayers:
     def paint(self, painter: QPainter, view: DopeSheetView, visible: range, width: int, height: int) -> None:
         doc = view.document
         dpr = painter.device().devicePixelRatioF()
-        curves = tuple(doc.curves.get(c) for i in visible for c in view.rows[i].curve_ids)
+        curves = tuple(doc.curves.get(c) for i in visible for c in view.rows[i].curve_ids) + \
+            tuple(doc.rotation_tracks.get(t) for i in visible for t in view.rows[i].track_ids)
         token = (width, height, dpr, view.scroll_px, view.axis.left_frame, view.axis.px_per_frame,
                  id(view.index), doc.fps, doc.frame_start, doc.frame_end, view.selection_version, visible, curves)
         self._static = self._layer(self._static, token, view, visible, width, height, dpr, "unselected")
@@ -173,14 +175,14 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
                 moved = selected if preview is None else np.unique(preview(selected))
                 summary_rows.append((y, axis.frame_to_x(shown(moved))))
             continue
-        curve = doc.curves.get(row.curve_id)
+        curve = view.row_channel(row)  # the curve, or the rotation track of a track row
         if curve is None:
             continue
-        keys = view.cache.keys(row.curve_id, curve, doc.fps)
-        has_selected = view.has_selected(row.curve_id)
+        keys = view.cache.keys(row.channel_id, curve, doc.fps)
+        has_selected = view.has_selected(row.channel_id)
         if part == "selected":
             if has_selected and not curve.lock:  # a locked channel's selected keys stay in the still layer
-                chosen = keys.frames[view.selected_mask(row.curve_id)]
+                chosen = keys.frames[view.row_mask(row)]
                 if preview is not None:
                     chosen = np.sort(preview(chosen))
                 by_class[0].append((y, axis.frame_to_x(shown(chosen))))
@@ -188,7 +190,7 @@ def _paint_keys(painter: QPainter, view: DopeSheetView, visible: range, width: i
         lo, hi = np.searchsorted(keys.frames, (f0, f1))
         xs = axis.frame_to_x(keys.frames[lo:hi])
         classes = keys.classes[lo:hi]
-        keep = ~view.selected_mask(row.curve_id)[lo:hi] if has_selected else None
+        keep = ~view.row_mask(row)[lo:hi] if has_selected else None
         if curve.lock:  # grey, its selected keys too (they stay put in a drag: the still layer)
             locked_rows.append((y, xs if keep is None else xs[keep]))
             if keep is not None:

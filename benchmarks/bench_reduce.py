@@ -5,7 +5,9 @@ fast move now and then, sensor jitter), each keyed on every frame with auto-clam
 handles, reduced at an error of 0.1 % of each channel's range by ``core.curves.reduce.reduce_curves``
 (all channels in one vectorised call). Measured in the same run: the same algorithm run channel by
 channel (one call per channel: the per-channel Python loop). Target: the batched reduction <= 2 s
-(wall; the CPU time of the process is printed too, as a loaded machine stretches the wall time).
+(wall; the CPU time of the process is printed too, as a loaded machine stretches the wall time),
+with the memory allocator's settings the ``animeditor`` command and the editor run with
+(``cli.allocator``); the times with glibc's defaults are printed too.
 
 With Blender 3.4 on PATH, the key counts against its Decimate (``graph.decimate(mode='ERROR',
 remove_error_margin=E)``, tests/interop/blender_decimate.py) on a subset of the channels: Blender's
@@ -31,6 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from animeditor.core.curves.curve import Curve  # noqa: E402
+from animeditor.cli.allocator import tune_allocator  # noqa: E402
 from animeditor.core.curves.reduce import reduce_curves  # noqa: E402
 
 CHANNELS = 100
@@ -88,18 +91,28 @@ def main(argv: list[str] | None = None) -> int:
     curves = build(channels, keys)
     errors = {cid: RELATIVE * float(np.ptp(c.values)) for cid, c in curves.items()}
     reduce_curves(dict(list(curves.items())[:2]), errors, fps=FPS)  # warm up
-    best = loop = best_cpu = loop_cpu = float("inf")
-    for _ in range(1 if quick else 2):  # interleaved repeats, best of each (wall and this process's CPU time)
-        start, cpu = time.perf_counter(), time.process_time()
-        reduced, stats = reduce_curves(curves, errors, fps=FPS)
-        best = min(best, time.perf_counter() - start)
-        best_cpu = min(best_cpu, time.process_time() - cpu)
-        start, cpu = time.perf_counter(), time.process_time()
-        loop_keys = 0
-        for cid, curve in curves.items():
-            loop_keys += reduce_curves({cid: curve}, errors[cid], fps=FPS)[1].keys_after
-        loop = min(loop, time.perf_counter() - start)
-        loop_cpu = min(loop_cpu, time.process_time() - cpu)
+
+    def measure(repeats: int):
+        best = loop = best_cpu = loop_cpu = float("inf")
+        for _ in range(repeats):  # interleaved repeats, best of each (wall and this process's CPU time)
+            start, cpu = time.perf_counter(), time.process_time()
+            reduced, stats = reduce_curves(curves, errors, fps=FPS)
+            best = min(best, time.perf_counter() - start)
+            best_cpu = min(best_cpu, time.process_time() - cpu)
+            start, cpu = time.perf_counter(), time.process_time()
+            loop_keys = 0
+            for cid, curve in curves.items():
+                loop_keys += reduce_curves({cid: curve}, errors[cid], fps=FPS)[1].keys_after
+            loop = min(loop, time.perf_counter() - start)
+            loop_cpu = min(loop_cpu, time.process_time() - cpu)
+        return reduced, stats, loop_keys, best, loop, best_cpu, loop_cpu
+
+    # glibc malloc's default thresholds first (they cannot be restored once raised), then the
+    # settings the animeditor command and the editor run with (cli.allocator.tune_allocator).
+    repeats = 1 if quick else 2
+    _, _, _, default_best, default_loop, _, _ = measure(repeats)
+    tuned = tune_allocator()
+    reduced, stats, loop_keys, best, loop, best_cpu, loop_cpu = measure(repeats)
     assert loop_keys == stats.keys_after
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{channels} channels x {keys:,} keys at {FPS:g} fps, error {RELATIVE:.1%} of each channel's range "
@@ -110,6 +123,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  per-channel loop (same algorithm) {loop:8.2f} s   loop / batched {loop / best:.2f}")
     print(f"  CPU time (this process; less disturbed by other load): batched {best_cpu:.2f} s, "
           f"loop {loop_cpu:.2f} s, loop / batched {loop_cpu / best_cpu:.2f}")
+    print(f"  (the times above with the allocator settings animeditor runs with{'' if tuned else ': NOT applied here'}; "
+          f"with glibc's defaults: batched {default_best:.2f} s, loop {default_loop:.2f} s)")
     code = 0 if best <= TARGET_S or quick else 1
     if quick:
         print(f"batched: {best:.2f} s (quick run; the target, <= {TARGET_S:g} s, is for {CHANNELS} x {KEYS:,})")

@@ -7,7 +7,9 @@ keys, 648k curve keys). Printed, all from the same run:
 * whole-range ``sample --objects`` evaluation (``cli.sample.sample_report(..., as_arrays=True)`` over
   frames 0:1800: every channel, object and bone transform of the report, in arrays) against a numpy floor: one vectorised slerp of every track at
   every time (one ``searchsorted`` per track, the slerp arithmetic on all samples) plus one linear
-  interpolation of every location curve; target <= 2x;
+  interpolation of every location curve; target <= 2x (best of 5 runs, as the floor, with the
+  memory allocator's settings the ``animeditor`` command runs with: ``cli.allocator``; the first
+  run and glibc's defaults are printed too);
 * the CLI end to end (``animeditor sample PROJECT --frames 0:1800 --objects`` in a subprocess: load,
   evaluate, JSON out) against loading the same file with ``json.load`` and writing the report with
   ``json.dumps`` (what the issue measured);
@@ -30,6 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from animeditor.cli.allocator import tune_allocator  # noqa: E402
 from animeditor.core.curves.curve import Curve  # noqa: E402
 from animeditor.core import vocabulary as V  # noqa: E402
 from animeditor.core.document import Document  # noqa: E402
@@ -162,8 +165,13 @@ def main(argv: list[str] | None = None) -> int:
     doc = dense_scene(keys)
     times = np.arange(keys) / FPS
     evaluate(doc, 0.0)
-    floor = min(numpy_floor(doc, times) for _ in range(3))
-    whole = min(whole_range(doc, times) for _ in range(1 if not quick else 2))
+    # glibc malloc's default thresholds first (they cannot be restored once raised), then the
+    # settings the animeditor command and the editor run with (cli.allocator.tune_allocator).
+    cold = whole_range(doc, times)    # the first sampling also builds the per-edit groups
+    default = min(whole_range(doc, times) for _ in range(3))
+    tuned = tune_allocator()
+    floor = min(numpy_floor(doc, times) for _ in range(5))
+    whole = min(whole_range(doc, times) for _ in range(5))
     n_tracks, n_curves = len(doc.rotation_tracks), len(doc.curves)
     print(f"{OBJECTS} objects + a {BONES}-bone armature: {n_tracks} quaternion tracks, {n_curves} location "
           f"curves, {keys} keys each ({n_tracks * keys:,} quaternion keys, {n_curves * keys:,} curve keys)")
@@ -172,6 +180,9 @@ def main(argv: list[str] | None = None) -> int:
     ok &= ratio <= FLOOR_TARGET
     print(f"  whole-range sample --objects evaluation, {keys} frames: {whole:.3f} s; numpy floor {floor:.3f} s; "
           f"ratio {ratio:.2f}x (target <= {FLOOR_TARGET}x): {'ok' if ratio <= FLOOR_TARGET else 'MISSED'}")
+    print(f"    (best of 5, with the allocator settings animeditor runs with{'' if tuned else ': NOT applied here'}; "
+          f"the first sampling, which also builds the per-edit groups: {cold:.3f} s; best of 3 with glibc's "
+          f"default malloc thresholds: {default:.3f} s, {default / floor:.2f}x)")
     cli_s, plain_s = end_to_end(doc, f"0:{keys - 1}")
     print(f"  CLI end to end (load, evaluate, JSON out): {cli_s:.2f} s; json.load + json.dumps of the same "
           f"file and output {plain_s:.2f} s; ratio {cli_s / plain_s:.2f}x")

@@ -76,6 +76,9 @@ def _join_signed_values(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code."""
+    from animeditor.cli.allocator import tune_allocator
+
+    tune_allocator()
     argv = _join_signed_values(list(sys.argv[1:] if argv is None else argv))
     try:
         if argv and argv[0] in SUBCOMMANDS or argv in (["-h"], ["--help"]):

@@ -101,6 +101,7 @@ class ArmatureLayout:
         self.rest_loc = np.array([b.rest_location for b in bones], np.float64).reshape(n, 3)
         self.rest_rot = np.array([b.rest_rotation for b in bones], np.float64).reshape(n, 4)
         self.rest_scale = np.array([b.rest_scale for b in bones], np.float64).reshape(n, 3)
+        self.rest_unrotated = bool(np.all(self.rest_rot == (1.0, 0.0, 0.0, 0.0)))
         self.lengths = np.array([b.length for b in bones], np.float64).reshape(n)
         self.tail_offsets = (None if all(b.tail is None for b in bones)
                              else np.array([b.tail_offset() for b in bones], np.float64).reshape(n, 3))
@@ -130,8 +131,12 @@ class ArmatureLayout:
         return out
 
     def _local(self, pose_loc, pose_rot, pose_scale):
-        loc = self.rest_loc + quat.rotate_vectors(self.rest_rot, self.rest_scale * pose_loc)
-        rot = quat.multiply(self.rest_rot, pose_rot)
+        if self.rest_unrotated:   # no bone has a rest rotation (a BVH skeleton): nothing to rotate by
+            loc = self.rest_loc + self.rest_scale * pose_loc
+            rot = pose_rot.copy()
+        else:
+            loc = self.rest_loc + quat.rotate_vectors(self.rest_rot, self.rest_scale * pose_loc)
+            rot = quat.multiply(self.rest_rot, pose_rot)
         scale = self.rest_scale * pose_scale
         return loc, rot, scale, compose_trs(loc, rot, scale) if loc.ndim == 2 else compose_each_time(loc, rot, scale)
 

@@ -5,7 +5,7 @@
 ``interpolation`` (slerp, nlerp, squad and the naive schemes), ``quaternion_keys`` / ``track``
 (keyed quaternion tracks; a track keeps its checked segment table), ``packed_tracks`` (every track
 of a document sampled at a time, or at many times, at once), ``conversion`` (an object's rotation animation to another mode),
-``edits`` (reading and setting an orientation at a time), ``euler_filter`` (continuous keyed
+``edits`` (reading and setting an orientation at a time; key edits of a track: delete, retime, merge), ``euler_filter`` (continuous keyed
 Euler angles), ``interpolation_compare`` (the lab's six schemes), ``operation_counts`` / ``costs``
 (quaternions versus matrices, counted and measured).
 

@@ -82,7 +82,7 @@ class SheetTransform(KeyTransform):
         """End by applying the edit to the curves and the tracks as they were: ONE undo command."""
         if not self.running:
             return False
-        self.cancel()  # ends the preview (the document was never touched)
+        self._end()  # ends the preview (the document was never touched), as KeyTransform.commit does
         patch = {("curves", cid): c for cid, c in retime.retime(self.originals, self.keys, self.edit).items()}
         patch.update({(TRACKS, tid): t for tid, t in
                       retime_tracks(self.track_originals, self.track_keys, self.edit).items()})
@@ -97,9 +97,10 @@ class SheetTransform(KeyTransform):
 
 
 def start_sheet_transform(document, stack, selection, kind: str, conversion, pos, *, modal: bool,
-                          on_locked) -> SheetTransform | None:
+                          on_locked) -> KeyTransform | None:
     """A transform of the selected keys (curves and tracks) of unlocked channels, or None when no
-    such key is selected; ``on_locked(channel keys)`` hears of selected keys of locked channels."""
+    such key is selected; ``on_locked(channel keys)`` hears of selected keys of locked channels.
+    Curve keys alone run the editors' plain ``KeyTransform``, with track keys a :class:`SheetTransform`."""
     keys = key_actions.selected_keys_by_curve(document, selection)
     tracks = selected_track_keys(document, selection)
     locked = [("curves", cid) for cid in keys if document.curves[cid].lock] + \
@@ -110,6 +111,8 @@ def start_sheet_transform(document, stack, selection, kind: str, conversion, pos
         tracks = {tid: ids for tid, ids in tracks.items() if not document.rotation_tracks[tid].lock}
     if not keys and not tracks:
         return None
+    if not tracks:
+        return KeyTransform(document, stack, keys, kind, conversion, pos, modal=modal)
     return SheetTransform(document, stack, keys, tracks, kind, conversion, pos, modal=modal)
 
 

@@ -290,3 +290,72 @@ def test_the_lock_toggle_blocks_edits_of_the_track(sheet, qtbot):
     assert not doc.rotation_tracks[TRACK].lock
     grab_by(qtbot, canvas, round(3 * PX_PER_FRAME))                          # unlocked: it moves
     assert stack.count() == 3 and 48.0 in frames(doc) and 30.0 not in frames(doc)
+
+
+def test_pasting_onto_another_selected_quaternion_object_keys_its_track(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    canvas = widget.canvas
+    box_select(qtbot, canvas, 0, 1.5)
+    qtbot.keyClick(canvas, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    copied = doc.rotation_tracks[TRACK].values[:2].copy()
+    sel.select_objects(["plane"])
+    doc.set_frame(10)
+    qtbot.keyClick(canvas, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    assert frames(doc, "plane_rot") == [0, 10, 11.5, 24, 48, 72, 96] and len(doc.rotation_tracks[TRACK]) == 65
+    np.testing.assert_allclose(doc.rotation_tracks["plane_rot"].values[1:3], copied)
+    assert stack.count() == 1 and stack.text(0).startswith("Paste 2 Keys · Airplane · Quaternion Rotation")
+    sel.select_objects(["ball"])                            # an Euler object: its rotation takes no quaternion keys
+    qtbot.keyClick(canvas, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    assert stack.count() == 1 and not any(t.target.startswith("ball/") for t in doc.rotation_tracks.values())
+
+
+# ---------------------------------------------------------------- bones, mute, following the selection
+def test_a_bone_in_quaternion_mode_has_its_row_in_the_bone_group(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    rig = "skin_arm_linear_rig"
+    assert convert_rotation(EditorContext(doc, stack, sel), f"{rig}/bones[forearm]", "quaternion") is not None
+    sel.select_bones([(rig, "forearm")])
+    rows = [(r.kind, r.label) for r in widget.view.rows]
+    assert ("object", "Arm rig (linear) ▸ forearm") in rows and rows[rows.index(("object", "Arm rig (linear) ▸ forearm"))
+                                                                      + 1] == ("track", "Rotation (Quaternion)")
+    row = next(r for r in widget.view.rows if r.kind == "track")
+    assert row.bone == "forearm" and row.owner == f"{rig}/bones[forearm]"
+    track = widget.view.row_channel(row)
+    qtbot.mouseClick(widget.channels, Left, NoMod, QPoint(60, round(RULER_HEIGHT_PX + row.center_px - widget.view.scroll_px)))
+    assert len(sel.keys) == len(track)
+    qtbot.keyClick(widget.canvas, Qt.Key.Key_X)
+    assert row.channel_id not in doc.rotation_tracks
+    assert stack.text(stack.count() - 1).startswith(f"Delete {len(track)} Keys · Arm rig (linear) ▸ forearm")
+
+
+def test_mute_toggle_of_a_track_row_is_one_undo_step_and_dims_its_keys(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    canvas = widget.canvas
+    row = widget.view.index.find(TRACK, "track")
+    kid = track_keys_between(doc, 60, 60)[0]
+
+    def lightness():
+        pos = canvas.key_pos(TRACK, kid)
+        return canvas.grab().toImage().pixelColor(pos.x(), pos.y()).lightness()
+
+    plain = lightness()
+    qtbot.mouseClick(widget.channels, Left, NoMod, widget.channels.toggle_rect(row, "mute").center().toPoint())
+    assert doc.rotation_tracks[TRACK].mute and stack.count() == 1
+    assert stack.text(0) == "Mute Airplane (Euler XYZ) · Quaternion Rotation"
+    assert lightness() < plain - 40
+    group = widget.view.index.find(TRACK, "object")
+    assert widget.channels.flag_state(group, "mute") is True                 # the group's only channel
+
+
+def test_selecting_a_track_only_object_scrolls_its_rows_into_view(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    widget.resize(1000, 200)
+    qtbot.mouseClick(widget.only_selected_button, Left)                      # every row: the list is long
+    widget.view.scroll_px = widget.view.index.height_px                     # scrolled to the end
+    widget.view.clamp_scroll(widget.canvas.height() - RULER_HEIGHT_PX)
+    sel.select_objects(["plane"])
+    rows = [r for r in widget.view.rows if r.group == "plane"]
+    assert [r.kind for r in rows] == ["object", "track"]
+    visible = widget.canvas.height() - RULER_HEIGHT_PX
+    assert all(widget.view.scroll_px <= r.top_px and r.top_px + r.height_px <= widget.view.scroll_px + visible
+               for r in rows)

@@ -481,10 +481,13 @@ def test_an_empty_plot_says_why(editor, qtbot):
                      ("rotation_tracks", "qt"): RotationTrack.from_arrays("quat/rotation_quaternion", ["a"], [0.0],
                                                                           [[1.0, 0.0, 0.0, 0.0]], [V.LINEAR])})
     assert widget.empty_hint() == "" and not widget.empty_label.isVisible()
-    sel.select_objects(["quat"])
-    assert widget.displayed_ids() == []
-    assert widget.empty_label.isVisible() and "No curves for Spinner" in widget.empty_label.text()
-    assert "quaternion" in widget.empty_label.text()
+    sel.select_objects(["quat"])   # a quaternion track is drawn as its W X Y Z (gui.curve_editor.tracks)
+    assert widget.displayed_ids() == [] and widget.displayed_tracks() == [("qt", k) for k in range(4)]
+    assert widget.empty_hint() == "" and not widget.empty_label.isVisible()
+    doc.apply_patch({("objects", "still"): SceneObject(name="Still")})
+    sel.select_objects(["still"])
+    assert widget.empty_label.isVisible()
+    assert widget.empty_label.text() == "No curves for Still · key a property with I to make one"
     sel.select_objects(["ball"])
     assert not widget.empty_label.isVisible()
     press(qtbot, widget, Qt.Key.Key_A)

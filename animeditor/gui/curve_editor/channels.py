@@ -14,6 +14,11 @@ channels. Mute, lock and hide are the channels' own flags (the list only asks fo
 ``flag_toggled(targets, flag)``, the editor runs the undoable command); solo is the curve editor's
 view state (kept here, not saved, not undoable): while any channel is soloed only the soloed ones
 show. Hidden channels are listed (greyed, so they can be shown again) but not drawn.
+
+A quaternion rotation track of a listed owner is listed as four rows, "Quaternion W" ... "Quaternion
+Z" (``gui.curve_editor.tracks``: drawn, read-only), after the owner's location rows; an owner with
+only a track gets its own group row. Their mute / lock / hide toggles are the track's flags (all
+four rows show the same), solo and picking work per component as for curves.
 """
 
 from __future__ import annotations
@@ -25,9 +30,13 @@ from PySide6.QtGui import QBrush, QColor, QFont, QIcon, QPainter, QPainterPath, 
 from PySide6.QtWidgets import (QAbstractItemView, QListWidget, QListWidgetItem, QStyledItemDelegate,
                                QStyleOptionViewItem, QWidget)
 
+from animeditor.core.properties import all_properties
+from animeditor.core.skeleton.armature import armature_of
+from animeditor.core.target import parse_target
 from animeditor.gui.keys import theme
 from animeditor.gui.curve_editor.display import unit_scale
-from animeditor.gui.keys.channel_rows import build_rows
+from animeditor.gui.curve_editor.tracks import component_color, component_label
+from animeditor.gui.keys.channel_rows import ChannelRow, build_rows
 
 TOGGLES = ("mute", "lock", "hide", "solo")
 TOGGLE_TIPS = {"mute": "Mute: not evaluated (the property keeps its rest value)",
@@ -37,6 +46,7 @@ ICON_PX = 16
 _ROLE = Qt.ItemDataRole.UserRole          # a channel's curve id (None for a group row)
 _GROUP_ROLE = Qt.ItemDataRole.UserRole + 1  # a group row: (owner, curve ids)
 _SHORT_ROLE = Qt.ItemDataRole.UserRole + 2  # a channel row's name without its group's
+_TRACK_ROLE = Qt.ItemDataRole.UserRole + 3  # a track component's row: (track id, 0..3); a group's: its components
 _ON = QColor("#e8e8e8")
 _OFF = QColor("#6c6c6c")
 _ACCENT = {"mute": QColor("#f07070"), "lock": QColor("#f0c060"), "hide": QColor("#9ab8f0"), "solo": QColor("#ffd040")}
@@ -44,6 +54,38 @@ _ACCENT = {"mute": QColor("#f07070"), "lock": QColor("#f0c060"), "hide": QColor(
 
 def _flag(curve, name: str) -> bool:
     return bool(getattr(curve, name, False))
+
+
+def _owner_rank(document, owner: str) -> tuple:
+    """Where an owner's group goes: objects in document order, an armature's bones after it in bone order."""
+    objects = list(document.objects)
+    try:
+        t = parse_target(owner + "/location")
+    except ValueError:
+        return (len(objects), 0, owner)
+    base = objects.index(t.object_id) if t.object_id in objects else len(objects)
+    if t.bone is None:
+        return (base, -1, "")
+    try:
+        rank = armature_of(document.objects[t.object_id]).index.get(t.bone, 1 << 20)
+    except (KeyError, ValueError, TypeError):
+        rank = 1 << 20
+    return (base, rank, t.bone)
+
+
+def _track_owners(document, objects: set[str], bone_owners: dict[str, set[str]]) -> dict[str, list[str]]:
+    """``{owner: [track ids]}`` of the rotation tracks listed for these objects (all when empty)."""
+    out: dict[str, list[str]] = {}
+    for tid, track in document.rotation_tracks.items():
+        try:
+            t = parse_target(track.target)
+        except ValueError:
+            continue
+        if (objects and t.object_id not in objects) or (t.object_id in bone_owners
+                                                         and t.owner not in bone_owners[t.object_id]):
+            continue
+        out.setdefault(t.owner, []).append(tid)
+    return out
 
 
 class _ToggleDelegate(QStyledItemDelegate):
@@ -162,6 +204,8 @@ class CurveChannelList(QListWidget):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._listed: list[str] = []
+        self._listed_tracks: list[tuple[str, int]] = []
+        self._group_tracks: dict[str, list[str]] = {}
         self._document = None
         self.solo: set[str] = set()
         self.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
@@ -186,21 +230,29 @@ class CurveChannelList(QListWidget):
         for armature, bone in bones:
             bone_owners.setdefault(armature, set()).add(f"{armature}/bones[{bone}]")
         rows = [r for r in rows if r.object_id not in bone_owners or r.group in bone_owners[r.object_id]]
+        rows = self._with_tracks(document, rows, _track_owners(document, objects, bone_owners))
         names = {r.group: r.label for r in rows if r.kind == "object"}
-        keep = set(self.picked())
+        keep = set(self.picked()) | set(self.picked_tracks())
         self.blockSignals(True)
         self.clear()
         self._listed = []
+        self._listed_tracks = []
         bold = QFont(self.font())
         bold.setBold(True)
         for r in rows:
             if r.kind == "object":
                 item = QListWidgetItem(r.label)
                 item.setData(_GROUP_ROLE, (r.group, tuple(c for c in r.curve_ids if c in document.curves)))
+                components = tuple((tid, k) for tid in self._group_tracks.get(r.group, ()) for k in range(4))
+                item.setData(_TRACK_ROLE, components)
                 item.setFont(bold)
-                item.setToolTip(f"{r.label}: {len(r.curve_ids)} channel{'s' if len(r.curve_ids) != 1 else ''} "
+                n = len(r.curve_ids) + len(components)
+                item.setToolTip(f"{r.label}: {n} channel{'s' if n != 1 else ''} "
                                 "(select to show only these; the icons set all of them)")
                 self.addItem(item)
+                continue
+            if r.kind == "track":
+                self._add_track_row(document, r, names, keep)
                 continue
             unit = " (°)" if unit_scale(document.curves[r.curve_id].target) != 1.0 else ""
             text = f"{names.get(r.group, r.group)} · {r.label}{unit}"
@@ -214,19 +266,85 @@ class CurveChannelList(QListWidget):
             self.addItem(item)
             item.setSelected(r.curve_id in keep)
             self._listed.append(r.curve_id)
-        self.solo &= set(self._listed)
+        self.solo &= set(self._listed) | set(self._listed_tracks)
         self.blockSignals(False)
         self.shown_changed.emit()
 
+    def _with_tracks(self, document, rows: list[ChannelRow], tracks: dict[str, list[str]]) -> list[ChannelRow]:
+        """``rows`` with a ``"track"`` row (``curve_ids``: the track id) per listed rotation track, after
+        its owner's location rows; owners with only tracks get a group row, in owner order."""
+        self._group_tracks = tracks
+        if not tracks:
+            return rows
+        order = {spec.name: i for i, spec in enumerate(all_properties())}
+        after = order.get("rotation_quaternion", 0)
+        blocks: dict[str, list[ChannelRow]] = {}
+        for r in rows:
+            blocks.setdefault(r.group, []).append(r)
+        for owner in tracks:
+            if owner not in blocks:
+                t = parse_target(owner + "/location")
+                obj = document.objects.get(t.object_id)
+                name = obj.name if obj is not None and obj.name else t.object_id
+                label = name if t.bone is None else f"{name} ▸ {t.bone}"
+                blocks[owner] = [ChannelRow("object", t.object_id, (), label, 0, 0, owner, t.bone)]
+        out: list[ChannelRow] = []
+        for owner in sorted(blocks, key=lambda o: _owner_rank(document, o)):
+            block = blocks[owner]
+            extra = [ChannelRow("track", block[0].object_id, (tid,), "Quaternion Rotation", 0, 0, owner, block[0].bone)
+                     for tid in tracks.get(owner, ())]
+            at = len(block)
+            for i, r in enumerate(block[1:], start=1):
+                try:
+                    prop = parse_target(document.curves[r.curve_id].target).property
+                except (KeyError, ValueError):
+                    continue
+                if order.get(prop, len(order)) > after:
+                    at = i
+                    break
+            out += block[:at] + extra + block[at:]
+        return out
+
+    def _add_track_row(self, document, r: ChannelRow, names: dict, keep: set) -> None:
+        """The four component rows of one rotation track."""
+        tid = r.curve_id
+        track = document.rotation_tracks[tid]
+        group = names.get(r.group, r.group)
+        for k in range(4):
+            label = component_label(k)
+            text = f"{group} · {label}"
+            item = QListWidgetItem(text)
+            item.setData(_TRACK_ROLE, (tid, k))
+            item.setData(_SHORT_ROLE, label)
+            item.setToolTip(f"{text} (a rotation track: W X Y Z interpolated together; read-only here, its keys "
+                            f"are edited in the dope sheet or the rotation inspector)\n{track.target}")
+            swatch = QPixmap(10, 10)
+            swatch.fill(component_color(document, tid, k))
+            item.setIcon(QIcon(swatch))
+            self.addItem(item)
+            item.setSelected((tid, k) in keep)
+            self._listed_tracks.append((tid, k))
+
     def channel_items(self) -> list[QListWidgetItem]:
+        """The curves' rows (not the groups', nor the track components')."""
         return [self.item(i) for i in range(self.count()) if self.item(i).data(_ROLE) is not None]
 
+    def track_items(self) -> list[QListWidgetItem]:
+        """The rows of the rotation tracks' components, "Quaternion W" ..."""
+        return [self.item(i) for i in range(self.count())
+                if self.item(i).data(_GROUP_ROLE) is None and self.item(i).data(_TRACK_ROLE) is not None]
+
     def item_for(self, key) -> QListWidgetItem | None:
-        """The row of a curve id, or of an owner's group (``"ball"``, ``"rig/bones[arm]"``)."""
+        """The row of a curve id, of a track component ``(track id, 0..3)``, or of an owner's group
+        (``"ball"``, ``"rig/bones[arm]"``)."""
         for i in range(self.count()):
             item = self.item(i)
             group = item.data(_GROUP_ROLE)
-            if item.data(_ROLE) == key or (group is not None and group[0] == key):
+            if group is not None:
+                if group[0] == key:
+                    return item
+            elif item.data(_ROLE) == key or (isinstance(key, tuple) and item.data(_TRACK_ROLE) is not None
+                                             and tuple(item.data(_TRACK_ROLE)) == key):
                 return item
         return None
 
@@ -234,7 +352,17 @@ class CurveChannelList(QListWidget):
         group = item.data(_GROUP_ROLE)
         if group is not None:
             return tuple(group[1])
-        return (item.data(_ROLE),)
+        cid = item.data(_ROLE)
+        return (cid,) if cid is not None else ()
+
+    def components_of(self, item: QListWidgetItem) -> tuple[tuple[str, int], ...]:
+        """The track components a row stands for (a group: all of its tracks')."""
+        data = item.data(_TRACK_ROLE)
+        if data is None:
+            return ()
+        if item.data(_GROUP_ROLE) is not None:
+            return tuple(tuple(c) for c in data)
+        return (tuple(data),)
 
     # ----------------------------------------------------------------- toggles
     def toggles_width(self) -> int:
@@ -267,9 +395,11 @@ class CurveChannelList(QListWidget):
         """Each toggle's state for a row: True, False, or None (a group whose channels differ)."""
         doc = self._document
         cids = [c for c in self.curve_ids_of(item) if doc is not None and c in doc.curves]
+        comps = [c for c in self.components_of(item) if doc is not None and c[0] in doc.rotation_tracks]
         out = {}
         for name in TOGGLES:
             values = {(c in self.solo) if name == "solo" else _flag(doc.curves[c], name) for c in cids}
+            values |= {(c in self.solo) if name == "solo" else _flag(doc.rotation_tracks[c[0]], name) for c in comps}
             out[name] = values.pop() if len(values) == 1 else (None if values else False)
         return out
 
@@ -279,16 +409,20 @@ class CurveChannelList(QListWidget):
             return super().mousePressEvent(event)
         item, name = hit
         event.accept()
-        cids = [c for c in self.curve_ids_of(item) if self._document is not None and c in self._document.curves]
-        if not cids:
+        doc = self._document
+        cids = [c for c in self.curve_ids_of(item) if doc is not None and c in doc.curves]
+        comps = [c for c in self.components_of(item) if doc is not None and c[0] in doc.rotation_tracks]
+        if not cids and not comps:
             return
         on = self.states(item)[name] is not True  # a mixed group turns on
         if name == "solo":
-            self.solo = (self.solo | set(cids)) if on else (self.solo - set(cids))
+            chosen = set(cids) | set(comps)
+            self.solo = (self.solo | chosen) if on else (self.solo - chosen)
             self.viewport().update()
             self.shown_changed.emit()
-        else:
-            self.flag_toggled.emit([("curves", c) for c in cids], name)
+        else:   # a track component's flags are its track's
+            self.flag_toggled.emit([("curves", c) for c in cids]
+                                   + [("rotation_tracks", t) for t in dict.fromkeys(c[0] for c in comps)], name)
 
     def mouseDoubleClickEvent(self, event) -> None:  # noqa: N802 - Qt override
         if self.toggle_at(event.position().toPoint()) is not None:
@@ -298,33 +432,59 @@ class CurveChannelList(QListWidget):
 
     # ----------------------------------------------------------------- what is shown
     def picked(self) -> list[str]:
+        """The curves of the rows picked (selected) in the list."""
         out: list[str] = []
         for item in self.selectedItems():
             out += self.curve_ids_of(item)
         return list(dict.fromkeys(out))
 
+    def picked_tracks(self) -> list[tuple[str, int]]:
+        """The track components of the rows picked in the list."""
+        out: list[tuple[str, int]] = []
+        for item in self.selectedItems():
+            out += self.components_of(item)
+        return list(dict.fromkeys(out))
+
     def pick(self, curve_ids) -> None:
-        """Pick exactly these channels (an empty list shows them all)."""
+        """Pick exactly these channels: curve ids and track components ``(track id, 0..3)`` (an
+        empty list shows them all)."""
         wanted = set(curve_ids)
         self.blockSignals(True)
         for i in range(self.count()):
             item = self.item(i)
-            item.setSelected(item.data(_ROLE) in wanted)
+            component = item.data(_TRACK_ROLE) if item.data(_GROUP_ROLE) is None else None
+            item.setSelected(item.data(_ROLE) in wanted or (component is not None and tuple(component) in wanted))
         self.blockSignals(False)
         self.shown_changed.emit()
 
     def listed_ids(self) -> list[str]:
         return list(self._listed)
 
+    def listed_tracks(self) -> list[tuple[str, int]]:
+        """The track components listed, ``(track id, 0..3)``, in list order."""
+        return list(self._listed_tracks)
+
+    def _shown(self) -> tuple[list[str], list[tuple[str, int]]]:
+        doc = self._document
+        curves = [c for c in self._listed if doc is None or c not in doc.curves or not _flag(doc.curves[c], "hide")]
+        tracks = [c for c in self._listed_tracks
+                  if doc is None or c[0] not in doc.rotation_tracks or not _flag(doc.rotation_tracks[c[0]], "hide")]
+        if self.solo:
+            curves = [c for c in curves if c in self.solo]
+            tracks = [c for c in tracks if c in self.solo]
+        picked = set(self.picked()) | set(self.picked_tracks())
+        narrowed = [c for c in curves if c in picked], [c for c in tracks if c in picked]
+        return narrowed if narrowed[0] or narrowed[1] else (curves, tracks)
+
     def shown_ids(self) -> list[str]:
         """The curves to draw: of the listed ones those not hidden, only the soloed ones while any
         is, narrowed to the picked ones when some are picked."""
-        doc = self._document
-        visible = [c for c in self._listed if doc is None or c not in doc.curves or not _flag(doc.curves[c], "hide")]
-        if self.solo:
-            visible = [c for c in visible if c in self.solo]
-        picked = set(self.picked())
-        return [c for c in visible if c in picked] or visible
+        return self._shown()[0]
+
+    def shown_tracks(self) -> list[tuple[str, int]]:
+        """The track components to draw, chosen as :meth:`shown_ids` chooses curves (the two
+        together: picking only track rows draws no curve)."""
+        return self._shown()[1]
 
     def refresh_states(self) -> None:
         """Redraw the toggles after the channels' flags changed."""

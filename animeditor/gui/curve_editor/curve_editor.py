@@ -9,6 +9,11 @@ grab, scale and rotate the handles of the selected keys (:mod:`tool`, through th
 ``gui.keys.transform``) with a readout over the plot while they run; the toolbar and the right-click menu set interpolation, easing,
 handle type and extrapolation of the selected keys (:mod:`key_actions`), "Normalize" scales each
 curve to -1...1 for display only, and the playhead line and the frame axis scrub.
+
+Quaternion rotation tracks of the listed owners are drawn too, as four component curves W X Y Z
+sampled from the track (:mod:`tracks`), framed with the curves; they are read-only here (their keys
+are not picked, so clicks, box selects and G / S / R leave them; a click on one says where they are
+edited), while the channel list's toggles and H / Alt+H apply to them.
 """
 
 from __future__ import annotations
@@ -34,6 +39,7 @@ from animeditor.gui.keys.channel_flags import set_channel_flag, toggle_channel_f
 from animeditor.gui.curve_editor.layers import (CurveLayerItem, CurvePaths, HandleMarks, KeyLayerItem, KeyMarks,
                                         handle_pen)
 from animeditor.gui.curve_editor.framing import frame_curves
+from animeditor.gui.curve_editor import tracks as track_view
 from animeditor.gui.curve_editor.plot import CurvePlotWidget, CurveViewBox, ScrubAxis
 from animeditor.gui.curve_editor.tool import CurveTool
 
@@ -69,6 +75,9 @@ class CurveEditor(QWidget):
         self._masks: dict[str, tuple] = {}
         self._selected: dict[str, set[str]] = {}
         self._samples = SampleCache()
+        self._tracks_displayed: list[tuple[str, int]] = []   # track components drawn (read-only)
+        self._track_samples = track_view.TrackSampleCache()
+        self._track_maps: dict[tuple[str, int], tuple] = {}
         self._pens: dict[str, tuple] = {}
         self._framed = False
         self._menu = None
@@ -151,6 +160,7 @@ class CurveEditor(QWidget):
             ("curves_changed", self._rebuild_channels),
             ("objects_changed", self._rebuild_channels),
             ("curve_changed", self._on_curve_changed),
+            ("rotation_track_changed", self._on_rotation_track_changed),
             ("time_changed", self._on_time_changed),
             ("settings_changed", self._on_settings_changed),
         ])
@@ -354,9 +364,11 @@ class CurveEditor(QWidget):
         span = (x0 - margin, x1 + margin, count, fps)
         if static:
             still = [c for c in self._displayed if c not in self._preview]
-            self.static_curves.set_curves(self._paths(still, *span))
-            self.static_keys.set_marks([self.marks(c) for c in still] + [self.marks(c, original=True) for c in moving],
-                                       ["all"] * len(still) + ["unselected"] * len(moving))
+            tracks = self._tracks_displayed
+            self.static_curves.set_curves(self._track_paths(*span) + self._paths(still, *span))
+            self.static_keys.set_marks([self.track_marks(c) for c in tracks] + [self.marks(c) for c in still]
+                                       + [self.marks(c, original=True) for c in moving],
+                                       ["all"] * (len(tracks) + len(still)) + ["unselected"] * len(moving))
         if active:
             self.active_curves.set_curves(self._paths(moving, *span))
             self.active_keys.set_marks([self.marks(c) for c in moving], ["selected"] * len(moving))
@@ -368,6 +380,70 @@ class CurveEditor(QWidget):
             pen, dashed, thick = self._pens_for(cid)
             out.append(CurvePaths(samples.solid, samples.dashed, pen, dashed, thick))
         return out
+
+    # ----------------------------------------------------------------- quaternion tracks (read-only)
+    def displayed_tracks(self) -> list[tuple[str, int]]:
+        """The rotation-track components drawn, ``(track id, 0..3)`` for w x y z, in list order."""
+        return list(self._tracks_displayed)
+
+    def track_mapping(self, component: tuple[str, int]) -> DisplayMap:
+        """Display mapping of a track component (unitless; "Normalize" scales it to -1...1)."""
+        track = self.document.rotation_tracks[component[0]]
+        hit = self._track_maps.get(component)
+        if hit is not None and hit[0] is track and hit[1] == self.normalize:
+            return hit[2]
+        m = track_view.component_map(track, component[1], self.normalize)
+        self._track_maps[component] = (track, self.normalize, m)
+        return m
+
+    def track_samples(self, component: tuple[str, int]):
+        """The component as drawn now (``display.CurveSamples``: plot coordinates), over the current view."""
+        (x0, x1), _ = self.view_box.viewRange()
+        margin = (x1 - x0) * 0.02
+        count = int(max(self.view_box.width(), 100)) + 2
+        return self._track_component(component, x0 - margin, x1 + margin, count, self.document.fps)[0]
+
+    def _track_component(self, component, first_frame, last_frame, count, fps):
+        tid, k = component
+        track = self.document.rotation_tracks[tid]
+        samples = self._track_samples.get(tid, track, fps, first_frame, last_frame, count)
+        return track_view.component_samples(samples, k, self.track_mapping(component)), track
+
+    def track_marks(self, component: tuple[str, int]) -> KeyMarks:
+        """A track component's keys in plot coordinates (none selected, no handles)."""
+        tid, k = component
+        return track_view.component_marks(self.document.rotation_tracks[tid], k, self.track_mapping(component),
+                                          self.document.fps)
+
+    def _track_paths(self, first_frame: float, last_frame: float, count: int, fps: float) -> list[CurvePaths]:
+        out = []
+        for component in self._tracks_displayed:
+            samples, track = self._track_component(component, first_frame, last_frame, count, fps)
+            color = QColor(track_view.component_color(self.document, *component))
+            if track.lock:
+                grey = int(0.3 * color.red() + 0.59 * color.green() + 0.11 * color.blue())
+                color = QColor(grey, grey, grey).darker(130)
+            if track.mute:
+                color.setAlpha(110)
+            dashed = QColor(color.red(), color.green(), color.blue(), min(color.alpha(), 170))
+            out.append(CurvePaths(samples.solid, samples.dashed, handle_pen(color, 1.0, dashed=bool(track.mute)),
+                                  handle_pen(dashed, 1.0, True)))
+        return out
+
+    def track_key_at(self, scene_pos: QPointF, radius_px: float = 7.0) -> tuple[str, int] | None:
+        """The drawn track component with a key within ``radius_px`` of ``scene_pos``, or None."""
+        for component in self._tracks_displayed:
+            marks = self.track_marks(component)
+            if not len(marks.x):
+                continue
+            sx, sy = self.data_to_scene(marks.x, marks.y)
+            if float(np.min(np.hypot(sx - scene_pos.x(), sy - scene_pos.y()))) <= radius_px:
+                return component
+        return None
+
+    def _on_rotation_track_changed(self, _track_id: str) -> None:
+        # a track added, removed, re-keyed or its flags changed: list again (cheap: rows only)
+        self._rebuild_channels()
 
     def set_preview(self, curves: dict) -> None:
         """Draw these curves instead of the document's (a drag in progress); ``{}`` ends it."""
@@ -421,23 +497,28 @@ class CurveEditor(QWidget):
         return set(self.channel_list.picked()) | {c for c, ids in self._selected.items() if ids}
 
     def hide_curves(self, selected: bool = True) -> bool:
-        """H: hide the selected curves (picked in the list or with selected keys); Shift+H
-        (``selected=False``): hide the other shown curves. One undo step; False if none."""
+        """H: hide the selected curves (picked in the list or with selected keys) and the picked
+        rotation tracks; Shift+H (``selected=False``): hide the other shown ones. One undo step;
+        False if none."""
         chosen = self._chosen_curves()
-        targets = [c for c in self._displayed if (c in chosen) == selected]
+        picked_tracks = {c[0] for c in self.channel_list.picked_tracks()}
+        targets = [("curves", c) for c in self._displayed if (c in chosen) == selected]
+        targets += [("rotation_tracks", t) for t in dict.fromkeys(c[0] for c in self._tracks_displayed)
+                    if (t in picked_tracks) == selected]
         if not targets:
             return False
-        return set_channel_flag(EditorContext(self.document, self.undo_stack, self.selection),
-                                [("curves", c) for c in targets], "hide", True)
+        return set_channel_flag(EditorContext(self.document, self.undo_stack, self.selection), targets, "hide", True)
 
     def reveal_curves(self) -> bool:
-        """Alt+H: show every hidden curve of the list (one undo step); False if none was hidden."""
-        hidden = [c for c in self.channel_list.listed_ids()
-                  if c in self.document.curves and self.document.curves[c].hide]
+        """Alt+H: show every hidden curve and rotation track of the list (one undo step); False if
+        none was hidden."""
+        doc = self.document
+        hidden = [("curves", c) for c in self.channel_list.listed_ids() if c in doc.curves and doc.curves[c].hide]
+        hidden += [("rotation_tracks", t) for t in dict.fromkeys(c[0] for c in self.channel_list.listed_tracks())
+                   if t in doc.rotation_tracks and doc.rotation_tracks[t].hide]
         if not hidden:
             return False
-        return set_channel_flag(EditorContext(self.document, self.undo_stack, self.selection),
-                                [("curves", c) for c in hidden], "hide", False)
+        return set_channel_flag(EditorContext(doc, self.undo_stack, self.selection), hidden, "hide", False)
 
     # ----------------------------------------------------------------- model and selection
     def _rebuild_channels(self, *args) -> None:
@@ -445,8 +526,12 @@ class CurveEditor(QWidget):
         self.channel_list.rebuild(self.document, self.selection.objects, self.selection.bones)
 
     def _update_displayed(self) -> None:
-        was_empty = not self._displayed
+        was_empty = not self._displayed and not self._tracks_displayed
         self._displayed = self.channel_list.shown_ids()
+        self._tracks_displayed = self.channel_list.shown_tracks()
+        tracks_alive = set(self.document.rotation_tracks)
+        self._track_samples.forget(tracks_alive)
+        self._track_maps = {c: v for c, v in self._track_maps.items() if c[0] in tracks_alive}
         alive = set(self.document.curves)
         self._preview = {c: v for c, v in self._preview.items() if c in alive}
         for cache in (self._maps, self._marks, self._masks, self._pens):
@@ -455,25 +540,21 @@ class CurveEditor(QWidget):
         self._samples.forget(alive)
         self.refresh()
         self._update_empty_hint()
-        if was_empty and self._displayed and self.isVisible():
+        if was_empty and (self._displayed or self._tracks_displayed) and self.isVisible():
             self.frame_all()
 
     def empty_hint(self) -> str:
-        """Why nothing is drawn ("" when something is): no curves for the selection (an object
-        rotating with a quaternion track has none), or every listed curve hidden."""
-        if self._displayed:
+        """Why nothing is drawn ("" when something is): no curves or rotation tracks for the
+        selection, or every listed one hidden."""
+        if self._displayed or self._tracks_displayed:
             return ""
-        if self.channel_list.listed_ids():
+        if self.channel_list.listed_ids() or self.channel_list.listed_tracks():
             return "Every listed curve is hidden (Alt+H shows them; the eye icons one by one)"
         owners = [self.document.objects[o].name or o for o in self.selection.objects if o in self.document.objects]
         if not owners:
             return "No animation curves in this document"
         names = ", ".join(owners[:3]) + ("…" if len(owners) > 3 else "")
-        selected = set(self.selection.objects)
-        tracks = any(t.target.split("/", 1)[0] in selected for t in self.document.rotation_tracks.values())
-        extra = (" · quaternion rotations are tracks, not curves: edit them in the dope sheet or the rotation inspector"
-                 if tracks else " · key a property with I to make one")
-        return f"No curves for {names}{extra}"
+        return f"No curves for {names} · key a property with I to make one"
 
     def _update_empty_hint(self) -> None:
         text = self.empty_hint()
@@ -551,8 +632,11 @@ class CurveEditor(QWidget):
 
     # ----------------------------------------------------------------- framing
     def frame_all(self) -> None:
-        """Fit every shown curve (Home)."""
-        frame_curves(self, self._displayed, selected_only=False)
+        """Fit every shown curve and rotation-track component (Home)."""
+        fps = self.document.fps
+        extra = [track_view.frame_points(self.document.rotation_tracks[c[0]], c[1], self.track_mapping(c), fps)
+                 for c in self._tracks_displayed]
+        frame_curves(self, self._displayed, selected_only=False, extra=extra)
 
     def frame_selected(self) -> None:
         """Fit the selected keys and their handles (F); everything when no key is selected."""

@@ -12,11 +12,12 @@ import numpy as np
 from animeditor.core import vocabulary as V
 
 
-def frame_curves(editor, curve_ids, selected_only: bool) -> bool:
+def frame_curves(editor, curve_ids, selected_only: bool, extra=()) -> bool:
     """Set ``editor.view_box``'s range to the keys (and handles, and for whole curves the curve
     between its first and last key) of ``curve_ids``; with ``selected_only`` only the selected
-    keys and their handles count. False when there was nothing to frame."""
-    xs, ys = [], []
+    keys and their handles count. ``extra``: more (frames, display values) pairs to fit (the
+    rotation tracks' components). False when there was nothing to frame."""
+    xs, ys = [a for a, _ in extra], [b for _, b in extra]
     for cid in curve_ids:
         marks = editor.marks(cid)
         if not len(marks.x):

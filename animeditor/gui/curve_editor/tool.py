@@ -30,8 +30,9 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 
 from animeditor.core.curves import edits, retime
 from animeditor.gui.keys import actions as key_actions
-from animeditor.gui.commands import push_patch
+from animeditor.gui.commands import push_patch, tell
 from animeditor.gui.curve_editor.preview import preview_moves
+from animeditor.gui.curve_editor.tracks import READ_ONLY_MESSAGE
 from animeditor.gui.curve_editor.rotate import RotateHandles
 from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform, curves_changed
 
@@ -232,6 +233,9 @@ class CurveTool:
         shift = bool(modifiers & Qt.KeyboardModifier.ShiftModifier)
         ctrl = bool(modifiers & Qt.KeyboardModifier.ControlModifier)
         if hit is None:
+            if self.editor.track_key_at(scene_pos) is not None:   # read-only here: say where they are edited
+                tell(self.editor.undo_stack, READ_ONLY_MESSAGE)
+                return
             if not (shift or ctrl):
                 sel.select_keys([])
             return

@@ -120,10 +120,13 @@ def test_track_keys_are_read_only_a_click_says_where_they_are_edited(editor, qtb
     sel.select_objects(["plane", "ball"])
     widget.frame_all()
     track = doc.rotation_tracks[TRACK]
+    chosen = (TRACK, track.key_ids[1])
+    sel.select_keys([chosen])                                              # as the dope sheet selects them
     marks = widget.track_marks((TRACK, 0))
+    assert marks.selected.tolist() == [i == 1 for i in range(len(track))]   # shown selected here too
     viewport = widget.plot.viewport()
     qtbot.mouseClick(viewport, Left, NoMod, widget.plot_pos(float(marks.x[2]), float(marks.y[2])))
-    assert not sel.keys and told[-1] == READ_ONLY_MESSAGE
+    assert sel.keys == {chosen} and told[-1] == READ_ONLY_MESSAGE           # the click selected nothing
     # a box over everything selects the curves' keys only, and G moves only those
     (x0, x1), (y0, y1) = widget.view_box.viewRange()
     first, last = widget.plot_pos(x0 + 0.01 * (x1 - x0), y1 - 0.01 * (y1 - y0)), \

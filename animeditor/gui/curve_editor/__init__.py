@@ -7,7 +7,8 @@ screen), ``bindings`` (its key-binding table), ``keys`` (its commands and keyboa
 (pyqtgraph pieces forwarding events), ``layers`` (curve paths, keys and handles as graphics items),
 ``display`` (display units and densely sampled paths), ``preview`` / ``concat`` (fast drag
 previews), ``framing`` (Home / F / a selection change), ``channels`` (the channel list with its
-mute / lock / hide / solo toggles).
+mute / lock / hide / solo toggles), ``tracks`` (quaternion rotation tracks drawn as their W X Y Z
+components, read-only).
 
 May import: ``gui.keys``, ``gui``'s top-level modules, core. Imported by: ``gui.app``.
 """

@@ -410,10 +410,12 @@ class CurveEditor(QWidget):
         return track_view.component_samples(samples, k, self.track_mapping(component)), track
 
     def track_marks(self, component: tuple[str, int]) -> KeyMarks:
-        """A track component's keys in plot coordinates (none selected, no handles)."""
+        """A track component's keys in plot coordinates (no handles; selected where the dope sheet
+        selected them: the selection holds ``(track id, key id)`` pairs for track keys)."""
         tid, k = component
+        selected = {kid for t, kid in self.selection.keys if t == tid}   # (track id, key id): the dope sheet's
         return track_view.component_marks(self.document.rotation_tracks[tid], k, self.track_mapping(component),
-                                          self.document.fps)
+                                          self.document.fps, selected)
 
     def _track_paths(self, first_frame: float, last_frame: float, count: int, fps: float) -> list[CurvePaths]:
         out = []

@@ -2,7 +2,8 @@
 
 Whole curves are framed with their keys, the curve between its first and last key and the Bezier
 handles of every key (a handle is drawn only for a selected key, but one far out bends the curve
-and is one click away); the selected keys with their handles.
+and is one click away); the selected keys with their handles; rotation tracks' components (drawn
+read-only, ``tracks``) by the points their caller passes.
 """
 
 from __future__ import annotations

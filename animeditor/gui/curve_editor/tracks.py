@@ -5,9 +5,10 @@ quaternions interpolated together (slerp, squad...). The curve editor shows what
 as Blender's Graph Editor shows a quaternion's four F-curves: each component is the track sampled at
 the plot's resolution (``RotationTrack.sample`` at the same frames a curve is sampled at, plus the
 key frames in view), solid between the first and last key and dashed outside (the track holds its
-end keys), with its keys as points at the key times. They are read-only here: their keys are not
-picked, moved or selected (a click on one says where they are edited: the dope sheet or the
-rotation inspector); the channel toggles (mute, lock, hide: the track's own flags; solo) apply.
+end keys), with its keys as points at the key times (drawn selected when the dope sheet selected
+them). They are read-only here: their keys are not picked, moved or selected (a click on one says
+where they are edited: the dope sheet or the rotation inspector); the channel toggles (mute, lock,
+hide: the track's own flags; solo) apply.
 
 A component is named by ``(track id, index)``, index 0..3 for w, x, y, z (``COMPONENTS``).
 """
@@ -118,12 +119,14 @@ def component_map(track: RotationTrack, k: int, normalize: bool) -> DisplayMap:
     return DisplayMap(2.0 / (hi - lo), -(hi + lo) / (hi - lo))
 
 
-def component_marks(track: RotationTrack, k: int, mapping: DisplayMap, fps: float) -> KeyMarks:
-    """The keys of one component in plot coordinates: none selected, no handles; greyed when the
-    track is locked."""
+def component_marks(track: RotationTrack, k: int, mapping: DisplayMap, fps: float, selected=()) -> KeyMarks:
+    """The keys of one component in plot coordinates, no handles; ``selected``: the ids of the
+    track's keys selected (in the dope sheet: shown selected here too); greyed when the track is
+    locked."""
     x = np.asarray(track.times) * fps
     y = mapping.to_display(key_values(track)[:, k])
-    return KeyMarks(x, y, np.zeros(x.size, dtype=bool), _NO_HANDLES, _NO_HANDLES, locked=bool(track.lock))
+    mask = np.isin(np.asarray(track.key_ids, dtype=object), list(selected)) if selected else np.zeros(x.size, bool)
+    return KeyMarks(x, y, mask, _NO_HANDLES, _NO_HANDLES, locked=bool(track.lock))
 
 
 def frame_points(track: RotationTrack, k: int, mapping: DisplayMap, fps: float) -> tuple[np.ndarray, np.ndarray]:

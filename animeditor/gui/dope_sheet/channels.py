@@ -108,7 +108,6 @@ class ChannelList(QWidget):
         p = QPainter(self)
         w, h = self.width(), self.height()
         view = self.view
-        doc = view.document
         area = event.rect()
         if area.bottom() < RULER_HEIGHT_PX:  # a time change: only the frame readout at the top
             self._paint_header(p, w, h)

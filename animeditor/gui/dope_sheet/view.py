@@ -44,7 +44,7 @@ class DopeSheetView:
         self.selection_version = 0
         self.track_ids_laid_out: frozenset[str] = frozenset()  # the tracks the rows were built with
         self._selected: dict[str, set[str]] = {}
-        self._masks: dict[str, tuple[object, np.ndarray]] = {}
+        self._masks: dict[tuple[str, str], tuple[object, np.ndarray]] = {}  # by (collection, id)
         self._summaries: dict[str, tuple[tuple, np.ndarray, np.ndarray]] = {}
         self.selection_changed()
 
@@ -136,11 +136,6 @@ class DopeSheetView:
         if row.kind == "track":
             return self.document.rotation_tracks.get(row.channel_id)
         return self.document.curves.get(row.curve_id)
-
-    def row_keys(self, row: SheetRow):
-        """The cached display keys (``rows.CurveKeys``) of a channel or track row, or None."""
-        channel = self.row_channel(row)
-        return None if channel is None else self.cache.keys(row.channel_id, channel, self.document.fps)
 
     def _group_channels(self, row: SheetRow) -> list[tuple[str, object, np.ndarray]]:
         """``(channel id, channel, selected mask)`` of a group row's curves and tracks that exist."""

@@ -78,6 +78,9 @@ class CurveEditor(QWidget):
         self._tracks_displayed: list[tuple[str, int]] = []   # track components drawn (read-only)
         self._track_samples = track_view.TrackSampleCache()
         self._track_maps: dict[tuple[str, int], tuple] = {}
+        self._track_paths_cache: dict[tuple[str, int], tuple] = {}   # component -> (samples, mapping, CurveSamples)
+        self._track_marks: dict[tuple[str, int], tuple] = {}
+        self._track_pens_cache: dict[tuple[str, int], tuple] = {}
         self._pens: dict[str, tuple] = {}
         self._framed = False
         self._menu = None
@@ -407,30 +410,53 @@ class CurveEditor(QWidget):
         tid, k = component
         track = self.document.rotation_tracks[tid]
         samples = self._track_samples.get(tid, track, fps, first_frame, last_frame, count)
-        return track_view.component_samples(samples, k, self.track_mapping(component)), track
+        mapping = self.track_mapping(component)
+        hit = self._track_paths_cache.get(component)
+        if hit is not None and hit[0] is samples and hit[1] == mapping:   # the same view: the same paths
+            return hit[2], track
+        drawn = track_view.component_samples(samples, k, mapping)
+        self._track_paths_cache[component] = (samples, mapping, drawn)
+        return drawn, track
 
     def track_marks(self, component: tuple[str, int]) -> KeyMarks:
         """A track component's keys in plot coordinates (no handles; selected where the dope sheet
         selected them: the selection holds ``(track id, key id)`` pairs for track keys)."""
         tid, k = component
-        selected = {kid for t, kid in self.selection.keys if t == tid}   # (track id, key id): the dope sheet's
-        return track_view.component_marks(self.document.rotation_tracks[tid], k, self.track_mapping(component),
-                                          self.document.fps, selected)
+        track = self.document.rotation_tracks[tid]
+        mapping, fps = self.track_mapping(component), self.document.fps
+        # the selection's (track id, key id) pairs are the dope sheet's track keys (``_selected`` by id)
+        selected = self._selected.get(tid, _NO_KEYS) if tid not in self.document.curves else _NO_KEYS
+        hit = self._track_marks.get(component)
+        if hit is not None and hit[0] is track and hit[1] == (mapping, fps) and hit[2] is selected:
+            return hit[3]
+        marks = track_view.component_marks(track, k, mapping, fps, selected)
+        self._track_marks[component] = (track, (mapping, fps), selected, marks)
+        return marks
 
     def _track_paths(self, first_frame: float, last_frame: float, count: int, fps: float) -> list[CurvePaths]:
         out = []
         for component in self._tracks_displayed:
             samples, track = self._track_component(component, first_frame, last_frame, count, fps)
-            color = QColor(track_view.component_color(self.document, *component))
-            if track.lock:
-                grey = int(0.3 * color.red() + 0.59 * color.green() + 0.11 * color.blue())
-                color = QColor(grey, grey, grey).darker(130)
-            if track.mute:
-                color.setAlpha(110)
-            dashed = QColor(color.red(), color.green(), color.blue(), min(color.alpha(), 170))
-            out.append(CurvePaths(samples.solid, samples.dashed, handle_pen(color, 1.0, dashed=bool(track.mute)),
-                                  handle_pen(dashed, 1.0, True)))
+            pen, dashed = self._track_pens(component, track)
+            out.append(CurvePaths(samples.solid, samples.dashed, pen, dashed))
         return out
+
+    def _track_pens(self, component, track):
+        """A component's pens (cached): its colour, dashed and dim when muted, grey when locked."""
+        token = (track.target, bool(track.mute), bool(track.lock))
+        hit = self._track_pens_cache.get(component)
+        if hit is not None and hit[0] == token:
+            return hit[1], hit[2]
+        color = QColor(track_view.component_color(self.document, *component))
+        if track.lock:
+            grey = int(0.3 * color.red() + 0.59 * color.green() + 0.11 * color.blue())
+            color = QColor(grey, grey, grey).darker(130)
+        if track.mute:
+            color.setAlpha(110)
+        dashed = QColor(color.red(), color.green(), color.blue(), min(color.alpha(), 170))
+        pens = (handle_pen(color, 1.0, dashed=bool(track.mute)), handle_pen(dashed, 1.0, True))
+        self._track_pens_cache[component] = (token, *pens)
+        return pens
 
     def track_key_at(self, scene_pos: QPointF, radius_px: float = 7.0) -> tuple[str, int] | None:
         """The drawn track component with a key within ``radius_px`` of ``scene_pos``, or None."""
@@ -534,6 +560,9 @@ class CurveEditor(QWidget):
         tracks_alive = set(self.document.rotation_tracks)
         self._track_samples.forget(tracks_alive)
         self._track_maps = {c: v for c, v in self._track_maps.items() if c[0] in tracks_alive}
+        shown = set(self._tracks_displayed)
+        self._track_paths_cache = {c: v for c, v in self._track_paths_cache.items() if c in shown}
+        self._track_marks = {c: v for c, v in self._track_marks.items() if c in shown}
         alive = set(self.document.curves)
         self._preview = {c: v for c, v in self._preview.items() if c in alive}
         for cache in (self._maps, self._marks, self._masks, self._pens):

@@ -5,6 +5,8 @@ one key goes on the track; an unanimated owner's rest rotation changes. Real key
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt
@@ -145,6 +147,18 @@ def test_auto_key_on_puts_exactly_one_key_on_the_track_in_one_undo_step(qtbot, m
     assert ctx.undo_stack.undoText() == "Set X angle of Airplane"
     ctx.undo_stack.undo()
     assert len(doc.rotation_tracks["plane_rot"]) == 2
+    # a locked track takes neither a key nor a pending value, and the window is told why
+    from animeditor.gui import commands
+
+    said = []
+    commands.locked_channel_listeners.append(said.append)
+    try:
+        doc.set_rotation_track("plane_rot", replace(doc.rotation_tracks["plane_rot"], lock=True))
+        _set_x_angle(qtbot, inspector, "10")
+    finally:
+        commands.locked_channel_listeners.remove(said.append)
+    assert len(doc.rotation_tracks["plane_rot"]) == 2 and not pending_of(ctx).values(doc)
+    assert said and "locked" in said[-1]
 
 
 def test_the_matrix_and_quaternion_pages_write_through_the_same_path(qtbot, make):
@@ -168,6 +182,37 @@ def test_the_matrix_and_quaternion_pages_write_through_the_same_path(qtbot, make
     assert abs(inspector.quat_page.fields[3].value() - 0.4) < 1e-9              # the typed number stays shown
     shown = np.array([q[f"plane/rotation_quaternion[{k}]"] for k in range(4)])
     assert same_rotation(shown, Q.normalize(shown_q(inspector)), 1e-9)
+
+
+def test_a_ring_drag_on_the_gimbal_is_pending_too_and_one_key_with_auto_key(qtbot, make):
+    from .test_rotation_inspector import _ring_press_points
+
+    doc = _doc()
+    inspector, ctx = make(doc)
+    doc.set_frame(12)
+    gimbal = inspector.gimbal
+    span = np.radians(40.0)
+
+    def drag_ring():
+        s, start, end = _ring_press_points(inspector, 1, span)
+        qtbot.mousePress(gimbal, Left, pos=start.toPoint())
+        for f in np.linspace(0.0, 1.0, 6)[1:]:
+            qtbot.mouseMove(gimbal, pos=gimbal.ring_point(1, s + f * span).toPoint())
+        qtbot.mouseRelease(gimbal, Left, pos=end.toPoint())
+
+    keyed = orientation_at(doc, "plane", 0.5)
+    drag_ring()
+    assert len(doc.rotation_tracks["plane_rot"]) == 2 and ctx.undo_stack.count() == 0
+    turned = inspector.shown_quaternion()
+    assert float(Q.angle_between(turned, keyed)) > np.radians(20.0) and len(pending_of(ctx).values(doc)) == 4
+    doc.set_frame(13)
+    doc.set_frame(12)
+    assert same_rotation(inspector.shown_quaternion(), keyed)               # dropped with the frame change
+    ctx.auto_key = True
+    drag_ring()
+    assert len(doc.rotation_tracks["plane_rot"]) == 3 and ctx.undo_stack.count() == 1
+    assert same_rotation(doc.rotation_tracks["plane_rot"].sample(np.array([0.5]))[0], inspector.shown_quaternion(),
+                         1e-9)
 
 
 def test_an_unanimated_quaternion_owner_changes_its_rest_rotation(qtbot, make):

@@ -390,7 +390,9 @@ class RotationInspector(ContextView, QWidget):
         found = rotation_track_of(doc, oid)
         label = f"{text} of {obj.name}"
         if found is not None and len(found[1]):
-            if ctx.auto_key:
+            if found[1].lock:   # neither keyed nor pending; the window says why
+                self._tell_locked(found[0])
+            elif ctx.auto_key:
                 self._push(set_orientation_patch(doc, oid, q, t), label, merge_id)
             else:
                 pending = pending_of(ctx)
@@ -422,6 +424,18 @@ class RotationInspector(ContextView, QWidget):
                     [ROTATION_INTERP_CODE["slerp"]])
         self._push(patch, label, merge_id)
         self.refresh()
+
+    def _tell_locked(self, track_id: str) -> None:
+        """Say that the owner's rotation track is locked, as ``push_patch`` says it of a locked channel."""
+        from animeditor.gui.commands import locked_channel_listeners, locked_message
+
+        message = locked_message(self.document, [("rotation_tracks", track_id)])
+        self.status.setText(message)
+        for listener in list(locked_channel_listeners):
+            try:
+                listener(message)
+            except RuntimeError:  # its window was closed
+                locked_channel_listeners.remove(listener)
 
     def _on_angle_edited(self, k: int, degrees: float, merge_id: int) -> None:
         if self.active_object() is None:

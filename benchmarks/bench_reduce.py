@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from animeditor.core.curves.curve import Curve  # noqa: E402
-from animeditor.cli.allocator import tune_allocator  # noqa: E402
+from animeditor.cli.allocator import allocator_tuned, tune_allocator  # noqa: E402
 from animeditor.core.curves.reduce import reduce_curves  # noqa: E402
 
 CHANNELS = 100
@@ -110,7 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     # glibc malloc's default thresholds first (they cannot be restored once raised), then the
     # settings the animeditor command and the editor run with (cli.allocator.tune_allocator).
     repeats = 1 if quick else 2
-    _, _, _, default_best, default_loop, _, _ = measure(repeats)
+    default_best = default_loop = None
+    if not allocator_tuned():   # (run_all: an earlier benchmark of this process may have tuned it)
+        _, _, _, default_best, default_loop, _, _ = measure(repeats)
     tuned = tune_allocator()
     reduced, stats, loop_keys, best, loop, best_cpu, loop_cpu = measure(repeats)
     assert loop_keys == stats.keys_after
@@ -123,8 +125,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  per-channel loop (same algorithm) {loop:8.2f} s   loop / batched {loop / best:.2f}")
     print(f"  CPU time (this process; less disturbed by other load): batched {best_cpu:.2f} s, "
           f"loop {loop_cpu:.2f} s, loop / batched {loop_cpu / best_cpu:.2f}")
+    defaults = ("not measured: this process's allocator was already tuned" if default_best is None
+                else f"batched {default_best:.2f} s, loop {default_loop:.2f} s")
     print(f"  (the times above with the allocator settings animeditor runs with{'' if tuned else ': NOT applied here'}; "
-          f"with glibc's defaults: batched {default_best:.2f} s, loop {default_loop:.2f} s)")
+          f"with glibc's defaults: {defaults})")
     code = 0 if best <= TARGET_S or quick else 1
     if quick:
         print(f"batched: {best:.2f} s (quick run; the target, <= {TARGET_S:g} s, is for {CHANNELS} x {KEYS:,})")

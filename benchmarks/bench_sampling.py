@@ -32,7 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from animeditor.cli.allocator import tune_allocator  # noqa: E402
+from animeditor.cli.allocator import allocator_tuned, tune_allocator  # noqa: E402
 from animeditor.core.curves.curve import Curve  # noqa: E402
 from animeditor.core import vocabulary as V  # noqa: E402
 from animeditor.core.document import Document  # noqa: E402
@@ -168,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
     # glibc malloc's default thresholds first (they cannot be restored once raised), then the
     # settings the animeditor command and the editor run with (cli.allocator.tune_allocator).
     cold = whole_range(doc, times)    # the first sampling also builds the per-edit groups
-    default = min(whole_range(doc, times) for _ in range(3))
+    default = None if allocator_tuned() else min(whole_range(doc, times) for _ in range(3))
     tuned = tune_allocator()
     floor = min(numpy_floor(doc, times) for _ in range(5))
     whole = min(whole_range(doc, times) for _ in range(5))
@@ -182,7 +182,9 @@ def main(argv: list[str] | None = None) -> int:
           f"ratio {ratio:.2f}x (target <= {FLOOR_TARGET}x): {'ok' if ratio <= FLOOR_TARGET else 'MISSED'}")
     print(f"    (best of 5, with the allocator settings animeditor runs with{'' if tuned else ': NOT applied here'}; "
           f"the first sampling, which also builds the per-edit groups: {cold:.3f} s; best of 3 with glibc's "
-          f"default malloc thresholds: {default:.3f} s, {default / floor:.2f}x)")
+          f"default malloc thresholds: "
+          + ("not measured, this process's allocator was already tuned)" if default is None
+             else f"{default:.3f} s, {default / floor:.2f}x)"))
     cli_s, plain_s = end_to_end(doc, f"0:{keys - 1}")
     print(f"  CLI end to end (load, evaluate, JSON out): {cli_s:.2f} s; json.load + json.dumps of the same "
           f"file and output {plain_s:.2f} s; ratio {cli_s / plain_s:.2f}x")

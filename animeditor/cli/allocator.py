@@ -41,3 +41,8 @@ def tune_allocator() -> bool:
     mallopt.restype = ctypes.c_int
     _done = bool(mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD))
     return _done
+
+
+def allocator_tuned() -> bool:
+    """Whether :func:`tune_allocator` has changed this process's settings."""
+    return _done is True

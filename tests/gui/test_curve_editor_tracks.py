@@ -176,3 +176,41 @@ def test_screenshot_of_the_quaternion_components(editor, qtbot, dark_theme, scre
     path = os.path.join(screenshot_dir, "curve_editor_quaternion.png")
     assert widget.grab().save(path) and os.path.getsize(path) > 0
     assert len(widget.displayed_tracks()) == 4 and widget.displayed_ids() == ["ball_x", "ball_y"]
+
+
+def test_a_bones_track_is_listed_under_the_bone_and_normalize_scales_the_components(qtbot, qapp):
+    from animeditor.core.document import Document
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.track import RotationTrack
+    from animeditor.core.scene_object import SceneObject
+
+    doc = Document(fps=24.0, frame_start=0, frame_end=48)
+    doc.set_object("rig", SceneObject("Rig", kind="armature", data={"armature": {"bones": [
+        {"name": "arm", "parent": None, "length": 1.0, "rotation_mode": "quaternion"},
+        {"name": "hand", "parent": "arm", "length": 0.5, "rotation_mode": "quaternion"}]}}))
+    for bone, turn in (("arm", 60.0), ("hand", 120.0)):
+        keys = [(f"k{i}", t, tuple(quat_from_euler(np.radians([0.0, turn * i, 0.0]), "XYZ")), "slerp")
+                for i, t in enumerate((0.0, 1.0, 2.0))]
+        doc.set_rotation_track(f"{bone}_rot", RotationTrack.from_keys(f"rig/bones[{bone}]/rotation_quaternion", keys))
+    stack, sel = QUndoStack(), Selection()
+    sel.select_bones([("rig", "hand")])
+    widget = CurveEditor(doc, stack, sel)
+    qtbot.addWidget(widget)
+    widget.resize(900, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    try:
+        lst = widget.channel_list
+        assert [lst.item(i).text() for i in range(lst.count())] == ["Rig ▸ hand"] + [
+            f"Rig ▸ hand · Quaternion {c}" for c in "WXYZ"]
+        assert widget.displayed_tracks() == [("hand_rot", k) for k in range(4)]
+        qtbot.mouseClick(widget.normalize_button, Left)
+        for k in (0, 2):   # the components that move (x and z stay 0: flat, drawn at 0)
+            y = widget.track_samples(("hand_rot", k)).solid_y
+            assert y.min() == pytest.approx(-1.0) and y.max() == pytest.approx(1.0)
+        sel.select_objects(["rig"])   # the armature: both bones' tracks, in bone order
+        assert [c[0] for c in widget.displayed_tracks()] == ["arm_rot"] * 4 + ["hand_rot"] * 4
+    finally:
+        widget.close()
+        widget.deleteLater()
+        qapp.processEvents()

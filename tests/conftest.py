@@ -13,3 +13,9 @@ from hypothesis import HealthCheck, settings  # noqa: E402
 
 settings.register_profile("ci", deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+# The memory allocator's settings the animeditor command and the editor run with (cli.allocator):
+# the suite exercises the code as it runs for users (and numpy-heavy tests run faster so).
+from animeditor.cli.allocator import tune_allocator  # noqa: E402
+
+tune_allocator()

@@ -143,8 +143,18 @@ def check(specs, answers) -> int:
 @pytest.mark.blender
 @pytest.mark.skipif(shutil.which("blender") is None, reason="blender is not installed (apt-get install blender)")
 def test_cycle_edges_match_blender(tmp_path):
+    """Blender 3.4 run now gives the committed answers, value for value (so every path, checked
+    against them by the fixture test, agrees with Blender itself); regenerating checks every path
+    against the new answers first."""
     specs = all_cases()
     answers = oracle.run_blender(specs, tmp_path)
+    if os.environ.get("ANIMEDITOR_REGEN_BLENDER") != "1":
+        committed = _fixture_answers(specs)
+        assert len(answers) == len(committed)
+        for spec, live, kept in zip(specs, answers, committed):
+            live_values = [float(np.float32(v)) for v in live["values"]]
+            assert live_values == kept["values"], spec["name"]
+        return
     compared = check(specs, answers)
     print(f"{len(specs)} curves, {compared} values vs Blender at cycle seams and key bands", file=sys.stderr)
     if os.environ.get("ANIMEDITOR_REGEN_BLENDER") == "1":

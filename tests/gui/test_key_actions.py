@@ -50,8 +50,9 @@ def test_insert_keys_uses_evaluated_values_and_rest_values(env):
     before = dumps_project(doc)
     sel.select_objects(["ball", "spinner"])
     n = key_actions.insert_keys(ctx)
-    # ball: location, rotation_euler, scale x 3 components; spinner (quaternion mode): location and scale
-    assert n == 9 + 6
+    # ball: location, rotation_euler, scale x 3 components; spinner (quaternion mode): location and
+    # scale, and its rotation into a new rotation track
+    assert n == 9 + 6 + 1
     assert stack.count() == 1
     bx = doc.curves["bx"]
     i = int(np.flatnonzero(np.isclose(bx.times, 0.25))[0])
@@ -61,10 +62,33 @@ def test_insert_keys_uses_evaluated_values_and_rest_values(env):
     assert doc.curve_for("ball/scale[2]")[1].values[0] == 1.0
     assert doc.curve_for("spinner/rotation_euler[0]") is None
     assert doc.curve_for("spinner/location[0]") is not None
+    (track,) = [t for t in doc.rotation_tracks.values() if t.target == "spinner/rotation_quaternion"]
+    assert list(track.times) == [0.25] and np.allclose(track.values[0], [1.0, 0.0, 0.0, 0.0])
     stack.undo()
     assert dumps_project(doc) == before
     stack.redo()
     assert len(doc.curves) == 3 + 13
+
+
+def test_insert_keys_keys_a_quaternion_objects_rotation_into_its_track(env):
+    """I on a quaternion-mode object keys its orientation at the playhead into its rotation track,
+    as Blender keys a quaternion rotation with LocRotScale."""
+    doc, stack, sel = env
+    ctx = EditorContext(doc, stack, sel)
+    sel.select_objects(["spinner"])
+    half_turn = np.array([math.cos(0.5), 0.0, 0.0, math.sin(0.5)])   # 1 rad about z
+    doc.set_time(0.0)
+    key_actions.insert_keys(ctx)
+    (tid,) = [k for k, t in doc.rotation_tracks.items() if t.target == "spinner/rotation_quaternion"]
+    from animeditor.core.rotation.edits import set_quaternion_patch
+    doc.apply_patch(set_quaternion_patch(doc, "spinner", half_turn, 0.0))   # the key at 0 turned
+    doc.set_time(1.0)
+    key_actions.insert_keys(ctx)
+    track = doc.rotation_tracks[tid]
+    assert list(track.times) == [0.0, 1.0]
+    assert np.allclose(track.values[1], half_turn)   # held from the key before: the orientation there
+    stack.undo()
+    assert list(doc.rotation_tracks[tid].times) == [0.0]
 
 
 def test_insert_keys_at_an_existing_key_replaces_it(env):

@@ -120,9 +120,9 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     (default: the playhead) with their values there (the rest value where not animated), and the
     selected bones' location, rotation (in each bone's rotation mode) and scale.
 
-    Objects in quaternion rotation mode key location and scale: their rotation lives in a rotation
-    track, not in ``rotation_euler``; a pending orientation (auto-key off, ``gui.fields.pending``)
-    is keyed into it. At the playhead a pending value is the value keyed, as ``I`` over its field
+    Objects in quaternion rotation mode key their rotation into their rotation track (made if they
+    have none), not into ``rotation_euler``: the orientation there, or a pending one (auto-key off,
+    ``gui.fields.pending``). At the playhead a pending value is the value keyed, as ``I`` over its field
     keys it. Returns the number of keys inserted (or replaced)."""
     document, selection = ctx.document, ctx.selection
     t = document.time_s if time_s is None else float(time_s)
@@ -147,8 +147,10 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
                     cid, curve = found
                     value = float(curve.sample(np.array([t]), fps=document.fps)[0]) if len(curve) else rest
                 patch[("curves", cid)] = edits.insert_value(curve, t, shown.get(target, value))
-        if obj.rotation_mode == "quaternion":
-            _pending_rotation_key_patch(document, object_id, shown, t, patch)
+        if obj.rotation_mode == "quaternion" and not _pending_rotation_key_patch(document, object_id, shown, t, patch):
+            from animeditor.core.rotation.edits import insert_rotation_keys_patch
+
+            patch.update(insert_rotation_keys_patch(document, object_id, t))   # its track (made if none)
     for armature_id, bone in selection.bones:
         _bone_key_patch(document, armature_id, bone, t, patch)
         _pending_rotation_key_patch(document, f"{armature_id}/bones[{bone}]", shown, t, patch)
@@ -158,20 +160,23 @@ def insert_keys(ctx: EditorContext, time_s: float | None = None) -> int:
     return len(patch) - len(skipped)
 
 
-def _pending_rotation_key_patch(document: Document, owner: str, shown: Mapping, t: float, patch: dict) -> None:
+def _pending_rotation_key_patch(document: Document, owner: str, shown: Mapping, t: float, patch: dict) -> bool:
     """Key a quaternion-mode owner's pending orientation (``<owner>/rotation_quaternion[k]`` in
-    ``shown``, the rest from its track) at ``t`` into ``patch``; nothing when none is pending."""
+    ``shown``, the rest from its track) at ``t`` into ``patch``; nothing when none is pending.
+    Returns whether it keyed one."""
     from animeditor.core.rotation.edits import quaternion_at, set_quaternion_patch
     from animeditor.core.skeleton.edits import owner_value
 
     prefix = f"{owner}/rotation_quaternion["
     if not any(k.startswith(prefix) for k in shown) or owner_value(document, owner).rotation_mode != "quaternion":
-        return
+        return False
     q = np.array(quaternion_at(document, owner, t), dtype=np.float64)
     for k in range(4):
         q[k] = shown.get(f"{prefix}{k}]", q[k])
     if float(np.linalg.norm(q)) > 1e-12:
         patch.update(set_quaternion_patch(document, owner, q / np.linalg.norm(q), t))
+        return True
+    return False
 
 
 def _bone_key_patch(document: Document, armature_id: str, bone_name: str, t: float, patch: dict) -> None:

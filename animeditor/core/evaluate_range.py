@@ -91,10 +91,10 @@ def evaluate_range(document: Document, times_s) -> RangePose:
 _BONE_FIELDS = ("local_location", "local_rotation", "local_scale", "world_matrix")
 
 
-def _evaluate_block(document: Document, layout, times: np.ndarray) -> RangePose:
-    from animeditor.core.rotation.euler import quat_from_euler
-    from animeditor.core.rotation.quaternion import normalize_or_identity
-
+def _flat_values(document: Document, layout, times: np.ndarray, modifiers: bool = True):
+    """(curve values (k, curves), flat property values (k, F)) at ``times``, as ``evaluate`` makes
+    them at each time: clip layers, the document's channels, rotation tracks, the pose modifiers
+    (unless ``modifiers`` is False), non-finite values back to rest."""
     k = times.shape[0]
     curve_values = layout.packed.sample_many(times)
     flat = np.repeat(layout.rest[None, :], k, axis=0)
@@ -110,14 +110,66 @@ def _evaluate_block(document: Document, layout, times: np.ndarray) -> RangePose:
     flat[:, slots] = curve_values[:, valid]
     if len(layout.tracks):
         flat[:, layout.track_slots] = layout.tracks.sample_at(times)
-    if _modifiers_may_act(document):
+    if modifiers and _modifiers_may_act(document):
         for j in range(k):
             apply_pose_modifiers(document, float(times[j]), _Values(layout, flat[j]))
     finite = np.isfinite(flat)
     if not finite.all():
         rest = np.broadcast_to(layout.rest, flat.shape)
         flat[~finite] = rest[~finite]
+    return curve_values, flat
 
+
+@dataclass(frozen=True, slots=True)
+class BoneLocals:
+    """One armature's bones' local transforms (rest ∘ pose: a glTF joint's TRS) at ``times_s`` (k,):
+    ``location`` (k, n, 3), ``rotation`` (k, n, 4), ``scale`` (k, n, 3), bones in ``names`` order
+    (``index`` by name)."""
+
+    times_s: np.ndarray
+    names: tuple[str, ...]
+    index: Mapping[str, int]
+    location: np.ndarray
+    rotation: np.ndarray
+    scale: np.ndarray
+
+
+def bone_locals_range(document: Document, armature_id: str, times_s) -> BoneLocals | None:
+    """The bones' local transforms of armature ``armature_id`` at every one of ``times_s``,
+    evaluating only what they depend on: their channels, clip layers and rotation tracks (what
+    ``evaluate`` gives at each time, to the bit), not the rest of the scene. None where more is
+    needed: an armature with IK (its bones follow other objects), or pose modifiers other than
+    the built-in ones (they might write bone channels)."""
+    if pose_modifiers() != BUILTIN_POSE_MODIFIERS:
+        return None
+    from animeditor.core.skeleton.pose import _pose_rotations
+
+    layout = _layout_for(document)
+    arm = dict(layout.armatures).get(armature_id)
+    if arm is None or arm.iks:
+        return None
+    times = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    k, n = times.shape[0], len(arm.names)
+    loc, rot, scale = np.empty((k, n, 3)), np.empty((k, n, 4)), np.empty((k, n, 3))
+    step = max(16, _BLOCK_FLOATS // max(1, layout.rest.shape[0] + layout.packed._n_curves))
+    for start in range(0, k, step):
+        tb = times[start:start + step]
+        _, flat = _flat_values(document, layout, tb, modifiers=False)
+        if n:
+            b_loc, b_rot, b_scale, _ = arm._local(flat[:, arm.loc_idx], _pose_rotations(arm, flat), flat[:, arm.scale_idx])
+            loc[start:start + tb.shape[0]], rot[start:start + tb.shape[0]] = b_loc, b_rot
+            scale[start:start + tb.shape[0]] = b_scale
+    for a in (loc, rot, scale):
+        a.setflags(write=False)
+    return BoneLocals(times, tuple(arm.names), MappingProxyType(dict(arm.index)), loc, rot, scale)
+
+
+def _evaluate_block(document: Document, layout, times: np.ndarray) -> RangePose:
+    from animeditor.core.rotation.euler import quat_from_euler
+    from animeditor.core.rotation.quaternion import normalize_or_identity
+
+    k = times.shape[0]
+    curve_values, flat = _flat_values(document, layout, times)
     n = len(layout.order)
     q = np.empty((k, n, 4))
     for mode, rows, euler_idx in layout.rotation_groups:

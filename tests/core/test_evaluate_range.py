@@ -76,3 +76,35 @@ def test_empty_range_and_empty_document():
     assert evaluate_range(_scene(0), []).world_matrix.shape == (0, 10, 4, 4)   # 9 objects and the armature
     empty = evaluate_range(Document(), [0.0, 1.0])
     assert empty.object_ids == () and empty.world_matrix.shape == (2, 0, 4, 4)
+
+
+def test_bone_locals_range_equals_evaluate_for_each_armature_of_the_examples():
+    """The glTF export bakes a clip-layered rig's bones from bone_locals_range (their channels,
+    clip layers and tracks alone): at every time the bits evaluate gives; an armature with IK needs
+    the whole scene and gets None."""
+    from pathlib import Path
+
+    from animeditor.core.evaluate_range import bone_locals_range
+    from animeditor.io.project.load import load_project
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    seen_ik = seen_layers = False
+    for name in ("showcase", "skinning_demo"):
+        doc = load_project(examples / f"{name}.animproj")
+        times = np.concatenate([np.arange(doc.frame_start - 2, doc.frame_end + 3, 3) / doc.fps, [0.0123, 1.37]])
+        for aid, obj in doc.objects.items():
+            if obj.kind != "armature":
+                continue
+            got = bone_locals_range(doc, aid, times)
+            if any(b.get("ik") for b in obj.data["armature"]["bones"]):
+                assert got is None
+                seen_ik = True
+                continue
+            seen_layers |= bool(obj.data.get("animation", {}).get("strips"))
+            for j, t in enumerate(times):
+                pose = evaluate(doc, float(t)).armatures[aid]
+                assert got.names == pose.names
+                assert np.array_equal(got.location[j], pose.local_location), (name, aid, t)
+                assert np.array_equal(got.rotation[j], pose.local_rotation), (name, aid, t)
+                assert np.array_equal(got.scale[j], pose.local_scale), (name, aid, t)
+    assert seen_ik and seen_layers

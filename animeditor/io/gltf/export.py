@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any, Callable
 
 import numpy as np
@@ -38,6 +39,7 @@ from animeditor.core.document import Document
 from animeditor.core.scene_object import with_data
 from animeditor.core.target import target_object_id
 from animeditor.core.evaluate import evaluate
+from animeditor.core.evaluate_range import bone_locals_range
 from animeditor.io.atomic_write import write_atomic
 from animeditor.io.gltf.buffer import FLOAT, BufferBuilder, glb_bytes, gltf_text
 from animeditor.io.gltf.channels import CUBICSPLINE, JUMP_WIDTH_S, LINEAR, SamplerKeys, build_sampler, evaluate_keys
@@ -400,6 +402,16 @@ def _animation_jobs(document: Document, notes: list[str]) -> list[_Job]:
     return playing + [j for j in jobs if j not in playing]
 
 
+class _BonesAt:
+    """One time of ``bone_locals_range``, read as ``Pose.armatures[id]`` is by ``bone_plans``."""
+
+    __slots__ = ("armatures",)
+
+    def __init__(self, armature_id: str, bones, j: int) -> None:
+        self.armatures = {armature_id: SimpleNamespace(index=bones.index, local_location=bones.location[j],
+                                                       local_rotation=bones.rotation[j], local_scale=bones.scale[j])}
+
+
 def _layer_plans(document: Document, oid: str, t0: float, t1: float) -> list[ChannelPlan]:
     """An object's evaluated motion (strips, active action and all), sampled: its transform and,
     for an armature, every bone's."""
@@ -410,12 +422,15 @@ def _layer_plans(document: Document, oid: str, t0: float, t1: float) -> list[Cha
         only = frozenset({oid})   # the other armatures' bones are not this plan's
 
         def pose_at(times):
-            out = []
-            for t in times:
-                if float(t) not in poses:
-                    poses[float(t)] = evaluate(document, float(t), armatures=only)
-                out.append(poses[float(t)])
-            return out
+            missing = np.array(sorted({float(t) for t in times} - poses.keys()), dtype=np.float64)
+            if missing.size:
+                # the bones' local transforms alone, at all the new times at once (what evaluate
+                # gives, to the bit); an armature with IK needs each time's whole scene
+                bones = bone_locals_range(document, oid, missing)
+                for j, t in enumerate(missing.tolist()):
+                    poses[t] = (evaluate(document, t, armatures=only) if bones is None
+                                else _BonesAt(oid, bones, j))
+            return [poses[float(t)] for t in times]
 
         plans += bone_plans(document, oid, {}, t0, t1, pose_at, keep_constant=True, bake_all=True)
     return plans

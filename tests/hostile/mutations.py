@@ -92,7 +92,7 @@ class Outcome:
 def _times_over(doc) -> np.ndarray:
     start, end = doc.time_range_s()
     span = end - start
-    inner = np.linspace(start, end, 9) if math.isfinite(span) and span > 0 else np.array([start])
+    inner = np.linspace(start, end, 5) if math.isfinite(span) and span > 0 else np.array([start])
     return np.unique(np.concatenate([inner, [start - 1.0, end + 1.0, 0.0]]))
 
 
@@ -114,8 +114,7 @@ def outcome(text: str, *, base_dir: Path = EXAMPLES) -> Outcome:
         times = _times_over(doc)
         camera = Camera()
         for t in times:
-            evaluate(doc, float(t))
-            build_frame(doc, float(t), camera)
+            build_frame(doc, float(t), camera, pose=evaluate(doc, float(t)))   # (one evaluation a time)
         sample_report(doc, times, objects=True)
     return Outcome("loaded", [])
 

@@ -177,7 +177,6 @@ def _evaluate_block(document: Document, layout, times: np.ndarray) -> RangePose:
             q[:, rows] = normalize_or_identity(flat[:, layout.quat_idx[rows]])
         else:
             q[:, rows] = quat_from_euler(flat[:, euler_idx], mode)
-    flat[:, layout.quat_idx] = q
     loc, scale = flat[:, layout.loc_idx], flat[:, layout.scale_idx]
     world = compose_each_time(loc, q, scale)   # local matrices, made world in place depth by depth
     for rows, parents in layout.levels:

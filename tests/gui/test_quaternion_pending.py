@@ -272,6 +272,10 @@ def test_in_the_window_the_viewport_shows_the_pending_rotation_and_I_over_it_key
     wanted = inspector.shown_quaternion()
     window.viewport.build()
     assert same_rotation(window.viewport._last_pose.objects["plane"].rotation_quaternion, wanted, 1e-9)
+    window.properties.refresh()   # the Properties panel shows the pending orientation too, as changed
+    spins = window.properties.quat_spins
+    assert [s.anim for s in spins] == ["changed"] * 4
+    assert same_rotation(np.array([s.value() for s in spins]), wanted, 1e-9)
     QTest.mouseMove(window.viewport, window.viewport.rect().center())
     qtbot.wait(20)
     qtbot.keyClick(QApplication.focusWidget() or window, Qt.Key.Key_I)

@@ -330,7 +330,11 @@ class PropertiesPanel(ContextView, QScrollArea):
             if tracks:   # a rotation track drives all four: keyed through the rotation inspector or I
                 spin.set_target(None, None, label=f"{obj.name} · Quaternion {'WXYZ'[c]} (rotation track: "
                                                   "edit its keys)")
-                spin.show_value(quat[c], "driven")
+                target = format_target(oid, "rotation_quaternion", c)
+                if field_state(self.editor_context, target) == "changed":   # an edit not keyed (auto-key off)
+                    spin.show_value(shown_value(self.editor_context, target), "changed")
+                else:
+                    spin.show_value(quat[c], "driven")
             else:
                 value, anim = self._channel(oid, "rotation_quaternion", c, quat[c])
                 self._aim(spin, oid, "rotation_quaternion", c)

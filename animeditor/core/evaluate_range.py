@@ -24,7 +24,7 @@ import numpy as np
 
 from animeditor.core.document import Document
 from animeditor.core.evaluate import _layout_for, _Values
-from animeditor.core.pose_modifiers import BUILTIN_POSE_MODIFIERS, apply_pose_modifiers, pose_modifiers
+from animeditor.core.pose_modifiers import apply_pose_modifiers, registered_may_act
 from animeditor.core.skeleton.pose import ArmatureRange, compose_each_time, pose_armature_range
 
 
@@ -47,7 +47,7 @@ class RangePose:
 def _modifiers_may_act(document: Document) -> bool:
     """Whether running the pose modifiers can change anything: a registered modifier may; the
     built-in follow-path one only moves objects with ``data["follow_path"]``."""
-    if pose_modifiers() != BUILTIN_POSE_MODIFIERS:
+    if registered_may_act(document):
         return True
     return any("follow_path" in obj.data for obj in document.objects.values())
 
@@ -138,9 +138,9 @@ def bone_locals_range(document: Document, armature_id: str, times_s) -> BoneLoca
     """The bones' local transforms of armature ``armature_id`` at every one of ``times_s``,
     evaluating only what they depend on: their channels, clip layers and rotation tracks (what
     ``evaluate`` gives at each time, to the bit), not the rest of the scene. None where more is
-    needed: an armature with IK (its bones follow other objects), or pose modifiers other than
-    the built-in ones (they might write bone channels)."""
-    if pose_modifiers() != BUILTIN_POSE_MODIFIERS:
+    needed: an armature with IK (its bones follow other objects), or a registered pose modifier
+    that may act on the document (it might write bone channels)."""
+    if registered_may_act(document):
         return None
     from animeditor.core.skeleton.pose import _pose_rotations
 

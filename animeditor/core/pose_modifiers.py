@@ -33,6 +33,13 @@ def register_pose_modifier(modifier: PoseModifier) -> PoseModifier:
     return modifier
 
 
+def registered_may_act(document) -> bool:
+    """Whether a registered (not built-in) modifier may change anything in ``document``: a modifier
+    says so by a ``may_act(document) -> bool`` attribute (the editor's pending values: only while a
+    value is pending); one without it always may."""
+    return any(getattr(m, "may_act", None) is None or m.may_act(document) for m in _REGISTERED)
+
+
 def pose_modifiers() -> tuple[PoseModifier, ...]:
     """The modifiers evaluation runs, in order: the built-in ones, then the registered ones."""
     return BUILTIN_POSE_MODIFIERS + tuple(_REGISTERED)

@@ -78,14 +78,19 @@ def test_empty_range_and_empty_document():
     assert empty.object_ids == () and empty.world_matrix.shape == (2, 0, 4, 4)
 
 
-def test_bone_locals_range_equals_evaluate_for_each_armature_of_the_examples():
+def test_bone_locals_range_equals_evaluate_for_each_armature_of_the_examples(monkeypatch):
     """The glTF export bakes a clip-layered rig's bones from bone_locals_range (their channels,
     clip layers and tracks alone): at every time the bits evaluate gives; an armature with IK needs
-    the whole scene and gets None."""
+    the whole scene and gets None. The editor's pending-values modifier (registered whenever the
+    GUI is imported) does not stop it while nothing is pending; a modifier that may act does."""
     from pathlib import Path
 
+    from animeditor.core import pose_modifiers
     from animeditor.core.evaluate_range import bone_locals_range
+    from animeditor.gui.fields.pending import apply_pending_values
     from animeditor.io.project.load import load_project
+
+    monkeypatch.setattr(pose_modifiers, "_REGISTERED", [apply_pending_values])   # (no other test's)
 
     examples = Path(__file__).resolve().parents[2] / "examples"
     seen_ik = seen_layers = False
@@ -108,3 +113,5 @@ def test_bone_locals_range_equals_evaluate_for_each_armature_of_the_examples():
                 assert np.array_equal(got.rotation[j], pose.local_rotation), (name, aid, t)
                 assert np.array_equal(got.scale[j], pose.local_scale), (name, aid, t)
     assert seen_ik and seen_layers
+    monkeypatch.setattr(pose_modifiers, "_REGISTERED", [apply_pending_values, lambda document, t, values: None])
+    assert bone_locals_range(doc, "arm_linear_rig", times) is None   # an unknown modifier might write bones

@@ -136,4 +136,7 @@ def apply_pending_values(document, time_s: float, values) -> None:
                     _write(document, values, target, value)
 
 
+apply_pending_values.may_act = lambda document: any(shown is document and pending for shown, pending in _SHOWN)
+
+
 __all__ = ["PendingValues", "apply_pending_values", "displayed", "pending_of"]

@@ -122,6 +122,20 @@ class SelectingCommand(PatchCommand):
         self._select(self.keys_before)
 
 
+def drop_locked(document, patch: dict) -> tuple[dict, list]:
+    """``patch`` without its changes to locked channels (``core.channel_flags.skip_locked``), and
+    their keys; the listeners in :data:`locked_channel_listeners` are told which."""
+    patch, skipped = skip_locked(document, patch)
+    if skipped:
+        message = locked_message(document, skipped)
+        for listener in list(locked_channel_listeners):
+            try:
+                listener(message)
+            except RuntimeError:  # its window was closed (the Qt object is gone)
+                locked_channel_listeners.remove(listener)
+    return patch, skipped
+
+
 def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, str], Any], text: str,
                merge_id: int = -1, *, reselect: tuple | None = None) -> list[tuple[str, str]]:
     """Push one undoable change (nothing is pushed for an empty patch or one that changes nothing).
@@ -132,14 +146,7 @@ def push_patch(stack: QUndoStack, document: Document, patch: Mapping[tuple[str, 
     redo select ``keys_after`` (:class:`SelectingCommand`)."""
     if not patch:
         return []
-    patch, skipped = skip_locked(document, patch)
-    if skipped:
-        message = locked_message(document, skipped)
-        for listener in list(locked_channel_listeners):
-            try:
-                listener(message)
-            except RuntimeError:  # its window was closed (the Qt object is gone)
-                locked_channel_listeners.remove(listener)
+    patch, skipped = drop_locked(document, patch)
     if not patch:
         return skipped
     if reselect is not None:

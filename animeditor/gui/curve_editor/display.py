@@ -77,29 +77,35 @@ def sample_grid(first_frame: float, last_frame: float, count: int) -> np.ndarray
     return np.linspace(first_frame, last_frame, max(count, 2))
 
 
-def sample_curve(curve: Curve, mapping: DisplayMap, fps: float, first_frame: float, last_frame: float,
-                 count: int) -> CurveSamples:
-    """Sample ``curve`` at ``count`` frames evenly over ``[first_frame, last_frame]`` plus its key times
-    in that range (so corners sit exactly on keys)."""
-    if len(curve) == 0:
-        return CurveSamples.build(_EMPTY, _EMPTY, _EMPTY, _EMPTY)
+def view_frames(key_frames: np.ndarray, first_frame: float, last_frame: float,
+                count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where a channel keyed at ``key_frames`` (n >= 1) is sampled over a view: ``solid_x``, the
+    view's frames between its first and last key plus its key frames in the view (so corners sit
+    exactly on keys; the end keys always join the path, off screen when the view is inside the key
+    range), and ``dashed_x``, the frames before and after its keys (NaN between the two sides)."""
     frames = sample_grid(first_frame, last_frame, count)
-    key_frames = np.asarray(curve.times) * fps
     k0, k1 = float(key_frames[0]), float(key_frames[-1])
     lo, hi = np.searchsorted(key_frames, (first_frame, last_frame))
     inside = frames[(frames > k0) & (frames < k1)]
-    # the end keys always join the path (off screen when the view is inside the key range)
     solid_x = np.unique(np.concatenate([inside, key_frames[lo:hi], [k0, k1]]))
-    before = frames[frames < k0]
-    after = frames[frames > k1]
-    parts = []
+    before, after = frames[frames < k0], frames[frames > k1]
+    parts: list = []
     if before.size:
         parts.append(np.concatenate([before, [k0]]))
     if after.size:
         if parts:
             parts.append([np.nan])
         parts.append(np.concatenate([[k1], after]))
-    dashed_x = np.concatenate(parts) if parts else _EMPTY
+    return solid_x, (np.concatenate(parts) if parts else _EMPTY)
+
+
+def sample_curve(curve: Curve, mapping: DisplayMap, fps: float, first_frame: float, last_frame: float,
+                 count: int) -> CurveSamples:
+    """Sample ``curve`` at ``count`` frames evenly over ``[first_frame, last_frame]`` plus its key times
+    in that range (so corners sit exactly on keys)."""
+    if len(curve) == 0:
+        return CurveSamples.build(_EMPTY, _EMPTY, _EMPTY, _EMPTY)
+    solid_x, dashed_x = view_frames(np.asarray(curve.times) * fps, first_frame, last_frame, count)
     solid_y = mapping.to_display(curve.sample(solid_x / fps))
     finite = np.isfinite(dashed_x)
     dashed_y = np.full(dashed_x.shape, np.nan)

@@ -21,7 +21,7 @@ import numpy as np
 from PySide6.QtGui import QColor
 
 from animeditor.core.rotation.track import RotationTrack
-from animeditor.gui.curve_editor.display import CurveSamples, DisplayMap, sample_grid
+from animeditor.gui.curve_editor.display import CurveSamples, DisplayMap, view_frames
 from animeditor.gui.curve_editor.layers import HandleMarks, KeyMarks
 from animeditor.gui.keys import theme
 
@@ -72,21 +72,7 @@ def sample_track(track: RotationTrack, fps: float, first_frame: float, last_fram
     frames in that range, as ``display.sample_curve`` samples a curve (one ``sample`` call for all)."""
     if len(track) == 0:
         return TrackSamples(_EMPTY, np.zeros((0, 4)), _EMPTY, np.zeros((0, 4)))
-    frames = sample_grid(first_frame, last_frame, count)
-    key_frames = np.asarray(track.times) * fps
-    k0, k1 = float(key_frames[0]), float(key_frames[-1])
-    lo, hi = np.searchsorted(key_frames, (first_frame, last_frame))
-    inside = frames[(frames > k0) & (frames < k1)]
-    solid_x = np.unique(np.concatenate([inside, key_frames[lo:hi], [k0, k1]]))
-    before, after = frames[frames < k0], frames[frames > k1]
-    parts: list = []
-    if before.size:
-        parts.append(np.concatenate([before, [k0]]))
-    if after.size:
-        if parts:
-            parts.append([np.nan])
-        parts.append(np.concatenate([[k1], after]))
-    dashed_x = np.concatenate(parts) if parts else _EMPTY
+    solid_x, dashed_x = view_frames(np.asarray(track.times) * fps, first_frame, last_frame, count)
     finite = np.isfinite(dashed_x)
     q = track.sample(np.concatenate([solid_x, dashed_x[finite]]) / fps)
     dashed_q = np.full((dashed_x.size, 4), np.nan)

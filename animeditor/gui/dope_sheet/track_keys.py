@@ -35,8 +35,7 @@ from animeditor.core.rotation.edits import delete_track_keys, merge_track_keys, 
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.skeleton.edits import owner_value
 from animeditor.core.target import format_target, parse_target, target_object_id
-from animeditor.core.channel_flags import locked_message, skip_locked
-from animeditor.gui.commands import SelectingCommand, locked_channel_listeners, push_patch, tell
+from animeditor.gui.commands import SelectingCommand, drop_locked, push_patch, tell
 from animeditor.gui.context import EditorContext
 from animeditor.gui.dope_sheet.rows import TRACKS
 from animeditor.gui.keys import actions as key_actions
@@ -134,14 +133,7 @@ class _KeysSelectingCommand(SelectingCommand):
 def _push_reselecting(stack, document: Document, patch: dict, text: str, selection, keys_before) -> None:
     """``push_patch(..., reselect=(selection, keys_before, ()))`` with track keys reselected too: locked
     channels left out and said, nothing pushed for a patch that changes nothing."""
-    patch, skipped = skip_locked(document, patch)
-    if skipped:
-        message = locked_message(document, skipped)
-        for listener in list(locked_channel_listeners):
-            try:
-                listener(message)
-            except RuntimeError:  # its window was closed
-                locked_channel_listeners.remove(listener)
+    patch, _skipped = drop_locked(document, patch)
     if not patch:
         return
     command = _KeysSelectingCommand(document, patch, text, selection, keys_before, ())

@@ -14,6 +14,7 @@ vertices (the sphere's seam column and its poles) treated as one, so the seam do
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 from collections.abc import Callable, Mapping
@@ -34,9 +35,23 @@ _FACE_AXES = np.array([0.92, 1.08, 0.95])   # the blob is a slightly tall ellips
 
 
 def coincident_groups(positions: np.ndarray) -> np.ndarray:
-    """Returns (n,) group ids: vertices at exactly the same position share an id (seams, poles)."""
-    _, inverse = np.unique(np.asarray(positions), axis=0, return_inverse=True)
-    return inverse.reshape(-1)
+    """Returns (n,) group ids: vertices at exactly the same position share an id (seams, poles).
+
+    The ids are ``np.unique(positions, axis=0, return_inverse=True)``'s (ranks of the distinct
+    positions in lexicographic order), found by one ``lexsort`` of the columns, which is several
+    times faster than ``unique`` on rows."""
+    p = np.asarray(positions)
+    n = p.shape[0]
+    if n == 0:
+        return np.zeros(0, dtype=np.intp)
+    order = np.lexsort(p.T[::-1])
+    s = p[order]
+    new = np.empty(n, dtype=bool)
+    new[0] = True
+    new[1:] = np.any(s[1:] != s[:-1], axis=1)
+    groups = np.empty(n, dtype=np.intp)
+    groups[order] = np.cumsum(new) - 1
+    return groups
 
 
 def welded_normals(positions: np.ndarray, faces: np.ndarray, groups: np.ndarray | None = None) -> np.ndarray:
@@ -67,12 +82,24 @@ def welded_normals(positions: np.ndarray, faces: np.ndarray, groups: np.ndarray 
 
 
 def _deformed(unit: Mesh, positions: np.ndarray, name: str) -> Mesh:
-    return Mesh(positions, welded_normals(positions, unit.faces), unit.uvs, unit.faces, name)
+    # Every shape moves a vertex as a function of its unit-sphere position, so the sphere's own
+    # coincident vertices (its seam column and poles) are the shape's: their groups are the unit's.
+    return Mesh(positions, welded_normals(positions, unit.faces, _unit_groups(unit)), unit.uvs, unit.faces, name)
 
 
+@functools.lru_cache(maxsize=8)
+def _unit_groups(unit: Mesh) -> np.ndarray:
+    """The coincidence groups of a (cached) unit sphere (meshes hash by identity)."""
+    groups = coincident_groups(unit.positions)
+    groups.setflags(write=False)
+    return groups
+
+
+@functools.lru_cache(maxsize=8)
 def _unit(segments: int, rings: int) -> Mesh:
     """The unit uv sphere without the pole copies no face uses (so files written from a shape
-    read back with the same vertices: loaders drop unreferenced vertices)."""
+    read back with the same vertices: loaders drop unreferenced vertices). Kept for the last few
+    resolutions (a Mesh is frozen): the shapes of one morph object share it."""
     sphere_mesh = uv_sphere(1.0, segments, rings)
     used = np.zeros(sphere_mesh.vertex_count, dtype=bool)
     used[sphere_mesh.faces.reshape(-1)] = True

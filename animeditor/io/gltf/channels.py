@@ -298,6 +298,14 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
         keep_ends = (deg == 0) | ((deg == 1) & (LINEAR in allowed))
         samples, sample_windows, finest, _ = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
 
+    if interpolation == STEP or not jump.any():
+        keys = _keys_without_jumps(p, interpolation, samples, end_value, rights, right_continuous, rotation)
+        windows_arr = np.array(sample_windows if sampled else [], dtype=np.float64)
+        error = measure(keys, p.truth, windows_arr, rotation)
+        fit = ChannelFit("sampled" if sampled else "exact", error, finest, int(windows_arr.size),
+                         sampled and error > 2 * tol)
+        return keys, fit
+
     # Keys in chunks (single keys, and each sampled piece's samples as one block of rows).
     times: list[np.ndarray] = []
     values: list[np.ndarray] = []
@@ -352,6 +360,41 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     # Float32 storage adds its own rounding on top of the sampling tolerance; twice it means refinement failed.
     fit = ChannelFit("sampled" if sampled else "exact", error, finest, int(len(windows)), sampled and error > 2 * tol)
     return keys, fit
+
+
+def _keys_without_jumps(p: Pieces, interpolation: str, samples: dict, end_value: np.ndarray, rights: np.ndarray,
+                        right_continuous: np.ndarray, rotation: bool) -> SamplerKeys:
+    """The keys of :func:`build_sampler`'s loop, built at once, where no jump needs its two keys:
+    STEP (a key at each piece's start, the one after a left-continuous seam shifted just past it,
+    and the end value at the end), or LINEAR / CUBICSPLINE without jumps (the first piece's start,
+    then each piece's samples and end, whose out-tangent is the next piece's start derivative)."""
+    k = p.count
+    a, b = p.breaks[:-1], p.breaks[1:]
+    zero = np.zeros((1, p.width))
+    if interpolation == STEP:
+        shift = np.zeros(k)
+        if k > 1:
+            seam = np.flatnonzero(~right_continuous[:-1]) + 1   # pieces starting after such a seam
+            shift[seam] = np.minimum(JUMP_WIDTH_S, 0.25 * (b[seam] - a[seam]))
+        t = np.concatenate([a + shift, b[-1:]])
+        v = np.concatenate([p.v0, end_value[None, :]])
+        tin = np.zeros_like(v)
+        tout = np.concatenate([p.d0, zero])
+    else:
+        ends = np.concatenate([rights[:-1], p.v1[-1:]]) if k > 1 else p.v1[-1:]
+        t = np.concatenate([a[:1], b])
+        v = np.concatenate([p.v0[:1], ends])
+        tin = np.concatenate([zero, p.d1])
+        tout = np.concatenate([p.d0, zero])
+        if samples:
+            st = np.concatenate([samples[j][0] for j in sorted(samples)])
+            sv = np.concatenate([samples[j][1] for j in sorted(samples)]).reshape(st.shape[0], p.width)
+            order = np.argsort(np.concatenate([t, st]), kind="stable")
+            t = np.concatenate([t, st])[order]
+            v = np.concatenate([v, sv])[order]
+            tin = np.concatenate([tin, np.zeros_like(sv)])[order]
+            tout = np.concatenate([tout, np.zeros_like(sv)])[order]
+    return _finish(interpolation, [t], [v], [tin], [tout], rotation)
 
 
 def _inside(p: Pieces, j: int, t: float) -> np.ndarray:

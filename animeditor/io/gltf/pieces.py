@@ -108,11 +108,9 @@ def constant_pieces(values, t0: float, t1: float) -> Pieces:
 def _home_breaks(curve: Curve) -> np.ndarray:
     """Key times, plus the middles of polynomial in-out easing segments (where the formula changes)."""
     x = curve.times
-    extra = []
-    for i in range(len(curve) - 1):
-        kind = int(curve.interp[i])
-        if kind in (V.QUAD, V.CUBIC) and resolve_easing(kind, int(curve.easing[i])) == V.EASE_IN_OUT:
-            extra.append(0.5 * (x[i] + x[i + 1]))
+    kinds = curve.interp[:-1]
+    extra = [0.5 * (x[i] + x[i + 1]) for i in np.flatnonzero((kinds == V.QUAD) | (kinds == V.CUBIC)).tolist()
+             if resolve_easing(int(kinds[i]), int(curve.easing[i])) == V.EASE_IN_OUT]
     return np.union1d(x, np.array(extra, dtype=np.float64)) if extra else np.array(x, dtype=np.float64)
 
 

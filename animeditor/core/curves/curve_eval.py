@@ -33,7 +33,7 @@ any object with ``times``, ``values``, ``handle_left``, ``handle_right``, ``inte
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Callable, Protocol
 
 import numpy as np
 
@@ -99,6 +99,38 @@ def sample_curve(curve: "CurveColumns", t: np.ndarray, fps: float = DEFAULT_FPS)
     if offset is not None:
         out += offset
     return out
+
+
+def dense_sampler(curve: "CurveColumns", fps: float = DEFAULT_FPS) -> Callable[[np.ndarray], np.ndarray]:
+    """``sample_curve`` of ``curve`` at ``fps`` as a function of (m,) times, for a caller that asks
+    many times, a few thousand times per call (refining a glTF export's samples): an all-Bezier
+    curve gets its Bezier table now, whatever one call's size, and keeps it (``sample_curve``
+    builds one only for a single call dense enough to pay for it). Other curves: ``sample_curve``."""
+    n = len(curve)
+    kinds = curve.interp[:-1]
+    if n < 2 or not (kinds == V.BEZIER).all():
+        return lambda t: sample_curve(curve, t, fps)
+    cx, cy = segment_polynomials(curve.times, curve.values, curve.handle_left, curve.handle_right)
+    try:
+        table = BezierTable(curve.times, curve.values, cx, cy)
+    except TableTooLarge:  # (no budget is given: not raised)
+        return lambda t: sample_curve(curve, t, fps)
+    eps = snap_seconds(fps)
+
+    def sample(t):
+        t = np.asarray(t, dtype=np.float64)
+        if t.ndim != 1:
+            raise ValueError(f"sample_curve expects a 1-D array of times; got shape {t.shape}")
+        if t.shape[0] == 0:
+            return np.zeros(0)
+        tau, offset = cycle_time(curve, t)
+        out = _evaluate_keys(curve, tau, table)
+        snap_to_keys(curve.times, curve.values, tau, out, eps)
+        if offset is not None:
+            out += offset
+        return out
+
+    return sample
 
 
 def cycle_time(curve: "CurveColumns", t: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
@@ -200,11 +232,14 @@ def snap_to_keys(times: np.ndarray, values: np.ndarray, tau: np.ndarray, out: np
         out[inside[near]] = values[k[near]]
 
 
-def _evaluate_keys(curve: "CurveColumns", tau: np.ndarray) -> np.ndarray:
-    """Keyframe evaluation with constant/linear extrapolation (``fcurve_eval_keyframes``)."""
+def _evaluate_keys(curve: "CurveColumns", tau: np.ndarray, table: BezierTable | None = None) -> np.ndarray:
+    """Keyframe evaluation with constant/linear extrapolation (``fcurve_eval_keyframes``);
+    ``table``: the all-Bezier curve's table, if the caller holds one."""
     times, values = curve.times, curve.values
     kinds = curve.interp[:-1]
-    if (kinds == V.LINEAR).all():
+    if table is not None:
+        out = table.evaluate(tau)
+    elif (kinds == V.LINEAR).all():
         out = np.interp(tau, times, values)
     elif (kinds == V.BEZIER).all() and (table := _bezier_table(curve, tau.shape[0])) is not None:
         out = table.evaluate(tau)
@@ -328,5 +363,5 @@ def _ease_segments(columns, kind, i, t01, begin, change, duration):
     return result
 
 
-__all__ = ["BOUNDARY_ULPS", "DEFAULT_FPS", "KEY_SNAP_FRAMES", "cycle_time", "evaluate_segments", "extrapolation_slope",
+__all__ = ["BOUNDARY_ULPS", "DEFAULT_FPS", "KEY_SNAP_FRAMES", "cycle_time", "dense_sampler", "evaluate_segments", "extrapolation_slope",
            "sample_curve", "seam_tolerance", "snap_seconds", "snap_to_keys"]

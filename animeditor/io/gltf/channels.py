@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from animeditor.core.rotation import quaternion as quat
-from animeditor.core.rotation.interpolation import slerp
+from animeditor.core.rotation.interpolation import SLERP_NLERP_THRESHOLD_RAD, nlerp, slerp, slerp_frame
 from animeditor.io.gltf.pieces import EXACT_RTOL, OTHER, Pieces, hermite
 
 STEP, LINEAR, CUBICSPLINE = "STEP", "LINEAR", "CUBICSPLINE"
@@ -71,10 +71,11 @@ class MemoTruth:
     and the error measure checks the very times the refinement checked, so most later calls are
     answered from memory. Called with (m,) times, returns (m, c)."""
 
-    def __init__(self, truth, width: int) -> None:
+    def __init__(self, truth, width: int, seen: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+        """``seen``: what ``truth`` already gave, (k,) strictly increasing times and (k, width) values."""
         self._truth = truth
-        self._times = np.zeros(0)
-        self._values = np.zeros((0, width))
+        self._times = np.zeros(0) if seen is None else seen[0]
+        self._values = np.zeros((0, width)) if seen is None else seen[1].reshape(-1, width)
 
     def __call__(self, times) -> np.ndarray:
         t = np.asarray(times, dtype=np.float64).reshape(-1)
@@ -92,11 +93,40 @@ class MemoTruth:
             new_t = np.unique(t[miss])
             new_v = np.asarray(self._truth(new_t), dtype=np.float64).reshape(new_t.shape[0], -1)
             out[miss] = new_v[np.searchsorted(new_t, t[miss])]
-            merged = np.concatenate([known, new_t])
-            order = np.argsort(merged, kind="stable")
-            self._times = merged[order]
-            self._values = np.concatenate([self._values, new_v])[order]
+            # Merge the two sorted runs (none of the new times is known): each new time goes after
+            # the known ones below it, so its place is its own index plus that count.
+            place = np.searchsorted(known, new_t) + np.arange(new_t.shape[0])
+            old = np.ones(known.shape[0] + new_t.shape[0], dtype=bool)
+            old[place] = False
+            times = np.empty(old.shape[0])
+            values = np.empty((old.shape[0], self._values.shape[1]))
+            times[place], values[place] = new_t, new_v
+            times[old], values[old] = known, self._values
+            self._times, self._values = times, values
         return out
+
+
+def _at_fractions(v_lo: np.ndarray, v_hi: np.ndarray, rotation: bool) -> np.ndarray:
+    """Each interval's interpolant (slerp for rotations, else linear) at the check fractions: (3 m, c),
+    interval by interval. The same arithmetic as ``slerp`` on the pairs repeated three times, with
+    each pair's arc (``slerp_frame``, elementwise) found once."""
+    s = np.tile(_CHECK_FRACTIONS, v_lo.shape[0])
+    if not rotation:
+        v_lo, v_hi = np.repeat(v_lo, 3, axis=0), np.repeat(v_hi, 3, axis=0)
+        return v_lo + (v_hi - v_lo) * s[:, None]
+    return _slerp_on(slerp_frame(v_lo, v_hi, True), np.repeat(np.arange(v_lo.shape[0]), 3), s)
+
+
+def _slerp_on(frame, pair: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """``slerp(q0[pair], q1[pair], s, shortest=True)`` from the pairs' ``slerp_frame(q0, q1, True)``."""
+    q0, tangent, omega, q1 = frame
+    q0, tangent, omega = q0[pair], tangent[pair], omega[pair]
+    angle = s * omega
+    out = np.cos(angle)[:, None] * q0 + np.sin(angle)[:, None] * tangent
+    tiny = omega < SLERP_NLERP_THRESHOLD_RAD
+    if np.any(tiny):
+        out = np.where(tiny[:, None], nlerp(q0, q1[pair], s, shortest=False), out)
+    return out
 
 
 def evaluate_keys(keys: SamplerKeys, times_s) -> np.ndarray:
@@ -115,6 +145,8 @@ def evaluate_keys(keys: SamplerKeys, times_s) -> np.ndarray:
     s = np.clip((t - kt[i]) / h, 0.0, 1.0)[:, None]
     if keys.interpolation == LINEAR:
         if keys.rotation:
+            if t.shape[0] > n:   # many times per interval: each interval's arc once
+                return _slerp_on(slerp_frame(v[:-1], v[1:], True), i, s[:, 0])
             return slerp(v[i], v[i + 1], s[:, 0], shortest=True)
         return v[i] + (v[i + 1] - v[i]) * s
     out = hermite(v[i], keys.out_tangents[i], v[i + 1], keys.in_tangents[i + 1], h[:, None], s)
@@ -196,11 +228,15 @@ def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.nda
 
 def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol: float):
     """Interior samples of the pieces ``which``: ({piece: (times (m,), values (m, c))}, jump window
-    start times, the finest rate used, whether some piece stayed above ``tol``)."""
+    start times, the finest rate used, whether some piece stayed above ``tol``, and what the model
+    gave at the last level of every piece (its samples and check points: what the error measure
+    asks again) as sorted (times, values))."""
     out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     windows: list[float] = []
     pending = np.asarray(which, dtype=np.intp)
     finest, unmet = 0.0, False
+    seen_t: list[np.ndarray] = []
+    seen_v: list[np.ndarray] = []
     for level in range(MAX_REFINEMENT + 1):
         if pending.size == 0:
             break
@@ -208,27 +244,44 @@ def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol
         a, b = p.breaks[pending], p.breaks[pending + 1]
         st, sp = _grid_samples(a, b, rate, 0.25 / rate)
         sv = p.truth(st) if st.size else np.zeros((0, p.width))
-        # Keys per piece: its start, the samples, its end (the samples are sorted within a piece);
-        # the check points as _level_keys computes them (refinement_times asks for the same times).
-        kt = np.concatenate([a, st, b])
-        kp = np.concatenate([np.arange(pending.size), sp, np.arange(pending.size)])
-        rank = np.concatenate([np.zeros(pending.size), np.ones(st.size), np.full(pending.size, 2.0)])
-        order = np.lexsort((kt, rank, kp))
-        kt, kp = kt[order], kp[order]
-        kv = np.concatenate([p.v0[pending], sv, p.v1[pending]])[order]
-        same = kp[1:] == kp[:-1]
-        lo = np.flatnonzero(same)
+        # Keys per piece: its start, the samples, its end (the samples come sorted, piece by piece:
+        # the order _level_keys's lexsort gives); the check points as _level_keys computes them.
+        n = pending.size
+        counts = np.bincount(sp, minlength=n)
+        sample_start = np.cumsum(counts) - counts              # each piece's first sample in st
+        key_start = sample_start + 2 * np.arange(n)            # ... and its start key in kt
+        at_b = key_start + counts + 1
+        inner = np.arange(st.size) + 2 * sp + 1                # sample j: after its piece's start key
+        total = st.size + 2 * n
+        kt = np.empty(total)
+        kt[key_start], kt[inner], kt[at_b] = a, st, b
+        kp = np.empty(total, dtype=np.intp)
+        kp[key_start], kp[inner], kp[at_b] = np.arange(n), sp, np.arange(n)
+        kv = np.empty((total, p.width))
+        kv[key_start], kv[inner], kv[at_b] = p.v0[pending], sv, p.v1[pending]
+        lo = np.flatnonzero(kp[1:] == kp[:-1])   # every key but the pieces' ends starts an interval
         hi = lo + 1
         ct = (kt[lo][:, None] + (kt[hi] - kt[lo])[:, None] * _CHECK_FRACTIONS[None, :]).reshape(-1)
-        s = np.tile(_CHECK_FRACTIONS, lo.size)
-        v_lo, v_hi = np.repeat(kv[lo], 3, axis=0), np.repeat(kv[hi], 3, axis=0)
-        model = slerp(v_lo, v_hi, s, shortest=True) if rotation else v_lo + (v_hi - v_lo) * s[:, None]
-        err = _errors(p.truth(ct), model, rotation) if ct.size else np.zeros(0)
+        model = _at_fractions(kv[lo], kv[hi], rotation)
+        cv = p.truth(ct) if ct.size else np.zeros((0, p.width))
+        err = _errors(cv, model, rotation) if ct.size else np.zeros(0)
         interval_err = err.reshape(-1, 3).max(axis=1) if err.size else np.zeros(0)
-        piece_err = np.zeros(pending.size)
-        np.maximum.at(piece_err, kp[lo], interval_err)
+        # A piece's intervals are consecutive (counts + 1 of them): its error is their largest.
+        piece_err = np.maximum.reduceat(interval_err, sample_start + np.arange(n)) if lo.size else np.zeros(n)
         last = level == MAX_REFINEMENT
         done = (piece_err <= tol) | last
+        if lo.size:
+            # What this level asked the model for the pieces it finishes, in time order: each
+            # interval's three check points, then its end key when that is a sample (not the piece's end).
+            finished = done[kp[lo]]
+            is_sample = np.ones(lo.size, dtype=bool)
+            is_sample[sample_start + np.arange(n) + counts] = False   # each piece's last interval ends at b
+            rows_t = np.concatenate([ct.reshape(-1, 3), kt[hi][:, None]], axis=1)[finished]
+            rows_v = np.concatenate([cv.reshape(-1, 3, p.width), kv[hi][:, None]], axis=1)[finished]
+            keep = np.ones(rows_t.shape, dtype=bool)
+            keep[:, 3] = is_sample[finished]
+            seen_t.append(rows_t[keep])
+            seen_v.append(rows_v[keep])
         extra: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
         if last and np.any(piece_err > tol):
             bad = np.flatnonzero(interval_err > tol)
@@ -238,19 +291,28 @@ def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol
                 keep = [(t, v) for t, v, orig in ((jl[i], jvl[i], kt[lo][j]), (jh[i], jvh[i], kt[hi][j])) if t != orig]
                 extra.setdefault(piece, []).extend(keep)
                 windows.append(float(jl[i]))
-        for j in np.flatnonzero(done):
-            mask = sp == j
-            times, values = st[mask], sv[mask]
+        for j in np.flatnonzero(done).tolist():
+            first = int(sample_start[j])
+            times, values = st[first:first + int(counts[j])], sv[first:first + int(counts[j])]
             if j in extra:
                 times = np.concatenate([times, [t for t, _ in extra[j]]])
                 values = np.concatenate([values, np.array([v for _, v in extra[j]]).reshape(-1, p.width)])
                 order_j = np.argsort(times, kind="stable")
                 times, values = times[order_j], values[order_j]
             out[int(pending[j])] = (times, values)
-        if np.any(done & (np.bincount(sp, minlength=pending.size) > 0)):
+        if np.any(done & (counts > 0)):
             finest = max(finest, rate)
         pending = pending[~done]
-    return out, windows, finest, unmet
+    seen = None
+    if seen_t:
+        # Sorted runs, one per level: a stable sort (timsort) merges them.
+        t = np.concatenate(seen_t)
+        order = np.argsort(t, kind="stable")
+        t, v = t[order], np.concatenate(seen_v)[order]
+        first = np.ones(t.shape[0], dtype=bool)
+        first[1:] = t[1:] > t[:-1]
+        seen = (t[first], v[first])
+    return out, windows, finest, unmet, seen
 
 
 def choose_interpolation(max_degree: int, allowed: tuple[str, ...]) -> str | None:
@@ -275,8 +337,6 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     interpolation = choose_interpolation(int(deg.min()) if np.any(deg < 0) else int(deg.max()), allowed)
     sampled = interpolation is None
     if sampled:
-        p = replace(p, truth=MemoTruth(p.truth, p.width))
-    if sampled:
         interpolation = LINEAR
     scale = max(1.0, float(np.max(np.abs(np.concatenate([p.v0, p.v1]))))) if k else 1.0
     end_value = p.truth(p.breaks[-1:])[0]
@@ -296,7 +356,10 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     finest = 0.0
     if sampled:
         keep_ends = (deg == 0) | ((deg == 1) & (LINEAR in allowed))
-        samples, sample_windows, finest, _ = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
+        samples, sample_windows, finest, _, seen = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
+        # The error measure asks again at the check points of the kept keys: the sampling's last
+        # level asked the model there already.
+        p = replace(p, truth=MemoTruth(p.truth, p.width, seen))
 
     if interpolation == STEP or not jump.any():
         keys = _keys_without_jumps(p, interpolation, samples, end_value, rights, right_continuous, rotation)

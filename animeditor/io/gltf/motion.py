@@ -28,7 +28,7 @@ from animeditor.core.rotation.quaternion_keys import QUAT_CONSTANT, QUAT_SLERP
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.target import parse_target
 from animeditor.io.gltf.channels import (
-    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, MemoTruth, SamplerKeys, build_sampler, refinement_times,
+    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, SamplerKeys, build_sampler,
 )
 from animeditor.io.gltf.pieces import OTHER, Pieces, curve_pieces, one_sided, stack_pieces
 
@@ -84,10 +84,12 @@ def track_of(document: Document, object_id: str) -> RotationTrack | None:
     return found
 
 
-def property_pieces(curves: dict[int, object], rest, t0: float, t1: float, fps: float = DEFAULT_FPS) -> Pieces:
-    """Pieces of a vector property: each component's curve (sampled at ``fps``, the document's), or its rest value."""
+def property_pieces(curves: dict[int, object], rest, t0: float, t1: float, fps: float = DEFAULT_FPS,
+                    dense: bool = False) -> Pieces:
+    """Pieces of a vector property: each component's curve (sampled at ``fps``, the document's), or
+    its rest value. ``dense``: its truth is to be sampled finely (see ``curve_pieces``)."""
     rest = tuple(rest)
-    return stack_pieces([curve_pieces(curves.get(i), rest[i], t0, t1, fps) for i in range(len(rest))])
+    return stack_pieces([curve_pieces(curves.get(i), rest[i], t0, t1, fps, dense) for i in range(len(rest))])
 
 
 def _min_gap(t1: float) -> float:
@@ -98,23 +100,15 @@ def _min_gap(t1: float) -> float:
 def euler_rotation_pieces(curves: dict[int, object], rest, order: str, t0: float, t1: float,
                           fps: float = DEFAULT_FPS) -> Pieces:
     """Quaternion pieces of Euler curves: constant where every angle is constant, else sampled."""
-    e = property_pieces(curves, rest, t0, t1, fps)
+    e = property_pieces(curves, rest, t0, t1, fps, dense=True)
 
     def raw(times):
         return quat_from_euler(e.truth(np.asarray(times, dtype=np.float64)), order)
 
     degree = np.where(e.degree == 0, 0, OTHER).astype(np.int8)
-    truth = raw
-    other = np.flatnonzero(degree == OTHER)
-    if other.size:
-        # The sampler refines on the frame grid, then twice it, checking quarter points, and the
-        # error check asks for the quarter points of the keys it kept: the three curves evaluated
-        # once at all those times (one sample call per curve instead of one per question).
-        truth = MemoTruth(raw, 4)
-        truth(refinement_times(e.breaks[other], e.breaks[other + 1], fps, levels=2))
     zero = np.zeros((e.count, 4))
     return Pieces(e.breaks, degree, quat_from_euler(e.v0, order), quat_from_euler(e.v1, order), zero, zero.copy(),
-                  truth)
+                  raw)
 
 
 def track_pieces(track: RotationTrack, t0: float, t1: float) -> Pieces:

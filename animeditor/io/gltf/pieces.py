@@ -25,7 +25,7 @@ import numpy as np
 
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.curve import Curve
-from animeditor.core.curves.curve_eval import DEFAULT_FPS, cycle_time
+from animeditor.core.curves.curve_eval import DEFAULT_FPS, cycle_time, dense_sampler
 from animeditor.core.curves.easing import resolve_easing
 
 OTHER = -1
@@ -272,15 +272,19 @@ def fit_pieces(truth: Callable[[np.ndarray], np.ndarray], breaks: np.ndarray, de
     return Pieces(breaks, deg, v0, v1, d0, d1, truth)
 
 
-def curve_pieces(curve: Curve | None, rest: float, t0: float, t1: float, fps: float = DEFAULT_FPS) -> Pieces:
+def curve_pieces(curve: Curve | None, rest: float, t0: float, t1: float, fps: float = DEFAULT_FPS,
+                 dense: bool = False) -> Pieces:
     """The pieces of one scalar channel over [t0, t1]: a curve, or its rest value when None. Its
-    truth is ``curve.sample`` at ``fps`` (the document's: Blender's 1e-4-frame key snap)."""
+    truth is ``curve.sample`` at ``fps`` (the document's: Blender's 1e-4-frame key snap); ``dense``:
+    the truth will be sampled finely (a sampled channel's refinement), so a Bezier curve keeps a
+    table (:func:`~animeditor.core.curves.curve_eval.dense_sampler`)."""
     if curve is None or len(curve) == 0:
         return constant_pieces([rest if curve is None else 0.0], t0, t1)
     breaks = curve_breaks(curve, t0, t1)
+    sample = dense_sampler(curve, fps) if dense else (lambda t: curve.sample(t, fps))
 
     def truth(times):
-        return curve.sample(np.asarray(times, dtype=np.float64), fps).reshape(-1, 1)
+        return sample(np.asarray(times, dtype=np.float64)).reshape(-1, 1)
 
     return fit_pieces(truth, breaks, _piece_degrees(curve, breaks))
 

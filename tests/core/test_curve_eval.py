@@ -10,7 +10,7 @@ import pytest
 from animeditor.core import vocabulary as V
 from animeditor.core.curves.bezier_eval import BezierTable, horner, segment_polynomials, solve_s
 from animeditor.core.curves.curve import Curve, Key
-from animeditor.core.curves.curve_eval import evaluate_segments, sample_curve
+from animeditor.core.curves.curve_eval import dense_sampler, evaluate_segments, sample_curve
 from animeditor.core.curves.easing import ease, resolve_easing
 
 
@@ -139,6 +139,29 @@ def test_tabulated_path_agrees_with_the_solver_including_degenerate_segments():
     slope_bound = (np.abs(cy[1]) + 2 * np.abs(cy[2]) + 3 * np.abs(cy[3]))[seg]
     assert (np.abs(table.evaluate(t) - exact) <= 1e-9 * slope_bound + 1e-15).all()
     np.testing.assert_allclose(evaluate_segments(c, t, seg), exact, rtol=0, atol=1e-12)
+
+
+def test_a_dense_sampler_gives_sample_curve_at_few_times_per_call_including_cycles_and_key_snaps():
+    # An export's refinement asks a few hundred times per call: the curve's table is built once, and
+    # every answer is sample_curve's (the per-sample solver's) to the table's accuracy, with the
+    # key snap, cycle seams and cycle offset as sample_curve applies them.
+    rng = np.random.default_rng(5)
+    times = np.cumsum(rng.uniform(0.05, 0.4, 40))
+    values = np.cumsum(rng.normal(size=40))
+    keys = [Key(str(i), float(t), float(v)) for i, (t, v) in enumerate(zip(times, values))]
+    fps = 30.0
+    for before, after in (("constant", "constant"), ("cycle", "cycle_offset"), ("ping_pong", "linear")):
+        c = Curve.from_keys("o/location[0]", keys, extrapolation_before=before, extrapolation_after=after)
+        sample = dense_sampler(c, fps)
+        span = times[-1] - times[0]
+        for _ in range(5):
+            t = np.sort(rng.uniform(times[0] - span, times[-1] + span, 300))
+            t[:5] = times[[0, 3, 9, 20, 39]] + rng.uniform(-0.5e-4, 0.5e-4, 5) / fps   # within the key snap
+            got, want = sample(t), sample_curve(c, t, fps)
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+            np.testing.assert_array_equal(got[:5], want[:5])   # snapped: the keys' own values
+    linear = Curve.from_keys("o/location[1]", [Key("a", 0.0, 1.0, interp="linear"), Key("b", 1.0, 3.0)])
+    np.testing.assert_array_equal(dense_sampler(linear, fps)(np.array([0.25, 2.0])), [1.5, 3.0])
 
 
 def test_bezier_peak_auto_clamped():

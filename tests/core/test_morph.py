@@ -12,7 +12,7 @@ from animeditor.core.mesh.morph import (MorphTopologyError, blend, blend_mesh, b
                                    build_morph_targets, normalize_rows)
 from animeditor.core.mesh.morph_objects import (TargetSpec, clamped_weights, morph_mesh_object, morph_mesh_spec,
                                            morph_problems, weight_curve)
-from animeditor.core.mesh.morph_shapes import make_morph_shape, welded_normals
+from animeditor.core.mesh.morph_shapes import coincident_groups, make_morph_shape, welded_normals
 from animeditor.core.mesh.primitives import cube, icosphere
 
 NAMES = ("smile", "blink", "puff")
@@ -198,3 +198,19 @@ def test_at_each_key_time_the_evaluated_mesh_is_exactly_the_keyed_target(face):
     halfway = clamped_weights(spec, evaluate(doc, 1.5).objects["f"].value("morph_weight"))
     assert 0 < halfway[0] < 1 and 0 < halfway[1] < 1
     np.testing.assert_allclose(blend_positions(mt, halfway), longhand(base, targets, halfway), atol=2e-6)
+
+
+def test_coincident_groups_are_the_ids_of_unique_rows():
+    rng = np.random.default_rng(3)
+    p = rng.integers(-2, 3, (5000, 3)).astype(np.float64)
+    p[rng.random(5000) < 0.2, 1] = -0.0       # -0.0 and 0.0 are one position
+    _, inverse = np.unique(p, axis=0, return_inverse=True)
+    np.testing.assert_array_equal(coincident_groups(p), inverse.reshape(-1))
+    assert coincident_groups(np.zeros((0, 3))).shape == (0,)
+
+
+def test_every_face_expression_has_the_normals_of_its_own_seam_and_poles_welded():
+    for name in ("face", "face_smile", "face_blink", "face_puff", "cube", "star"):
+        for params in ({}, {"segments": 48, "rings": 20}):
+            mesh = make_morph_shape(name, **params)
+            np.testing.assert_array_equal(mesh.normals, welded_normals(mesh.positions, mesh.faces))

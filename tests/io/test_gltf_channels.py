@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from animeditor.core.curves.curve import Curve, Key
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.io.gltf.channels import (
-    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, as_stored, build_sampler, evaluate_keys,
+    CUBICSPLINE, JUMP_WIDTH_S, LINEAR, SAMPLE_TOLERANCE, STEP, as_stored, build_sampler, evaluate_keys,
 )
 from animeditor.io.gltf.motion import euler_rotation_pieces, track_pieces
 from animeditor.io.gltf.pieces import curve_pieces, stack_pieces
@@ -157,3 +157,41 @@ def test_nlerp_and_squad_tracks_are_sampled(interp):
     got = Slerp(keys.times, Rotation.from_quat(as_stored(keys).values[:, [1, 2, 3, 0]]))(t)
     want = Rotation.from_quat(track.sample(t)[:, [1, 2, 3, 0]])
     assert (want.inv() * got).magnitude().max() < 1e-4
+
+
+
+def _exact_and_sampled_pieces():
+    """Channels whose keys need no jump pair: STEP with a left-continuous seam (a cycle's), exact
+    LINEAR and CUBICSPLINE, and sampled Euler rotations."""
+    step = Curve.from_keys("a/scale[0]", [Key("a", 0.0, 1.0, interp="constant"), Key("b", 0.4, 2.0, interp="constant"),
+                                          Key("c", 0.9, 2.0, interp="constant")],  # seams: left-continuous
+                           extrapolation_before="cycle", extrapolation_after="cycle")
+    linear = Curve.from_keys("a/location[0]", [Key(f"k{i}", 0.1 * i, math.sin(i), interp="linear") for i in range(12)])
+    cubic = Curve.from_keys("a/location[1]", [
+        _free(0, 0.0, 0.0, (-0.2, 0.0), (0.2, 0.6)), _free(1, 0.6, 1.0, (0.4, 1.4), (1.0, 0.2)),
+        _free(2, 1.8, 0.5, (1.4, 0.5), (2.0, 0.5))])
+    euler = {i: Curve.from_keys(f"a/rotation_euler[{i}]", [Key(f"k{j}", 0.25 * j, 0.7 * math.sin(j + i) * (i + 1))
+                                                           for j in range(9)]) for i in range(3)}
+    return [
+        (stack_pieces([curve_pieces(step, 0.0, -1.0, 3.0)]), {}),
+        (stack_pieces([curve_pieces(linear, 0.0, 0.0, 1.5)]), {}),
+        (stack_pieces([curve_pieces(cubic, 0.0, 0.0, 1.8)]), {}),
+        (euler_rotation_pieces(euler, (0.0, 0.0, 0.0), "XYZ", 0.0, 2.0, FPS), {"allowed": (STEP,), "rotation": True}),
+    ]
+
+
+@pytest.mark.parametrize("case", range(4))
+def test_keys_assembled_at_once_are_the_key_by_key_loops(case):
+    pieces, kw = _exact_and_sampled_pieces()[case]
+    fast, fast_fit = build_sampler(pieces, fps=FPS, **kw)
+    loop, loop_fit = build_sampler(pieces, fps=FPS, assemble_at_once=False, **kw)
+    assert fast.interpolation == loop.interpolation
+    np.testing.assert_array_equal(fast.times, loop.times)
+    np.testing.assert_array_equal(fast.values, loop.values)
+    if fast.interpolation == CUBICSPLINE:
+        np.testing.assert_array_equal(fast.in_tangents, loop.in_tangents)
+        np.testing.assert_array_equal(fast.out_tangents, loop.out_tangents)
+    assert fast_fit == loop_fit
+    if case == 0:   # the cycle's seams: the key after each left-continuous seam sits just past it
+        assert fast.interpolation == STEP
+        np.testing.assert_allclose(fast.times[[5, 7, 9]], np.array([0.9, 1.8, 2.7]) + JUMP_WIDTH_S, rtol=0, atol=1e-12)

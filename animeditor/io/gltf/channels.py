@@ -326,11 +326,14 @@ def choose_interpolation(max_degree: int, allowed: tuple[str, ...]) -> str | Non
 
 
 def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LINEAR, CUBICSPLINE),
-                  rotation: bool = False, tol: float = SAMPLE_TOLERANCE) -> tuple[SamplerKeys, ChannelFit]:
+                  rotation: bool = False, tol: float = SAMPLE_TOLERANCE,
+                  assemble_at_once: bool = True) -> tuple[SamplerKeys, ChannelFit]:
     """Sampler keys for the channel ``p`` over its breaks, and how well they fit.
 
     ``allowed``: the interpolations that mean what the channel means (quaternion tracks: STEP and
     LINEAR = slerp; Euler angles: STEP only, since glTF has no Euler; vectors: all three).
+    ``assemble_at_once=False``: keys always by the key-by-key loop (the reference the assembly at
+    once, used wherever no jump needs two keys, is tested against).
     """
     k = p.count
     deg = p.degree
@@ -361,7 +364,7 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
         # level asked the model there already.
         p = replace(p, truth=MemoTruth(p.truth, p.width, seen))
 
-    if interpolation == STEP or not jump.any():
+    if assemble_at_once and (interpolation == STEP or not jump.any()):
         keys = _keys_without_jumps(p, interpolation, samples, end_value, rights, right_continuous, rotation)
         windows_arr = np.array(sample_windows if sampled else [], dtype=np.float64)
         error = measure(keys, p.truth, windows_arr, rotation)

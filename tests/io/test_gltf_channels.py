@@ -195,3 +195,30 @@ def test_keys_assembled_at_once_are_the_key_by_key_loops(case):
     if case == 0:   # the cycle's seams: the key after each left-continuous seam sits just past it
         assert fast.interpolation == STEP
         np.testing.assert_allclose(fast.times[[5, 7, 9]], np.array([0.9, 1.8, 2.7]) + JUMP_WIDTH_S, rtol=0, atol=1e-12)
+
+
+def test_euler_rotations_sampled_together_are_each_sampled_alone():
+    # The exporter samples every object's Euler rotation in one refinement pass (in batches of
+    # channels); each channel must get exactly the keys and the fit it gets sampled alone, whatever
+    # its order, its keys, or the batch it lands in.
+    from animeditor.io.gltf.motion import presample_rotations
+
+    rng = np.random.default_rng(11)
+    pieces = {}
+    for k, order in enumerate(["XYZ", "ZXY", "XYZ", "YZX", "XYZ", "ZYX"]):
+        n = 6 + 3 * k
+        times = np.cumsum(rng.uniform(0.05, 0.3, n))
+        curves = {i: Curve.from_keys(f"o{k}/rotation_euler[{i}]",
+                                     [Key(f"k{j}", float(t), float(v)) for j, (t, v)
+                                      in enumerate(zip(times, np.cumsum(rng.normal(0, 0.6, n))))])
+                  for i in range(3) if i != k % 3}   # one angle at rest (no curve)
+        pieces[f"o{k}"] = euler_rotation_pieces(curves, (0.0, 0.3, -0.2), order, 0.0, float(times[-1]) + 0.2, FPS)
+    for rows in (2_000, 40):   # one batch; and a batch per channel or two
+        together = presample_rotations(pieces, FPS, rows_per_batch=rows)
+        assert set(together) == set(pieces)
+        for owner, p in pieces.items():
+            alone, alone_fit = build_sampler(p, fps=FPS, allowed=(STEP,), rotation=True)
+            batched, batched_fit = build_sampler(p, fps=FPS, allowed=(STEP,), rotation=True, presampled=together[owner])
+            np.testing.assert_array_equal(batched.times, alone.times)
+            np.testing.assert_array_equal(batched.values, alone.values)
+            assert batched_fit == alone_fit and alone_fit.method == "sampled" and not alone_fit.unmet

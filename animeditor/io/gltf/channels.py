@@ -16,6 +16,7 @@ model at the quarter points of every key interval using the float32 values the f
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 
@@ -211,14 +212,15 @@ def _distance(a: np.ndarray, b: np.ndarray, rotation: bool) -> np.ndarray:
 def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.ndarray, ...]:
     """Narrow each interval (lo, hi) by bisection onto where its value changes most, until it is at
     most JUMP_WIDTH_S wide: a jump inside a sampled piece (say, a bank angle following a curvature
-    that is discontinuous at a path's control points) becomes two keys that close."""
+    that is discontinuous at a path's control points) becomes two keys that close.
+    ``truth(times, intervals)``: the model at times inside the intervals of those indices."""
     lo_t, hi_t, lo_v, hi_v = lo_t.copy(), hi_t.copy(), lo_v.copy(), hi_v.copy()
     for _ in range(60):
         wide = np.flatnonzero(hi_t - lo_t > JUMP_WIDTH_S)
         if wide.size == 0:
             break
         mid_t = 0.5 * (lo_t[wide] + hi_t[wide])
-        mid_v = truth(mid_t)
+        mid_v = truth(mid_t, wide)
         left = _distance(lo_v[wide], mid_v, rotation) >= _distance(mid_v, hi_v[wide], rotation)
         go_left, go_right = wide[left], wide[~left]
         hi_t[go_left], hi_v[go_left] = mid_t[left], mid_v[left]
@@ -226,24 +228,69 @@ def _locate_jumps(truth, lo_t, hi_t, lo_v, hi_v, rotation: bool) -> tuple[np.nda
     return lo_t, hi_t, lo_v, hi_v
 
 
-def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol: float):
-    """Interior samples of the pieces ``which``: ({piece: (times (m,), values (m, c))}, jump window
-    start times, the finest rate used, whether some piece stayed above ``tol``, and what the model
-    gave at the last level of every piece (its samples and check points: what the error measure
-    asks again) as sorted (times, values))."""
-    out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-    windows: list[float] = []
-    pending = np.asarray(which, dtype=np.intp)
-    finest, unmet = 0.0, False
-    seen_t: list[np.ndarray] = []
-    seen_v: list[np.ndarray] = []
+@dataclass(frozen=True, slots=True, eq=False)
+class Presampled:
+    """What the sampling of one channel's pieces found (see :func:`sample_channels`): per piece its
+    interior samples ``{piece: (times (m,), values (m, c))}``, the jump windows' start times, the
+    finest rate used, and what the model gave at the last level of every piece (its samples and
+    check points, asked again by the error measure) as sorted (times, values), or None."""
+
+    samples: dict
+    windows: list
+    finest: float
+    seen: tuple | None
+
+
+def _lane_slices(lanes: np.ndarray, count: int) -> np.ndarray:
+    """Bounds (count + 1,) of each lane's run in ``lanes`` (sorted, non-decreasing)."""
+    return np.searchsorted(lanes, np.arange(count + 1))
+
+
+def lane_truth(truths) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """A model of several channels, ``(times (m,), lanes (m,) sorted) -> (m, c)``, from one truth
+    per channel: each channel's run of times in one call of its own truth."""
+    truths = list(truths)
+
+    def truth(t, lanes):
+        bounds = _lane_slices(lanes, len(truths))
+        parts = [truths[k](t[bounds[k]:bounds[k + 1]]) for k in np.flatnonzero(np.diff(bounds)).tolist()]
+        return np.concatenate(parts) if parts else np.zeros((0, 1))
+
+    return truth
+
+
+def sample_channels(channels: list[tuple[Pieces, np.ndarray]], fps: float, rotation: bool, tol: float,
+                    truth: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None) -> list[Presampled]:
+    """Sample the pieces ``which`` of every channel ``(pieces, which)`` (all of one width), level by
+    level over all channels at once: on the frame grid, then twice it, ... until slerp (rotations)
+    or linear interpolation between a piece's samples is within ``tol`` at the quarter points of
+    every interval. ``truth(times, lanes)`` evaluates the channels' models together (default: each
+    channel's own ``truth`` on its run of times; see :func:`lane_truth`). Each channel gets what
+    sampling it alone would give."""
+    if truth is None:
+        truth = lane_truth([pieces.truth for pieces, _ in channels])
+    n_lanes = len(channels)
+    width = channels[0][0].width if channels else 1
+    which_all = [np.asarray(w, dtype=np.intp) for _, w in channels]
+    A = np.concatenate([p.breaks[w] for (p, _), w in zip(channels, which_all)]) if channels else np.zeros(0)
+    B = np.concatenate([p.breaks[w + 1] for (p, _), w in zip(channels, which_all)]) if channels else np.zeros(0)
+    V0 = np.concatenate([p.v0[w] for (p, _), w in zip(channels, which_all)]).reshape(-1, width) if channels else np.zeros((0, width))
+    V1 = np.concatenate([p.v1[w] for (p, _), w in zip(channels, which_all)]).reshape(-1, width) if channels else np.zeros((0, width))
+    LANE = np.repeat(np.arange(n_lanes), [w.size for w in which_all])
+    LOCAL = np.concatenate(which_all) if channels else np.zeros(0, dtype=np.intp)
+    out: list[dict] = [{} for _ in range(n_lanes)]
+    windows: list[list[float]] = [[] for _ in range(n_lanes)]
+    finest = np.zeros(n_lanes)
+    seen_parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    pending = np.arange(A.shape[0])
     for level in range(MAX_REFINEMENT + 1):
         if pending.size == 0:
             break
         rate = fps * 2.0 ** level
-        a, b = p.breaks[pending], p.breaks[pending + 1]
+        a, b = A[pending], B[pending]
+        lanes = LANE[pending]
         st, sp = _grid_samples(a, b, rate, 0.25 / rate)
-        sv = p.truth(st) if st.size else np.zeros((0, p.width))
+        sv = truth(st, lanes[sp]) if st.size else np.zeros((0, width))
         # Keys per piece: its start, the samples, its end (the samples come sorted, piece by piece:
         # the order _level_keys's lexsort gives); the check points as _level_keys computes them.
         n = pending.size
@@ -257,13 +304,14 @@ def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol
         kt[key_start], kt[inner], kt[at_b] = a, st, b
         kp = np.empty(total, dtype=np.intp)
         kp[key_start], kp[inner], kp[at_b] = np.arange(n), sp, np.arange(n)
-        kv = np.empty((total, p.width))
-        kv[key_start], kv[inner], kv[at_b] = p.v0[pending], sv, p.v1[pending]
+        kv = np.empty((total, width))
+        kv[key_start], kv[inner], kv[at_b] = V0[pending], sv, V1[pending]
         lo = np.flatnonzero(kp[1:] == kp[:-1])   # every key but the pieces' ends starts an interval
         hi = lo + 1
         ct = (kt[lo][:, None] + (kt[hi] - kt[lo])[:, None] * _CHECK_FRACTIONS[None, :]).reshape(-1)
         model = _at_fractions(kv[lo], kv[hi], rotation)
-        cv = p.truth(ct) if ct.size else np.zeros((0, p.width))
+        interval_lane = lanes[kp[lo]]
+        cv = truth(ct, np.repeat(interval_lane, 3)) if ct.size else np.zeros((0, width))
         err = _errors(cv, model, rotation) if ct.size else np.zeros(0)
         interval_err = err.reshape(-1, 3).max(axis=1) if err.size else np.zeros(0)
         # A piece's intervals are consecutive (counts + 1 of them): its error is their largest.
@@ -277,42 +325,56 @@ def _sample_pieces(p: Pieces, which: np.ndarray, fps: float, rotation: bool, tol
             is_sample = np.ones(lo.size, dtype=bool)
             is_sample[sample_start + np.arange(n) + counts] = False   # each piece's last interval ends at b
             rows_t = np.concatenate([ct.reshape(-1, 3), kt[hi][:, None]], axis=1)[finished]
-            rows_v = np.concatenate([cv.reshape(-1, 3, p.width), kv[hi][:, None]], axis=1)[finished]
+            rows_v = np.concatenate([cv.reshape(-1, 3, width), kv[hi][:, None]], axis=1)[finished]
             keep = np.ones(rows_t.shape, dtype=bool)
             keep[:, 3] = is_sample[finished]
-            seen_t.append(rows_t[keep])
-            seen_v.append(rows_v[keep])
+            seen_parts.append((rows_t[keep], rows_v[keep],
+                               np.repeat(interval_lane[finished], keep.sum(axis=1))))
         extra: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
         if last and np.any(piece_err > tol):
             bad = np.flatnonzero(interval_err > tol)
-            jl, jh, jvl, jvh = _locate_jumps(p.truth, kt[lo][bad], kt[hi][bad], kv[lo][bad], kv[hi][bad], rotation)
-            for i, j in enumerate(bad):
+            bad_lanes = interval_lane[bad]
+            jl, jh, jvl, jvh = _locate_jumps(lambda t, sel: truth(t, bad_lanes[sel]), kt[lo][bad], kt[hi][bad],
+                                             kv[lo][bad], kv[hi][bad], rotation)
+            for i, j in enumerate(bad.tolist()):
                 piece = int(kp[lo][j])
-                keep = [(t, v) for t, v, orig in ((jl[i], jvl[i], kt[lo][j]), (jh[i], jvh[i], kt[hi][j])) if t != orig]
-                extra.setdefault(piece, []).extend(keep)
-                windows.append(float(jl[i]))
+                keep_j = [(t, v) for t, v, orig in ((jl[i], jvl[i], kt[lo][j]), (jh[i], jvh[i], kt[hi][j]))
+                          if t != orig]
+                extra.setdefault(piece, []).extend(keep_j)
+                windows[int(bad_lanes[i])].append(float(jl[i]))
         for j in np.flatnonzero(done).tolist():
             first = int(sample_start[j])
             times, values = st[first:first + int(counts[j])], sv[first:first + int(counts[j])]
             if j in extra:
                 times = np.concatenate([times, [t for t, _ in extra[j]]])
-                values = np.concatenate([values, np.array([v for _, v in extra[j]]).reshape(-1, p.width)])
+                values = np.concatenate([values, np.array([v for _, v in extra[j]]).reshape(-1, width)])
                 order_j = np.argsort(times, kind="stable")
                 times, values = times[order_j], values[order_j]
-            out[int(pending[j])] = (times, values)
-        if np.any(done & (counts > 0)):
-            finest = max(finest, rate)
+            g = int(pending[j])
+            out[int(LANE[g])][int(LOCAL[g])] = (times, values)
+        finest[lanes[done & (counts > 0)]] = rate   # (rates only grow: the last one is the finest)
         pending = pending[~done]
-    seen = None
-    if seen_t:
-        # Sorted runs, one per level: a stable sort (timsort) merges them.
-        t = np.concatenate(seen_t)
-        order = np.argsort(t, kind="stable")
-        t, v = t[order], np.concatenate(seen_v)[order]
-        first = np.ones(t.shape[0], dtype=bool)
-        first[1:] = t[1:] > t[:-1]
-        seen = (t[first], v[first])
-    return out, windows, finest, unmet, seen
+    return [Presampled(out[k], windows[k], float(finest[k]), _seen_of(seen_parts, k, n_lanes, width))
+            for k in range(n_lanes)]
+
+
+def _seen_of(parts, lane: int, n_lanes: int, width: int):
+    """Lane ``lane``'s sorted, distinct (times, values) from every level's (times, values, lanes)."""
+    ts, vs = [], []
+    for t, v, lanes in parts:
+        lo, hi = np.searchsorted(lanes, [lane, lane + 1])
+        if hi > lo:
+            ts.append(t[lo:hi])
+            vs.append(v[lo:hi])
+    if not ts:
+        return None
+    # Sorted runs, one per level: a stable sort (timsort) merges them.
+    t = np.concatenate(ts)
+    order = np.argsort(t, kind="stable")
+    t, v = t[order], np.concatenate(vs)[order]
+    first = np.ones(t.shape[0], dtype=bool)
+    first[1:] = t[1:] > t[:-1]
+    return t[first], v[first].reshape(-1, width)
 
 
 def choose_interpolation(max_degree: int, allowed: tuple[str, ...]) -> str | None:
@@ -325,22 +387,32 @@ def choose_interpolation(max_degree: int, allowed: tuple[str, ...]) -> str | Non
     return None
 
 
+def pieces_to_sample(p: Pieces, allowed: tuple[str, ...]) -> np.ndarray | None:
+    """The pieces :func:`build_sampler` samples (those neither constant nor, where LINEAR is allowed,
+    linear), or None when no allowed interpolation covers the channel exactly and nothing is sampled."""
+    deg = p.degree
+    if choose_interpolation(int(deg.min()) if np.any(deg < 0) else int(deg.max()), allowed) is not None:
+        return None
+    return np.flatnonzero(~((deg == 0) | ((deg == 1) & (LINEAR in allowed))))
+
+
 def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LINEAR, CUBICSPLINE),
                   rotation: bool = False, tol: float = SAMPLE_TOLERANCE,
-                  assemble_at_once: bool = True) -> tuple[SamplerKeys, ChannelFit]:
+                  assemble_at_once: bool = True, presampled: Presampled | None = None
+                  ) -> tuple[SamplerKeys, ChannelFit]:
     """Sampler keys for the channel ``p`` over its breaks, and how well they fit.
 
     ``allowed``: the interpolations that mean what the channel means (quaternion tracks: STEP and
     LINEAR = slerp; Euler angles: STEP only, since glTF has no Euler; vectors: all three).
     ``assemble_at_once=False``: keys always by the key-by-key loop (the reference the assembly at
-    once, used wherever no jump needs two keys, is tested against).
+    once, used wherever no jump needs two keys, is tested against). ``presampled``: the sampling of
+    the pieces to sample (:func:`pieces_to_sample`), done already with other channels'.
     """
     k = p.count
     deg = p.degree
-    interpolation = choose_interpolation(int(deg.min()) if np.any(deg < 0) else int(deg.max()), allowed)
-    sampled = interpolation is None
-    if sampled:
-        interpolation = LINEAR
+    to_sample = pieces_to_sample(p, allowed)
+    sampled = to_sample is not None
+    interpolation = LINEAR if sampled else choose_interpolation(int(deg.max()), allowed)
     scale = max(1.0, float(np.max(np.abs(np.concatenate([p.v0, p.v1]))))) if k else 1.0
     end_value = p.truth(p.breaks[-1:])[0]
     # Jumps between pieces (and at the very end, where the model's value at t1 may differ).
@@ -358,8 +430,10 @@ def build_sampler(p: Pieces, *, fps: float, allowed: tuple[str, ...] = (STEP, LI
     samples: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     finest = 0.0
     if sampled:
-        keep_ends = (deg == 0) | ((deg == 1) & (LINEAR in allowed))
-        samples, sample_windows, finest, _, seen = _sample_pieces(p, np.flatnonzero(~keep_ends), fps, rotation, tol)
+        if presampled is None:
+            presampled = sample_channels([(p, to_sample)], fps, rotation, tol)[0]
+        samples, sample_windows, finest, seen = (presampled.samples, presampled.windows, presampled.finest,
+                                                 presampled.seen)
         # The error measure asks again at the check points of the kept keys: the sampling's last
         # level asked the model there already.
         p = replace(p, truth=MemoTruth(p.truth, p.width, seen))
@@ -522,5 +596,5 @@ def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> fl
 
 
 __all__ = ["CUBICSPLINE", "JUMP_WIDTH_S", "LINEAR", "MAX_REFINEMENT", "SAMPLE_TOLERANCE", "STEP", "ChannelFit",
-           "MemoTruth", "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys", "measure",
-           "refinement_times"]
+           "MemoTruth", "Presampled", "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys",
+           "lane_truth", "measure", "pieces_to_sample", "refinement_times", "sample_channels"]

@@ -45,7 +45,8 @@ from animeditor.io.gltf.buffer import FLOAT, BufferBuilder, glb_bytes, gltf_text
 from animeditor.io.gltf.channels import CUBICSPLINE, JUMP_WIDTH_S, LINEAR, SamplerKeys, build_sampler, evaluate_keys
 from animeditor.io.gltf.modifiers import EvaluatedTruth, check_times, evaluated_locals, modifier_truths
 from animeditor.io.gltf.motion import (
-    ChannelPlan, curves_by_component, object_channels, property_pieces, sampled_pieces,
+    ChannelPlan, curves_by_component, euler_pieces_of, object_channels, presample_rotations, property_pieces,
+    sampled_pieces,
 )
 from animeditor.io.gltf.morph_export import MORPH_KINDS, weight_values, weights_plan
 from animeditor.io.gltf.scene import SceneParts, add_nodes
@@ -283,13 +284,21 @@ def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple
             out.append(got)
         return out
 
+    moving = [oid for oid in document.objects if (only is None or oid in only) and oid not in parts.skinned]
+    # Euler rotations are sampled for all objects together (one refinement pass over all of them).
+    euler_pieces = {oid: p for oid in moving
+                    if (p := euler_pieces_of(document, oid, curves.get(oid, {}), t0, t1, baked.get(oid))) is not None}
+    step(lo + 0.1 * (hi - lo))
+    euler_sampled = presample_rotations(euler_pieces, document.fps)
+    step(lo + 0.5 * (hi - lo))
     for i, oid in enumerate(document.objects):
         if only is not None and oid not in only:
             continue
         own = curves.get(oid, {})
+        euler = (euler_pieces[oid], euler_sampled.get(oid)) if oid in euler_pieces else None
         plans[oid] = ([] if oid in parts.skinned else   # glTF ignores a skinned mesh node's transform
                       object_channels(document, oid, own, t0, t1, baked=baked.get(oid),
-                                      keep_constant=keep_constant))
+                                      keep_constant=keep_constant, euler=euler))
         if document.objects[oid].kind == "armature":
             bones[oid] = bone_plans(document, oid, curves, t0, t1, pose_at, keep_constant=keep_constant)
         if oid in parts.mesh_of and "targets" in parts.meshes[parts.mesh_of[oid]]["primitives"][0]:
@@ -305,7 +314,7 @@ def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple
                                                    own, t0, t1)
             pointer_plans += texture
             notes += texture_notes
-        step(lo + (hi - lo) * (i + 1) / count)
+        step(lo + (hi - lo) * (0.5 + 0.5 * (i + 1) / count))
     for oid in _check_objects(document, plans, trs0, t0, t1):
         if oid in parts.skinned:   # its transform held still in the check: it moves, and glTF cannot say so
             notes.append(f"{oid}: the skinned mesh object's own transform is animated, which glTF cannot "

@@ -28,7 +28,8 @@ from animeditor.core.rotation.quaternion_keys import QUAT_CONSTANT, QUAT_SLERP
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.target import parse_target
 from animeditor.io.gltf.channels import (
-    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, SamplerKeys, build_sampler,
+    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, Presampled, SamplerKeys, build_sampler, lane_truth,
+    pieces_to_sample, sample_channels,
 )
 from animeditor.io.gltf.pieces import OTHER, Pieces, curve_pieces, one_sided, stack_pieces
 
@@ -101,14 +102,63 @@ def euler_rotation_pieces(curves: dict[int, object], rest, order: str, t0: float
                           fps: float = DEFAULT_FPS) -> Pieces:
     """Quaternion pieces of Euler curves: constant where every angle is constant, else sampled."""
     e = property_pieces(curves, rest, t0, t1, fps, dense=True)
-
-    def raw(times):
-        return quat_from_euler(e.truth(np.asarray(times, dtype=np.float64)), order)
-
     degree = np.where(e.degree == 0, 0, OTHER).astype(np.int8)
     zero = np.zeros((e.count, 4))
     return Pieces(e.breaks, degree, quat_from_euler(e.v0, order), quat_from_euler(e.v1, order), zero, zero.copy(),
-                  raw)
+                  EulerTruth(e.truth, order))
+
+
+class EulerTruth:
+    """The quaternions (m, 4) of Euler angles given by ``angles(times) -> (m, 3)`` in ``order``."""
+
+    def __init__(self, angles: Truth, order: str) -> None:
+        self.angles, self.order = angles, order
+
+    def __call__(self, times) -> np.ndarray:
+        return quat_from_euler(self.angles(np.asarray(times, dtype=np.float64)), self.order)
+
+
+def _euler_lane_truth(truths: list[EulerTruth]):
+    """Several Euler channels' model at (times, lanes): each channel's angles on its run of times,
+    then every order's quaternions in one conversion."""
+    angles = lane_truth([t.angles for t in truths])
+    orders = np.array([t.order for t in truths])
+
+    def truth(t, lanes):
+        a = angles(t, lanes)
+        lane_order = orders[lanes]
+        if (lane_order == lane_order[0]).all() if lane_order.size else True:
+            return quat_from_euler(a, str(lane_order[0])) if lane_order.size else np.zeros((0, 4))
+        out = np.empty((a.shape[0], 4))
+        for order in np.unique(lane_order).tolist():
+            rows = lane_order == order
+            out[rows] = quat_from_euler(a[rows], order)
+        return out
+
+    return truth
+
+
+def presample_rotations(channels: dict[str, Pieces], fps: float, tol: float = SAMPLE_TOLERANCE,
+                        rows_per_batch: int = 2_000) -> dict[str, Presampled]:
+    """The sampling of many objects' Euler rotation pieces (``{owner: pieces}`` from
+    :func:`euler_rotation_pieces`), done for all of them together, a batch of channels at a time
+    (about ``rows_per_batch`` pieces each): ``{owner: Presampled}`` for ``object_channels``.
+    Channels that are not sampled (constant keys: STEP) are left out."""
+    todo = [(owner, p, which) for owner, p in channels.items()
+            if isinstance(p.truth, EulerTruth) and (which := pieces_to_sample(p, (STEP,))) is not None and which.size]
+    out: dict[str, Presampled] = {}
+    start = 0
+    while start < len(todo):
+        stop, rows = start, 0
+        while stop < len(todo) and (stop == start or rows + todo[stop][2].size <= rows_per_batch):
+            rows += todo[stop][2].size
+            stop += 1
+        batch = todo[start:stop]
+        found = sample_channels([(p, which) for _, p, which in batch], fps, True, tol,
+                                truth=_euler_lane_truth([p.truth for _, p, _ in batch]))
+        out.update((owner, f) for (owner, _, _), f in zip(batch, found))
+        start = stop
+    return out
 
 
 def track_pieces(track: RotationTrack, t0: float, t1: float) -> Pieces:
@@ -175,8 +225,8 @@ def sampled_pieces(truth: Truth, t0: float, t1: float, fps: float, rotation: boo
 
 # ---------------------------------------------------------------------------- one object
 def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation: bool, source: str,
-          unit: str, tol: float, keep_constant: bool = False) -> ChannelPlan | None:
-    keys, fit = build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol)
+          unit: str, tol: float, keep_constant: bool = False, presampled: Presampled | None = None) -> ChannelPlan | None:
+    keys, fit = build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol, presampled=presampled)
     if rotation and keys.interpolation == CUBICSPLINE:
         norms = np.linalg.norm(keys.values, axis=1)
         if np.any(np.abs(norms - 1.0) > 1e-6):
@@ -188,15 +238,29 @@ def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation:
     return ChannelPlan(oid, path, keys, fit, source, unit, pieces.truth)
 
 
+def euler_pieces_of(document: Document, oid: str, curves: dict[str, dict[int, object]], t0: float, t1: float,
+                    baked: dict[str, Truth] | None = None) -> Pieces | None:
+    """The Euler rotation pieces ``object_channels`` would sample for ``oid``, or None when its
+    rotation is not its Euler curves' (a pose modifier's, a quaternion's, or none)."""
+    obj = channel_owner(document, oid)
+    if "rotation" in (baked or {}) or obj.rotation_mode == "quaternion" or not curves.get("rotation_euler"):
+        return None
+    return euler_rotation_pieces(curves["rotation_euler"], obj.value("rotation_euler"), obj.rotation_mode, t0, t1,
+                                 document.fps)
+
+
 def object_channels(document: Document, oid: str, curves: dict[str, dict[int, object]], t0: float, t1: float,
                     *, baked: dict[str, Truth] | None = None, tol: float = SAMPLE_TOLERANCE,
-                    keep_constant: bool = False) -> list[ChannelPlan]:
+                    keep_constant: bool = False,
+                    euler: tuple[Pieces, Presampled | None] | None = None) -> list[ChannelPlan]:
     """translation / rotation / scale channels of one object (those that change over [t0, t1]; all
     that have channels when ``keep_constant``: the node's static value is then not this animation's).
 
     ``baked``: truth functions replacing the model's own for ``"location"``/``"rotation"`` (the
     outputs of pose modifiers): (m,) times -> (m, 3) locations or (m, 4) quaternions (w, x, y, z).
     ``oid`` may name a bone (``"<armature>/bones[<bone>]"``): its pose channels, planned alike.
+    ``euler``: its Euler rotation pieces (:func:`euler_pieces_of`) and their sampling
+    (:func:`presample_rotations`, done with other objects'), when the caller has them.
     """
     obj = channel_owner(document, oid)
     fps = document.fps
@@ -218,19 +282,22 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
         pieces = quaternion_curve_pieces(curves["rotation_quaternion"], obj.value("rotation_quaternion"), t0, t1, fps)
         allowed, source = (STEP, CUBICSPLINE), "rotation_quaternion curves"
     elif obj.rotation_mode != "quaternion" and curves.get("rotation_euler"):
-        pieces = euler_rotation_pieces(curves["rotation_euler"], obj.value("rotation_euler"), obj.rotation_mode,
-                                       t0, t1, fps)
+        pieces = (euler[0] if euler is not None else
+                  euler_rotation_pieces(curves["rotation_euler"], obj.value("rotation_euler"), obj.rotation_mode,
+                                        t0, t1, fps))
         allowed, source = (STEP,), f"rotation_euler curves ({obj.rotation_mode})"
     else:
         pieces = None
     if pieces is not None:
         plans.append(_plan(oid, "rotation", pieces, fps, allowed=allowed, rotation=True, source=source,
-                           unit="rad", tol=tol, keep_constant=keep_constant))
+                           unit="rad", tol=tol, keep_constant=keep_constant,
+                           presampled=euler[1] if euler is not None else None))
     if curves.get("scale"):
         plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1, fps), fps,
                            allowed=vec, rotation=False, source="scale curves", unit="", tol=tol, keep_constant=keep_constant))
     return [p for p in plans if p is not None]
 
 
-__all__ = ["ChannelPlan", "channel_owner", "curves_by_component", "euler_rotation_pieces", "object_channels", "property_pieces",
+__all__ = ["ChannelPlan", "EulerTruth", "channel_owner", "curves_by_component", "euler_pieces_of", "euler_rotation_pieces",
+           "object_channels", "presample_rotations", "property_pieces",
            "quaternion_curve_pieces", "sampled_pieces", "track_of", "track_pieces"]

@@ -225,6 +225,11 @@ def fit_pieces(truth: Callable[[np.ndarray], np.ndarray], breaks: np.ndarray, de
     a, b = breaks[:-1], breaks[1:]
     h = b - a
     k = h.shape[0]
+    if k and not np.any(degree >= 0):
+        # Nothing to fit (every piece is to be sampled): only the ends' one-sided values are needed.
+        v0, v1 = one_sided(truth, a, 1, h), one_sided(truth, b, -1, h)
+        zero = np.zeros_like(v0)
+        return Pieces(breaks, np.full(k, OTHER, dtype=np.int8), v0, v1, zero, zero.copy(), truth)
     fit_t = a[:, None] + h[:, None] * _FIT_S[None, :]
     y = truth(fit_t.reshape(-1)).reshape(k, 4, -1)                       # (k, 4, c)
     c = y.shape[2]

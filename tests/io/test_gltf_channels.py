@@ -201,7 +201,7 @@ def test_euler_rotations_sampled_together_are_each_sampled_alone():
     # The exporter samples every object's Euler rotation in one refinement pass (in batches of
     # channels); each channel must get exactly the keys and the fit it gets sampled alone, whatever
     # its order, its keys, or the batch it lands in.
-    from animeditor.io.gltf.motion import presample_rotations
+    from animeditor.io.gltf.motion import sample_rotations
 
     rng = np.random.default_rng(11)
     pieces = {}
@@ -213,12 +213,36 @@ def test_euler_rotations_sampled_together_are_each_sampled_alone():
                                       in enumerate(zip(times, np.cumsum(rng.normal(0, 0.6, n))))])
                   for i in range(3) if i != k % 3}   # one angle at rest (no curve)
         pieces[f"o{k}"] = euler_rotation_pieces(curves, (0.0, 0.3, -0.2), order, 0.0, float(times[-1]) + 0.2, FPS)
-    for rows in (2_000, 40):   # one batch; and a batch per channel or two
-        together = presample_rotations(pieces, FPS, rows_per_batch=rows)
+    for rows, workers in ((2_000, 1), (40, 1), (40, 3)):   # one batch; a batch per channel or two, on threads
+        together = sample_rotations(pieces, FPS, rows_per_batch=rows, workers=workers)
         assert set(together) == set(pieces)
         for owner, p in pieces.items():
             alone, alone_fit = build_sampler(p, fps=FPS, allowed=(STEP,), rotation=True)
-            batched, batched_fit = build_sampler(p, fps=FPS, allowed=(STEP,), rotation=True, presampled=together[owner])
+            batched, batched_fit = together[owner]
             np.testing.assert_array_equal(batched.times, alone.times)
             np.testing.assert_array_equal(batched.values, alone.values)
             assert batched_fit == alone_fit and alone_fit.method == "sampled" and not alone_fit.unmet
+
+
+def test_a_step_that_raises_stops_the_threaded_sampling():
+    # A cancelled export: the progress callback raises in the caller's thread, and the exception
+    # comes out of sample_rotations at once (progress is reported in batch order, up to 1).
+    from animeditor.io.gltf import motion
+
+    curves = {i: Curve.from_keys(f"o/rotation_euler[{i}]", [Key(f"k{j}", 0.2 * j, math.sin(j + i)) for j in range(8)])
+              for i in range(3)}
+    pieces = {f"o{k}": euler_rotation_pieces(curves, (0.0, 0.0, 0.0), "XYZ", 0.0, 1.4, FPS) for k in range(12)}
+    calls = []
+
+    class Stop(Exception):
+        pass
+
+    def step(fraction):
+        calls.append(fraction)
+        raise Stop
+
+    with pytest.raises(Stop):
+        motion.sample_rotations(pieces, FPS, rows_per_batch=1, workers=2, step=step)
+    assert len(calls) == 1
+    done = motion.sample_rotations(pieces, FPS, rows_per_batch=1, workers=2, step=calls.append)
+    assert len(done) == 12 and calls[-1] == 1.0 and calls[1:] == sorted(calls[1:])

@@ -45,7 +45,7 @@ from animeditor.io.gltf.buffer import FLOAT, BufferBuilder, glb_bytes, gltf_text
 from animeditor.io.gltf.channels import CUBICSPLINE, JUMP_WIDTH_S, LINEAR, SamplerKeys, build_sampler, evaluate_keys
 from animeditor.io.gltf.modifiers import EvaluatedTruth, check_times, evaluated_locals, modifier_truths
 from animeditor.io.gltf.motion import (
-    ChannelPlan, curves_by_component, euler_pieces_of, object_channels, presample_rotations, property_pieces,
+    ChannelPlan, curves_by_component, euler_pieces_of, object_channels, sample_rotations, property_pieces,
     sampled_pieces,
 )
 from animeditor.io.gltf.morph_export import MORPH_KINDS, weight_values, weights_plan
@@ -289,8 +289,8 @@ def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple
     euler_pieces = {oid: p for oid in moving
                     if (p := euler_pieces_of(document, oid, curves.get(oid, {}), t0, t1, baked.get(oid))) is not None}
     step(lo + 0.1 * (hi - lo))
-    euler_sampled = presample_rotations(euler_pieces, document.fps)
-    step(lo + 0.5 * (hi - lo))
+    euler_sampled = sample_rotations(euler_pieces, document.fps,
+                                        step=lambda f: step(lo + (0.1 + 0.4 * f) * (hi - lo)))
     for i, oid in enumerate(document.objects):
         if only is not None and oid not in only:
             continue

@@ -15,6 +15,8 @@ What each property becomes:
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Callable
 
@@ -28,7 +30,7 @@ from animeditor.core.rotation.quaternion_keys import QUAT_CONSTANT, QUAT_SLERP
 from animeditor.core.rotation.track import RotationTrack
 from animeditor.core.target import parse_target
 from animeditor.io.gltf.channels import (
-    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, Presampled, SamplerKeys, build_sampler, lane_truth,
+    CUBICSPLINE, LINEAR, SAMPLE_TOLERANCE, STEP, ChannelFit, SamplerKeys, build_sampler, lane_truth,
     pieces_to_sample, sample_channels,
 )
 from animeditor.io.gltf.pieces import OTHER, Pieces, curve_pieces, one_sided, stack_pieces
@@ -138,26 +140,56 @@ def _euler_lane_truth(truths: list[EulerTruth]):
     return truth
 
 
-def presample_rotations(channels: dict[str, Pieces], fps: float, tol: float = SAMPLE_TOLERANCE,
-                        rows_per_batch: int = 2_000) -> dict[str, Presampled]:
-    """The sampling of many objects' Euler rotation pieces (``{owner: pieces}`` from
-    :func:`euler_rotation_pieces`), done for all of them together, a batch of channels at a time
-    (about ``rows_per_batch`` pieces each): ``{owner: Presampled}`` for ``object_channels``.
-    Channels that are not sampled (constant keys: STEP) are left out."""
+def sample_rotations(channels: dict[str, Pieces], fps: float, tol: float = SAMPLE_TOLERANCE,
+                     rows_per_batch: int = 2_000, workers: int | None = None,
+                     step: Callable[[float], None] | None = None) -> dict[str, tuple[SamplerKeys, ChannelFit]]:
+    """The sampler keys and fits of many objects' Euler rotations (``{owner: pieces}`` from
+    :func:`euler_rotation_pieces`), each what ``build_sampler`` gives it alone, with the sampling
+    done for all of them together, a batch of channels at a time (about ``rows_per_batch``
+    pieces each), for ``object_channels``. Channels that are not sampled (constant keys: STEP)
+    are left out.
+
+    Batches are independent and run on ``workers`` threads (default: up to 4, one per core; numpy
+    releases the GIL in its loops), so the result does not depend on how many. ``step(fraction)``
+    is called in the caller's thread as batches finish; if it raises (a cancelled export), batches
+    not yet started are dropped and the exception propagates."""
     todo = [(owner, p, which) for owner, p in channels.items()
             if isinstance(p.truth, EulerTruth) and (which := pieces_to_sample(p, (STEP,))) is not None and which.size]
-    out: dict[str, Presampled] = {}
+    batches: list[list[tuple[str, Pieces, np.ndarray]]] = []
     start = 0
     while start < len(todo):
         stop, rows = start, 0
         while stop < len(todo) and (stop == start or rows + todo[stop][2].size <= rows_per_batch):
             rows += todo[stop][2].size
             stop += 1
-        batch = todo[start:stop]
+        batches.append(todo[start:stop])
+        start = stop
+
+    def run(batch):
         found = sample_channels([(p, which) for _, p, which in batch], fps, True, tol,
                                 truth=_euler_lane_truth([p.truth for _, p, _ in batch]))
+        return [build_sampler(p, fps=fps, allowed=(STEP,), rotation=True, tol=tol, presampled=f)
+                for (_, p, _), f in zip(batch, found)]
+
+    workers = min(len(batches), 4, os.cpu_count() or 1) if workers is None else max(1, min(workers, len(batches)))
+    out: dict[str, tuple[SamplerKeys, ChannelFit]] = {}
+
+    def take(i, batch, found):
         out.update((owner, f) for (owner, _, _), f in zip(batch, found))
-        start = stop
+        if step is not None:
+            step((i + 1) / len(batches))
+
+    if workers <= 1:
+        for i, batch in enumerate(batches):
+            take(i, batch, run(batch))
+        return out
+    pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="gltf-sampling")
+    try:
+        futures = [pool.submit(run, batch) for batch in batches]
+        for i, (batch, future) in enumerate(zip(batches, futures)):
+            take(i, batch, future.result())
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return out
 
 
@@ -225,8 +257,9 @@ def sampled_pieces(truth: Truth, t0: float, t1: float, fps: float, rotation: boo
 
 # ---------------------------------------------------------------------------- one object
 def _plan(oid: str, path: str, pieces: Pieces, fps: float, *, allowed, rotation: bool, source: str,
-          unit: str, tol: float, keep_constant: bool = False, presampled: Presampled | None = None) -> ChannelPlan | None:
-    keys, fit = build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol, presampled=presampled)
+          unit: str, tol: float, keep_constant: bool = False,
+          built: tuple[SamplerKeys, ChannelFit] | None = None) -> ChannelPlan | None:
+    keys, fit = built or build_sampler(pieces, fps=fps, allowed=allowed, rotation=rotation, tol=tol)
     if rotation and keys.interpolation == CUBICSPLINE:
         norms = np.linalg.norm(keys.values, axis=1)
         if np.any(np.abs(norms - 1.0) > 1e-6):
@@ -252,15 +285,15 @@ def euler_pieces_of(document: Document, oid: str, curves: dict[str, dict[int, ob
 def object_channels(document: Document, oid: str, curves: dict[str, dict[int, object]], t0: float, t1: float,
                     *, baked: dict[str, Truth] | None = None, tol: float = SAMPLE_TOLERANCE,
                     keep_constant: bool = False,
-                    euler: tuple[Pieces, Presampled | None] | None = None) -> list[ChannelPlan]:
+                    euler: tuple[Pieces, tuple[SamplerKeys, ChannelFit] | None] | None = None) -> list[ChannelPlan]:
     """translation / rotation / scale channels of one object (those that change over [t0, t1]; all
     that have channels when ``keep_constant``: the node's static value is then not this animation's).
 
     ``baked``: truth functions replacing the model's own for ``"location"``/``"rotation"`` (the
     outputs of pose modifiers): (m,) times -> (m, 3) locations or (m, 4) quaternions (w, x, y, z).
     ``oid`` may name a bone (``"<armature>/bones[<bone>]"``): its pose channels, planned alike.
-    ``euler``: its Euler rotation pieces (:func:`euler_pieces_of`) and their sampling
-    (:func:`presample_rotations`, done with other objects'), when the caller has them.
+    ``euler``: its Euler rotation pieces (:func:`euler_pieces_of`) and their keys and fit
+    (:func:`sample_rotations`, done with other objects'), when the caller has them.
     """
     obj = channel_owner(document, oid)
     fps = document.fps
@@ -291,7 +324,7 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
     if pieces is not None:
         plans.append(_plan(oid, "rotation", pieces, fps, allowed=allowed, rotation=True, source=source,
                            unit="rad", tol=tol, keep_constant=keep_constant,
-                           presampled=euler[1] if euler is not None else None))
+                           built=euler[1] if euler is not None else None))
     if curves.get("scale"):
         plans.append(_plan(oid, "scale", property_pieces(curves["scale"], obj.value("scale"), t0, t1, fps), fps,
                            allowed=vec, rotation=False, source="scale curves", unit="", tol=tol, keep_constant=keep_constant))
@@ -299,5 +332,5 @@ def object_channels(document: Document, oid: str, curves: dict[str, dict[int, ob
 
 
 __all__ = ["ChannelPlan", "EulerTruth", "channel_owner", "curves_by_component", "euler_pieces_of", "euler_rotation_pieces",
-           "object_channels", "presample_rotations", "property_pieces",
+           "object_channels", "property_pieces", "sample_rotations",
            "quaternion_curve_pieces", "sampled_pieces", "track_of", "track_pieces"]

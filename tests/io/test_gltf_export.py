@@ -237,8 +237,13 @@ def _doc_with(obj: SceneObject, curves: dict) -> Document:
     return doc
 
 
-def test_an_object_a_pose_modifier_moves_is_baked_from_the_evaluated_model(tmp_path):
+def test_an_object_a_pose_modifier_moves_is_baked_from_the_evaluated_model(tmp_path, monkeypatch):
+    from animeditor.core import pose_modifiers
     from animeditor.core.pose_modifiers import register_pose_modifier
+
+    # The registry is the test's own: a modifier left registered would make every later range
+    # evaluation of the session take the per-time path.
+    monkeypatch.setattr(pose_modifiers, "_REGISTERED", list(pose_modifiers._REGISTERED))
 
     @register_pose_modifier
     def wiggle(document, time_s, values):  # a modifier the exporter knows nothing about

@@ -359,3 +359,31 @@ def test_selecting_a_track_only_object_scrolls_its_rows_into_view(sheet, qtbot):
     visible = widget.canvas.height() - RULER_HEIGHT_PX
     assert all(widget.view.scroll_px <= r.top_px and r.top_px + r.height_px <= widget.view.scroll_px + visible
                for r in rows)
+
+
+def test_the_context_menu_copies_pastes_and_deletes_track_keys(sheet, qtbot):
+    widget, doc, stack, sel = sheet
+    canvas = widget.canvas
+    box_select(qtbot, canvas, 0, 3)                      # track keys only: no curve key selected
+    assert sel.keys and all(cid == TRACK for cid, _ in sel.keys)
+
+    def menu_action(text):
+        qtbot.mouseClick(canvas, Qt.MouseButton.RightButton, NoMod, QPoint(round(canvas.frame_to_x(70)), 120))
+        menu = canvas._menu
+        action = next(a for a in menu.actions() if a.text() == text)
+        menu.close()
+        return action
+
+    copy = menu_action("Copy Keys")
+    assert copy.isEnabled() and menu_action("Delete Keys").isEnabled()
+    copy.trigger()
+    qtbot.mouseClick(canvas, Left, NoMod, QPoint(round(canvas.frame_to_x(50)), 5))   # the ruler: frame 50
+    paste = menu_action("Paste Keys at Playhead")
+    assert paste.isEnabled()
+    paste.trigger()
+    assert len(doc.rotation_tracks[TRACK]) == 68 and {50.0, 51.5, 53.0} <= set(frames(doc))
+    menu_action("Delete Keys").trigger()                 # the pasted keys are the selection
+    assert len(doc.rotation_tracks[TRACK]) == 65 and not {50.0, 51.5, 53.0} & set(frames(doc))
+    assert stack.count() == 2
+    menu_action("Select All Keys").trigger()             # the track's keys with the curves'
+    assert {(TRACK, k) for k in doc.rotation_tracks[TRACK].key_ids} <= sel.keys

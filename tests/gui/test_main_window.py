@@ -357,3 +357,43 @@ def test_frame_rate_menu_and_loop_toggle(make_window):
     assert window.document.fps == 24.0
     window.actions_.loop.trigger()
     assert window.playback.loop is False
+
+
+def _quaternion_ball(doc):
+    from animeditor.core.rotation.track import RotationTrack
+    from animeditor.core.scene_object import SceneObject
+
+    ball = doc.objects["ball"]
+    doc.set_object("ball", SceneObject(name=ball.name, kind=ball.kind, data=ball.data, rotation_mode="quaternion",
+                                       properties=dict(ball.properties)))
+    half = math.sqrt(0.5)
+    doc.set_rotation_track("spin", RotationTrack.from_keys("ball/rotation_quaternion", [
+        ("q0", 0.0, (1.0, 0.0, 0.0, 0.0), "slerp"), ("q1", 0.5, (half, 0.0, half, 0.0), "slerp")]))
+    doc.set_curve("x", Curve.from_keys("ball/location[0]", [Key("a", 0.0, 0.0), Key("b", 0.25, 2.0)]))
+    return doc
+
+
+def test_the_edit_menu_copies_cuts_and_pastes_rotation_track_keys_too(make_window, qtbot):
+    # Ctrl+C over the dope sheet took the track keys; Edit ▸ Copy / Cut / Paste / Delete take them too.
+    window = make_window(_quaternion_ball(scene_document()))
+    doc = window.document
+    window.selection.select_keys([("x", "a"), ("x", "b"), ("spin", "q0"), ("spin", "q1")])
+    window.statusBar().clearMessage()
+    _menu_action(window, "&Edit", "&Copy").trigger()
+    assert window.statusBar().currentMessage() == "Copied 4 keys of Ball (2 channels)"
+    doc.set_frame(24)
+    _menu_action(window, "&Edit", "&Paste").trigger()
+    assert np.allclose(doc.curves["x"].times, [0.0, 0.25, 1.0, 1.25])
+    np.testing.assert_allclose(doc.rotation_tracks["spin"].times, [0.0, 0.5, 1.0, 1.5])
+    assert window.undo_stack.count() == 1
+    window.selection.select_keys([("spin", "q0"), ("spin", "q1")])
+    _menu_action(window, "&Edit", "Cu&t").trigger()
+    np.testing.assert_allclose(doc.rotation_tracks["spin"].times, [1.0, 1.5])
+    assert window.undo_stack.count() == 2
+    window.dope_sheet.setFocus()
+    _menu_action(window, "&Edit", "Select &All").trigger()
+    assert {("spin", k) for k in doc.rotation_tracks["spin"].key_ids} <= window.selection.keys
+    _menu_action(window, "&Edit", "&Delete").trigger()
+    assert "spin" not in doc.rotation_tracks and "x" not in doc.curves
+    window.undo_stack.undo()
+    assert len(doc.rotation_tracks["spin"]) == 2

@@ -20,6 +20,7 @@ from PySide6.QtWidgets import QInputDialog, QMenu, QMessageBox, QWidget
 
 from animeditor.core import vocabulary as V
 from animeditor.gui.keys import actions as key_actions
+from animeditor.gui.dope_sheet import track_keys
 from animeditor.gui.commands import push_patch
 from animeditor.gui.app.preferences import PreferencesDialog
 from animeditor.gui.app import bindings as window_bindings
@@ -170,19 +171,22 @@ class EditorActions:
         self.preferences = self._add(menu, "Pre&ferences…", self.edit_preferences)
 
     def copy_keys(self) -> int:
-        """Edit ▸ Copy (the status bar says what was copied: ``gui.keys.actions``)."""
-        return key_actions.copy_selected_keys(self.w.editor_context).key_count
+        """Edit ▸ Copy: the selected keys, curves' and rotation tracks' (the status bar says what
+        was copied); returns how many."""
+        ctx = self.w.editor_context
+        track_keys.copy_selected(ctx)
+        return track_keys.copied_count(ctx)
 
     def cut_keys(self) -> int:
         n = self.copy_keys()
         if n:
-            key_actions.delete_selected_keys(self.w.editor_context)
+            track_keys.delete_selected(self.w.editor_context)
         return n
 
     def paste_keys(self) -> int:
-        """Edit ▸ Paste: the clipboard the dope sheet and the curve editor use too (the status bar
-        says what was pasted, or that there is nothing to paste)."""
-        return key_actions.paste_keys(self.w.editor_context)
+        """Edit ▸ Paste: the clipboard the dope sheet and the curve editor use too, track keys
+        included (the status bar says what was pasted, or that there is nothing to paste)."""
+        return track_keys.paste(self.w.editor_context)
 
     def delete_selected(self) -> int:
         w = self.w
@@ -192,7 +196,7 @@ class EditorActions:
         if area == "strips":
             return int(w.clip_editor.delete_strip())
         if area != "objects" and w.selection.keys:
-            return key_actions.delete_selected_keys(w.editor_context)
+            return track_keys.delete_selected(w.editor_context)
         return w.outliner.delete_selected()
 
     def select_all_items(self) -> None:
@@ -200,7 +204,7 @@ class EditorActions:
         if w.focus_area() == "objects":
             w.selection.select_objects(list(w.document.objects))
         else:
-            key_actions.select_all_keys(w.editor_context, w.selection.objects or None)
+            track_keys.select_all(w.editor_context, w.selection.objects or list(w.document.objects))
 
     def edit_preferences(self) -> None:
         dialog = PreferencesDialog(self.w.prefs, self.w)
@@ -291,7 +295,7 @@ class EditorActions:
         return n
 
     def delete_keys(self) -> int:
-        return key_actions.delete_selected_keys(self.w.editor_context)
+        return track_keys.delete_selected(self.w.editor_context)
 
     def run_euler_filter(self) -> int:
         from animeditor.gui.keys.euler_filter_command import euler_filter_objects, selection_owners

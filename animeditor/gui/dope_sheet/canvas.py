@@ -29,7 +29,7 @@ from animeditor.gui.dope_sheet.view import DopeSheetView
 from animeditor.core.channel_flags import locked_message
 from animeditor.gui.commands import locked_channel_listeners
 from animeditor.gui.context import EditorContext
-from animeditor.gui.keys.menus import key_context_menu
+from animeditor.gui.keys.menus import KeyMenuActions, key_context_menu
 from animeditor.gui.keys.time_ruler import RULER_HEIGHT_PX
 from animeditor.gui.keys.transform import MOVE, SCALE, KeyTransform
 
@@ -228,7 +228,13 @@ class DopeSheetCanvas(QWidget):
             self._mode, self._last_pan = "pan", pos
             return
         if button == Qt.MouseButton.RightButton:
-            self._menu = key_context_menu(self, EditorContext(self.document, self.stack, self.selection))
+            # Copy / Paste / Delete / Select All take the rotation tracks' keys too, as Ctrl+C,
+            # Ctrl+V, X and A do.
+            actions = KeyMenuActions(copy=track_keys.copy_selected, paste=track_keys.paste,
+                                     delete=track_keys.delete_selected, selected=track_keys.any_selected,
+                                     pasteable=lambda ctx: track_keys.copied_count(ctx) > 0,
+                                     select_all=lambda ctx: track_keys.select_all(ctx, {r.object_id for r in self.view.rows}))
+            self._menu = key_context_menu(self, EditorContext(self.document, self.stack, self.selection), actions)
             self._menu.popup(event.globalPosition().toPoint())
             return
         if button != Qt.MouseButton.LeftButton:

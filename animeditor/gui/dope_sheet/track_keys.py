@@ -206,6 +206,18 @@ class TrackClip:
 _copied: tuple[KeyClipboard, tuple[TrackClip, ...]] | None = None
 
 
+def any_selected(ctx: EditorContext) -> bool:
+    """Whether any key is selected, a curve's or a track's."""
+    return bool(key_actions.selected_keys_by_curve(ctx.document, ctx.selection)
+                or selected_track_keys(ctx.document, ctx.selection))
+
+
+def copied_count(ctx: EditorContext) -> int:
+    """How many keys the key clipboard holds, curves' and tracks'."""
+    clip = ctx.clipboard
+    return (clip.key_count if clip is not None else 0) + sum(len(c.key_ids) for c in copied_tracks(ctx))
+
+
 def copied_tracks(ctx: EditorContext) -> tuple[TrackClip, ...]:
     """The track keys the current key clipboard holds (none when it came from a copy without any)."""
     if _copied is not None and ctx.clipboard is not None and _copied[0] is ctx.clipboard:

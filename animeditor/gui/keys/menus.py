@@ -3,6 +3,9 @@ Key menu; the dope sheet and the curve editor use them for their context menus a
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 from PySide6.QtWidgets import QMenu, QWidget
 
 from animeditor.core import vocabulary as V
@@ -62,7 +65,24 @@ def extrapolation_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
     return menu
 
 
-def key_context_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
+@dataclass(frozen=True)
+class KeyMenuActions:
+    """What a key editor's Copy / Paste / Delete / Select All do, each ``f(ctx)``; ``selected(ctx)``:
+    whether there are selected keys for Copy and Delete, ``pasteable(ctx)``: whether the clipboard
+    holds any.
+    The defaults are the curve keys' (``gui.keys.actions``); the dope sheet's also take rotation
+    tracks' keys (``gui.dope_sheet.track_keys``)."""
+
+    copy: Callable = key_actions.copy_selected_keys
+    paste: Callable = key_actions.paste_keys
+    delete: Callable = key_actions.delete_selected_keys
+    selected: Callable = lambda ctx: bool(key_actions.selected_keys_by_curve(ctx.document, ctx.selection))  # noqa: E731
+    pasteable: Callable = lambda ctx: bool(ctx.clipboard)  # noqa: E731
+    select_all: Callable = key_actions.select_all_keys
+
+
+def key_context_menu(parent: QWidget, ctx: EditorContext,
+                     clipboard: KeyMenuActions = KeyMenuActions()) -> QMenu:
     """The right-click menu of a key editor: settings of the selected keys, clipboard, delete."""
     menu = QMenu(parent)
     has_keys = bool(key_actions.selected_keys_by_curve(ctx.document, ctx.selection))
@@ -72,13 +92,13 @@ def key_context_menu(parent: QWidget, ctx: EditorContext) -> QMenu:
         menu.addMenu(sub)
     menu.addMenu(extrapolation_menu(menu, ctx))
     menu.addSeparator()
-    copy = menu.addAction("Copy Keys", lambda: key_actions.copy_selected_keys(ctx))
-    copy.setEnabled(has_keys)
-    paste = menu.addAction("Paste Keys at Playhead",
-                           lambda: key_actions.paste_keys(ctx))
-    paste.setEnabled(bool(ctx.clipboard))
-    delete = menu.addAction("Delete Keys", lambda: key_actions.delete_selected_keys(ctx))
-    delete.setEnabled(has_keys)
+    any_keys = clipboard.selected(ctx)
+    copy = menu.addAction("Copy Keys", lambda: clipboard.copy(ctx))
+    copy.setEnabled(any_keys)
+    paste = menu.addAction("Paste Keys at Playhead", lambda: clipboard.paste(ctx))
+    paste.setEnabled(clipboard.pasteable(ctx))
+    delete = menu.addAction("Delete Keys", lambda: clipboard.delete(ctx))
+    delete.setEnabled(any_keys)
     menu.addSeparator()
-    menu.addAction("Select All Keys", lambda: key_actions.select_all_keys(ctx))
+    menu.addAction("Select All Keys", lambda: clipboard.select_all(ctx))
     return menu

@@ -315,3 +315,17 @@ def test_sampling_no_times_gives_no_values_even_after_dense_sampling():
     c = Curve.from_arrays("o/location[0]", key_ids=["a", "b", "c"], times=[0.0, 1.0, 2.0], values=[0.0, 1.0, 0.0])
     c.sample(np.linspace(0, 2, 100_000))  # builds the cached dense table
     assert c.sample(np.empty(0)).shape == (0,)
+
+
+def test_a_dense_sampler_whose_table_would_be_too_large_samples_per_call(monkeypatch):
+    # The table has a node budget (hostile handles could ask for hundreds of nodes per segment):
+    # past it, the sampler is sample_curve itself.
+    import animeditor.core.curves.curve_eval as curve_eval
+
+    rng = np.random.default_rng(8)
+    times = np.cumsum(rng.uniform(0.05, 0.2, 3000))
+    keys = [Key(str(i), float(t), float(v)) for i, (t, v) in enumerate(zip(times, rng.normal(size=3000)))]
+    curve = Curve.from_keys("o/location[0]", keys)
+    t = np.sort(rng.uniform(times[0], times[-1], 500))
+    monkeypatch.setattr(curve_eval, "_DENSE_NODES_PER_SEGMENT", 0)   # budget: 4,096 nodes for 2,999 segments
+    np.testing.assert_array_equal(dense_sampler(curve, 30.0)(t), sample_curve(curve, t, 30.0))

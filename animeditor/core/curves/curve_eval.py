@@ -76,6 +76,7 @@ _TABLE_NODES_PER_SAMPLE = 0.25
 # same curve is typically sampled again: playback, redraw). Entries hold the curve itself, so an
 # id is never reused while its entry lives.
 _TABLES: dict[int, tuple[object, BezierTable]] = {}
+_DENSE_NODES_PER_SEGMENT = 64   # dense_sampler's table budget (smooth curves take ~10-40)
 _TABLES_KEPT = 4
 
 
@@ -111,9 +112,9 @@ def dense_sampler(curve: "CurveColumns", fps: float = DEFAULT_FPS) -> Callable[[
     if n < 2 or not (kinds == V.BEZIER).all():
         return lambda t: sample_curve(curve, t, fps)
     cx, cy = segment_polynomials(curve.times, curve.values, curve.handle_left, curve.handle_right)
-    try:
-        table = BezierTable(curve.times, curve.values, cx, cy)
-    except TableTooLarge:  # (no budget is given: not raised)
+    try:   # (a budget: hostile handles could ask for hundreds of nodes per segment)
+        table = BezierTable(curve.times, curve.values, cx, cy, node_budget=_DENSE_NODES_PER_SEGMENT * (n - 1) + 4096)
+    except TableTooLarge:
         return lambda t: sample_curve(curve, t, fps)
     eps = snap_seconds(fps)
 

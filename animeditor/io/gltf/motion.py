@@ -145,8 +145,8 @@ def sample_rotations(channels: dict[str, Pieces], fps: float, tol: float = SAMPL
                      step: Callable[[float], None] | None = None) -> dict[str, tuple[SamplerKeys, ChannelFit]]:
     """The sampler keys and fits of many objects' Euler rotations (``{owner: pieces}`` from
     :func:`euler_rotation_pieces`), each what ``build_sampler`` gives it alone, with the sampling
-    done for all of them together, a batch of channels at a time (about ``rows_per_batch``
-    pieces each), for ``object_channels``. Channels that are not sampled (constant keys: STEP)
+    done for all of them together, a batch of channels at a time (their pieces spanning about
+    ``rows_per_batch`` frames), for ``object_channels``. Channels that are not sampled (constant keys: STEP)
     are left out.
 
     Batches are independent and run on ``workers`` threads (default: up to 4, one per core; numpy
@@ -155,12 +155,14 @@ def sample_rotations(channels: dict[str, Pieces], fps: float, tol: float = SAMPL
     not yet started are dropped and the exception propagates."""
     todo = [(owner, p, which) for owner, p in channels.items()
             if isinstance(p.truth, EulerTruth) and (which := pieces_to_sample(p, (STEP,))) is not None and which.size]
+    # A channel's weight: the frames its pieces span (a long piece refines into as many samples).
+    weights = [float(np.maximum(1.0, np.ceil((p.breaks[w + 1] - p.breaks[w]) * fps)).sum()) for _, p, w in todo]
     batches: list[list[tuple[str, Pieces, np.ndarray]]] = []
     start = 0
     while start < len(todo):
-        stop, rows = start, 0
-        while stop < len(todo) and (stop == start or rows + todo[stop][2].size <= rows_per_batch):
-            rows += todo[stop][2].size
+        stop, rows = start, 0.0
+        while stop < len(todo) and (stop == start or rows + weights[stop] <= rows_per_batch):
+            rows += weights[stop]
             stop += 1
         batches.append(todo[start:stop])
         start = stop

@@ -178,33 +178,6 @@ def _grid_samples(a: np.ndarray, b: np.ndarray, rate: float, gap: float) -> tupl
     return (np.repeat(first, counts) + offsets) / rate, piece
 
 
-def _level_keys(a: np.ndarray, b: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The grid samples of pieces (a, b) at ``rate`` (times, piece index) and the check points of
-    the intervals between each piece's start, its samples and its end, as ``_sample_pieces``
-    computes them (the same floating-point operations, so the same times)."""
-    st, sp = _grid_samples(a, b, rate, 0.25 / rate)
-    n = a.shape[0]
-    kt = np.concatenate([a, st, b])
-    kp = np.concatenate([np.arange(n), sp, np.arange(n)])
-    rank = np.concatenate([np.zeros(n), np.ones(st.size), np.full(n, 2.0)])
-    order = np.lexsort((kt, rank, kp))
-    kt, kp = kt[order], kp[order]
-    lo = np.flatnonzero(kp[1:] == kp[:-1])
-    hi = lo + 1
-    ct = (kt[lo][:, None] + (kt[hi] - kt[lo])[:, None] * _CHECK_FRACTIONS[None, :]).reshape(-1)
-    return st, sp, ct
-
-
-def refinement_times(a: np.ndarray, b: np.ndarray, fps: float, levels: int) -> np.ndarray:
-    """Every time the sampling of pieces (a, b) asks its model for in its first ``levels`` levels
-    (grid samples and check points), sorted: what a caller evaluates in one pass up front."""
-    parts = [a, b]
-    for level in range(levels):
-        st, _, ct = _level_keys(a, b, fps * 2.0 ** level)
-        parts += [st, ct]
-    return np.unique(np.concatenate(parts))
-
-
 def _distance(a: np.ndarray, b: np.ndarray, rotation: bool) -> np.ndarray:
     return _errors(a, b, rotation)
 
@@ -291,8 +264,8 @@ def sample_channels(channels: list[tuple[Pieces, np.ndarray]], fps: float, rotat
         lanes = LANE[pending]
         st, sp = _grid_samples(a, b, rate, 0.25 / rate)
         sv = truth(st, lanes[sp]) if st.size else np.zeros((0, width))
-        # Keys per piece: its start, the samples, its end (the samples come sorted, piece by piece:
-        # the order _level_keys's lexsort gives); the check points as _level_keys computes them.
+        # Keys per piece: its start, the samples, its end (the samples come sorted, piece by piece),
+        # and each interval's check points at its quarters.
         n = pending.size
         counts = np.bincount(sp, minlength=n)
         sample_start = np.cumsum(counts) - counts              # each piece's first sample in st
@@ -597,4 +570,4 @@ def measure(keys: SamplerKeys, truth, windows: np.ndarray, rotation: bool) -> fl
 
 __all__ = ["CUBICSPLINE", "JUMP_WIDTH_S", "LINEAR", "MAX_REFINEMENT", "SAMPLE_TOLERANCE", "STEP", "ChannelFit",
            "MemoTruth", "Presampled", "SamplerKeys", "as_stored", "build_sampler", "choose_interpolation", "evaluate_keys",
-           "lane_truth", "measure", "pieces_to_sample", "refinement_times", "sample_channels"]
+           "lane_truth", "measure", "pieces_to_sample", "sample_channels"]

@@ -290,7 +290,7 @@ def _plan_animation(document: Document, parts: SceneParts, trs0: dict[str, tuple
                     if (p := euler_pieces_of(document, oid, curves.get(oid, {}), t0, t1, baked.get(oid))) is not None}
     step(lo + 0.1 * (hi - lo))
     euler_sampled = sample_rotations(euler_pieces, document.fps,
-                                        step=lambda f: step(lo + (0.1 + 0.4 * f) * (hi - lo)))
+                                     step=lambda f: step(lo + (0.1 + 0.4 * f) * (hi - lo)))
     for i, oid in enumerate(document.objects):
         if only is not None and oid not in only:
             continue

@@ -55,6 +55,11 @@ def _modifiers_may_act(document: Document) -> bool:
 _BLOCK_FLOATS = 1 << 19   # times per block: about this many floats of flat values (4 MiB)
 
 
+def _block_times(layout) -> int:
+    """Times per block of a range evaluation of ``layout`` (its flat values and curves, per time)."""
+    return max(16, _BLOCK_FLOATS // max(1, layout.rest.shape[0] + layout.packed._n_curves))
+
+
 def evaluate_range(document: Document, times_s) -> RangePose:
     """The document's object and bone transforms at every one of ``times_s`` ((k,) seconds).
 
@@ -64,7 +69,7 @@ def evaluate_range(document: Document, times_s) -> RangePose:
     times = np.asarray(times_s, dtype=np.float64).reshape(-1)
     k = times.shape[0]
     layout = _layout_for(document)
-    step = max(16, _BLOCK_FLOATS // max(1, layout.rest.shape[0] + layout.packed._n_curves))
+    step = _block_times(layout)
     if k <= step:
         return _evaluate_block(document, layout, times)
     first = _evaluate_block(document, layout, times[:step])
@@ -151,7 +156,7 @@ def bone_locals_range(document: Document, armature_id: str, times_s) -> BoneLoca
     times = np.asarray(times_s, dtype=np.float64).reshape(-1)
     k, n = times.shape[0], len(arm.names)
     loc, rot, scale = np.empty((k, n, 3)), np.empty((k, n, 4)), np.empty((k, n, 3))
-    step = max(16, _BLOCK_FLOATS // max(1, layout.rest.shape[0] + layout.packed._n_curves))
+    step = _block_times(layout)
     for start in range(0, k, step):
         tb = times[start:start + step]
         _, flat = _flat_values(document, layout, tb, modifiers=False)

@@ -82,7 +82,7 @@ class KeyMenuActions:
 
 
 def key_context_menu(parent: QWidget, ctx: EditorContext,
-                     clipboard: KeyMenuActions = KeyMenuActions()) -> QMenu:
+                     actions: KeyMenuActions = KeyMenuActions()) -> QMenu:
     """The right-click menu of a key editor: settings of the selected keys, clipboard, delete."""
     menu = QMenu(parent)
     has_keys = bool(key_actions.selected_keys_by_curve(ctx.document, ctx.selection))
@@ -92,13 +92,13 @@ def key_context_menu(parent: QWidget, ctx: EditorContext,
         menu.addMenu(sub)
     menu.addMenu(extrapolation_menu(menu, ctx))
     menu.addSeparator()
-    any_keys = clipboard.selected(ctx)
-    copy = menu.addAction("Copy Keys", lambda: clipboard.copy(ctx))
+    any_keys = actions.selected(ctx)
+    copy = menu.addAction("Copy Keys", lambda: actions.copy(ctx))
     copy.setEnabled(any_keys)
-    paste = menu.addAction("Paste Keys at Playhead", lambda: clipboard.paste(ctx))
-    paste.setEnabled(clipboard.pasteable(ctx))
-    delete = menu.addAction("Delete Keys", lambda: clipboard.delete(ctx))
+    paste = menu.addAction("Paste Keys at Playhead", lambda: actions.paste(ctx))
+    paste.setEnabled(actions.pasteable(ctx))
+    delete = menu.addAction("Delete Keys", lambda: actions.delete(ctx))
     delete.setEnabled(any_keys)
     menu.addSeparator()
-    menu.addAction("Select All Keys", lambda: clipboard.select_all(ctx))
+    menu.addAction("Select All Keys", lambda: actions.select_all(ctx))
     return menu

@@ -243,14 +243,17 @@ def sample_channels(channels: list[tuple[Pieces, np.ndarray]], fps: float, rotat
     if truth is None:
         truth = lane_truth([pieces.truth for pieces, _ in channels])
     n_lanes = len(channels)
-    width = channels[0][0].width if channels else 1
+    if not n_lanes:
+        return []
+    width = channels[0][0].width
     which_all = [np.asarray(w, dtype=np.intp) for _, w in channels]
-    A = np.concatenate([p.breaks[w] for (p, _), w in zip(channels, which_all)]) if channels else np.zeros(0)
-    B = np.concatenate([p.breaks[w + 1] for (p, _), w in zip(channels, which_all)]) if channels else np.zeros(0)
-    V0 = np.concatenate([p.v0[w] for (p, _), w in zip(channels, which_all)]).reshape(-1, width) if channels else np.zeros((0, width))
-    V1 = np.concatenate([p.v1[w] for (p, _), w in zip(channels, which_all)]).reshape(-1, width) if channels else np.zeros((0, width))
+    pieces = [p for p, _ in channels]
+    A = np.concatenate([p.breaks[w] for p, w in zip(pieces, which_all)])
+    B = np.concatenate([p.breaks[w + 1] for p, w in zip(pieces, which_all)])
+    V0 = np.concatenate([p.v0[w] for p, w in zip(pieces, which_all)]).reshape(-1, width)
+    V1 = np.concatenate([p.v1[w] for p, w in zip(pieces, which_all)]).reshape(-1, width)
     LANE = np.repeat(np.arange(n_lanes), [w.size for w in which_all])
-    LOCAL = np.concatenate(which_all) if channels else np.zeros(0, dtype=np.intp)
+    LOCAL = np.concatenate(which_all)
     out: list[dict] = [{} for _ in range(n_lanes)]
     windows: list[list[float]] = [[] for _ in range(n_lanes)]
     finest = np.zeros(n_lanes)

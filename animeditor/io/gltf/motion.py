@@ -127,10 +127,12 @@ def _euler_lane_truth(truths: list[EulerTruth]):
     orders = np.array([t.order for t in truths])
 
     def truth(t, lanes):
+        if not lanes.size:
+            return np.zeros((0, 4))
         a = angles(t, lanes)
         lane_order = orders[lanes]
-        if (lane_order == lane_order[0]).all() if lane_order.size else True:
-            return quat_from_euler(a, str(lane_order[0])) if lane_order.size else np.zeros((0, 4))
+        if (lane_order == lane_order[0]).all():
+            return quat_from_euler(a, str(lane_order[0]))
         out = np.empty((a.shape[0], 4))
         for order in np.unique(lane_order).tolist():
             rows = lane_order == order
